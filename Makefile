@@ -1,0 +1,56 @@
+# evite: `make run` runs the main job, `make test` runs every test.
+# Both install what they need on a fresh Debian 12 machine first.
+
+PYTHON   ?= python3
+VENV     := .venv
+VPY      := $(VENV)/bin/python
+JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
+SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+SOURCES  := $(shell find cpp python CMakeLists.txt pyproject.toml -type f -not -path '*/__pycache__/*' 2>/dev/null)
+
+.PHONY: run test deps venv cpp-test py-test bench clean
+
+run: venv
+	$(VENV)/bin/evite simulate --arena easy --out out/demo
+
+test: venv cpp-test py-test
+
+# Debian packages, installed only when missing
+APT_PKGS := libbox2d-dev libeigen3-dev
+deps: .stamp-deps
+.stamp-deps:
+	@missing=""; \
+	for p in $(APT_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	command -v g++ >/dev/null 2>&1 || missing="$$missing g++"; \
+	command -v cmake >/dev/null 2>&1 || missing="$$missing cmake"; \
+	command -v make >/dev/null 2>&1 || missing="$$missing make"; \
+	$(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1 || missing="$$missing python3-venv python3-dev"; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@touch $@
+
+# the virtual environment with the package installed (rebuilt when a source changes)
+venv: .stamp-venv
+.stamp-venv: .stamp-deps $(SOURCES)
+	[ -x $(VPY) ] || $(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install -q --upgrade pip
+	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.12"
+	$(VPY) -m pip install -q --no-build-isolation ".[test,dask]"
+	@touch $@
+
+# C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer
+cpp-test: .stamp-deps
+	cmake -S . -B build/cpp-asan -DCMAKE_BUILD_TYPE=Debug -DEVITE_SANITIZE=ON -DEVITE_BUILD_TESTS=ON -DEVITE_BUILD_PYTHON=OFF
+	cmake --build build/cpp-asan -j $(JOBS)
+	cd build/cpp-asan && ctest --output-on-failure
+
+py-test: venv
+	$(VENV)/bin/pytest -q
+
+bench: venv
+	$(VENV)/bin/evite bench sim --arena easy --steps 1000000 --robots 1 --json
+
+clean:
+	rm -rf build $(VENV) .stamp-* out
