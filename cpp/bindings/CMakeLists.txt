@@ -1,0 +1,12 @@
+# pybind11: the extension evite._core
+find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+set(EVITE_CORE_SOURCES module.cpp sim.cpp)
+foreach(extra controller.cpp evolution.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${extra})
+    list(APPEND EVITE_CORE_SOURCES ${extra})
+  endif()
+endforeach()
+pybind11_add_module(_core ${EVITE_CORE_SOURCES})
+target_link_libraries(_core PRIVATE evite_sim evite_controller)
+install(TARGETS _core DESTINATION evite)

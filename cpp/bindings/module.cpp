@@ -1,0 +1,11 @@
+// evite._core: one module; each concept binds itself in its own file.
+#include <pybind11/pybind11.h>
+
+#include "bindings/sim.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "evite's C++ core: simulator, controllers, entropy tables";
+  evite::bindings::bind_sim(m);
+}

@@ -1,0 +1,220 @@
+// Bindings of the simulator: arenas, worlds, coverage, controllers, the batch runner.
+#include "bindings/sim.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/arena.hpp"
+#include "sim/bench.hpp"
+#include "sim/coverage.hpp"
+#include "sim/robot_controller.hpp"
+#include "sim/runner.hpp"
+#include "sim/world.hpp"
+
+namespace py = pybind11;
+using namespace evite::sim;
+
+namespace evite::bindings {
+
+namespace {
+
+template <typename T>
+py::array_t<T> copy_grid(const std::vector<T>& v, int n) {
+  py::array_t<T> a({n, n});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::array_t<double> walls_array(const Arena& a) {
+  py::array_t<double> w({py::ssize_t(a.walls.size()), py::ssize_t(4)});
+  auto m = w.mutable_unchecked<2>();
+  for (size_t k = 0; k < a.walls.size(); ++k) {
+    m(k, 0) = a.walls[k].x1;
+    m(k, 1) = a.walls[k].y1;
+    m(k, 2) = a.walls[k].x2;
+    m(k, 3) = a.walls[k].y2;
+  }
+  return w;
+}
+
+WorldDef make_def(uint64_t seed, double motor_noise, double ir_noise_scale, double time_step) {
+  WorldDef d;
+  d.seed = seed;
+  d.motor_noise = motor_noise;
+  d.ir_noise_scale = ir_noise_scale;
+  d.time_step = time_step;
+  return d;
+}
+
+// run E epochs of one robot with a C++ controller; the GIL is released for the loop
+py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
+                  double motor_noise, double ir_noise_scale, bool record) {
+  if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
+  if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
+  World world(arena, make_def(seed, motor_noise, ir_noise_scale, epuck::kControlStep));
+  const int robot = world.add_robot();
+  Coverage coverage(arena);
+  py::array_t<int32_t> p1(epochs), p2(epochs);
+  py::array_t<int64_t> collisions(epochs);
+  py::array_t<float> sensors, motors, poses;
+  Recording rec;
+  if (record) {
+    sensors = py::array_t<float>({epochs, steps, epuck::kNumIR});
+    motors = py::array_t<float>({epochs, steps, 2});
+    poses = py::array_t<float>({epochs, steps, 3});
+  }
+  float* sp = record ? sensors.mutable_data() : nullptr;
+  float* mp = record ? motors.mutable_data() : nullptr;
+  float* pp = record ? poses.mutable_data() : nullptr;
+  int32_t* p1p = p1.mutable_data();
+  int32_t* p2p = p2.mutable_data();
+  int64_t* cp = collisions.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (int e = 0; e < epochs; ++e) {
+      const size_t off = size_t(e) * steps;
+      if (record) rec = Recording{sp + off * epuck::kNumIR, mp + off * 2, pp + off * 3};
+      const EpochStats s = run_epoch(world, robot, controller, steps, &coverage, rec);
+      p1p[e] = s.p1;
+      p2p[e] = s.p2;
+      cp[e] = s.collisions;
+    }
+  }
+  py::dict out;
+  out["p1"] = p1;
+  out["p2"] = p2;
+  out["collisions"] = collisions;
+  out["cumulative"] = copy_grid(coverage.cumulative_visits(), coverage.grid());
+  if (record) {
+    out["sensors"] = sensors;
+    out["motors"] = motors;
+    out["poses"] = poses;
+  }
+  return out;
+}
+
+py::dict bench_dict(const BenchResult& r) {
+  py::dict d;
+  d["robot_steps"] = r.robot_steps;
+  d["seconds"] = r.seconds;
+  d["steps_per_s"] = r.steps_per_s();
+  return d;
+}
+
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  // errors: a bad arena file is a ValueError naming the file, line and key
+  py::register_exception<ArenaError>(m, "ArenaError", PyExc_ValueError);
+
+  py::class_<Pose>(m, "Pose", "A planar pose: x, y in metres, theta in radians.")
+      .def(py::init<double, double, double>(), py::arg("x") = 0.0, py::arg("y") = 0.0, py::arg("theta") = 0.0)
+      .def_readwrite("x", &Pose::x)
+      .def_readwrite("y", &Pose::y)
+      .def_readwrite("theta", &Pose::theta)
+      .def("__repr__", [](const Pose& p) {
+        return "Pose(x=" + std::to_string(p.x) + ", y=" + std::to_string(p.y) + ", theta=" + std::to_string(p.theta) + ")";
+      });
+
+  py::class_<Arena>(m, "Arena", "An arena: walls, bounds, start pose and coverage grid.")
+      .def_readonly("name", &Arena::name)
+      .def_readonly("source", &Arena::source)
+      .def_readonly("start", &Arena::start)
+      .def_readonly("grid", &Arena::grid)
+      .def_property_readonly("bounds", [](const Arena& a) { return py::make_tuple(a.xmin, a.ymin, a.xmax, a.ymax); })
+      .def_property_readonly("square_side", &Arena::square_side)
+      .def_property_readonly("walls", &walls_array, "walls as an (N, 4) array of x1, y1, x2, y2 in metres")
+      .def("distance_to_walls", [](const Arena& a, double x, double y) { return distance_to_walls(a, x, y); })
+      .def("__repr__", [](const Arena& a) { return "Arena('" + a.name + "', " + std::to_string(a.walls.size()) + " walls)"; });
+
+  m.def("load_arena", &load_arena, py::arg("path"), "Reads an arena file; raises ArenaError naming the file, line and key.");
+  m.def("parse_arena", &parse_arena, py::arg("text"), py::arg("source") = "<string>");
+  m.attr("ARENA_FORMAT_VERSION") = kArenaFormatVersion;
+  m.attr("BODY_RADIUS") = epuck::kBodyRadius;
+  m.attr("CONTROL_STEP") = epuck::kControlStep;
+  m.attr("MAX_SPEED") = epuck::kMaxSpeed;
+  m.attr("NUM_IR") = epuck::kNumIR;
+  m.def("ir_lookup", [](double d) {
+    double v, f;
+    epuck::ir_lookup(d, &v, &f);
+    return py::make_tuple(v, f);
+  }, py::arg("distance"), "Noise-free IR value and noise fraction at a distance (m) along the ray.");
+
+  py::class_<World>(m, "World", "A Box2D world of an arena's walls and e-pucks (per-step API).")
+      .def(py::init([](const Arena& arena, uint64_t seed, double motor_noise, double ir_noise_scale, double time_step) {
+             return std::make_unique<World>(arena, make_def(seed, motor_noise, ir_noise_scale, time_step));
+           }),
+           py::arg("arena"), py::kw_only(), py::arg("seed"), py::arg("motor_noise") = 0.05,
+           py::arg("ir_noise_scale") = 1.0, py::arg("time_step") = epuck::kControlStep, py::keep_alive<1, 2>())
+      .def("add_robot", py::overload_cast<const Pose&>(&World::add_robot), py::arg("pose"))
+      .def("add_robot", py::overload_cast<>(&World::add_robot))
+      .def_property_readonly("num_robots", &World::num_robots)
+      .def("reset_robot", &World::reset_robot, py::arg("robot"), py::arg("pose"))
+      .def("set_wheels", &World::set_wheels, py::arg("robot"), py::arg("left"), py::arg("right"))
+      .def("sense", [](World& w, int robot) {
+        if (robot < 0 || robot >= w.num_robots()) throw py::index_error("robot index out of range");
+        py::array_t<float> a(epuck::kNumIR);
+        w.sense(robot, a.mutable_data());
+        return a;
+      }, py::arg("robot"))
+      .def("ray_distances", &World::ray_distances, py::arg("robot"))
+      .def("step", &World::step)
+      .def("pose", &World::pose, py::arg("robot"))
+      .def("in_contact", &World::in_contact, py::arg("robot"))
+      .def("collisions", &World::collisions, py::arg("robot"))
+      .def_property_readonly("steps", &World::steps);
+
+  py::class_<Coverage>(m, "Coverage", "Per-epoch p1/p2 and a cumulative visit map (SPEC §3).")
+      .def(py::init<const Arena&, double>(), py::arg("arena"), py::arg("radius") = epuck::kBodyRadius)
+      .def("begin_epoch", &Coverage::begin_epoch, py::arg("x"), py::arg("y"))
+      .def("update", &Coverage::update, py::arg("x"), py::arg("y"))
+      .def_property_readonly("p1", &Coverage::p1)
+      .def_property_readonly("p2", &Coverage::p2)
+      .def_property_readonly("grid", &Coverage::grid)
+      .def_property_readonly("epoch_visits", [](const Coverage& c) { return copy_grid(c.epoch_visits(), c.grid()); })
+      .def_property_readonly("cumulative_visits", [](const Coverage& c) { return copy_grid(c.cumulative_visits(), c.grid()); })
+      .def("clear_cumulative", &Coverage::clear_cumulative);
+
+  py::class_<RobotController>(m, "RobotController", "A C++ controller that the batch runner can drive.")
+      .def("act", [](RobotController& c, py::array_t<float, py::array::c_style | py::array::forcecast> ir) {
+        if (ir.ndim() != 1 || ir.shape(0) != epuck::kNumIR)
+          throw py::value_error("ir must have shape (8,), got " + std::to_string(ir.ndim()) + "-d array");
+        py::array_t<float> out(2);
+        c.act(ir.data(), out.mutable_data());
+        return out;
+      }, py::arg("ir"))
+      .def("begin_epoch", &RobotController::begin_epoch);
+  py::class_<BraitenbergController, RobotController>(m, "BraitenbergController")
+      .def(py::init<float>(), py::arg("cruise") = 600.0f);
+
+  m.def("simulate", &simulate, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
+        py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
+        py::arg("record") = false,
+        "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
+        "Returns a dict: p1, p2, collisions (epochs,), cumulative (grid, grid) and, with record=True,\n"
+        "sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).");
+
+  m.def("scatter_poses", &scatter_poses, py::arg("arena"), py::arg("n"), py::arg("seed"), py::arg("clearance") = 0.005);
+  m.def("bench_sim", [](const Arena& a, int64_t steps, int robots, uint64_t seed) {
+    BenchResult r;
+    {
+      py::gil_scoped_release release;
+      r = bench_sim(a, steps, robots, seed);
+    }
+    return bench_dict(r);
+  }, py::arg("arena"), py::arg("steps"), py::arg("robots"), py::arg("seed"));
+  m.def("bench_raw_box2d", [](const Arena& a, int64_t steps) {
+    BenchResult r;
+    {
+      py::gil_scoped_release release;
+      r = bench_raw_box2d(a, steps);
+    }
+    return bench_dict(r);
+  }, py::arg("arena"), py::arg("steps"));
+}
+
+}  // namespace evite::bindings

@@ -1,0 +1,12 @@
+# the simulator: Box2D world, e-puck, IR sensors, arenas, coverage, batch runner
+add_library(evite_sim STATIC
+  arena.cpp
+  bench.cpp
+  coverage.cpp
+  robot_controller.cpp
+  runner.cpp
+  world.cpp
+)
+target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(evite_sim PUBLIC box2d::box2d)
+target_compile_options(evite_sim PRIVATE -Wall -Wextra)

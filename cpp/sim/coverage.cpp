@@ -1,0 +1,87 @@
+#include "sim/coverage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace evite::sim {
+
+Coverage::Coverage(const Arena& arena, double radius)
+    : n_(arena.grid),
+      x0_(arena.xmin),
+      y0_(arena.ymin),
+      cell_(arena.square_side() / arena.grid),
+      radius_(radius),
+      epoch_(size_t(arena.grid) * arena.grid, 0),
+      cumulative_(size_t(arena.grid) * arena.grid, 0),
+      lo_(arena.grid, 0),
+      hi_(arena.grid, -1) {
+  if (!(radius > 0) || !std::isfinite(radius)) throw std::invalid_argument("Coverage radius must be > 0 m");
+}
+
+void Coverage::clear_cumulative() { std::fill(cumulative_.begin(), cumulative_.end(), 0u); }
+
+void Coverage::row_span(int row, double x, double y, int* lo, int* hi) const {
+  const double dy = y0_ + (row + 0.5) * cell_ - y;
+  const double h2 = radius_ * radius_ - dy * dy;
+  if (h2 < 0) {
+    *lo = 0;
+    *hi = -1;
+    return;
+  }
+  const double h = std::sqrt(h2);
+  // centre of column k at x0 + (k + 0.5) cell; inside when |centre - x| <= h
+  int a = int(std::ceil((x - h - x0_) / cell_ - 0.5));
+  int b = int(std::floor((x + h - x0_) / cell_ - 0.5));
+  *lo = std::max(a, 0);
+  *hi = std::min(b, n_ - 1);
+}
+
+void Coverage::visit(int row, int col) {
+  const size_t k = size_t(row) * n_ + col;
+  const uint16_t v = epoch_[k];
+  if (v == 0) ++p1_;
+  if (v == 1) ++p2_;
+  if (v != UINT16_MAX) epoch_[k] = uint16_t(v + 1);
+  ++cumulative_[k];
+}
+
+void Coverage::begin_epoch(double x, double y) {
+  std::fill(epoch_.begin(), epoch_.end(), uint16_t(0));
+  std::fill(lo_.begin(), lo_.end(), 0);
+  std::fill(hi_.begin(), hi_.end(), -1);
+  p1_ = p2_ = 0;
+  row_lo_ = n_;
+  row_hi_ = -1;
+  update(x, y);
+}
+
+void Coverage::update(double x, double y) {
+  // rows the disk can reach now
+  int r0 = std::max(0, int(std::floor((y - radius_ - y0_) / cell_ - 0.5)));
+  int r1 = std::min(n_ - 1, int(std::ceil((y + radius_ - y0_) / cell_ - 0.5)));
+  const int first = std::min(r0, row_lo_), last = std::max(r1, row_hi_);
+  int new_lo = n_, new_hi = -1;
+  for (int row = first; row <= last; ++row) {
+    int lo = 0, hi = -1;
+    if (row >= r0 && row <= r1) row_span(row, x, y, &lo, &hi);
+    // columns in the new span but not in the old one have just been entered
+    const int olo = lo_[row], ohi = hi_[row];
+    if (olo > ohi) {
+      for (int col = lo; col <= hi; ++col) visit(row, col);
+    } else {
+      for (int col = lo, end = std::min(hi, olo - 1); col <= end; ++col) visit(row, col);
+      for (int col = std::max(lo, ohi + 1); col <= hi; ++col) visit(row, col);
+    }
+    lo_[row] = lo;
+    hi_[row] = hi;
+    if (lo <= hi) {
+      new_lo = std::min(new_lo, row);
+      new_hi = std::max(new_hi, row);
+    }
+  }
+  row_lo_ = new_lo;  // n_ when no row is covered, so the next min() ignores it
+  row_hi_ = new_hi;
+}
+
+}  // namespace evite::sim

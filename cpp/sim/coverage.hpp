@@ -1,0 +1,50 @@
+// Coverage (SPEC §3): the arena's bounding square cut into grid × grid squares;
+// a square is visited each time its centre enters the robot's disk.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/arena.hpp"
+
+namespace evite::sim {
+
+/// Per-epoch visit counts (p1, p2) and a cumulative visit map for one robot.
+class Coverage {
+ public:
+  /// radius: the disk whose covering counts, metres (the robot's body by default).
+  explicit Coverage(const Arena& arena, double radius = 0.037);
+
+  /// Starts an epoch with the robot at (x, y): clears the epoch's counts; the
+  /// squares under the disk count as entered. The cumulative map is kept.
+  void begin_epoch(double x, double y);
+  /// The robot is now at (x, y): squares whose centres entered the disk are visited once more.
+  void update(double x, double y);
+
+  /// squares visited at least once in this epoch
+  int p1() const { return p1_; }
+  /// squares visited at least twice in this epoch
+  int p2() const { return p2_; }
+  int grid() const { return n_; }
+  double cell() const { return cell_; }
+  /// visits in this epoch, row-major: row = y index from the bottom, column = x index
+  const std::vector<uint16_t>& epoch_visits() const { return epoch_; }
+  /// visits over all epochs since construction (or clear_cumulative)
+  const std::vector<uint32_t>& cumulative_visits() const { return cumulative_; }
+  void clear_cumulative();
+
+ private:
+  void visit(int row, int col);
+  // columns whose centres lie in the disk on a given row; empty when lo > hi
+  void row_span(int row, double x, double y, int* lo, int* hi) const;
+
+  int n_;
+  double x0_, y0_, cell_, radius_;
+  int p1_ = 0, p2_ = 0;
+  std::vector<uint16_t> epoch_;
+  std::vector<uint32_t> cumulative_;
+  std::vector<int> lo_, hi_;  // the previous span per row
+  int row_lo_ = 1 << 30, row_hi_ = -1;  // rows with a non-empty previous span
+};
+
+}  // namespace evite::sim

@@ -1,0 +1,28 @@
+#include "sim/robot_controller.hpp"
+
+namespace evite::sim {
+
+namespace {
+// turning weight of ps0..ps7, per unit of (value - ambient) / 4095: sensors on
+// the right (ps0..ps2) turn the robot left, those on the left (ps5..ps7) right
+constexpr float kLeftWeights[epuck::kNumIR] = {2.0f, 1.5f, 0.8f, 0.0f, 0.0f, -0.8f, -1.5f, -2.0f};
+constexpr float kAmbient = 67.19f;  // the IR reading with nothing in range
+constexpr float kGain = 6.0f;       // proximity scale: near walls read ~400..4095
+}  // namespace
+
+void BraitenbergController::act(const float* ir, float* wheels) {
+  float turn = 0.0f, front = 0.0f;
+  for (int k = 0; k < epuck::kNumIR; ++k) {
+    const float p = (ir[k] > kAmbient ? ir[k] - kAmbient : 0.0f) / 4095.0f;
+    turn += kLeftWeights[k] * p;
+    if (k == 0 || k == 7) front += p;
+  }
+  turn *= kGain * cruise_;
+  const float slow = 1.0f - (front * kGain > 0.9f ? 0.9f : front * kGain);
+  auto clamp = [](float v) { return v > 1000.0f ? 1000.0f : (v < -1000.0f ? -1000.0f : v); };
+  // obstacle on the right (ps0, ps1): turn > 0, so left slows and right speeds: turn left
+  wheels[0] = clamp(cruise_ * slow - turn);
+  wheels[1] = clamp(cruise_ * slow + turn);
+}
+
+}  // namespace evite::sim

@@ -1,0 +1,35 @@
+// What the batch runner drives: a controller maps IR readings to wheel speeds.
+#pragma once
+
+#include <cstdint>
+
+#include "sim/epuck.hpp"
+
+namespace evite::sim {
+
+/// A controller for one robot. The batch runner calls begin_epoch() at each
+/// epoch start, then act() once per control step.
+class RobotController {
+ public:
+  virtual ~RobotController() = default;
+  /// A new epoch begins (the robot is back at its start pose).
+  virtual void begin_epoch() {}
+  /// ir: 8 raw IR values in [0, 4095]; writes wheel speeds (left, right) in
+  /// steps/s, each in [-1000, 1000].
+  virtual void act(const float* ir, float* wheels) = 0;
+};
+
+/// A Braitenberg obstacle avoider (the e-puck's classic demo): each wheel
+/// runs forward at cruise speed, slowed by the proximity of the sensors on
+/// the other side, so the robot veers away from walls.
+class BraitenbergController final : public RobotController {
+ public:
+  /// cruise: forward wheel speed with nothing in range, steps/s
+  explicit BraitenbergController(float cruise = 600.0f) : cruise_(cruise) {}
+  void act(const float* ir, float* wheels) override;
+
+ private:
+  float cruise_;
+};
+
+}  // namespace evite::sim

@@ -1,0 +1,112 @@
+#include "sim/runner.hpp"
+
+#include <stdexcept>
+
+namespace evite::sim {
+
+EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
+                     const Recording& rec) {
+  if (steps < 0) throw std::invalid_argument("steps must be >= 0");
+  const Pose start = world.arena().start;
+  world.reset_robot(robot, start);
+  controller.begin_epoch();
+  if (coverage) coverage->begin_epoch(start.x, start.y);
+  const int64_t collisions0 = world.collisions(robot);
+
+  float ir[epuck::kNumIR];
+  float wheels[2];
+  for (int t = 0; t < steps; ++t) {
+    world.sense(robot, ir);
+    controller.act(ir, wheels);
+    world.set_wheels(robot, wheels[0], wheels[1]);
+    world.step();
+    const Pose p = world.pose(robot);
+    if (coverage) coverage->update(p.x, p.y);
+    if (rec.sensors)
+      for (int k = 0; k < epuck::kNumIR; ++k) rec.sensors[size_t(t) * epuck::kNumIR + k] = ir[k];
+    if (rec.motors) {
+      rec.motors[size_t(t) * 2] = wheels[0];
+      rec.motors[size_t(t) * 2 + 1] = wheels[1];
+    }
+    if (rec.poses) {
+      rec.poses[size_t(t) * 3] = float(p.x);
+      rec.poses[size_t(t) * 3 + 1] = float(p.y);
+      rec.poses[size_t(t) * 3 + 2] = float(p.theta);
+    }
+  }
+  EpochStats s;
+  if (coverage) {
+    s.p1 = coverage->p1();
+    s.p2 = coverage->p2();
+  }
+  s.collisions = world.collisions(robot) - collisions0;
+  return s;
+}
+
+}  // namespace evite::sim
+
+#include <cmath>
+
+#include "sim/rng.hpp"
+
+namespace evite::sim {
+
+std::vector<EpochStats> run_together(World& world, RobotController* const* controllers, Coverage* const* coverages,
+                                     int steps) {
+  if (steps < 0) throw std::invalid_argument("steps must be >= 0");
+  const int n = world.num_robots();
+  std::vector<EpochStats> stats(n);
+  std::vector<int64_t> collisions0(n);
+  for (int r = 0; r < n; ++r) {
+    collisions0[r] = world.collisions(r);
+    controllers[r]->begin_epoch();
+    const Pose p = world.pose(r);
+    if (coverages[r]) coverages[r]->begin_epoch(p.x, p.y);
+  }
+  float ir[epuck::kNumIR];
+  float wheels[2];
+  for (int t = 0; t < steps; ++t) {
+    for (int r = 0; r < n; ++r) {
+      world.sense(r, ir);
+      controllers[r]->act(ir, wheels);
+      world.set_wheels(r, wheels[0], wheels[1]);
+    }
+    world.step();
+    for (int r = 0; r < n; ++r)
+      if (coverages[r]) {
+        const Pose p = world.pose(r);
+        coverages[r]->update(p.x, p.y);
+      }
+  }
+  for (int r = 0; r < n; ++r) {
+    if (coverages[r]) {
+      stats[r].p1 = coverages[r]->p1();
+      stats[r].p2 = coverages[r]->p2();
+    }
+    stats[r].collisions = world.collisions(r) - collisions0[r];
+  }
+  return stats;
+}
+
+std::vector<Pose> scatter_poses(const Arena& arena, int n, uint64_t seed, double clearance) {
+  std::vector<Pose> poses;
+  if (n <= 0) return poses;
+  poses.push_back(arena.start);
+  Rng rng(seed);
+  const double r = epuck::kBodyRadius;
+  const int max_tries = 200000;
+  for (int tries = 0; int(poses.size()) < n; ++tries) {
+    if (tries > max_tries)
+      throw std::runtime_error("cannot place " + std::to_string(n) + " robots in arena '" + arena.name + "'");
+    const Pose p{arena.xmin + r + (arena.xmax - arena.xmin - 2 * r) * rng.uniform(),
+                 arena.ymin + r + (arena.ymax - arena.ymin - 2 * r) * rng.uniform(), 2 * M_PI * rng.uniform()};
+    if (distance_to_walls(arena, p.x, p.y) < r + clearance) continue;
+    bool free = true;
+    for (const Pose& q : poses)
+      if (std::hypot(p.x - q.x, p.y - q.y) < 2 * r + clearance) free = false;
+    if (free) poses.push_back(p);
+  }
+  return poses;
+}
+
+}  // namespace evite::sim

@@ -1,0 +1,48 @@
+// The batch runner: whole epochs of one robot in C++, no Python per step.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/coverage.hpp"
+#include "sim/robot_controller.hpp"
+#include "sim/world.hpp"
+
+namespace evite::sim {
+
+/// What one epoch gives.
+struct EpochStats {
+  int p1 = 0;              ///< squares visited at least once
+  int p2 = 0;              ///< squares visited at least twice
+  int64_t collisions = 0;  ///< steps in contact with a wall or a robot
+};
+
+/// Optional per-step recording, each a pointer to steps × width floats (or null).
+struct Recording {
+  float* sensors = nullptr;  ///< steps × 8 raw IR values read at each step
+  float* motors = nullptr;   ///< steps × 2 wheel speeds commanded at each step, steps/s
+  float* poses = nullptr;    ///< steps × 3 (x m, y m, theta rad) after each step
+};
+
+/// Runs one epoch of `steps` control steps for robot `robot`: it restarts at the
+/// arena's start pose, and each step it senses, asks the controller, drives and
+/// updates coverage (if given). Other robots in the world stand still.
+EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
+                     const Recording& rec = {});
+
+}  // namespace evite::sim
+
+namespace evite::sim {
+
+/// Runs every robot of the world together for `steps` control steps from
+/// where they stand: each senses, its controller acts, then the world steps
+/// once; coverages[k] (may be null) follows robot k. Returns each robot's stats.
+std::vector<EpochStats> run_together(World& world, RobotController* const* controllers, Coverage* const* coverages,
+                                     int steps);
+
+/// n poses in the arena's free space, each at least `clearance` metres from
+/// every wall and 2 × radius + clearance from the others; the first is the start pose.
+/// Throws std::runtime_error when they do not fit.
+std::vector<Pose> scatter_poses(const Arena& arena, int n, uint64_t seed, double clearance = 0.005);
+
+}  // namespace evite::sim

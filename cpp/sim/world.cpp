@@ -1,0 +1,199 @@
+#include "sim/world.hpp"
+
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace evite::sim {
+
+namespace {
+
+constexpr double kScale = kBox2DUnitsPerMetre;
+
+// precomputed robot-frame mounts: position and ray direction
+struct MountTrig {
+  double x, y, c, s;
+};
+const std::array<MountTrig, epuck::kNumIR>& mounts() {
+  static const std::array<MountTrig, epuck::kNumIR> m = [] {
+    std::array<MountTrig, epuck::kNumIR> out{};
+    for (int k = 0; k < epuck::kNumIR; ++k) {
+      const double a = epuck::kIRMounts[k].angle * M_PI / 180.0;
+      out[k] = {epuck::kIRMounts[k].x, epuck::kIRMounts[k].y, std::cos(a), std::sin(a)};
+    }
+    return out;
+  }();
+  return m;
+}
+
+// nearest hit along a ray, skipping the casting robot's own fixture
+class ClosestHit : public b2RayCastCallback {
+ public:
+  explicit ClosestHit(uintptr_t self) : self_(self) {}
+  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
+    if (fixture->GetUserData().pointer == self_) return -1.0f;  // ignore, continue
+    fraction_ = fraction;
+    return fraction;  // clip the ray here
+  }
+  float fraction_ = 1.0f;
+  bool hit() const { return fraction_ < 1.0f; }
+
+ private:
+  uintptr_t self_;
+};
+
+void check_def(const WorldDef& d) {
+  if (!(d.time_step > 0) || !std::isfinite(d.time_step)) throw std::invalid_argument("WorldDef.time_step must be > 0 s");
+  if (!(d.motor_noise >= 0) || !std::isfinite(d.motor_noise)) throw std::invalid_argument("WorldDef.motor_noise must be >= 0");
+  if (!(d.ir_noise_scale >= 0) || !std::isfinite(d.ir_noise_scale))
+    throw std::invalid_argument("WorldDef.ir_noise_scale must be >= 0");
+  if (d.velocity_iterations < 1 || d.position_iterations < 1)
+    throw std::invalid_argument("WorldDef.velocity_iterations and position_iterations must be >= 1");
+}
+
+}  // namespace
+
+World::World(const Arena& arena, const WorldDef& def) : arena_(arena), def_(def) {
+  check_def(def_);
+  world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  // 4 mm per step against a 37 mm disk: no tunnelling, so no time-of-impact pass
+  world_->SetContinuousPhysics(false);
+  world_->SetAllowSleeping(false);
+
+  b2BodyDef wall_def;  // one static body holds every wall
+  b2Body* walls = world_->CreateBody(&wall_def);
+  for (const Segment& s : arena_.walls) {
+    b2EdgeShape edge;
+    edge.SetTwoSided(b2Vec2(float(s.x1 * kScale), float(s.y1 * kScale)), b2Vec2(float(s.x2 * kScale), float(s.y2 * kScale)));
+    b2FixtureDef fd;
+    fd.shape = &edge;
+    fd.friction = 0.0f;
+    fd.userData.pointer = 0;
+    walls->CreateFixture(&fd);
+  }
+}
+
+World::~World() = default;
+
+void World::check_robot(int robot) const {
+  if (robot < 0 || robot >= num_robots())
+    throw std::out_of_range("robot index " + std::to_string(robot) + " not in [0, " + std::to_string(num_robots()) + ")");
+}
+
+int World::add_robot(const Pose& pose) {
+  const int index = num_robots();
+  b2BodyDef bd;
+  bd.type = b2_dynamicBody;
+  bd.position.Set(float(pose.x * kScale), float(pose.y * kScale));
+  bd.angle = float(pose.theta);
+  bd.fixedRotation = false;
+  b2Body* body = world_->CreateBody(&bd);
+  b2CircleShape disk;
+  disk.m_radius = float(epuck::kBodyRadius * kScale);
+  b2FixtureDef fd;
+  fd.shape = &disk;
+  fd.density = float(epuck::kMass / (M_PI * disk.m_radius * disk.m_radius));
+  fd.friction = 0.0f;
+  fd.restitution = 0.0f;
+  fd.userData.pointer = uintptr_t(index + 1);
+  body->CreateFixture(&fd);
+
+  Robot r;
+  r.body = body;
+  uint64_t sm = def_.seed;
+  uint64_t stream = splitmix64(sm);
+  for (int k = 0; k < index; ++k) stream = splitmix64(sm);
+  r.rng.reseed(stream);
+  robots_.push_back(r);
+  return index;
+}
+
+void World::reset_robot(int robot, const Pose& pose) {
+  check_robot(robot);
+  Robot& r = robots_[robot];
+  r.body->SetTransform(b2Vec2(float(pose.x * kScale), float(pose.y * kScale)), float(pose.theta));
+  r.body->SetLinearVelocity(b2Vec2(0, 0));
+  r.body->SetAngularVelocity(0);
+  r.left = r.right = 0;
+  r.in_contact = false;
+}
+
+void World::set_wheels(int robot, double left, double right) {
+  check_robot(robot);
+  auto clamp = [](double v) { return v > epuck::kMaxSpeed ? epuck::kMaxSpeed : (v < -epuck::kMaxSpeed ? -epuck::kMaxSpeed : v); };
+  if (!std::isfinite(left) || !std::isfinite(right)) throw std::invalid_argument("wheel speeds must be finite");
+  robots_[robot].left = clamp(left);
+  robots_[robot].right = clamp(right);
+}
+
+double World::cast(int robot, double x0, double y0, double dx, double dy) const {
+  ClosestHit cb(uintptr_t(robot + 1));
+  const b2Vec2 p1(float(x0 * kScale), float(y0 * kScale));
+  const b2Vec2 p2(float((x0 + dx * epuck::kIRRange) * kScale), float((y0 + dy * epuck::kIRRange) * kScale));
+  world_->RayCast(&cb, p1, p2);
+  return cb.hit() ? double(cb.fraction_) * epuck::kIRRange : epuck::kIRRange;
+}
+
+std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
+  check_robot(robot);
+  const b2Transform& xf = robots_[robot].body->GetTransform();
+  const double c = xf.q.c, s = xf.q.s, px = xf.p.x / kScale, py = xf.p.y / kScale;
+  std::array<double, epuck::kNumIR> out{};
+  const auto& m = mounts();
+  for (int k = 0; k < epuck::kNumIR; ++k) {
+    const double sx = px + c * m[k].x - s * m[k].y, sy = py + s * m[k].x + c * m[k].y;
+    const double dx = c * m[k].c - s * m[k].s, dy = s * m[k].c + c * m[k].s;
+    out[k] = cast(robot, sx, sy, dx, dy);
+  }
+  return out;
+}
+
+void World::sense(int robot, float* out) {
+  const std::array<double, epuck::kNumIR> d = ray_distances(robot);
+  Rng& rng = robots_[robot].rng;
+  for (int k = 0; k < epuck::kNumIR; ++k) {
+    double value, frac;
+    epuck::ir_lookup(d[k], &value, &frac);
+    if (def_.ir_noise_scale > 0) value += rng.normal() * frac * def_.ir_noise_scale * value;
+    out[k] = float(value < 0 ? 0 : (value > epuck::kIRMaxValue ? epuck::kIRMaxValue : value));
+  }
+}
+
+void World::step() {
+  // drive every body by the velocity its noisy wheel speeds give
+  for (Robot& r : robots_) {
+    double left = r.left, right = r.right;
+    if (def_.motor_noise > 0) {
+      left += r.rng.normal() * def_.motor_noise * std::fabs(left);
+      right += r.rng.normal() * def_.motor_noise * std::fabs(right);
+    }
+    double forward, omega;
+    epuck::differential_drive(left, right, &forward, &omega);
+    const b2Rot& q = r.body->GetTransform().q;
+    r.body->SetLinearVelocity(b2Vec2(float(forward * q.c * kScale), float(forward * q.s * kScale)));
+    r.body->SetAngularVelocity(float(omega));
+  }
+  world_->Step(float(def_.time_step), def_.velocity_iterations, def_.position_iterations);
+  ++steps_;
+  // contact after the step counts as a collision
+  for (Robot& r : robots_) {
+    bool touching = false;
+    for (b2ContactEdge* e = r.body->GetContactList(); e; e = e->next)
+      if (e->contact->IsTouching()) {
+        touching = true;
+        break;
+      }
+    r.in_contact = touching;
+    r.collisions += touching ? 1 : 0;
+  }
+}
+
+Pose World::pose(int robot) const {
+  check_robot(robot);
+  const b2Body* b = robots_[robot].body;
+  return Pose{b->GetPosition().x / kScale, b->GetPosition().y / kScale, b->GetAngle()};
+}
+
+}  // namespace evite::sim

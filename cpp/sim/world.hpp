@@ -1,0 +1,100 @@
+// A Box2D world of walls and e-pucks: differential drive with motor noise,
+// eight IR rays with the Webots lookup table and noise, a collision counter.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/arena.hpp"
+#include "sim/epuck.hpp"
+#include "sim/rng.hpp"
+
+class b2World;
+class b2Body;
+
+namespace evite::sim {
+
+/// Creation parameters of a World; checked once when it is made.
+struct WorldDef {
+  uint64_t seed = 0;                 ///< seeds every robot's generator (robot k: stream k)
+  double time_step = epuck::kControlStep;  ///< s per control step
+  double motor_noise = 0.05;         ///< std of each wheel speed, fraction of the command
+  double ir_noise_scale = 1.0;       ///< multiplies the lookup table's noise fractions (0: noise-free)
+  int velocity_iterations = 4;       ///< Box2D contact solver iterations (see docs/simulator.md)
+  int position_iterations = 2;       ///< Box2D position correction iterations
+};
+
+/// Raw IR values of one robot, ps0..ps7.
+using IRReading = std::array<float, epuck::kNumIR>;
+
+/// A Box2D world holding an arena's walls and any number of e-pucks.
+/// Each control step: sense() each robot, set_wheels() each robot, then step().
+class World {
+ public:
+  /// Builds the walls; throws std::invalid_argument on a bad WorldDef.
+  World(const Arena& arena, const WorldDef& def);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Adds a robot at a pose (metres, radians); returns its index.
+  int add_robot(const Pose& pose);
+  /// Adds a robot at the arena's start pose.
+  int add_robot() { return add_robot(arena_.start); }
+  int num_robots() const { return static_cast<int>(robots_.size()); }
+
+  /// Puts a robot back at a pose, at rest, wheels stopped; its collision count is kept.
+  void reset_robot(int robot, const Pose& pose);
+
+  /// Wheel speeds for the next step, steps/s, clamped to [-1000, 1000].
+  void set_wheels(int robot, double left, double right);
+
+  /// Reads a robot's eight IR sensors at its current pose (with noise).
+  void sense(int robot, float* out);
+  IRReading sense(int robot) {
+    IRReading r;
+    sense(robot, r.data());
+    return r;
+  }
+  /// Noise-free distance along each IR ray to the nearest wall or robot, metres (kIRRange if none).
+  std::array<double, epuck::kNumIR> ray_distances(int robot) const;
+
+  /// Advances the world by one control step.
+  void step();
+
+  Pose pose(int robot) const;
+  /// true when the robot touched a wall or another robot during the last step
+  bool in_contact(int robot) const { return robots_[robot].in_contact; }
+  /// steps spent in contact since the robot was added
+  int64_t collisions(int robot) const { return robots_[robot].collisions; }
+  /// number of steps taken by the world
+  int64_t steps() const { return steps_; }
+
+  const Arena& arena() const { return arena_; }
+  const WorldDef& def() const { return def_; }
+
+ private:
+  struct Robot {
+    b2Body* body = nullptr;
+    double left = 0, right = 0;  // commanded wheel speeds, steps/s
+    bool in_contact = false;
+    int64_t collisions = 0;
+    Rng rng;
+  };
+  void check_robot(int robot) const;
+  double cast(int robot, double x0, double y0, double dx, double dy) const;
+
+  Arena arena_;
+  WorldDef def_;
+  std::unique_ptr<b2World> world_;
+  std::vector<Robot> robots_;
+  int64_t steps_ = 0;
+};
+
+/// Box2D works in centimetres here: at metre scale its 5 mm contact slop and
+/// 1 cm polygon skin would be a quarter of the robot's radius.
+inline constexpr double kBox2DUnitsPerMetre = 100.0;
+
+}  // namespace evite::sim

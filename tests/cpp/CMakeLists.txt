@@ -1,0 +1,7 @@
+# C++ tests, one executable per source concept, run by ctest
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
+  add_subdirectory(controller)
+endif()
+if(EVITE_BUILD_SIM)
+  add_subdirectory(sim)
+endif()

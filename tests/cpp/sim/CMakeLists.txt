@@ -1,0 +1,7 @@
+foreach(name arena ir_sensor kinematics walls coverage determinism)
+  add_executable(test_sim_${name} test_${name}.cpp)
+  target_link_libraries(test_sim_${name} PRIVATE evite_sim)
+  target_include_directories(test_sim_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_compile_definitions(test_sim_${name} PRIVATE EVITE_ARENAS_DIR="${PROJECT_SOURCE_DIR}/arenas")
+  add_test(NAME sim_${name} COMMAND test_sim_${name})
+endforeach()
