@@ -8,21 +8,30 @@ namespace {
 constexpr float kLeftWeights[epuck::kNumIR] = {2.0f, 1.5f, 0.8f, 0.0f, 0.0f, -0.8f, -1.5f, -2.0f};
 constexpr float kAmbient = 67.19f;  // the IR reading with nothing in range
 constexpr float kGain = 6.0f;       // proximity scale: near walls read ~400..4095
+constexpr float kBlocked = 0.5f;    // front proximity (scaled) above which the robot spins
 }  // namespace
 
 void BraitenbergController::act(const float* ir, float* wheels) {
-  float turn = 0.0f, front = 0.0f;
+  float turn = 0.0f, front = 0.0f, right = 0.0f, left = 0.0f;
   for (int k = 0; k < epuck::kNumIR; ++k) {
     const float p = (ir[k] > kAmbient ? ir[k] - kAmbient : 0.0f) / 4095.0f;
     turn += kLeftWeights[k] * p;
     if (k == 0 || k == 7) front += p;
+    if (k <= 2) right += p;
+    if (k >= 5) left += p;
+  }
+  if (front * kGain > kBlocked) {
+    // blocked ahead (a corner defeats the weighted turn): spin towards the freer side
+    const float dir = right > left ? 1.0f : -1.0f;
+    wheels[0] = -dir * cruise_;
+    wheels[1] = dir * cruise_;
+    return;
   }
   turn *= kGain * cruise_;
-  const float slow = 1.0f - (front * kGain > 0.9f ? 0.9f : front * kGain);
   auto clamp = [](float v) { return v > 1000.0f ? 1000.0f : (v < -1000.0f ? -1000.0f : v); };
-  // obstacle on the right (ps0, ps1): turn > 0, so left slows and right speeds: turn left
-  wheels[0] = clamp(cruise_ * slow - turn);
-  wheels[1] = clamp(cruise_ * slow + turn);
+  // obstacle on the right (ps0, ps1): turn > 0, so the left wheel slows and the right speeds up
+  wheels[0] = clamp(cruise_ - turn);
+  wheels[1] = clamp(cruise_ + turn);
 }
 
 }  // namespace evite::sim

@@ -1,0 +1,102 @@
+// Coverage: p1, p2 and the visit maps against a brute-force count on hand-made trajectories.
+#include <cmath>
+#include <vector>
+
+#include "check.hpp"
+#include "sim/coverage.hpp"
+#include "sim/rng.hpp"
+
+using namespace evite::sim;
+
+static Arena square(double side, int grid) {
+  Arena a;
+  a.xmin = 0, a.ymin = 0, a.xmax = side, a.ymax = side;
+  a.grid = grid;
+  a.walls = {{0, 0, side, 0}};
+  return a;
+}
+
+// brute force: a square is visited when its centre is inside the disk now and was not one step before
+struct Brute {
+  int n;
+  double cell, r;
+  std::vector<int> visits;
+  std::vector<char> inside;
+  Brute(int n_, double side, double r_) : n(n_), cell(side / n_), r(r_), visits(n_ * n_, 0), inside(n_ * n_, 0) {}
+  void at(double x, double y) {
+    for (int row = 0; row < n; ++row)
+      for (int col = 0; col < n; ++col) {
+        const double cx = (col + 0.5) * cell, cy = (row + 0.5) * cell;
+        const bool in = (cx - x) * (cx - x) + (cy - y) * (cy - y) <= r * r;
+        if (in && !inside[row * n + col]) ++visits[row * n + col];
+        inside[row * n + col] = in;
+      }
+  }
+  int count_at_least(int k) const {
+    int c = 0;
+    for (int v : visits) c += v >= k;
+    return c;
+  }
+};
+
+TEST_CASE("random walks: p1, p2 and the epoch map equal a brute-force count") {
+  Rng rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double side = 0.6;
+    const Arena a = square(side, 100);
+    Coverage cov(a);
+    Brute brute(100, side, 0.037);
+    double x = 0.1 + 0.4 * rng.uniform(), y = 0.1 + 0.4 * rng.uniform(), th = 6.28 * rng.uniform();
+    cov.begin_epoch(x, y);
+    brute.at(x, y);
+    for (int t = 0; t < 600; ++t) {
+      th += 0.6 * (rng.uniform() - 0.5);
+      const double step = 0.004 * rng.uniform() * (trial % 3 == 0 ? 5 : 1);
+      x = std::fmin(side + 0.02, std::fmax(-0.02, x + step * std::cos(th)));  // may leave the grid
+      y = std::fmin(side + 0.02, std::fmax(-0.02, y + step * std::sin(th)));
+      cov.update(x, y);
+      brute.at(x, y);
+    }
+    CHECK(cov.p1() == brute.count_at_least(1));
+    CHECK(cov.p2() == brute.count_at_least(2));
+    bool same = true;
+    for (int k = 0; k < 100 * 100; ++k) same = same && cov.epoch_visits()[k] == brute.visits[k];
+    CHECK(same);
+  }
+}
+
+TEST_CASE("a robot at rest visits the squares under its disk once") {
+  const Arena a = square(0.6, 100);
+  Coverage cov(a);
+  cov.begin_epoch(0.3, 0.3);
+  for (int t = 0; t < 50; ++t) cov.update(0.3, 0.3);
+  Brute b(100, 0.6, 0.037);
+  b.at(0.3, 0.3);
+  CHECK(cov.p1() == b.count_at_least(1));
+  CHECK(cov.p1() > 100);  // about pi r^2 / cell^2 = 119
+  CHECK(cov.p2() == 0);
+}
+
+TEST_CASE("going back and forth counts second visits; the cumulative map spans epochs") {
+  const Arena a = square(0.6, 100);
+  Coverage cov(a);
+  cov.begin_epoch(0.1, 0.3);
+  cov.update(0.3, 0.3);  // far jump: new squares
+  cov.update(0.1, 0.3);  // back: the first disk's squares entered again
+  Brute b(100, 0.6, 0.037);
+  b.at(0.1, 0.3);
+  b.at(0.3, 0.3);
+  b.at(0.1, 0.3);
+  CHECK(cov.p2() == b.count_at_least(2));
+  CHECK(cov.p2() > 100);
+  const int first_p1 = cov.p1();
+  cov.begin_epoch(0.1, 0.3);
+  CHECK(cov.p1() < first_p1);
+  uint64_t total = 0;
+  for (uint32_t v : cov.cumulative_visits()) total += v;
+  int brute_total = 0;
+  for (int v : b.visits) brute_total += v;
+  CHECK(total == uint64_t(brute_total + cov.p1()));
+}
+
+TEST_MAIN()

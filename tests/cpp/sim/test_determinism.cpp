@@ -1,0 +1,52 @@
+// Determinism: a fixed scenario hashes to a golden value, the same on every rerun.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "check.hpp"
+#include "sim/runner.hpp"
+
+using namespace evite::sim;
+
+// FNV-1a over the recorded sensors, motors and poses of 3 epochs × 1,000 steps on `easy`, seed 42
+static uint64_t scenario_hash() {
+  const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/easy.arena");
+  WorldDef def;
+  def.seed = 42;
+  World w(a, def);
+  const int robot = w.add_robot();
+  w.add_robot(Pose{0.45, 0.5, 1.0});  // a second, idle robot in the world
+  BraitenbergController ctrl;
+  Coverage cov(a);
+  const int steps = 1000;
+  std::vector<float> s(steps * 8), m(steps * 2), p(steps * 3);
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(data);
+    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  for (int e = 0; e < 3; ++e) {
+    const EpochStats st = run_epoch(w, robot, ctrl, steps, &cov, Recording{s.data(), m.data(), p.data()});
+    mix(s.data(), s.size() * 4);
+    mix(m.data(), m.size() * 4);
+    mix(p.data(), p.size() * 4);
+    mix(&st.p1, sizeof st.p1);
+    mix(&st.p2, sizeof st.p2);
+    mix(&st.collisions, sizeof st.collisions);
+  }
+  return h;
+}
+
+// the golden value; regenerate only for a deliberate change of the simulation
+static constexpr uint64_t kGolden = 0xab5e1d5418c2ec37ull;
+
+TEST_CASE("the fixed scenario gives the golden hash, identically on reruns") {
+  const uint64_t a = scenario_hash(), b = scenario_hash();
+  std::printf("  scenario hash 0x%016llxull\n", (unsigned long long)a);
+  CHECK(a == b);
+  CHECK(a == kGolden);
+}
+
+TEST_MAIN()

@@ -1,0 +1,79 @@
+// Kinematics: the differential drive moves and turns at the rates the wheels give.
+#include <cmath>
+
+#include "check.hpp"
+#include "sim/world.hpp"
+
+using namespace evite::sim;
+
+static Arena open_room() {
+  Arena a;
+  a.name = "open";
+  a.xmin = -2, a.ymin = -2, a.xmax = 2, a.ymax = 2;
+  a.walls = {{-2, -2, 2, -2}, {2, -2, 2, 2}, {2, 2, -2, 2}, {-2, 2, -2, -2}};
+  return a;
+}
+
+TEST_CASE("both wheels at 1000 steps/s for 1 s move 0.129 m straight") {
+  WorldDef def;
+  def.motor_noise = 0;
+  def.time_step = 1.0 / 32;  // 32 steps make exactly 1 s
+  World w(open_room(), def);
+  w.add_robot(Pose{0, 0, 0.7});
+  for (int t = 0; t < 32; ++t) {
+    w.set_wheels(0, 1000, 1000);
+    w.step();
+  }
+  const Pose p = w.pose(0);
+  const double expected = 6.283185307179586 * 0.0205;  // one wheel revolution
+  CHECK_NEAR(std::hypot(p.x, p.y), expected, 1e-4);
+  CHECK_NEAR(std::atan2(p.y, p.x), 0.7, 1e-4);
+  CHECK_NEAR(p.theta, 0.7, 1e-5);
+}
+
+TEST_CASE("opposite wheel speeds turn in place at 2 v / axle") {
+  WorldDef def;
+  def.motor_noise = 0;
+  World w(open_room(), def);
+  w.add_robot(Pose{0.1, -0.2, 0});
+  const int steps = 10;
+  for (int t = 0; t < steps; ++t) {
+    w.set_wheels(0, -500, 500);
+    w.step();
+  }
+  const Pose p = w.pose(0);
+  const double v = 500 * 6.283185307179586 / 1000 * 0.0205;
+  CHECK_NEAR(p.theta, 2 * v / 0.052 * steps * 0.032, 1e-4);
+  CHECK_NEAR(p.x, 0.1, 1e-5);
+  CHECK_NEAR(p.y, -0.2, 1e-5);
+}
+
+TEST_CASE("motor noise makes identical commands give different paths, same seed the same path") {
+  auto run = [](uint64_t seed) {
+    WorldDef def;
+    def.seed = seed;
+    World w(open_room(), def);
+    w.add_robot(Pose{});
+    for (int t = 0; t < 200; ++t) {
+      w.set_wheels(0, 800, 800);
+      w.step();
+    }
+    return w.pose(0);
+  };
+  const Pose a = run(1), b = run(1), c = run(2);
+  CHECK(a.x == b.x && a.y == b.y && a.theta == b.theta);
+  CHECK(a.theta != c.theta);
+  CHECK(std::fabs(a.theta) > 1e-4);
+}
+
+TEST_CASE("wheel speeds are clamped to 1000 steps/s") {
+  WorldDef def;
+  def.motor_noise = 0;
+  World w(open_room(), def);
+  w.add_robot(Pose{});
+  w.set_wheels(0, 5000, 5000);
+  w.step();
+  CHECK_NEAR(w.pose(0).x, 6.283185307179586 * 0.0205 * 0.032, 1e-6);
+}
+
+TEST_MAIN()
