@@ -1,0 +1,5 @@
+import sys
+
+from evite.cli import main
+
+sys.exit(main())

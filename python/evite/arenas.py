@@ -1,0 +1,202 @@
+"""Arena files: finding them, checking their free space, drawing them.
+
+An arena is read by the C++ loader (``evite._core.load_arena``), the same code
+the standalone binary uses; this module adds the checks and pictures.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from evite import _core
+
+ARENA_NAMES = ("easy", "graph", "maze")
+
+
+def arenas_dir() -> Path:
+    """The folder holding the shipped arena files."""
+    packaged = Path(str(resources.files("evite"))) / "arenas"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "arenas"
+
+
+def arena_path(name_or_path: str | os.PathLike) -> Path:
+    """Resolves a shipped arena's name (``easy``) or a path to an ``.arena`` file.
+
+    Raises:
+        FileNotFoundError: naming the arena and the shipped names.
+    """
+    p = Path(name_or_path)
+    if p.suffix == ".arena" or p.exists():
+        if not p.is_file():
+            raise FileNotFoundError(f"arena file {p} does not exist")
+        return p
+    shipped = arenas_dir() / f"{name_or_path}.arena"
+    if shipped.is_file():
+        return shipped
+    known = ", ".join(sorted(q.stem for q in arenas_dir().glob("*.arena")))
+    raise FileNotFoundError(f"unknown arena '{name_or_path}': not a file, and not one of {known}")
+
+
+def load(name_or_path: str | os.PathLike) -> _core.Arena:
+    """Loads an arena by name or path (raises ``_core.ArenaError``, a ValueError, on a bad file)."""
+    return _core.load_arena(str(arena_path(name_or_path)))
+
+
+def shipped() -> list[Path]:
+    """Every ``.arena`` file shipped with the package, sorted by name."""
+    return sorted(arenas_dir().glob("*.arena"))
+
+
+def distance_field(arena: _core.Arena, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """Distance (m) from each point of the grid ``xs × ys`` to the nearest wall, shape (len(ys), len(xs))."""
+    px, py = np.meshgrid(xs, ys)
+    best = np.full(px.shape, np.inf)
+    for x1, y1, x2, y2 in arena.walls:
+        dx, dy = x2 - x1, y2 - y1
+        len2 = dx * dx + dy * dy
+        t = np.clip(((px - x1) * dx + (py - y1) * dy) / len2, 0.0, 1.0) if len2 > 0 else 0.0
+        best = np.minimum(best, np.hypot(x1 + t * dx - px, y1 + t * dy - py))
+    return best
+
+
+@dataclass(frozen=True)
+class FreeSpace:
+    """The free space of a disk in an arena, rasterised."""
+
+    resolution: float  #: metres per raster cell
+    free: np.ndarray  #: bool (rows = y, columns = x): the disk fits here
+    reachable: np.ndarray  #: bool: free and connected to the start
+    xs: np.ndarray
+    ys: np.ndarray
+
+    @property
+    def connected(self) -> bool:
+        """Every free cell is reachable from the start."""
+        return bool(self.free.any()) and bool((self.free == self.reachable).all())
+
+    @property
+    def unreachable_fraction(self) -> float:
+        return float((self.free & ~self.reachable).sum() / max(1, self.free.sum()))
+
+
+def free_space(arena: _core.Arena, radius: float = _core.BODY_RADIUS, resolution: float = 0.002) -> FreeSpace:
+    """Where a disk of ``radius`` (m) fits inside the arena, and which of it the start reaches.
+
+    Cells are 8-connected; a cell is free when its centre is farther than
+    ``radius`` from every wall and inside the bounds by ``radius``.
+    """
+    from scipy import ndimage
+
+    x0, y0, x1, y1 = arena.bounds
+    xs = np.arange(x0 + resolution / 2, x1, resolution)
+    ys = np.arange(y0 + resolution / 2, y1, resolution)
+    d = distance_field(arena, xs, ys)
+    inside = (
+        (xs[None, :] >= x0 + radius) & (xs[None, :] <= x1 - radius) & (ys[:, None] >= y0 + radius) & (ys[:, None] <= y1 - radius)
+    )
+    free = (d > radius) & inside
+    labels, _ = ndimage.label(free, structure=np.ones((3, 3), dtype=int))
+    sx = int(np.clip(round((arena.start.x - xs[0]) / resolution), 0, len(xs) - 1))
+    sy = int(np.clip(round((arena.start.y - ys[0]) / resolution), 0, len(ys) - 1))
+    start_label = labels[sy, sx]
+    if not start_label and free.any():
+        # a disk larger than the robot may not fit at the start pose: grow from the nearest free cell
+        fy, fx = np.nonzero(free)
+        k = int(np.argmin((fx - sx) ** 2 + (fy - sy) ** 2))
+        start_label = labels[fy[k], fx[k]]
+    reachable = (labels == start_label) if start_label else np.zeros_like(free)
+    return FreeSpace(resolution, free, reachable, xs, ys)
+
+
+@dataclass(frozen=True)
+class ArenaCheck:
+    name: str
+    path: str
+    walls: int
+    robot_space_connected: bool  #: the e-puck's disk reaches all its free space from the start
+    narrowest_passage: float  #: metres, see :func:`narrowest_passage`
+    unreachable_fraction: float
+
+    @property
+    def ok(self) -> bool:
+        return self.robot_space_connected
+
+
+def check(name_or_path: str | os.PathLike) -> ArenaCheck:
+    """Loads an arena and checks its free space (see :func:`free_space`)."""
+    path = arena_path(name_or_path)
+    arena = _core.load_arena(str(path))
+    robot = free_space(arena)
+    return ArenaCheck(arena.name, str(path), len(arena.walls), robot.connected, narrowest_passage(arena), robot.unreachable_fraction)
+
+
+def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = None) -> None:
+    """Draws an arena's walls, start pose and (lightly) its coverage grid on a matplotlib axis."""
+    from matplotlib.patches import Circle
+
+    x0, y0, x1, y1 = arena.bounds
+    side = arena.square_side
+    if free is not None:
+        img = np.where(free.reachable, 1.0, np.where(free.free, 0.5, 0.0))
+        ax.imshow(img, origin="lower", extent=(x0, x1, y0, y1), cmap="Greens", vmin=0, vmax=3, interpolation="nearest")
+    if grid:
+        step = side / arena.grid
+        for k in range(0, arena.grid + 1, 10):
+            ax.axvline(x0 + k * step, color="0.85", lw=0.4, zorder=0)
+            ax.axhline(y0 + k * step, color="0.85", lw=0.4, zorder=0)
+    for xa, ya, xb, yb in arena.walls:
+        ax.plot([xa, xb], [ya, yb], color="k", lw=2, solid_capstyle="round")
+    s = arena.start
+    ax.add_patch(Circle((s.x, s.y), _core.BODY_RADIUS, fc="tab:red", alpha=0.6))
+    ax.arrow(s.x, s.y, 0.05 * np.cos(s.theta), 0.05 * np.sin(s.theta), width=0.004, color="tab:red")
+    ax.set_xlim(x0 - 0.01, x0 + side + 0.01)
+    ax.set_ylim(y0 - 0.01, y0 + side + 0.01)
+    ax.set_aspect("equal")
+    ax.set_title(f"{arena.name} ({x1 - x0:.2f} m x {y1 - y0:.2f} m)")
+
+
+def render(name_or_path: str | os.PathLike, out_png: str | os.PathLike) -> Path:
+    """Draws an arena (walls, start pose, grid, the robot's reachable free space) to a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from evite.io import atomic_path
+
+    arena = load(name_or_path)
+    fig, ax = plt.subplots(figsize=(5, 5), dpi=100)
+    draw(ax, arena, free=free_space(arena))
+    fig.tight_layout()
+    out = Path(out_png)
+    with atomic_path(out) as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+    return out
+
+
+def narrowest_passage(arena: _core.Arena, *, resolution: float = 0.002, tol: float = 0.001) -> float:
+    """The widest disk (diameter, m) whose free space is still connected: the arena's narrowest passage.
+
+    Bisection over the disk's radius, from the robot's up to 0.15 m diameter; a
+    disk that does not fit at the start grows from the nearest free cell.
+    """
+    lo, hi = _core.BODY_RADIUS, 0.075
+    if not free_space(arena, radius=lo, resolution=resolution).connected:
+        return 0.0
+    if free_space(arena, radius=hi, resolution=resolution).connected:
+        return 2 * hi
+    while hi - lo > tol / 2:
+        mid = 0.5 * (lo + hi)
+        if free_space(arena, radius=mid, resolution=resolution).connected:
+            lo = mid
+        else:
+            hi = mid
+    return 2 * lo

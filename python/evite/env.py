@@ -1,0 +1,103 @@
+"""A gymnasium environment of one e-puck in an arena: ``evite/EPuck-v0``.
+
+Observation: the 8 raw IR values, ``Box(0, 4095, (8,), float32)``.
+Action: ``Box(-1, 1, (2,), float32)``, scaled to ±1000 steps/s per wheel.
+Reward: squares of the coverage grid newly visited this step (first visits of the episode).
+``info``: p1, p2, collisions (steps in contact this episode), pose.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from evite import _core, arenas
+
+
+class EPuckEnv(gym.Env):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 31}
+
+    def __init__(self, *, arena: str = "easy", max_steps: int = 2000, motor_noise: float = 0.05, ir_noise_scale: float = 1.0,
+                 render_mode: str | None = None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        if max_steps < 1:
+            raise ValueError(f"max_steps must be >= 1, got {max_steps}")
+        self.arena = arenas.load(arena)
+        self.max_steps = max_steps
+        self.motor_noise = motor_noise
+        self.ir_noise_scale = ir_noise_scale
+        self.render_mode = render_mode
+        self.observation_space = spaces.Box(0.0, 4095.0, shape=(8,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self._world = None
+        self._cov = None
+        self._t = 0
+        self._collisions0 = 0
+        self._path: list[tuple[float, float]] = []
+
+    def _obs(self) -> np.ndarray:
+        return self._world.sense(0).astype(np.float32)
+
+    def _info(self) -> dict:
+        p = self._world.pose(0)
+        return {"p1": self._cov.p1, "p2": self._cov.p2, "collisions": int(self._world.collisions(0) - self._collisions0),
+                "pose": (p.x, p.y, p.theta)}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        # the world's own generator is seeded from the environment's
+        world_seed = int(self.np_random.integers(0, 2**63 - 1))
+        self._world = _core.World(self.arena, seed=world_seed, motor_noise=self.motor_noise, ir_noise_scale=self.ir_noise_scale)
+        self._world.add_robot()
+        self._cov = _core.Coverage(self.arena)
+        s = self.arena.start
+        self._cov.begin_epoch(s.x, s.y)
+        self._t = 0
+        self._collisions0 = 0
+        self._path = [(s.x, s.y)]
+        return self._obs(), self._info()
+
+    def step(self, action):
+        if self._world is None:
+            raise RuntimeError("call reset() before step()")
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.shape != (2,):
+            raise ValueError(f"action must have shape (2,), got {np.shape(action)}")
+        a = np.clip(a, -1.0, 1.0) * _core.MAX_SPEED
+        before = self._cov.p1
+        self._world.set_wheels(0, float(a[0]), float(a[1]))
+        self._world.step()
+        p = self._world.pose(0)
+        self._cov.update(p.x, p.y)
+        self._path.append((p.x, p.y))
+        self._t += 1
+        reward = float(self._cov.p1 - before)
+        truncated = self._t >= self.max_steps
+        return self._obs(), reward, False, truncated, self._info()
+
+    def render(self):
+        if self.render_mode != "rgb_array" or self._world is None:
+            return None
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        fig, ax = plt.subplots(figsize=(3, 3), dpi=80)
+        FigureCanvasAgg(fig)
+        arenas.draw(ax, self.arena, grid=False)
+        path = np.array(self._path)
+        ax.plot(path[:, 0], path[:, 1], lw=0.8, color="tab:blue")
+        fig.canvas.draw()
+        img = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+        plt.close(fig)
+        return img
+
+
+def register() -> None:
+    """Registers ``evite/EPuck-v0`` with gymnasium (done on ``import evite``)."""
+    if "evite/EPuck-v0" not in gym.registry:
+        gym.register(id="evite/EPuck-v0", entry_point="evite.env:EPuckEnv")
