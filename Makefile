@@ -6,7 +6,7 @@ VENV     := .venv
 VPY      := $(VENV)/bin/python
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-SOURCES  := $(shell find cpp python CMakeLists.txt pyproject.toml -type f -not -path '*/__pycache__/*' 2>/dev/null)
+SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
 .PHONY: run test deps venv cpp-test py-test bench clean
 

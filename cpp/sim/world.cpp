@@ -140,12 +140,48 @@ std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
   check_robot(robot);
   const b2Transform& xf = robots_[robot].body->GetTransform();
   const double c = xf.q.c, s = xf.q.s, px = xf.p.x / kScale, py = xf.p.y / kScale;
+
+  // one broadphase query for the disk every ray lies in, then each ray against those fixtures
+  struct Nearby : b2QueryCallback {
+    uintptr_t self;
+    int n = 0;
+    b2Fixture* found[kMaxNearby];
+    bool ReportFixture(b2Fixture* f) override {
+      if (f->GetUserData().pointer == self) return true;
+      if (n == kMaxNearby) {
+        overflow = true;
+        return false;
+      }
+      found[n++] = f;
+      return true;
+    }
+    bool overflow = false;
+  } nearby;
+  nearby.self = uintptr_t(robot + 1);
+  const float reach = float((epuck::kBodyRadius + epuck::kIRRange) * kScale);
+  b2AABB box;
+  box.lowerBound = b2Vec2(float(px * kScale) - reach, float(py * kScale) - reach);
+  box.upperBound = b2Vec2(float(px * kScale) + reach, float(py * kScale) + reach);
+  world_->QueryAABB(&nearby, box);
+
   std::array<double, epuck::kNumIR> out{};
   const auto& m = mounts();
   for (int k = 0; k < epuck::kNumIR; ++k) {
     const double sx = px + c * m[k].x - s * m[k].y, sy = py + s * m[k].x + c * m[k].y;
     const double dx = c * m[k].c - s * m[k].s, dy = s * m[k].c + c * m[k].s;
-    out[k] = cast(robot, sx, sy, dx, dy);
+    if (nearby.overflow) {
+      out[k] = cast(robot, sx, sy, dx, dy);
+      continue;
+    }
+    b2RayCastInput in;
+    in.p1.Set(float(sx * kScale), float(sy * kScale));
+    in.p2.Set(float((sx + dx * epuck::kIRRange) * kScale), float((sy + dy * epuck::kIRRange) * kScale));
+    in.maxFraction = 1.0f;
+    for (int f = 0; f < nearby.n; ++f) {
+      b2RayCastOutput hit;
+      if (nearby.found[f]->RayCast(&hit, in, 0) && hit.fraction < in.maxFraction) in.maxFraction = hit.fraction;
+    }
+    out[k] = double(in.maxFraction) * epuck::kIRRange;
   }
   return out;
 }

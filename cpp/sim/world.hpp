@@ -93,6 +93,9 @@ class World {
   int64_t steps_ = 0;
 };
 
+/// Fixtures near one robot that its rays test directly; beyond this, world ray casts take over.
+inline constexpr int kMaxNearby = 64;
+
 /// Box2D works in centimetres here: at metre scale its 5 mm contact slop and
 /// 1 cm polygon skin would be a quarter of the robot's radius.
 inline constexpr double kBox2DUnitsPerMetre = 100.0;

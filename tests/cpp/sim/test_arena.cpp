@@ -10,7 +10,7 @@ static const std::string kGood =
     "evite-arena 1\nname t\nunits m\nbounds 0 0 1 1\nstart 0.5 0.5 90\nbox 0 0 1 1\n";
 
 TEST_CASE("shipped arenas load with their names") {
-  for (const char* n : {"easy", "graph", "maze"}) {
+  for (const char* n : {"easy", "graph", "maze", "field"}) {
     const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/" + n + ".arena");
     CHECK(a.name == n);
     CHECK(a.walls.size() >= 4);

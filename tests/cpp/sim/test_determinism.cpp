@@ -40,7 +40,7 @@ static uint64_t scenario_hash() {
 }
 
 // the golden value; regenerate only for a deliberate change of the simulation
-static constexpr uint64_t kGolden = 0xab5e1d5418c2ec37ull;
+static constexpr uint64_t kGolden = 0x58588e76ec994205ull;
 
 TEST_CASE("the fixed scenario gives the golden hash, identically on reruns") {
   const uint64_t a = scenario_hash(), b = scenario_hash();

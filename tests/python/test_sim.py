@@ -1,0 +1,100 @@
+"""The simulator through Python: batch runner, per-step API, coverage and determinism."""
+
+import hashlib
+
+import numpy as np
+import pytest
+
+from evite import _core, arenas
+
+
+def test_batch_runner_returns_arrays_of_the_promised_shapes():
+    a = arenas.load("easy")
+    r = _core.simulate(a, _core.BraitenbergController(), epochs=2, steps=300, seed=3, record=True)
+    assert r["p1"].shape == (2,) and r["p2"].shape == (2,) and r["collisions"].shape == (2,)
+    assert r["sensors"].shape == (2, 300, 8) and r["sensors"].dtype == np.float32
+    assert r["motors"].shape == (2, 300, 2)
+    assert r["poses"].shape == (2, 300, 3)
+    assert r["cumulative"].shape == (100, 100)
+    assert (r["p2"] <= r["p1"]).all() and (r["p1"] > 0).all()
+    assert np.all((r["sensors"] >= 0) & (r["sensors"] <= 4095))
+    assert np.all(np.abs(r["motors"]) <= 1000)
+
+
+def test_batch_runner_equals_the_per_step_api_for_the_same_seed():
+    a = arenas.load("maze")
+    batch = _core.simulate(a, _core.BraitenbergController(), epochs=1, steps=500, seed=11, record=True)
+    world = _core.World(a, seed=11)
+    world.add_robot()
+    cov = _core.Coverage(a)
+    ctrl = _core.BraitenbergController()
+    cov.begin_epoch(a.start.x, a.start.y)
+    poses = []
+    for t in range(500):
+        ir = world.sense(0)
+        np.testing.assert_array_equal(ir, batch["sensors"][0, t])
+        wheels = ctrl.act(ir)
+        world.set_wheels(0, float(wheels[0]), float(wheels[1]))
+        world.step()
+        p = world.pose(0)
+        cov.update(p.x, p.y)
+        poses.append((p.x, p.y, p.theta))
+    np.testing.assert_array_equal(np.float32(poses), batch["poses"][0])
+    assert cov.p1 == batch["p1"][0] and cov.p2 == batch["p2"][0]
+    np.testing.assert_array_equal(cov.cumulative_visits, batch["cumulative"])
+
+
+def test_same_seed_same_trajectory_other_seed_another():
+    a = arenas.load("graph")
+
+    def digest(seed):
+        r = _core.simulate(a, _core.BraitenbergController(), epochs=2, steps=1000, seed=seed, record=True)
+        return hashlib.sha256(r["poses"].tobytes() + r["sensors"].tobytes()).hexdigest()
+
+    assert digest(5) == digest(5)
+    assert digest(5) != digest(6)
+
+
+def test_cumulative_map_sums_the_epoch_visits():
+    a = arenas.load("easy")
+    r = _core.simulate(a, _core.BraitenbergController(), epochs=3, steps=400, seed=2)
+    assert r["cumulative"].sum() >= r["p1"].sum() + r["p2"].sum()
+    assert (r["cumulative"] > 0).sum() >= r["p1"].max()
+
+
+def test_bad_batch_arguments_are_refused():
+    a = arenas.load("easy")
+    with pytest.raises(ValueError, match="epochs must be >= 0"):
+        _core.simulate(a, _core.BraitenbergController(), epochs=-1, steps=10, seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        _core.BraitenbergController().act(np.zeros(5, np.float32))
+    w = _core.World(a, seed=0)
+    with pytest.raises(IndexError):
+        w.sense(0)
+    with pytest.raises(ValueError, match="motor_noise"):
+        _core.World(a, seed=0, motor_noise=-1)
+
+
+def test_robots_collide_and_see_each_other():
+    a = arenas.load("maze")
+    w = _core.World(a, seed=0, motor_noise=0.0)
+    w.add_robot(_core.Pose(0.07, 0.07, 0.0))
+    w.add_robot(_core.Pose(0.07 + 0.074 + 0.03, 0.07, np.pi))
+    assert w.ray_distances(0)[0] < 0.07
+    for _ in range(60):  # drive head-on
+        w.set_wheels(0, 500, 500)
+        w.set_wheels(1, 500, 500)
+        w.step()
+    d = np.hypot(w.pose(0).x - w.pose(1).x, w.pose(0).y - w.pose(1).y)
+    assert d > 2 * _core.BODY_RADIUS - 0.005
+    assert w.collisions(0) > 0 and w.collisions(1) > 0
+
+
+def test_scatter_poses_places_robots_apart_and_clear_of_walls():
+    a = arenas.load("easy")
+    poses = _core.scatter_poses(a, 12, seed=4)
+    assert len(poses) == 12
+    for i, p in enumerate(poses):
+        assert a.distance_to_walls(p.x, p.y) >= _core.BODY_RADIUS
+        for q in poses[:i]:
+            assert np.hypot(p.x - q.x, p.y - q.y) >= 2 * _core.BODY_RADIUS
