@@ -6,7 +6,7 @@ import pytest
 from evite import _core, arenas
 
 
-@pytest.mark.parametrize("name", arenas.ARENA_NAMES)
+@pytest.mark.parametrize("name", [p.stem for p in arenas.shipped()])
 def test_shipped_arena_free_space_is_connected_from_the_start(name):
     c = arenas.check(name)
     assert c.robot_space_connected, f"{name}: {c.unreachable_fraction:.1%} of the free space is unreachable"

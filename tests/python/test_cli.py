@@ -2,13 +2,15 @@
 
 import json
 
+from evite import arenas
 from evite.cli import main
 
 
 def test_arenas_check_passes_on_shipped_arenas(capsys):
     assert main(["arenas", "--check"]) == 0
-    out = capsys.readouterr().out
-    assert out.count("ok ") == 3
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(arenas.shipped()) >= 4
+    assert all(line.startswith("ok ") for line in lines)
 
 
 def test_simulate_writes_its_outputs(tmp_path, capsys):

@@ -1,0 +1,121 @@
+"""Phase 2's discretisation (SPEC §5): k-means over the archive's sensor and motor vectors.
+
+k is the number of ε-clusters of those vectors (n_s, n_a); P restarts of
+k-means, the lowest distortion kept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from evite import _core
+
+#: SPEC §5: the paper's sensor ε, raw IR units
+DEFAULT_EPS_SENSOR = 450.0
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    """Cluster centres and what produced them.
+
+    Attributes:
+        sensor_centres: (n_s, 8) float32, raw IR units.
+        motor_centres: (n_a, 2) float32, steps/s.
+        box_lo, box_hi: (n_a, 2) float32: the bounding box of each motor cluster's members.
+        n_s, n_a: number of ε-clusters of the sensor and motor vectors (= k of each k-means).
+        eps_sensor, eps_motor: the ε used.
+        sensor_distortion, motor_distortion: within-cluster sum of squares of the kept restart.
+        sensor_restart_distortions, motor_restart_distortions: (P,) every restart's distortion.
+    """
+
+    sensor_centres: np.ndarray
+    motor_centres: np.ndarray
+    box_lo: np.ndarray
+    box_hi: np.ndarray
+    n_s: int
+    n_a: int
+    eps_sensor: float
+    eps_motor: float
+    sensor_distortion: float
+    motor_distortion: float
+    sensor_restart_distortions: np.ndarray = field(repr=False)
+    motor_restart_distortions: np.ndarray = field(repr=False)
+
+
+def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
+    """Number of ε-clusters of the vectors taken in row order (fresh clusters)."""
+    v = np.ascontiguousarray(vectors, dtype=np.float32)
+    clusters = _core.EpsilonClusters(v.shape[1], float(epsilon))
+    clusters.assign(v)
+    return len(clusters)
+
+
+def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """P independent k-means runs (k-means++ starts), the lowest distortion kept.
+
+    Returns:
+        (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
+    """
+    from sklearn.cluster import KMeans
+
+    seeds = np.random.SeedSequence(seed).generate_state(restarts)
+    best = None
+    distortions = np.empty(restarts)
+    for r, s in enumerate(seeds):
+        km = KMeans(n_clusters=k, n_init=1, init="k-means++", random_state=int(s)).fit(vectors)
+        distortions[r] = km.inertia_
+        if best is None or km.inertia_ < best.inertia_:
+            best = km
+    return best.cluster_centers_.astype(np.float32), best.labels_.astype(np.int32), distortions
+
+
+def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
+    a = np.asarray(a)
+    if a.ndim != 2 or a.shape[1] != dim:
+        raise ValueError(f"{name} must have shape (n, {dim}), got {a.shape}")
+    if a.shape[0] == 0:
+        raise ValueError(f"{name} is empty")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name} has non-finite values")
+    return np.ascontiguousarray(a, dtype=np.float32)
+
+
+def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = DEFAULT_EPS_SENSOR, eps_motor: float,
+               restarts: int = 10, seed: int, max_sensor_clusters: int | None = None,
+               max_motor_clusters: int | None = None) -> Discretisation:
+    """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as SPEC §5 says.
+
+    Args:
+        sensors: raw IR vectors of the archive, (n, 8).
+        motors: wheel-speed vectors of the archive, steps/s, (n, 2).
+        eps_sensor, eps_motor: ε of each space, its units; each sets k.
+        restarts: P, k-means runs per space.
+        seed: seeds every restart.
+        max_sensor_clusters, max_motor_clusters: refuse a k above these (the controller's capacities).
+
+    Raises:
+        ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
+    """
+    s = _check("sensors", sensors, 8)
+    a = _check("motors", motors, 2)
+    if s.shape[0] != a.shape[0]:
+        raise ValueError(f"sensors and motors must have as many rows, got {s.shape[0]} and {a.shape[0]}")
+    if not (eps_sensor > 0 and eps_motor > 0):
+        raise ValueError(f"eps_sensor and eps_motor must be > 0, got {eps_sensor} and {eps_motor}")
+    if restarts < 1:
+        raise ValueError(f"restarts must be >= 1, got {restarts}")
+    n_s, n_a = epsilon_count(s, eps_sensor), epsilon_count(a, eps_motor)
+    for name, k, cap in (("sensor", n_s, max_sensor_clusters), ("motor", n_a, max_motor_clusters)):
+        if cap is not None and k > cap:
+            raise ValueError(f"{k} {name} ε-clusters exceed the controller's capacity of {cap}: raise the {name} ε")
+    ss, sm = np.random.SeedSequence(seed).spawn(2)
+    sc, _, sd = best_kmeans(s, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]))
+    mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]))
+    lo = np.empty((n_a, 2), np.float32)
+    hi = np.empty((n_a, 2), np.float32)
+    for j in range(n_a):
+        members = a[ml == j]
+        lo[j], hi[j] = members.min(axis=0), members.max(axis=0)
+    return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md)

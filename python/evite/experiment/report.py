@@ -1,0 +1,210 @@
+"""The paper's outputs from per-run results: Table 1 (Markdown, CSV), Fig. 2, Fig. 3, stats.md."""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from evite.experiment.stats import mann_whitney
+from evite.io import atomic_path, write_text
+
+METHODS = ("curiosity", "im", "evite")
+METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE"}
+
+
+@dataclass
+class RunResult:
+    """One (arena, method, run): per-epoch figures and the visit maps."""
+
+    arena: str
+    method: str
+    run: int
+    p1: np.ndarray  #: (E,) squares visited at least once per epoch
+    p2: np.ndarray  #: (E,) at least twice
+    collisions: np.ndarray  #: (E,) steps in contact per epoch
+    visits_early: np.ndarray  #: (grid, grid) cumulative visits after the early snapshot epoch
+    visits_all: np.ndarray  #: (grid, grid) cumulative visits after all epochs
+    n_s: int
+    n_a: int
+
+
+TABLE1_COLUMNS = [
+    "arena", "method", "runs", "epochs",
+    "p1_median", "p1_mean", "p1_std", "p2_median", "p2_mean", "p2_std",
+    "collisions_mean", "n_s", "n_a",
+]
+
+
+def _group(results: list[RunResult]) -> dict[tuple[str, str], list[RunResult]]:
+    g: dict[tuple[str, str], list[RunResult]] = {}
+    for r in results:
+        g.setdefault((r.arena, r.method), []).append(r)
+    for v in g.values():
+        v.sort(key=lambda r: r.run)
+    return g
+
+
+def _arenas_in_order(results: list[RunResult]) -> list[str]:
+    seen: list[str] = []
+    for r in results:
+        if r.arena not in seen:
+            seen.append(r.arena)
+    return seen
+
+
+def table1_rows(results: list[RunResult]) -> list[dict]:
+    """Median, mean and std of p1 and p2 over every epoch of every run, per arena and method (the paper's Table 1)."""
+    rows = []
+    g = _group(results)
+    for arena in _arenas_in_order(results):
+        for method in METHODS:
+            runs = g.get((arena, method))
+            if not runs:
+                continue
+            p1 = np.concatenate([r.p1 for r in runs]).astype(float)
+            p2 = np.concatenate([r.p2 for r in runs]).astype(float)
+            col = np.concatenate([r.collisions for r in runs]).astype(float)
+            rows.append({
+                "arena": arena, "method": method, "runs": len(runs), "epochs": int(runs[0].p1.size),
+                "p1_median": float(np.median(p1)), "p1_mean": float(p1.mean()), "p1_std": float(p1.std(ddof=1)) if p1.size > 1 else 0.0,
+                "p2_median": float(np.median(p2)), "p2_mean": float(p2.mean()), "p2_std": float(p2.std(ddof=1)) if p2.size > 1 else 0.0,
+                "collisions_mean": float(col.mean()),
+                "n_s": runs[0].n_s, "n_a": runs[0].n_a,
+            })
+    return rows
+
+
+def table1_csv(rows: list[dict]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=TABLE1_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: (f"{v:.4f}" if isinstance(v, float) else v) for k, v in r.items()})
+    return buf.getvalue()
+
+
+def table1_markdown(rows: list[dict]) -> str:
+    """The paper's layout: per arena, median / average / (std) rows; per method, 1-visit and 2-visit columns."""
+    methods = [m for m in ("im", "curiosity", "evite") if any(r["method"] == m for r in rows)]
+    head = "| arena | | " + " | ".join(f"{METHOD_LABELS[m]} 1 visit | {METHOD_LABELS[m]} 2 visits" for m in methods) + " |"
+    sep = "| --- | --- | " + " | ".join("---: | ---:" for _ in methods) + " |"
+    out = [head, sep]
+    by = {(r["arena"], r["method"]): r for r in rows}
+    for arena in dict.fromkeys(r["arena"] for r in rows):
+        for label, key, fmt in (("median", "median", "{:.0f}"), ("average", "mean", "{:.1f}"), ("(std)", "std", "({:.1f})")):
+            cells = []
+            for m in methods:
+                r = by.get((arena, m))
+                cells += [fmt.format(r[f"p1_{key}"]), fmt.format(r[f"p2_{key}"])] if r else ["", ""]
+            out.append(f"| {arena if label == 'median' else ''} | {label} | " + " | ".join(cells) + " |")
+    ns = "; ".join(f"{a}: n_s = {by[(a, m)]['n_s']}, n_a = {by[(a, m)]['n_a']}" for a in dict.fromkeys(r["arena"] for r in rows)
+                   for m in ["evite"] if (a, m) in by)
+    runs = rows[0]["runs"] if rows else 0
+    epochs = rows[0]["epochs"] if rows else 0
+    note = f"\nSquares visited at least once (p1) and twice (p2) per epoch, over {epochs} epochs x {runs} runs."
+    if ns:
+        note += f" Discretisation: {ns}."
+    return "\n".join(out) + "\n" + note + "\n"
+
+
+def stats_markdown(results: list[RunResult]) -> str:
+    """Mann–Whitney U between each pair of methods per arena, on each run's mean p1 (and p2)."""
+    g = _group(results)
+    lines = ["# Significance between methods", "",
+             "Two-sided Mann–Whitney U over runs; each run is summarised by its mean p1 (or p2) over epochs.",
+             "Effect sizes: the rank-biserial correlation r = 2U/(n_a n_b) - 1 and Pr(A > B).", "",
+             "| arena | measure | A | B | median A | median B | U | p | r | Pr(A > B) |",
+             "| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for arena in _arenas_in_order(results):
+        present = [m for m in METHODS if (arena, m) in g]
+        for measure in ("p1", "p2"):
+            for a, b in itertools.combinations(reversed(present), 2):
+                xa = [getattr(r, measure).mean() for r in g[(arena, a)]]
+                xb = [getattr(r, measure).mean() for r in g[(arena, b)]]
+                c = mann_whitney(xa, xb, name_a=a, name_b=b)
+                lines.append(f"| {arena} | {measure} | {METHOD_LABELS[a]} | {METHOD_LABELS[b]} | {c.median_a:.1f} | {c.median_b:.1f} | "
+                             f"{c.u:.1f} | {c.p_value:.3g} | {c.rank_biserial:+.2f} | {c.prob_superiority:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def _savefig(fig, path: Path) -> None:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")
+
+
+def fig2(results: list[RunResult], path: Path) -> None:
+    """p1 against epoch: median and quartiles over runs, one panel per arena."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    g = _group(results)
+    arenas = _arenas_in_order(results)
+    fig, axes = plt.subplots(1, len(arenas), figsize=(4.5 * len(arenas), 3.6), dpi=100, squeeze=False)
+    for ax, arena in zip(axes[0], arenas):
+        for m in METHODS:
+            runs = g.get((arena, m))
+            if not runs:
+                continue
+            p1 = np.stack([r.p1 for r in runs]).astype(float)
+            epochs = np.arange(1, p1.shape[1] + 1)
+            q1, med, q3 = np.percentile(p1, [25, 50, 75], axis=0)
+            ax.plot(epochs, med, label=METHOD_LABELS[m])
+            ax.fill_between(epochs, q1, q3, alpha=0.25)
+        ax.set_title(arena)
+        ax.set_xlabel("epoch")
+        ax.set_ylabel("p1 (squares visited)")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    _savefig(fig, path)
+    plt.close(fig)
+
+
+def fig3(results: list[RunResult], path: Path, *, early_epoch: int) -> None:
+    """Cumulative visit heat maps (summed over runs) after `early_epoch` and after all epochs, per method and arena."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    g = _group(results)
+    arenas = _arenas_in_order(results)
+    methods = [m for m in METHODS if any((a, m) in g for a in arenas)]
+    cols = [(a, "early") for a in arenas] + [(a, "all") for a in arenas]
+    fig, axes = plt.subplots(len(methods), len(cols), figsize=(2.2 * len(cols), 2.3 * len(methods)), dpi=100, squeeze=False)
+    epochs = max(r.p1.size for r in results)
+    for i, m in enumerate(methods):
+        for j, (a, when) in enumerate(cols):
+            ax = axes[i, j]
+            ax.set_xticks([])
+            ax.set_yticks([])
+            runs = g.get((a, m))
+            if runs:
+                maps = np.sum([r.visits_early if when == "early" else r.visits_all for r in runs], axis=0)
+                ax.imshow(np.log1p(maps), origin="lower", cmap="magma")
+            ax.set_title(f"{METHOD_LABELS[m]}, {a}: {early_epoch if when == 'early' else epochs}", fontsize=7)
+    fig.tight_layout()
+    _savefig(fig, path)
+    plt.close(fig)
+
+
+def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int) -> dict[str, Path]:
+    """Writes table1.md, table1.csv, stats.md, fig2.png and fig3.png into out_dir; returns their paths."""
+    out_dir = Path(out_dir)
+    rows = table1_rows(results)
+    paths = {
+        "table1.md": write_text(out_dir / "table1.md", "# Table 1\n\n" + table1_markdown(rows)),
+        "table1.csv": write_text(out_dir / "table1.csv", table1_csv(rows)),
+        "stats.md": write_text(out_dir / "stats.md", stats_markdown(results)),
+    }
+    fig2(results, out_dir / "fig2.png")
+    fig3(results, out_dir / "fig3.png", early_epoch=early_epoch)
+    paths["fig2.png"] = out_dir / "fig2.png"
+    paths["fig3.png"] = out_dir / "fig3.png"
+    return paths
