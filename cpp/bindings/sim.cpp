@@ -52,14 +52,17 @@ WorldDef make_def(uint64_t seed, double motor_noise, double ir_noise_scale, doub
 
 // run E epochs of one robot with a C++ controller; the GIL is released for the loop
 py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
-                  double motor_noise, double ir_noise_scale, bool record) {
+                  double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch) {
   if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
   if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
+  if (snapshot_epoch < 0) throw py::value_error("snapshot_epoch must be >= 0, got " + std::to_string(snapshot_epoch));
   World world(arena, make_def(seed, motor_noise, ir_noise_scale, epuck::kControlStep));
   const int robot = world.add_robot();
   Coverage coverage(arena);
   py::array_t<int32_t> p1(epochs), p2(epochs);
   py::array_t<int64_t> collisions(epochs);
+  py::array_t<int64_t> modes({epochs, kNumModes});
+  std::vector<uint32_t> snapshot;
   py::array_t<float> sensors, motors, poses;
   Recording rec;
   if (record) {
@@ -73,6 +76,7 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   int32_t* p1p = p1.mutable_data();
   int32_t* p2p = p2.mutable_data();
   int64_t* cp = collisions.mutable_data();
+  int64_t* mop = modes.mutable_data();
   {
     py::gil_scoped_release release;
     for (int e = 0; e < epochs; ++e) {
@@ -82,13 +86,18 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
       p1p[e] = s.p1;
       p2p[e] = s.p2;
       cp[e] = s.collisions;
+      for (int k = 0; k < kNumModes; ++k) mop[e * kNumModes + k] = s.modes[k];
+      if (e + 1 == snapshot_epoch) snapshot = coverage.cumulative_visits();
     }
   }
   py::dict out;
   out["p1"] = p1;
   out["p2"] = p2;
   out["collisions"] = collisions;
+  out["modes"] = modes;
   out["cumulative"] = copy_grid(coverage.cumulative_visits(), coverage.grid());
+  if (snapshot_epoch > 0)
+    out["cumulative_snapshot"] = copy_grid(snapshot.empty() ? coverage.cumulative_visits() : snapshot, coverage.grid());
   if (record) {
     out["sensors"] = sensors;
     out["motors"] = motors;
@@ -193,10 +202,12 @@ void bind_sim(py::module_& m) {
 
   m.def("simulate", &simulate, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
         py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
-        py::arg("record") = false,
+        py::arg("record") = false, py::arg("snapshot_epoch") = 0,
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
-        "Returns a dict: p1, p2, collisions (epochs,), cumulative (grid, grid) and, with record=True,\n"
-        "sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).");
+        "Returns a dict: p1, p2, collisions (epochs,), modes (epochs, 3) steps per mode (babbling,\n"
+        "curious, exploratory; zero for controllers without modes), cumulative (grid, grid) visits;\n"
+        "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
+        "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).");
 
   m.def("scatter_poses", &scatter_poses, py::arg("arena"), py::arg("n"), py::arg("seed"), py::arg("clearance") = 0.005);
   m.def("bench_sim", [](const Arena& a, int64_t steps, int robots, uint64_t seed) {

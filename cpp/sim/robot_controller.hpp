@@ -17,7 +17,13 @@ class RobotController {
   /// ir: 8 raw IR values in [0, 4095]; writes wheel speeds (left, right) in
   /// steps/s, each in [-1000, 1000].
   virtual void act(const float* ir, float* wheels) = 0;
+  /// The mode of the last act() (0 babbling, 1 curious, 2 exploratory), or -1
+  /// for controllers without modes.
+  virtual int last_mode() const { return -1; }
 };
+
+/// Modes a controller may report through last_mode().
+inline constexpr int kNumModes = 3;
 
 /// A Braitenberg obstacle avoider (the e-puck's classic demo): each wheel
 /// runs forward at cruise speed, slowed by the proximity of the sensors on

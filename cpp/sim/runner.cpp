@@ -13,11 +13,14 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
   if (coverage) coverage->begin_epoch(start.x, start.y);
   const int64_t collisions0 = world.collisions(robot);
 
+  EpochStats s;
   float ir[epuck::kNumIR];
   float wheels[2];
   for (int t = 0; t < steps; ++t) {
     world.sense(robot, ir);
     controller.act(ir, wheels);
+    const int mode = controller.last_mode();
+    if (mode >= 0 && mode < kNumModes) ++s.modes[mode];
     world.set_wheels(robot, wheels[0], wheels[1]);
     world.step();
     const Pose p = world.pose(robot);
@@ -34,7 +37,6 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
       rec.poses[size_t(t) * 3 + 2] = float(p.theta);
     }
   }
-  EpochStats s;
   if (coverage) {
     s.p1 = coverage->p1();
     s.p2 = coverage->p2();

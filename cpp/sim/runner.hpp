@@ -15,6 +15,7 @@ struct EpochStats {
   int p1 = 0;              ///< squares visited at least once
   int p2 = 0;              ///< squares visited at least twice
   int64_t collisions = 0;  ///< steps in contact with a wall or a robot
+  int64_t modes[kNumModes] = {0, 0, 0};  ///< steps in each mode of the controller (if it has modes)
 };
 
 /// Optional per-step recording, each a pointer to steps × width floats (or null).

@@ -98,3 +98,12 @@ def test_scatter_poses_places_robots_apart_and_clear_of_walls():
         assert a.distance_to_walls(p.x, p.y) >= _core.BODY_RADIUS
         for q in poses[:i]:
             assert np.hypot(p.x - q.x, p.y - q.y) >= 2 * _core.BODY_RADIUS
+
+
+def test_snapshot_is_the_cumulative_map_after_k_epochs():
+    a = arenas.load("graph")
+    long = _core.simulate(a, _core.BraitenbergController(), epochs=4, steps=300, seed=8, snapshot_epoch=2)
+    short = _core.simulate(a, _core.BraitenbergController(), epochs=2, steps=300, seed=8)
+    np.testing.assert_array_equal(long["cumulative_snapshot"], short["cumulative"])
+    assert long["cumulative"].sum() > short["cumulative"].sum()
+    assert long["modes"].shape == (4, 3) and not long["modes"].any()  # Braitenberg has no modes
