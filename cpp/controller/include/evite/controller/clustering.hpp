@@ -1,0 +1,113 @@
+// Nearest-centre lookup and incremental epsilon-clustering.
+//
+// Distances are squared Euclidean, summed dimension by dimension in index
+// order with single-precision operations only, so that the host and the
+// Cortex-M4 round identically (the build disables FMA contraction).
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "evite/controller/status.hpp"
+
+namespace evite::ctl {
+
+/// True when every component of v[0..n) is finite (no NaN, no infinity).
+inline bool all_finite(const float* v, int n) {
+  for (int d = 0; d < n; ++d) {
+    const float x = v[d];
+    // x - x is NaN for NaN and for +-inf, 0 otherwise
+    if (!(x - x == 0.0f)) return false;
+  }
+  return true;
+}
+
+/// Squared Euclidean distance between two Dim-vectors, in input units^2.
+template <int Dim>
+inline float squared_distance(const float* a, const float* b) {
+  float acc = 0.0f;
+  for (int d = 0; d < Dim; ++d) {
+    const float diff = a[d] - b[d];
+    acc = acc + diff * diff;
+  }
+  return acc;
+}
+
+/// Index of the centre nearest to v among the n column-stored centres
+/// (column c at centres + c * Dim); ties go to the lowest index.
+template <int Dim>
+inline int nearest_centre(const float* centres, int n, const float* v) {
+  EVITE_CTL_ASSERT(n >= 1);
+  int best = 0;
+  float best_d = squared_distance<Dim>(centres, v);
+  for (int c = 1; c < n; ++c) {
+    const float d = squared_distance<Dim>(centres + c * Dim, v);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+/// Incremental epsilon-clustering: a vector farther than epsilon from every
+/// centre so far opens a new cluster centred on it; otherwise it belongs to
+/// the nearest centre. Centres never move.
+template <int MaxClusters, int Dim>
+class EpsilonClustering {
+  static_assert(MaxClusters >= 1, "need room for at least one cluster");
+  static_assert(Dim >= 1, "vectors need at least one dimension");
+
+ public:
+  using Centres = Eigen::Matrix<float, Dim, MaxClusters>;
+
+  /// epsilon: the distance that opens a new cluster, in input units (> 0).
+  explicit EpsilonClustering(float epsilon = 1.0f) : epsilon_(epsilon) { centres_.setZero(); }
+
+  /// Forget every cluster and set a new epsilon (> 0, finite).
+  Status reset(float epsilon) {
+    if (!(epsilon > 0.0f) || !all_finite(&epsilon, 1)) return Status::BadParameter;
+    epsilon_ = epsilon;
+    size_ = 0;
+    centres_.setZero();
+    return Status::Ok;
+  }
+
+  /// Assign v (Dim floats) to its cluster, opening a new one when needed;
+  /// the index goes to *index. CapacityExceeded when a new cluster is
+  /// needed and all MaxClusters are taken (nothing changes then).
+  Status add(const float* v, int* index) {
+    if (!all_finite(v, Dim)) return Status::NonFinite;
+    if (size_ > 0) {
+      const int c = nearest_centre<Dim>(centres_.data(), size_, v);
+      const float d = squared_distance<Dim>(centres_.data() + c * Dim, v);
+      if (d <= epsilon_ * epsilon_) {
+        if (index) *index = c;
+        return Status::Ok;
+      }
+    }
+    if (size_ >= MaxClusters) return Status::CapacityExceeded;
+    for (int d = 0; d < Dim; ++d) centres_(d, size_) = v[d];
+    if (index) *index = size_;
+    ++size_;
+    return Status::Ok;
+  }
+
+  /// Nearest existing cluster of v, or -1 when there is none.
+  int nearest(const float* v) const { return size_ == 0 ? -1 : nearest_centre<Dim>(centres_.data(), size_, v); }
+
+  /// Number of clusters so far.
+  int size() const { return size_; }
+  /// The distance that opens a new cluster.
+  float epsilon() const { return epsilon_; }
+  /// Centre c (Dim floats).
+  const float* centre(int c) const { return centres_.data() + c * Dim; }
+
+ private:
+  Centres centres_;
+  float epsilon_;
+  int size_ = 0;
+};
+
+}  // namespace evite::ctl

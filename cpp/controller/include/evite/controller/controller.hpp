@@ -1,0 +1,618 @@
+// The EvITE phase-2 controller (Zhang & Sebag 2014, section 3.2-3.3):
+// nearest-centre discretisation, the S(i, j) sliding windows with O(1)
+// entropy and staying-probability updates, the babbling / curious /
+// exploratory modes, motor sampling inside the chosen action cluster,
+// and the table file reader and writer.
+//
+// Everything lives inside the object; nothing allocates, throws or uses RTTI.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#include <Eigen/Core>
+
+#include "evite/controller/clustering.hpp"
+#include "evite/controller/entropy.hpp"
+#include "evite/controller/rng.hpp"
+#include "evite/controller/status.hpp"
+#include "evite/controller/table_format.hpp"
+
+namespace evite::ctl {
+
+/// The three ways of choosing an action cluster (paper section 3.3).
+enum class Mode : std::uint8_t {
+  Babbling = 0,     ///< every |Z(i, j)| below the threshold: uniform action
+  Curious = 1,      ///< maximise (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j))
+  Exploratory = 2,  ///< least chosen action of the last mu visits of state i
+};
+inline constexpr int kModeCount = 3;
+
+/// Run-time parameters of a controller; checked by configure().
+struct ControllerParams {
+  /// window length lambda: next states kept per (state, action) pair, in [1, compiled Lambda]
+  std::uint32_t lambda = 500;
+  /// visits of a state whose actions the exploratory mode remembers, in [1, compiled Mu]
+  std::uint32_t mu = 60;
+  /// babbling while |Z(i, j)| < this for every j; 0 means "equal to lambda"; in [0, lambda]
+  std::uint32_t babble_threshold = 0;
+  /// motor draws tried inside the box before falling back to the centre, in [0, 65535]
+  std::uint32_t sample_tries = 16;
+  /// weight of the leaving term in the curious score, in [0, 1]
+  float alpha = 0.5f;
+  /// probability of the curious mode once out of babbling, in [0, 1]
+  float curious_probability = 0.95f;
+  /// sensor epsilon of the discretisation, raw IR units (recorded in the table, not used by step)
+  float epsilon_sensor = 450.0f;
+  /// motor epsilon of the discretisation, steps/s (recorded in the table, not used by step)
+  float epsilon_motor = 500.0f;
+};
+
+/// What step() decided, for logging and tests.
+struct Decision {
+  int state = -1;            ///< sensor cluster i of the current reading
+  int action = -1;           ///< chosen action cluster j
+  Mode mode = Mode::Babbling;
+  int draws = 0;             ///< motor draws made; draws == sample_tries and used_centre when all missed
+  bool used_centre = false;  ///< the motor vector is the cluster centre
+  float score = 0.0f;        ///< curious score of the chosen action (0 in the other modes)
+};
+
+/// The EvITE controller with compiled capacities.
+///
+/// MaxS, MaxA: most sensor / action clusters; Lambda: longest S(i, j)
+/// window; Mu: longest per-state action window; SDim, MDim: sensor and
+/// motor dimensions (8 IR sensors, 2 wheels on the e-puck).
+template <int MaxS, int MaxA, int Lambda, int Mu, int SDim = 8, int MDim = 2>
+class Controller {
+  static_assert(MaxS >= 1 && MaxS <= 65535, "sensor clusters are stored as 16-bit indices in the table file");
+  static_assert(MaxA >= 1 && MaxA <= 65535, "action clusters are stored as 16-bit indices in the table file");
+  static_assert(Lambda >= 1 && Lambda <= 65535, "window positions and counts are 16-bit");
+  static_assert(Mu >= 1 && Mu <= 65535, "mu-window positions and counts are 16-bit");
+  static_assert(SDim >= 1 && MDim >= 1, "vectors need at least one dimension");
+
+ public:
+  using StateIndex = std::conditional_t<(MaxS <= 256), std::uint8_t, std::uint16_t>;
+  using ActionIndex = std::conditional_t<(MaxA <= 256), std::uint8_t, std::uint16_t>;
+  using WindowCount = std::conditional_t<(Lambda <= 255), std::uint8_t, std::uint16_t>;
+  using MuCount = std::conditional_t<(Mu <= 255), std::uint8_t, std::uint16_t>;
+
+  static constexpr int kMaxSensorClusters = MaxS;
+  static constexpr int kMaxActionClusters = MaxA;
+  static constexpr int kLambda = Lambda;
+  static constexpr int kMu = Mu;
+  static constexpr int kSensorDim = SDim;
+  static constexpr int kMotorDim = MDim;
+
+  /// An unconfigured controller whose generator starts from seed.
+  explicit Controller(std::uint64_t seed = 0) : rng_(seed) { clear_all(); }
+
+  /// Set the discretisation and parameters and empty every table.
+  /// Centres and boxes are row-major: sensor_centres[i * SDim + d],
+  /// motor_centres / box_lo / box_hi[j * MDim + d]. Boxes bound the
+  /// members of each action cluster (lo <= hi).
+  Status configure(const ControllerParams& params, int n_s, int n_a, const float* sensor_centres,
+                   const float* motor_centres, const float* box_lo, const float* box_hi) {
+    if (n_s <= 0 || n_a <= 0) return Status::BadParameter;
+    if (n_s > MaxS || n_a > MaxA) return Status::CapacityExceeded;
+    ControllerParams p = params;
+    const Status ps = check_params(&p);
+    if (ps != Status::Ok) return ps;
+    if (!sensor_centres || !motor_centres || !box_lo || !box_hi) return Status::BadParameter;
+    if (!all_finite(sensor_centres, n_s * SDim) || !all_finite(motor_centres, n_a * MDim) ||
+        !all_finite(box_lo, n_a * MDim) || !all_finite(box_hi, n_a * MDim))
+      return Status::NonFinite;
+    for (int k = 0; k < n_a * MDim; ++k)
+      if (!(box_lo[k] <= box_hi[k])) return Status::BadParameter;
+    clear_all();
+    params_ = p;
+    one_minus_alpha_ = 1.0f - p.alpha;
+    n_s_ = n_s;
+    n_a_ = n_a;
+    std::memcpy(sensor_centres_.data(), sensor_centres, sizeof(float) * n_s * SDim);
+    std::memcpy(motor_centres_.data(), motor_centres, sizeof(float) * n_a * MDim);
+    std::memcpy(box_lo_.data(), box_lo, sizeof(float) * n_a * MDim);
+    std::memcpy(box_hi_.data(), box_hi, sizeof(float) * n_a * MDim);
+    return Status::Ok;
+  }
+
+  /// Restart the generator from a seed.
+  void reseed(std::uint64_t seed) { rng_.reseed(seed); }
+
+  /// Forget the previous (state, action), so that the next step records no
+  /// transition; call at the start of every epoch.
+  void begin_epoch() { has_prev_ = false; }
+
+  /// One control step: classify the sensor reading (SDim floats) to state
+  /// i, record the transition (previous state, previous action) -> i,
+  /// choose a mode and an action cluster j, and write a motor vector drawn
+  /// inside cluster j to motor_out (MDim floats).
+  Status step(const float* sensors, float* motor_out, Decision* info = nullptr) {
+    if (n_s_ == 0) return Status::NotConfigured;
+    if (!sensors || !motor_out) return Status::BadParameter;
+    if (!all_finite(sensors, SDim)) return Status::NonFinite;
+    const int i = nearest_centre<SDim>(sensor_centres_.data(), n_s_, sensors);
+    if (has_prev_) record_transition(prev_i_, prev_j_, i);
+
+    Decision d;
+    d.state = i;
+    // mode: babbling until some |Z(i, j)| reaches the threshold
+    if (saturated_[i] == 0) {
+      d.mode = Mode::Babbling;
+      d.action = static_cast<int>(rng_.below(static_cast<std::uint32_t>(n_a_)));
+    } else if (rng_.uniform01() < params_.curious_probability) {
+      d.mode = Mode::Curious;
+      d.action = choose_curious(i, &d.score);
+    } else {
+      d.mode = Mode::Exploratory;
+      d.action = choose_exploratory(i);
+    }
+    push_mu(i, d.action);
+    sample_motor(d.action, motor_out, &d.draws, &d.used_centre);
+
+    ++mode_count_[static_cast<int>(d.mode)];
+    ++steps_;
+    prev_i_ = i;
+    prev_j_ = d.action;
+    has_prev_ = true;
+    if (info) *info = d;
+    return Status::Ok;
+  }
+
+  /// Learn from one recorded step (sensor reading, motor command) of a
+  /// trajectory, as the archive K does: classify both, record the
+  /// transition from the previous observed step, remember the action in
+  /// the state's mu-window. No random number is drawn.
+  Status observe(const float* sensors, const float* motor) {
+    if (n_s_ == 0) return Status::NotConfigured;
+    if (!sensors || !motor) return Status::BadParameter;
+    if (!all_finite(sensors, SDim) || !all_finite(motor, MDim)) return Status::NonFinite;
+    observe_unchecked(sensors, motor);
+    return Status::Ok;
+  }
+
+  /// Learn from a whole trajectory of n steps (row-major sensors[t * SDim
+  /// + d], motors[t * MDim + d]). The trajectory is its own epoch: no
+  /// transition links it to what came before or after. Nothing is learnt
+  /// if any value is non-finite.
+  Status learn_trajectory(const float* sensors, const float* motors, std::size_t n) {
+    if (n_s_ == 0) return Status::NotConfigured;
+    if (n == 0) return Status::Ok;
+    if (!sensors || !motors) return Status::BadParameter;
+    if (!all_finite_long(sensors, n * SDim) || !all_finite_long(motors, n * MDim)) return Status::NonFinite;
+    begin_epoch();
+    for (std::size_t t = 0; t < n; ++t) observe_unchecked(sensors + t * SDim, motors + t * MDim);
+    begin_epoch();
+    return Status::Ok;
+  }
+
+  /// Record one transition (i, j) -> k directly, as the paper's list update.
+  Status add_transition(int i, int j, int k) {
+    if (n_s_ == 0) return Status::NotConfigured;
+    if (i < 0 || i >= n_s_ || k < 0 || k >= n_s_ || j < 0 || j >= n_a_) return Status::BadParameter;
+    record_transition(i, j, k);
+    return Status::Ok;
+  }
+
+  // ---- inspection -------------------------------------------------------
+
+  /// Q(i, j): entropy of S(i, j) in nats (0 when empty).
+  float q(int i, int j) const {
+    const int p = pair(i, j);
+    return entropy_from_sum(kClogc, size_[p], clogc_sum_[p]);
+  }
+  /// Pr(stay in i | i, j): share of S(i, j) equal to i (0 when empty).
+  float stay_probability(int i, int j) const {
+    const int p = pair(i, j);
+    if (size_[p] == 0) return 0.0f;
+    return static_cast<float>(next_count_[p * MaxS + i]) / static_cast<float>(size_[p]);
+  }
+  /// |Z(i, j)| = |S(i, j)|, at most lambda.
+  int window_size(int i, int j) const { return size_[pair(i, j)]; }
+  /// How many times state k is in S(i, j).
+  int next_state_count(int i, int j, int k) const { return next_count_[pair(i, j) * MaxS + k]; }
+  /// The age-th oldest entry of S(i, j), 0 <= age < window_size(i, j).
+  int window_state(int i, int j, int age) const {
+    const int p = pair(i, j);
+    EVITE_CTL_ASSERT(age >= 0 && age < size_[p]);
+    return window_[static_cast<std::size_t>(p) * Lambda + wrap(head_[p] + age, params_.lambda)];
+  }
+  /// Fixed-point sum of c ln c over S(i, j) (units 2^-32), for exact checks.
+  std::int64_t clogc_sum(int i, int j) const { return clogc_sum_[pair(i, j)]; }
+  /// The score (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j)).
+  float score(int i, int j) const { return one_minus_alpha_ * q(i, j) + params_.alpha * (1.0f - stay_probability(i, j)); }
+  /// Entries in state i's mu-window.
+  int mu_window_size(int i) const { return mu_size_[i]; }
+  /// How often action j is in state i's mu-window.
+  int mu_action_count(int i, int j) const { return mu_count_[i * MaxA + j]; }
+  /// The age-th oldest action of state i's mu-window.
+  int mu_window_action(int i, int age) const {
+    EVITE_CTL_ASSERT(age >= 0 && age < mu_size_[i]);
+    return mu_window_[static_cast<std::size_t>(i) * Mu + wrap(mu_head_[i] + age, params_.mu)];
+  }
+  /// True while state i is in babbling mode (every |Z(i, j)| below the threshold).
+  bool babbling(int i) const { return saturated_[i] == 0; }
+  /// Steps taken in a mode since configure / load.
+  std::uint32_t mode_count(Mode m) const { return mode_count_[static_cast<int>(m)]; }
+  /// Steps taken since configure / load.
+  std::uint64_t steps() const { return steps_; }
+  int n_sensor_clusters() const { return n_s_; }
+  int n_action_clusters() const { return n_a_; }
+  const ControllerParams& params() const { return params_; }
+  const float* sensor_centre(int i) const { return sensor_centres_.data() + i * SDim; }
+  const float* motor_centre(int j) const { return motor_centres_.data() + j * MDim; }
+  const float* box_lo(int j) const { return box_lo_.data() + j * MDim; }
+  const float* box_hi(int j) const { return box_hi_.data() + j * MDim; }
+  /// Nearest sensor cluster of a reading (configured controller).
+  int classify_sensor(const float* s) const { return nearest_centre<SDim>(sensor_centres_.data(), n_s_, s); }
+  /// Nearest action cluster of a motor vector (configured controller).
+  int classify_motor(const float* a) const { return nearest_centre<MDim>(motor_centres_.data(), n_a_, a); }
+  /// The generator (for snapshots in tests).
+  const Rng& rng() const { return rng_; }
+
+  // ---- table file ---------------------------------------------------------
+
+  /// Bytes of the table file for the current sizes (0 when unconfigured).
+  std::size_t table_bytes() const {
+    if (n_s_ == 0) return 0;
+    return static_cast<std::size_t>(
+        table::layout(n_s_, n_a_, SDim, MDim, params_.lambda, params_.mu).file_bytes);
+  }
+
+  /// Write the table file (docs/table-format.md) to out[0..capacity);
+  /// the size goes to *written.
+  Status save_table(std::uint8_t* out, std::size_t capacity, std::size_t* written) const {
+    using namespace table;
+    if (n_s_ == 0) return Status::NotConfigured;
+    const Layout l = layout(n_s_, n_a_, SDim, MDim, params_.lambda, params_.mu);
+    if (!out || capacity < l.file_bytes) return Status::BufferTooSmall;
+    std::memset(out, 0, static_cast<std::size_t>(l.file_bytes));
+    std::memcpy(out + kOffMagic, kMagic, sizeof kMagic);
+    store_u32(out + kOffVersion, kVersion);
+    store_u32(out + kOffHeaderBytes, kHeaderBytes);
+    store_u32(out + kOffFileBytes, static_cast<std::uint32_t>(l.file_bytes));
+    store_u32(out + kOffNs, static_cast<std::uint32_t>(n_s_));
+    store_u32(out + kOffNa, static_cast<std::uint32_t>(n_a_));
+    store_u32(out + kOffSensorDim, SDim);
+    store_u32(out + kOffMotorDim, MDim);
+    store_u32(out + kOffLambda, params_.lambda);
+    store_u32(out + kOffMu, params_.mu);
+    store_u32(out + kOffBabbleThreshold, params_.babble_threshold);
+    store_u32(out + kOffSampleTries, params_.sample_tries);
+    store_f32(out + kOffAlpha, params_.alpha);
+    store_f32(out + kOffCuriousProbability, params_.curious_probability);
+    store_f32(out + kOffEpsilonSensor, params_.epsilon_sensor);
+    store_f32(out + kOffEpsilonMotor, params_.epsilon_motor);
+    // centres and boxes, row-major
+    for (int k = 0; k < n_s_ * SDim; ++k) store_f32(out + l.sensor_centres + 4 * k, sensor_centres_.data()[k]);
+    for (int k = 0; k < n_a_ * MDim; ++k) {
+      store_f32(out + l.motor_centres + 4 * k, motor_centres_.data()[k]);
+      store_f32(out + l.box_lo + 4 * k, box_lo_.data()[k]);
+      store_f32(out + l.box_hi + 4 * k, box_hi_.data()[k]);
+    }
+    // S windows, oldest entry first
+    const std::size_t lam = params_.lambda;
+    for (int i = 0; i < n_s_; ++i)
+      for (int j = 0; j < n_a_; ++j) {
+        const std::size_t r = static_cast<std::size_t>(i) * n_a_ + j;
+        const int n = size_[pair(i, j)];
+        store_u32(out + l.window_sizes + 4 * r, static_cast<std::uint32_t>(n));
+        for (int age = 0; age < n; ++age)
+          store_u16(out + l.window_states + 2 * (r * lam + age), static_cast<std::uint16_t>(window_state(i, j, age)));
+      }
+    // mu-windows, oldest entry first
+    for (int i = 0; i < n_s_; ++i) {
+      store_u32(out + l.mu_sizes + 4 * static_cast<std::size_t>(i), mu_size_[i]);
+      for (int age = 0; age < mu_size_[i]; ++age)
+        store_u16(out + l.mu_actions + 2 * (static_cast<std::size_t>(i) * params_.mu + age),
+                  static_cast<std::uint16_t>(mu_window_action(i, age)));
+    }
+    store_u32(out + l.crc, crc32(out, static_cast<std::size_t>(l.crc)));
+    if (written) *written = static_cast<std::size_t>(l.file_bytes);
+    return Status::Ok;
+  }
+
+  /// Check a table file in data[0..n) without changing anything; the
+  /// first problem found is returned (see Status for the order of checks).
+  static Status validate_table(const std::uint8_t* data, std::size_t n) {
+    using namespace table;
+    if (!data || n < sizeof kMagic) return Status::TableTruncated;
+    if (std::memcmp(data, kMagic, sizeof kMagic) != 0) return Status::TableBadMagic;
+    if (n < kOffVersion + 4) return Status::TableTruncated;
+    if (load_u32(data + kOffVersion) != kVersion) return Status::TableBadVersion;
+    if (n < kHeaderBytes) return Status::TableTruncated;
+    if (load_u32(data + kOffHeaderBytes) != kHeaderBytes) return Status::TableBadHeader;
+    const std::uint32_t n_s = load_u32(data + kOffNs), n_a = load_u32(data + kOffNa);
+    const std::uint32_t lambda = load_u32(data + kOffLambda), mu = load_u32(data + kOffMu);
+    if (load_u32(data + kOffSensorDim) != SDim || load_u32(data + kOffMotorDim) != MDim)
+      return Status::TableDimensionMismatch;
+    if (n_s == 0 || n_a == 0 || lambda == 0 || mu == 0) return Status::TableBadHeader;
+    if (n_s > MaxS || n_a > MaxA || lambda > Lambda || mu > Mu) return Status::TableTooLarge;
+    const Layout l = layout(n_s, n_a, SDim, MDim, lambda, mu);
+    if (load_u32(data + kOffFileBytes) != l.file_bytes) return Status::TableBadHeader;
+    if (n < l.file_bytes) return Status::TableTruncated;
+    if (n > l.file_bytes) return Status::TableSizeMismatch;
+    if (load_u32(data + l.crc) != crc32(data, static_cast<std::size_t>(l.crc))) return Status::TableBadCrc;
+    if (load_u32(data + kOffReserved0) != 0 || load_u32(data + kOffReserved1) != 0 ||
+        load_u32(data + kOffReserved2) != 0)
+      return Status::TableBadHeader;
+    // parameters
+    ControllerParams p = header_params(data);
+    if (p.babble_threshold == 0 || check_params(&p) != Status::Ok) return Status::TableBadParameter;
+    // centres and boxes
+    for (std::uint64_t k = 0; k < std::uint64_t{n_s} * SDim; ++k) {
+      const float v = load_f32(data + l.sensor_centres + 4 * k);
+      if (!all_finite(&v, 1)) return Status::TableNonFiniteCentre;
+    }
+    for (std::uint64_t k = 0; k < std::uint64_t{n_a} * MDim; ++k) {
+      const float v = load_f32(data + l.motor_centres + 4 * k);
+      if (!all_finite(&v, 1)) return Status::TableNonFiniteCentre;
+    }
+    for (std::uint64_t k = 0; k < std::uint64_t{n_a} * MDim; ++k) {
+      const float lo = load_f32(data + l.box_lo + 4 * k), hi = load_f32(data + l.box_hi + 4 * k);
+      if (!all_finite(&lo, 1) || !all_finite(&hi, 1) || !(lo <= hi)) return Status::TableBadBox;
+    }
+    // S windows: size <= lambda, states < n_s, zero padding
+    for (std::uint64_t r = 0; r < std::uint64_t{n_s} * n_a; ++r) {
+      const std::uint32_t sz = load_u32(data + l.window_sizes + 4 * r);
+      if (sz > lambda) return Status::TableBadWindow;
+      for (std::uint64_t a = 0; a < lambda; ++a) {
+        const std::uint16_t k = load_u16(data + l.window_states + 2 * (r * lambda + a));
+        if (a < sz ? k >= n_s : k != 0) return Status::TableBadWindow;
+      }
+    }
+    // mu-windows: size <= mu, actions < n_a, zero padding
+    for (std::uint64_t i = 0; i < n_s; ++i) {
+      const std::uint32_t sz = load_u32(data + l.mu_sizes + 4 * i);
+      if (sz > mu) return Status::TableBadMuWindow;
+      for (std::uint64_t a = 0; a < mu; ++a) {
+        const std::uint16_t j = load_u16(data + l.mu_actions + 2 * (i * mu + a));
+        if (a < sz ? j >= n_a : j != 0) return Status::TableBadMuWindow;
+      }
+    }
+    return Status::Ok;
+  }
+
+  /// Load a table file from data[0..n): on success the discretisation,
+  /// parameters, windows and counts are replaced (counts and entropies are
+  /// recomputed from the windows) and mode counts restart at zero; on any
+  /// failure the controller is unchanged.
+  Status load_table(const std::uint8_t* data, std::size_t n) {
+    using namespace table;
+    const Status s = validate_table(data, n);
+    if (s != Status::Ok) return s;
+    const int n_s = static_cast<int>(load_u32(data + kOffNs));
+    const int n_a = static_cast<int>(load_u32(data + kOffNa));
+    ControllerParams p = header_params(data);
+    check_params(&p);
+    const Layout l = layout(n_s, n_a, SDim, MDim, p.lambda, p.mu);
+    clear_all();
+    params_ = p;
+    one_minus_alpha_ = 1.0f - p.alpha;
+    n_s_ = n_s;
+    n_a_ = n_a;
+    for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = load_f32(data + l.sensor_centres + 4 * k);
+    for (int k = 0; k < n_a * MDim; ++k) {
+      motor_centres_.data()[k] = load_f32(data + l.motor_centres + 4 * k);
+      box_lo_.data()[k] = load_f32(data + l.box_lo + 4 * k);
+      box_hi_.data()[k] = load_f32(data + l.box_hi + 4 * k);
+    }
+    for (int i = 0; i < n_s; ++i)
+      for (int j = 0; j < n_a; ++j) {
+        const std::size_t r = static_cast<std::size_t>(i) * n_a + j;
+        const std::uint32_t sz = load_u32(data + l.window_sizes + 4 * r);
+        for (std::uint32_t a = 0; a < sz; ++a)
+          record_transition(i, j, load_u16(data + l.window_states + 2 * (r * p.lambda + a)));
+      }
+    for (int i = 0; i < n_s; ++i) {
+      const std::uint32_t sz = load_u32(data + l.mu_sizes + 4 * static_cast<std::size_t>(i));
+      for (std::uint32_t a = 0; a < sz; ++a)
+        push_mu(i, load_u16(data + l.mu_actions + 2 * (static_cast<std::size_t>(i) * p.mu + a)));
+    }
+    return Status::Ok;
+  }
+
+ private:
+  static constexpr ClogcTable<Lambda> kClogc{};
+
+  static int wrap(int x, std::uint32_t n) { return x >= static_cast<int>(n) ? x - static_cast<int>(n) : x; }
+  static int pair(int i, int j) { return i * MaxA + j; }
+
+  static bool all_finite_long(const float* v, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k)
+      if (!all_finite(v + k, 1)) return false;
+    return true;
+  }
+
+  // range checks; resolves babble_threshold 0 to lambda
+  static Status check_params(ControllerParams* p) {
+    if (p->lambda == 0 || p->mu == 0) return Status::BadParameter;
+    if (p->lambda > static_cast<std::uint32_t>(Lambda) || p->mu > static_cast<std::uint32_t>(Mu))
+      return Status::CapacityExceeded;
+    if (p->babble_threshold == 0) p->babble_threshold = p->lambda;
+    if (p->babble_threshold > p->lambda) return Status::BadParameter;
+    if (p->sample_tries > 65535u) return Status::BadParameter;
+    if (!(p->alpha >= 0.0f && p->alpha <= 1.0f)) return Status::BadParameter;
+    if (!(p->curious_probability >= 0.0f && p->curious_probability <= 1.0f)) return Status::BadParameter;
+    if (!all_finite(&p->epsilon_sensor, 1) || !all_finite(&p->epsilon_motor, 1)) return Status::BadParameter;
+    if (p->epsilon_sensor < 0.0f || p->epsilon_motor < 0.0f) return Status::BadParameter;
+    return Status::Ok;
+  }
+
+  static ControllerParams header_params(const std::uint8_t* data) {
+    using namespace table;
+    ControllerParams p;
+    p.lambda = load_u32(data + kOffLambda);
+    p.mu = load_u32(data + kOffMu);
+    p.babble_threshold = load_u32(data + kOffBabbleThreshold);
+    p.sample_tries = load_u32(data + kOffSampleTries);
+    p.alpha = load_f32(data + kOffAlpha);
+    p.curious_probability = load_f32(data + kOffCuriousProbability);
+    p.epsilon_sensor = load_f32(data + kOffEpsilonSensor);
+    p.epsilon_motor = load_f32(data + kOffEpsilonMotor);
+    return p;
+  }
+
+  void clear_all() {
+    std::memset(window_, 0, sizeof window_);
+    std::memset(head_, 0, sizeof head_);
+    std::memset(size_, 0, sizeof size_);
+    std::memset(clogc_sum_, 0, sizeof clogc_sum_);
+    std::memset(next_count_, 0, sizeof next_count_);
+    std::memset(mu_window_, 0, sizeof mu_window_);
+    std::memset(mu_head_, 0, sizeof mu_head_);
+    std::memset(mu_size_, 0, sizeof mu_size_);
+    std::memset(mu_count_, 0, sizeof mu_count_);
+    std::memset(saturated_, 0, sizeof saturated_);
+    sensor_centres_.setZero();
+    motor_centres_.setZero();
+    box_lo_.setZero();
+    box_hi_.setZero();
+    for (auto& c : mode_count_) c = 0;
+    steps_ = 0;
+    has_prev_ = false;
+    prev_i_ = prev_j_ = 0;
+    one_minus_alpha_ = 1.0f - params_.alpha;
+  }
+
+  void observe_unchecked(const float* sensors, const float* motor) {
+    const int i = nearest_centre<SDim>(sensor_centres_.data(), n_s_, sensors);
+    const int j = nearest_centre<MDim>(motor_centres_.data(), n_a_, motor);
+    if (has_prev_) record_transition(prev_i_, prev_j_, i);
+    push_mu(i, j);
+    prev_i_ = i;
+    prev_j_ = j;
+    has_prev_ = true;
+  }
+
+  // append k to S(i, j), dropping the oldest entry once lambda are kept;
+  // the count of each next state and the c ln c sum follow in O(1)
+  void record_transition(int i, int j, int k) {
+    const int p = pair(i, j);
+    const std::uint32_t lam = params_.lambda;
+    StateIndex* win = window_ + static_cast<std::size_t>(p) * Lambda;
+    WindowCount* cnt = next_count_ + static_cast<std::size_t>(p) * MaxS;
+    std::int64_t sum = clogc_sum_[p];
+    if (size_[p] == lam) {
+      const int old = win[head_[p]];
+      const int c = cnt[old];
+      sum += kClogc[c - 1] - kClogc[c];
+      cnt[old] = static_cast<WindowCount>(c - 1);
+      win[head_[p]] = static_cast<StateIndex>(k);
+      head_[p] = static_cast<std::uint16_t>(wrap(head_[p] + 1, lam));
+    } else {
+      win[wrap(head_[p] + size_[p], lam)] = static_cast<StateIndex>(k);
+      ++size_[p];
+      if (size_[p] == params_.babble_threshold) ++saturated_[i];
+    }
+    const int c = cnt[k];
+    sum += kClogc[c + 1] - kClogc[c];
+    cnt[k] = static_cast<WindowCount>(c + 1);
+    clogc_sum_[p] = sum;
+  }
+
+  // remember action j in state i's mu-window
+  void push_mu(int i, int j) {
+    const std::uint32_t mu = params_.mu;
+    ActionIndex* win = mu_window_ + static_cast<std::size_t>(i) * Mu;
+    MuCount* cnt = mu_count_ + static_cast<std::size_t>(i) * MaxA;
+    if (mu_size_[i] == mu) {
+      const int old = win[mu_head_[i]];
+      --cnt[old];
+      win[mu_head_[i]] = static_cast<ActionIndex>(j);
+      mu_head_[i] = static_cast<std::uint16_t>(wrap(mu_head_[i] + 1, mu));
+    } else {
+      win[wrap(mu_head_[i] + mu_size_[i], mu)] = static_cast<ActionIndex>(j);
+      ++mu_size_[i];
+    }
+    ++cnt[j];
+  }
+
+  // the j with the highest score, ties uniformly at random
+  int choose_curious(int i, float* best_score) {
+    ActionIndex ties[MaxA];
+    int n_ties = 0;
+    float best = 0.0f;
+    for (int j = 0; j < n_a_; ++j) {
+      const float s = score(i, j);
+      if (n_ties == 0 || s > best) {
+        best = s;
+        ties[0] = static_cast<ActionIndex>(j);
+        n_ties = 1;
+      } else if (s == best) {
+        ties[n_ties++] = static_cast<ActionIndex>(j);
+      }
+    }
+    *best_score = best;
+    return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
+  }
+
+  // the j least often in state i's mu-window, ties uniformly at random
+  int choose_exploratory(int i) {
+    ActionIndex ties[MaxA];
+    int n_ties = 0;
+    int best = 0;
+    const MuCount* cnt = mu_count_ + static_cast<std::size_t>(i) * MaxA;
+    for (int j = 0; j < n_a_; ++j) {
+      const int c = cnt[j];
+      if (n_ties == 0 || c < best) {
+        best = c;
+        ties[0] = static_cast<ActionIndex>(j);
+        n_ties = 1;
+      } else if (c == best) {
+        ties[n_ties++] = static_cast<ActionIndex>(j);
+      }
+    }
+    return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
+  }
+
+  // uniform in the box of cluster j, kept when its nearest centre is j;
+  // the centre after sample_tries misses
+  void sample_motor(int j, float* out, int* draws, bool* used_centre) {
+    const float* lo = box_lo_.data() + j * MDim;
+    const float* hi = box_hi_.data() + j * MDim;
+    float v[MDim];
+    for (std::uint32_t t = 0; t < params_.sample_tries; ++t) {
+      for (int d = 0; d < MDim; ++d) v[d] = lo[d] + rng_.uniform01() * (hi[d] - lo[d]);
+      if (nearest_centre<MDim>(motor_centres_.data(), n_a_, v) == j) {
+        for (int d = 0; d < MDim; ++d) out[d] = v[d];
+        *draws = static_cast<int>(t + 1);
+        *used_centre = false;
+        return;
+      }
+    }
+    for (int d = 0; d < MDim; ++d) out[d] = motor_centres_(d, j);
+    *draws = static_cast<int>(params_.sample_tries);
+    *used_centre = true;
+  }
+
+  // storage, widest members first
+  std::int64_t clogc_sum_[MaxS * MaxA];
+  std::uint64_t steps_ = 0;
+  Eigen::Matrix<float, SDim, MaxS> sensor_centres_;
+  Eigen::Matrix<float, MDim, MaxA> motor_centres_;
+  Eigen::Matrix<float, MDim, MaxA> box_lo_;
+  Eigen::Matrix<float, MDim, MaxA> box_hi_;
+  ControllerParams params_;
+  std::uint32_t mode_count_[kModeCount] = {0, 0, 0};
+  Rng rng_;
+  float one_minus_alpha_ = 0.5f;
+  int n_s_ = 0;
+  int n_a_ = 0;
+  int prev_i_ = 0;
+  int prev_j_ = 0;
+  bool has_prev_ = false;
+  std::uint16_t head_[MaxS * MaxA];
+  std::uint16_t size_[MaxS * MaxA];
+  std::uint16_t mu_head_[MaxS];
+  std::uint16_t mu_size_[MaxS];
+  std::uint16_t saturated_[MaxS];
+  WindowCount next_count_[MaxS * MaxA * MaxS];
+  MuCount mu_count_[MaxS * MaxA];
+  StateIndex window_[MaxS * MaxA * Lambda];
+  ActionIndex mu_window_[MaxS * Mu];
+};
+
+}  // namespace evite::ctl

@@ -1,0 +1,18 @@
+# C++ tests of the controller library, each an executable run by ctest.
+# They link the strict flags (no exceptions, no RTTI, EIGEN_NO_MALLOC) so
+# the headers are proven to compile as the firmware compiles them.
+set(EVITE_CONTROLLER_TESTS
+  test_rng
+  test_entropy
+  test_clustering
+  test_windows
+  test_modes
+  test_sampling
+  test_table_file
+)
+foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
+  add_executable(controller_${t} ${t}.cpp)
+  target_link_libraries(controller_${t} PRIVATE evite_controller_strict)
+  target_compile_options(controller_${t} PRIVATE -Wall -Wextra)
+  add_test(NAME controller.${t} COMMAND controller_${t})
+endforeach()

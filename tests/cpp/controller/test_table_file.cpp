@@ -1,0 +1,178 @@
+// The table file: round trip, and every kind of bad file refused with its
+// own status while the controller stays as it was.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "check.hpp"
+#include "evite/controller/controller.hpp"
+#include "fixtures.hpp"
+
+using namespace evite::ctl;
+using namespace evite::ctl::table;
+using evite_test::configure_line;
+
+using C = Controller<6, 4, 10, 8>;
+static std::uint8_t g_file[16384];
+static std::size_t g_size = 0;
+
+// a trained controller and its file
+static void make_file(C* c) {
+  ControllerParams p;
+  p.lambda = 10;
+  p.mu = 8;
+  p.babble_threshold = 4;
+  p.alpha = 0.25f;
+  p.curious_probability = 0.9f;
+  p.epsilon_sensor = 450.0f;
+  p.epsilon_motor = 333.0f;
+  CHECK(configure_line(c, p, 5, 3) == Status::Ok);
+  Rng r(3);
+  float s[8], m[2];
+  for (int t = 0; t < 600; ++t) {
+    evite_test::sensor_of(static_cast<int>(r.below(5)), s);
+    CHECK(c->step(s, m, nullptr) == Status::Ok);
+  }
+  CHECK(c->save_table(g_file, sizeof g_file, &g_size) == Status::Ok);
+  CHECK_EQ(g_size, c->table_bytes());
+}
+
+static void refix_crc(std::uint8_t* f, std::size_t n) { store_u32(f + n - 4, crc32(f, n - 4)); }
+
+static void test_round_trip_is_exact() {
+  static C a(1), b(2);
+  make_file(&a);
+  CHECK(b.load_table(g_file, g_size) == Status::Ok);
+  static std::uint8_t again[16384];
+  std::size_t n2 = 0;
+  CHECK(b.save_table(again, sizeof again, &n2) == Status::Ok);
+  CHECK_EQ(n2, g_size);
+  CHECK(std::memcmp(again, g_file, g_size) == 0);
+  // counts and entropies are rebuilt from the windows
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j) {
+      CHECK_EQ(a.q(i, j), b.q(i, j));
+      CHECK_EQ(a.stay_probability(i, j), b.stay_probability(i, j));
+      CHECK_EQ(a.clogc_sum(i, j), b.clogc_sum(i, j));
+      CHECK_EQ(a.babbling(i), b.babbling(i));
+      CHECK_EQ(a.mu_action_count(i, j), b.mu_action_count(i, j));
+    }
+  CHECK_EQ(b.params().alpha, 0.25f);
+  CHECK_EQ(b.params().babble_threshold, 4u);
+  CHECK_EQ(b.params().epsilon_motor, 333.0f);
+  // the file's layout: magic, aligned sections, CRC at the end
+  CHECK(std::memcmp(g_file, "EVITETBL", 8) == 0);
+  const Layout l = layout(5, 3, 8, 2, 10, 8);
+  CHECK_EQ(l.file_bytes, g_size);
+  CHECK_EQ(l.window_states % 8, 0u);
+  CHECK_EQ(l.mu_actions % 8, 0u);
+  CHECK_EQ(crc32(reinterpret_cast<const std::uint8_t*>("123456789"), 9), 0xCBF43926u);
+  // too small an output buffer
+  std::size_t n3 = 0;
+  CHECK(a.save_table(again, g_size - 1, &n3) == Status::BufferTooSmall);
+}
+
+// apply a corruption to a copy of the good file and expect a status;
+// the loaded controller must keep its tables
+static void expect_refused(const char* what, Status want, void (*corrupt)(std::uint8_t*, std::size_t*)) {
+  static std::uint8_t f[16384 + 8];
+  std::memcpy(f, g_file, g_size);
+  std::size_t n = g_size;
+  corrupt(f, &n);
+  static C probe(9);
+  static std::uint8_t before[16384], after[16384];
+  std::size_t nb = 0, na = 0;
+  CHECK(probe.load_table(g_file, g_size) == Status::Ok);
+  CHECK(probe.save_table(before, sizeof before, &nb) == Status::Ok);
+  const Status got = probe.load_table(f, n);
+  if (got != want) std::fprintf(stderr, "%s: got %s, want %s\n", what, status_name(got), status_name(want));
+  CHECK(got == want);
+  CHECK(C::validate_table(f, n) == want);
+  CHECK(probe.save_table(after, sizeof after, &na) == Status::Ok);
+  CHECK(na == nb && std::memcmp(before, after, nb) == 0);
+}
+
+static void test_bad_files_are_refused_with_their_reason() {
+  expect_refused("empty", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 0; });
+  expect_refused("header cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 40; });
+  expect_refused("payload cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n -= 1; });
+  expect_refused("magic", Status::TableBadMagic, [](std::uint8_t* f, std::size_t*) { f[3] = 'X'; });
+  expect_refused("version", Status::TableBadVersion, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffVersion, 2); });
+  expect_refused("header size", Status::TableBadHeader,
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffHeaderBytes, 96); });
+  expect_refused("file size", Status::TableBadHeader,
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffFileBytes, load_u32(f + kOffFileBytes) + 8); });
+  expect_refused("zero clusters", Status::TableBadHeader, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNa, 0); });
+  expect_refused("sensor dim", Status::TableDimensionMismatch,
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffSensorDim, 6); });
+  expect_refused("n_s above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNs, 7); });
+  expect_refused("n_a above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNa, 5); });
+  expect_refused("lambda above capacity", Status::TableTooLarge,
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffLambda, 11); });
+  expect_refused("mu above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffMu, 9); });
+  expect_refused("trailing byte", Status::TableSizeMismatch, [](std::uint8_t* f, std::size_t* n) { f[(*n)++] = 0; });
+  expect_refused("crc", Status::TableBadCrc, [](std::uint8_t* f, std::size_t* n) { f[*n / 2] ^= 0x10; });
+  expect_refused("reserved", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + kOffReserved1, 1);
+    refix_crc(f, *n);
+  });
+  expect_refused("alpha", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
+    store_f32(f + kOffAlpha, 1.5f);
+    refix_crc(f, *n);
+  });
+  expect_refused("threshold above lambda", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + kOffBabbleThreshold, 11);
+    refix_crc(f, *n);
+  });
+  expect_refused("threshold zero", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + kOffBabbleThreshold, 0);
+    refix_crc(f, *n);
+  });
+  expect_refused("NaN sensor centre", Status::TableNonFiniteCentre, [](std::uint8_t* f, std::size_t* n) {
+    store_f32(f + layout(5, 3, 8, 2, 10, 8).sensor_centres + 4 * 17, std::nanf(""));
+    refix_crc(f, *n);
+  });
+  expect_refused("inf motor centre", Status::TableNonFiniteCentre, [](std::uint8_t* f, std::size_t* n) {
+    store_f32(f + layout(5, 3, 8, 2, 10, 8).motor_centres + 4, 1.0f / 0.0f);
+    refix_crc(f, *n);
+  });
+  expect_refused("box lo > hi", Status::TableBadBox, [](std::uint8_t* f, std::size_t* n) {
+    const Layout l = layout(5, 3, 8, 2, 10, 8);
+    store_f32(f + l.box_lo + 8, load_f32(f + l.box_hi + 8) + 1.0f);
+    refix_crc(f, *n);
+  });
+  expect_refused("window longer than lambda", Status::TableBadWindow, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + layout(5, 3, 8, 2, 10, 8).window_sizes + 4 * 2, 11);
+    refix_crc(f, *n);
+  });
+  expect_refused("unknown next state", Status::TableBadWindow, [](std::uint8_t* f, std::size_t* n) {
+    const Layout l = layout(5, 3, 8, 2, 10, 8);
+    store_u32(f + l.window_sizes, 10);
+    store_u16(f + l.window_states + 2 * 3, 5);
+    refix_crc(f, *n);
+  });
+  expect_refused("window padding", Status::TableBadWindow, [](std::uint8_t* f, std::size_t* n) {
+    const Layout l = layout(5, 3, 8, 2, 10, 8);
+    store_u32(f + l.window_sizes, 2);
+    store_u16(f + l.window_states + 2 * 5, 1);
+    refix_crc(f, *n);
+  });
+  expect_refused("unknown mu action", Status::TableBadMuWindow, [](std::uint8_t* f, std::size_t* n) {
+    const Layout l = layout(5, 3, 8, 2, 10, 8);
+    store_u32(f + l.mu_sizes, 8);
+    store_u16(f + l.mu_actions + 2 * 7, 3);
+    refix_crc(f, *n);
+  });
+  expect_refused("mu window longer than mu", Status::TableBadMuWindow, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + layout(5, 3, 8, 2, 10, 8).mu_sizes + 4, 9);
+    refix_crc(f, *n);
+  });
+}
+
+int main() {
+  static C c(1);
+  make_file(&c);
+  test_round_trip_is_exact();
+  test_bad_files_are_refused_with_their_reason();
+  return evite_test::report("test_table_file");
+}
