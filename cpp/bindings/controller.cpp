@@ -1,0 +1,350 @@
+// pybind11 bindings of the controller: type and shape checks, status to
+// ValueError, GIL released in batch calls. No controller logic lives here.
+#include "controller.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "evite/controller/benchmark.hpp"
+#include "evite/controller/controller.hpp"
+
+namespace py = pybind11;
+namespace ctl = evite::ctl;
+
+namespace {
+
+// the instantiation Python uses: room for the paper's setting with margin
+// (n_s <= 64, n_a <= 32, lambda <= 500, mu <= 60)
+constexpr int kMaxS = 64;
+constexpr int kMaxA = 32;
+constexpr int kLambda = 500;
+constexpr int kMu = 60;
+using PyController = ctl::Controller<kMaxS, kMaxA, kLambda, kMu>;
+// the benchmark's instantiation: n_s = 30, n_a = 16 fit exactly in the capacities a robot would compile
+using BenchController = ctl::Controller<32, 16, 500, 60>;
+
+constexpr int kSD = PyController::kSensorDim;
+constexpr int kMD = PyController::kMotorDim;
+
+using FArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+[[noreturn]] void raise(ctl::Status s, const std::string& what) {
+  throw py::value_error(what + ": " + ctl::status_name(s));
+}
+
+void check(ctl::Status s, const std::string& what) {
+  if (s != ctl::Status::Ok) raise(s, what);
+}
+
+std::string shape_of(const py::array& a) {
+  std::string out = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) out += (d ? ", " : "") + std::to_string(a.shape(d));
+  return out + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// a (rows, cols) float32 array, rows checked when rows >= 0
+FArray matrix(const py::handle& obj, const char* name, py::ssize_t rows, py::ssize_t cols) {
+  FArray a = FArray::ensure(obj);
+  if (!a) throw py::value_error(std::string(name) + ": expected a float array");
+  if (a.ndim() != 2 || a.shape(1) != cols || (rows >= 0 && a.shape(0) != rows))
+    throw py::value_error(std::string(name) + ": expected shape (" + (rows >= 0 ? std::to_string(rows) : "n") +
+                          ", " + std::to_string(cols) + "), got " + shape_of(a));
+  return a;
+}
+
+FArray vector(const py::handle& obj, const char* name, py::ssize_t n) {
+  FArray a = FArray::ensure(obj);
+  if (!a) throw py::value_error(std::string(name) + ": expected a float array");
+  if (a.ndim() != 1 || a.shape(0) != n)
+    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",), got " + shape_of(a));
+  return a;
+}
+
+void check_state(const PyController& c, int i, const char* name) {
+  if (i < 0 || i >= c.n_sensor_clusters())
+    throw py::value_error(std::string(name) + " " + std::to_string(i) + " not in [0, " +
+                          std::to_string(c.n_sensor_clusters()) + ")");
+}
+void check_action(const PyController& c, int j) {
+  if (j < 0 || j >= c.n_action_clusters())
+    throw py::value_error("action " + std::to_string(j) + " not in [0, " + std::to_string(c.n_action_clusters()) + ")");
+}
+
+std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, const py::object& motor_centres,
+                                              const py::object& box_lo, const py::object& box_hi, std::uint32_t lam,
+                                              std::uint32_t mu, std::uint32_t babble_threshold,
+                                              std::uint32_t sample_tries, float alpha, float curious_probability,
+                                              float epsilon_sensor, float epsilon_motor, std::uint64_t seed) {
+  FArray s = matrix(sensor_centres, "sensor_centres", -1, kSD);
+  const py::ssize_t n_s = s.shape(0);
+  FArray m = matrix(motor_centres, "motor_centres", -1, kMD);
+  const py::ssize_t n_a = m.shape(0);
+  FArray lo = matrix(box_lo, "box_lo", n_a, kMD);
+  FArray hi = matrix(box_hi, "box_hi", n_a, kMD);
+  if (n_s < 1 || n_s > kMaxS)
+    throw py::value_error("sensor_centres: n_s = " + std::to_string(n_s) + " not in [1, " + std::to_string(kMaxS) + "]");
+  if (n_a < 1 || n_a > kMaxA)
+    throw py::value_error("motor_centres: n_a = " + std::to_string(n_a) + " not in [1, " + std::to_string(kMaxA) + "]");
+  if (lam < 1 || lam > static_cast<std::uint32_t>(kLambda))
+    throw py::value_error("lam = " + std::to_string(lam) + " not in [1, " + std::to_string(kLambda) + "]");
+  if (mu < 1 || mu > static_cast<std::uint32_t>(kMu))
+    throw py::value_error("mu = " + std::to_string(mu) + " not in [1, " + std::to_string(kMu) + "]");
+  ctl::ControllerParams p;
+  p.lambda = lam;
+  p.mu = mu;
+  p.babble_threshold = babble_threshold;
+  p.sample_tries = sample_tries;
+  p.alpha = alpha;
+  p.curious_probability = curious_probability;
+  p.epsilon_sensor = epsilon_sensor;
+  p.epsilon_motor = epsilon_motor;
+  auto c = std::make_unique<PyController>(seed);
+  check(c->configure(p, static_cast<int>(n_s), static_cast<int>(n_a), s.data(), m.data(), lo.data(), hi.data()),
+        "Controller");
+  return c;
+}
+
+py::dict mode_counts(const PyController& c) {
+  py::dict d;
+  d["babbling"] = c.mode_count(ctl::Mode::Babbling);
+  d["curious"] = c.mode_count(ctl::Mode::Curious);
+  d["exploratory"] = c.mode_count(ctl::Mode::Exploratory);
+  return d;
+}
+
+double bench_controller(int n_s, int n_a, long steps, std::uint64_t seed) {
+  if (n_s < 1 || n_s > BenchController::kMaxSensorClusters)
+    throw py::value_error("n_s = " + std::to_string(n_s) + " not in [1, 32]");
+  if (n_a < 1 || n_a > BenchController::kMaxActionClusters)
+    throw py::value_error("n_a = " + std::to_string(n_a) + " not in [1, 16]");
+  if (steps < 1) throw py::value_error("steps must be >= 1");
+  auto c = std::make_unique<BenchController>(seed);
+  check(ctl::setup_benchmark(c.get(), n_s, n_a, seed), "bench_controller");
+  double ns = 0.0;
+  {
+    py::gil_scoped_release release;
+    auto now_ns = [] {
+      return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::steady_clock::now().time_since_epoch())
+                                            .count());
+    };
+    ns = ctl::time_steps(c.get(), steps, seed, now_ns, nullptr);
+  }
+  return ns;
+}
+
+}  // namespace
+
+void bind_controller(py::module_& m) {
+  py::class_<PyController> cls(m, "Controller", R"doc(
+The EvITE phase-2 controller (C++; the same code runs on the robot).
+
+Capacities: n_s <= 64 sensor clusters, n_a <= 32 action clusters,
+lam <= 500, mu <= 60; sensor vectors have 8 components (raw IR), motor
+vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
+2 exploratory.)doc");
+  cls.attr("MAX_SENSOR_CLUSTERS") = kMaxS;
+  cls.attr("MAX_ACTION_CLUSTERS") = kMaxA;
+  cls.attr("MAX_LAMBDA") = kLambda;
+  cls.attr("MAX_MU") = kMu;
+  cls.attr("SENSOR_DIM") = kSD;
+  cls.attr("MOTOR_DIM") = kMD;
+  cls.def(py::init(&make_controller), py::arg("sensor_centres"), py::arg("motor_centres"), py::arg("box_lo"),
+          py::arg("box_hi"), py::kw_only(), py::arg("lam") = 500u, py::arg("mu") = 60u,
+          py::arg("babble_threshold") = 0u, py::arg("sample_tries") = 16u, py::arg("alpha") = 0.5f,
+          py::arg("curious_probability") = 0.95f, py::arg("epsilon_sensor") = 450.0f,
+          py::arg("epsilon_motor") = 500.0f, py::arg("seed") = 0u,
+          "Configure from centres (n_s, 8), (n_a, 2) and sampling boxes (n_a, 2); empty tables. "
+          "babble_threshold 0 means lam.");
+  cls.def_static(
+      "from_table_bytes",
+      [](py::bytes data, std::uint64_t seed) {
+        auto c = std::make_unique<PyController>(seed);
+        const std::string buf = data;
+        check(c->load_table(reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
+        return c;
+      },
+      py::arg("data"), py::kw_only(), py::arg("seed") = 0u, "A controller loaded from table file bytes.");
+  cls.def(
+      "load_table_bytes",
+      [](PyController& c, py::bytes data) {
+        const std::string buf = data;
+        check(c.load_table(reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
+      },
+      py::arg("data"), "Replace discretisation and tables by a table file's; unchanged on error.");
+  cls.def(
+      "to_table_bytes",
+      [](const PyController& c) {
+        std::string out(c.table_bytes(), '\0');
+        std::size_t n = 0;
+        check(c.save_table(reinterpret_cast<std::uint8_t*>(&out[0]), out.size(), &n), "to_table_bytes");
+        return py::bytes(out.data(), n);
+      },
+      "The table file bytes (docs/table-format.md).");
+  cls.def(
+      "step",
+      [](PyController& c, const py::object& sensors) {
+        FArray s = vector(sensors, "sensors", kSD);
+        py::array_t<float> motor(kMD);
+        ctl::Decision d;
+        check(c.step(s.data(), motor.mutable_data(), &d), "step");
+        return py::make_tuple(motor, d.state, d.action, static_cast<int>(d.mode));
+      },
+      py::arg("sensors"), "One step: (motor (2,), state, action, mode).");
+  cls.def(
+      "step_many",
+      [](PyController& c, const py::object& sensors) {
+        FArray s = matrix(sensors, "sensors", -1, kSD);
+        const py::ssize_t n = s.shape(0);
+        py::array_t<float> motors({n, static_cast<py::ssize_t>(kMD)});
+        py::array_t<std::int32_t> states(n), actions(n);
+        py::array_t<std::uint8_t> modes(n);
+        const float* in = s.data();
+        float* out = motors.mutable_data();
+        std::int32_t* st = states.mutable_data();
+        std::int32_t* ac = actions.mutable_data();
+        std::uint8_t* mo = modes.mutable_data();
+        ctl::Status bad = ctl::Status::Ok;
+        py::ssize_t at = 0;
+        {
+          py::gil_scoped_release release;
+          for (; at < n; ++at) {
+            ctl::Decision d;
+            bad = c.step(in + at * kSD, out + at * kMD, &d);
+            if (bad != ctl::Status::Ok) break;
+            st[at] = d.state;
+            ac[at] = d.action;
+            mo[at] = static_cast<std::uint8_t>(d.mode);
+          }
+        }
+        if (bad != ctl::Status::Ok) raise(bad, "step_many: row " + std::to_string(at));
+        return py::make_tuple(motors, states, actions, modes);
+      },
+      py::arg("sensors"), "Steps over (T, 8) readings: (motors (T, 2), states, actions, modes).");
+  cls.def(
+      "learn_trajectory",
+      [](PyController& c, const py::object& sensors, const py::object& motors) {
+        FArray s = matrix(sensors, "sensors", -1, kSD);
+        FArray m = matrix(motors, "motors", s.shape(0), kMD);
+        ctl::Status st;
+        {
+          py::gil_scoped_release release;
+          st = c.learn_trajectory(s.data(), m.data(), static_cast<std::size_t>(s.shape(0)));
+        }
+        check(st, "learn_trajectory");
+      },
+      py::arg("sensors"), py::arg("motors"),
+      "Fill the tables from one recorded trajectory (T, 8), (T, 2); no transition crosses its ends.");
+  cls.def(
+      "add_transition",
+      [](PyController& c, int i, int j, int k) {
+        check_state(c, i, "state");
+        check_action(c, j);
+        check_state(c, k, "next state");
+        check(c.add_transition(i, j, k), "add_transition");
+      },
+      py::arg("state"), py::arg("action"), py::arg("next_state"));
+  cls.def("begin_epoch", &PyController::begin_epoch, "Forget the previous (state, action).");
+  cls.def("reseed", &PyController::reseed, py::arg("seed"));
+  cls.def(
+      "q",
+      [](const PyController& c, int i, int j) {
+        check_state(c, i, "state");
+        check_action(c, j);
+        return c.q(i, j);
+      },
+      py::arg("state"), py::arg("action"), "Q(i, j), entropy of S(i, j) in nats.");
+  cls.def(
+      "stay_probability",
+      [](const PyController& c, int i, int j) {
+        check_state(c, i, "state");
+        check_action(c, j);
+        return c.stay_probability(i, j);
+      },
+      py::arg("state"), py::arg("action"));
+  cls.def(
+      "window_size",
+      [](const PyController& c, int i, int j) {
+        check_state(c, i, "state");
+        check_action(c, j);
+        return c.window_size(i, j);
+      },
+      py::arg("state"), py::arg("action"));
+  cls.def(
+      "window_states",
+      [](const PyController& c, int i, int j) {
+        check_state(c, i, "state");
+        check_action(c, j);
+        py::array_t<std::int32_t> out(c.window_size(i, j));
+        for (int a = 0; a < c.window_size(i, j); ++a) out.mutable_data()[a] = c.window_state(i, j, a);
+        return out;
+      },
+      py::arg("state"), py::arg("action"), "S(i, j), oldest first.");
+  cls.def(
+      "next_state_count",
+      [](const PyController& c, int i, int j, int k) {
+        check_state(c, i, "state");
+        check_action(c, j);
+        check_state(c, k, "next state");
+        return c.next_state_count(i, j, k);
+      },
+      py::arg("state"), py::arg("action"), py::arg("next_state"));
+  cls.def("q_matrix", [](const PyController& c) {
+    py::array_t<float> out({c.n_sensor_clusters(), c.n_action_clusters()});
+    for (int i = 0; i < c.n_sensor_clusters(); ++i)
+      for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = c.q(i, j);
+    return out;
+  });
+  cls.def("stay_matrix", [](const PyController& c) {
+    py::array_t<float> out({c.n_sensor_clusters(), c.n_action_clusters()});
+    for (int i = 0; i < c.n_sensor_clusters(); ++i)
+      for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = c.stay_probability(i, j);
+    return out;
+  });
+  cls.def("window_sizes", [](const PyController& c) {
+    py::array_t<std::int32_t> out({c.n_sensor_clusters(), c.n_action_clusters()});
+    for (int i = 0; i < c.n_sensor_clusters(); ++i)
+      for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = c.window_size(i, j);
+    return out;
+  });
+  cls.def(
+      "babbling",
+      [](const PyController& c, int i) {
+        check_state(c, i, "state");
+        return c.babbling(i);
+      },
+      py::arg("state"));
+  cls.def("mode_counts", &mode_counts, "Steps per mode since configure / load.");
+  cls.def(
+      "classify_sensor", [](const PyController& c, const py::object& v) { return c.classify_sensor(vector(v, "sensors", kSD).data()); },
+      py::arg("sensors"));
+  cls.def(
+      "classify_motor", [](const PyController& c, const py::object& v) { return c.classify_motor(vector(v, "motor", kMD).data()); },
+      py::arg("motor"));
+  cls.def_property_readonly("n_sensor_clusters", &PyController::n_sensor_clusters);
+  cls.def_property_readonly("n_action_clusters", &PyController::n_action_clusters);
+  cls.def_property_readonly("steps", &PyController::steps);
+  cls.def_property_readonly("params", [](const PyController& c) {
+    const ctl::ControllerParams& p = c.params();
+    py::dict d;
+    d["lam"] = p.lambda;
+    d["mu"] = p.mu;
+    d["babble_threshold"] = p.babble_threshold;
+    d["sample_tries"] = p.sample_tries;
+    d["alpha"] = p.alpha;
+    d["curious_probability"] = p.curious_probability;
+    d["epsilon_sensor"] = p.epsilon_sensor;
+    d["epsilon_motor"] = p.epsilon_motor;
+    return d;
+  });
+
+  m.attr("CONTROLLER_MODES") = py::make_tuple("babbling", "curious", "exploratory");
+  m.attr("TABLE_FORMAT_VERSION") = ctl::table::kVersion;
+  m.def("bench_controller", &bench_controller, py::arg("n_s") = 30, py::arg("n_a") = 16, py::arg("steps") = 1000000L,
+        py::arg("seed") = 0u, "Nanoseconds per controller step (decide + update), GIL released.");
+}

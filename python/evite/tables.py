@@ -1,0 +1,373 @@
+"""The EvITE table file: the learned discretisation and the S(i, j) and
+mu-windows of the controller, in one versioned little-endian binary file.
+
+The layout is described in ``docs/table-format.md`` and matches the C++
+reader and writer in ``cpp/controller/include/evite/controller/``. Only
+NumPy and the standard library are used; nothing is pickled.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import zlib
+from typing import Union
+
+import numpy as np
+
+MAGIC = b"EVITETBL"
+VERSION = 1
+HEADER_BYTES = 80
+ALIGN = 8
+SENSOR_DIM = 8
+MOTOR_DIM = 2
+
+_U32 = np.dtype("<u4")
+_U16 = np.dtype("<u2")
+_F32 = np.dtype("<f4")
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+@dataclasses.dataclass(eq=False)
+class ControllerTables:
+    """Everything a table file holds.
+
+    Attributes:
+        sensor_centres: (n_s, 8) float32, raw IR units.
+        motor_centres: (n_a, 2) float32, wheel speeds in steps/s.
+        box_lo: (n_a, 2) float32, lower corner of each action cluster's sampling box.
+        box_hi: (n_a, 2) float32, upper corner (box_lo <= box_hi).
+        window_sizes: (n_s, n_a) uint32, |S(i, j)| <= lam.
+        window_states: (n_s, n_a, lam) uint16, S(i, j) oldest first, zero after its size.
+        mu_sizes: (n_s,) uint32, entries of each state's mu-window (<= mu).
+        mu_actions: (n_s, mu) uint16, each state's last actions, oldest first, zero padded.
+        lam: window length lambda.
+        mu: mu-window length.
+        babble_threshold: babbling while every |Z(i, j)| is below it, in [1, lam].
+        sample_tries: motor draws before falling back to the cluster centre.
+        alpha: weight of the leaving term in the curious score, in [0, 1].
+        curious_probability: probability of the curious mode out of babbling, in [0, 1].
+        epsilon_sensor: epsilon of the sensor discretisation, raw IR units.
+        epsilon_motor: epsilon of the motor discretisation, steps/s.
+    """
+
+    sensor_centres: np.ndarray
+    motor_centres: np.ndarray
+    box_lo: np.ndarray
+    box_hi: np.ndarray
+    window_sizes: np.ndarray
+    window_states: np.ndarray
+    mu_sizes: np.ndarray
+    mu_actions: np.ndarray
+    lam: int = 500
+    mu: int = 60
+    babble_threshold: int = 500
+    sample_tries: int = 16
+    alpha: float = 0.5
+    curious_probability: float = 0.95
+    epsilon_sensor: float = 450.0
+    epsilon_motor: float = 500.0
+
+    @property
+    def n_s(self) -> int:
+        """Number of sensor clusters."""
+        return int(self.sensor_centres.shape[0])
+
+    @property
+    def n_a(self) -> int:
+        """Number of action clusters."""
+        return int(self.motor_centres.shape[0])
+
+    def equals(self, other: "ControllerTables") -> bool:
+        """True when every field, arrays included, is identical."""
+        for f in dataclasses.fields(self):
+            a, b = getattr(self, f.name), getattr(other, f.name)
+            if isinstance(a, np.ndarray):
+                if a.shape != b.shape or a.dtype != b.dtype or a.tobytes() != b.tobytes():
+                    return False
+            elif a != b:
+                return False
+        return True
+
+
+def empty_tables(
+    sensor_centres: np.ndarray,
+    motor_centres: np.ndarray,
+    box_lo: np.ndarray,
+    box_hi: np.ndarray,
+    *,
+    lam: int = 500,
+    mu: int = 60,
+    babble_threshold: int | None = None,
+    sample_tries: int = 16,
+    alpha: float = 0.5,
+    curious_probability: float = 0.95,
+    epsilon_sensor: float = 450.0,
+    epsilon_motor: float = 500.0,
+) -> ControllerTables:
+    """Tables with a discretisation and empty windows (the IM start).
+
+    Args:
+        sensor_centres: (n_s, 8) sensor cluster centres, raw IR units.
+        motor_centres: (n_a, 2) action cluster centres, steps/s.
+        box_lo: (n_a, 2) lower corners of the sampling boxes.
+        box_hi: (n_a, 2) upper corners.
+        lam: window length lambda.
+        mu: mu-window length.
+        babble_threshold: defaults to lam.
+        sample_tries: motor draws before the centre is used.
+        alpha: weight of the leaving term.
+        curious_probability: probability of the curious mode.
+        epsilon_sensor: recorded sensor epsilon.
+        epsilon_motor: recorded motor epsilon.
+    """
+    sc = np.asarray(sensor_centres, dtype=np.float32)
+    mc = np.asarray(motor_centres, dtype=np.float32)
+    n_s, n_a = sc.shape[0], mc.shape[0]
+    t = ControllerTables(
+        sensor_centres=sc,
+        motor_centres=mc,
+        box_lo=np.asarray(box_lo, dtype=np.float32),
+        box_hi=np.asarray(box_hi, dtype=np.float32),
+        window_sizes=np.zeros((n_s, n_a), dtype=np.uint32),
+        window_states=np.zeros((n_s, n_a, lam), dtype=np.uint16),
+        mu_sizes=np.zeros((n_s,), dtype=np.uint32),
+        mu_actions=np.zeros((n_s, mu), dtype=np.uint16),
+        lam=int(lam),
+        mu=int(mu),
+        babble_threshold=int(lam if babble_threshold is None else babble_threshold),
+        sample_tries=int(sample_tries),
+        alpha=float(np.float32(alpha)),
+        curious_probability=float(np.float32(curious_probability)),
+        epsilon_sensor=float(np.float32(epsilon_sensor)),
+        epsilon_motor=float(np.float32(epsilon_motor)),
+    )
+    _check(t, "<tables>")
+    return t
+
+
+def sampling_boxes(motor_vectors: np.ndarray, labels: np.ndarray, motor_centres: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding boxes of each action cluster's members.
+
+    Args:
+        motor_vectors: (T, 2) motor commands, steps/s.
+        labels: (T,) action cluster of each command.
+        motor_centres: (n_a, 2) centres; a cluster without members gets the
+            degenerate box at its centre.
+
+    Returns:
+        (box_lo, box_hi), each (n_a, 2) float32.
+    """
+    mv = np.asarray(motor_vectors, dtype=np.float32)
+    lab = np.asarray(labels)
+    mc = np.asarray(motor_centres, dtype=np.float32)
+    if mv.ndim != 2 or mv.shape[1] != MOTOR_DIM:
+        raise ValueError(f"motor_vectors: expected shape (T, {MOTOR_DIM}), got {mv.shape}")
+    if lab.shape != (mv.shape[0],):
+        raise ValueError(f"labels: expected shape ({mv.shape[0]},), got {lab.shape}")
+    lo = mc.copy()
+    hi = mc.copy()
+    for j in range(mc.shape[0]):
+        members = mv[lab == j]
+        if len(members):
+            lo[j] = members.min(axis=0)
+            hi[j] = members.max(axis=0)
+    return lo, hi
+
+
+def _layout(n_s: int, n_a: int, lam: int, mu: int) -> dict[str, int]:
+    def up(x: int) -> int:
+        return (x + ALIGN - 1) // ALIGN * ALIGN
+
+    off = HEADER_BYTES
+    lay = {}
+    for name, nbytes in (
+        ("sensor_centres", 4 * n_s * SENSOR_DIM),
+        ("motor_centres", 4 * n_a * MOTOR_DIM),
+        ("box_lo", 4 * n_a * MOTOR_DIM),
+        ("box_hi", 4 * n_a * MOTOR_DIM),
+        ("window_sizes", 4 * n_s * n_a),
+        ("window_states", 2 * n_s * n_a * lam),
+        ("mu_sizes", 4 * n_s),
+        ("mu_actions", 2 * n_s * mu),
+    ):
+        lay[name] = off
+        off = up(off + nbytes)
+    lay["crc"] = off
+    lay["file_bytes"] = off + 4
+    return lay
+
+
+def _check(t: ControllerTables, name: str) -> None:
+    """Raise ValueError naming `name` and the first problem in `t`."""
+    n_s, n_a, lam, mu = t.n_s, t.n_a, t.lam, t.mu
+
+    def bad(reason: str) -> ValueError:
+        return ValueError(f"{name}: {reason}")
+
+    if n_s < 1 or n_a < 1 or lam < 1 or mu < 1:
+        raise bad(f"sizes must be >= 1 (n_s={n_s}, n_a={n_a}, lambda={lam}, mu={mu})")
+    if max(n_s, n_a, lam, mu) > 65535:
+        raise bad("sizes must fit in 16 bits")
+    shapes = {
+        "sensor_centres": (n_s, SENSOR_DIM),
+        "motor_centres": (n_a, MOTOR_DIM),
+        "box_lo": (n_a, MOTOR_DIM),
+        "box_hi": (n_a, MOTOR_DIM),
+        "window_sizes": (n_s, n_a),
+        "window_states": (n_s, n_a, lam),
+        "mu_sizes": (n_s,),
+        "mu_actions": (n_s, mu),
+    }
+    for field, shape in shapes.items():
+        got = np.shape(getattr(t, field))
+        if got != shape:
+            raise bad(f"{field}: expected shape {shape}, got {got}")
+    if not 1 <= t.babble_threshold <= lam:
+        raise bad(f"babble_threshold {t.babble_threshold} not in [1, lambda={lam}]")
+    if not 0 <= t.sample_tries <= 65535:
+        raise bad(f"sample_tries {t.sample_tries} not in [0, 65535]")
+    if not 0.0 <= t.alpha <= 1.0:
+        raise bad(f"alpha {t.alpha} not in [0, 1]")
+    if not 0.0 <= t.curious_probability <= 1.0:
+        raise bad(f"curious_probability {t.curious_probability} not in [0, 1]")
+    for field in ("epsilon_sensor", "epsilon_motor"):
+        v = getattr(t, field)
+        if not (np.isfinite(v) and v >= 0.0):
+            raise bad(f"{field} {v} must be finite and >= 0")
+    for field in ("sensor_centres", "motor_centres"):
+        if not np.all(np.isfinite(getattr(t, field))):
+            raise bad(f"{field}: non-finite centre (NaN or infinity)")
+    lo, hi = np.asarray(t.box_lo), np.asarray(t.box_hi)
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(lo <= hi)):
+        raise bad("sampling box non-finite or with lo > hi")
+    sizes = np.asarray(t.window_sizes, dtype=np.int64)
+    states = np.asarray(t.window_states, dtype=np.int64)
+    if np.any(sizes < 0) or np.any(sizes > lam):
+        raise bad(f"S(i, j) window longer than lambda={lam}")
+    used = np.arange(lam)[None, None, :] < sizes[:, :, None]
+    if np.any(states[used] >= n_s) or np.any(states[used] < 0):
+        raise bad(f"S(i, j) window names a state >= n_s={n_s}")
+    if np.any(states[~used] != 0):
+        raise bad("S(i, j) window has non-zero padding")
+    msz = np.asarray(t.mu_sizes, dtype=np.int64)
+    acts = np.asarray(t.mu_actions, dtype=np.int64)
+    if np.any(msz < 0) or np.any(msz > mu):
+        raise bad(f"mu-window longer than mu={mu}")
+    mused = np.arange(mu)[None, :] < msz[:, None]
+    if np.any(acts[mused] >= n_a) or np.any(acts[mused] < 0):
+        raise bad(f"mu-window names an action >= n_a={n_a}")
+    if np.any(acts[~mused] != 0):
+        raise bad("mu-window has non-zero padding")
+
+
+def to_bytes(t: ControllerTables, name: str = "<tables>") -> bytes:
+    """Encode tables as a table file (checked first; ValueError names `name`)."""
+    _check(t, name)
+    lay = _layout(t.n_s, t.n_a, t.lam, t.mu)
+    buf = bytearray(lay["file_bytes"])
+    buf[0:8] = MAGIC
+    ints = [VERSION, HEADER_BYTES, lay["file_bytes"], t.n_s, t.n_a, SENSOR_DIM, MOTOR_DIM, t.lam, t.mu,
+            t.babble_threshold, t.sample_tries]
+    buf[8:52] = np.asarray(ints, dtype=_U32).tobytes()
+    floats = [t.alpha, t.curious_probability, t.epsilon_sensor, t.epsilon_motor]
+    buf[52:68] = np.asarray(floats, dtype=_F32).tobytes()
+    for field, dt in (
+        ("sensor_centres", _F32),
+        ("motor_centres", _F32),
+        ("box_lo", _F32),
+        ("box_hi", _F32),
+        ("window_sizes", _U32),
+        ("window_states", _U16),
+        ("mu_sizes", _U32),
+        ("mu_actions", _U16),
+    ):
+        raw = np.ascontiguousarray(getattr(t, field), dtype=dt).tobytes()
+        buf[lay[field] : lay[field] + len(raw)] = raw
+    crc = zlib.crc32(bytes(buf[: lay["crc"]])) & 0xFFFFFFFF
+    buf[lay["crc"] : lay["crc"] + 4] = crc.to_bytes(4, "little")
+    return bytes(buf)
+
+
+def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
+    """Decode and check a table file; ValueError names `name` and the reason."""
+    data = bytes(data)
+    n = len(data)
+
+    def bad(reason: str) -> ValueError:
+        return ValueError(f"{name}: {reason}")
+
+    if n < 8:
+        raise bad(f"truncated: {n} bytes, the header alone needs {HEADER_BYTES}")
+    if data[:8] != MAGIC:
+        raise bad(f"wrong magic {data[:8]!r}, expected {MAGIC!r}")
+    if n < 12:
+        raise bad(f"truncated: {n} bytes, the header alone needs {HEADER_BYTES}")
+    version = int.from_bytes(data[8:12], "little")
+    if version != VERSION:
+        raise bad(f"unknown format version {version}, this reader knows {VERSION}")
+    if n < HEADER_BYTES:
+        raise bad(f"truncated: {n} bytes, the header alone needs {HEADER_BYTES}")
+    h = np.frombuffer(data, dtype=_U32, count=HEADER_BYTES // 4)
+    header_bytes, file_bytes, n_s, n_a, sdim, mdim, lam, mu, thr, tries = (int(x) for x in h[3:13])
+    if header_bytes != HEADER_BYTES:
+        raise bad(f"header size {header_bytes}, expected {HEADER_BYTES}")
+    if sdim != SENSOR_DIM or mdim != MOTOR_DIM:
+        raise bad(f"dimensions {sdim}x{mdim}, expected {SENSOR_DIM}x{MOTOR_DIM}")
+    if min(n_s, n_a, lam, mu) == 0:
+        raise bad(f"zero size (n_s={n_s}, n_a={n_a}, lambda={lam}, mu={mu})")
+    lay = _layout(n_s, n_a, lam, mu)
+    if file_bytes != lay["file_bytes"]:
+        raise bad(f"header declares {file_bytes} bytes, the sizes imply {lay['file_bytes']}")
+    if n < file_bytes:
+        raise bad(f"truncated: {n} bytes of {file_bytes}")
+    if n > file_bytes:
+        raise bad(f"{n - file_bytes} trailing bytes after the declared {file_bytes}")
+    crc = zlib.crc32(data[: lay["crc"]]) & 0xFFFFFFFF
+    stored = int.from_bytes(data[lay["crc"] : lay["crc"] + 4], "little")
+    if crc != stored:
+        raise bad(f"CRC mismatch: stored {stored:#010x}, computed {crc:#010x}")
+    if any(int(x) != 0 for x in h[17:20]):
+        raise bad("reserved header fields are not zero")
+    alpha, pcur, eps_s, eps_a = (float(x) for x in np.frombuffer(data, dtype=_F32, count=4, offset=52))
+
+    def arr(field: str, dt: np.dtype, shape: tuple[int, ...]) -> np.ndarray:
+        count = int(np.prod(shape))
+        a = np.frombuffer(data, dtype=dt, count=count, offset=lay[field]).reshape(shape)
+        return a.astype(dt.newbyteorder("="), copy=True)
+
+    t = ControllerTables(
+        sensor_centres=arr("sensor_centres", _F32, (n_s, SENSOR_DIM)),
+        motor_centres=arr("motor_centres", _F32, (n_a, MOTOR_DIM)),
+        box_lo=arr("box_lo", _F32, (n_a, MOTOR_DIM)),
+        box_hi=arr("box_hi", _F32, (n_a, MOTOR_DIM)),
+        window_sizes=arr("window_sizes", _U32, (n_s, n_a)),
+        window_states=arr("window_states", _U16, (n_s, n_a, lam)),
+        mu_sizes=arr("mu_sizes", _U32, (n_s,)),
+        mu_actions=arr("mu_actions", _U16, (n_s, mu)),
+        lam=lam,
+        mu=mu,
+        babble_threshold=thr,
+        sample_tries=tries,
+        alpha=alpha,
+        curious_probability=pcur,
+        epsilon_sensor=eps_s,
+        epsilon_motor=eps_a,
+    )
+    _check(t, name)
+    return t
+
+
+def write_tables(path: PathLike, t: ControllerTables) -> None:
+    """Write a table file to `path` (ValueError names the file when `t` is bad)."""
+    data = to_bytes(t, os.fspath(path))
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+def read_tables(path: PathLike) -> ControllerTables:
+    """Read and check a table file; FileNotFoundError or ValueError naming the file."""
+    with open(path, "rb") as f:
+        data = f.read()
+    return from_bytes(data, os.fspath(path))

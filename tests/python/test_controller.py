@@ -1,0 +1,93 @@
+"""The C++ controller through evite._core: the paper's Fig. 1 lists, modes,
+sampling inside clusters, determinism, input checks, the benchmark."""
+
+import math
+
+import numpy as np
+import pytest
+
+from evite import _core
+
+
+def _line(n_s=4, n_a=4, **kw):
+    sc = np.zeros((n_s, 8), np.float32)
+    sc[:, 0] = 1000.0 * np.arange(n_s)
+    mc = np.stack([-900.0 + 300.0 * np.arange(n_a), 100.0 * np.arange(n_a) - 400.0], axis=1).astype(np.float32)
+    return _core.Controller(sc, mc, mc - 120.0, mc + 120.0, **kw)
+
+
+def _sensors(states):
+    s = np.zeros((len(states), 8), np.float32)
+    s[:, 0] = 1000.0 * np.asarray(states) + 3.0
+    return s
+
+
+def _motors(actions):
+    a = np.asarray(actions)
+    return np.stack([-900.0 + 300.0 * a + 10.0, 100.0 * a - 405.0], axis=1).astype(np.float32)
+
+
+def test_fig1_trajectory_gives_the_lists_and_entropies():
+    # i(s_t) = 1 1 2 1 3 1 2 4, j(a_t) = 2 2 1 2 3 2 1 4 (1-based)
+    states = np.array([1, 1, 2, 1, 3, 1, 2, 4]) - 1
+    actions = np.array([2, 2, 1, 2, 3, 2, 1, 4]) - 1
+    c = _line(lam=8, mu=8)
+    c.learn_trajectory(_sensors(states), _motors(actions))
+    assert list(c.window_states(0, 1)) == [0, 1, 2, 1]
+    assert c.q(0, 1) == pytest.approx(1.5 * math.log(2), abs=1e-6)
+    assert c.stay_probability(0, 1) == 0.25
+    assert list(c.window_states(1, 0)) == [0, 3]
+    assert c.q(1, 0) == pytest.approx(math.log(2), abs=1e-6)
+    assert list(c.window_states(2, 2)) == [0]
+    assert c.q(2, 2) == 0.0
+    sizes = c.window_sizes()
+    assert sizes.sum() == 7 and (sizes > 0).sum() == 3
+    assert np.all(c.q_matrix()[sizes == 0] == 0.0)
+
+
+def test_modes_and_motor_vectors():
+    c = _line(n_s=5, n_a=4, lam=16, mu=12, babble_threshold=2, seed=4)
+    rng = np.random.default_rng(0)
+    motors, states, actions, modes = c.step_many(_sensors(rng.integers(0, 5, 40000)))
+    counts = c.mode_counts()
+    assert counts["babbling"] + counts["curious"] + counts["exploratory"] == 40000 == c.steps
+    assert np.bincount(modes, minlength=3).tolist() == [counts["babbling"], counts["curious"], counts["exploratory"]]
+    out = counts["curious"] + counts["exploratory"]
+    assert counts["curious"] / out == pytest.approx(0.95, abs=0.01)
+    for k in range(0, 40000, 97):
+        assert c.classify_motor(motors[k]) == actions[k]
+
+
+def test_same_seed_same_run_and_step_matches_step_many():
+    s = _sensors(np.random.default_rng(1).integers(0, 4, 500))
+    a, b = _line(lam=8, mu=8, seed=9), _line(lam=8, mu=8, seed=9)
+    m1, _, act1, mode1 = a.step_many(s)
+    for t in range(500):
+        motor, state, action, mode = b.step(s[t])
+        assert (action, mode) == (act1[t], mode1[t]) and np.array_equal(motor, m1[t])
+    assert a.to_table_bytes() == b.to_table_bytes()
+
+
+def test_inputs_are_checked_with_clear_errors():
+    c = _line()
+    with pytest.raises(ValueError, match=r"sensors: expected shape \(8,\), got \(7,\)"):
+        c.step(np.zeros(7, np.float32))
+    with pytest.raises(ValueError, match="non_finite"):
+        c.step(np.full(8, np.nan, np.float32))
+    with pytest.raises(ValueError, match=r"n_s = 65 not in \[1, 64\]"):
+        _line(n_s=65)
+    with pytest.raises(ValueError, match=r"lam = 501"):
+        _line(lam=501)
+    with pytest.raises(ValueError, match="bad_parameter"):
+        _line(lam=8, alpha=2.0)
+    with pytest.raises(ValueError, match="action 4 not in"):
+        c.q(0, 4)
+    with pytest.raises(ValueError, match=r"motors: expected shape \(3, 2\)"):
+        c.learn_trajectory(_sensors([0, 1, 2]), np.zeros((2, 2), np.float32))
+
+
+def test_bench_controller_reports_a_time():
+    ns = _core.bench_controller(30, 16, 20000, 0)
+    assert ns > 0.0
+    with pytest.raises(ValueError):
+        _core.bench_controller(33, 16, 10, 0)

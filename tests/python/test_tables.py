@@ -1,0 +1,161 @@
+"""The table file from Python: exact round trips through the C++ reader
+and writer, and every kind of bad file refused with the file and reason."""
+
+import math
+import zlib
+
+import numpy as np
+import pytest
+
+from evite import _core
+from evite import tables as T
+
+
+def _line_tables(n_s=5, n_a=3, lam=10, mu=8, **kw):
+    sc = np.zeros((n_s, 8), np.float32)
+    sc[:, 0] = 1000.0 * np.arange(n_s)
+    mc = np.stack([-900.0 + 300.0 * np.arange(n_a), 100.0 * np.arange(n_a) - 400.0], axis=1).astype(np.float32)
+    return T.empty_tables(sc, mc, mc - 120.0, mc + 120.0, lam=lam, mu=mu, **kw)
+
+
+def _trained(seed=3, steps=600):
+    t = _line_tables(babble_threshold=4, alpha=0.25, curious_probability=0.9, epsilon_motor=333.0)
+    c = _core.Controller(t.sensor_centres, t.motor_centres, t.box_lo, t.box_hi, lam=t.lam, mu=t.mu,
+                         babble_threshold=t.babble_threshold, alpha=t.alpha,
+                         curious_probability=t.curious_probability, epsilon_motor=t.epsilon_motor, seed=seed)
+    rng = np.random.default_rng(seed)
+    sensors = np.zeros((steps, 8), np.float32)
+    sensors[:, 0] = 1000.0 * rng.integers(0, 5, steps) + 3.0
+    c.step_many(sensors)
+    return c
+
+
+def _refix_crc(b: bytearray) -> bytes:
+    b[-4:] = (zlib.crc32(bytes(b[:-4])) & 0xFFFFFFFF).to_bytes(4, "little")
+    return bytes(b)
+
+
+def test_python_bytes_round_trip_is_exact():
+    data = _core.Controller.from_table_bytes(_trained().to_table_bytes()).to_table_bytes()
+    t = T.from_bytes(data)
+    assert T.to_bytes(t) == data
+    assert T.from_bytes(T.to_bytes(t)).equals(t)
+
+
+def test_python_to_cpp_to_python_is_exact():
+    t = _line_tables(lam=10, mu=8, babble_threshold=3, sample_tries=7, alpha=0.3)
+    rng = np.random.default_rng(1)
+    t.window_sizes[:] = rng.integers(0, 11, t.window_sizes.shape)
+    for i in range(t.n_s):
+        for j in range(t.n_a):
+            t.window_states[i, j, : t.window_sizes[i, j]] = rng.integers(0, t.n_s, t.window_sizes[i, j])
+    t.mu_sizes[:] = rng.integers(0, 9, t.n_s)
+    for i in range(t.n_s):
+        t.mu_actions[i, : t.mu_sizes[i]] = rng.integers(0, t.n_a, t.mu_sizes[i])
+    data = T.to_bytes(t)
+    c = _core.Controller.from_table_bytes(data)
+    back = c.to_table_bytes()
+    assert back == data
+    assert T.from_bytes(back).equals(t)
+    # the C++ side sees the same windows and computes the entropy of each
+    for i in range(t.n_s):
+        for j in range(t.n_a):
+            w = t.window_states[i, j, : t.window_sizes[i, j]]
+            assert list(c.window_states(i, j)) == list(w)
+            if len(w):
+                p = np.bincount(w) / len(w)
+                h = -sum(x * math.log(x) for x in p if x > 0)
+                assert c.q(i, j) == pytest.approx(h, abs=2e-6)
+                assert c.stay_probability(i, j) == pytest.approx(np.mean(w == i))
+
+
+def test_file_write_and_read(tmp_path):
+    t = T.from_bytes(_trained().to_table_bytes())
+    path = tmp_path / "k.evt"
+    T.write_tables(path, t)
+    assert T.read_tables(path).equals(t)
+    assert path.read_bytes() == T.to_bytes(t)
+
+
+def _good() -> bytes:
+    return _trained().to_table_bytes()
+
+
+def _set_u32(b: bytearray, off: int, v: int) -> None:
+    b[off : off + 4] = int(v).to_bytes(4, "little")
+
+
+def _set_f32(b: bytearray, off: int, v: float) -> None:
+    b[off : off + 4] = np.float32(v).tobytes()
+
+
+LAY = T._layout(5, 3, 10, 8)
+
+CORRUPTIONS = [
+    ("truncated", "table_truncated", lambda b: bytes(b[:-1])),
+    ("truncated", "table_truncated", lambda b: bytes(b[:40])),
+    ("wrong magic", "table_bad_magic", lambda b: bytes(b"EVITEXBL" + b[8:])),
+    ("unknown format version", "table_bad_version", lambda b: (_set_u32(b, 8, 2), bytes(b))[-1]),
+    ("CRC mismatch", "table_bad_crc", lambda b: (b.__setitem__(300, b[300] ^ 1), bytes(b))[-1]),
+    ("trailing bytes", "table_size_mismatch", lambda b: bytes(b) + b"\0"),
+    ("dimensions", "table_dimension_mismatch", lambda b: (_set_u32(b, 28, 6), bytes(b))[-1]),
+    ("non-finite centre", "table_non_finite_centre",
+     lambda b: (_set_f32(b, LAY["sensor_centres"] + 12, float("nan")), _refix_crc(b))[-1]),
+    ("sampling box", "table_bad_box",
+     lambda b: (_set_f32(b, LAY["box_lo"], 1e9), _refix_crc(b))[-1]),
+    ("longer than lambda", "table_bad_window",
+     lambda b: (_set_u32(b, LAY["window_sizes"], 11), _refix_crc(b))[-1]),
+    ("mu-window names an action", "table_bad_mu_window",
+     lambda b: (_set_u32(b, LAY["mu_sizes"], 8), b.__setitem__(slice(LAY["mu_actions"], LAY["mu_actions"] + 2), b"\x07\x00"),
+                _refix_crc(b))[-1]),
+    ("alpha", "table_bad_parameter", lambda b: (_set_f32(b, 52, 2.0), _refix_crc(b))[-1]),
+]
+
+
+@pytest.mark.parametrize("reason,status,corrupt", CORRUPTIONS, ids=[c[1] + ":" + c[0] for c in CORRUPTIONS])
+def test_bad_file_is_refused_with_its_reason(tmp_path, reason, status, corrupt):
+    bad = corrupt(bytearray(_good()))
+    path = tmp_path / "bad.evt"
+    path.write_bytes(bad)
+    with pytest.raises(ValueError) as e:
+        T.read_tables(path)
+    assert str(path) in str(e.value) and reason in str(e.value)
+    with pytest.raises(ValueError, match=status):
+        _core.Controller.from_table_bytes(bad)
+
+
+def test_too_large_for_the_compiled_capacities_refused_by_cpp_only():
+    t = _line_tables(n_s=65, n_a=3, lam=4, mu=4)
+    data = T.to_bytes(t)
+    assert T.from_bytes(data).n_s == 65
+    with pytest.raises(ValueError, match="table_too_large"):
+        _core.Controller.from_table_bytes(data)
+
+
+def test_writer_refuses_bad_tables_naming_the_file(tmp_path):
+    t = _line_tables()
+    t.sensor_centres[2, 3] = np.nan
+    with pytest.raises(ValueError, match="bad.evt: sensor_centres: non-finite"):
+        T.write_tables(tmp_path / "bad.evt", t)
+    assert not (tmp_path / "bad.evt").exists()
+    t = _line_tables()
+    t.window_sizes[0, 0] = 2
+    t.window_states[0, 0, 5] = 1
+    with pytest.raises(ValueError, match="non-zero padding"):
+        T.to_bytes(t)
+
+
+def test_missing_file_raises_file_not_found(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        T.read_tables(tmp_path / "none.evt")
+
+
+def test_sampling_boxes_bound_members():
+    mv = np.array([[0, 0], [10, -5], [100, 100], [120, 90]], np.float32)
+    lab = np.array([0, 0, 1, 1])
+    mc = np.array([[5, -2], [110, 95], [500, 500]], np.float32)
+    lo, hi = T.sampling_boxes(mv, lab, mc)
+    assert lo.tolist() == [[0, -5], [100, 90], [500, 500]]
+    assert hi.tolist() == [[10, 0], [120, 100], [500, 500]]
+    with pytest.raises(ValueError, match="labels: expected shape"):
+        T.sampling_boxes(mv, lab[:3], mc)
