@@ -330,6 +330,20 @@ def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
         raise bad(f"CRC mismatch: stored {stored:#010x}, computed {crc:#010x}")
     if any(int(x) != 0 for x in h[17:20]):
         raise bad("reserved header fields are not zero")
+    sizes = {
+        "sensor_centres": 4 * n_s * SENSOR_DIM,
+        "motor_centres": 4 * n_a * MOTOR_DIM,
+        "box_lo": 4 * n_a * MOTOR_DIM,
+        "box_hi": 4 * n_a * MOTOR_DIM,
+        "window_sizes": 4 * n_s * n_a,
+        "window_states": 2 * n_s * n_a * lam,
+        "mu_sizes": 4 * n_s,
+        "mu_actions": 2 * n_s * mu,
+    }
+    order = list(sizes) + ["crc"]
+    for sec, nxt in zip(order[:-1], order[1:]):
+        if any(data[lay[sec] + sizes[sec] : lay[nxt]]):
+            raise bad(f"non-zero alignment padding after {sec}")
     alpha, pcur, eps_s, eps_a = (float(x) for x in np.frombuffer(data, dtype=_F32, count=4, offset=52))
 
     def arr(field: str, dt: np.dtype, shape: tuple[int, ...]) -> np.ndarray:

@@ -108,6 +108,8 @@ CORRUPTIONS = [
     ("mu-window names an action", "table_bad_mu_window",
      lambda b: (_set_u32(b, LAY["mu_sizes"], 8), b.__setitem__(slice(LAY["mu_actions"], LAY["mu_actions"] + 2), b"\x07\x00"),
                 _refix_crc(b))[-1]),
+    ("alignment padding", "table_bad_padding",
+     lambda b: (b.__setitem__(LAY["mu_actions"] - 1, 1), _refix_crc(b))[-1]),
     ("alpha", "table_bad_parameter", lambda b: (_set_f32(b, 52, 2.0), _refix_crc(b))[-1]),
 ]
 

@@ -9,6 +9,7 @@ set(EVITE_CONTROLLER_TESTS
   test_modes
   test_sampling
   test_table_file
+  test_ram
 )
 foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
   add_executable(controller_${t} ${t}.cpp)
@@ -16,3 +17,10 @@ foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
   target_compile_options(controller_${t} PRIVATE -Wall -Wextra)
   add_test(NAME controller.${t} COMMAND controller_${t})
 endforeach()
+
+# determinism: the firmware example's fixed scenario (seed 2014, 500 steps)
+# must reproduce its golden checksum; the QEMU run (make embedded) must
+# reproduce the same output byte for byte
+add_executable(controller_firmware_golden ${PROJECT_SOURCE_DIR}/cpp/examples/firmware/main_host.cpp)
+target_link_libraries(controller_firmware_golden PRIVATE evite_controller_strict)
+add_test(NAME controller.firmware_golden_checksum COMMAND controller_firmware_golden 2014 500 bfb08434)

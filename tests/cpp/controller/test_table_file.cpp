@@ -116,6 +116,11 @@ static void test_bad_files_are_refused_with_their_reason() {
     store_u32(f + kOffReserved1, 1);
     refix_crc(f, *n);
   });
+  expect_refused("padding", Status::TableBadPadding, [](std::uint8_t* f, std::size_t* n) {
+    const Layout l = layout(5, 3, 8, 2, 10, 8);
+    f[l.mu_actions - 1] = 1;  // the gap after mu_sizes: 5 u32 = 20 bytes, padded to 24
+    refix_crc(f, *n);
+  });
   expect_refused("alpha", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
     store_f32(f + kOffAlpha, 1.5f);
     refix_crc(f, *n);

@@ -338,6 +338,7 @@ class Controller {
     if (load_u32(data + kOffReserved0) != 0 || load_u32(data + kOffReserved1) != 0 ||
         load_u32(data + kOffReserved2) != 0)
       return Status::TableBadHeader;
+    if (!padding_is_zero(data, l, n_s, n_a, SDim, MDim, lambda, mu)) return Status::TableBadPadding;
     // parameters
     ControllerParams p = header_params(data);
     if (p.babble_threshold == 0 || check_params(&p) != Status::Ok) return Status::TableBadParameter;

@@ -19,6 +19,7 @@ enum class Status : std::uint8_t {
   TableBadMagic,         ///< the table file does not start with "EVITETBL"
   TableBadVersion,       ///< the table file has a format version this build does not know
   TableBadHeader,        ///< header fields are inconsistent (header size, file size, reserved, zero sizes)
+  TableBadPadding,       ///< an alignment gap between sections is not zero
   TableDimensionMismatch,///< sensor or motor dimension differs from the compiled one
   TableTooLarge,         ///< n_s, n_a, lambda or mu is above the compiled capacity
   TableSizeMismatch,     ///< the buffer is longer than the file size the header declares
@@ -43,6 +44,7 @@ constexpr const char* status_name(Status s) {
     case Status::TableBadMagic: return "table_bad_magic";
     case Status::TableBadVersion: return "table_bad_version";
     case Status::TableBadHeader: return "table_bad_header";
+    case Status::TableBadPadding: return "table_bad_padding";
     case Status::TableDimensionMismatch: return "table_dimension_mismatch";
     case Status::TableTooLarge: return "table_too_large";
     case Status::TableSizeMismatch: return "table_size_mismatch";

@@ -1,0 +1,84 @@
+# The controller on a Cortex-M4 under QEMU, and the table-reader fuzzer.
+# Included by the top-level Makefile; run from the repository root.
+#
+#   make embedded   cross-compile the firmware example, check that no heap is
+#                   linked, print text/data/bss, run it under QEMU
+#                   (netduinoplus2, an STM32F405) and require output
+#                   byte-identical to the host build of the same program
+#   make fuzz       libFuzzer + ASan/UBSan on the C++ table reader for a
+#                   fixed budget, from the checked-in seed corpus
+
+EMB_DIR      ?= build/embedded
+EMB_SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+EMB_PKGS     := gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm libeigen3-dev
+EMB_EIGEN    ?= /usr/include/eigen3
+EMB_SEED     ?= 2014
+EMB_STEPS    ?= 500
+EMB_TIMEOUT  ?= 120
+FUZZ_SECONDS ?= 30
+FUZZ_RUNS    ?= 2000000
+
+EMB_INCLUDES := -I$(EMB_EIGEN) -Icpp/controller/include -Icpp/examples/firmware -Icpp/embedded
+# the library's own rules: no heap for Eigen, no exceptions, no RTTI, no fused multiply-add
+EMB_COMMON   := -std=c++17 -O2 -ffp-contract=off -fno-exceptions -fno-rtti -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -Wall -Wextra
+EMB_ARMFLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -fno-threadsafe-statics \
+                -ffunction-sections -fdata-sections
+EMB_LDFLAGS  := --specs=nosys.specs -nostartfiles -T cpp/embedded/stm32f405.ld -Wl,--gc-sections \
+                -Wl,-Map=$(EMB_DIR)/firmware.map
+EMB_HEADERS  := $(wildcard cpp/controller/include/evite/*.hpp cpp/controller/include/evite/controller/*.hpp \
+                  cpp/examples/firmware/*.hpp cpp/embedded/*.hpp)
+EMB_QEMU     := qemu-system-arm -machine netduinoplus2 -display none -monitor none -serial none \
+                -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost
+
+.PHONY: embedded embedded-deps fuzz fuzz-deps
+
+# Debian packages, installed only when missing
+embedded-deps:
+	@missing=""; \
+	for p in $(EMB_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq $$missing; \
+	fi
+
+$(EMB_DIR)/firmware.elf: cpp/embedded/startup.cpp cpp/embedded/main_semihost.cpp cpp/embedded/stm32f405.ld $(EMB_HEADERS) | embedded-deps
+	@mkdir -p $(EMB_DIR)
+	arm-none-eabi-g++ $(EMB_COMMON) $(EMB_ARMFLAGS) $(EMB_INCLUDES) \
+	  -DEVITE_FIRMWARE_SEED=$(EMB_SEED) -DEVITE_FIRMWARE_STEPS=$(EMB_STEPS) \
+	  cpp/embedded/startup.cpp cpp/embedded/main_semihost.cpp $(EMB_LDFLAGS) -o $@
+
+$(EMB_DIR)/firmware_host: cpp/examples/firmware/main_host.cpp $(EMB_HEADERS)
+	@mkdir -p $(EMB_DIR)
+	$(CXX) $(EMB_COMMON) $(EMB_INCLUDES) cpp/examples/firmware/main_host.cpp -o $@
+
+embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host
+	@# no allocator may be linked
+	@if arm-none-eabi-nm $(EMB_DIR)/firmware.elf | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$'; then \
+	  echo "embedded: an allocator is linked into the firmware" >&2; exit 1; fi
+	@echo "embedded: no malloc/sbrk linked"
+	arm-none-eabi-size $(EMB_DIR)/firmware.elf
+	$(EMB_DIR)/firmware_host $(EMB_SEED) $(EMB_STEPS) > $(EMB_DIR)/host.txt
+	@rc=0; timeout $(EMB_TIMEOUT) $(EMB_QEMU) -kernel $(EMB_DIR)/firmware.elf > $(EMB_DIR)/qemu.txt || rc=$$?; \
+	if [ $$rc -ne 0 ]; then echo "embedded: QEMU run failed or timed out (status $$rc)" >&2; exit 1; fi
+	@if ! cmp -s $(EMB_DIR)/host.txt $(EMB_DIR)/qemu.txt; then \
+	  echo "embedded: QEMU output differs from the host build:" >&2; \
+	  diff $(EMB_DIR)/host.txt $(EMB_DIR)/qemu.txt | head -20 >&2; exit 1; fi
+	@echo "embedded: QEMU (Cortex-M4) output identical to host, $$(wc -l < $(EMB_DIR)/qemu.txt) lines, $$(tail -1 $(EMB_DIR)/qemu.txt)"
+
+fuzz-deps:
+	@command -v clang++ >/dev/null 2>&1 || { \
+	  echo "installing Debian package: clang"; \
+	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq clang; }
+
+$(EMB_DIR)/fuzz_table_reader: tests/fuzz/table_reader_fuzz.cpp $(EMB_HEADERS) | fuzz-deps
+	@mkdir -p $(EMB_DIR)
+	clang++ -std=c++17 -g -O1 -ffp-contract=off -fno-exceptions -fno-rtti -DEIGEN_NO_MALLOC -DEIGEN_NO_IO \
+	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(EMB_INCLUDES) \
+	  tests/fuzz/table_reader_fuzz.cpp -o $@
+
+# the checked-in corpus seeds a scratch copy, so the run never writes into the tree
+fuzz: $(EMB_DIR)/fuzz_table_reader
+	rm -rf $(EMB_DIR)/fuzz-corpus && mkdir -p $(EMB_DIR)/fuzz-corpus && cp tests/fuzz/corpus/* $(EMB_DIR)/fuzz-corpus/
+	timeout $$(( $(FUZZ_SECONDS) + 60 )) $(EMB_DIR)/fuzz_table_reader -max_total_time=$(FUZZ_SECONDS) -runs=$(FUZZ_RUNS) \
+	  -timeout=5 -rss_limit_mb=2048 -max_len=8192 -seed=1 -print_final_stats=1 \
+	  -artifact_prefix=$(EMB_DIR)/fuzz- $(EMB_DIR)/fuzz-corpus
