@@ -20,7 +20,7 @@ static void test_babbling_exactly_while_all_windows_below_threshold() {
   p.babble_threshold = 6;
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   Rng r(99);
-  float s[8], m[2];
+  float s[8], m[2] = {0.0f, 0.0f};
   int babbling = 0, other = 0;
   for (int t = 0; t < 4000; ++t) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);
@@ -63,7 +63,7 @@ static void test_curious_and_exploratory_frequencies_and_rules() {
   // one transition per (i, 0) leaves babbling everywhere
   for (int i = 0; i < 5; ++i) CHECK(c.add_transition(i, 0, (i + 1) % 5) == Status::Ok);
   Rng r(77);
-  float s[8], m[2];
+  float s[8], m[2] = {0.0f, 0.0f};
   long curious = 0, exploratory = 0;
   const long steps = 100000;
   for (long t = 0; t < steps; ++t) {
@@ -107,7 +107,7 @@ static void test_curious_ties_are_broken_at_random() {
   p.alpha = 1.0f;  // score = 1 - stay: actions 1, 2, 3 tie at 1, action 0 stays
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   CHECK(c.add_transition(0, 0, 0) == Status::Ok);
-  float s[8], m[2];
+  float s[8], m[2] = {0.0f, 0.0f};
   evite_test::sensor_of(0, s);
   int hist[4] = {0, 0, 0, 0};
   for (int t = 0; t < 3000; ++t) {
@@ -123,7 +123,7 @@ static void test_curious_ties_are_broken_at_random() {
 
 static void test_step_refuses_bad_input_and_unconfigured() {
   static C c(1);
-  float s[8] = {0}, m[2];
+  float s[8] = {0}, m[2] = {0.0f, 0.0f};
   CHECK(c.step(s, m, nullptr) == Status::NotConfigured);
   ControllerParams p;
   p.lambda = 16;
@@ -150,7 +150,7 @@ static void test_same_seed_same_decisions() {
   CHECK(configure_line(&a, p, 5, 4) == Status::Ok);
   CHECK(configure_line(&b, p, 5, 4) == Status::Ok);
   Rng r(5);
-  float s[8], ma[2], mb[2];
+  float s[8], ma[2] = {0.0f, 0.0f}, mb[2] = {0.0f, 0.0f};
   for (int t = 0; t < 2000; ++t) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);
     Decision da, db;

@@ -26,7 +26,7 @@ static void test_every_drawn_motor_vector_lies_in_its_cluster() {
   static C c(31);
   CHECK(configure_overlapping(&c, 16) == Status::Ok);
   const float s[8] = {10, 0, 0, 0, 0, 0, 0, 0};
-  float m[2];
+  float m[2] = {0.0f, 0.0f};
   int rejected_some = 0, per_action[4] = {0, 0, 0, 0};
   for (int t = 0; t < 20000; ++t) {
     Decision d;
@@ -46,7 +46,7 @@ static void test_zero_tries_gives_the_centre() {
   static C c(32);
   CHECK(configure_overlapping(&c, 0) == Status::Ok);
   const float s[8] = {10, 0, 0, 0, 0, 0, 0, 0};
-  float m[2];
+  float m[2] = {0.0f, 0.0f};
   for (int t = 0; t < 100; ++t) {
     Decision d;
     CHECK(c.step(s, m, &d) == Status::Ok);

@@ -28,7 +28,7 @@ static void make_file(C* c) {
   p.epsilon_motor = 333.0f;
   CHECK(configure_line(c, p, 5, 3) == Status::Ok);
   Rng r(3);
-  float s[8], m[2];
+  float s[8], m[2] = {0.0f, 0.0f};
   for (int t = 0; t < 600; ++t) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);
     CHECK(c->step(s, m, nullptr) == Status::Ok);

@@ -107,7 +107,7 @@ static void test_trajectory_boundary_creates_no_transition() {
   CHECK_EQ(c.window_size(3, 3), 0);
   CHECK_EQ(c.window_size(0, 0), 1);
   // a step after learning records no transition from the archive either
-  float motor[2];
+  float motor[2] = {0.0f, 0.0f};
   Decision d;
   CHECK(c.step(s, motor, &d) == Status::Ok);
   CHECK_EQ(c.window_size(1, 0), 2);
