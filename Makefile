@@ -10,10 +10,12 @@ SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f
 
 .PHONY: run test deps venv cpp-test py-test bench clean
 
+include mk/embedded.mk
+
 run: venv
 	$(VENV)/bin/evite simulate --arena easy --out out/demo
 
-test: venv cpp-test py-test
+test: venv cpp-test py-test embedded fuzz
 
 # Debian packages, installed only when missing
 APT_PKGS := libbox2d-dev libeigen3-dev
