@@ -12,6 +12,7 @@
 
 #include "evite/controller/benchmark.hpp"
 #include "evite/controller/controller.hpp"
+#include "evite/controller/host.hpp"
 
 namespace py = pybind11;
 namespace ctl = evite::ctl;
@@ -20,11 +21,11 @@ namespace {
 
 // the instantiation Python uses: room for the paper's setting with margin
 // (n_s <= 64, n_a <= 32, lambda <= 500, mu <= 60)
-constexpr int kMaxS = 64;
-constexpr int kMaxA = 32;
-constexpr int kLambda = 500;
-constexpr int kMu = 60;
-using PyController = ctl::Controller<kMaxS, kMaxA, kLambda, kMu>;
+using PyController = ctl::HostController;
+constexpr int kMaxS = PyController::kMaxSensorClusters;
+constexpr int kMaxA = PyController::kMaxActionClusters;
+constexpr int kLambda = PyController::kLambda;
+constexpr int kMu = PyController::kMu;
 // the benchmark's instantiation: n_s = 30, n_a = 16 fit exactly in the capacities a robot would compile
 using BenchController = ctl::Controller<32, 16, 500, 60>;
 

@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "evite/controller/host.hpp"
 #include "sim/arena.hpp"
 #include "sim/bench.hpp"
 #include "sim/coverage.hpp"
+#include "sim/evite_driver.hpp"
 #include "sim/robot_controller.hpp"
 #include "sim/runner.hpp"
 #include "sim/world.hpp"
@@ -208,6 +210,19 @@ void bind_sim(py::module_& m) {
         "curious, exploratory; zero for controllers without modes), cumulative (grid, grid) visits;\n"
         "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
         "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).");
+
+  m.def("simulate", [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
+                       double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch) {
+    EviteDriver<ctl::HostController> driver(controller);
+    py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch);
+    if (driver.status() != ctl::Status::Ok)
+      throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
+    return out;
+  }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"), py::arg("seed"),
+     py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0, py::arg("record") = false, py::arg("snapshot_epoch") = 0,
+     "The same, driven by an EvITE Controller, which goes on learning across epochs.");
+  m.def("controller_seed", &ctl::controller_seed, py::arg("run_seed"),
+        "The EvITE controller's seed for a run seed (the world takes the run seed itself).");
 
   m.def("scatter_poses", &scatter_poses, py::arg("arena"), py::arg("n"), py::arg("seed"), py::arg("clearance") = 0.005);
   m.def("bench_sim", [](const Arena& a, int64_t steps, int robots, uint64_t seed) {

@@ -8,5 +8,5 @@ add_library(evite_sim STATIC
   world.cpp
 )
 target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(evite_sim PUBLIC box2d::box2d)
+target_link_libraries(evite_sim PUBLIC box2d::box2d evite_controller)
 target_compile_options(evite_sim PRIVATE -Wall -Wextra)

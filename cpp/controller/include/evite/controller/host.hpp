@@ -1,0 +1,20 @@
+// The host build of the EvITE controller: the capacities that the Python
+// experiments and the standalone evite-controller binary share, so that a
+// table file learned in one runs identically in the other.
+#pragma once
+
+#include <cstdint>
+
+#include "evite/controller/controller.hpp"
+
+namespace evite::ctl {
+
+/// n_s <= 64 sensor clusters, n_a <= 32 action clusters, lambda <= 500, mu <= 60.
+using HostController = Controller<64, 32, 500, 60>;
+
+/// The controller's seed for a run seed: the world takes the run seed itself,
+/// the controller this one (an odd constant added, so the two generators never
+/// share a seed).
+constexpr std::uint64_t controller_seed(std::uint64_t run_seed) { return run_seed + 0x9E3779B97F4A7C15ull; }
+
+}  // namespace evite::ctl

@@ -1,0 +1,42 @@
+// The EvITE controller as a RobotController, so that the batch runner and the
+// standalone binary drive a robot with it, with no Python per step.
+#pragma once
+
+#include "evite/controller/controller.hpp"
+#include "sim/robot_controller.hpp"
+
+namespace evite::sim {
+
+/// Drives a robot with an EvITE controller (any capacities). The controller
+/// keeps learning: its tables persist across epochs; each epoch forgets only
+/// the previous (state, action). The first failing step stops the robot and
+/// is kept in status(); the run's caller checks it.
+template <class C>
+class EviteDriver final : public RobotController {
+ public:
+  explicit EviteDriver(C& controller) : c_(controller) {}
+
+  void begin_epoch() override { c_.begin_epoch(); }
+
+  void act(const float* ir, float* wheels) override {
+    ctl::Decision d;
+    const ctl::Status s = status_ == ctl::Status::Ok ? c_.step(ir, wheels, &d) : status_;
+    if (s != ctl::Status::Ok) {
+      status_ = s;
+      wheels[0] = wheels[1] = 0.0f;
+      mode_ = -1;
+      return;
+    }
+    mode_ = static_cast<int>(d.mode);
+  }
+
+  int last_mode() const override { return mode_; }
+  ctl::Status status() const { return status_; }
+
+ private:
+  C& c_;
+  ctl::Status status_ = ctl::Status::Ok;
+  int mode_ = -1;
+};
+
+}  // namespace evite::sim
