@@ -13,8 +13,8 @@ import numpy as np
 from evite.experiment.stats import mann_whitney
 from evite.io import atomic_path, write_text
 
-METHODS = ("curiosity", "im", "evite")
-METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE"}
+METHODS = ("curiosity", "im", "evite", "evite_local")
+METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE (phase 1 here)"}
 
 
 @dataclass
@@ -31,12 +31,13 @@ class RunResult:
     visits_all: np.ndarray  #: (grid, grid) cumulative visits after all epochs
     n_s: int
     n_a: int
+    modes: np.ndarray | None = None  #: (E, 3) steps babbling, curious, exploratory per epoch (zeros for Curiosity)
 
 
 TABLE1_COLUMNS = [
     "arena", "method", "runs", "epochs",
     "p1_median", "p1_mean", "p1_std", "p2_median", "p2_mean", "p2_std",
-    "collisions_mean", "n_s", "n_a",
+    "collisions_mean", "babbling_frac", "curious_frac", "exploratory_frac", "n_s", "n_a",
 ]
 
 
@@ -69,11 +70,14 @@ def table1_rows(results: list[RunResult]) -> list[dict]:
             p1 = np.concatenate([r.p1 for r in runs]).astype(float)
             p2 = np.concatenate([r.p2 for r in runs]).astype(float)
             col = np.concatenate([r.collisions for r in runs]).astype(float)
+            modes = np.sum([r.modes.sum(axis=0) for r in runs if r.modes is not None], axis=0) if runs[0].modes is not None else np.zeros(3)
+            frac = modes / modes.sum() if np.sum(modes) > 0 else np.zeros(3)
             rows.append({
                 "arena": arena, "method": method, "runs": len(runs), "epochs": int(runs[0].p1.size),
                 "p1_median": float(np.median(p1)), "p1_mean": float(p1.mean()), "p1_std": float(p1.std(ddof=1)) if p1.size > 1 else 0.0,
                 "p2_median": float(np.median(p2)), "p2_mean": float(p2.mean()), "p2_std": float(p2.std(ddof=1)) if p2.size > 1 else 0.0,
                 "collisions_mean": float(col.mean()),
+                "babbling_frac": float(frac[0]), "curious_frac": float(frac[1]), "exploratory_frac": float(frac[2]),
                 "n_s": runs[0].n_s, "n_a": runs[0].n_a,
             })
     return rows
@@ -90,7 +94,7 @@ def table1_csv(rows: list[dict]) -> str:
 
 def table1_markdown(rows: list[dict]) -> str:
     """The paper's layout: per arena, median / average / (std) rows; per method, 1-visit and 2-visit columns."""
-    methods = [m for m in ("im", "curiosity", "evite") if any(r["method"] == m for r in rows)]
+    methods = [m for m in ("im", "curiosity", "evite", "evite_local") if any(r["method"] == m for r in rows)]
     head = "| arena | | " + " | ".join(f"{METHOD_LABELS[m]} 1 visit | {METHOD_LABELS[m]} 2 visits" for m in methods) + " |"
     sep = "| --- | --- | " + " | ".join("---: | ---:" for _ in methods) + " |"
     out = [head, sep]
