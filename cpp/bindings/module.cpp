@@ -1,6 +1,7 @@
 // evite._core: one module; each concept binds itself in its own file.
 #include <pybind11/pybind11.h>
 
+#include "bindings/evolution.hpp"
 #include "bindings/sim.hpp"
 
 namespace py = pybind11;
@@ -8,4 +9,5 @@ namespace py = pybind11;
 PYBIND11_MODULE(_core, m) {
   m.doc() = "evite's C++ core: simulator, controllers, entropy tables";
   evite::bindings::bind_sim(m);
+  evite::bindings::bind_evolution(m);
 }

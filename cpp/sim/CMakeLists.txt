@@ -3,6 +3,9 @@ add_library(evite_sim STATIC
   arena.cpp
   bench.cpp
   coverage.cpp
+  epsilon_clusters.cpp
+  evaluation.cpp
+  neural_controller.cpp
   robot_controller.cpp
   runner.cpp
   world.cpp

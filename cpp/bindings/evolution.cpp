@@ -1,0 +1,201 @@
+// Bindings of phase 1: the neural controller, ε-clusters, batch rollout and scoring.
+#include "bindings/evolution.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "sim/arena.hpp"
+#include "sim/epsilon_clusters.hpp"
+#include "sim/evaluation.hpp"
+#include "sim/neural_controller.hpp"
+
+namespace py = pybind11;
+using namespace evite::sim;
+
+namespace evite::bindings {
+
+namespace {
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+using Int32Array = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
+using SeedArray = py::array_t<uint64_t, py::array::c_style | py::array::forcecast>;
+
+std::string shape_of(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// raises ValueError unless `a` has `ndim` dimensions and, where want[k] >= 0, that size
+void check_shape(const py::array& a, const char* name, std::vector<py::ssize_t> want, const char* expected) {
+  bool ok = a.ndim() == py::ssize_t(want.size());
+  for (size_t k = 0; ok && k < want.size(); ++k) ok = want[k] < 0 || a.shape(py::ssize_t(k)) == want[k];
+  if (!ok) throw py::value_error(std::string(name) + " must have shape " + expected + ", got " + shape_of(a));
+}
+
+RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noise_scale) {
+  if (epochs < 1) throw py::value_error("epochs must be >= 1, got " + std::to_string(epochs));
+  if (steps < 1) throw py::value_error("steps must be >= 1, got " + std::to_string(steps));
+  RolloutDef d;
+  d.epochs = epochs;
+  d.steps = steps;
+  d.motor_noise = motor_noise;
+  d.ir_noise_scale = ir_noise_scale;
+  return d;
+}
+
+// genomes (N, P) and seeds (N,): checked, N returned
+py::ssize_t check_genomes(const FloatArray& genomes, const SeedArray& seeds) {
+  check_shape(genomes, "genomes", {-1, neural::kGenomeSize}, "(N, 112)");
+  const py::ssize_t n = genomes.shape(0);
+  check_shape(seeds, "seeds", {n}, ("(" + std::to_string(n) + ",) to match genomes").c_str());
+  return n;
+}
+
+// roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), p1/p2 unused
+py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds, int epochs, int steps,
+                         double motor_noise, double ir_noise_scale) {
+  const RolloutDef def = make_rollout(epochs, steps, motor_noise, ir_noise_scale);
+  const py::ssize_t n = check_genomes(genomes, seeds);
+  py::array_t<float> sensors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(epuck::kNumIR)});
+  py::array_t<float> motors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(2)});
+  py::array_t<int64_t> collisions({n, py::ssize_t(epochs)});
+  const float* g = genomes.data();
+  const uint64_t* sd = seeds.data();
+  float* sp = sensors.mutable_data();
+  float* mp = motors.mutable_data();
+  int64_t* cp = collisions.mutable_data();
+  {
+    py::gil_scoped_release release;
+    const size_t per = size_t(epochs) * size_t(steps);
+    std::vector<EpochStats> stats(static_cast<size_t>(epochs));
+    for (py::ssize_t k = 0; k < n; ++k) {
+      rollout_genome(arena, g + size_t(k) * neural::kGenomeSize, sd[k], def, sp + size_t(k) * per * epuck::kNumIR,
+                     mp + size_t(k) * per * 2, stats.data());
+      for (int e = 0; e < epochs; ++e) cp[size_t(k) * size_t(epochs) + size_t(e)] = stats[size_t(e)].collisions;
+    }
+  }
+  py::dict out;
+  out["sensors"] = sensors;
+  out["motors"] = motors;
+  out["collisions"] = collisions;
+  return out;
+}
+
+// fitness (N,) of trajectories (N, E, T, 8) and (N, E, T, 2); grows the clusters
+py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClusters& sc, EpsilonClusters& mc,
+               bool labels) {
+  check_shape(sensors, "sensors", {-1, -1, -1, epuck::kNumIR}, "(N, E, T, 8)");
+  const py::ssize_t n = sensors.shape(0), e = sensors.shape(1), t = sensors.shape(2);
+  check_shape(motors, "motors", {n, e, t, 2},
+              ("(" + std::to_string(n) + ", " + std::to_string(e) + ", " + std::to_string(t) + ", 2) to match sensors")
+                  .c_str());
+  if (e < 1 || t < 1) throw py::value_error("sensors must hold at least one epoch of one step, got " + shape_of(sensors));
+  py::array_t<double> fitness(n);
+  py::array_t<int32_t> s_lab, a_lab;
+  if (labels) {
+    s_lab = py::array_t<int32_t>({n, e, t});
+    a_lab = py::array_t<int32_t>({n, e, t});
+  }
+  const float* sp = sensors.data();
+  const float* mp = motors.data();
+  double* fp = fitness.mutable_data();
+  int32_t* slp = labels ? s_lab.mutable_data() : nullptr;
+  int32_t* alp = labels ? a_lab.mutable_data() : nullptr;
+  {
+    py::gil_scoped_release release;
+    score_trajectories(sp, mp, int(n), int(e), int(t), sc, mc, fp, slp, alp);
+  }
+  py::dict out;
+  out["fitness"] = fitness;
+  if (labels) {
+    out["sensor_labels"] = s_lab;
+    out["motor_labels"] = a_lab;
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_evolution(py::module_& m) {
+  m.attr("GENOME_SIZE") = neural::kGenomeSize;
+  m.attr("NN_HIDDEN") = neural::kHidden;
+
+  py::class_<NeuralController, RobotController>(
+      m, "NeuralController",
+      "The phase-1 network: 8 IR inputs (raw / 4095) and a bias, 10 tanh hidden units, 2 tanh outputs\n"
+      "× 1000 steps/s. The genome is 112 float32 weights: hidden unit h uses genome[9h:9h+8] (inputs)\n"
+      "and genome[9h+8] (bias); output o uses genome[90+11o:90+11o+10] (hidden) and genome[90+11o+10] (bias).")
+      .def(py::init([](const FloatArray& genome) {
+             check_shape(genome, "genome", {neural::kGenomeSize}, "(112,)");
+             return NeuralController(genome.data(), neural::kGenomeSize);
+           }),
+           py::arg("genome"))
+      .def_property_readonly("genome", [](const NeuralController& c) {
+        py::array_t<float> a(neural::kGenomeSize);
+        std::copy(c.genome().begin(), c.genome().end(), a.mutable_data());
+        return a;
+      });
+
+  py::class_<EpsilonClusters>(m, "EpsilonClusters",
+                              "Incremental ε-clustering: a vector farther than ε from every centre founds a new\n"
+                              "cluster; others join their nearest centre. Centres never move.")
+      .def(py::init<int, double>(), py::arg("dim"), py::arg("epsilon"))
+      .def_property_readonly("dim", &EpsilonClusters::dim)
+      .def_property_readonly("epsilon", &EpsilonClusters::epsilon)
+      .def_property_readonly("size", &EpsilonClusters::size)
+      .def("__len__", &EpsilonClusters::size)
+      .def_property_readonly("centres", [](const EpsilonClusters& c) {
+        py::array_t<float> a({py::ssize_t(c.size()), py::ssize_t(c.dim())});
+        std::copy(c.centres().begin(), c.centres().end(), a.mutable_data());
+        return a;
+      }, "(size, dim) float32 centres in creation order")
+      .def("assign", [](EpsilonClusters& c, const FloatArray& x) {
+        check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
+        const py::ssize_t n = x.shape(0);
+        py::array_t<int32_t> labels(n);
+        const float* xp = x.data();
+        int32_t* lp = labels.mutable_data();
+        {
+          py::gil_scoped_release release;
+          int prev = -1;
+          for (py::ssize_t k = 0; k < n; ++k) prev = lp[k] = c.assign(xp + size_t(k) * size_t(c.dim()), prev);
+        }
+        return labels;
+      }, py::arg("vectors"), "Labels of (n, dim) vectors, assigned in row order; adds clusters as needed.")
+      .def("nearest", [](const EpsilonClusters& c, const FloatArray& x) {
+        check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
+        const py::ssize_t n = x.shape(0);
+        py::array_t<int32_t> labels(n);
+        for (py::ssize_t k = 0; k < n; ++k) labels.mutable_data()[k] = c.nearest(x.data() + size_t(k) * size_t(c.dim()));
+        return labels;
+      }, py::arg("vectors"), "Nearest-centre labels of (n, dim) vectors (-1 when empty); adds nothing.")
+      .def_static("from_centres", [](const FloatArray& centres, double epsilon) {
+        if (centres.ndim() != 2) throw py::value_error("centres must have shape (n, dim), got " + shape_of(centres));
+        EpsilonClusters c(int(centres.shape(1)), epsilon);
+        for (py::ssize_t k = 0; k < centres.shape(0); ++k) c.add_centre(centres.data() + size_t(k) * size_t(c.dim()));
+        return c;
+      }, py::arg("centres"), py::arg("epsilon"), "Restores clusters from saved (n, dim) centres.");
+
+  m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"), py::kw_only(),
+        py::arg("epochs") = 1, py::arg("steps") = 2000, py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
+        "Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
+        "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
+        "collisions (N, E).");
+  m.def("score_trajectories", &score, py::arg("sensors"), py::arg("motors"), py::arg("sensor_clusters"),
+        py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false,
+        "Fitness (N,) of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2): ε-assigns every vector in\n"
+        "genome, epoch, step order (growing the clusters) and averages over epochs the entropy, in nats, of\n"
+        "the (sensor cluster, motor cluster) states. Returns a dict: fitness and, with labels=True,\n"
+        "sensor_labels and motor_labels (N, E, T).");
+  m.def("sensorimotor_entropy", [](const Int32Array& s, const Int32Array& a) {
+    check_shape(s, "sensor_labels", {-1}, "(n,)");
+    check_shape(a, "motor_labels", {s.shape(0)}, ("(" + std::to_string(s.shape(0)) + ",) to match sensor_labels").c_str());
+    return sensorimotor_entropy(s.data(), a.data(), s.shape(0));
+  }, py::arg("sensor_labels"), py::arg("motor_labels"), "Entropy in nats of the (sensor, motor) label pairs.");
+}
+
+}  // namespace evite::bindings

@@ -1,0 +1,85 @@
+#include "sim/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/neural_controller.hpp"
+#include "sim/world.hpp"
+
+namespace evite::sim {
+
+void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def, float* sensors,
+                    float* motors, EpochStats* stats) {
+  if (def.epochs < 1) throw std::invalid_argument("RolloutDef.epochs must be >= 1, got " + std::to_string(def.epochs));
+  if (def.steps < 1) throw std::invalid_argument("RolloutDef.steps must be >= 1, got " + std::to_string(def.steps));
+  NeuralController controller(genome, neural::kGenomeSize);
+  WorldDef wd;
+  wd.seed = seed;
+  wd.motor_noise = def.motor_noise;
+  wd.ir_noise_scale = def.ir_noise_scale;
+  World world(arena, wd);
+  const int robot = world.add_robot();
+  for (int e = 0; e < def.epochs; ++e) {
+    const size_t off = size_t(e) * size_t(def.steps);
+    Recording rec;
+    rec.sensors = sensors + off * epuck::kNumIR;
+    rec.motors = motors + off * 2;
+    const EpochStats s = run_epoch(world, robot, controller, def.steps, nullptr, rec);
+    if (stats) stats[e] = s;
+  }
+}
+
+double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n) {
+  if (n <= 0) return 0.0;
+  // one 64-bit key per state, sorted so that equal states are adjacent
+  std::vector<uint64_t> keys(static_cast<size_t>(n));
+  for (int64_t t = 0; t < n; ++t)
+    keys[size_t(t)] = (uint64_t(uint32_t(sensor_labels[t])) << 32) | uint64_t(uint32_t(motor_labels[t]));
+  std::sort(keys.begin(), keys.end());
+  // H = -sum p ln p over the runs of equal keys
+  double h = 0.0;
+  const double inv_n = 1.0 / double(n);
+  size_t run = 1;
+  for (size_t k = 1; k <= keys.size(); ++k) {
+    if (k < keys.size() && keys[k] == keys[k - 1]) {
+      ++run;
+      continue;
+    }
+    const double p = double(run) * inv_n;
+    h -= p * std::log(p);
+    run = 1;
+  }
+  return h > 0.0 ? h : 0.0;
+}
+
+void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
+                        EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
+                        int32_t* sensor_labels, int32_t* motor_labels) {
+  if (sensor_clusters.dim() != epuck::kNumIR)
+    throw std::invalid_argument("sensor clusters must have dim 8, got " + std::to_string(sensor_clusters.dim()));
+  if (motor_clusters.dim() != 2)
+    throw std::invalid_argument("motor clusters must have dim 2, got " + std::to_string(motor_clusters.dim()));
+  if (genomes < 0 || epochs < 1 || steps < 1) throw std::invalid_argument("score_trajectories: empty epochs or steps");
+  std::vector<int32_t> s_lab(static_cast<size_t>(steps)), a_lab(static_cast<size_t>(steps));
+  for (int g = 0; g < genomes; ++g) {
+    double sum = 0.0;
+    for (int e = 0; e < epochs; ++e) {
+      const size_t off = (size_t(g) * size_t(epochs) + size_t(e)) * size_t(steps);
+      // ε-assign the epoch's vectors in time order, each hinted by its predecessor
+      int s_prev = -1, a_prev = -1;
+      for (int t = 0; t < steps; ++t) {
+        s_prev = s_lab[size_t(t)] = sensor_clusters.assign(sensors + (off + size_t(t)) * epuck::kNumIR, s_prev);
+        a_prev = a_lab[size_t(t)] = motor_clusters.assign(motors + (off + size_t(t)) * 2, a_prev);
+      }
+      sum += sensorimotor_entropy(s_lab.data(), a_lab.data(), steps);
+      if (sensor_labels) std::copy(s_lab.begin(), s_lab.end(), sensor_labels + off);
+      if (motor_labels) std::copy(a_lab.begin(), a_lab.end(), motor_labels + off);
+    }
+    fitness[g] = sum / double(epochs);
+  }
+}
+
+}  // namespace evite::sim

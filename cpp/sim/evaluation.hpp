@@ -1,0 +1,43 @@
+// Phase-1 batch evaluation (SPEC §4): roll out neural genomes in the
+// simulator, then score each trajectory by the entropy of its sensori-motor
+// states under run-long ε-clusters.
+#pragma once
+
+#include <cstdint>
+
+#include "sim/arena.hpp"
+#include "sim/epsilon_clusters.hpp"
+#include "sim/runner.hpp"
+
+namespace evite::sim {
+
+/// How one genome is rolled out; checked by rollout_genome.
+struct RolloutDef {
+  int epochs = 1;               ///< epochs per genome, each from the arena's start pose
+  int steps = 2000;             ///< control steps per epoch (32 ms each)
+  double motor_noise = 0.05;    ///< std of each wheel speed, fraction of the command
+  double ir_noise_scale = 1.0;  ///< multiplies the IR lookup table's noise fractions
+};
+
+/// Rolls out one genome (kGenomeSize weights) in a fresh world seeded with
+/// `seed`: def.epochs epochs of def.steps steps. Writes sensors
+/// (epochs × steps × 8 raw IR values) and motors (epochs × steps × 2 commanded
+/// wheel speeds, steps/s); stats (epochs entries) may be null. Throws
+/// std::invalid_argument on a bad def or genome.
+void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def, float* sensors,
+                    float* motors, EpochStats* stats);
+
+/// Entropy, in nats, of the empirical distribution of the n pairs
+/// (sensor[t], motor[t]) of cluster labels (Eq. 2 with natural log).
+double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n);
+
+/// Fitness of `genomes` trajectories laid out as genomes × epochs × steps
+/// (sensors × 8, motors × 2): each vector is ε-assigned in that order, which
+/// grows the clusters, and a genome's fitness is the mean over its epochs of
+/// the epoch's sensori-motor entropy. Writes `genomes` fitness values and,
+/// if not null, the labels (genomes × epochs × steps each).
+void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
+                        EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
+                        int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr);
+
+}  // namespace evite::sim

@@ -1,0 +1,150 @@
+// ε-clustering on hand-made vectors, and the entropy of label streams.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "check.hpp"
+#include "sim/epsilon_clusters.hpp"
+#include "sim/evaluation.hpp"
+#include "sim/rng.hpp"
+
+using namespace evite::sim;
+
+TEST_CASE("hand_made_points_found_the_expected_centres") {
+  EpsilonClusters c(2, 1.0);
+  const float pts[][2] = {{0, 0}, {0.5f, 0}, {3, 0}, {1.5f, 0}, {2.2f, 0}, {0, 0.9f}, {10, 10}};
+  // (0,0) new 0; (0.5,0) joins 0; (3,0) new 1; (1.5,0) is 1.5 from both: new 2;
+  // (2.2,0) nearest is 2 (0.7): joins 2; (0,0.9) joins 0; (10,10) new 3
+  const int want[] = {0, 0, 1, 2, 2, 0, 3};
+  for (int k = 0; k < 7; ++k) CHECK(c.assign(pts[k]) == want[k]);
+  CHECK(c.size() == 4);
+  const std::vector<float> centres = {0, 0, 3, 0, 1.5f, 0, 10, 10};
+  CHECK(c.centres() == centres);
+}
+
+TEST_CASE("a_point_exactly_at_epsilon_joins") {
+  EpsilonClusters c(1, 2.0);
+  const float a = 0, b = 2, d = 4.5f;
+  CHECK(c.assign(&a) == 0);
+  CHECK(c.assign(&b) == 0);
+  CHECK(c.assign(&d) == 1);
+}
+
+TEST_CASE("nearest_wins_over_oldest_within_epsilon") {
+  EpsilonClusters c(1, 1.0);
+  const float p0 = 0, p1 = 1.5f, x = 1.2f;
+  c.assign(&p0);
+  c.assign(&p1);
+  CHECK(c.assign(&x) == 1);  // 1.2 is within ε of both, nearer to 1.5
+}
+
+TEST_CASE("hint_never_changes_the_label") {
+  // a stream assigned with and without hints: same labels, same centres
+  EpsilonClusters a(3, 0.8), b(3, 0.8);
+  int prev = -1;
+  for (int t = 0; t < 2000; ++t) {
+    const float x[3] = {float(std::sin(0.013 * t) * 3), float(std::cos(0.029 * t) * 2), float(std::sin(0.005 * t))};
+    const int la = a.assign(x, prev);
+    const int lb = b.assign(x);
+    CHECK(la == lb);
+    prev = la;
+  }
+  CHECK(a.centres() == b.centres());
+  CHECK(a.size() > 5);
+}
+
+// the oracle: a full scan over the centres in creation order
+struct BruteForce {
+  int dim;
+  double eps;
+  std::vector<float> centres;
+  int assign(const float* x) {
+    const int n = int(centres.size()) / dim;
+    int best = -1;
+    float best_d = 0;
+    for (int c = 0; c < n; ++c) {
+      float d = 0;
+      for (int k = 0; k < dim; ++k) {
+        const float e = x[k] - centres[size_t(c) * dim + k];
+        d += e * e;
+      }
+      if (best < 0 || d < best_d) {
+        best = c;
+        best_d = d;
+      }
+    }
+    if (best >= 0 && best_d <= float(eps * eps)) return best;
+    centres.insert(centres.end(), x, x + dim);
+    return n;
+  }
+};
+
+TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
+  // IR-like 8-d vectors: ambient on most sensors, a few near a wall, with noise,
+  // some on the grid's cell borders (multiples of 2ε = 900) and some negative
+  for (const double eps : {450.0, 100.0, 37.5}) {
+    EpsilonClusters fast(8, eps);
+    BruteForce slow{8, eps, {}};
+    evite::sim::Rng rng(17);
+    int prev = -1;
+    for (int t = 0; t < 6000; ++t) {
+      float x[8];
+      for (int k = 0; k < 8; ++k) {
+        const double u = rng.uniform();
+        x[k] = float(u < 0.6 ? 67.0 + 3.0 * rng.normal() : (u < 0.8 ? 4095.0 * rng.uniform() : 900.0 * int(5 * rng.uniform()) - 450.0 + 2 * rng.normal()));
+      }
+      const int a = fast.assign(x, prev);
+      const int b = slow.assign(x);
+      CHECK(a == b);
+      if (a != b) return;
+      prev = a;
+    }
+    CHECK(fast.centres() == slow.centres);
+    CHECK(fast.size() > 50);
+  }
+}
+
+TEST_CASE("centres_lie_more_than_epsilon_apart") {
+  EpsilonClusters c(2, 0.5);
+  for (int t = 0; t < 500; ++t) {
+    const float x[2] = {float(std::fmod(t * 0.37, 4.0)), float(std::fmod(t * 0.91, 3.0))};
+    c.assign(x);
+  }
+  const auto& m = c.centres();
+  for (int i = 0; i < c.size(); ++i)
+    for (int j = 0; j < i; ++j) CHECK(std::hypot(m[2 * i] - m[2 * j], m[2 * i + 1] - m[2 * j + 1]) > 0.5);
+}
+
+TEST_CASE("restoring_a_centre_within_epsilon_is_refused") {
+  EpsilonClusters c(1, 1.0);
+  const float a = 0, b = 0.5f;
+  c.add_centre(&a);
+  CHECK_THROWS_WITH(c.add_centre(&b), "within epsilon");
+  CHECK_THROWS_WITH(EpsilonClusters(0, 1.0), "dim must be >= 1");
+  CHECK_THROWS_WITH(EpsilonClusters(2, 0.0), "epsilon must be > 0");
+}
+
+TEST_CASE("constant_stream_has_zero_entropy") {
+  std::vector<int32_t> s(1000, 3), a(1000, 7);
+  CHECK(sensorimotor_entropy(s.data(), a.data(), 1000) == 0.0);
+}
+
+TEST_CASE("even_spread_over_k_states_has_entropy_ln_k") {
+  const int k = 6, n = 600;
+  std::vector<int32_t> s(n), a(n);
+  for (int t = 0; t < n; ++t) {
+    s[t] = (t % k) / 2;  // 3 sensor clusters × 2 motor clusters = 6 states
+    a[t] = (t % k) % 2;
+  }
+  CHECK_NEAR(sensorimotor_entropy(s.data(), a.data(), n), std::log(double(k)), 1e-12);
+}
+
+TEST_CASE("entropy_matches_counts_for_an_uneven_stream") {
+  // states with counts 1, 2, 3: H = -sum (c/6) ln(c/6)
+  const int32_t s[] = {0, 1, 1, 2, 2, 2};
+  const int32_t a[] = {0, 0, 0, 0, 0, 0};
+  const double want = -(1 / 6.0 * std::log(1 / 6.0) + 2 / 6.0 * std::log(2 / 6.0) + 3 / 6.0 * std::log(3 / 6.0));
+  CHECK_NEAR(sensorimotor_entropy(s, a, 6), want, 1e-12);
+}
+
+TEST_MAIN()
