@@ -1,0 +1,20 @@
+"""Phase 1: curiosity-driven neuroevolution (SPEC §4).
+
+The network and the ε-clustering run in C++ (``evite._core``); this package
+holds the strategies (ask/tell), the executors, the resumable run and its
+outputs, and the ``evolve`` command.
+"""
+
+from evite.evolution.archive import Archive, load_archive
+from evite.evolution.cmaes import CMAES
+from evite.evolution.config import DEFAULT_EPS_MOTOR, DEFAULT_EPS_SENSOR, EvolutionConfig, resolve_arena
+from evite.evolution.es import MuPlusLambdaES
+from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
+from evite.evolution.fitness import SensorimotorFitness, entropy
+from evite.evolution.run import EvolutionResult, load_best, read_log, run_evolution, world_seeds
+
+__all__ = [
+    "Archive", "CMAES", "DEFAULT_EPS_MOTOR", "DEFAULT_EPS_SENSOR", "DaskExecutor", "EvolutionConfig",
+    "EvolutionResult", "LocalExecutor", "MuPlusLambdaES", "ProcessExecutor", "SensorimotorFitness", "entropy",
+    "load_archive", "load_best", "make_executor", "read_log", "resolve_arena", "run_evolution", "world_seeds",
+]

@@ -1,0 +1,112 @@
+"""CMA-ES from the ``cma`` package behind the same ask/tell as the (μ+λ)-ES.
+
+``cma`` minimises, so fitness is negated. Its random draws come from a
+``np.random.default_rng(seed)`` passed as its ``randn`` option, never from
+NumPy's global state. The state kept for a checkpoint is the history of
+fitness values: reloading replays every ask/tell, which rebuilds the exact
+state since each ask depends only on the seed and the fitness told before.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class CMAES:
+    """CMA-ES behind ask/tell, maximising fitness.
+
+    Args:
+        dim: genome length.
+        lam: population size.
+        seed: seeds every draw.
+        sigma0: initial step size (the std of generation 0 around x0).
+        x0: initial mean; zeros if not given.
+        mu: how many best genomes best() returns.
+    """
+
+    def __init__(self, *, dim: int, lam: int = 20, seed: int, sigma0: float = 1.0, x0=None, mu: int = 5):
+        import cma
+
+        if dim < 2:
+            raise ValueError(f"CMA-ES needs dim >= 2, got {dim}")
+        if lam < 2 or not 1 <= mu <= lam:
+            raise ValueError(f"need lam >= 2 and 1 <= mu <= lam, got lam={lam}, mu={mu}")
+        if not sigma0 > 0:
+            raise ValueError(f"sigma0 must be > 0, got {sigma0}")
+        self.dim, self.lam, self.mu, self.seed, self.sigma0 = int(dim), int(lam), int(mu), int(seed), float(sigma0)
+        self._x0 = np.zeros(self.dim) if x0 is None else np.asarray(x0, float)
+        if self._x0.shape != (self.dim,):
+            raise ValueError(f"x0 must have shape ({self.dim},), got {self._x0.shape}")
+        rng = np.random.default_rng(self.seed)
+        opts = {
+            "popsize": self.lam,
+            "seed": np.nan,  # no global seeding: draws come from randn below
+            "randn": lambda *shape: rng.standard_normal(shape),
+            "verbose": -9,
+            "verb_log": 0,
+            "verb_disp": 0,
+            "maxiter": np.inf,
+            "tolfun": 0,
+            "tolx": 0,
+            "tolfunhist": 0,
+            "tolstagnation": np.inf,
+            "tolflatfitness": np.inf,
+        }
+        self._es = cma.CMAEvolutionStrategy(self._x0, self.sigma0, opts)
+        self._pending: list | None = None
+        self._history: list[np.ndarray] = []
+        self._last_x = np.zeros((0, self.dim), np.float32)
+        self._last_f = np.zeros(0)
+
+    @property
+    def generation(self) -> int:
+        return len(self._history)
+
+    def ask(self) -> np.ndarray:
+        """The λ genomes (λ, dim) float32 of the current generation."""
+        if self._pending is not None:
+            raise RuntimeError("ask() called twice: tell() the fitness of the last ask() first")
+        self._pending = self._es.ask()
+        return np.asarray(self._pending, dtype=np.float32)
+
+    def tell(self, fitness) -> None:
+        """The fitness (λ,) of the genomes of the last ask(), higher is better."""
+        if self._pending is None:
+            raise RuntimeError("tell() before ask(): ask() for genomes first")
+        f = np.asarray(fitness, dtype=float)
+        if f.shape != (self.lam,):
+            raise ValueError(f"tell() needs {self.lam} fitness values (one per asked genome), got shape {f.shape}")
+        if not np.all(np.isfinite(f)):
+            raise ValueError("tell() got a fitness that is not finite")
+        self._es.tell(self._pending, list(-f))
+        self._last_x = np.asarray(self._pending, dtype=np.float32)
+        self._last_f = f.copy()
+        self._history.append(f.copy())
+        self._pending = None
+
+    def best(self) -> tuple[np.ndarray, np.ndarray]:
+        """The μ best genomes (μ, dim) of the last generation and their fitness, best first."""
+        order = np.argsort(-self._last_f, kind="stable")[: self.mu]
+        return self._last_x[order].copy(), self._last_f[order].copy()
+
+    @property
+    def sigma(self) -> float:
+        """CMA-ES's global step size."""
+        return float(self._es.sigma)
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        if self._pending is not None:
+            raise RuntimeError("state_dict() between ask() and tell(): tell() first")
+        h = np.array(self._history) if self._history else np.zeros((0, self.lam))
+        return {"fitness_history": h}
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        """Replays the saved fitness history on a fresh strategy of the same arguments."""
+        if self._history or self._pending is not None:
+            raise RuntimeError("load_state_dict() needs a fresh CMAES")
+        h = np.asarray(state["fitness_history"], float)
+        if h.ndim != 2 or h.shape[1] != self.lam:
+            raise ValueError(f"CMA-ES state has a history of shape {h.shape}, expected (G, {self.lam})")
+        for f in h:
+            self.ask()
+            self.tell(f)

@@ -1,0 +1,111 @@
+"""A (μ+λ) evolution strategy with self-adaptive Gaussian mutation (SPEC §4).
+
+Each individual carries one step size σ. An offspring copies a parent drawn
+uniformly, mutates σ log-normally (σ' = σ exp(τ N(0, 1)), τ = 1/√(2n)), then
+its genome (x' = x + σ' N(0, I)). The μ best of parents and offspring survive
+(ties: parents first, then offspring in order). Generation 0 is λ genomes
+drawn from N(0, init_scale²). Fitness is maximised.
+
+Random draws of generation g come from ``np.random.default_rng([seed, g])``,
+so the strategy's whole state is a few arrays (state_dict / load_state_dict).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SIGMA_MIN = 1e-4  #: step sizes are clipped to [SIGMA_MIN, SIGMA_MAX]
+SIGMA_MAX = 10.0
+
+
+class MuPlusLambdaES:
+    """The (μ+λ)-ES behind ask/tell.
+
+    Args:
+        dim: genome length.
+        mu: parents kept.
+        lam: offspring per generation.
+        seed: seeds every draw.
+        init_scale: std of generation 0's genomes.
+        sigma0: the initial step size of every individual.
+    """
+
+    def __init__(self, *, dim: int, mu: int = 5, lam: int = 20, seed: int, init_scale: float = 1.0, sigma0: float = 0.5):
+        if dim < 1:
+            raise ValueError(f"dim must be >= 1, got {dim}")
+        if not 1 <= mu <= lam:
+            raise ValueError(f"need 1 <= mu <= lam, got mu={mu}, lam={lam}")
+        if not (init_scale > 0 and sigma0 > 0):
+            raise ValueError(f"init_scale and sigma0 must be > 0, got {init_scale}, {sigma0}")
+        self.dim, self.mu, self.lam, self.seed = int(dim), int(mu), int(lam), int(seed)
+        self.init_scale, self.sigma0 = float(init_scale), float(sigma0)
+        self.tau = 1.0 / np.sqrt(2.0 * self.dim)
+        self.generation = 0  # generations told so far
+        self.parents = np.zeros((0, self.dim), np.float32)
+        self.parent_sigma = np.zeros(0)
+        self.parent_fitness = np.zeros(0)
+        self._pending: tuple[np.ndarray, np.ndarray] | None = None
+
+    def ask(self) -> np.ndarray:
+        """The λ genomes (λ, dim) float32 of the current generation."""
+        if self._pending is not None:
+            raise RuntimeError("ask() called twice: tell() the fitness of the last ask() first")
+        rng = np.random.default_rng([self.seed, self.generation])
+        if self.generation == 0:
+            x = rng.normal(0.0, self.init_scale, (self.lam, self.dim))
+            sigma = np.full(self.lam, self.sigma0)
+        else:
+            pick = rng.integers(0, len(self.parents), self.lam)
+            sigma = np.clip(self.parent_sigma[pick] * np.exp(self.tau * rng.standard_normal(self.lam)), SIGMA_MIN, SIGMA_MAX)
+            x = self.parents[pick].astype(np.float64) + sigma[:, None] * rng.standard_normal((self.lam, self.dim))
+        x = x.astype(np.float32)
+        self._pending = (x, sigma)
+        return x.copy()
+
+    def tell(self, fitness) -> None:
+        """The fitness (λ,) of the genomes of the last ask(), higher is better."""
+        if self._pending is None:
+            raise RuntimeError("tell() before ask(): ask() for genomes first")
+        f = np.asarray(fitness, dtype=float)
+        if f.shape != (self.lam,):
+            raise ValueError(f"tell() needs {self.lam} fitness values (one per asked genome), got shape {f.shape}")
+        if not np.all(np.isfinite(f)):
+            raise ValueError("tell() got a fitness that is not finite")
+        x, sigma = self._pending
+        pool_x = np.concatenate([self.parents, x])
+        pool_s = np.concatenate([self.parent_sigma, sigma])
+        pool_f = np.concatenate([self.parent_fitness, f])
+        keep = np.argsort(-pool_f, kind="stable")[: self.mu]
+        self.parents, self.parent_sigma, self.parent_fitness = pool_x[keep], pool_s[keep], pool_f[keep]
+        self._pending = None
+        self.generation += 1
+
+    def best(self) -> tuple[np.ndarray, np.ndarray]:
+        """The μ parents (μ, dim) and their fitness (μ,), best first."""
+        return self.parents.copy(), self.parent_fitness.copy()
+
+    @property
+    def sigma(self) -> float:
+        """Mean step size of the parents (the initial one before any tell)."""
+        return float(np.mean(self.parent_sigma)) if len(self.parent_sigma) else self.sigma0
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """The state between generations, as arrays."""
+        if self._pending is not None:
+            raise RuntimeError("state_dict() between ask() and tell(): tell() first")
+        return {
+            "generation": np.array(self.generation),
+            "parents": self.parents,
+            "parent_sigma": self.parent_sigma,
+            "parent_fitness": self.parent_fitness,
+        }
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        parents = np.asarray(state["parents"], np.float32)
+        if parents.ndim != 2 or parents.shape[1] != self.dim or len(parents) > self.mu:
+            raise ValueError(f"ES state has parents of shape {parents.shape}, expected (<= {self.mu}, {self.dim})")
+        self.generation = int(state["generation"])
+        self.parents = parents
+        self.parent_sigma = np.asarray(state["parent_sigma"], float)
+        self.parent_fitness = np.asarray(state["parent_fitness"], float)
+        self._pending = None

@@ -1,0 +1,72 @@
+"""The curiosity fitness (SPEC §4; the paper's Eq. 2 and ref [3]).
+
+A sensori-motor state is the pair (sensor ε-cluster, motor ε-cluster). The
+clusters live for the whole evolution run and grow as trajectories are scored,
+always in genome order, so a run's fitness values depend only on its seed.
+The ε-assignment runs in C++ (``evite._core``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from evite import _core
+
+
+def entropy(sensor_labels, motor_labels) -> float:
+    """Entropy, in nats, of the (sensor label, motor label) pairs of a stream.
+
+    Args:
+        sensor_labels: (n,) integer cluster labels.
+        motor_labels: (n,) integer cluster labels.
+    """
+    return float(_core.sensorimotor_entropy(np.asarray(sensor_labels, np.int32), np.asarray(motor_labels, np.int32)))
+
+
+class SensorimotorFitness:
+    """Run-long ε-clusters of sensor and motor vectors, and the entropy fitness.
+
+    Args:
+        eps_sensor: sensor ε, raw IR units.
+        eps_motor: motor ε, steps/s.
+    """
+
+    def __init__(self, *, eps_sensor: float, eps_motor: float):
+        self.sensor_clusters = _core.EpsilonClusters(8, float(eps_sensor))
+        self.motor_clusters = _core.EpsilonClusters(2, float(eps_motor))
+
+    @property
+    def n_s(self) -> int:
+        """Sensor clusters so far."""
+        return self.sensor_clusters.size
+
+    @property
+    def n_a(self) -> int:
+        """Motor clusters so far."""
+        return self.motor_clusters.size
+
+    def score(self, sensors: np.ndarray, motors: np.ndarray) -> np.ndarray:
+        """Fitness (N,) in nats of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2).
+
+        Every vector is ε-assigned in genome, epoch, step order (which may add
+        clusters); a genome's fitness is the mean over its E epochs of the
+        entropy of that epoch's sensori-motor states.
+        """
+        return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters)["fitness"]
+
+    def state(self) -> dict[str, np.ndarray]:
+        """The clusters as arrays (for a checkpoint)."""
+        return {
+            "sensor_centres": self.sensor_clusters.centres,
+            "motor_centres": self.motor_clusters.centres,
+            "eps": np.array([self.sensor_clusters.epsilon, self.motor_clusters.epsilon]),
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, np.ndarray]) -> "SensorimotorFitness":
+        """Restores the clusters saved by state()."""
+        eps = np.asarray(state["eps"], dtype=float)
+        f = cls(eps_sensor=eps[0], eps_motor=eps[1])
+        f.sensor_clusters = _core.EpsilonClusters.from_centres(np.asarray(state["sensor_centres"], np.float32), eps[0])
+        f.motor_clusters = _core.EpsilonClusters.from_centres(np.asarray(state["motor_centres"], np.float32), eps[1])
+        return f

@@ -1,0 +1,39 @@
+"""Plots of a phase-1 run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
+    """Best, elite and mean fitness per generation, with n_s and n_a on a second axis.
+
+    Args:
+        log: rows as run_evolution writes them (generation, best, mean, elite, n_s, n_a, ...).
+        png: the image to write.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    g = [r["generation"] for r in log]
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    ax.plot(g, [r["elite"] for r in log], label="elite (best kept)", color="tab:red")
+    ax.plot(g, [r["best"] for r in log], label="best of generation", color="tab:orange", lw=0.8)
+    ax.plot(g, [r["mean"] for r in log], label="mean of generation", color="tab:blue", lw=0.8)
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness: sensori-motor entropy (nats)")
+    ax2 = ax.twinx()
+    ax2.plot(g, [r["n_s"] for r in log], color="0.5", ls="--", lw=0.8, label="n_s (sensor clusters)")
+    ax2.plot(g, [r["n_a"] for r in log], color="0.5", ls=":", lw=0.8, label="n_a (motor clusters)")
+    ax2.set_yscale("log")
+    ax2.set_ylabel("ε-clusters so far")
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="lower right", fontsize=7)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)

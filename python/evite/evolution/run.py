@@ -1,0 +1,297 @@
+"""A resumable phase-1 evolution run (SPEC §4).
+
+One run directory holds:
+
+- ``config.toml``: the EvolutionConfig (and facts of the run: arena file, n_s, n_a of K);
+- ``log.csv``: one row per generation (LOG_COLUMNS);
+- ``checkpoint.npz``: the state after the last finished generation;
+- ``best.npz``: the μ best genomes of the last generation and their fitness;
+- ``archive.npz``: the archive K, their trajectories re-run (see archive.py);
+- ``fitness.png``: fitness, n_s and n_a per generation.
+
+Each generation: the strategy asks for λ genomes; genome k of generation g is
+rolled out in a world seeded from (run seed, g, k) on whatever executor;
+the trajectories are scored in genome order against the run-long ε-clusters;
+the strategy is told; the log and checkpoint are written atomically. So a run
+killed and resumed ends exactly as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from evite import _core
+from evite.evolution.archive import Archive
+from evite.evolution.cmaes import CMAES
+from evite.evolution.config import EvolutionConfig, arena_text, write_config_toml
+from evite.evolution.es import MuPlusLambdaES
+from evite.evolution.executors import Executor, RolloutSpec, make_executor
+from evite.evolution.fitness import SensorimotorFitness
+
+CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
+LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
+INT_COLUMNS = {"generation", "evaluations", "n_s", "n_a"}
+
+# seed streams: evaluations and the archive re-runs never share a world seed
+STREAM_EVALUATION = 0
+STREAM_ARCHIVE = 1
+
+
+def world_seeds(run_seed: int, stream: int, generation: int, n: int) -> np.ndarray:
+    """World seeds (n,) uint64 of genomes 0..n-1 of a generation: a function of
+    (run seed, stream, generation, index) only."""
+    return np.array(
+        [np.random.SeedSequence([run_seed, stream, generation, k]).generate_state(1, np.uint64)[0] for k in range(n)],
+        dtype=np.uint64,
+    )
+
+
+def make_strategy(config: EvolutionConfig):
+    """The config's strategy, fresh."""
+    if config.algo == "es":
+        return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=config.mu, lam=config.lam, seed=config.seed,
+                              init_scale=config.init_scale, sigma0=config.sigma0)
+    return CMAES(dim=_core.GENOME_SIZE, lam=config.lam, mu=config.mu, seed=config.seed, sigma0=config.init_scale)
+
+
+@dataclasses.dataclass
+class EvolutionResult:
+    """What run_evolution returns.
+
+    Attributes:
+        out_dir: the run directory.
+        generations_done: generations finished (and checkpointed).
+        finished: all generations done and every output written.
+        log: one dict per generation (LOG_COLUMNS).
+        best_genomes: (μ, 112) float32, best first.
+        best_fitness: (μ,) nats.
+        archive_path: archive.npz, when finished.
+        n_s, n_a: clusters of the run so far.
+    """
+
+    out_dir: Path
+    generations_done: int
+    finished: bool
+    log: list[dict]
+    best_genomes: np.ndarray
+    best_fitness: np.ndarray
+    archive_path: Path | None
+    n_s: int
+    n_a: int
+
+
+def _config_key(config: EvolutionConfig) -> str:
+    d = config.to_dict()
+    d.pop("generations")  # a run may be resumed with more generations
+    return json.dumps(d, sort_keys=True)
+
+
+def _atomic_bytes(path: Path, data: bytes) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        f.write(data)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _write_log(path: Path, log: list[dict]) -> None:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(LOG_COLUMNS)
+    for r in log:
+        w.writerow([int(r[c]) if c in INT_COLUMNS else repr(float(r[c])) for c in LOG_COLUMNS])
+    _atomic_bytes(path, buf.getvalue().encode())
+
+
+def read_log(path) -> list[dict]:
+    """Rows of a run's log.csv, numbers parsed."""
+    with open(path, newline="") as f:
+        return [{k: int(v) if k in INT_COLUMNS else float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitness, log) -> None:
+    arrays = {
+        "format": np.array(CHECKPOINT_FORMAT),
+        "config": np.array(_config_key(config)),
+        "arena_sha256": np.array(arena_sha),
+        "generations_done": np.array(generation),
+        "log": np.array([[r[c] for c in LOG_COLUMNS] for r in log], dtype=float).reshape(-1, len(LOG_COLUMNS)),
+    }
+    arrays.update({"fitness_" + k: v for k, v in fitness.state().items()})
+    arrays.update({"strategy_" + k: v for k, v in strategy.state_dict().items()})
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    _atomic_bytes(path, buf.getvalue())
+
+
+def _load_checkpoint(path: Path, config: EvolutionConfig, arena_sha: str):
+    try:
+        z = np.load(path, allow_pickle=False)
+    except (ValueError, OSError) as e:
+        raise ValueError(f"{path}: not a readable checkpoint: {e}") from None
+    with z:
+        if "format" not in z.files or str(z["format"]) != CHECKPOINT_FORMAT:
+            raise ValueError(f"{path}: not an evite evolution checkpoint")
+        saved = json.loads(str(z["config"]))
+        now = json.loads(_config_key(config))
+        diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
+        if diff:
+            detail = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, now {now.get(k)!r}" for k in diff)
+            raise ValueError(f"{path}: checkpoint is from another config ({detail})")
+        if str(z["arena_sha256"]) != arena_sha:
+            raise ValueError(f"{path}: checkpoint was made on another version of arena '{config.arena}'")
+        done = int(z["generations_done"])
+        if done > config.generations:
+            raise ValueError(f"{path}: checkpoint has {done} generations done, more than generations={config.generations}")
+        strategy = make_strategy(config)
+        strategy.load_state_dict({k[len("strategy_"):]: z[k] for k in z.files if k.startswith("strategy_")})
+        fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: z[k] for k in z.files if k.startswith("fitness_")})
+        log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
+    return done, strategy, fitness, log
+
+
+def run_evolution(
+    config: EvolutionConfig,
+    out_dir,
+    *,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    stop_after: int | None = None,
+    progress: bool = True,
+) -> EvolutionResult:
+    """Runs (or resumes) a phase-1 evolution and writes its run directory.
+
+    Args:
+        config: what decides the result.
+        out_dir: the run directory (created if needed).
+        executor: where rollouts run; a ProcessExecutor of `workers` if None
+            (closed at the end; a given executor is left open).
+        workers: processes of the default executor; os.cpu_count() if None.
+        resume: continue from out_dir/checkpoint.npz (which must exist and
+            come from the same config, generations aside).
+        stop_after: stop once this many generations are done, without the
+            final outputs (to split a run; resume finishes it).
+        progress: show a tqdm bar.
+
+    Raises:
+        ValueError: a bad config, an unknown arena, a run directory that
+            already holds a checkpoint (without resume), or a checkpoint from
+            another config.
+        FileNotFoundError: resume without a checkpoint.
+    """
+    if not isinstance(config, EvolutionConfig):
+        raise ValueError(f"config must be an EvolutionConfig, got {type(config).__name__}")
+    if stop_after is not None and stop_after < 0:
+        raise ValueError(f"stop_after must be >= 0, got {stop_after}")
+    source, text, sha = arena_text(config.arena)
+    arena = _core.parse_arena(text, source)
+    out = Path(out_dir)
+    ckpt = out / "checkpoint.npz"
+    if resume:
+        if not ckpt.is_file():
+            raise FileNotFoundError(f"{ckpt}: no checkpoint to resume")
+        done, strategy, fitness, log = _load_checkpoint(ckpt, config, sha)
+    else:
+        if ckpt.exists():
+            raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
+        done, strategy, log = 0, make_strategy(config), []
+        fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor)
+    out.mkdir(parents=True, exist_ok=True)
+    write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
+
+    spec = RolloutSpec(text, source, epochs=config.eval_epochs, steps=config.steps, motor_noise=config.motor_noise,
+                       ir_noise_scale=config.ir_noise_scale)
+    own = executor is None
+    if own:
+        executor = make_executor("process", workers=workers)
+    end = config.generations if stop_after is None else min(config.generations, stop_after)
+    try:
+        from tqdm import tqdm
+
+        bar = tqdm(total=config.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
+                   dynamic_ncols=True)
+        with bar:
+            for g in range(done, end):
+                # ask, roll out anywhere, score here in genome order, tell
+                genomes = strategy.ask()
+                r = executor.rollout(spec, genomes, world_seeds(config.seed, STREAM_EVALUATION, g, len(genomes)))
+                f = fitness.score(r.sensors, r.motors)
+                strategy.tell(f)
+                log.append({
+                    "generation": g, "evaluations": (g + 1) * config.lam, "best": float(f.max()), "mean": float(f.mean()),
+                    "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
+                    "sigma": strategy.sigma,
+                })
+                _write_log(out / "log.csv", log)
+                _save_checkpoint(ckpt, config, sha, g + 1, strategy, fitness, log)
+                done = g + 1
+                bar.set_postfix(best=f"{f.max():.3f}", mean=f"{f.mean():.3f}", n_s=fitness.n_s, n_a=fitness.n_a)
+                bar.update(1)
+        if not log:
+            raise ValueError("no generation to report: stop_after=0 on a fresh run")
+        best_x, best_f = strategy.best()
+        finished = done == config.generations
+        archive_path = None
+        if finished:
+            archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
+    finally:
+        if own:
+            executor.close()
+    return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a)
+
+
+def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log) -> Path:
+    from evite.evolution.plots import plot_fitness
+
+    buf = io.BytesIO()
+    np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT))
+    _atomic_bytes(out / "best.npz", buf.getvalue())
+
+    # the archive K: the μ best re-run for archive_epochs epochs each
+    seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.generations, len(best_x))
+    k_spec = dataclasses.replace(spec, epochs=config.archive_epochs)
+    r = executor.rollout(k_spec, best_x, seeds)
+    n_s = _core.EpsilonClusters(8, config.eps_sensor)
+    n_s.assign(r.sensors.reshape(-1, 8))
+    n_a = _core.EpsilonClusters(2, config.eps_motor)
+    n_a.assign(r.motors.reshape(-1, 2))
+    archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
+                      seeds=seeds, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor, n_s=n_s.size,
+                      n_a=n_a.size, arena=config.arena)
+    archive.save(out / "archive.npz")
+    write_config_toml(config, out / "config.toml", extra={
+        "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s.size, "archive_n_a": n_a.size,
+        "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"],
+    })
+    plot_fitness(log, out / "fitness.png", title=f"phase 1 on {config.arena}: {config.algo}, seed {config.seed}")
+    return out / "archive.npz"
+
+
+GENOME_LAYOUT = (
+    "112 float32 weights: hidden unit h (0..9) takes inputs ps0..ps7 (raw/4095) with weights [9h, 9h+8) "
+    "and bias [9h+8]; output o (0 left, 1 right) takes the hidden units with weights [90+11o, 90+11o+10) "
+    "and bias [90+11o+10]; outputs are tanh x 1000 steps/s"
+)
+
+
+def load_best(path) -> tuple[np.ndarray, np.ndarray]:
+    """The μ best genomes (μ, 112) float32 and fitness (μ,) of a run's best.npz."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such file")
+    with np.load(path, allow_pickle=False) as z:
+        if "genomes" not in z.files or "fitness" not in z.files:
+            raise ValueError(f"{path}: not a best-genomes file (keys genomes, fitness)")
+        g = z["genomes"]
+        if g.ndim != 2 or g.shape[1] != _core.GENOME_SIZE:
+            raise ValueError(f"{path}: key 'genomes' must have shape (M, {_core.GENOME_SIZE}), got {g.shape}")
+        return g, z["fitness"]

@@ -1,0 +1,119 @@
+"""The phase-1 run: it evolves, it resumes exactly, it writes its outputs, it refuses bad input."""
+
+import numpy as np
+import pytest
+
+from evite import _core
+from evite.evolution import EvolutionConfig, load_archive, load_best, read_log, run_evolution
+from evite.evolution.cli import main
+from evite.evolution.config import read_config_toml, resolve_arena
+from evite.evolution.executors import LocalExecutor
+from evite.evolution.fitness import SensorimotorFitness
+
+SMALL = EvolutionConfig(arena="easy", generations=6, mu=3, lam=6, steps=300, seed=11, archive_epochs=2)
+
+
+def _fresh_fitness(genome, *, seed, epochs=4, steps=1000):
+    """The oracle: a genome's entropy on fresh clusters and unseen world seeds."""
+    arena = _core.load_arena(str(resolve_arena("easy")))
+    r = _core.rollout_genomes(arena, genome[None].astype(np.float32), np.array([seed], np.uint64), epochs=epochs,
+                              steps=steps)
+    return float(SensorimotorFitness(eps_sensor=450, eps_motor=400).score(r["sensors"], r["motors"])[0])
+
+
+def test_seeded_evolution_on_easy_beats_generation_zero(tmp_path):
+    cfg = EvolutionConfig(arena="easy", generations=20, mu=3, lam=10, steps=1000, seed=2, archive_epochs=1)
+    with LocalExecutor() as ex:
+        first = run_evolution(cfg.replace(generations=1), tmp_path / "g0", executor=ex, progress=False)
+        last = run_evolution(cfg, tmp_path / "g20", executor=ex, progress=False)
+    # the log: the best kept after 20 generations beats generation 0's best
+    assert last.log[-1]["elite"] > last.log[0]["best"]
+    assert last.log[0] == first.log[0]
+    # the independent check: re-scored on fresh clusters and unseen seeds, the
+    # final best beats the best of generation 0
+    before = np.mean([_fresh_fitness(first.best_genomes[0], seed=s) for s in (101, 102)])
+    after = np.mean([_fresh_fitness(last.best_genomes[0], seed=s) for s in (101, 102)])
+    assert after > before
+
+
+@pytest.mark.parametrize("algo", ["es", "cmaes"])
+def test_killed_and_resumed_run_equals_uninterrupted(tmp_path, algo):
+    cfg = SMALL.replace(algo=algo)
+    with LocalExecutor() as ex:
+        whole = run_evolution(cfg, tmp_path / "whole", executor=ex, progress=False)
+        part = run_evolution(cfg, tmp_path / "split", executor=ex, progress=False, stop_after=3)
+        assert not part.finished and part.generations_done == 3
+        assert not (tmp_path / "split" / "archive.npz").exists()
+        resumed = run_evolution(cfg, tmp_path / "split", executor=ex, progress=False, resume=True)
+    assert resumed.finished
+    assert (tmp_path / "whole" / "log.csv").read_bytes() == (tmp_path / "split" / "log.csv").read_bytes()
+    gw, fw = load_best(tmp_path / "whole" / "best.npz")
+    gs, fs = load_best(tmp_path / "split" / "best.npz")
+    np.testing.assert_array_equal(gw, gs)
+    np.testing.assert_array_equal(fw, fs)
+    aw, as_ = load_archive(whole.archive_path), load_archive(resumed.archive_path)
+    np.testing.assert_array_equal(aw.sensors, as_.sensors)
+    np.testing.assert_array_equal(aw.motors, as_.motors)
+    assert (whole.n_s, whole.n_a) == (resumed.n_s, resumed.n_a)
+
+
+def test_outputs_of_a_run(tmp_path):
+    with LocalExecutor() as ex:
+        r = run_evolution(SMALL, tmp_path, executor=ex, progress=False)
+    for name in ("config.toml", "log.csv", "checkpoint.npz", "best.npz", "archive.npz", "fitness.png"):
+        assert (tmp_path / name).is_file(), name
+    assert read_config_toml(tmp_path / "config.toml") == SMALL
+    log = read_log(tmp_path / "log.csv")
+    assert [row["generation"] for row in log] == list(range(6))
+    assert log == r.log
+    assert all(row["n_s"] >= 1 and row["n_a"] >= 1 for row in log)
+    assert all(b["n_s"] >= a["n_s"] for a, b in zip(log, log[1:]))  # clusters only grow
+    k = load_archive(r.archive_path)
+    assert k.sensors.shape == (3, 2, 300, 8) and k.motors.shape == (3, 2, 300, 2)
+    assert k.sensor_vectors.shape == (3 * 2 * 300, 8)
+    np.testing.assert_array_equal(k.genomes, r.best_genomes)
+    # the archive replays: genome 0 re-run with its seed gives its trajectory
+    arena = _core.load_arena(str(resolve_arena("easy")))
+    again = _core.rollout_genomes(arena, k.genomes[:1], k.seeds[:1], epochs=2, steps=300)
+    np.testing.assert_array_equal(again["sensors"][0], k.sensors[0])
+    assert 1 <= k.n_a and 1 <= k.n_s
+    with np.load(tmp_path / "archive.npz", allow_pickle=False) as z:
+        assert "sensors" in z.files
+
+
+def test_bad_inputs_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="unknown arena 'nowhere'"):
+        run_evolution(SMALL.replace(arena="nowhere"), tmp_path / "a", progress=False)
+    with pytest.raises(ValueError, match="'generations' must be >= 1, got -3"):
+        SMALL.replace(generations=-3)
+    with pytest.raises(FileNotFoundError, match="no checkpoint to resume"):
+        run_evolution(SMALL, tmp_path / "b", resume=True, progress=False)
+    with LocalExecutor() as ex:
+        run_evolution(SMALL, tmp_path / "c", executor=ex, progress=False, stop_after=1)
+        with pytest.raises(ValueError, match=r"another config \(seed: checkpoint 11, now 12\)"):
+            run_evolution(SMALL.replace(seed=12), tmp_path / "c", executor=ex, resume=True, progress=False)
+        with pytest.raises(ValueError, match="already holds a run"):
+            run_evolution(SMALL, tmp_path / "c", executor=ex, progress=False)
+
+
+def test_cli_refuses_bad_input_in_one_line(tmp_path, capsys):
+    assert main(["evolve", "--arena", "nowhere", "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("evite evolve: error: unknown arena 'nowhere'") and err.count("\n") == 1
+    assert main(["evolve", "--generations", "-1", "--out", str(tmp_path / "y")]) == 2
+    assert "'generations' must be >= 1, got -1" in capsys.readouterr().err
+    assert main(["evolve", "--out", str(tmp_path / "z"), "--resume"]) == 2
+    assert "no checkpoint to resume" in capsys.readouterr().err
+
+
+def test_cli_runs_and_resumes(tmp_path, capsys):
+    args = ["evolve", "--arena", "easy", "--generations", "3", "--lam", "4", "--mu", "2", "--steps", "200",
+            "--archive-epochs", "1", "--seed", "5", "--workers", "1", "--no-progress", "--out", str(tmp_path)]
+    assert main(args) == 0
+    assert "3 generations" in capsys.readouterr().out
+    log = (tmp_path / "log.csv").read_bytes()
+    assert main(args[:4] + ["4"] + args[5:] + ["--resume"]) == 0
+    assert (tmp_path / "log.csv").read_bytes().startswith(log)
+    assert len(read_log(tmp_path / "log.csv")) == 4
+    assert main(args[:-2] + ["--seed", "6", "--resume", "--out", str(tmp_path)]) == 2
+    assert "another config" in capsys.readouterr().err

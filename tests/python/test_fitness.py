@@ -1,0 +1,99 @@
+"""The curiosity fitness: entropy of sensori-motor states and ε-clusters."""
+
+import math
+
+import numpy as np
+import pytest
+
+from evite import _core
+from evite.evolution.fitness import SensorimotorFitness, entropy
+
+
+def test_constant_stream_scores_zero():
+    assert entropy(np.full(500, 4), np.full(500, 1)) == 0.0
+
+
+@pytest.mark.parametrize("k", [2, 5, 12])
+def test_even_spread_over_k_states_scores_ln_k(k):
+    t = np.arange(60 * k)
+    assert entropy(t % k, np.zeros_like(t)) == pytest.approx(math.log(k), abs=1e-12)
+    # the same k states spread over both coordinates
+    s, a = (t % k) // 2, (t % k) % 2
+    n_states = len(set(zip(s.tolist(), a.tolist())))
+    assert entropy(s, a) == pytest.approx(math.log(n_states), abs=1e-12)
+
+
+def test_entropy_counts_pairs_not_each_coordinate():
+    # 2 sensor and 2 motor labels, but only the states (0, 0) and (1, 1): ln 2, not ln 4
+    assert entropy([0, 1, 0, 1], [0, 1, 0, 1]) == pytest.approx(math.log(2))
+
+
+def test_epsilon_clustering_of_hand_made_vectors_gives_expected_centres():
+    c = _core.EpsilonClusters(2, 1.0)
+    pts = np.array([[0, 0], [0.5, 0], [3, 0], [1.5, 0], [2.2, 0], [0, 0.9], [10, 10]], np.float32)
+    assert c.assign(pts).tolist() == [0, 0, 1, 2, 2, 0, 3]
+    np.testing.assert_array_equal(c.centres, [[0, 0], [3, 0], [1.5, 0], [10, 10]])
+    # nearest() adds nothing
+    assert c.nearest(np.array([[9, 9]], np.float32)).tolist() == [3]
+    assert c.size == 4
+
+
+def test_clusters_persist_across_calls_in_order():
+    one = _core.EpsilonClusters(1, 1.0)
+    one.assign(np.array([[0], [5]], np.float32))
+    labels = one.assign(np.array([[0.2], [2.5], [5.1]], np.float32))
+    assert labels.tolist() == [0, 2, 1]
+
+
+def test_score_uses_mean_of_per_epoch_entropy():
+    # genome 0: epoch 0 constant, epoch 1 alternating between two far sensor vectors
+    s = np.zeros((1, 2, 4, 8), np.float32)
+    s[0, 1, 1::2, 0] = 4000.0
+    m = np.zeros((1, 2, 4, 2), np.float32)
+    f = SensorimotorFitness(eps_sensor=450, eps_motor=400)
+    fit = f.score(s, m)
+    assert fit.tolist() == pytest.approx([0.5 * math.log(2)])
+    assert (f.n_s, f.n_a) == (2, 1)
+
+
+def test_restored_clusters_continue_identically():
+    rng = np.random.default_rng(3)
+    s = rng.uniform(0, 4095, (3, 1, 50, 8)).astype(np.float32)
+    m = rng.uniform(-1000, 1000, (3, 1, 50, 2)).astype(np.float32)
+    a = SensorimotorFitness(eps_sensor=1500, eps_motor=300)
+    a.score(s[:1], m[:1])
+    b = SensorimotorFitness.from_state(a.state())
+    np.testing.assert_array_equal(a.score(s[1:], m[1:]), b.score(s[1:], m[1:]))
+    np.testing.assert_array_equal(a.sensor_clusters.centres, b.sensor_clusters.centres)
+
+
+def test_shapes_are_checked_with_a_message():
+    f = SensorimotorFitness(eps_sensor=450, eps_motor=400)
+    with pytest.raises(ValueError, match=r"sensors must have shape \(N, E, T, 8\), got \(2, 3, 7\)"):
+        f.score(np.zeros((2, 3, 7), np.float32), np.zeros((2, 3, 7, 2), np.float32))
+    with pytest.raises(ValueError, match=r"motors must have shape \(2, 1, 5, 2\)"):
+        f.score(np.zeros((2, 1, 5, 8), np.float32), np.zeros((2, 1, 4, 2), np.float32))
+    arena = _core.parse_arena(_EASY_TEXT(), "easy")
+    with pytest.raises(ValueError, match=r"genomes must have shape \(N, 112\), got \(3, 111\)"):
+        _core.rollout_genomes(arena, np.zeros((3, 111), np.float32), np.zeros(3, np.uint64))
+    with pytest.raises(ValueError, match=r"seeds must have shape \(3,\)"):
+        _core.rollout_genomes(arena, np.zeros((3, 112), np.float32), np.zeros(2, np.uint64))
+
+
+def test_neural_controller_runs_in_the_simulator():
+    g = np.zeros(_core.GENOME_SIZE, np.float32)
+    g[90 + 10] = g[90 + 11 + 10] = 1.0  # both output biases: drive straight ahead
+    c = _core.NeuralController(g)
+    assert c.act(np.full(8, 67.19, np.float32)) == pytest.approx([1000 * math.tanh(1)] * 2, rel=1e-5)
+    arena = _core.parse_arena(_EASY_TEXT(), "easy")
+    r = _core.simulate(arena, c, epochs=1, steps=100, seed=0, record=True)
+    assert r["motors"].shape == (1, 100, 2)
+    rolled = _core.rollout_genomes(arena, g[None], np.array([0], np.uint64), steps=100)
+    np.testing.assert_array_equal(rolled["motors"], r["motors"][None])
+    np.testing.assert_array_equal(rolled["sensors"], r["sensors"][None])
+
+
+def _EASY_TEXT():
+    from evite.evolution.config import resolve_arena
+
+    return resolve_arena("easy").read_text()
