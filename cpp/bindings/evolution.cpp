@@ -87,7 +87,7 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
 
 // fitness (N,) of trajectories (N, E, T, 8) and (N, E, T, 2); grows the clusters
 py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClusters& sc, EpsilonClusters& mc,
-               bool labels) {
+               bool labels, int threads) {
   check_shape(sensors, "sensors", {-1, -1, -1, epuck::kNumIR}, "(N, E, T, 8)");
   const py::ssize_t n = sensors.shape(0), e = sensors.shape(1), t = sensors.shape(2);
   check_shape(motors, "motors", {n, e, t, 2},
@@ -107,7 +107,7 @@ py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClust
   int32_t* alp = labels ? a_lab.mutable_data() : nullptr;
   {
     py::gil_scoped_release release;
-    score_trajectories(sp, mp, int(n), int(e), int(t), sc, mc, fp, slp, alp);
+    score_trajectories(sp, mp, int(n), int(e), int(t), sc, mc, fp, slp, alp, threads);
   }
   py::dict out;
   out["fitness"] = fitness;
@@ -166,6 +166,19 @@ void bind_evolution(py::module_& m) {
         }
         return labels;
       }, py::arg("vectors"), "Labels of (n, dim) vectors, assigned in row order; adds clusters as needed.")
+      .def("assign_batch", [](EpsilonClusters& c, const FloatArray& x, int threads) {
+        check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
+        py::array_t<int32_t> labels(x.shape(0));
+        const float* xp = x.data();
+        int32_t* lp = labels.mutable_data();
+        const int64_t n = x.shape(0);
+        {
+          py::gil_scoped_release release;
+          c.assign_batch(xp, n, lp, threads);
+        }
+        return labels;
+      }, py::arg("vectors"), py::kw_only(), py::arg("threads") = 0,
+         "The labels assign() would give, with the search on `threads` threads (0: all cores).")
       .def("nearest", [](const EpsilonClusters& c, const FloatArray& x) {
         check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
         const py::ssize_t n = x.shape(0);
@@ -186,11 +199,12 @@ void bind_evolution(py::module_& m) {
         "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
         "collisions (N, E).");
   m.def("score_trajectories", &score, py::arg("sensors"), py::arg("motors"), py::arg("sensor_clusters"),
-        py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false,
+        py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false, py::arg("threads") = 0,
         "Fitness (N,) of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2): ε-assigns every vector in\n"
         "genome, epoch, step order (growing the clusters) and averages over epochs the entropy, in nats, of\n"
         "the (sensor cluster, motor cluster) states. Returns a dict: fitness and, with labels=True,\n"
-        "sensor_labels and motor_labels (N, E, T).");
+        "sensor_labels and motor_labels (N, E, T). The search runs on `threads` threads (0: all cores);\n"
+        "the result does not depend on it.");
   m.def("sensorimotor_entropy", [](const Int32Array& s, const Int32Array& a) {
     check_shape(s, "sensor_labels", {-1}, "(n,)");
     check_shape(a, "motor_labels", {s.shape(0)}, ("(" + std::to_string(s.shape(0)) + ",) to match sensor_labels").c_str());

@@ -11,5 +11,6 @@ add_library(evite_sim STATIC
   world.cpp
 )
 target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(evite_sim PUBLIC box2d::box2d)
+find_package(Threads REQUIRED)
+target_link_libraries(evite_sim PUBLIC box2d::box2d Threads::Threads)
 target_compile_options(evite_sim PRIVATE -Wall -Wextra)

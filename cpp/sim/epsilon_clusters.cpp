@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <stdexcept>
 #include <string>
 
@@ -12,20 +13,62 @@ EpsilonClusters::EpsilonClusters(int dim, double epsilon) : dim_(dim), epsilon_(
   if (!(epsilon > 0) || !std::isfinite(epsilon))
     throw std::invalid_argument("EpsilonClusters: epsilon must be > 0, got " + std::to_string(epsilon));
   eps2_ = float(epsilon * epsilon);
-  half_eps2_ = float(0.25 * epsilon * epsilon);
-  axes_.resize(size_t(dim));
+  half_eps2_ = float(0.25 * epsilon * epsilon * (1.0 - 1e-4));  // a hair less, against rounding
 }
 
-void EpsilonClusters::index_centre(int c) {
-  const float* m = centres_.data() + size_t(c) * size_t(dim_);
+namespace {
+constexpr int kLeafSize = 16;         // centres per k-d leaf
+constexpr int kRebuildAfter = 64;    // centres added outside the tree before it is rebuilt
+}  // namespace
+
+void EpsilonClusters::index_centre(int) {
+  if (size() - tree_size_ >= kRebuildAfter) rebuild();
+}
+
+void EpsilonClusters::rebuild() {
+  tree_size_ = size();
+  ids_.resize(size_t(tree_size_));
+  for (int c = 0; c < tree_size_; ++c) ids_[size_t(c)] = c;
+  nodes_.clear();
+  boxes_.clear();
+  build(0, tree_size_);
+}
+
+int EpsilonClusters::build(int begin, int end) {
+  // the node's bounding box
+  const int n = int(nodes_.size());
+  nodes_.push_back(Node{begin, end, -1, -1});
+  boxes_.resize(boxes_.size() + 2 * size_t(dim_));
+  float* lo = boxes_.data() + size_t(n) * 2 * size_t(dim_);
+  float* hi = lo + dim_;
   for (int k = 0; k < dim_; ++k) {
-    auto& axis = axes_[size_t(k)];
-    const Entry e{m[k], c};
-    const auto at = std::upper_bound(axis.begin(), axis.end(), e, [](const Entry& a, const Entry& b) {
-      return a.value < b.value || (a.value == b.value && a.id < b.id);
-    });
-    axis.insert(at, e);
+    lo[k] = centres_[size_t(ids_[size_t(begin)]) * size_t(dim_) + size_t(k)];
+    hi[k] = lo[k];
   }
+  for (int i = begin; i < end; ++i)
+    for (int k = 0; k < dim_; ++k) {
+      const float v = centres_[size_t(ids_[size_t(i)]) * size_t(dim_) + size_t(k)];
+      lo[k] = std::min(lo[k], v);
+      hi[k] = std::max(hi[k], v);
+    }
+  if (end - begin <= kLeafSize) return n;
+
+  // split at the median of the widest axis
+  int axis = 0;
+  for (int k = 1; k < dim_; ++k)
+    if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+  const int mid = begin + (end - begin) / 2;
+  const float* c = centres_.data();
+  const size_t d = size_t(dim_);
+  std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end, [c, d, axis](int32_t a, int32_t b) {
+    const float va = c[size_t(a) * d + size_t(axis)], vb = c[size_t(b) * d + size_t(axis)];
+    return va < vb || (va == vb && a < b);
+  });
+  const int left = build(begin, mid);
+  const int right = build(mid, end);
+  nodes_[size_t(n)].left = left;
+  nodes_[size_t(n)].right = right;
+  return n;
 }
 
 float EpsilonClusters::dist2(const float* x, int c) const {
@@ -57,35 +100,13 @@ int EpsilonClusters::assign(const float* x, int hint) {
   // fast path: within ε/2 of the hinted centre, no other centre can be nearer
   if (hint >= 0 && hint < size() && dist2(x, hint) < half_eps2_) return hint;
 
-  // the axis whose ε-window around x holds the fewest centres (a hair more than ε, against rounding)
-  const double reach = epsilon_ * (1.0 + 1e-5);
-  const auto below = [](const Entry& e, double v) { return double(e.value) < v; };
-  const auto above = [](double v, const Entry& e) { return v < double(e.value); };
-  const Entry* first = nullptr;
-  const Entry* last = nullptr;
-  for (int k = 0; k < dim_; ++k) {
-    const auto& axis = axes_[size_t(k)];
-    const auto lo = std::lower_bound(axis.begin(), axis.end(), double(x[k]) - reach, below);
-    const auto hi = std::upper_bound(lo, axis.end(), double(x[k]) + reach, above);
-    if (!first || hi - lo < last - first) {
-      first = axis.data() + (lo - axis.begin());
-      last = axis.data() + (hi - axis.begin());
-    }
-    if (first == last) break;
-  }
-
-  // the nearest centre within ε in that window, ties to the oldest
-  int best = -1;
   float best_d = 0.0f;
-  for (const Entry* e = first; e != last; ++e) {
-    const float* m = centres_.data() + size_t(e->id) * size_t(dim_);
-    float d = 0.0f;
-    for (int k = 0; k < dim_ && d <= eps2_; ++k) {
-      const float u = x[k] - m[k];
-      d += u * u;
-    }
-    if (d <= eps2_ && (best < 0 || d < best_d || (d == best_d && e->id < best))) {
-      best = e->id;
+  int best = search_tree(x, &best_d, stack_);
+  // the centres added since the last rebuild (all newer than the tree's: a tie keeps the older)
+  for (int c = tree_size_; c < size(); ++c) {
+    const float d = dist2(x, c);
+    if (d <= eps2_ && (best < 0 || d < best_d)) {
+      best = c;
       best_d = d;
     }
   }
@@ -95,6 +116,96 @@ int EpsilonClusters::assign(const float* x, int hint) {
   centres_.insert(centres_.end(), x, x + dim_);
   index_centre(size() - 1);
   return size() - 1;
+}
+
+int EpsilonClusters::search_tree(const float* x, float* out_d, std::vector<int32_t>& stack) const {
+  int best = -1;
+  float best_d = 0.0f;
+  // skip a node whose box lies farther than ε (a hair more, against rounding)
+  const float reach2 = eps2_ * (1.0f + 1e-4f);
+  stack.clear();
+  if (!nodes_.empty()) stack.push_back(0);
+  while (!stack.empty()) {
+    const int32_t n = stack.back();
+    stack.pop_back();
+    const Node& node = nodes_[size_t(n)];
+    const float* lo = boxes_.data() + size_t(n) * 2 * size_t(dim_);
+    const float* hi = lo + dim_;
+    float gap = 0.0f;
+    for (int k = 0; k < dim_ && gap <= reach2; ++k) {
+      const float u = x[k] < lo[k] ? lo[k] - x[k] : (x[k] > hi[k] ? x[k] - hi[k] : 0.0f);
+      gap += u * u;
+    }
+    if (gap > reach2) continue;
+    if (node.left >= 0) {
+      stack.push_back(node.right);
+      stack.push_back(node.left);
+      continue;
+    }
+    // a leaf: keep a centre within ε nearer (ties: older) than the best so far
+    for (int i = node.begin; i < node.end; ++i) {
+      const int32_t c = ids_[size_t(i)];
+      const float* m = centres_.data() + size_t(c) * size_t(dim_);
+      float d = 0.0f;
+      for (int k = 0; k < dim_ && d <= eps2_; ++k) {
+        const float u = x[k] - m[k];
+        d += u * u;
+      }
+      if (d <= eps2_ && (best < 0 || d < best_d || (d == best_d && c < best))) {
+        best = c;
+        best_d = d;
+      }
+    }
+  }
+  *out_d = best_d;
+  return best;
+}
+
+void EpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* labels, int threads) {
+  if (n <= 0) return;
+  // every existing centre in the tree, then the tree searched in parallel
+  if (tree_size_ < size()) rebuild();
+  const int n0 = size();
+  std::vector<float> d0(static_cast<size_t>(n));
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = int(std::min<int64_t>(threads, (n + 1023) / 1024));
+  const auto search = [&](int64_t begin, int64_t end) {
+    std::vector<int32_t> stack;
+    for (int64_t i = begin; i < end; ++i)
+      labels[i] = n0 ? search_tree(xs + size_t(i) * size_t(dim_), &d0[size_t(i)], stack) : -1;
+  };
+  if (threads <= 1) {
+    search(0, n);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(search, n * t / threads, n * (t + 1) / threads);
+    for (auto& th : pool) th.join();
+  }
+
+  // in order: a centre founded during the call wins only when strictly nearer
+  for (int64_t i = 0; i < n; ++i) {
+    const float* x = xs + size_t(i) * size_t(dim_);
+    int best = labels[i];
+    float best_d = d0[size_t(i)];
+    for (int c = n0; c < size(); ++c) {
+      const float* m = centres_.data() + size_t(c) * size_t(dim_);
+      float d = 0.0f;
+      for (int k = 0; k < dim_ && d <= eps2_; ++k) {
+        const float u = x[k] - m[k];
+        d += u * u;
+      }
+      if (d <= eps2_ && (best < 0 || d < best_d)) {
+        best = c;
+        best_d = d;
+      }
+    }
+    if (best < 0) {
+      centres_.insert(centres_.end(), x, x + dim_);
+      best = size() - 1;
+    }
+    labels[i] = best;
+  }
+  if (size() - tree_size_ >= kRebuildAfter) rebuild();
 }
 
 void EpsilonClusters::add_centre(const float* x) {

@@ -3,11 +3,11 @@
 // other vector belongs to its nearest centre. Centres are kept in creation
 // order, so the same vectors in the same order give the same clusters.
 //
-// assign() looks only at the centres that lie within ε of x along one axis:
-// it keeps the centres sorted along every axis and, for each query, scans the
-// axis whose window [x_k - ε, x_k + ε] holds the fewest. A centre within ε of
-// x lies in every such window, so the labels are those of a full scan (a test
-// checks it against one).
+// assign() finds the centres within ε of x in a balanced k-d tree of the
+// centres (bounding box per node, a subtree skipped when its box lies farther
+// than ε), plus a short list of the centres added since the tree was last
+// rebuilt. Skipping only what cannot be within ε, it gives the labels of a
+// full scan (a test checks it against one).
 #pragma once
 
 #include <cstddef>
@@ -35,6 +35,12 @@ class EpsilonClusters {
   /// since centres lie more than ε apart.
   int assign(const float* x, int hint = -1);
 
+  /// Labels of n vectors (row-major n × dim) exactly as n assign() calls in
+  /// row order would give them. The search among the centres that exist
+  /// before the call runs on `threads` threads (0: all cores); then one pass
+  /// in order weighs the centres founded during the call.
+  void assign_batch(const float* xs, int64_t n, int32_t* labels, int threads = 0);
+
   /// The nearest centre of x without adding one (-1 when there is none), by a
   /// full scan (ties: the oldest);
   /// writes its squared distance to *dist2 if given.
@@ -47,6 +53,10 @@ class EpsilonClusters {
  private:
   float dist2(const float* x, int c) const;
   void index_centre(int c);
+  // the nearest tree centre within ε (or -1), its squared distance in *d
+  int search_tree(const float* x, float* d, std::vector<int32_t>& stack) const;
+  void rebuild();
+  int build(int begin, int end);
 
 
   int dim_;
@@ -54,12 +64,17 @@ class EpsilonClusters {
   float eps2_;       // ε², the joining radius squared
   float half_eps2_;  // (ε/2)², the radius within which a centre is surely the nearest
   std::vector<float> centres_;
-  // per axis, the centres sorted by their coordinate on it (value, then id)
-  struct Entry {
-    float value;
-    int32_t id;
+  // the k-d tree over centres [0, tree_size_): node boxes are 2 × dim floats
+  // (low corner, high corner) in boxes_; a leaf holds ids_[begin, end)
+  struct Node {
+    int32_t begin = 0, end = 0;
+    int32_t left = -1, right = -1;  // children, -1 for a leaf
   };
-  std::vector<std::vector<Entry>> axes_;
+  std::vector<Node> nodes_;
+  std::vector<float> boxes_;
+  std::vector<int32_t> ids_;
+  int tree_size_ = 0;
+  std::vector<int32_t> stack_;  // scratch for assign()
 };
 
 }  // namespace evite::sim

@@ -57,26 +57,31 @@ double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_l
 
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
                         EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
-                        int32_t* sensor_labels, int32_t* motor_labels) {
+                        int32_t* sensor_labels, int32_t* motor_labels, int threads) {
   if (sensor_clusters.dim() != epuck::kNumIR)
     throw std::invalid_argument("sensor clusters must have dim 8, got " + std::to_string(sensor_clusters.dim()));
   if (motor_clusters.dim() != 2)
     throw std::invalid_argument("motor clusters must have dim 2, got " + std::to_string(motor_clusters.dim()));
   if (genomes < 0 || epochs < 1 || steps < 1) throw std::invalid_argument("score_trajectories: empty epochs or steps");
-  std::vector<int32_t> s_lab(static_cast<size_t>(steps)), a_lab(static_cast<size_t>(steps));
+  // ε-assign every vector in genome, epoch, step order
+  const int64_t n = int64_t(genomes) * epochs * steps;
+  std::vector<int32_t> s_own, a_own;
+  if (!sensor_labels) {
+    s_own.resize(static_cast<size_t>(n));
+    sensor_labels = s_own.data();
+  }
+  if (!motor_labels) {
+    a_own.resize(static_cast<size_t>(n));
+    motor_labels = a_own.data();
+  }
+  sensor_clusters.assign_batch(sensors, n, sensor_labels, threads);
+  motor_clusters.assign_batch(motors, n, motor_labels, threads);
+  // each genome: the mean of its epochs' entropies
   for (int g = 0; g < genomes; ++g) {
     double sum = 0.0;
     for (int e = 0; e < epochs; ++e) {
       const size_t off = (size_t(g) * size_t(epochs) + size_t(e)) * size_t(steps);
-      // ε-assign the epoch's vectors in time order, each hinted by its predecessor
-      int s_prev = -1, a_prev = -1;
-      for (int t = 0; t < steps; ++t) {
-        s_prev = s_lab[size_t(t)] = sensor_clusters.assign(sensors + (off + size_t(t)) * epuck::kNumIR, s_prev);
-        a_prev = a_lab[size_t(t)] = motor_clusters.assign(motors + (off + size_t(t)) * 2, a_prev);
-      }
-      sum += sensorimotor_entropy(s_lab.data(), a_lab.data(), steps);
-      if (sensor_labels) std::copy(s_lab.begin(), s_lab.end(), sensor_labels + off);
-      if (motor_labels) std::copy(a_lab.begin(), a_lab.end(), motor_labels + off);
+      sum += sensorimotor_entropy(sensor_labels + off, motor_labels + off, steps);
     }
     fitness[g] = sum / double(epochs);
   }

@@ -35,9 +35,10 @@ double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_l
 /// (sensors × 8, motors × 2): each vector is ε-assigned in that order, which
 /// grows the clusters, and a genome's fitness is the mean over its epochs of
 /// the epoch's sensori-motor entropy. Writes `genomes` fitness values and,
-/// if not null, the labels (genomes × epochs × steps each).
+/// if not null, the labels (genomes × epochs × steps each). The search runs
+/// on `threads` threads (0: all cores); the result does not depend on it.
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
                         EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
-                        int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr);
+                        int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr, int threads = 0);
 
 }  // namespace evite::sim

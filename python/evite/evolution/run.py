@@ -23,6 +23,7 @@ import dataclasses
 import io
 import json
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -74,6 +75,8 @@ class EvolutionResult:
         best_fitness: (μ,) nats.
         archive_path: archive.npz, when finished.
         n_s, n_a: clusters of the run so far.
+        seconds: wall time of this call's parts: rollout, score (ε-clustering
+            and entropy), other (strategy, log, checkpoint), outputs.
     """
 
     out_dir: Path
@@ -85,6 +88,7 @@ class EvolutionResult:
     archive_path: Path | None
     n_s: int
     n_a: int
+    seconds: dict = dataclasses.field(default_factory=dict)
 
 
 def _config_key(config: EvolutionConfig) -> str:
@@ -214,6 +218,7 @@ def run_evolution(
     if own:
         executor = make_executor("process", workers=workers)
     end = config.generations if stop_after is None else min(config.generations, stop_after)
+    seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
     try:
         from tqdm import tqdm
 
@@ -222,9 +227,14 @@ def run_evolution(
         with bar:
             for g in range(done, end):
                 # ask, roll out anywhere, score here in genome order, tell
+                t0 = time.perf_counter()
                 genomes = strategy.ask()
-                r = executor.rollout(spec, genomes, world_seeds(config.seed, STREAM_EVALUATION, g, len(genomes)))
+                seeds = world_seeds(config.seed, STREAM_EVALUATION, g, len(genomes))
+                t1 = time.perf_counter()
+                r = executor.rollout(spec, genomes, seeds)
+                t2 = time.perf_counter()
                 f = fitness.score(r.sensors, r.motors)
+                t3 = time.perf_counter()
                 strategy.tell(f)
                 log.append({
                     "generation": g, "evaluations": (g + 1) * config.lam, "best": float(f.max()), "mean": float(f.mean()),
@@ -236,17 +246,22 @@ def run_evolution(
                 done = g + 1
                 bar.set_postfix(best=f"{f.max():.3f}", mean=f"{f.mean():.3f}", n_s=fitness.n_s, n_a=fitness.n_a)
                 bar.update(1)
+                seconds["rollout"] += t2 - t1
+                seconds["score"] += t3 - t2
+                seconds["other"] += time.perf_counter() - t3 + t1 - t0
         if not log:
             raise ValueError("no generation to report: stop_after=0 on a fresh run")
         best_x, best_f = strategy.best()
         finished = done == config.generations
         archive_path = None
         if finished:
+            t0 = time.perf_counter()
             archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
+            seconds["outputs"] = time.perf_counter() - t0
     finally:
         if own:
             executor.close()
-    return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a)
+    return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
 
 
 def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log) -> Path:

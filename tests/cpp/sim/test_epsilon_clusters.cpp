@@ -1,5 +1,6 @@
 // ε-clustering on hand-made vectors, and the entropy of label streams.
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -95,6 +96,14 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
       }
       const int a = fast.assign(x, prev);
       const int b = slow.assign(x);
+      if (t == 3000) {
+        // a batch in the middle of the stream, then one-by-one again
+        std::vector<float> batch(200 * 8);
+        std::vector<int32_t> got(200);
+        for (size_t i = 0; i < batch.size(); ++i) batch[i] = float(4095 * rng.uniform());
+        fast.assign_batch(batch.data(), 200, got.data(), 2);
+        for (int i = 0; i < 200; ++i) CHECK(got[i] == slow.assign(&batch[size_t(i) * 8]));
+      }
       CHECK(a == b);
       if (a != b) return;
       prev = a;
@@ -102,6 +111,24 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
     CHECK(fast.centres() == slow.centres);
     CHECK(fast.size() > 50);
   }
+}
+
+TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
+  // a first batch from scratch, then batches against a grown tree, on 1 and 3 threads
+  evite::sim::Rng rng(5);
+  std::vector<float> xs(3 * 4000 * 8);
+  for (size_t i = 0; i < xs.size(); ++i) xs[i] = float(rng.uniform() < 0.5 ? 67 + 3 * rng.normal() : 4095 * rng.uniform());
+  EpsilonClusters one(8, 450), b1(8, 450), b3(8, 450);
+  std::vector<int32_t> want(12000), l1(4000), l3(4000);
+  for (int i = 0; i < 12000; ++i) want[i] = one.assign(&xs[size_t(i) * 8]);
+  for (int part = 0; part < 3; ++part) {
+    b1.assign_batch(&xs[size_t(part) * 4000 * 8], 4000, l1.data(), 1);
+    b3.assign_batch(&xs[size_t(part) * 4000 * 8], 4000, l3.data(), 3);
+    CHECK(std::equal(l1.begin(), l1.end(), want.begin() + part * 4000));
+    CHECK(l1 == l3);
+  }
+  CHECK(one.centres() == b1.centres() && b1.centres() == b3.centres());
+  CHECK(one.size() > 200);
 }
 
 TEST_CASE("centres_lie_more_than_epsilon_apart") {
