@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings/controller.hpp"
+#include "bindings/evolution.hpp"
 #include "bindings/sim.hpp"
 
 namespace py = pybind11;
@@ -9,5 +10,6 @@ namespace py = pybind11;
 PYBIND11_MODULE(_core, m) {
   m.doc() = "evite's C++ core: simulator, controllers, entropy tables";
   evite::bindings::bind_sim(m);
+  evite::bindings::bind_evolution(m);
   bind_controller(m);
 }

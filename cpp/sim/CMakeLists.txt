@@ -3,10 +3,14 @@ add_library(evite_sim STATIC
   arena.cpp
   bench.cpp
   coverage.cpp
+  epsilon_clusters.cpp
+  evaluation.cpp
+  neural_controller.cpp
   robot_controller.cpp
   runner.cpp
   world.cpp
 )
 target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(evite_sim PUBLIC box2d::box2d evite_controller)
+find_package(Threads REQUIRED)
+target_link_libraries(evite_sim PUBLIC box2d::box2d evite_controller Threads::Threads)
 target_compile_options(evite_sim PRIVATE -Wall -Wextra)
