@@ -54,3 +54,11 @@ def bench_sim(*, arena: str = "easy", steps: int = 1_000_000, robots: int = 1, s
             out.update(raw_box2d_steps_per_s=raw["steps_per_s"], ratio_to_raw_box2d=r["steps_per_s"] / raw["steps_per_s"])
     out.update(machine())
     return out
+
+
+def bench_controller(*, n_s: int = 30, n_a: int = 16, steps: int = 1_000_000, seed: int = 0) -> dict:
+    """Nanoseconds per decide+update step of the EvITE controller (C++, tables full), one core."""
+    if steps < 1:
+        raise ValueError("steps must be >= 1")
+    ns = _core.bench_controller(n_s=n_s, n_a=n_a, steps=steps, seed=seed)
+    return {"benchmark": "controller", "n_s": n_s, "n_a": n_a, "steps": steps, "ns_per_step": ns, **machine()}

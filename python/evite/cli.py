@@ -7,6 +7,9 @@ import json
 import sys
 from pathlib import Path
 
+from evite.evolution.cli import add_evolve_parser
+from evite.experiment.cli import add_parsers as add_experiment_parsers
+
 
 def _cmd_arenas(args) -> int:
     from evite import arenas
@@ -43,8 +46,12 @@ def _cmd_bench(args) -> int:
 
     if args.what == "sim":
         r = bench.bench_sim(arena=args.arena, steps=args.steps, robots=args.robots, seed=args.seed, python_loop=args.python_loop)
+    elif args.what == "controller":
+        r = bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.steps, seed=args.seed)
     else:
-        raise ValueError(f"unknown benchmark {args.what!r}")
+        from evite.evolution.bench import bench_evolve
+
+        r = bench_evolve(arena=args.arena, generations=args.generations, workers=args.workers, seed=args.seed)
     if args.json:
         print(json.dumps(r))
     else:
@@ -72,15 +79,21 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_simulate)
 
     b = sub.add_parser("bench", help="benchmarks (print numbers)")
-    b.add_argument("what", choices=["sim"])
+    b.add_argument("what", choices=["sim", "controller", "evolve"])
     b.add_argument("--arena", default="easy")
-    b.add_argument("--steps", type=int, default=1_000_000)
+    b.add_argument("--steps", type=int, default=1_000_000, help="sim: steps per robot; controller: decide+update steps")
+    b.add_argument("--n-s", type=int, default=30, help="controller: sensor clusters")
+    b.add_argument("--n-a", type=int, default=16, help="controller: action clusters")
+    b.add_argument("--generations", type=int, default=200, help="evolve: generations")
+    b.add_argument("--workers", type=int, default=None, help="evolve: worker processes")
     b.add_argument("--robots", type=int, default=1)
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--python-loop", action="store_true", help="measure the per-step Python API")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=_cmd_bench)
 
+    add_evolve_parser(sub)
+    add_experiment_parsers(sub)
     return p
 
 

@@ -74,8 +74,9 @@ def test_inputs_are_checked_with_clear_errors():
         c.step(np.zeros(7, np.float32))
     with pytest.raises(ValueError, match="non_finite"):
         c.step(np.full(8, np.nan, np.float32))
-    with pytest.raises(ValueError, match=r"n_s = 65 not in \[1, 64\]"):
-        _line(n_s=65)
+    cap = _core.Controller.MAX_SENSOR_CLUSTERS
+    with pytest.raises(ValueError, match=rf"n_s = {cap + 1} not in \[1, {cap}\]"):
+        _line(n_s=cap + 1)
     with pytest.raises(ValueError, match=r"lam = 501"):
         _line(lam=501)
     with pytest.raises(ValueError, match="bad_parameter"):

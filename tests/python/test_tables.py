@@ -127,9 +127,10 @@ def test_bad_file_is_refused_with_its_reason(tmp_path, reason, status, corrupt):
 
 
 def test_too_large_for_the_compiled_capacities_refused_by_cpp_only():
-    t = _line_tables(n_s=65, n_a=3, lam=4, mu=4)
+    n_s = _core.Controller.MAX_SENSOR_CLUSTERS + 1
+    t = _line_tables(n_s=n_s, n_a=3, lam=4, mu=4)
     data = T.to_bytes(t)
-    assert T.from_bytes(data).n_s == 65
+    assert T.from_bytes(data).n_s == n_s
     with pytest.raises(ValueError, match="table_too_large"):
         _core.Controller.from_table_bytes(data)
 

@@ -9,10 +9,11 @@ here: it needs every trajectory in order, in the calling process.
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 import functools
 import os
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import multiprocessing
 
@@ -94,14 +95,19 @@ def _join(parts) -> Rollouts:
     return Rollouts(np.concatenate(s), np.concatenate(m), np.concatenate(c))
 
 
-class Executor:
-    """The interface: rollout(spec, genomes, seeds) -> Rollouts; close()."""
+class Executor(abc.ABC):
+    """The interface: rollout(spec, genomes, seeds) -> Rollouts; map_unordered(fn, items); close()."""
 
     kind = "abstract"
     workers = 1
 
+    @abc.abstractmethod
     def rollout(self, spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> Rollouts:
-        raise NotImplementedError
+        """Trajectories of genome k in a fresh world seeded with seeds[k], in genome order."""
+
+    @abc.abstractmethod
+    def map_unordered(self, fn, items):
+        """Yields fn(item) for every item, in the order they finish (fn and items must pickle)."""
 
     def close(self) -> None:
         pass
@@ -121,6 +127,10 @@ class LocalExecutor(Executor):
     def rollout(self, spec, genomes, seeds):
         genomes, seeds = _check(genomes, seeds)
         return _join([rollout_chunk(spec, genomes, seeds)])
+
+    def map_unordered(self, fn, items):
+        for item in items:
+            yield fn(item)
 
 
 class ProcessExecutor(Executor):
@@ -149,6 +159,15 @@ class ProcessExecutor(Executor):
             return _join([rollout_chunk(spec, genomes, seeds)])
         futures = [self._pool.submit(rollout_chunk, spec, genomes[s], seeds[s]) for s in _chunks(len(genomes), self.workers)]
         return _join([f.result() for f in futures])
+
+    def map_unordered(self, fn, items):
+        if self._pool is None:
+            for item in items:
+                yield fn(item)
+            return
+        futures = [self._pool.submit(fn, item) for item in items]
+        for f in as_completed(futures):
+            yield f.result()
 
     def close(self):
         if self._pool is not None:
@@ -195,6 +214,13 @@ class DaskExecutor(Executor):
         futures = [self._client.submit(rollout_chunk, spec, genomes[s], seeds[s], pure=False)
                    for s in _chunks(len(genomes), self.workers)]
         return _join(self._client.gather(futures))
+
+    def map_unordered(self, fn, items):
+        from dask.distributed import as_completed as dask_completed
+
+        futures = [self._client.submit(fn, item, pure=False) for item in items]
+        for f in dask_completed(futures):
+            yield f.result()
 
     def close(self):
         self._client.close()

@@ -9,8 +9,11 @@
 
 namespace evite::ctl {
 
-/// n_s <= 64 sensor clusters, n_a <= 32 action clusters, lambda <= 500, mu <= 60.
-using HostController = Controller<64, 32, 500, 60>;
+/// n_s <= 1024 sensor clusters, n_a <= 32 action clusters, lambda <= 500, mu <= 60.
+/// The paper's sensor epsilon (450 raw IR units) gives several hundred sensor
+/// clusters over an archive of 100,000 steps; the object takes about 100 MB,
+/// so it lives on the heap (the microcontroller builds use small capacities).
+using HostController = Controller<1024, 32, 500, 60>;
 
 /// The controller's seed for a run seed: the world takes the run seed itself,
 /// the controller this one (an odd constant added, so the two generators never
