@@ -1,6 +1,7 @@
 // Epsilon-clustering and nearest-centre lookup.
 #include "check.hpp"
 #include "evite/controller/clustering.hpp"
+#include "evite/controller/rng.hpp"
 
 using namespace evite::ctl;
 
@@ -32,8 +33,49 @@ static void test_nearest_centre_ties_go_to_lowest_index() {
   CHECK_EQ(nearest_centre<2>(centres, 3, w), 1);
 }
 
+// the plain full scan, the oracle for the hinted, early-exit search
+template <int Dim>
+static int full_scan(const float* centres, int n, const float* v) {
+  int best = 0;
+  float best_d = squared_distance<Dim>(centres, v);
+  for (int c = 1; c < n; ++c) {
+    const float d = squared_distance<Dim>(centres + c * Dim, v);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+static void test_hinted_search_equals_a_full_scan() {
+  // random centres on a coarse lattice (many exact ties) and random queries, every hint
+  evite::ctl::Rng rng(7);
+  constexpr int kN = 40, kDim = 8;
+  float centres[kN * kDim];
+  int mismatches = 0, ties = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    for (float& x : centres) x = float(rng.below(4)) * 100.0f;
+    float v[kDim];
+    for (float& x : v) x = float(rng.below(7)) * 50.0f;
+    const int want = full_scan<kDim>(centres, kN, v);
+    for (int c = 0; c < kN; ++c)
+      if (c != want && squared_distance<kDim>(centres + c * kDim, v) == squared_distance<kDim>(centres + want * kDim, v)) ++ties;
+    for (int hint = -1; hint < kN; ++hint) mismatches += nearest_centre<kDim>(centres, kN, v, hint) != want;
+    // the vectorised index, over every prefix of the centres (padding lanes included)
+    for (int n = 1; n <= kN; n += 3) {
+      evite::ctl::CentreIndex<kN, kDim> index;
+      index.build(centres, n);
+      mismatches += index.nearest(v) != full_scan<kDim>(centres, n, v);
+    }
+  }
+  CHECK_EQ(mismatches, 0);
+  CHECK(ties > 0);  // the lattice does produce ties, so the tie rule was exercised
+}
+
 int main() {
   test_epsilon_clustering_opens_clusters_beyond_epsilon();
   test_nearest_centre_ties_go_to_lowest_index();
+  test_hinted_search_equals_a_full_scan();
   return evite_test::report("test_clustering");
 }

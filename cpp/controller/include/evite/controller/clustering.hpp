@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -36,20 +37,95 @@ inline float squared_distance(const float* a, const float* b) {
 
 /// Index of the centre nearest to v among the n column-stored centres
 /// (column c at centres + c * Dim); ties go to the lowest index.
+///
+/// `hint` (a likely answer, such as the previous step's, or -1) only makes it
+/// faster: its distance bounds the search, and a centre's partial sum stops as
+/// soon as it exceeds the best so far. Partial sums of squares never decrease,
+/// so the answer is that of a full scan, bit for bit.
 template <int Dim>
-inline int nearest_centre(const float* centres, int n, const float* v) {
+inline int nearest_centre(const float* centres, int n, const float* v, int hint = -1) {
   EVITE_CTL_ASSERT(n >= 1);
-  int best = 0;
-  float best_d = squared_distance<Dim>(centres, v);
-  for (int c = 1; c < n; ++c) {
-    const float d = squared_distance<Dim>(centres + c * Dim, v);
-    if (d < best_d) {
-      best_d = d;
+  int best = (hint >= 0 && hint < n) ? hint : 0;
+  float best_d = squared_distance<Dim>(centres + best * Dim, v);
+  for (int c = 0; c < n; ++c) {
+    if (c == best) continue;
+    const float* x = centres + c * Dim;
+    float acc = 0.0f;
+    int d = 0;
+    for (; d < Dim; ++d) {
+      const float diff = x[d] - v[d];
+      acc = acc + diff * diff;
+      if (acc > best_d) break;
+    }
+    if (d < Dim) continue;
+    if (acc < best_d || (acc == best_d && c < best)) {
+      best_d = acc;
       best = c;
     }
   }
   return best;
 }
+
+/// A structure-of-arrays copy of up to MaxN centres for nearest-centre search:
+/// dimension d of centres 8k..8k+7 lies contiguous, so one pass computes eight
+/// distances at once (the compiler vectorises the lanes). Each lane sums its
+/// dimensions in index order with the same single-precision operations as
+/// squared_distance, so the answer is that of nearest_centre, bit for bit, on
+/// any target; padding lanes hold +inf and are never chosen.
+template <int MaxN, int Dim>
+class CentreIndex {
+  static_assert(MaxN >= 1 && Dim >= 1, "need at least one centre of one dimension");
+
+ public:
+  static constexpr int kLanes = 8;
+  static constexpr int kBlocks = (MaxN + kLanes - 1) / kLanes;
+
+  /// Copies n <= MaxN centres stored centre by centre (centre c at centres + c * Dim).
+  void build(const float* centres, int n) {
+    EVITE_CTL_ASSERT(n >= 0 && n <= MaxN);
+    n_ = n;
+    const float inf = std::numeric_limits<float>::infinity();
+    for (int b = 0; b < kBlocks; ++b)
+      for (int d = 0; d < Dim; ++d)
+        for (int l = 0; l < kLanes; ++l) {
+          const int c = b * kLanes + l;
+          soa_[(b * Dim + d) * kLanes + l] = c < n ? centres[c * Dim + d] : inf;
+        }
+  }
+
+  int size() const { return n_; }
+
+  /// Index of the centre nearest to v; ties go to the lowest index (n >= 1).
+  int nearest(const float* v) const {
+    EVITE_CTL_ASSERT(n_ >= 1);
+    int best = 0;
+    float best_d = std::numeric_limits<float>::infinity();
+    const int blocks = (n_ + kLanes - 1) / kLanes;
+    for (int b = 0; b < blocks; ++b) {
+      float acc[kLanes] = {};
+      const float* block = soa_ + b * Dim * kLanes;
+      for (int d = 0; d < Dim; ++d) {
+        const float vd = v[d];
+        const float* col = block + d * kLanes;
+        for (int l = 0; l < kLanes; ++l) {
+          const float diff = col[l] - vd;
+          acc[l] = acc[l] + diff * diff;
+        }
+      }
+      for (int l = 0; l < kLanes; ++l)
+        if (acc[l] < best_d) {
+          best_d = acc[l];
+          best = b * kLanes + l;
+        }
+    }
+    // a first centre at infinite distance (an infinite input) still answers 0, as a full scan would
+    return best;
+  }
+
+ private:
+  int n_ = 0;
+  float soa_[kBlocks * Dim * kLanes] = {};
+};
 
 /// Incremental epsilon-clustering: a vector farther than epsilon from every
 /// centre so far opens a new cluster centred on it; otherwise it belongs to

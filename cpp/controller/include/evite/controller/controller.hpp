@@ -112,6 +112,7 @@ class Controller {
     n_s_ = n_s;
     n_a_ = n_a;
     std::memcpy(sensor_centres_.data(), sensor_centres, sizeof(float) * n_s * SDim);
+    sensor_index_.build(sensor_centres_.data(), n_s);
     std::memcpy(motor_centres_.data(), motor_centres, sizeof(float) * n_a * MDim);
     std::memcpy(box_lo_.data(), box_lo, sizeof(float) * n_a * MDim);
     std::memcpy(box_hi_.data(), box_hi, sizeof(float) * n_a * MDim);
@@ -133,7 +134,7 @@ class Controller {
     if (n_s_ == 0) return Status::NotConfigured;
     if (!sensors || !motor_out) return Status::BadParameter;
     if (!all_finite(sensors, SDim)) return Status::NonFinite;
-    const int i = nearest_centre<SDim>(sensor_centres_.data(), n_s_, sensors);
+    const int i = sensor_index_.nearest(sensors);
     if (has_prev_) record_transition(prev_i_, prev_j_, i);
 
     Decision d;
@@ -246,7 +247,7 @@ class Controller {
   const float* box_lo(int j) const { return box_lo_.data() + j * MDim; }
   const float* box_hi(int j) const { return box_hi_.data() + j * MDim; }
   /// Nearest sensor cluster of a reading (configured controller).
-  int classify_sensor(const float* s) const { return nearest_centre<SDim>(sensor_centres_.data(), n_s_, s); }
+  int classify_sensor(const float* s) const { return sensor_index_.nearest(s); }
   /// Nearest action cluster of a motor vector (configured controller).
   int classify_motor(const float* a) const { return nearest_centre<MDim>(motor_centres_.data(), n_a_, a); }
   /// The generator (for snapshots in tests).
@@ -395,6 +396,7 @@ class Controller {
     n_s_ = n_s;
     n_a_ = n_a;
     for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = load_f32(data + l.sensor_centres + 4 * k);
+    sensor_index_.build(sensor_centres_.data(), n_s);
     for (int k = 0; k < n_a * MDim; ++k) {
       motor_centres_.data()[k] = load_f32(data + l.motor_centres + 4 * k);
       box_lo_.data()[k] = load_f32(data + l.box_lo + 4 * k);
@@ -468,6 +470,7 @@ class Controller {
     std::memset(mu_count_, 0, sizeof mu_count_);
     std::memset(saturated_, 0, sizeof saturated_);
     sensor_centres_.setZero();
+    sensor_index_.build(sensor_centres_.data(), 0);
     motor_centres_.setZero();
     box_lo_.setZero();
     box_hi_.setZero();
@@ -479,8 +482,8 @@ class Controller {
   }
 
   void observe_unchecked(const float* sensors, const float* motor) {
-    const int i = nearest_centre<SDim>(sensor_centres_.data(), n_s_, sensors);
-    const int j = nearest_centre<MDim>(motor_centres_.data(), n_a_, motor);
+    const int i = sensor_index_.nearest(sensors);
+    const int j = nearest_centre<MDim>(motor_centres_.data(), n_a_, motor, has_prev_ ? prev_j_ : -1);
     if (has_prev_) record_transition(prev_i_, prev_j_, i);
     push_mu(i, j);
     prev_i_ = i;
@@ -577,7 +580,7 @@ class Controller {
     float v[MDim];
     for (std::uint32_t t = 0; t < params_.sample_tries; ++t) {
       for (int d = 0; d < MDim; ++d) v[d] = lo[d] + rng_.uniform01() * (hi[d] - lo[d]);
-      if (nearest_centre<MDim>(motor_centres_.data(), n_a_, v) == j) {
+      if (nearest_centre<MDim>(motor_centres_.data(), n_a_, v, j) == j) {
         for (int d = 0; d < MDim; ++d) out[d] = v[d];
         *draws = static_cast<int>(t + 1);
         *used_centre = false;
@@ -593,6 +596,7 @@ class Controller {
   std::int64_t clogc_sum_[MaxS * MaxA];
   std::uint64_t steps_ = 0;
   Eigen::Matrix<float, SDim, MaxS> sensor_centres_;
+  CentreIndex<MaxS, SDim> sensor_index_;  // the same centres, laid out for the search
   Eigen::Matrix<float, MDim, MaxA> motor_centres_;
   Eigen::Matrix<float, MDim, MaxA> box_lo_;
   Eigen::Matrix<float, MDim, MaxA> box_hi_;
