@@ -108,7 +108,8 @@ PRESETS = {
     # the paper's scale: 15 runs x 2,000 epochs x 2,000 steps, 200 generations
     "full": ReproduceConfig(preset="full"),
     # the same shape, small: what `make run` runs
-    "quick": ReproduceConfig(preset="quick", runs=5, epochs=60, snapshot_epoch=15, generations=30, archive_epochs=4),
+    "quick": ReproduceConfig(preset="quick", runs=5, epochs=60, snapshot_epoch=15, generations=30, archive_epochs=4,
+                             restarts=3),
 }
 
 
@@ -232,7 +233,9 @@ def run_one(task: dict) -> str:
     r = run_controller(arena, controller, epochs=config.epochs, steps=config.steps, seed=seed,
                        snapshot_epoch=config.snapshot_epoch)
     path = result_path(out, arena_name, method, run)
-    if method != "curiosity":
+    if method != "curiosity" and run == 0:
+        # the learned tables of each (arena, method)'s first run, loadable by evite-controller
+        # (every run's would take several MB each at the paper's sensor epsilon)
         write_table_file(controller, path.with_suffix(".evtab"))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
