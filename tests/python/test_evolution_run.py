@@ -6,7 +6,7 @@ import pytest
 from evite import _core
 from evite.evolution import EvolutionConfig, load_archive, load_best, read_log, run_evolution
 from evite.evolution.cli import main
-from evite.evolution.config import read_config_toml, resolve_arena
+from evite.evolution.config import DEFAULT_EPS_MOTOR, DEFAULT_EPS_SENSOR, read_config_toml, resolve_arena
 from evite.evolution.executors import LocalExecutor
 from evite.evolution.fitness import SensorimotorFitness
 
@@ -18,7 +18,7 @@ def _fresh_fitness(genome, *, seed, epochs=4, steps=1000):
     arena = _core.load_arena(str(resolve_arena("easy")))
     r = _core.rollout_genomes(arena, genome[None].astype(np.float32), np.array([seed], np.uint64), epochs=epochs,
                               steps=steps)
-    return float(SensorimotorFitness(eps_sensor=450, eps_motor=400).score(r["sensors"], r["motors"])[0])
+    return float(SensorimotorFitness(eps_sensor=DEFAULT_EPS_SENSOR, eps_motor=DEFAULT_EPS_MOTOR).score(r["sensors"], r["motors"])[0])
 
 
 def test_seeded_evolution_on_easy_beats_generation_zero(tmp_path):

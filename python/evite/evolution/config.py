@@ -11,7 +11,7 @@ from pathlib import Path
 #: Default motor ε, in steps/s (Euclidean, on (left, right) wheel speeds).
 #: SPEC §5 asks for a value that puts the number of motor clusters n_a of an
 #: archive K between 8 and 32; docs/evolution.md gives the calibration.
-DEFAULT_EPS_MOTOR = 400.0
+DEFAULT_EPS_MOTOR = 150.0
 
 #: Default sensor ε, raw IR units (the paper's 450; SPEC §5).
 DEFAULT_EPS_SENSOR = 450.0
