@@ -145,7 +145,7 @@ void bind_controller(py::module_& m) {
   py::class_<PyController> cls(m, "Controller", R"doc(
 The EvITE phase-2 controller (C++; the same code runs on the robot).
 
-Capacities: n_s <= MAX_SENSOR_CLUSTERS (1536), n_a <= MAX_ACTION_CLUSTERS (24),
+Capacities: n_s <= MAX_SENSOR_CLUSTERS (1280), n_a <= MAX_ACTION_CLUSTERS (32),
 lam <= 500, mu <= 60; sensor vectors have 8 components (raw IR), motor
 vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
 2 exploratory.)doc");

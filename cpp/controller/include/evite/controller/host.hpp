@@ -9,13 +9,13 @@
 
 namespace evite::ctl {
 
-/// n_s <= 1536 sensor clusters, n_a <= 24 action clusters, lambda <= 500, mu <= 60.
+/// n_s <= 1280 sensor clusters, n_a <= 32 action clusters, lambda <= 500, mu <= 60.
 /// The paper's sensor epsilon (450 raw IR units) gives 600 to 1,200 sensor
 /// clusters over an archive of 100,000 steps, and the default motor epsilon
-/// (150 steps/s) 8 to 21 motor clusters (docs/evolution.md); the object takes
+/// (150 steps/s) 8 to 32 motor clusters (docs/evolution.md); the object takes
 /// about 150 MB, so it lives on the heap. The microcontroller builds use
 /// small capacities (docs/controller.md).
-using HostController = Controller<1536, 24, 500, 60>;
+using HostController = Controller<1280, 32, 500, 60>;
 
 /// The controller's seed for a run seed: the world takes the run seed itself,
 /// the controller this one (an odd constant added, so the two generators never
