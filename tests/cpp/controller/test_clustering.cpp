@@ -73,7 +73,28 @@ static void test_hinted_search_equals_a_full_scan() {
   CHECK(ties > 0);  // the lattice does produce ties, so the tie rule was exercised
 }
 
+static void test_index_matches_a_full_scan_on_spread_centres() {
+  // 600 centres in clumps over the IR range (several blocks and a partial one), queries anywhere
+  evite::ctl::Rng rng(11);
+  constexpr int kN = 600, kDim = 8;
+  static float centres[kN * kDim];
+  for (int c = 0; c < kN; ++c) {
+    const float base = float(rng.below(8)) * 500.0f;
+    for (int d = 0; d < kDim; ++d) centres[c * kDim + d] = base + rng.uniform01() * 400.0f * float(1 + d % 3);
+  }
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  index.build(centres, kN);
+  int mismatches = 0;
+  for (int q = 0; q < 2000; ++q) {
+    float v[kDim];
+    for (float& x : v) x = rng.uniform01() * 4095.0f;
+    mismatches += index.nearest(v) != full_scan<kDim>(centres, kN, v);
+  }
+  CHECK_EQ(mismatches, 0);
+}
+
 int main() {
+  test_index_matches_a_full_scan_on_spread_centres();
   test_epsilon_clustering_opens_clusters_beyond_epsilon();
   test_nearest_centre_ties_go_to_lowest_index();
   test_hinted_search_equals_a_full_scan();
