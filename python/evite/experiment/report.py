@@ -192,6 +192,8 @@ def fig3(results: list[RunResult], path: Path, *, early_epoch: int) -> None:
             if runs:
                 maps = np.sum([r.visits_early if when == "early" else r.visits_all for r in runs], axis=0)
                 ax.imshow(np.log1p(maps), origin="lower", cmap="magma")
+            else:
+                ax.text(0.5, 0.5, "not run here", ha="center", va="center", fontsize=7, transform=ax.transAxes)
             ax.set_title(f"{METHOD_LABELS[m]}, {a}: {early_epoch if when == 'early' else epochs}", fontsize=7)
     fig.tight_layout()
     _savefig(fig, path)

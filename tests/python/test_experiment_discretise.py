@@ -1,0 +1,94 @@
+"""The k-means discretisation of phase 2 (SPEC §5)."""
+
+import numpy as np
+import pytest
+
+from evite import _core
+from evite.experiment.discretise import best_kmeans, discretise, epsilon_count
+
+
+def _vectors(seed=0, n=1500):
+    rng = np.random.default_rng(seed)
+    # sensor vectors in a few clumps of the raw IR range; motors in a few corners of the wheel square
+    s = rng.choice([70.0, 400.0, 1500.0, 3000.0], size=(n, 8)) + rng.normal(0, 40, size=(n, 8))
+    m = rng.choice([-1000.0, -300.0, 300.0, 1000.0], size=(n, 2)) + rng.normal(0, 30, size=(n, 2))
+    return s.astype(np.float32), np.clip(m, -1000, 1000).astype(np.float32)
+
+
+def _distortion(x, centres):
+    d = ((x[:, None, :].astype(np.float64) - centres[None].astype(np.float64)) ** 2).sum(-1)
+    return d.min(axis=1).sum()
+
+
+def test_k_is_the_epsilon_cluster_count_and_shapes_follow():
+    s, m = _vectors()
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=3, seed=1)
+    assert d.n_s == epsilon_count(s, 450.0) and d.n_a == epsilon_count(m, 150.0)
+    assert d.sensor_centres.shape == (d.n_s, 8) and d.sensor_centres.dtype == np.float32
+    assert d.motor_centres.shape == (d.n_a, 2)
+    assert d.box_lo.shape == d.box_hi.shape == (d.n_a, 2) and (d.box_lo <= d.box_hi).all()
+    assert d.sensor_restart_distortions.shape == (3,)
+
+
+def test_epsilon_count_on_hand_made_vectors():
+    v = np.array([[0, 0], [1, 0], [5, 0], [5.5, 0], [0, 0.5]], np.float32)
+    # 0 opens, 1 joins (1 <= 2), 5 opens, 5.5 joins, (0, .5) joins the first
+    assert epsilon_count(v, 2.0) == 2
+    assert epsilon_count(v, 0.4) == 5
+
+
+def test_the_lowest_distortion_restart_is_kept():
+    s, _ = _vectors(3)
+    centres, labels, distortions = best_kmeans(s, 12, restarts=6, seed=5)
+    kept = _distortion(s, centres)
+    assert kept == pytest.approx(distortions.min(), rel=1e-4)
+    assert (kept <= distortions * (1 + 1e-4)).all()
+    assert distortions.max() > distortions.min()  # the restarts did differ, so the choice mattered
+    # labels are the nearest centres
+    d = ((s[:, None, :] - centres[None]) ** 2).sum(-1)
+    assert (labels == d.argmin(axis=1)).mean() > 0.999
+
+
+def test_same_seed_same_discretisation_other_seed_other_restarts():
+    s, m = _vectors(4)
+    a = discretise(s, m, eps_motor=150.0, restarts=2, seed=9)
+    b = discretise(s, m, eps_motor=150.0, restarts=2, seed=9)
+    c = discretise(s, m, eps_motor=150.0, restarts=2, seed=10)
+    np.testing.assert_array_equal(a.sensor_centres, b.sensor_centres)
+    np.testing.assert_array_equal(a.motor_centres, b.motor_centres)
+    assert not np.array_equal(a.sensor_restart_distortions, c.sensor_restart_distortions)
+
+
+def test_every_motor_cluster_box_holds_its_members():
+    s, m = _vectors(6)
+    d = discretise(s, m, eps_motor=150.0, restarts=2, seed=0)
+    nearest = ((m[:, None, :] - d.motor_centres[None]) ** 2).sum(-1).argmin(axis=1)
+    for j in range(d.n_a):
+        members = m[nearest == j]
+        assert (members >= d.box_lo[j] - 1e-3).all() and (members <= d.box_hi[j] + 1e-3).all()
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"sensors": np.zeros((10, 7))}, r"sensors must have shape \(n, 8\)"),
+        ({"motors": np.zeros((9, 2))}, "as many rows"),
+        ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
+        ({"eps_motor": 0.0}, "must be > 0"),
+        ({"restarts": 0}, "restarts must be >= 1"),
+        ({"max_sensor_clusters": 1}, "exceed the controller's capacity of 1"),
+        ({"sensors": np.zeros((0, 8)), "motors": np.zeros((0, 2))}, "sensors is empty"),
+    ],
+)
+def test_bad_input_is_refused(kwargs, message):
+    s, m = _vectors(n=10)
+    args = {"sensors": s, "motors": m, "eps_motor": 150.0, "restarts": 1, "seed": 0, "eps_sensor": 10.0}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=message):
+        discretise(**args)
+
+
+def test_host_capacities_cover_the_cluster_counts_measured_on_full_archives():
+    # docs/evolution.md: n_s of K up to about 1,170 at the paper's sensor epsilon, n_a up to 32 by calibration
+    assert _core.Controller.MAX_SENSOR_CLUSTERS >= 1024
+    assert _core.Controller.MAX_ACTION_CLUSTERS >= 32

@@ -1,0 +1,133 @@
+"""A tiny reproduction end to end: outputs, resume after a kill, the explore and sweep commands."""
+
+import csv
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from evite import arenas
+from evite.cli import main
+from evite.evolution.executors import LocalExecutor
+from evite.experiment import report
+from evite.experiment.reproduce import ReproduceConfig, read_config, reproduce
+
+TINY = ReproduceConfig(preset="custom", arenas=("easy", "maze"), runs=2, epochs=3, steps=150, snapshot_epoch=2, seed=3,
+                       control=True, generations=2, lam=4, mu=2, archive_epochs=1, restarts=1, lam_table=40, mu_table=10)
+
+
+class Killed(Exception):
+    pass
+
+
+class KillingExecutor(LocalExecutor):
+    """Runs in-process and dies after a number of rollouts or finished runs, as a killed job would."""
+
+    def __init__(self, *, rollouts=None, runs=None):
+        self.rollouts, self.runs = rollouts, runs
+
+    def rollout(self, spec, genomes, seeds):
+        if self.rollouts is not None:
+            if self.rollouts == 0:
+                raise Killed()
+            self.rollouts -= 1
+        return super().rollout(spec, genomes, seeds)
+
+    def map_unordered(self, fn, items):
+        for item in items:
+            if self.runs is not None:
+                if self.runs == 0:
+                    raise Killed()
+                self.runs -= 1
+            yield fn(item)
+
+
+@pytest.fixture(scope="module")
+def done(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro") / "a"
+    reproduce(TINY, out, executor=LocalExecutor(), progress=False)
+    return out
+
+
+def test_every_output_file_is_written_and_the_csv_parses(done):
+    for name in ("table1.md", "table1.csv", "stats.md", "fig2.png", "fig3.png", "config.toml", "timing.json"):
+        assert (done / name).is_file(), name
+    rows = list(csv.DictReader((done / "table1.csv").open()))
+    assert list(rows[0]) == report.TABLE1_COLUMNS
+    # easy: curiosity, im, evite; maze: the same and the control whose phase 1 ran on maze
+    assert [(r["arena"], r["method"]) for r in rows] == [
+        ("easy", "curiosity"), ("easy", "im"), ("easy", "evite"),
+        ("maze", "curiosity"), ("maze", "im"), ("maze", "evite"), ("maze", "evite_local")]
+    for r in rows:
+        assert int(r["runs"]) == 2 and int(r["epochs"]) == 3
+        assert float(r["p1_median"]) > 0 and float(r["p2_mean"]) <= float(r["p1_mean"])
+        assert int(r["n_s"]) >= 1 and int(r["n_a"]) >= 1
+    assert read_config(done / "config.toml") == TINY
+    assert "Mann" in (done / "stats.md").read_text()
+    assert (done / "runs" / "maze" / "evite" / "run00.evtab").is_file()
+
+
+def test_a_killed_reproduction_resumes_to_the_same_results(done, tmp_path):
+    out = tmp_path / "b"
+    with pytest.raises(Killed):  # dies inside phase 1 (after one generation)
+        reproduce(TINY, out, executor=KillingExecutor(rollouts=1), progress=False)
+    with pytest.raises(ValueError, match="already holds a reproduction"):
+        reproduce(TINY, out, executor=LocalExecutor(), progress=False)
+    with pytest.raises(Killed):  # resumed, dies again among the runs
+        reproduce(TINY, out, executor=KillingExecutor(runs=5), resume=True, progress=False)
+    assert 0 < len(list((out / "runs").rglob("run*.npz"))) < 14
+    reproduce(TINY, out, executor=LocalExecutor(), resume=True, progress=False)
+    assert (out / "table1.csv").read_bytes() == (done / "table1.csv").read_bytes()
+    assert (out / "stats.md").read_bytes() == (done / "stats.md").read_bytes()
+
+
+def test_resume_with_another_config_is_refused(done, tmp_path):
+    out = tmp_path / "c"
+    shutil.copytree(done, out)
+    with pytest.raises(ValueError, match="another config.*runs"):
+        reproduce(TINY.replace(runs=3), out, executor=LocalExecutor(), resume=True, progress=False)
+
+
+def _binary() -> str:
+    here = Path(sys.executable).parent / "evite-controller"
+    found = str(here) if here.exists() else shutil.which("evite-controller")
+    if found is None:
+        pytest.fail("evite-controller is not installed beside the Python package")
+    return found
+
+
+def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, tmp_path, capsys):
+    p1 = done / "phase1" / "easy"
+    out = tmp_path / "ex"
+    assert main(["explore", "--method", "evite", "--arena", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
+                 "--seed", "12", "--lam", "40", "--mu", "10", "--restarts", "1", "--out", str(out)]) == 0
+    summary = json.loads(capsys.readouterr().out.splitlines()[0])
+    assert summary["method"] == "evite" and summary["n_s"] >= 1
+    rows = list(csv.DictReader((out / "epochs.csv").open()))
+    assert len(rows) == 3 and all(sum(int(r[k]) for k in ("babbling", "curious", "exploratory")) == 200 for r in rows)
+    maze = str(arenas.arena_path("maze"))
+    got = subprocess.run([_binary(), "sim", "--table", str(out / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
+                          "--steps", "200", "--seed", "12"], capture_output=True, text=True, check=True).stdout.splitlines()
+    assert got[1:] == [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in rows]
+    assert (out / "tables.evtab").stat().st_size > 0
+
+
+def test_explore_refuses_a_directory_that_is_not_a_phase1_run(tmp_path, capsys):
+    assert main(["explore", "--method", "im", "--phase1", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
+    assert "not a finished phase-1 run directory" in capsys.readouterr().err
+
+
+def test_sweep_of_alpha_writes_one_row_per_value_arena_and_method(done, tmp_path, monkeypatch, capsys):
+    from evite.experiment import reproduce as rep
+
+    monkeypatch.setitem(rep.PRESETS, "quick", TINY.replace(preset="quick", control=False))
+    out = tmp_path / "sw"
+    assert main(["sweep", "--preset", "quick", "--param", "alpha", "--values", "0,1", "--executor", "local",
+                 "--no-progress", "--out", str(out)]) == 0
+    rows = list(csv.DictReader((out / "sweep.csv").open()))
+    assert [(r["alpha"], r["arena"], r["method"]) for r in rows] == [
+        (a, ar, m) for a in ("0.0", "1.0") for ar in ("easy", "maze") for m in ("im", "evite")]
+    assert (out / "alpha=0.0" / "table1.csv").is_file() and (out / "phase1" / "easy" / "archive.npz").is_file()
