@@ -13,7 +13,7 @@ SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f
 include mk/embedded.mk
 
 run: venv
-	$(VENV)/bin/evite simulate --arena easy --out out/demo
+	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
 
 test: venv cpp-test py-test embedded fuzz
 

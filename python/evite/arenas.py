@@ -26,21 +26,28 @@ def arenas_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "arenas"
 
 
+def search_dirs() -> list[Path]:
+    """Where arena names are looked up: ``$EVITE_ARENAS`` (if set), then the shipped arenas."""
+    dirs = [Path(os.environ["EVITE_ARENAS"])] if os.environ.get("EVITE_ARENAS") else []
+    return dirs + [arenas_dir()]
+
+
 def arena_path(name_or_path: str | os.PathLike) -> Path:
-    """Resolves a shipped arena's name (``easy``) or a path to an ``.arena`` file.
+    """Resolves an arena's name (``easy``, looked up in :func:`search_dirs`) or a path to an ``.arena`` file.
 
     Raises:
-        FileNotFoundError: naming the arena and the shipped names.
+        FileNotFoundError: naming the arena and the names known.
     """
     p = Path(name_or_path)
-    if p.suffix == ".arena" or p.exists():
+    if p.suffix == ".arena" or os.sep in str(name_or_path) or p.exists():
         if not p.is_file():
-            raise FileNotFoundError(f"arena file {p} does not exist")
+            raise FileNotFoundError(f"unknown arena '{name_or_path}': no such file")
         return p
-    shipped = arenas_dir() / f"{name_or_path}.arena"
-    if shipped.is_file():
-        return shipped
-    known = ", ".join(sorted(q.stem for q in arenas_dir().glob("*.arena")))
+    for d in search_dirs():
+        f = d / f"{name_or_path}.arena"
+        if f.is_file():
+            return f
+    known = ", ".join(sorted({q.stem for d in search_dirs() for q in d.glob("*.arena")}))
     raise FileNotFoundError(f"unknown arena '{name_or_path}': not a file, and not one of {known}")
 
 

@@ -6,7 +6,6 @@ import os
 import platform
 import time
 
-import numpy as np
 
 from evite import _core, arenas
 

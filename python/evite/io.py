@@ -17,6 +17,9 @@ def atomic_path(path: str | os.PathLike):
     os.close(fd)
     try:
         yield tmp
+        # the bytes reach the disk before the name points at them
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
@@ -28,4 +31,11 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
     """Writes text atomically."""
     with atomic_path(path) as tmp:
         Path(tmp).write_text(text)
+    return Path(path)
+
+
+def write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Writes bytes atomically."""
+    with atomic_path(path) as tmp:
+        Path(tmp).write_bytes(data)
     return Path(path)

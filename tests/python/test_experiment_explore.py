@@ -1,9 +1,6 @@
 """Phase 2 runs: the EvITE controller in the batch runner, table files, and the standalone binary."""
 
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,14 +30,6 @@ def setup():
     a = arenas.load("easy")
     traj = _core.simulate(a, _core.BraitenbergController(), epochs=2, steps=400, seed=1, record=True)
     return a, traj, _Disc(traj)
-
-
-def _binary() -> str:
-    here = Path(sys.executable).parent / "evite-controller"
-    found = str(here) if here.exists() else shutil.which("evite-controller")
-    if found is None:
-        pytest.fail("evite-controller is not installed beside the Python package")
-    return found
 
 
 def test_im_controller_explores_and_reports_modes(setup):
@@ -78,25 +67,25 @@ def test_same_seed_same_run_and_tables_persist_across_calls(setup):
     np.testing.assert_array_equal(run(5), run(5))
 
 
-def test_binary_sim_gives_the_python_numbers(setup, tmp_path):
+def test_binary_sim_gives_the_python_numbers(setup, tmp_path, controller_binary):
     a, traj, disc = setup
     c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=0)
     fill_from_archive(c, traj["sensors"][None], traj["motors"][None])
     table = write_table_file(c, tmp_path / "t.evtab")
     py = run_table_file(table, a, epochs=3, steps=400, seed=17)
-    out = subprocess.run([_binary(), "sim", "--table", str(table), "--arena", a.source, "--epochs", "3", "--steps", "400",
+    out = subprocess.run([controller_binary, "sim", "--table", str(table), "--arena", a.source, "--epochs", "3", "--steps", "400",
                           "--seed", "17"], capture_output=True, text=True, check=True).stdout.splitlines()
     assert out[0] == "epoch,p1,p2,collisions"
     rows = [tuple(int(v) for v in line.split(",")) for line in out[1:]]
     assert rows == [(e, py["p1"][e], py["p2"][e], py["collisions"][e]) for e in range(3)]
 
 
-def test_binary_loop_answers_each_line_and_refuses_bad_lines(setup, tmp_path):
+def test_binary_loop_answers_each_line_and_refuses_bad_lines(setup, tmp_path, controller_binary):
     _, traj, disc = setup
     c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=0)
     table = write_table_file(c, tmp_path / "t.evtab")
     lines = "\n".join(" ".join(f"{v:.3f}" for v in row) for row in traj["sensors"][0, :20]) + "\n"
-    r = subprocess.run([_binary(), "loop", "--table", str(table), "--seed", "4"], input=lines, capture_output=True, text=True)
+    r = subprocess.run([controller_binary, "loop", "--table", str(table), "--seed", "4"], input=lines, capture_output=True, text=True)
     assert r.returncode == 0
     motors = np.array([[float(x) for x in line.split()] for line in r.stdout.splitlines()])
     assert motors.shape == (20, 2) and np.abs(motors).max() <= 1000
@@ -104,17 +93,17 @@ def test_binary_loop_answers_each_line_and_refuses_bad_lines(setup, tmp_path):
     py = load_table_file(table, run_seed=4)
     expected = np.array([py.step(row)[0] for row in np.float32([[float(v) for v in ln.split()] for ln in lines.splitlines()])])
     np.testing.assert_allclose(motors, expected, rtol=0, atol=1e-3)
-    bad = subprocess.run([_binary(), "loop", "--table", str(table), "--seed", "4"], input="1 2 3\n", capture_output=True, text=True)
+    bad = subprocess.run([controller_binary, "loop", "--table", str(table), "--seed", "4"], input="1 2 3\n", capture_output=True, text=True)
     assert bad.returncode == 2 and "stdin line 1: expected 8 IR values, got 3" in bad.stderr
-    nan = subprocess.run([_binary(), "loop", "--table", str(table), "--seed", "4"], input="1 2 3 4 5 6 7 nan\n",
+    nan = subprocess.run([controller_binary, "loop", "--table", str(table), "--seed", "4"], input="1 2 3 4 5 6 7 nan\n",
                          capture_output=True, text=True)
     assert nan.returncode == 2 and "not a finite number" in nan.stderr
 
 
-def test_binary_refuses_a_bad_table_with_its_reason(tmp_path):
+def test_binary_refuses_a_bad_table_with_its_reason(tmp_path, controller_binary):
     f = tmp_path / "bad.evtab"
     f.write_bytes(b"NOTATABLE" + bytes(100))
-    r = subprocess.run([_binary(), "loop", "--table", str(f), "--seed", "0"], input="", capture_output=True, text=True)
+    r = subprocess.run([controller_binary, "loop", "--table", str(f), "--seed", "0"], input="", capture_output=True, text=True)
     assert r.returncode == 2 and "table refused: table_bad_magic" in r.stderr
     with pytest.raises(ValueError, match="bad.evtab"):
         load_table_file(f, run_seed=0)

@@ -4,8 +4,6 @@ import csv
 import json
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
@@ -91,15 +89,7 @@ def test_resume_with_another_config_is_refused(done, tmp_path):
         reproduce(TINY.replace(runs=3), out, executor=LocalExecutor(), resume=True, progress=False)
 
 
-def _binary() -> str:
-    here = Path(sys.executable).parent / "evite-controller"
-    found = str(here) if here.exists() else shutil.which("evite-controller")
-    if found is None:
-        pytest.fail("evite-controller is not installed beside the Python package")
-    return found
-
-
-def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, tmp_path, capsys):
+def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, tmp_path, capsys, controller_binary):
     p1 = done / "phase1" / "easy"
     out = tmp_path / "ex"
     assert main(["explore", "--method", "evite", "--arena", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
@@ -109,7 +99,7 @@ def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, t
     rows = list(csv.DictReader((out / "epochs.csv").open()))
     assert len(rows) == 3 and all(sum(int(r[k]) for k in ("babbling", "curious", "exploratory")) == 200 for r in rows)
     maze = str(arenas.arena_path("maze"))
-    got = subprocess.run([_binary(), "sim", "--table", str(out / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
+    got = subprocess.run([controller_binary, "sim", "--table", str(out / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
                           "--steps", "200", "--seed", "12"], capture_output=True, text=True, check=True).stdout.splitlines()
     assert got[1:] == [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in rows]
     assert (out / "tables.evtab").stat().st_size > 0

@@ -5,10 +5,11 @@ generation, each re-run for several epochs, ready for phase 2. Stored as one
 from __future__ import annotations
 
 import dataclasses
-import os
 from pathlib import Path
 
 import numpy as np
+
+from evite.io import atomic_path
 
 ARCHIVE_FORMAT = "evite-archive-1"
 
@@ -55,9 +56,7 @@ class Archive:
 
     def save(self, path: Path) -> None:
         """Writes the archive atomically (tmp file, then rename)."""
-        path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
-        with open(tmp, "wb") as f:
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
             np.savez(
                 f,
                 format=np.array(ARCHIVE_FORMAT),
@@ -71,7 +70,6 @@ class Archive:
                 n_clusters=np.array([self.n_s, self.n_a]),
                 arena=np.array(self.arena),
             )
-        os.replace(tmp, path)
 
 
 def load_archive(path) -> Archive:

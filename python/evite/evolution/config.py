@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import os
 import tomllib
 from pathlib import Path
+
+from evite.io import write_text
 
 #: Default motor ε, in steps/s (Euclidean, on (left, right) wheel speeds).
 #: SPEC §5 asks for a value that puts the number of motor clusters n_a of an
@@ -122,7 +123,7 @@ def write_config_toml(config: EvolutionConfig, path: Path, *, extra: dict | None
         lines.append("[run]")
         for key, value in extra.items():
             lines.append(f"{key} = {_toml_value(value)}")
-    _atomic_write_text(path, "\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def read_config_toml(path: Path) -> EvolutionConfig:
@@ -150,44 +151,18 @@ def _toml_value(v) -> str:
     return f'"{s}"'
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
-    tmp = Path(str(path) + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
-ARENA_NAMES = ("easy", "graph", "maze")
-
-
-def arena_search_dirs() -> list[Path]:
-    """Where arena names are looked up: $EVITE_ARENAS, the package's ``arenas``
-    folder, then the source tree's ``arenas/``."""
-    dirs = []
-    if os.environ.get("EVITE_ARENAS"):
-        dirs.append(Path(os.environ["EVITE_ARENAS"]))
-    here = Path(__file__).resolve()
-    dirs.append(here.parents[1] / "arenas")  # evite/arenas, when shipped as package data
-    dirs.append(here.parents[3] / "arenas")  # the repository, for a source or editable install
-    return dirs
-
-
 def resolve_arena(arena: str) -> Path:
-    """The file of an arena given by name or path.
+    """The file of an arena given by name or path (``evite.arenas.arena_path``).
 
     Raises:
         ValueError: the name is not a file and no ``NAME.arena`` is found.
     """
-    p = Path(arena)
-    if p.suffix == ".arena" or os.sep in arena:
-        if p.is_file():
-            return p.resolve()
-        raise ValueError(f"unknown arena '{arena}': no such file")
-    for d in arena_search_dirs():
-        f = d / f"{arena}.arena"
-        if f.is_file():
-            return f.resolve()
-    looked = ", ".join(str(d) for d in arena_search_dirs())
-    raise ValueError(f"unknown arena '{arena}': not one of {', '.join(ARENA_NAMES)} nor an .arena file (looked in {looked})")
+    from evite.arenas import arena_path
+
+    try:
+        return arena_path(arena).resolve()
+    except FileNotFoundError as e:
+        raise ValueError(str(e)) from None
 
 
 def arena_text(arena: str) -> tuple[str, str, str]:

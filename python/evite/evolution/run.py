@@ -22,7 +22,6 @@ import csv
 import dataclasses
 import io
 import json
-import os
 import time
 from pathlib import Path
 
@@ -35,6 +34,7 @@ from evite.evolution.config import EvolutionConfig, arena_text, write_config_tom
 from evite.evolution.es import MuPlusLambdaES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness
+from evite.io import write_bytes
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -97,22 +97,13 @@ def _config_key(config: EvolutionConfig) -> str:
     return json.dumps(d, sort_keys=True)
 
 
-def _atomic_bytes(path: Path, data: bytes) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
 def _write_log(path: Path, log: list[dict]) -> None:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(LOG_COLUMNS)
     for r in log:
         w.writerow([int(r[c]) if c in INT_COLUMNS else repr(float(r[c])) for c in LOG_COLUMNS])
-    _atomic_bytes(path, buf.getvalue().encode())
+    write_bytes(path, buf.getvalue().encode())
 
 
 def read_log(path) -> list[dict]:
@@ -133,7 +124,7 @@ def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitnes
     arrays.update({"strategy_" + k: v for k, v in strategy.state_dict().items()})
     buf = io.BytesIO()
     np.savez(buf, **arrays)
-    _atomic_bytes(path, buf.getvalue())
+    write_bytes(path, buf.getvalue())
 
 
 def _load_checkpoint(path: Path, config: EvolutionConfig, arena_sha: str):
@@ -197,7 +188,7 @@ def run_evolution(
     if stop_after is not None and stop_after < 0:
         raise ValueError(f"stop_after must be >= 0, got {stop_after}")
     source, text, sha = arena_text(config.arena)
-    arena = _core.parse_arena(text, source)
+    _core.parse_arena(text, source)  # a bad arena file is refused before any work
     out = Path(out_dir)
     ckpt = out / "checkpoint.npz"
     if resume:
@@ -269,7 +260,7 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
 
     buf = io.BytesIO()
     np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT))
-    _atomic_bytes(out / "best.npz", buf.getvalue())
+    write_bytes(out / "best.npz", buf.getvalue())
 
     # the archive K: the μ best re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.generations, len(best_x))
