@@ -116,6 +116,17 @@ def table1_markdown(rows: list[dict]) -> str:
     return "\n".join(out) + "\n" + note + "\n"
 
 
+def safety_markdown(rows: list[dict]) -> str:
+    """Collisions per epoch (the paper's "safe exploration" perspective) and the share of steps in each mode."""
+    out = ["| arena | method | collisions per epoch | babbling | curious | exploratory |",
+           "| --- | --- | ---: | ---: | ---: | ---: |"]
+    for r in rows:
+        modes = ("—", "—", "—") if r["method"] == "curiosity" else tuple(
+            f"{100 * r[k]:.1f} %" for k in ("babbling_frac", "curious_frac", "exploratory_frac"))
+        out.append(f"| {r['arena']} | {METHOD_LABELS[r['method']]} | {r['collisions_mean']:.1f} | " + " | ".join(modes) + " |")
+    return "\n".join(out) + "\n\nA collision is a step that ends in contact with a wall; modes are those of the EvITE controller.\n"
+
+
 def stats_markdown(results: list[RunResult]) -> str:
     """Mann–Whitney U between each pair of methods per arena, on each run's mean p1 (and p2)."""
     g = _group(results)
@@ -205,7 +216,8 @@ def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int) -> d
     out_dir = Path(out_dir)
     rows = table1_rows(results)
     paths = {
-        "table1.md": write_text(out_dir / "table1.md", "# Table 1\n\n" + table1_markdown(rows)),
+        "table1.md": write_text(out_dir / "table1.md", "# Table 1\n\n" + table1_markdown(rows)
+                                + "\n## Collisions and modes\n\n" + safety_markdown(rows)),
         "table1.csv": write_text(out_dir / "table1.csv", table1_csv(rows)),
         "stats.md": write_text(out_dir / "stats.md", stats_markdown(results)),
     }
