@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from evite.evolution import EvolutionConfig, load_archive, run_evolution
-from evite.evolution.executors import LocalExecutor, ProcessExecutor, make_executor
+from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
 
 CFG = EvolutionConfig(arena="easy", generations=3, mu=2, lam=5, steps=250, seed=7, archive_epochs=1)
 
@@ -24,8 +24,6 @@ def test_process_pool_matches_in_process_run(tmp_path):
 
 
 def test_dask_local_cluster_matches_process_pool(tmp_path):
-    pytest.importorskip("dask.distributed")
-    from evite.evolution.executors import DaskExecutor
 
     log_pool, pool = _run(tmp_path, "pool", ProcessExecutor(workers=2))
     log_dask, dask = _run(tmp_path, "dask", DaskExecutor(workers=2, processes=True))
@@ -41,3 +39,15 @@ def test_unknown_executor_and_misplaced_scheduler_are_refused():
         make_executor("process", scheduler="tcp://127.0.0.1:8786")
     with pytest.raises(ValueError, match="workers must be >= 1"):
         ProcessExecutor(workers=0)
+
+
+def _square(x: int) -> int:
+    return x * x
+
+
+@pytest.mark.parametrize("make", [LocalExecutor, lambda: ProcessExecutor(workers=2),
+                                  lambda: DaskExecutor(workers=2, processes=False)])
+def test_map_unordered_runs_every_task_once(make):
+    with make() as ex:
+        got = list(ex.map_unordered(_square, range(12)))
+    assert sorted(got) == [k * k for k in range(12)]
