@@ -27,7 +27,6 @@ constexpr int kMaxA = PyController::kMaxActionClusters;
 constexpr int kLambda = PyController::kLambda;
 constexpr int kMu = PyController::kMu;
 // the benchmark's instantiation: n_s = 30, n_a = 16 fit exactly in the capacities a robot would compile
-using BenchController = ctl::Controller<32, 16, 500, 60>;
 
 constexpr int kSD = PyController::kSensorDim;
 constexpr int kMD = PyController::kMotorDim;
@@ -119,12 +118,13 @@ py::dict mode_counts(const PyController& c) {
 }
 
 double bench_controller(int n_s, int n_a, long steps, std::uint64_t seed) {
-  if (n_s < 1 || n_s > BenchController::kMaxSensorClusters)
-    throw py::value_error("n_s = " + std::to_string(n_s) + " not in [1, 32]");
-  if (n_a < 1 || n_a > BenchController::kMaxActionClusters)
-    throw py::value_error("n_a = " + std::to_string(n_a) + " not in [1, 16]");
+  // the host build itself: the controller the experiments and evite-controller run
+  if (n_s < 1 || n_s > kMaxS)
+    throw py::value_error("n_s = " + std::to_string(n_s) + " not in [1, " + std::to_string(kMaxS) + "]");
+  if (n_a < 1 || n_a > kMaxA)
+    throw py::value_error("n_a = " + std::to_string(n_a) + " not in [1, " + std::to_string(kMaxA) + "]");
   if (steps < 1) throw py::value_error("steps must be >= 1");
-  auto c = std::make_unique<BenchController>(seed);
+  auto c = std::make_unique<PyController>(seed);
   check(ctl::setup_benchmark(c.get(), n_s, n_a, seed), "bench_controller");
   double ns = 0.0;
   {

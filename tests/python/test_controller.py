@@ -90,5 +90,7 @@ def test_inputs_are_checked_with_clear_errors():
 def test_bench_controller_reports_a_time():
     ns = _core.bench_controller(30, 16, 20000, 0)
     assert ns > 0.0
-    with pytest.raises(ValueError):
-        _core.bench_controller(33, 16, 10, 0)
+    with pytest.raises(ValueError, match="n_s = 0 not in"):
+        _core.bench_controller(0, 16, 10, 0)
+    with pytest.raises(ValueError, match="n_a = 33 not in"):
+        _core.bench_controller(30, 33, 10, 0)
