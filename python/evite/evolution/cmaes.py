@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from evite.evolution.es import checked_fitness
+
 
 class CMAES:
     """CMA-ES behind ask/tell, maximising fitness.
@@ -71,13 +73,7 @@ class CMAES:
 
     def tell(self, fitness) -> None:
         """The fitness (λ,) of the genomes of the last ask(), higher is better."""
-        if self._pending is None:
-            raise RuntimeError("tell() before ask(): ask() for genomes first")
-        f = np.asarray(fitness, dtype=float)
-        if f.shape != (self.lam,):
-            raise ValueError(f"tell() needs {self.lam} fitness values (one per asked genome), got shape {f.shape}")
-        if not np.all(np.isfinite(f)):
-            raise ValueError("tell() got a fitness that is not finite")
+        f = checked_fitness(fitness, lam=self.lam, pending=self._pending)
         self._es.tell(self._pending, list(-f))
         self._last_x = np.asarray(self._pending, dtype=np.float32)
         self._last_f = f.copy()

@@ -18,6 +18,18 @@ SIGMA_MIN = 1e-4  #: step sizes are clipped to [SIGMA_MIN, SIGMA_MAX]
 SIGMA_MAX = 10.0
 
 
+def checked_fitness(fitness, *, lam: int, pending) -> np.ndarray:
+    """The fitness (λ,) that tell() received, as floats; refuses a tell() out of order or of the wrong size."""
+    if pending is None:
+        raise RuntimeError("tell() before ask(): ask() for genomes first")
+    f = np.asarray(fitness, dtype=float)
+    if f.shape != (lam,):
+        raise ValueError(f"tell() needs {lam} fitness values (one per asked genome), got shape {f.shape}")
+    if not np.all(np.isfinite(f)):
+        raise ValueError("tell() got a fitness that is not finite")
+    return f
+
+
 class MuPlusLambdaES:
     """The (μ+λ)-ES behind ask/tell.
 
@@ -64,13 +76,7 @@ class MuPlusLambdaES:
 
     def tell(self, fitness) -> None:
         """The fitness (λ,) of the genomes of the last ask(), higher is better."""
-        if self._pending is None:
-            raise RuntimeError("tell() before ask(): ask() for genomes first")
-        f = np.asarray(fitness, dtype=float)
-        if f.shape != (self.lam,):
-            raise ValueError(f"tell() needs {self.lam} fitness values (one per asked genome), got shape {f.shape}")
-        if not np.all(np.isfinite(f)):
-            raise ValueError("tell() got a fitness that is not finite")
+        f = checked_fitness(fitness, lam=self.lam, pending=self._pending)
         x, sigma = self._pending
         pool_x = np.concatenate([self.parents, x])
         pool_s = np.concatenate([self.parent_sigma, sigma])
