@@ -15,7 +15,8 @@ include mk/embedded.mk
 run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
 
-test: venv cpp-test py-test embedded fuzz
+# pytest runs last, so that the run closes on its summary
+test: venv cpp-test embedded fuzz py-test
 
 # Debian packages, installed only when missing
 APT_PKGS := libbox2d-dev libeigen3-dev
@@ -26,7 +27,9 @@ deps: .stamp-deps
 	command -v g++ >/dev/null 2>&1 || missing="$$missing g++"; \
 	command -v cmake >/dev/null 2>&1 || missing="$$missing cmake"; \
 	command -v make >/dev/null 2>&1 || missing="$$missing make"; \
-	$(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1 || missing="$$missing python3-venv python3-dev"; \
+	$(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1 || missing="$$missing python3-venv"; \
+	$(PYTHON) -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
+	  || missing="$$missing python3-dev"; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \

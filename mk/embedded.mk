@@ -65,10 +65,15 @@ embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host
 	  diff $(EMB_DIR)/host.txt $(EMB_DIR)/qemu.txt | head -20 >&2; exit 1; fi
 	@echo "embedded: QEMU (Cortex-M4) output identical to host, $$(wc -l < $(EMB_DIR)/qemu.txt) lines, $$(tail -1 $(EMB_DIR)/qemu.txt)"
 
+# clang, and the runtime of libFuzzer and the sanitizers (only a Recommends of clang in Debian 12)
+FUZZ_PKGS := clang libclang-rt-dev
 fuzz-deps:
-	@command -v clang++ >/dev/null 2>&1 || { \
-	  echo "installing Debian package: clang"; \
-	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq clang; }
+	@missing=""; \
+	for p in $(FUZZ_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq $$missing; \
+	fi
 
 $(EMB_DIR)/fuzz_table_reader: tests/fuzz/table_reader_fuzz.cpp $(EMB_HEADERS) | fuzz-deps
 	@mkdir -p $(EMB_DIR)
