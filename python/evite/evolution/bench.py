@@ -33,6 +33,7 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
             wall = time.perf_counter() - t0
         finally:
             ex.close()
+    single = one_core_rollout(arena, lam, steps, seed)
     evolution_steps = generations * lam * steps * config.eval_epochs
     loop = wall - r.seconds["outputs"]
     return {
@@ -57,7 +58,30 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
         "final_n_s": r.n_s,
         "final_n_a": r.n_a,
         "best_fitness": float(r.best_fitness[0]),
+        # the reference: the same rollouts on one core, in this process
+        "one_core_rollout_steps_per_s": round(single, 1),
+        "rollout_ratio_to_cores_x_one_core": round(evolution_steps / r.seconds["rollout"] / (ex.workers * single), 3),
     }
+
+
+def one_core_rollout(arena: str, lam: int, steps: int, seed: int, repeats: int = 5) -> float:
+    """Steps/s of rolling out λ random genomes in this process (one core), as a worker does."""
+    import numpy as np
+
+    from evite import _core
+    from evite.evolution.config import arena_text
+
+    source, text, _ = arena_text(arena)
+    a = _core.parse_arena(text, source)
+    rng = np.random.default_rng(seed)
+    seconds = 0.0
+    for k in range(repeats):
+        genomes = rng.normal(0.0, 1.0, (lam, _core.GENOME_SIZE)).astype(np.float32)
+        seeds = np.arange(k * lam, (k + 1) * lam, dtype=np.uint64)
+        t0 = time.perf_counter()
+        _core.rollout_genomes(a, genomes, seeds, epochs=1, steps=steps)
+        seconds += time.perf_counter() - t0
+    return repeats * lam * steps / seconds
 
 
 def main(argv=None) -> int:

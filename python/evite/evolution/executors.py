@@ -157,7 +157,9 @@ class ProcessExecutor(Executor):
         genomes, seeds = _check(genomes, seeds)
         if self._pool is None:
             return _join([rollout_chunk(spec, genomes, seeds)])
-        futures = [self._pool.submit(rollout_chunk, spec, genomes[s], seeds[s]) for s in _chunks(len(genomes), self.workers)]
+        # two chunks per worker: a worker done early takes another, so uneven genomes balance out
+        futures = [self._pool.submit(rollout_chunk, spec, genomes[s], seeds[s])
+                   for s in _chunks(len(genomes), 2 * self.workers)]
         return _join([f.result() for f in futures])
 
     def map_unordered(self, fn, items):
