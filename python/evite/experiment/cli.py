@@ -98,8 +98,8 @@ def _cmd_sweep(args) -> int:
         for v in values:
             config = _config(args, **{args.param: v}, control=False)
             sub = out / f"{args.param}={v}"
-            r = reproduce(dataclasses.replace(config), sub, executor=ex, resume=args.resume or (sub / "config.toml").is_file(),
-                          progress=not args.no_progress, phase1_root=out)
+            # each value's reproduction resumes what a previous sweep into DIR left
+            r = reproduce(config, sub, executor=ex, resume=True, progress=not args.no_progress, phase1_root=out)
             for row in report.table1_rows([x for x in r["results"] if x.method in methods]):
                 rows.append({args.param: v, **row})
     cols = [args.param] + report.TABLE1_COLUMNS
