@@ -32,14 +32,16 @@ EMB_QEMU     := qemu-system-arm -machine netduinoplus2 -display none -monitor no
 
 .PHONY: embedded embedded-deps fuzz fuzz-deps
 
-# Debian packages, installed only when missing
-embedded-deps:
-	@missing=""; \
-	for p in $(EMB_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+# $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing
+apt_missing = missing=""; \
+	for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq $$missing; \
 	fi
+
+embedded-deps:
+	@$(call apt_missing,$(EMB_PKGS))
 
 $(EMB_DIR)/firmware.elf: cpp/embedded/startup.cpp cpp/embedded/main_semihost.cpp cpp/embedded/stm32f405.ld $(EMB_HEADERS) | embedded-deps
 	@mkdir -p $(EMB_DIR)
@@ -68,12 +70,7 @@ embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host
 # clang, and the runtime of libFuzzer and the sanitizers (only a Recommends of clang in Debian 12)
 FUZZ_PKGS := clang libclang-rt-dev
 fuzz-deps:
-	@missing=""; \
-	for p in $(FUZZ_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing Debian packages:$$missing"; \
-	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq $$missing; \
-	fi
+	@$(call apt_missing,$(FUZZ_PKGS))
 
 $(EMB_DIR)/fuzz_table_reader: tests/fuzz/table_reader_fuzz.cpp $(EMB_HEADERS) | fuzz-deps
 	@mkdir -p $(EMB_DIR)
