@@ -64,7 +64,7 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
     }
 
 
-def one_core_rollout(arena: str, lam: int, steps: int, seed: int, repeats: int = 5) -> float:
+def one_core_rollout(arena: str, lam: int, steps: int, seed: int, repeats: int = 20) -> float:
     """Steps/s of rolling out λ random genomes in this process (one core), as a worker does."""
     import numpy as np
 
