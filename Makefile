@@ -10,8 +10,6 @@ SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f
 
 .PHONY: run test deps venv cpp-test py-test bench clean
 
-include mk/embedded.mk
-
 run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
 
@@ -59,3 +57,6 @@ bench: venv
 
 clean:
 	rm -rf build $(VENV) .stamp-* out
+
+# make embedded, make fuzz (after the rules above, so that `make` alone means `make run`)
+include mk/embedded.mk
