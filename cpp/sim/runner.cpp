@@ -1,8 +1,26 @@
 #include "sim/runner.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
+#include "sim/rng.hpp"
+
 namespace evite::sim {
+
+namespace {
+
+// one robot's half of a control step: read the IR, let the controller decide
+// (counting its mode), set the wheels; the world steps afterwards
+inline void sense_and_act(World& world, int robot, RobotController& controller, float* ir, float* wheels,
+                          EpochStats* stats) {
+  world.sense(robot, ir);
+  controller.act(ir, wheels);
+  const int mode = controller.last_mode();
+  if (mode >= 0 && mode < kNumModes) ++stats->modes[mode];
+  world.set_wheels(robot, wheels[0], wheels[1]);
+}
+
+}  // namespace
 
 EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
                      const Recording& rec) {
@@ -17,11 +35,7 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
   float ir[epuck::kNumIR];
   float wheels[2];
   for (int t = 0; t < steps; ++t) {
-    world.sense(robot, ir);
-    controller.act(ir, wheels);
-    const int mode = controller.last_mode();
-    if (mode >= 0 && mode < kNumModes) ++s.modes[mode];
-    world.set_wheels(robot, wheels[0], wheels[1]);
+    sense_and_act(world, robot, controller, ir, wheels, &s);
     world.step();
     const Pose p = world.pose(robot);
     if (coverage) coverage->update(p.x, p.y);
@@ -45,14 +59,6 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
   return s;
 }
 
-}  // namespace evite::sim
-
-#include <cmath>
-
-#include "sim/rng.hpp"
-
-namespace evite::sim {
-
 std::vector<EpochStats> run_together(World& world, RobotController* const* controllers, Coverage* const* coverages,
                                      int steps) {
   if (steps < 0) throw std::invalid_argument("steps must be >= 0");
@@ -68,11 +74,7 @@ std::vector<EpochStats> run_together(World& world, RobotController* const* contr
   float ir[epuck::kNumIR];
   float wheels[2];
   for (int t = 0; t < steps; ++t) {
-    for (int r = 0; r < n; ++r) {
-      world.sense(r, ir);
-      controllers[r]->act(ir, wheels);
-      world.set_wheels(r, wheels[0], wheels[1]);
-    }
+    for (int r = 0; r < n; ++r) sense_and_act(world, r, *controllers[r], ir, wheels, &stats[r]);
     world.step();
     for (int r = 0; r < n; ++r)
       if (coverages[r]) {

@@ -31,9 +31,6 @@ struct Recording {
 EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
                      const Recording& rec = {});
 
-}  // namespace evite::sim
-
-namespace evite::sim {
 
 /// Runs every robot of the world together for `steps` control steps from
 /// where they stand: each senses, its controller acts, then the world steps
