@@ -92,3 +92,17 @@ def test_host_capacities_cover_the_cluster_counts_measured_on_full_archives():
     # docs/evolution.md: n_s of K up to about 1,170 at the paper's sensor epsilon, n_a up to 32 by calibration
     assert _core.Controller.MAX_SENSOR_CLUSTERS >= 1024
     assert _core.Controller.MAX_ACTION_CLUSTERS >= 32
+
+
+def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(tmp_path):
+    from evite.experiment.discretise import load_discretisation, save_discretisation
+
+    s, m = _vectors(8)
+    d = discretise(s, m, eps_motor=150.0, restarts=2, seed=1)
+    back = load_discretisation(save_discretisation(d, tmp_path / "d.npz"))
+    for name in ("sensor_centres", "motor_centres", "box_lo", "box_hi", "sensor_restart_distortions"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(d, name))
+    assert (back.n_s, back.n_a, back.eps_motor) == (d.n_s, d.n_a, d.eps_motor)
+    np.savez(tmp_path / "other.npz", x=np.zeros(3))
+    with pytest.raises(ValueError, match="other.npz: not a discretisation file"):
+        load_discretisation(tmp_path / "other.npz")

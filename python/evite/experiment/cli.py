@@ -117,10 +117,8 @@ def _cmd_sweep(args) -> int:
 def _cmd_explore(args) -> int:
     from evite import _core, arenas
     from evite.evolution.archive import load_archive
-    from evite.evolution.run import load_best
-    from evite.experiment.discretise import discretise
-    from evite.experiment.explore import PhaseTwoParams, fill_from_archive, make_controller, run_controller, write_table_file
-    from evite.experiment.reproduce import _save_disc, load_discretisation
+    from evite.experiment.discretise import discretise, load_discretisation, save_discretisation
+    from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
 
     p1 = Path(args.phase1)
     for f in ("archive.npz", "best.npz", "config.toml"):
@@ -138,13 +136,10 @@ def _cmd_explore(args) -> int:
         disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=k.eps_sensor, eps_motor=k.eps_motor,
                           restarts=args.restarts, seed=args.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                           max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
-        _save_disc(disc, disc_path)
-    if args.method == "curiosity":
-        controller = _core.NeuralController(load_best(p1 / "best.npz")[0][0])
-    else:
-        controller = make_controller(disc, PhaseTwoParams(lam=args.lam, mu=args.mu, alpha=args.alpha), run_seed=args.seed)
-        if args.method == "evite":
-            fill_from_archive(controller, k.sensors, k.motors)
+        save_discretisation(disc, disc_path)
+    controller = method_controller(args.method, p1, disc, PhaseTwoParams(lam=args.lam, mu=args.mu, alpha=args.alpha),
+                                   run_seed=args.seed)
+    if args.method != "curiosity":
         write_table_file(controller, out / "tables-initial.evtab")
     r = run_controller(arena, controller, epochs=args.epochs, steps=args.steps, seed=args.seed)
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]

@@ -6,11 +6,15 @@ k-means, the lowest distortion kept.
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from evite import _core
+from evite.io import atomic_path
 
 #: SPEC §5: the paper's sensor ε, raw IR units
 DEFAULT_EPS_SENSOR = 450.0
@@ -119,3 +123,23 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = D
         members = a[ml == j]
         lo[j], hi[j] = members.min(axis=0), members.max(axis=0)
     return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md)
+
+
+def save_discretisation(disc: Discretisation, path: str | os.PathLike) -> Path:
+    """Writes a discretisation as one ``.npz`` (no pickle), atomically."""
+    fields = {f.name: np.asarray(getattr(disc, f.name)) for f in dataclasses.fields(Discretisation)}
+    with atomic_path(path) as tmp, open(tmp, "wb") as f:
+        np.savez(f, **fields)
+    return Path(path)
+
+
+def load_discretisation(path: str | os.PathLike) -> Discretisation:
+    """Reads what :func:`save_discretisation` wrote (ValueError naming the file and a missing key)."""
+    with np.load(path, allow_pickle=False) as z:
+        kw = {}
+        for f in dataclasses.fields(Discretisation):
+            if f.name not in z.files:
+                raise ValueError(f"{path}: not a discretisation file (no key '{f.name}')")
+            v = z[f.name]
+            kw[f.name] = v if v.ndim else v.item()
+    return Discretisation(**kw)

@@ -75,6 +75,28 @@ def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors:
             controller.learn_trajectory(sensors[g, e], motors[g, e])
 
 
+def method_controller(method: str, phase1: str | os.PathLike, disc, params: PhaseTwoParams, *, run_seed: int):
+    """The controller of a method at the start of a run, from a phase-1 run directory.
+
+    ``curiosity``: the best network of phase 1's last generation; ``im``: the
+    EvITE controller over ``disc`` with empty tables; ``evite``: the same,
+    filled from phase 1's archive K.
+    """
+    from evite.evolution.archive import load_archive
+    from evite.evolution.run import load_best
+
+    phase1 = Path(phase1)
+    if method == "curiosity":
+        return _core.NeuralController(load_best(phase1 / "best.npz")[0][0])
+    if method not in ("im", "evite"):
+        raise ValueError(f"unknown method '{method}': choose curiosity, im or evite")
+    controller = make_controller(disc, params, run_seed=run_seed)
+    if method == "evite":
+        k = load_archive(phase1 / "archive.npz")
+        fill_from_archive(controller, k.sensors, k.motors)
+    return controller
+
+
 def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int = 0) -> dict:
     """E epochs × T steps of one robot in C++ (EvITE / IM controller or a network); see ``_core.simulate``."""
     return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch)

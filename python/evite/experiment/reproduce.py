@@ -19,10 +19,10 @@ import numpy as np
 from evite import _core, arenas
 from evite.evolution.archive import load_archive
 from evite.evolution.config import EvolutionConfig
-from evite.evolution.run import load_best, run_evolution
+from evite.evolution.run import run_evolution
 from evite.experiment import report
-from evite.experiment.discretise import Discretisation, discretise
-from evite.experiment.explore import PhaseTwoParams, fill_from_archive, make_controller, run_controller, write_table_file
+from evite.experiment.discretise import Discretisation, discretise, load_discretisation, save_discretisation
+from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
 from evite.io import atomic_path, write_text
 
 #: methods a reproduction runs; evite_local is the control whose phase 1 ran on the target arena
@@ -176,22 +176,6 @@ def ensure_phase1(config: ReproduceConfig, out: Path, arena: str, *, executor, p
     return d
 
 
-def _save_disc(disc: Discretisation, path: Path) -> None:
-    fields = {f.name: getattr(disc, f.name) for f in dataclasses.fields(Discretisation)}
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as f:
-            np.savez(f, **{k: np.asarray(v) for k, v in fields.items()})
-
-
-def load_discretisation(path: Path) -> Discretisation:
-    with np.load(path, allow_pickle=False) as z:
-        kw = {}
-        for f in dataclasses.fields(Discretisation):
-            v = z[f.name]
-            kw[f.name] = v if v.ndim else v.item()
-    return Discretisation(**kw)
-
-
 def ensure_discretisation(config: ReproduceConfig, p1: Path) -> Discretisation:
     """k-means over the phase-1 archive (SPEC §5), computed once and kept beside it."""
     path = p1 / "discretisation.npz"
@@ -202,7 +186,7 @@ def ensure_discretisation(config: ReproduceConfig, p1: Path) -> Discretisation:
                       restarts=config.restarts, seed=config.seed,
                       max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                       max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
-    _save_disc(disc, path)
+    save_discretisation(disc, path)
     return disc
 
 
@@ -222,14 +206,8 @@ def run_one(task: dict) -> str:
     seed = run_seed(config, _arena_name(arena_name), method, run)
     p1 = phase1_dir(Path(task["phase1_root"]), arena_name if method == "evite_local" else config.phase1_arena)
     disc = load_discretisation(p1 / "discretisation.npz")
-    if method == "curiosity":
-        genomes, _ = load_best(p1 / "best.npz")
-        controller = _core.NeuralController(genomes[0])
-    else:
-        controller = make_controller(disc, config.phase2_params(), run_seed=seed)
-        if method in ("evite", "evite_local"):
-            k = load_archive(p1 / "archive.npz")
-            fill_from_archive(controller, k.sensors, k.motors)
+    controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2_params(),
+                                   run_seed=seed)
     r = run_controller(arena, controller, epochs=config.epochs, steps=config.steps, seed=seed,
                        snapshot_epoch=config.snapshot_epoch)
     path = result_path(out, arena_name, method, run)
