@@ -10,12 +10,14 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "bindings/arrays.hpp"
 #include "evite/controller/benchmark.hpp"
 #include "evite/controller/controller.hpp"
 #include "evite/controller/host.hpp"
 
 namespace py = pybind11;
 namespace ctl = evite::ctl;
+using evite::bindings::shape_of;
 
 namespace {
 
@@ -39,12 +41,6 @@ using FArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 void check(ctl::Status s, const std::string& what) {
   if (s != ctl::Status::Ok) raise(s, what);
-}
-
-std::string shape_of(const py::array& a) {
-  std::string out = "(";
-  for (py::ssize_t d = 0; d < a.ndim(); ++d) out += (d ? ", " : "") + std::to_string(a.shape(d));
-  return out + (a.ndim() == 1 ? ",)" : ")");
 }
 
 // a (rows, cols) float32 array, rows checked when rows >= 0

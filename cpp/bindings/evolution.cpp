@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bindings/arrays.hpp"
 #include "sim/arena.hpp"
 #include "sim/epsilon_clusters.hpp"
 #include "sim/evaluation.hpp"
@@ -22,19 +23,6 @@ namespace {
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 using Int32Array = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
 using SeedArray = py::array_t<uint64_t, py::array::c_style | py::array::forcecast>;
-
-std::string shape_of(const py::array& a) {
-  std::string s = "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
-// raises ValueError unless `a` has `ndim` dimensions and, where want[k] >= 0, that size
-void check_shape(const py::array& a, const char* name, std::vector<py::ssize_t> want, const char* expected) {
-  bool ok = a.ndim() == py::ssize_t(want.size());
-  for (size_t k = 0; ok && k < want.size(); ++k) ok = want[k] < 0 || a.shape(py::ssize_t(k)) == want[k];
-  if (!ok) throw py::value_error(std::string(name) + " must have shape " + expected + ", got " + shape_of(a));
-}
 
 RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noise_scale) {
   if (epochs < 1) throw py::value_error("epochs must be >= 1, got " + std::to_string(epochs));

@@ -1,6 +1,8 @@
 // Bindings of the simulator: arenas, worlds, coverage, controllers, the batch runner.
 #include "bindings/sim.hpp"
 
+#include "bindings/arrays.hpp"
+
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -192,8 +194,7 @@ void bind_sim(py::module_& m) {
 
   py::class_<RobotController>(m, "RobotController", "A C++ controller that the batch runner can drive.")
       .def("act", [](RobotController& c, py::array_t<float, py::array::c_style | py::array::forcecast> ir) {
-        if (ir.ndim() != 1 || ir.shape(0) != epuck::kNumIR)
-          throw py::value_error("ir must have shape (8,), got " + std::to_string(ir.ndim()) + "-d array");
+        check_shape(ir, "ir", {epuck::kNumIR}, "(8,)");
         py::array_t<float> out(2);
         c.act(ir.data(), out.mutable_data());
         return out;
