@@ -374,10 +374,10 @@ def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
 
 
 def write_tables(path: PathLike, t: ControllerTables) -> None:
-    """Write a table file to `path` (ValueError names the file when `t` is bad)."""
-    data = to_bytes(t, os.fspath(path))
-    with open(path, "wb") as f:
-        f.write(data)
+    """Write a table file to `path`, atomically (ValueError names the file when `t` is bad)."""
+    from evite.io import write_bytes
+
+    write_bytes(path, to_bytes(t, os.fspath(path)))
 
 
 def read_tables(path: PathLike) -> ControllerTables:

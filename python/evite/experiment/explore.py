@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
-from evite.io import atomic_path
+from evite.io import write_bytes
 
 
 @dataclass(frozen=True)
@@ -104,10 +104,7 @@ def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, s
 
 def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> Path:
     """The controller's discretisation and tables as a table file (docs/table-format.md), written atomically."""
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        Path(tmp).write_bytes(controller.to_table_bytes())
-    return path
+    return write_bytes(path, controller.to_table_bytes())
 
 
 def load_table_file(path: str | os.PathLike, *, run_seed: int) -> _core.Controller:
