@@ -93,7 +93,39 @@ static void test_index_matches_a_full_scan_on_spread_centres() {
   CHECK_EQ(mismatches, 0);
 }
 
+static void test_every_kernel_gives_the_full_scan_answer() {
+  // lattice centres (exact ties across lanes and blocks) and a partial last block;
+  // the portable scan always, the x86 vector scans where this processor runs them
+  evite::ctl::Rng rng(5);
+  constexpr int kN = 77, kDim = 8;
+  static float centres[kN * kDim];
+  int mismatches = 0, kernels_run = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    for (float& x : centres) x = float(rng.below(3)) * 100.0f;
+    const int n = 1 + int(rng.below(kN));
+    evite::ctl::CentreIndex<kN, kDim> index;
+    index.build(centres, n);
+    float v[kDim];
+    for (float& x : v) x = float(rng.below(5)) * 50.0f;
+    const int want = full_scan<kDim>(centres, n, v);
+    mismatches += evite::ctl::detail::scan_blocks_scalar<kDim>(index.data(), index.blocks(), v) != want;
+    ++kernels_run;
+#ifdef EVITE_CTL_X86_KERNELS
+    mismatches += evite::ctl::detail::scan_blocks_sse2<kDim>(index.data(), index.blocks(), v) != want;
+    ++kernels_run;
+    if (evite::ctl::detail::cpu_has_avx2()) {
+      mismatches += evite::ctl::detail::scan_blocks_avx2<kDim>(index.data(), index.blocks(), v) != want;
+      ++kernels_run;
+    }
+#endif
+    mismatches += index.nearest(v) != want;
+  }
+  CHECK_EQ(mismatches, 0);
+  CHECK(kernels_run >= 300);
+}
+
 int main() {
+  test_every_kernel_gives_the_full_scan_answer();
   test_index_matches_a_full_scan_on_spread_centres();
   test_epsilon_clustering_opens_clusters_beyond_epsilon();
   test_nearest_centre_ties_go_to_lowest_index();

@@ -66,12 +66,139 @@ inline int nearest_centre(const float* centres, int n, const float* v, int hint 
   return best;
 }
 
+namespace detail {
+
+/// The lane-by-lane scan of CentreIndex: block b holds dimension d of
+/// centres 8b..8b+7 at soa[(b * Dim + d) * 8 + l]. Portable scalar code: the
+/// microcontroller's path, and the oracle of the vector kernels below.
+template <int Dim>
+inline int scan_blocks_scalar(const float* soa, int blocks, const float* v) {
+  constexpr int kLanes = 8;
+  int best = 0;
+  float best_d = std::numeric_limits<float>::infinity();
+  for (int b = 0; b < blocks; ++b) {
+    float acc[kLanes] = {};
+    const float* block = soa + b * Dim * kLanes;
+    for (int d = 0; d < Dim; ++d) {
+      const float vd = v[d];
+      const float* col = block + d * kLanes;
+      for (int l = 0; l < kLanes; ++l) {
+        const float diff = col[l] - vd;
+        acc[l] = acc[l] + diff * diff;
+      }
+    }
+    for (int l = 0; l < kLanes; ++l)
+      if (acc[l] < best_d) {
+        best_d = acc[l];
+        best = b * kLanes + l;
+      }
+  }
+  // a first centre at infinite distance (an infinite input) still answers 0, as a full scan would
+  return best;
+}
+
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#define EVITE_CTL_X86_KERNELS 1
+
+// eight floats / int32 in one GCC / Clang vector (one AVX register, two SSE ones)
+typedef float F8 __attribute__((vector_size(32)));
+typedef std::int32_t I8 __attribute__((vector_size(32)));
+
+// The same lane sums in vector registers (each lane adds its dimensions in
+// index order, no fused multiply-add), so every distance is the scalar
+// scan's bit for bit. Branchless keeps per lane the first strictly smaller
+// distance and its index, then takes the smallest over the lanes, ties to
+// the lower index: the scalar scan's answer. Otherwise a block whose lanes
+// are all no closer than the best so far is skipped with one test, and the
+// others are scanned as the scalar code does.
+template <int Dim, bool Branchless>
+__attribute__((always_inline)) inline int scan_blocks_vector(const float* soa, int blocks, const float* v) {
+  F8 q[Dim];
+  for (int d = 0; d < Dim; ++d) q[d] = F8{} + v[d];
+  const float inf = std::numeric_limits<float>::infinity();
+  if (Branchless) {
+    F8 lane_d = F8{} + inf;
+    I8 lane_i = {0, 1, 2, 3, 4, 5, 6, 7};
+    I8 index = {0, 1, 2, 3, 4, 5, 6, 7};
+    for (int b = 0; b < blocks; ++b) {
+      const float* block = soa + b * Dim * 8;
+      F8 acc = F8{};
+      for (int d = 0; d < Dim; ++d) {
+        F8 col;
+        __builtin_memcpy(&col, block + d * 8, sizeof col);
+        const F8 diff = col - q[d];
+        acc = acc + diff * diff;
+      }
+      const I8 closer = acc < lane_d;
+      lane_d = closer ? acc : lane_d;
+      lane_i = closer ? index : lane_i;
+      index = index + 8;
+    }
+    int best = lane_i[0];
+    float best_d = lane_d[0];
+    for (int l = 1; l < 8; ++l)
+      if (lane_d[l] < best_d || (lane_d[l] == best_d && lane_i[l] < best)) {
+        best_d = lane_d[l];
+        best = lane_i[l];
+      }
+    // every lane at infinity (an infinite input): lane 0 still holds index 0
+    return best;
+  }
+  int best = 0;
+  float best_d = inf;
+  for (int b = 0; b < blocks; ++b) {
+    const float* block = soa + b * Dim * 8;
+    F8 acc = F8{};
+    for (int d = 0; d < Dim; ++d) {
+      F8 col;
+      __builtin_memcpy(&col, block + d * 8, sizeof col);
+      const F8 diff = col - q[d];
+      acc = acc + diff * diff;
+    }
+    const I8 closer = acc < (F8{} + best_d);
+    std::int32_t any = 0;
+    for (int l = 0; l < 8; ++l) any |= closer[l];
+    if (!any) continue;
+    for (int l = 0; l < 8; ++l)
+      if (acc[l] < best_d) {
+        best_d = acc[l];
+        best = b * 8 + l;
+      }
+  }
+  return best;
+}
+
+/// The vector scan for any x86-64 (SSE2).
+template <int Dim>
+inline int scan_blocks_sse2(const float* soa, int blocks, const float* v) {
+  return scan_blocks_vector<Dim, false>(soa, blocks, v);
+}
+
+/// The vector scan compiled for AVX2; call only where cpu_has_avx2().
+template <int Dim>
+__attribute__((target("avx2"))) int scan_blocks_avx2(const float* soa, int blocks, const float* v) {
+  return scan_blocks_vector<Dim, true>(soa, blocks, v);
+}
+
+/// Whether this processor runs AVX2 (asked once).
+inline bool cpu_has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+#endif
+
+}  // namespace detail
+
 /// A structure-of-arrays copy of up to MaxN centres for nearest-centre search:
 /// dimension d of centres 8k..8k+7 lies contiguous, so one pass computes eight
-/// distances at once (the compiler vectorises the lanes). Each lane sums its
-/// dimensions in index order with the same single-precision operations as
-/// squared_distance, so the answer is that of nearest_centre, bit for bit, on
-/// any target; padding lanes hold +inf and are never chosen.
+/// distances at once. Each lane sums its dimensions in index order with the
+/// same single-precision operations as squared_distance, so the answer is that
+/// of nearest_centre, bit for bit, on any target; padding lanes hold +inf and
+/// are never chosen. On x86 the scan runs in vector registers (AVX2 when the
+/// processor has it, chosen at run time); elsewhere it is portable scalar code.
 template <int MaxN, int Dim>
 class CentreIndex {
   static_assert(MaxN >= 1 && Dim >= 1, "need at least one centre of one dimension");
@@ -98,29 +225,18 @@ class CentreIndex {
   /// Index of the centre nearest to v; ties go to the lowest index (n >= 1).
   int nearest(const float* v) const {
     EVITE_CTL_ASSERT(n_ >= 1);
-    int best = 0;
-    float best_d = std::numeric_limits<float>::infinity();
     const int blocks = (n_ + kLanes - 1) / kLanes;
-    for (int b = 0; b < blocks; ++b) {
-      float acc[kLanes] = {};
-      const float* block = soa_ + b * Dim * kLanes;
-      for (int d = 0; d < Dim; ++d) {
-        const float vd = v[d];
-        const float* col = block + d * kLanes;
-        for (int l = 0; l < kLanes; ++l) {
-          const float diff = col[l] - vd;
-          acc[l] = acc[l] + diff * diff;
-        }
-      }
-      for (int l = 0; l < kLanes; ++l)
-        if (acc[l] < best_d) {
-          best_d = acc[l];
-          best = b * kLanes + l;
-        }
-    }
-    // a first centre at infinite distance (an infinite input) still answers 0, as a full scan would
-    return best;
+#ifdef EVITE_CTL_X86_KERNELS
+    if (detail::cpu_has_avx2()) return detail::scan_blocks_avx2<Dim>(soa_, blocks, v);
+    return detail::scan_blocks_sse2<Dim>(soa_, blocks, v);
+#else
+    return detail::scan_blocks_scalar<Dim>(soa_, blocks, v);
+#endif
   }
+
+  /// The raw layout (for testing the kernels against each other).
+  const float* data() const { return soa_; }
+  int blocks() const { return (n_ + kLanes - 1) / kLanes; }
 
  private:
   int n_ = 0;

@@ -208,7 +208,7 @@ class Controller {
   float stay_probability(int i, int j) const {
     const int p = pair(i, j);
     if (size_[p] == 0) return 0.0f;
-    return static_cast<float>(next_count_[p * MaxS + i]) / static_cast<float>(size_[p]);
+    return static_cast<float>(stay_count_[p]) / static_cast<float>(size_[p]);
   }
   /// |Z(i, j)| = |S(i, j)|, at most lambda.
   int window_size(int i, int j) const { return size_[pair(i, j)]; }
@@ -464,6 +464,7 @@ class Controller {
     std::memset(size_, 0, sizeof size_);
     std::memset(clogc_sum_, 0, sizeof clogc_sum_);
     std::memset(next_count_, 0, sizeof next_count_);
+    std::memset(stay_count_, 0, sizeof stay_count_);
     std::memset(mu_window_, 0, sizeof mu_window_);
     std::memset(mu_head_, 0, sizeof mu_head_);
     std::memset(mu_size_, 0, sizeof mu_size_);
@@ -492,7 +493,9 @@ class Controller {
   }
 
   // append k to S(i, j), dropping the oldest entry once lambda are kept;
-  // the count of each next state and the c ln c sum follow in O(1)
+  // the count of each next state, the count of i itself (kept beside the
+  // window sizes, so that scoring state i's actions reads adjacent memory)
+  // and the c ln c sum follow in O(1)
   void record_transition(int i, int j, int k) {
     const int p = pair(i, j);
     const std::uint32_t lam = params_.lambda;
@@ -504,6 +507,7 @@ class Controller {
       const int c = cnt[old];
       sum += kClogc[c - 1] - kClogc[c];
       cnt[old] = static_cast<WindowCount>(c - 1);
+      if (old == i) --stay_count_[p];
       win[head_[p]] = static_cast<StateIndex>(k);
       head_[p] = static_cast<std::uint16_t>(wrap(head_[p] + 1, lam));
     } else {
@@ -514,6 +518,7 @@ class Controller {
     const int c = cnt[k];
     sum += kClogc[c + 1] - kClogc[c];
     cnt[k] = static_cast<WindowCount>(c + 1);
+    if (k == i) ++stay_count_[p];
     clogc_sum_[p] = sum;
   }
 
@@ -615,6 +620,7 @@ class Controller {
   std::uint16_t mu_size_[MaxS];
   std::uint16_t saturated_[MaxS];
   WindowCount next_count_[MaxS * MaxA * MaxS];
+  WindowCount stay_count_[MaxS * MaxA];  // next_count_ of (i, j, i)
   MuCount mu_count_[MaxS * MaxA];
   StateIndex window_[MaxS * MaxA * Lambda];
   ActionIndex mu_window_[MaxS * Mu];
