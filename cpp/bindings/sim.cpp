@@ -13,6 +13,7 @@
 #include "evite/controller/host.hpp"
 #include "sim/arena.hpp"
 #include "sim/bench.hpp"
+#include "sim/box2d_clock.hpp"
 #include "sim/coverage.hpp"
 #include "sim/evite_driver.hpp"
 #include "sim/robot_controller.hpp"
@@ -242,6 +243,11 @@ void bind_sim(py::module_& m) {
     }
     return bench_dict(r);
   }, py::arg("arena"), py::arg("steps"));
+  m.def("box2d_clock_is_off", &box2d_clock_is_off,
+        "True when this build replaces Box2D's profiling clock by one that reads 0 ms (the default).");
+  m.def("box2d_profile_probe_ms", &box2d_profile_probe_ms,
+        "b2World::GetProfile().step after one heavy Step inside this module: 0 when the replacement "
+        "clock is the one Box2D calls.");
 }
 
 }  // namespace evite::bindings

@@ -2,6 +2,7 @@
 add_library(evite_sim STATIC
   arena.cpp
   bench.cpp
+  box2d_clock.cpp
   coverage.cpp
   epsilon_clusters.cpp
   evaluation.cpp
@@ -14,3 +15,9 @@ target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(Threads REQUIRED)
 target_link_libraries(evite_sim PUBLIC box2d::box2d evite_controller Threads::Threads)
 target_compile_options(evite_sim PRIVATE -Wall -Wextra)
+# Box2D's own profiling clock (gettimeofday several times a step) is replaced by
+# a null one unless this is ON (cpp/sim/box2d_clock.cpp)
+option(EVITE_BOX2D_PROFILE "Keep Box2D's profiling clock (b2World::GetProfile)" OFF)
+if(EVITE_BOX2D_PROFILE)
+  target_compile_definitions(evite_sim PRIVATE EVITE_BOX2D_PROFILE)
+endif()

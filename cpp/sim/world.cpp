@@ -1,5 +1,7 @@
 #include "sim/world.hpp"
 
+#include "sim/box2d_clock.hpp"
+
 #include <box2d/box2d.h>
 
 #include <cmath>
@@ -57,6 +59,7 @@ void check_def(const WorldDef& d) {
 
 World::World(const Arena& arena, const WorldDef& def) : arena_(arena), def_(def) {
   check_def(def_);
+  static_cast<void>(box2d_clock_is_off());  // links box2d_clock.cpp, Box2D's profiling clock
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   // 4 mm per step against a 37 mm disk: no tunnelling, so no time-of-impact pass
   world_->SetContinuousPhysics(false);

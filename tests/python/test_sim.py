@@ -107,3 +107,10 @@ def test_snapshot_is_the_cumulative_map_after_k_epochs():
     np.testing.assert_array_equal(long["cumulative_snapshot"], short["cumulative"])
     assert long["cumulative"].sum() > short["cumulative"].sum()
     assert long["modes"].shape == (4, 3) and not long["modes"].any()  # Braitenberg has no modes
+
+
+def test_box2d_calls_the_modules_clock():
+    # the Python module's own symbol lookup, not an executable's: Box2D's Step must read
+    # the replacement clock (0 ms) in the default build, its own (> 0 ms) otherwise
+    ms = _core.box2d_profile_probe_ms()
+    assert (ms == 0.0) if _core.box2d_clock_is_off() else (ms > 0.0)
