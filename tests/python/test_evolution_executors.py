@@ -1,5 +1,7 @@
 """Executors: the same seed gives the same run whatever runs the rollouts."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -30,6 +32,35 @@ def test_dask_local_cluster_matches_process_pool(tmp_path):
     assert log_pool == log_dask
     np.testing.assert_array_equal(pool.best_genomes, dask.best_genomes)
     np.testing.assert_array_equal(load_archive(pool.archive_path).motors, load_archive(dask.archive_path).motors)
+
+
+def test_process_pool_trajectories_through_shared_memory_equal_in_process_ones():
+    # a small call, a larger one (the block grows), a smaller one again (the block is reused)
+    from evite import _core
+    from evite.evolution.config import arena_text
+    from evite.evolution.executors import RolloutSpec
+
+    source, text, _ = arena_text("easy")
+    rng = np.random.default_rng(3)
+    calls = [(3, 1), (7, 2), (2, 1)]
+    pool = ProcessExecutor(workers=2)
+    names = set()
+    try:
+        for n, epochs in calls:
+            spec = RolloutSpec(text, source, epochs=epochs, steps=120)
+            genomes = rng.normal(0, 1, (n, _core.GENOME_SIZE)).astype(np.float32)
+            seeds = np.arange(n, dtype=np.uint64) + 10
+            want = LocalExecutor().rollout(spec, genomes, seeds)
+            got = pool.rollout(spec, genomes, seeds)
+            names.add(pool._shm.name)
+            for field in ("sensors", "motors", "collisions"):
+                np.testing.assert_array_equal(getattr(got, field), getattr(want, field))
+            assert got.sensors.shape == (n, epochs, 120, 8) and got.collisions.shape == (n, epochs)
+    finally:
+        pool.close()
+    assert len(names) == 2  # grown once, then reused
+    for name in names:  # every block is unlinked
+        assert not (Path("/dev/shm") / name.lstrip("/")).exists()
 
 
 def test_unknown_executor_and_misplaced_scheduler_are_refused():

@@ -5,6 +5,13 @@ not depend on which worker ran which genome, nor on how many there are. The
 genomes are split into contiguous chunks, one task per chunk, and the results
 are put back in genome order. The fitness (ε-clustering) is not computed
 here: it needs every trajectory in order, in the calling process.
+
+The process pool sends each worker one task per call. The workers then take
+genomes one at a time from a shared counter, so that a worker done early
+takes the next genome and uneven genomes balance out without a round trip
+per genome. They write the trajectories straight into one block of shared
+memory that the calling process allocated: a generation's 1.6 MB of
+trajectories are neither pickled nor piped (docs/evolution.md).
 """
 
 from __future__ import annotations
@@ -14,6 +21,7 @@ import dataclasses
 import functools
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing import shared_memory
 
 import multiprocessing
 
@@ -72,6 +80,76 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         ir_noise_scale=spec.ir_noise_scale,
     )
     return r["sensors"], r["motors"], r["collisions"]
+
+
+class TrajectoryBlock:
+    """The trajectories of n genomes laid out in one shared-memory block:
+    sensors (n, E, T, 8) float32, then motors (n, E, T, 2) float32, then
+    collisions (n, E) int64. The calling process creates it; workers attach by name."""
+
+    def __init__(self, shm: shared_memory.SharedMemory, n: int, epochs: int, steps: int):
+        self.shm, self.n, self.epochs, self.steps = shm, n, epochs, steps
+        steps_total = n * epochs * steps
+        self.sensors = np.ndarray((n, epochs, steps, 8), np.float32, shm.buf, 0)
+        self.motors = np.ndarray((n, epochs, steps, 2), np.float32, shm.buf, steps_total * 32)
+        self.collisions = np.ndarray((n, epochs), np.int64, shm.buf, steps_total * 40)
+
+    @staticmethod
+    def nbytes(n: int, epochs: int, steps: int) -> int:
+        return n * epochs * steps * 40 + n * epochs * 8
+
+    def release(self) -> None:
+        # views first: the buffer cannot close while an array still exports it
+        self.sensors = self.motors = self.collisions = None
+
+
+_attached: dict[str, shared_memory.SharedMemory] = {}
+
+
+def _attach(name: str) -> shared_memory.SharedMemory:
+    """A worker's handle on the calling process's block, opened once per block."""
+    shm = _attached.get(name)
+    if shm is None:
+        for old in _attached.values():  # the caller replaced its block: drop the old one
+            old.close()
+        _attached.clear()
+        # the pool's workers share the calling process's resource tracker, so
+        # attaching registers nothing new; the caller unlinks the block
+        shm = shared_memory.SharedMemory(name=name)
+        _attached[name] = shm
+    return shm
+
+
+def rollout_from_counter(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray, name: str) -> int:
+    """Rolls out genomes of the call, one at a time, as long as the shared
+    counter hands out indices below len(genomes), into the block `name`
+    (runs in a worker); returns how many it rolled out."""
+    n = len(genomes)
+    block = TrajectoryBlock(_attach(name), n, spec.epochs, spec.steps)
+    done = 0
+    try:
+        while True:
+            with _counter.get_lock():
+                k = _counter.value
+                _counter.value = k + 1
+            if k >= n:
+                return done
+            s, m, c = rollout_chunk(spec, genomes[k:k + 1], seeds[k:k + 1])
+            block.sensors[k], block.motors[k], block.collisions[k] = s[0], m[0], c[0]
+            done += 1
+    finally:
+        block.release()
+
+
+_counter = None  # a worker's handle on its pool's genome counter
+
+
+def _start_worker(counter) -> None:
+    """A worker's start: keep the pool's genome counter, load the extension
+    before the first task needs it."""
+    global _counter
+    _counter = counter
+    import evite._core  # noqa: F401
 
 
 def _chunks(n: int, parts: int) -> list[slice]:
@@ -148,19 +226,50 @@ class ProcessExecutor(Executor):
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
         self._pool = None
+        self._shm = None
         if workers > 1:
             methods = multiprocessing.get_all_start_methods()
             ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-            self._pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+            self._counter = ctx.Value("q", 0)  # the next genome of the current call, shared by the workers
+            self._pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_start_worker,
+                                             initargs=(self._counter,))
+            # start every worker now (each submit finding no idle worker spawns one), so that
+            # the processes' start and imports are not paid inside the first rollout
+            for f in [self._pool.submit(os.getpid) for _ in range(workers)]:
+                f.result()
 
     def rollout(self, spec, genomes, seeds):
         genomes, seeds = _check(genomes, seeds)
         if self._pool is None:
             return _join([rollout_chunk(spec, genomes, seeds)])
-        # two chunks per worker: a worker done early takes another, so uneven genomes balance out
-        futures = [self._pool.submit(rollout_chunk, spec, genomes[s], seeds[s])
-                   for s in _chunks(len(genomes), 2 * self.workers)]
-        return _join([f.result() for f in futures])
+        n = len(genomes)
+        block = TrajectoryBlock(self._block(TrajectoryBlock.nbytes(n, spec.epochs, spec.steps)), n, spec.epochs,
+                                spec.steps)
+        try:
+            # one task per worker; the workers share out the genomes through the counter
+            with self._counter.get_lock():
+                self._counter.value = 0
+            futures = [self._pool.submit(rollout_from_counter, spec, genomes, seeds, self._shm.name)
+                       for _ in range(min(self.workers, n))]
+            if sum(f.result() for f in futures) != n:
+                raise RuntimeError("the process pool's workers did not roll out every genome")
+            # copies: the block is rewritten by the next call
+            return Rollouts(block.sensors.copy(), block.motors.copy(), block.collisions.copy())
+        finally:
+            block.release()
+
+    def _block(self, nbytes: int) -> shared_memory.SharedMemory:
+        """The shared block, grown (replaced) when a call needs more."""
+        if self._shm is None or self._shm.size < nbytes:
+            self._free_block()
+            self._shm = shared_memory.SharedMemory(create=True, size=nbytes)
+        return self._shm
+
+    def _free_block(self) -> None:
+        if self._shm is not None:
+            self._shm.close()
+            self._shm.unlink()
+            self._shm = None
 
     def map_unordered(self, fn, items):
         if self._pool is None:
@@ -175,6 +284,7 @@ class ProcessExecutor(Executor):
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
+        self._free_block()
 
 
 class DaskExecutor(Executor):
