@@ -4,8 +4,11 @@ directory, timed.
 
     python -m evite.evolution.bench --json [--generations 200] [--workers N] [--executor process|dask|local]
 
-Prints wall seconds, simulated steps per second, the workers, and where the
-time went (rollout, ε-scoring, the rest, final outputs).
+Prints wall seconds, simulated steps per second, the workers, where the time
+went (rollout, ε-scoring, the rest, final outputs), and the rollout
+throughput against the same rollouts on one core, split into what the cores
+give side by side (parallel_ceiling) and what the pool keeps of it
+(pool_efficiency).
 """
 
 from __future__ import annotations
@@ -22,20 +25,35 @@ from evite.evolution.run import run_evolution
 
 
 def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, steps: int = 2000, seed: int = 0,
-                 algo: str = "es", workers: int | None = None, executor: str = "process") -> dict:
-    """Runs and times one evolution; returns the figures as a dict."""
+                 algo: str = "es", workers: int | None = None, executor: str = "process",
+                 sample_every: int = 10) -> dict:
+    """Runs and times one evolution; returns the figures as a dict.
+
+    The throughput reference is the same work on one core: every
+    ``sample_every``-th generation is rolled out a second time in this
+    process, right after the executor's rollout of it, and the two times are
+    set against each other. These reference rollouts are left out of every
+    other figure. The ceiling is what the cores give when each rolls out on
+    its own, with no pool traffic at all.
+    """
     config = EvolutionConfig(arena=arena, generations=generations, lam=lam, steps=steps, seed=seed, algo=algo)
     with tempfile.TemporaryDirectory(prefix="evite-bench-") as out:
+        t0 = time.perf_counter()
         ex = make_executor(executor, workers=workers)
+        start_seconds = time.perf_counter() - t0
+        rec = _Recording(ex, lam=lam, every=sample_every)
         try:
-            t0 = time.perf_counter()
-            r = run_evolution(config, out, executor=ex, progress=False)
-            wall = time.perf_counter() - t0
+            r = run_evolution(config, out, executor=rec, progress=False)
+            wall = time.perf_counter() - t0 - rec.reference_seconds
+            ceiling = parallel_ceiling(ex, arena, lam, steps, seed)
         finally:
             ex.close()
-    single = one_core_rollout(arena, lam, steps, seed)
-    evolution_steps = generations * lam * steps * config.eval_epochs
-    loop = wall - r.seconds["outputs"]
+    per_generation = lam * steps * config.eval_epochs
+    evolution_steps = generations * per_generation
+    sampled_steps = rec.sampled * per_generation
+    rollout = r.seconds["rollout"] - rec.reference_seconds
+    loop = wall - start_seconds - r.seconds["outputs"]
+    ratio = rec.reference_seconds / (ex.workers * rec.sampled_seconds)
     return {
         "benchmark": "evolve",
         "arena": arena,
@@ -48,24 +66,65 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
         "workers": ex.workers,
         "cores": os.cpu_count(),
         "wall_seconds": round(wall, 3),
+        "executor_start_seconds": round(start_seconds, 3),
         "loop_seconds": round(loop, 3),
         "steps_per_s": round(evolution_steps / loop, 1),
-        "rollout_seconds": round(r.seconds["rollout"], 3),
-        "rollout_steps_per_s": round(evolution_steps / r.seconds["rollout"], 1),
+        "rollout_seconds": round(rollout, 3),
+        "rollout_steps_per_s": round(evolution_steps / rollout, 1),
         "score_seconds": round(r.seconds["score"], 3),
         "other_seconds": round(r.seconds["other"], 3),
         "outputs_seconds": round(r.seconds["outputs"], 3),
         "final_n_s": r.n_s,
         "final_n_a": r.n_a,
         "best_fitness": float(r.best_fitness[0]),
-        # the reference: the same rollouts on one core, in this process
-        "one_core_rollout_steps_per_s": round(single, 1),
-        "rollout_ratio_to_cores_x_one_core": round(evolution_steps / r.seconds["rollout"] / (ex.workers * single), 3),
+        # the reference: the sampled generations' very rollouts, again on one core in this process
+        "sampled_generations": rec.sampled,
+        "sampled_rollout_steps_per_s": round(sampled_steps / rec.sampled_seconds, 1),
+        "one_core_same_work_steps_per_s": round(sampled_steps / rec.reference_seconds, 1),
+        "rollout_ratio_to_cores_x_one_core": round(ratio, 3),
+        # where the rest goes: cores working side by side without the pool, and the pool itself
+        "parallel_ceiling": round(ceiling, 3),
+        "pool_efficiency": round(ratio / ceiling, 3),
     }
 
 
-def one_core_rollout(arena: str, lam: int, steps: int, seed: int, repeats: int = 20) -> float:
-    """Steps/s of rolling out λ random genomes in this process (one core), as a worker does."""
+class _Recording:
+    """An executor's stand-in: every ``every``-th generation's rollout call (λ
+    genomes) is timed, then run again in this process and timed; everything
+    else goes straight through."""
+
+    def __init__(self, inner, *, lam: int, every: int):
+        if every < 1:
+            raise ValueError(f"sample_every must be >= 1, got {every}")
+        self.inner, self.lam, self.every = inner, lam, every
+        self.kind, self.workers = inner.kind, inner.workers
+        self.generation_calls = 0
+        self.sampled = 0
+        self.sampled_seconds = 0.0  # the executor's time on the sampled generations
+        self.reference_seconds = 0.0  # this process's time on the same rollouts
+
+    def rollout(self, spec, genomes, seeds):
+        from evite.evolution.executors import LocalExecutor
+
+        t = time.perf_counter()
+        r = self.inner.rollout(spec, genomes, seeds)
+        dt = time.perf_counter() - t
+        if len(genomes) == self.lam:  # a generation (the archive re-runs μ genomes)
+            if self.generation_calls % self.every == 0:
+                t = time.perf_counter()
+                LocalExecutor().rollout(spec, genomes, seeds)
+                self.reference_seconds += time.perf_counter() - t
+                self.sampled_seconds += dt
+                self.sampled += 1
+            self.generation_calls += 1
+        return r
+
+    def map_unordered(self, fn, items):
+        return self.inner.map_unordered(fn, items)
+
+
+def _timed_rollouts(arena: str, lam: int, steps: int, seed: int, repeats: int) -> float:
+    """Seconds to roll out `repeats` × λ random genomes in the calling process."""
     import numpy as np
 
     from evite import _core
@@ -81,7 +140,27 @@ def one_core_rollout(arena: str, lam: int, steps: int, seed: int, repeats: int =
         t0 = time.perf_counter()
         _core.rollout_genomes(a, genomes, seeds, epochs=1, steps=steps)
         seconds += time.perf_counter() - t0
-    return repeats * lam * steps / seconds
+    return seconds
+
+
+def parallel_ceiling(executor, arena: str, lam: int, steps: int, seed: int, repeats: int = 10, rounds: int = 3) -> float:
+    """The share of one core's speed that each core keeps when all work side by
+    side: the same random rollouts timed inside a worker, one task alone, then
+    one task per worker at once (no traffic between the processes); the median
+    over a few alternating rounds, as the machine's speed drifts."""
+    import statistics
+
+    task = (arena, lam, steps, seed, repeats)
+    shares = []
+    for _ in range(rounds):
+        alone = next(iter(executor.map_unordered(_timed_rollouts_task, [task])))
+        together = list(executor.map_unordered(_timed_rollouts_task, [task] * executor.workers))
+        shares.append(alone / (sum(together) / len(together)))
+    return statistics.median(shares)
+
+
+def _timed_rollouts_task(args) -> float:
+    return _timed_rollouts(*args)
 
 
 def main(argv=None) -> int:
