@@ -51,7 +51,8 @@ def _cmd_bench(args) -> int:
     else:
         from evite.evolution.bench import bench_evolve
 
-        r = bench_evolve(arena=args.arena, generations=args.generations, workers=args.workers, seed=args.seed)
+        r = bench_evolve(arena=args.arena, generations=args.generations, workers=args.workers, seed=args.seed,
+                         executor=args.executor, algo=args.algo)
     if args.json:
         print(json.dumps(r))
     else:
@@ -86,6 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--n-a", type=int, default=16, help="controller: action clusters")
     b.add_argument("--generations", type=int, default=200, help="evolve: generations")
     b.add_argument("--workers", type=int, default=None, help="evolve: worker processes")
+    b.add_argument("--executor", choices=("process", "dask", "local"), default="process", help="evolve: where rollouts run")
+    b.add_argument("--algo", choices=("es", "cmaes"), default="es", help="evolve: the strategy")
     b.add_argument("--robots", type=int, default=1)
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--python-loop", action="store_true", help="measure the per-step Python API")
