@@ -116,7 +116,7 @@ __attribute__((always_inline)) inline int scan_blocks_vector(const float* soa, i
   F8 q[Dim];
   for (int d = 0; d < Dim; ++d) q[d] = F8{} + v[d];
   const float inf = std::numeric_limits<float>::infinity();
-  if (Branchless) {
+  if constexpr (Branchless) {
     F8 lane_d = F8{} + inf;
     I8 lane_i = {0, 1, 2, 3, 4, 5, 6, 7};
     I8 index = {0, 1, 2, 3, 4, 5, 6, 7};
