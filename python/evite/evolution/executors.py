@@ -1,10 +1,11 @@
 """Where rollouts run: in this process, a local process pool, or Dask.
 
 Every executor rolls out genome k with seed k in a fresh world, so results do
-not depend on which worker ran which genome, nor on how many there are. The
-genomes are split into contiguous chunks, one task per chunk, and the results
-are put back in genome order. The fitness (ε-clustering) is not computed
-here: it needs every trajectory in order, in the calling process.
+not depend on which worker ran which genome, nor on how many there are, and
+the results come back in genome order. The fitness (ε-clustering) is not
+computed here: it needs every trajectory in order, in the calling process.
+
+Dask splits the genomes into contiguous chunks, one task per chunk.
 
 The process pool sends each worker one task per call. The workers then take
 genomes one at a time from a shared counter, so that a worker done early
