@@ -111,6 +111,20 @@ typedef std::int32_t I8 __attribute__((vector_size(32)));
 // the lower index: the scalar scan's answer. Otherwise a block whose lanes
 // are all no closer than the best so far is skipped with one test, and the
 // others are scanned as the scalar code does.
+// the eight lane sums of one block (through a pointer: a vector returned by
+// value would change the ABI between the SSE2 and AVX2 callers)
+template <int Dim>
+__attribute__((always_inline)) inline void block_distances(const float* block, const F8 (&q)[Dim], F8* out) {
+  F8 acc = F8{};
+  for (int d = 0; d < Dim; ++d) {
+    F8 col;
+    __builtin_memcpy(&col, block + d * 8, sizeof col);
+    const F8 diff = col - q[d];
+    acc = acc + diff * diff;
+  }
+  *out = acc;
+}
+
 template <int Dim, bool Branchless>
 __attribute__((always_inline)) inline int scan_blocks_vector(const float* soa, int blocks, const float* v) {
   F8 q[Dim];
@@ -121,14 +135,8 @@ __attribute__((always_inline)) inline int scan_blocks_vector(const float* soa, i
     I8 lane_i = {0, 1, 2, 3, 4, 5, 6, 7};
     I8 index = {0, 1, 2, 3, 4, 5, 6, 7};
     for (int b = 0; b < blocks; ++b) {
-      const float* block = soa + b * Dim * 8;
-      F8 acc = F8{};
-      for (int d = 0; d < Dim; ++d) {
-        F8 col;
-        __builtin_memcpy(&col, block + d * 8, sizeof col);
-        const F8 diff = col - q[d];
-        acc = acc + diff * diff;
-      }
+      F8 acc;
+      block_distances<Dim>(soa + b * Dim * 8, q, &acc);
       const I8 closer = acc < lane_d;
       lane_d = closer ? acc : lane_d;
       lane_i = closer ? index : lane_i;
@@ -147,14 +155,8 @@ __attribute__((always_inline)) inline int scan_blocks_vector(const float* soa, i
   int best = 0;
   float best_d = inf;
   for (int b = 0; b < blocks; ++b) {
-    const float* block = soa + b * Dim * 8;
-    F8 acc = F8{};
-    for (int d = 0; d < Dim; ++d) {
-      F8 col;
-      __builtin_memcpy(&col, block + d * 8, sizeof col);
-      const F8 diff = col - q[d];
-      acc = acc + diff * diff;
-    }
+    F8 acc;
+    block_distances<Dim>(soa + b * Dim * 8, q, &acc);
     const I8 closer = acc < (F8{} + best_d);
     std::int32_t any = 0;
     for (int l = 0; l < 8; ++l) any |= closer[l];
@@ -225,16 +227,15 @@ class CentreIndex {
   /// Index of the centre nearest to v; ties go to the lowest index (n >= 1).
   int nearest(const float* v) const {
     EVITE_CTL_ASSERT(n_ >= 1);
-    const int blocks = (n_ + kLanes - 1) / kLanes;
 #ifdef EVITE_CTL_X86_KERNELS
-    if (detail::cpu_has_avx2()) return detail::scan_blocks_avx2<Dim>(soa_, blocks, v);
-    return detail::scan_blocks_sse2<Dim>(soa_, blocks, v);
+    if (detail::cpu_has_avx2()) return detail::scan_blocks_avx2<Dim>(soa_, blocks(), v);
+    return detail::scan_blocks_sse2<Dim>(soa_, blocks(), v);
 #else
-    return detail::scan_blocks_scalar<Dim>(soa_, blocks, v);
+    return detail::scan_blocks_scalar<Dim>(soa_, blocks(), v);
 #endif
   }
 
-  /// The raw layout (for testing the kernels against each other).
+  /// The raw layout and its blocks in use (for testing the kernels against each other).
   const float* data() const { return soa_; }
   int blocks() const { return (n_ + kLanes - 1) / kLanes; }
 
