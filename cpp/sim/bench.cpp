@@ -7,7 +7,6 @@
 #include <memory>
 #include <vector>
 
-#include "sim/box2d_clock.hpp"
 #include "sim/coverage.hpp"
 #include "sim/runner.hpp"
 #include "sim/world.hpp"
@@ -94,21 +93,6 @@ BenchResult bench_raw_box2d(const Arena& arena, int64_t steps) {
   out.seconds = now_s() - t0;
   out.robot_steps = steps + (sink < 0 ? 1 : 0);
   return out;
-}
-
-double box2d_profile_probe_ms() {
-  // 400 overlapping disks in one pile: one Step resolves tens of thousands of contacts
-  b2World world(b2Vec2(0.0f, 0.0f));
-  b2CircleShape disk;
-  disk.m_radius = 1.0f;
-  for (int k = 0; k < 400; ++k) {
-    b2BodyDef def;
-    def.type = b2_dynamicBody;
-    def.position.Set(float(k % 20) * 0.5f, float(k / 20) * 0.5f);
-    world.CreateBody(&def)->CreateFixture(&disk, 1.0f);
-  }
-  world.Step(1.0f / 60.0f, 8, 3);
-  return double(world.GetProfile().step);
 }
 
 }  // namespace evite::sim

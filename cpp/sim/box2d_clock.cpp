@@ -14,7 +14,7 @@
 // this file with the simulator.
 #include "sim/box2d_clock.hpp"
 
-#include <box2d/b2_timer.h>
+#include <box2d/box2d.h>
 
 namespace evite::sim {
 
@@ -24,6 +24,21 @@ bool box2d_clock_is_off() {
 #else
   return true;
 #endif
+}
+
+double box2d_profile_probe_ms() {
+  // 400 overlapping disks in one pile: one Step resolves thousands of contacts
+  b2World world(b2Vec2(0.0f, 0.0f));
+  b2CircleShape disk;
+  disk.m_radius = 1.0f;
+  for (int k = 0; k < 400; ++k) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position.Set(float(k % 20) * 0.5f, float(k / 20) * 0.5f);
+    world.CreateBody(&def)->CreateFixture(&disk, 1.0f);
+  }
+  world.Step(1.0f / 60.0f, 8, 3);
+  return double(world.GetProfile().step);
 }
 
 }  // namespace evite::sim
