@@ -1,9 +1,9 @@
 // Box2D's profiling clock, switched off.
 //
 // b2World::Step times its own phases for b2World::GetProfile() with b2Timer,
-// which reads gettimeofday several times a step: a fifth of a phase-2 step's
-// time here (docs/performance.md). Nothing in evite reads the profile, and the
-// Debian build of Box2D 2.4.1 has no switch for it. Its calls to b2Timer go
+// which reads gettimeofday several times a step: about a quarter of a phase-2
+// step's time in a perf record here (docs/performance.md). Nothing in evite
+// reads the profile, and the Debian build of Box2D 2.4.1 has no switch for it. Its calls to b2Timer go
 // through the PLT, so these definitions, found before libbox2d's own in the
 // symbol lookup of every executable and of the Python module, take their
 // place: every timer reads 0 ms, and GetProfile() returns zeros. Box2D's

@@ -20,7 +20,7 @@ import tempfile
 import time
 
 from evite.evolution.config import EvolutionConfig
-from evite.evolution.executors import make_executor
+from evite.evolution.executors import LocalExecutor, make_executor
 from evite.evolution.run import run_evolution
 
 
@@ -45,7 +45,7 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
         try:
             r = run_evolution(config, out, executor=rec, progress=False)
             wall = time.perf_counter() - t0 - rec.reference_seconds
-            ceiling = parallel_ceiling(ex, arena, lam, steps, seed)
+            ceiling, random_one_core = parallel_ceiling(ex, arena, lam, steps, seed)
         finally:
             ex.close()
     per_generation = lam * steps * config.eval_epochs
@@ -84,6 +84,7 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
         "rollout_ratio_to_cores_x_one_core": round(ratio, 3),
         # where the rest goes: cores working side by side without the pool, and the pool itself
         "parallel_ceiling": round(ceiling, 3),
+        "random_genomes_one_core_steps_per_s": round(random_one_core, 1),
         "pool_efficiency": round(ratio / ceiling, 3),
     }
 
@@ -104,8 +105,6 @@ class _Recording:
         self.reference_seconds = 0.0  # this process's time on the same rollouts
 
     def rollout(self, spec, genomes, seeds):
-        from evite.evolution.executors import LocalExecutor
-
         t = time.perf_counter()
         r = self.inner.rollout(spec, genomes, seeds)
         dt = time.perf_counter() - t
@@ -143,20 +142,23 @@ def _timed_rollouts(arena: str, lam: int, steps: int, seed: int, repeats: int) -
     return seconds
 
 
-def parallel_ceiling(executor, arena: str, lam: int, steps: int, seed: int, repeats: int = 10, rounds: int = 3) -> float:
+def parallel_ceiling(executor, arena: str, lam: int, steps: int, seed: int, repeats: int = 10,
+                     rounds: int = 3) -> tuple[float, float]:
     """The share of one core's speed that each core keeps when all work side by
     side: the same random rollouts timed inside a worker, one task alone, then
     one task per worker at once (no traffic between the processes); the median
-    over a few alternating rounds, as the machine's speed drifts."""
+    over a few alternating rounds, as the machine's speed drifts. Also returns
+    the median steps/s of the lone task (random genomes on one core)."""
     import statistics
 
     task = (arena, lam, steps, seed, repeats)
-    shares = []
+    shares, alone_rates = [], []
     for _ in range(rounds):
         alone = next(iter(executor.map_unordered(_timed_rollouts_task, [task])))
         together = list(executor.map_unordered(_timed_rollouts_task, [task] * executor.workers))
         shares.append(alone / (sum(together) / len(together)))
-    return statistics.median(shares)
+        alone_rates.append(repeats * lam * steps / alone)
+    return statistics.median(shares), statistics.median(alone_rates)
 
 
 def _timed_rollouts_task(args) -> float:

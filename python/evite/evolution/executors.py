@@ -89,7 +89,6 @@ class TrajectoryBlock:
     collisions (n, E) int64. The calling process creates it; workers attach by name."""
 
     def __init__(self, shm: shared_memory.SharedMemory, n: int, epochs: int, steps: int):
-        self.shm, self.n, self.epochs, self.steps = shm, n, epochs, steps
         steps_total = n * epochs * steps
         self.sensors = np.ndarray((n, epochs, steps, 8), np.float32, shm.buf, 0)
         self.motors = np.ndarray((n, epochs, steps, 2), np.float32, shm.buf, steps_total * 32)
