@@ -53,7 +53,7 @@ py-test: venv
 	$(VENV)/bin/pytest -q
 
 bench: venv
-	$(VENV)/bin/evite bench sim --arena easy --steps 1000000 --robots 1 --json
+	$(VENV)/bin/evite bench sim --arenas easy --total-steps 1000000 --robots 1 --json
 
 clean:
 	rm -rf build $(VENV) .stamp-* out

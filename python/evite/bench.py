@@ -14,7 +14,7 @@ def machine() -> dict:
     return {"machine": platform.machine(), "processor": platform.processor() or platform.machine(), "cores": os.cpu_count()}
 
 
-def bench_sim(*, arena: str = "easy", steps: int = 1_000_000, robots: int = 1, seed: int = 0, python_loop: bool = False) -> dict:
+def bench_sim(*, arena: str, steps: int, robots: int, seed: int, python_loop: bool = False) -> dict:
     """Robot-steps per second of the simulator on one core.
 
     The C++ loop (IR and motors with noise, coverage, Braitenberg controller)
@@ -55,7 +55,7 @@ def bench_sim(*, arena: str = "easy", steps: int = 1_000_000, robots: int = 1, s
     return out
 
 
-def bench_controller(*, n_s: int = 30, n_a: int = 16, steps: int = 1_000_000, seed: int = 0) -> dict:
+def bench_controller(*, n_s: int, n_a: int, steps: int, seed: int) -> dict:
     """Nanoseconds per decide+update step of the EvITE controller (C++, tables full), one core."""
     if steps < 1:
         raise ValueError("steps must be >= 1")

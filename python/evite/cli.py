@@ -7,8 +7,28 @@ import json
 import sys
 from pathlib import Path
 
+from evite import params
 from evite.evolution.cli import add_evolve_parser
 from evite.experiment.cli import add_parsers as add_experiment_parsers
+from evite.simulate import DEMO
+
+#: the fields ``bench`` takes: sim runs in the first of --arenas, evolve is a phase-1 run
+BENCH_FIELDS = ["seed", "experiment.arenas", "sim.steps", "phase1.arena", "phase1.generations", "phase1.offspring",
+                "phase1.algo"]
+#: the fields ``simulate`` takes
+SIMULATE_FIELDS = ["seed", *params.section_fields("sim", top=False), "experiment.arenas", "experiment.epochs"]
+
+
+def _cmd_params(args) -> int:
+    if args.toml:
+        print(params.to_toml(params.Config(), title="the defaults"), end="")
+        return 0
+    for name, spec, value in params.walk():
+        shown = ",".join(value) if isinstance(value, tuple) else value
+        extra = "; ".join(x for x in (spec.unit, spec.range_text()) if x)
+        src = "  [C++ default]" if spec.source else ""
+        print(f"{name:30} {shown!s:24} {params.flag(name):22} {spec.doc}{' (' + extra + ')' if extra else ''}{src}")
+    return 0
 
 
 def _cmd_arenas(args) -> int:
@@ -31,11 +51,14 @@ def _cmd_arenas(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
-    from evite.simulate import run_demo
+    from evite.simulate import DEMO, run_demo
 
-    r = run_demo(arena=args.arena, epochs=args.epochs, steps=args.steps, seed=args.seed, out=args.out)
+    config = params.config_from_args(args, params.Config().with_values(DEMO))
+    if len(config.experiment.arenas) != 1:
+        raise ValueError(f"simulate runs in one arena: give --arenas with one arena, got {', '.join(config.experiment.arenas)}")
+    r = run_demo(config, args.out)
     print("epoch     p1     p2  collisions")
-    for e in range(args.epochs):
+    for e in range(config.experiment.epochs):
         print(f"{e:5d} {r['p1'][e]:6d} {r['p2'][e]:6d} {r['collisions'][e]:11d}")
     print(f"wrote {Path(args.out) / 'coverage.csv'} and {Path(args.out) / 'path.png'}")
     return 0
@@ -44,15 +67,18 @@ def _cmd_simulate(args) -> int:
 def _cmd_bench(args) -> int:
     from evite import bench
 
+    config = params.config_from_args(args, params.Config().with_values({"experiment.arenas": ("easy",)}))
+    if args.what in ("sim", "controller") and args.total_steps < 1:
+        raise ValueError(f"--total-steps must be >= 1, got {args.total_steps}")
     if args.what == "sim":
-        r = bench.bench_sim(arena=args.arena, steps=args.steps, robots=args.robots, seed=args.seed, python_loop=args.python_loop)
+        r = bench.bench_sim(arena=config.experiment.arenas[0], steps=args.total_steps, robots=args.robots,
+                            seed=config.seed, python_loop=args.python_loop)
     elif args.what == "controller":
-        r = bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.steps, seed=args.seed)
+        r = bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
         from evite.evolution.bench import bench_evolve
 
-        r = bench_evolve(arena=args.arena, generations=args.generations, workers=args.workers, seed=args.seed,
-                         executor=args.executor, algo=args.algo)
+        r = bench_evolve(config, workers=args.workers, executor=args.executor)
     if args.json:
         print(json.dumps(r))
     else:
@@ -72,27 +98,28 @@ def build_parser() -> argparse.ArgumentParser:
     a.set_defaults(func=_cmd_arenas)
 
     s = sub.add_parser("simulate", help="the demo: a Braitenberg e-puck explores an arena")
-    s.add_argument("--arena", default="easy")
-    s.add_argument("--epochs", type=int, default=3)
-    s.add_argument("--steps", type=int, default=2000)
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--out", default="out/demo")
+    s.add_argument("--out", default="out/demo", help="the demo's folder (default: %(default)s)")
+    params.add_config_flag(s)
+    params.add_flags(s, SIMULATE_FIELDS, defaults=params.Config().with_values(DEMO))
     s.set_defaults(func=_cmd_simulate)
+
+    q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
+    q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")
+    q.set_defaults(func=_cmd_params)
 
     b = sub.add_parser("bench", help="benchmarks (print numbers)")
     b.add_argument("what", choices=["sim", "controller", "evolve"])
-    b.add_argument("--arena", default="easy")
-    b.add_argument("--steps", type=int, default=1_000_000, help="sim: steps per robot; controller: decide+update steps")
-    b.add_argument("--n-s", type=int, default=30, help="controller: sensor clusters")
-    b.add_argument("--n-a", type=int, default=16, help="controller: action clusters")
-    b.add_argument("--generations", type=int, default=200, help="evolve: generations")
-    b.add_argument("--workers", type=int, default=None, help="evolve: worker processes")
-    b.add_argument("--executor", choices=("process", "dask", "local"), default="process", help="evolve: where rollouts run")
-    b.add_argument("--algo", choices=("es", "cmaes"), default="es", help="evolve: the strategy")
-    b.add_argument("--robots", type=int, default=1)
-    b.add_argument("--seed", type=int, default=0)
-    b.add_argument("--python-loop", action="store_true", help="measure the per-step Python API")
+    b.add_argument("--total-steps", type=int, default=1_000_000,
+                   help="sim: steps per robot; controller: decide+update steps (default: %(default)s)")
+    b.add_argument("--n-s", type=int, default=30, help="controller: sensor clusters (default: %(default)s)")
+    b.add_argument("--n-a", type=int, default=16, help="controller: action clusters (default: %(default)s)")
+    b.add_argument("--robots", type=int, default=1, help="sim: robots in one world (default: %(default)s)")
+    b.add_argument("--python-loop", action="store_true", help="sim: measure the per-step Python API")
+    b.add_argument("--workers", type=int, default=None, help="evolve: worker processes (default: all cores)")
+    b.add_argument("--executor", choices=("process", "dask", "local"), default="process",
+                   help="evolve: where rollouts run (default: %(default)s)")
     b.add_argument("--json", action="store_true", help="print one JSON object")
+    params.add_flags(b, BENCH_FIELDS, defaults=params.Config().with_values({"experiment.arenas": ("easy",)}))
     b.set_defaults(func=_cmd_bench)
 
     add_evolve_parser(sub)

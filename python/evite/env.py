@@ -13,12 +13,17 @@ import numpy as np
 from gymnasium import spaces
 
 from evite import _core, arenas
+from evite.params import Config
+
+#: the tree's defaults: an episode is one epoch of the robot of sim in phase 1's arena
+_DEFAULTS = Config()
 
 
 class EPuckEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 31}
 
-    def __init__(self, *, arena: str = "easy", max_steps: int = 2000, motor_noise: float = 0.05, ir_noise_scale: float = 1.0,
+    def __init__(self, *, arena: str = _DEFAULTS.phase1.arena, max_steps: int = _DEFAULTS.sim.steps,
+                 motor_noise: float = _DEFAULTS.sim.motor_noise, ir_noise_scale: float = _DEFAULTS.sim.ir_noise_scale,
                  render_mode: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")

@@ -9,19 +9,23 @@ import numpy as np
 
 from evite import _core, arenas
 from evite.io import atomic_path, write_text
+from evite.params import Config
 
 
-def run_demo(*, arena: str = "easy", epochs: int = 3, steps: int = 2000, seed: int = 0, out: str | os.PathLike) -> dict:
-    """Runs the reactive controller for a few epochs; writes a CSV of p1/p2 and a PNG of the paths.
+#: the demo's own scale: a few epochs in one arena
+DEMO = {"experiment.arenas": ("easy",), "experiment.epochs": 3}
+
+
+def run_demo(config: Config, out: str | os.PathLike) -> dict:
+    """Runs the reactive controller for ``experiment.epochs`` epochs of ``sim.steps`` steps in the first of
+    ``experiment.arenas``; writes a CSV of p1/p2 and a PNG of the paths.
 
     Returns the batch runner's dict (p1, p2, collisions, cumulative, poses, ...).
     """
-    if epochs < 1:
-        raise ValueError(f"epochs must be >= 1, got {epochs}")
-    if steps < 1:
-        raise ValueError(f"steps must be >= 1, got {steps}")
-    a = arenas.load(arena)
-    result = _core.simulate(a, _core.BraitenbergController(), epochs=epochs, steps=steps, seed=seed, record=True)
+    a = arenas.load(config.experiment.arenas[0])
+    epochs = config.experiment.epochs
+    result = _core.simulate(a, _core.BraitenbergController(), epochs=epochs, steps=config.sim.steps, seed=config.seed,
+                            motor_noise=config.sim.motor_noise, ir_noise_scale=config.sim.ir_noise_scale, record=True)
     out = Path(out)
     rows = ["epoch,p1,p2,collisions"] + [
         f"{e},{result['p1'][e]},{result['p2'][e]},{result['collisions'][e]}" for e in range(epochs)

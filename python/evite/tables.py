@@ -15,6 +15,8 @@ from typing import Union
 
 import numpy as np
 
+from evite.params import ClusterParams, Phase2Params
+
 MAGIC = b"EVITETBL"
 VERSION = 1
 HEADER_BYTES = 80
@@ -60,14 +62,14 @@ class ControllerTables:
     window_states: np.ndarray
     mu_sizes: np.ndarray
     mu_actions: np.ndarray
-    lam: int = 500
-    mu: int = 60
-    babble_threshold: int = 500
-    sample_tries: int = 16
-    alpha: float = 0.5
-    curious_probability: float = 0.95
-    epsilon_sensor: float = 450.0
-    epsilon_motor: float = 500.0
+    lam: int
+    mu: int
+    babble_threshold: int
+    sample_tries: int
+    alpha: float
+    curious_probability: float
+    epsilon_sensor: float
+    epsilon_motor: float
 
     @property
     def n_s(self) -> int:
@@ -91,20 +93,23 @@ class ControllerTables:
         return True
 
 
+_PHASE2, _CLUSTERS = Phase2Params(), ClusterParams()
+
+
 def empty_tables(
     sensor_centres: np.ndarray,
     motor_centres: np.ndarray,
     box_lo: np.ndarray,
     box_hi: np.ndarray,
     *,
-    lam: int = 500,
-    mu: int = 60,
+    lam: int = _PHASE2.lam,
+    mu: int = _PHASE2.mu,
     babble_threshold: int | None = None,
-    sample_tries: int = 16,
-    alpha: float = 0.5,
-    curious_probability: float = 0.95,
-    epsilon_sensor: float = 450.0,
-    epsilon_motor: float = 500.0,
+    sample_tries: int = _PHASE2.sample_tries,
+    alpha: float = _PHASE2.alpha,
+    curious_probability: float = _PHASE2.curious_probability,
+    epsilon_sensor: float = _CLUSTERS.eps_sensor,
+    epsilon_motor: float = _CLUSTERS.eps_motor,
 ) -> ControllerTables:
     """Tables with a discretisation and empty windows (the IM start).
 

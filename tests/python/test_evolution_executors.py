@@ -5,10 +5,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from evite.evolution import EvolutionConfig, load_archive, run_evolution
+from evite.evolution import load_archive, run_evolution
+from evite.params import Config
 from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
 
-CFG = EvolutionConfig(arena="easy", generations=3, mu=2, lam=5, steps=250, seed=7, archive_epochs=1)
+CFG = Config().with_values({"phase1.arena": "easy", "phase1.generations": 3, "phase1.parents": 2, "phase1.offspring": 5,
+                            "sim.steps": 250, "seed": 7, "phase1.archive_epochs": 1})
 
 
 def _run(tmp_path, name, executor):
@@ -47,7 +49,7 @@ def test_process_pool_trajectories_through_shared_memory_equal_in_process_ones()
     names = set()
     try:
         for n, epochs in calls:
-            spec = RolloutSpec(text, source, epochs=epochs, steps=120)
+            spec = RolloutSpec(text, source, epochs=epochs, steps=120, motor_noise=0.05, ir_noise_scale=1.0)
             genomes = rng.normal(0, 1, (n, _core.GENOME_SIZE)).astype(np.float32)
             seeds = np.arange(n, dtype=np.uint64) + 10
             want = LocalExecutor().rollout(spec, genomes, seeds)

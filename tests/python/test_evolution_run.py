@@ -4,13 +4,22 @@ import numpy as np
 import pytest
 
 from evite import _core
-from evite.evolution import EvolutionConfig, load_archive, load_best, read_log, run_evolution
+from evite.evolution import load_archive, load_best, read_log, run_evolution
 from evite.evolution.cli import main
-from evite.evolution.config import DEFAULT_EPS_MOTOR, DEFAULT_EPS_SENSOR, read_config_toml, resolve_arena
+from evite.evolution.config import resolve_arena
 from evite.evolution.executors import LocalExecutor
 from evite.evolution.fitness import SensorimotorFitness
+from evite.params import Config, read_toml
 
-SMALL = EvolutionConfig(arena="easy", generations=6, mu=3, lam=6, steps=300, seed=11, archive_epochs=2)
+
+
+def phase1(**fields):
+    """A tree with phase-1 fields set by short name (seed and sim.steps included)."""
+    top = {"seed": "seed", "steps": "sim.steps"}
+    return Config().with_values({top.get(k, f"phase1.{k}"): v for k, v in fields.items()})
+
+
+SMALL = phase1(arena="easy", generations=6, parents=3, offspring=6, steps=300, seed=11, archive_epochs=2)
 
 
 def _fresh_fitness(genome, *, seed, epochs=4, steps=1000):
@@ -18,13 +27,13 @@ def _fresh_fitness(genome, *, seed, epochs=4, steps=1000):
     arena = _core.load_arena(str(resolve_arena("easy")))
     r = _core.rollout_genomes(arena, genome[None].astype(np.float32), np.array([seed], np.uint64), epochs=epochs,
                               steps=steps)
-    return float(SensorimotorFitness(eps_sensor=DEFAULT_EPS_SENSOR, eps_motor=DEFAULT_EPS_MOTOR).score(r["sensors"], r["motors"])[0])
+    return float(SensorimotorFitness(eps_sensor=Config().clusters.eps_sensor, eps_motor=Config().clusters.eps_motor).score(r["sensors"], r["motors"])[0])
 
 
 def test_seeded_evolution_on_easy_beats_generation_zero(tmp_path):
-    cfg = EvolutionConfig(arena="easy", generations=20, mu=3, lam=10, steps=1000, seed=2, archive_epochs=1)
+    cfg = phase1(arena="easy", generations=20, parents=3, offspring=10, steps=1000, seed=2, archive_epochs=1)
     with LocalExecutor() as ex:
-        first = run_evolution(cfg.replace(generations=1), tmp_path / "g0", executor=ex, progress=False)
+        first = run_evolution(cfg.with_values({"phase1.generations": 1}), tmp_path / "g0", executor=ex, progress=False)
         last = run_evolution(cfg, tmp_path / "g20", executor=ex, progress=False)
     # the log: the best kept after 20 generations beats generation 0's best
     assert last.log[-1]["elite"] > last.log[0]["best"]
@@ -38,7 +47,7 @@ def test_seeded_evolution_on_easy_beats_generation_zero(tmp_path):
 
 @pytest.mark.parametrize("algo", ["es", "cmaes"])
 def test_killed_and_resumed_run_equals_uninterrupted(tmp_path, algo):
-    cfg = SMALL.replace(algo=algo)
+    cfg = SMALL.with_values({"phase1.algo": algo})
     with LocalExecutor() as ex:
         whole = run_evolution(cfg, tmp_path / "whole", executor=ex, progress=False)
         part = run_evolution(cfg, tmp_path / "split", executor=ex, progress=False, stop_after=3)
@@ -62,7 +71,7 @@ def test_outputs_of_a_run(tmp_path):
         r = run_evolution(SMALL, tmp_path, executor=ex, progress=False)
     for name in ("config.toml", "log.csv", "checkpoint.npz", "best.npz", "archive.npz", "fitness.png"):
         assert (tmp_path / name).is_file(), name
-    assert read_config_toml(tmp_path / "config.toml") == SMALL
+    assert read_toml(tmp_path / "config.toml") == SMALL
     log = read_log(tmp_path / "log.csv")
     assert [row["generation"] for row in log] == list(range(6))
     assert log == r.log
@@ -83,15 +92,15 @@ def test_outputs_of_a_run(tmp_path):
 
 def test_bad_inputs_are_refused(tmp_path):
     with pytest.raises(ValueError, match="unknown arena 'nowhere'"):
-        run_evolution(SMALL.replace(arena="nowhere"), tmp_path / "a", progress=False)
-    with pytest.raises(ValueError, match="'generations' must be >= 1, got -3"):
-        SMALL.replace(generations=-3)
+        run_evolution(SMALL.with_values({"phase1.arena": "nowhere"}), tmp_path / "a", progress=False)
+    with pytest.raises(ValueError, match="'phase1.generations' must be >= 1, got -3"):
+        SMALL.with_values({"phase1.generations": -3})
     with pytest.raises(FileNotFoundError, match="no checkpoint to resume"):
         run_evolution(SMALL, tmp_path / "b", resume=True, progress=False)
     with LocalExecutor() as ex:
         run_evolution(SMALL, tmp_path / "c", executor=ex, progress=False, stop_after=1)
         with pytest.raises(ValueError, match=r"another config \(seed: checkpoint 11, now 12\)"):
-            run_evolution(SMALL.replace(seed=12), tmp_path / "c", executor=ex, resume=True, progress=False)
+            run_evolution(SMALL.with_values({"seed": 12}), tmp_path / "c", executor=ex, resume=True, progress=False)
         with pytest.raises(ValueError, match="already holds a run"):
             run_evolution(SMALL, tmp_path / "c", executor=ex, progress=False)
 
@@ -101,13 +110,13 @@ def test_cli_refuses_bad_input_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("evite evolve: error: unknown arena 'nowhere'") and err.count("\n") == 1
     assert main(["evolve", "--generations", "-1", "--out", str(tmp_path / "y")]) == 2
-    assert "'generations' must be >= 1, got -1" in capsys.readouterr().err
+    assert "'phase1.generations' must be >= 1, got -1" in capsys.readouterr().err
     assert main(["evolve", "--out", str(tmp_path / "z"), "--resume"]) == 2
     assert "no checkpoint to resume" in capsys.readouterr().err
 
 
 def test_cli_runs_and_resumes(tmp_path, capsys):
-    args = ["evolve", "--arena", "easy", "--generations", "3", "--lam", "4", "--mu", "2", "--steps", "200",
+    args = ["evolve", "--arena", "easy", "--generations", "3", "--offspring", "4", "--parents", "2", "--steps", "200",
             "--archive-epochs", "1", "--seed", "5", "--workers", "1", "--no-progress", "--out", str(tmp_path)]
     assert main(args) == 0
     assert "3 generations" in capsys.readouterr().out

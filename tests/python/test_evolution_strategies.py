@@ -7,7 +7,7 @@ from evite.evolution.cmaes import CMAES
 from evite.evolution.es import MuPlusLambdaES
 
 STRATEGIES = [
-    lambda seed=0: MuPlusLambdaES(dim=6, mu=2, lam=6, seed=seed),
+    lambda seed=0: MuPlusLambdaES(dim=6, mu=2, lam=6, seed=seed, init_scale=1.0, sigma0=0.5),
     lambda seed=0: CMAES(dim=6, lam=6, mu=2, seed=seed),
 ]
 
@@ -48,7 +48,7 @@ def test_same_seed_same_genomes_other_seed_others(make):
 
 
 def test_es_keeps_the_mu_best_of_parents_and_offspring():
-    es = MuPlusLambdaES(dim=3, mu=2, lam=4, seed=0)
+    es = MuPlusLambdaES(dim=3, mu=2, lam=4, seed=0, init_scale=1.0, sigma0=0.5)
     x0 = es.ask()
     es.tell([1.0, 4.0, 3.0, 2.0])
     parents, fit = es.best()

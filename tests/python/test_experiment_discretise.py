@@ -51,9 +51,9 @@ def test_the_lowest_distortion_restart_is_kept():
 
 def test_same_seed_same_discretisation_other_seed_other_restarts():
     s, m = _vectors(4)
-    a = discretise(s, m, eps_motor=150.0, restarts=2, seed=9)
-    b = discretise(s, m, eps_motor=150.0, restarts=2, seed=9)
-    c = discretise(s, m, eps_motor=150.0, restarts=2, seed=10)
+    a = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=9)
+    b = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=9)
+    c = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=10)
     np.testing.assert_array_equal(a.sensor_centres, b.sensor_centres)
     np.testing.assert_array_equal(a.motor_centres, b.motor_centres)
     assert not np.array_equal(a.sensor_restart_distortions, c.sensor_restart_distortions)
@@ -61,7 +61,7 @@ def test_same_seed_same_discretisation_other_seed_other_restarts():
 
 def test_every_motor_cluster_box_holds_its_members():
     s, m = _vectors(6)
-    d = discretise(s, m, eps_motor=150.0, restarts=2, seed=0)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=0)
     nearest = ((m[:, None, :] - d.motor_centres[None]) ** 2).sum(-1).argmin(axis=1)
     for j in range(d.n_a):
         members = m[nearest == j]
@@ -98,7 +98,7 @@ def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(
     from evite.experiment.discretise import load_discretisation, save_discretisation
 
     s, m = _vectors(8)
-    d = discretise(s, m, eps_motor=150.0, restarts=2, seed=1)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
     back = load_discretisation(save_discretisation(d, tmp_path / "d.npz"))
     for name in ("sensor_centres", "motor_centres", "box_lo", "box_hi", "sensor_restart_distortions"):
         np.testing.assert_array_equal(getattr(back, name), getattr(d, name))

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from evite import _core, arenas
-from evite.experiment.explore import (PhaseTwoParams, fill_from_archive, load_table_file, make_controller,
+from evite.params import Phase2Params
+from evite.experiment.explore import (fill_from_archive, load_table_file, make_controller,
                                       run_controller, run_table_file, write_table_file)
 
 
@@ -34,7 +35,7 @@ def setup():
 
 def test_im_controller_explores_and_reports_modes(setup):
     a, _, disc = setup
-    c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=3)
+    c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=3)
     r = run_controller(a, c, epochs=3, steps=500, seed=3)
     assert r["p1"].shape == (3,) and (r["p1"] > 0).all()
     assert (r["modes"].sum(axis=1) == 500).all()
@@ -44,7 +45,7 @@ def test_im_controller_explores_and_reports_modes(setup):
 
 def test_archive_fill_leaves_windows_filled(setup):
     _, traj, disc = setup
-    c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=0)
+    c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=0)
     fill_from_archive(c, traj["sensors"][None], traj["motors"][None])
     # brute force: each trajectory's transitions (i_t, j_t) -> i_{t+1}, windows capped at lam
     counts = np.zeros_like(c.window_sizes())
@@ -61,7 +62,7 @@ def test_same_seed_same_run_and_tables_persist_across_calls(setup):
     a, traj, disc = setup
 
     def run(seed):
-        c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=seed)
+        c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=seed)
         return run_controller(a, c, epochs=2, steps=300, seed=seed)["p1"]
 
     np.testing.assert_array_equal(run(5), run(5))
@@ -69,7 +70,7 @@ def test_same_seed_same_run_and_tables_persist_across_calls(setup):
 
 def test_binary_sim_gives_the_python_numbers(setup, tmp_path, controller_binary):
     a, traj, disc = setup
-    c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=0)
+    c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=0)
     fill_from_archive(c, traj["sensors"][None], traj["motors"][None])
     table = write_table_file(c, tmp_path / "t.evtab")
     py = run_table_file(table, a, epochs=3, steps=400, seed=17)
@@ -82,7 +83,7 @@ def test_binary_sim_gives_the_python_numbers(setup, tmp_path, controller_binary)
 
 def test_binary_loop_answers_each_line_and_refuses_bad_lines(setup, tmp_path, controller_binary):
     _, traj, disc = setup
-    c = make_controller(disc, PhaseTwoParams(lam=20, mu=10), run_seed=0)
+    c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=0)
     table = write_table_file(c, tmp_path / "t.evtab")
     lines = "\n".join(" ".join(f"{v:.3f}" for v in row) for row in traj["sensors"][0, :20]) + "\n"
     r = subprocess.run([controller_binary, "loop", "--table", str(table), "--seed", "4"], input=lines, capture_output=True, text=True)
@@ -111,6 +112,6 @@ def test_binary_refuses_a_bad_table_with_its_reason(tmp_path, controller_binary)
 
 def test_bad_params_are_refused():
     with pytest.raises(ValueError, match="alpha"):
-        PhaseTwoParams(alpha=1.5)
+        Phase2Params(alpha=1.5)
     with pytest.raises(ValueError, match="lam"):
-        PhaseTwoParams(lam=0)
+        Phase2Params(lam=0)

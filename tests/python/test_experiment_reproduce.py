@@ -11,10 +11,13 @@ from evite import arenas
 from evite.cli import main
 from evite.evolution.executors import LocalExecutor
 from evite.experiment import report
-from evite.experiment.reproduce import ReproduceConfig, read_config, reproduce
+from evite.experiment.reproduce import reproduce
+from evite.params import Config, read_toml
 
-TINY = ReproduceConfig(preset="custom", arenas=("easy", "maze"), runs=2, epochs=3, steps=150, snapshot_epoch=2, seed=3,
-                       control=True, generations=2, lam=4, mu=2, archive_epochs=1, restarts=1, lam_table=40, mu_table=10)
+TINY = Config().with_values({
+    "experiment.arenas": ("easy", "maze"), "experiment.runs": 2, "experiment.epochs": 3, "sim.steps": 150,
+    "experiment.snapshot_epoch": 2, "seed": 3, "phase1.generations": 2, "phase1.offspring": 4, "phase1.parents": 2,
+    "phase1.archive_epochs": 1, "clusters.restarts": 1, "phase2.lam": 40, "phase2.mu": 10})
 
 
 class Killed(Exception):
@@ -63,7 +66,7 @@ def test_every_output_file_is_written_and_the_csv_parses(done):
         assert int(r["runs"]) == 2 and int(r["epochs"]) == 3
         assert float(r["p1_median"]) > 0 and float(r["p2_mean"]) <= float(r["p1_mean"])
         assert int(r["n_s"]) >= 1 and int(r["n_a"]) >= 1
-    assert read_config(done / "config.toml") == TINY
+    assert read_toml(done / "config.toml") == TINY
     assert "Mann" in (done / "stats.md").read_text()
     assert (done / "runs" / "maze" / "evite" / "run00.evtab").is_file()
 
@@ -85,14 +88,14 @@ def test_a_killed_reproduction_resumes_to_the_same_results(done, tmp_path):
 def test_resume_with_another_config_is_refused(done, tmp_path):
     out = tmp_path / "c"
     shutil.copytree(done, out)
-    with pytest.raises(ValueError, match="another config.*runs"):
-        reproduce(TINY.replace(runs=3), out, executor=LocalExecutor(), resume=True, progress=False)
+    with pytest.raises(ValueError, match="another config.*experiment.runs"):
+        reproduce(TINY.with_values({"experiment.runs": 3}), out, executor=LocalExecutor(), resume=True, progress=False)
 
 
 def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, tmp_path, capsys, controller_binary):
     p1 = done / "phase1" / "easy"
     out = tmp_path / "ex"
-    assert main(["explore", "--method", "evite", "--arena", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
+    assert main(["explore", "--methods", "evite", "--arenas", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
                  "--seed", "12", "--lam", "40", "--mu", "10", "--restarts", "1", "--out", str(out)]) == 0
     summary = json.loads(capsys.readouterr().out.splitlines()[0])
     assert summary["method"] == "evite" and summary["n_s"] >= 1
@@ -106,18 +109,19 @@ def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, t
 
 
 def test_explore_refuses_a_directory_that_is_not_a_phase1_run(tmp_path, capsys):
-    assert main(["explore", "--method", "im", "--phase1", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
+    assert main(["explore", "--methods", "im", "--phase1", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
     assert "not a finished phase-1 run directory" in capsys.readouterr().err
 
 
 def test_sweep_of_alpha_writes_one_row_per_value_arena_and_method(done, tmp_path, monkeypatch, capsys):
-    from evite.experiment import reproduce as rep
+    from evite import params
 
-    monkeypatch.setitem(rep.PRESETS, "quick", TINY.replace(preset="quick", control=False))
+    tiny = {k: v for k, v in TINY.to_dict().items() if v != Config().get(k)}
+    monkeypatch.setitem(params.PRESETS, "quick", tiny)
     out = tmp_path / "sw"
-    assert main(["sweep", "--preset", "quick", "--param", "alpha", "--values", "0,1", "--executor", "local",
+    assert main(["sweep", "--preset", "quick", "--param", "phase2.alpha", "--values", "0,1", "--executor", "local",
                  "--no-progress", "--out", str(out)]) == 0
     rows = list(csv.DictReader((out / "sweep.csv").open()))
-    assert [(r["alpha"], r["arena"], r["method"]) for r in rows] == [
+    assert [(r["phase2.alpha"], r["arena"], r["method"]) for r in rows] == [
         (a, ar, m) for a in ("0.0", "1.0") for ar in ("easy", "maze") for m in ("im", "evite")]
     assert (out / "alpha=0.0" / "table1.csv").is_file() and (out / "phase1" / "easy" / "archive.npz").is_file()

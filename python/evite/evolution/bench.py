@@ -4,6 +4,8 @@ directory, timed.
 
     python -m evite.evolution.bench --json [--generations 200] [--workers N] [--executor process|dask|local]
 
+(the flags of the configuration tree that a phase-1 run reads: --arena, --generations, --offspring, --steps, ...)
+
 Prints wall seconds, simulated steps per second, the workers, where the time
 went (rollout, ε-scoring, the rest, final outputs), and the rollout
 throughput against the same rollouts on one core, split into what the cores
@@ -19,13 +21,12 @@ import os
 import tempfile
 import time
 
-from evite.evolution.config import EvolutionConfig
+from evite.params import Config
 from evite.evolution.executors import LocalExecutor, make_executor
 from evite.evolution.run import run_evolution
 
 
-def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, steps: int = 2000, seed: int = 0,
-                 algo: str = "es", workers: int | None = None, executor: str = "process",
+def bench_evolve(config: Config, *, workers: int | None = None, executor: str = "process",
                  sample_every: int = 10) -> dict:
     """Runs and times one evolution; returns the figures as a dict.
 
@@ -36,7 +37,8 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
     other figure. The ceiling is what the cores give when each rolls out on
     its own, with no pool traffic at all.
     """
-    config = EvolutionConfig(arena=arena, generations=generations, lam=lam, steps=steps, seed=seed, algo=algo)
+    arena, generations, lam = config.phase1.arena, config.phase1.generations, config.phase1.offspring
+    steps, seed, algo = config.sim.steps, config.seed, config.phase1.algo
     with tempfile.TemporaryDirectory(prefix="evite-bench-") as out:
         t0 = time.perf_counter()
         ex = make_executor(executor, workers=workers)
@@ -48,7 +50,7 @@ def bench_evolve(*, arena: str = "easy", generations: int = 200, lam: int = 20, 
             ceiling, random_one_core = parallel_ceiling(ex, arena, lam, steps, seed)
         finally:
             ex.close()
-    per_generation = lam * steps * config.eval_epochs
+    per_generation = lam * steps * config.phase1.eval_epochs
     evolution_steps = generations * per_generation
     sampled_steps = rec.sampled * per_generation
     rollout = r.seconds["rollout"] - rec.reference_seconds
@@ -165,21 +167,21 @@ def _timed_rollouts_task(args) -> float:
     return _timed_rollouts(*args)
 
 
+#: the fields of the tree the benchmark takes as flags
+BENCH_FIELDS = ["seed", "sim.steps", "phase1.arena", "phase1.generations", "phase1.offspring", "phase1.algo"]
+
+
 def main(argv=None) -> int:
+    from evite import params
+
     p = argparse.ArgumentParser(prog="python -m evite.evolution.bench", description=__doc__.split("\n\n")[0])
-    p.add_argument("--arena", default="easy")
-    p.add_argument("--generations", type=int, default=200)
-    p.add_argument("--lam", type=int, default=20)
-    p.add_argument("--steps", type=int, default=2000)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--algo", choices=("es", "cmaes"), default="es")
+    params.add_flags(p, BENCH_FIELDS)
     p.add_argument("--workers", type=int, default=None)
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     a = p.parse_args(argv)
     try:
-        res = bench_evolve(arena=a.arena, generations=a.generations, lam=a.lam, steps=a.steps, seed=a.seed,
-                           algo=a.algo, workers=a.workers, executor=a.executor)
+        res = bench_evolve(params.config_from_args(a, Config()), workers=a.workers, executor=a.executor)
     except (ValueError, FileNotFoundError) as e:
         print(f"evite bench evolve: error: {e}", file=os.sys.stderr)
         return 2

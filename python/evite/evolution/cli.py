@@ -2,7 +2,8 @@
 
 The package's CLI adds it with ``add_evolve_parser(subparsers)``; the handler
 it sets (``args.func``) returns the exit status. ``python -m evite.evolution``
-runs the same command on its own.
+runs the same command on its own. Its flags are the fields of the
+configuration tree that a phase-1 run reads (``evite.params``).
 """
 
 from __future__ import annotations
@@ -10,31 +11,23 @@ from __future__ import annotations
 import argparse
 import sys
 
-from evite.evolution.config import ALGOS, EvolutionConfig
+from evite import params
+
+#: the fields of the tree that ``evolve`` takes as flags
+EVOLVE_FIELDS = params.section_fields("sim", "phase1", "clusters")
 
 
 def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     """Adds the ``evolve`` subcommand to an argparse subparsers object."""
-    d = EvolutionConfig()
     p = subparsers.add_parser(
         "evolve",
-        help="phase 1: evolve curious neural controllers (SPEC §4)",
+        help="phase 1: evolve curious neural controllers",
         description="Evolves neural controllers whose fitness is the entropy of their sensori-motor states, "
         "and writes a run directory: config.toml, log.csv, checkpoint.npz, best.npz, archive.npz, fitness.png.",
     )
-    p.add_argument("--arena", default=d.arena, help="arena name (easy, graph, maze) or .arena file (default: %(default)s)")
-    p.add_argument("--generations", type=int, default=d.generations, help="generations (default: %(default)s)")
     p.add_argument("--out", required=True, help="run directory")
-    p.add_argument("--algo", choices=ALGOS, default=d.algo, help="(mu+lambda)-ES or CMA-ES (default: %(default)s)")
-    p.add_argument("--seed", type=int, default=d.seed, help="run seed (default: %(default)s)")
-    p.add_argument("--mu", type=int, default=d.mu, help="parents kept / best genomes saved (default: %(default)s)")
-    p.add_argument("--lam", type=int, default=d.lam, help="genomes per generation (default: %(default)s)")
-    p.add_argument("--eval-epochs", type=int, default=d.eval_epochs, help="epochs per evaluation (default: %(default)s)")
-    p.add_argument("--steps", type=int, default=d.steps, help="steps per epoch (default: %(default)s)")
-    p.add_argument("--eps-sensor", type=float, default=d.eps_sensor, help="sensor epsilon, raw IR (default: %(default)s)")
-    p.add_argument("--eps-motor", type=float, default=d.eps_motor, help="motor epsilon, steps/s (default: %(default)s)")
-    p.add_argument("--archive-epochs", type=int, default=d.archive_epochs,
-                   help="epochs per best genome in the archive K (default: %(default)s)")
+    params.add_config_flag(p)
+    params.add_flags(p, EVOLVE_FIELDS)
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
                    help="where rollouts run (default: %(default)s)")
@@ -45,13 +38,9 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def config_from_args(args) -> EvolutionConfig:
-    """The EvolutionConfig of parsed ``evolve`` arguments (ValueError if bad)."""
-    return EvolutionConfig(
-        arena=args.arena, generations=args.generations, algo=args.algo, seed=args.seed, mu=args.mu, lam=args.lam,
-        eval_epochs=args.eval_epochs, steps=args.steps, eps_sensor=args.eps_sensor, eps_motor=args.eps_motor,
-        archive_epochs=args.archive_epochs,
-    )
+def config_from_args(args) -> params.Config:
+    """The tree of parsed ``evolve`` arguments (ValueError if bad)."""
+    return params.config_from_args(args, params.Config())
 
 
 def run_evolve_command(args) -> int:
@@ -62,7 +51,7 @@ def run_evolve_command(args) -> int:
 
     try:
         config = config_from_args(args)
-        resolve_arena(config.arena)
+        resolve_arena(config.phase1.arena)
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
         executor = make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)

@@ -1,157 +1,25 @@
-"""The configuration of a phase-1 evolution run, and where arenas are found."""
+"""Where the arena of a phase-1 run is found, and the part of the tree a phase-1 run depends on.
+
+The run's parameters are the configuration tree's (``evite.params``): the
+top-level seed and the ``sim``, ``phase1`` and ``clusters`` sections.
+"""
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
-import tomllib
-from pathlib import Path
 
-from evite.io import write_text
-
-#: Default motor ε, in steps/s (Euclidean, on (left, right) wheel speeds).
-#: SPEC §5 asks for a value that puts the number of motor clusters n_a of an
-#: archive K between 8 and 32; docs/evolution.md gives the calibration.
-DEFAULT_EPS_MOTOR = 150.0
-
-#: Default sensor ε, raw IR units (the paper's 450; SPEC §5).
-DEFAULT_EPS_SENSOR = 450.0
-
-ALGOS = ("es", "cmaes")
+from evite.params import Config
 
 
-@dataclasses.dataclass(frozen=True)
-class EvolutionConfig:
-    """Everything that decides the result of a phase-1 run (SPEC §4).
-
-    How the run is executed (executor, workers) is not part of it: the same
-    config gives the same result on any executor.
-
-    Attributes:
-        arena: arena name (``easy``, ``graph``, ``maze``) or path to an ``.arena`` file.
-        generations: populations evaluated, generation 0 included.
-        algo: ``es`` for the (μ+λ)-ES, ``cmaes`` for CMA-ES.
-        seed: the run seed; every random draw derives from it.
-        mu: parents kept by the ES, and the number of best genomes saved.
-        lam: genomes evaluated per generation (λ).
-        eval_epochs: epochs per evaluation; the fitness is their mean entropy.
-        steps: control steps per epoch (32 ms each).
-        eps_sensor: sensor ε, raw IR units.
-        eps_motor: motor ε, steps/s.
-        motor_noise: std of each wheel speed, fraction of the command.
-        ir_noise_scale: multiplies the IR lookup table's noise fractions.
-        init_scale: std of the weights of generation 0 (CMA-ES: its σ0).
-        sigma0: the ES's initial mutation step size.
-        archive_epochs: epochs each of the μ best is re-run for the archive K.
-    """
-
-    arena: str = "easy"
-    generations: int = 200
-    algo: str = "es"
-    seed: int = 0
-    mu: int = 5
-    lam: int = 20
-    eval_epochs: int = 1
-    steps: int = 2000
-    eps_sensor: float = DEFAULT_EPS_SENSOR
-    eps_motor: float = DEFAULT_EPS_MOTOR
-    motor_noise: float = 0.05
-    ir_noise_scale: float = 1.0
-    init_scale: float = 1.0
-    sigma0: float = 0.5
-    archive_epochs: int = 10
-
-    def __post_init__(self) -> None:
-        def need(cond: bool, field: str, what: str) -> None:
-            if not cond:
-                raise ValueError(f"config field '{field}' {what}, got {getattr(self, field)!r}")
-
-        for name in ("generations", "seed", "mu", "lam", "eval_epochs", "steps", "archive_epochs"):
-            need(isinstance(getattr(self, name), int) and not isinstance(getattr(self, name), bool), name,
-                 "must be an integer")
-        need(self.generations >= 1, "generations", "must be >= 1")
-        need(self.algo in ALGOS, "algo", f"must be one of {', '.join(ALGOS)}")
-        need(0 <= self.seed < 2**63, "seed", "must be in [0, 2**63)")
-        need(self.mu >= 1, "mu", "must be >= 1")
-        need(self.lam >= 2, "lam", "must be >= 2")
-        need(self.mu <= self.lam, "mu", f"must be <= lam ({self.lam})")
-        need(self.eval_epochs >= 1, "eval_epochs", "must be >= 1")
-        need(self.steps >= 1, "steps", "must be >= 1")
-        need(self.archive_epochs >= 1, "archive_epochs", "must be >= 1")
-        for name in ("eps_sensor", "eps_motor", "init_scale", "sigma0"):
-            v = getattr(self, name)
-            need(isinstance(v, (int, float)) and v > 0 and v < float("inf"), name, "must be a number > 0")
-        for name in ("motor_noise", "ir_noise_scale"):
-            v = getattr(self, name)
-            need(isinstance(v, (int, float)) and v >= 0 and v < float("inf"), name, "must be a number >= 0")
-        if not isinstance(self.arena, str) or not self.arena:
-            raise ValueError("config field 'arena' must be a non-empty string")
-
-    def to_dict(self) -> dict:
-        """The fields as a plain dict (floats as floats)."""
-        d = dataclasses.asdict(self)
-        for f in dataclasses.fields(self):
-            if f.type in ("float", float):
-                d[f.name] = float(d[f.name])
-        return d
-
-    def replace(self, **changes) -> "EvolutionConfig":
-        return dataclasses.replace(self, **changes)
-
-    @classmethod
-    def from_dict(cls, d: dict, *, source: str = "<dict>") -> "EvolutionConfig":
-        """Builds a config, refusing unknown keys with the source named."""
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(d) - known)
-        if unknown:
-            raise ValueError(f"{source}: unknown config key(s): {', '.join(unknown)}")
-        floats = {f.name for f in dataclasses.fields(cls) if f.type in ("float", float)}
-        d = {k: (float(v) if k in floats and isinstance(v, int) and not isinstance(v, bool) else v) for k, v in d.items()}
-        try:
-            return cls(**d)
-        except ValueError as e:
-            raise ValueError(f"{source}: {e}") from None
+def phase1_key(config: Config) -> dict:
+    """The fields that decide a phase-1 run's result, by dotted name (``phase1.generations`` aside:
+    a run may be resumed with more generations; ``clusters.restarts`` aside: phase 2 uses it)."""
+    skip = {"phase1.generations", "clusters.restarts"}
+    return {k: v for k, v in config.to_dict().items()
+            if k.split(".")[0] in ("seed", "sim", "phase1", "clusters") and k not in skip}
 
 
-def write_config_toml(config: EvolutionConfig, path: Path, *, extra: dict | None = None) -> None:
-    """Writes the config as a flat TOML table ``[evolution]`` (and ``[arena]`` facts if given)."""
-    lines = ["# evite phase-1 evolution run (SPEC §4)", "[evolution]"]
-    for key, value in config.to_dict().items():
-        lines.append(f"{key} = {_toml_value(value)}")
-    if extra:
-        lines.append("")
-        lines.append("[run]")
-        for key, value in extra.items():
-            lines.append(f"{key} = {_toml_value(value)}")
-    write_text(path, "\n".join(lines) + "\n")
-
-
-def read_config_toml(path: Path) -> EvolutionConfig:
-    """Reads the ``[evolution]`` table written by write_config_toml."""
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise FileNotFoundError(f"{path}: no such config file") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ValueError(f"{path}: not valid TOML: {e}") from None
-    if "evolution" not in data:
-        raise ValueError(f"{path}: missing table [evolution]")
-    return EvolutionConfig.from_dict(data["evolution"], source=str(path))
-
-
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return repr(v)
-    s = str(v).replace("\\", "\\\\").replace('"', '\\"')
-    return f'"{s}"'
-
-
-def resolve_arena(arena: str) -> Path:
+def resolve_arena(arena: str):
     """The file of an arena given by name or path (``evite.arenas.arena_path``).
 
     Raises:

@@ -42,7 +42,7 @@ class MuPlusLambdaES:
         sigma0: the initial step size of every individual.
     """
 
-    def __init__(self, *, dim: int, mu: int = 5, lam: int = 20, seed: int, init_scale: float = 1.0, sigma0: float = 0.5):
+    def __init__(self, *, dim: int, mu: int, lam: int, seed: int, init_scale: float, sigma0: float):
         if dim < 1:
             raise ValueError(f"dim must be >= 1, got {dim}")
         if not 1 <= mu <= lam:

@@ -44,10 +44,10 @@ class RolloutSpec:
 
     arena_text: str
     arena_source: str
-    epochs: int = 1
-    steps: int = 2000
-    motor_noise: float = 0.05
-    ir_noise_scale: float = 1.0
+    epochs: int
+    steps: int
+    motor_noise: float
+    ir_noise_scale: float
 
 
 @dataclasses.dataclass

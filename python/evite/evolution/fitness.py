@@ -23,6 +23,14 @@ def entropy(sensor_labels, motor_labels) -> float:
     return float(_core.sensorimotor_entropy(np.asarray(sensor_labels, np.int32), np.asarray(motor_labels, np.int32)))
 
 
+def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
+    """Number of ε-clusters of the vectors taken in row order (fresh clusters): the n_s or n_a of an archive."""
+    v = np.ascontiguousarray(vectors, dtype=np.float32)
+    clusters = _core.EpsilonClusters(v.shape[1], float(epsilon))
+    clusters.assign(v)
+    return len(clusters)
+
+
 class SensorimotorFitness:
     """Run-long ε-clusters of sensor and motor vectors, and the entropy fitness.
 

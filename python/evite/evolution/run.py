@@ -2,7 +2,7 @@
 
 One run directory holds:
 
-- ``config.toml``: the EvolutionConfig (and facts of the run: arena file, n_s, n_a of K);
+- ``config.toml``: the whole configuration tree (and facts of the run: arena file, n_s, n_a of K);
 - ``log.csv``: one row per generation (LOG_COLUMNS);
 - ``checkpoint.npz``: the state after the last finished generation;
 - ``best.npz``: the μ best genomes of the last generation and their fitness;
@@ -30,11 +30,12 @@ import numpy as np
 from evite import _core
 from evite.evolution.archive import Archive
 from evite.evolution.cmaes import CMAES
-from evite.evolution.config import EvolutionConfig, arena_text, write_config_toml
+from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import MuPlusLambdaES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
-from evite.evolution.fitness import SensorimotorFitness
-from evite.io import write_bytes
+from evite.evolution.fitness import SensorimotorFitness, epsilon_count
+from evite.io import write_bytes, write_text
+from evite.params import Config, to_toml
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -54,12 +55,13 @@ def world_seeds(run_seed: int, stream: int, generation: int, n: int) -> np.ndarr
     )
 
 
-def make_strategy(config: EvolutionConfig):
+def make_strategy(config: Config):
     """The config's strategy, fresh."""
-    if config.algo == "es":
-        return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=config.mu, lam=config.lam, seed=config.seed,
-                              init_scale=config.init_scale, sigma0=config.sigma0)
-    return CMAES(dim=_core.GENOME_SIZE, lam=config.lam, mu=config.mu, seed=config.seed, sigma0=config.init_scale)
+    p = config.phase1
+    if p.algo == "es":
+        return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=p.parents, lam=p.offspring, seed=config.seed,
+                              init_scale=p.init_scale, sigma0=p.sigma0)
+    return CMAES(dim=_core.GENOME_SIZE, lam=p.offspring, mu=p.parents, seed=config.seed, sigma0=p.init_scale)
 
 
 @dataclasses.dataclass
@@ -91,10 +93,13 @@ class EvolutionResult:
     seconds: dict = dataclasses.field(default_factory=dict)
 
 
-def _config_key(config: EvolutionConfig) -> str:
-    d = config.to_dict()
-    d.pop("generations")  # a run may be resumed with more generations
-    return json.dumps(d, sort_keys=True)
+def _config_key(config: Config) -> str:
+    return json.dumps(phase1_key(config), sort_keys=True)
+
+
+def write_run_config(config: Config, path: Path, facts: dict) -> None:
+    """The run's config.toml: the whole tree, and the run's facts."""
+    write_text(path, to_toml(config, title="phase-1 evolution run", facts=facts))
 
 
 def _write_log(path: Path, log: list[dict]) -> None:
@@ -127,7 +132,7 @@ def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitnes
     write_bytes(path, buf.getvalue())
 
 
-def _load_checkpoint(path: Path, config: EvolutionConfig, arena_sha: str):
+def _load_checkpoint(path: Path, config: Config, arena_sha: str):
     try:
         z = np.load(path, allow_pickle=False)
     except (ValueError, OSError) as e:
@@ -142,10 +147,11 @@ def _load_checkpoint(path: Path, config: EvolutionConfig, arena_sha: str):
             detail = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, now {now.get(k)!r}" for k in diff)
             raise ValueError(f"{path}: checkpoint is from another config ({detail})")
         if str(z["arena_sha256"]) != arena_sha:
-            raise ValueError(f"{path}: checkpoint was made on another version of arena '{config.arena}'")
+            raise ValueError(f"{path}: checkpoint was made on another version of arena '{config.phase1.arena}'")
         done = int(z["generations_done"])
-        if done > config.generations:
-            raise ValueError(f"{path}: checkpoint has {done} generations done, more than generations={config.generations}")
+        if done > config.phase1.generations:
+            raise ValueError(f"{path}: checkpoint has {done} generations done, more than "
+                             f"phase1.generations={config.phase1.generations}")
         strategy = make_strategy(config)
         strategy.load_state_dict({k[len("strategy_"):]: z[k] for k in z.files if k.startswith("strategy_")})
         fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: z[k] for k in z.files if k.startswith("fitness_")})
@@ -154,7 +160,7 @@ def _load_checkpoint(path: Path, config: EvolutionConfig, arena_sha: str):
 
 
 def run_evolution(
-    config: EvolutionConfig,
+    config: Config,
     out_dir,
     *,
     executor: Executor | None = None,
@@ -183,11 +189,12 @@ def run_evolution(
             another config.
         FileNotFoundError: resume without a checkpoint.
     """
-    if not isinstance(config, EvolutionConfig):
-        raise ValueError(f"config must be an EvolutionConfig, got {type(config).__name__}")
+    if not isinstance(config, Config):
+        raise ValueError(f"config must be an evite.params.Config, got {type(config).__name__}")
     if stop_after is not None and stop_after < 0:
         raise ValueError(f"stop_after must be >= 0, got {stop_after}")
-    source, text, sha = arena_text(config.arena)
+    p1 = config.phase1
+    source, text, sha = arena_text(p1.arena)
     _core.parse_arena(text, source)  # a bad arena file is refused before any work
     out = Path(out_dir)
     ckpt = out / "checkpoint.npz"
@@ -199,21 +206,21 @@ def run_evolution(
         if ckpt.exists():
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
-        fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor)
+        fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor)
     out.mkdir(parents=True, exist_ok=True)
-    write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
+    write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
 
-    spec = RolloutSpec(text, source, epochs=config.eval_epochs, steps=config.steps, motor_noise=config.motor_noise,
-                       ir_noise_scale=config.ir_noise_scale)
+    spec = RolloutSpec(text, source, epochs=p1.eval_epochs, steps=config.sim.steps, motor_noise=config.sim.motor_noise,
+                       ir_noise_scale=config.sim.ir_noise_scale)
     own = executor is None
     if own:
         executor = make_executor("process", workers=workers)
-    end = config.generations if stop_after is None else min(config.generations, stop_after)
+    end = p1.generations if stop_after is None else min(p1.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
     try:
         from tqdm import tqdm
 
-        bar = tqdm(total=config.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
+        bar = tqdm(total=p1.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
                    dynamic_ncols=True)
         with bar:
             for g in range(done, end):
@@ -228,7 +235,7 @@ def run_evolution(
                 t3 = time.perf_counter()
                 strategy.tell(f)
                 log.append({
-                    "generation": g, "evaluations": (g + 1) * config.lam, "best": float(f.max()), "mean": float(f.mean()),
+                    "generation": g, "evaluations": (g + 1) * p1.offspring, "best": float(f.max()), "mean": float(f.mean()),
                     "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
                     "sigma": strategy.sigma,
                 })
@@ -243,7 +250,7 @@ def run_evolution(
         if not log:
             raise ValueError("no generation to report: stop_after=0 on a fresh run")
         best_x, best_f = strategy.best()
-        finished = done == config.generations
+        finished = done == p1.generations
         archive_path = None
         if finished:
             t0 = time.perf_counter()
@@ -263,22 +270,21 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     write_bytes(out / "best.npz", buf.getvalue())
 
     # the archive K: the μ best re-run for archive_epochs epochs each
-    seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.generations, len(best_x))
-    k_spec = dataclasses.replace(spec, epochs=config.archive_epochs)
+    seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
+    k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs)
     r = executor.rollout(k_spec, best_x, seeds)
-    n_s = _core.EpsilonClusters(8, config.eps_sensor)
-    n_s.assign(r.sensors.reshape(-1, 8))
-    n_a = _core.EpsilonClusters(2, config.eps_motor)
-    n_a.assign(r.motors.reshape(-1, 2))
+    eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
+    n_s = epsilon_count(r.sensors.reshape(-1, 8), eps_s)
+    n_a = epsilon_count(r.motors.reshape(-1, 2), eps_a)
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
-                      seeds=seeds, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor, n_s=n_s.size,
-                      n_a=n_a.size, arena=config.arena)
+                      seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena)
     archive.save(out / "archive.npz")
-    write_config_toml(config, out / "config.toml", extra={
-        "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s.size, "archive_n_a": n_a.size,
+    write_run_config(config, out / "config.toml", {
+        "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,
         "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"],
     })
-    plot_fitness(log, out / "fitness.png", title=f"phase 1 on {config.arena}: {config.algo}, seed {config.seed}")
+    plot_fitness(log, out / "fitness.png",
+                 title=f"phase 1 on {config.phase1.arena}: {config.phase1.algo}, seed {config.seed}")
     return out / "archive.npz"
 
 

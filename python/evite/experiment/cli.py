@@ -1,76 +1,85 @@
-"""The ``explore``, ``reproduce`` and ``sweep`` commands."""
+"""The ``explore``, ``reproduce`` and ``sweep`` commands.
+
+Their flags are fields of the configuration tree (``evite.params``): the same
+flag sets the same field in every command.
+"""
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from pathlib import Path
 
 import numpy as np
 
+from evite import params
 from evite.io import write_text
+
+#: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
+EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts",
+                  "experiment.arenas", "experiment.methods", "experiment.epochs"]
+#: the fields ``reproduce`` and ``sweep`` take: the whole tree
+REPRODUCE_FIELDS = params.field_names()
+#: what explore runs: one method of the experiment
+EXPLORE_METHODS = ("curiosity", "im", "evite")
 
 
 def add_parsers(sub) -> None:
-    e = sub.add_parser("explore", help="phase 2: one run of EvITE, IM or Curiosity from a phase-1 run directory")
-    e.add_argument("--method", choices=("evite", "im", "curiosity"), required=True)
-    e.add_argument("--arena", default="easy")
-    e.add_argument("--phase1", required=True, help="a phase-1 run directory (evite evolve --out)")
-    e.add_argument("--epochs", type=int, default=100)
-    e.add_argument("--steps", type=int, default=2000)
-    e.add_argument("--seed", type=int, default=0)
-    e.add_argument("--alpha", type=float, default=0.5)
-    e.add_argument("--lam", type=int, default=500, help="window lambda of the tables")
-    e.add_argument("--mu", type=int, default=60, help="window mu of the exploratory mode")
-    e.add_argument("--restarts", type=int, default=10, help="k-means restarts P")
-    e.add_argument("--out", required=True)
+    e = sub.add_parser("explore", help="phase 2: one run of EvITE, IM or Curiosity from a phase-1 run directory",
+                       description="One run of one method in one arena (--methods and --arenas take one value each), "
+                       "from a phase-1 run directory whose config.toml gives the robot, phase 1 and the clusters.")
+    e.add_argument("--phase1", help="a phase-1 run directory (evite evolve --out); with --config, the one it names")
+    e.add_argument("--out", required=True, help="the run's folder")
+    params.add_config_flag(e)
+    params.add_flags(e, EXPLORE_FIELDS)
     e.set_defaults(func=_cmd_explore)
 
     r = sub.add_parser("reproduce", help="the paper's experiment: Table 1, Fig. 2, Fig. 3 and significance tests")
     _reproduce_args(r)
     r.set_defaults(func=_cmd_reproduce)
 
-    s = sub.add_parser("sweep", help="a reproduction per value of one phase-2 parameter (e.g. alpha)")
+    s = sub.add_parser("sweep", help="a reproduction per value of one field of the tree (e.g. phase2.alpha)")
     _reproduce_args(s)
-    s.add_argument("--param", required=True, choices=("alpha", "lam_table", "mu_table", "curious_probability"))
+    s.add_argument("--param", required=True, metavar="FIELD",
+                   help="the dotted name of the field swept, e.g. phase2.alpha (evite params lists them)")
     s.add_argument("--values", required=True, help="comma-separated values, e.g. 0,0.25,0.5,0.75,1")
-    s.add_argument("--methods", default="im,evite", help="methods to run (default: %(default)s)")
-    s.set_defaults(func=_cmd_sweep)
+    s.set_defaults(func=_cmd_sweep, sweep_methods=("im", "evite"))
 
 
 def _reproduce_args(p) -> None:
-    p.add_argument("--preset", choices=("quick", "full"), default="quick")
-    p.add_argument("--out", required=True)
+    p.add_argument("--preset", choices=tuple(params.PRESETS), default=None,
+                   help="the experiment's scale (default: quick, unless --config is given)")
+    params.add_config_flag(p)
+    p.add_argument("--out", required=True, help="the reproduction's folder")
+    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset("quick"))
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
-    p.add_argument("--executor", choices=("process", "dask", "local"), default="process")
+    p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
+                   help="where runs execute (default: %(default)s)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (with --executor dask)")
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
-    p.add_argument("--seed", type=int, default=None, help="override the preset's seed")
-    p.add_argument("--runs", type=int, default=None, help="override the preset's runs per (arena, method)")
-    p.add_argument("--epochs", type=int, default=None, help="override the preset's epochs per run")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
-def _config(args, **extra):
-    from evite.experiment.reproduce import preset
-
-    over = {k: getattr(args, k) for k in ("seed", "runs", "epochs") if getattr(args, k) is not None}
-    if "epochs" in over:
-        over["snapshot_epoch"] = min(preset(args.preset).snapshot_epoch, over["epochs"])
-    over.update(extra)
-    return preset(args.preset, **over)
+def reproduce_config(args, **defaults) -> params.Config:
+    """The tree of ``reproduce``/``sweep`` arguments: the preset (or --config), then ``defaults``, then the flags."""
+    if args.config and args.preset:
+        raise ValueError("--preset and --config both give the whole tree: choose one")
+    base = params.read_toml(args.config) if args.config else params.preset(args.preset or "quick")
+    return base.with_values({**defaults, **params.flag_values(args)})
 
 
 def _executor(args):
     from evite.evolution.executors import make_executor
 
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {args.workers}")
     return make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
 
 
 def _cmd_reproduce(args) -> int:
-    from evite.experiment.reproduce import reproduce
+    from evite.experiment.reproduce import check_config, reproduce
 
-    config = _config(args)
+    config = reproduce_config(args)
+    check_config(config)
     with _executor(args) as ex:
         r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress)
     print((Path(args.out) / "table1.md").read_text())
@@ -81,80 +90,104 @@ def _cmd_reproduce(args) -> int:
 
 def _cmd_sweep(args) -> int:
     from evite.experiment import report
-    from evite.experiment.reproduce import reproduce
+    from evite.experiment.reproduce import check_config, reproduce
 
-    field = {f.name: f for f in dataclasses.fields(_config(args))}[args.param]
-    cast = int if field.type in ("int", int) else float
-    try:
-        values = [cast(v) for v in args.values.split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"--values must be comma-separated {cast.__name__}s, got {args.values!r}") from None
+    name = args.param
+    params.field_kind(name)  # an unknown field is refused here, naming the fields
+    values = [params.parse_value(name, v) for v in args.values.split(",") if v.strip()]
     if not values:
         raise ValueError("--values is empty")
-    methods = tuple(m.strip() for m in args.methods.split(","))
+    base = reproduce_config(args, **{"experiment.methods": args.sweep_methods})
+    configs = [base.with_values({name: v}) for v in values]  # every value checked before any work
+    for c in configs:
+        check_config(c)
     out = Path(args.out)
     rows = []
+    label = name.rsplit(".", 1)[-1]
     with _executor(args) as ex:
-        for v in values:
-            config = _config(args, **{args.param: v}, control=False)
-            sub = out / f"{args.param}={v}"
+        for v, config in zip(values, configs):
+            sub = out / f"{label}={v}"
             # each value's reproduction resumes what a previous sweep into DIR left
             r = reproduce(config, sub, executor=ex, resume=True, progress=not args.no_progress, phase1_root=out)
-            for row in report.table1_rows([x for x in r["results"] if x.method in methods]):
-                rows.append({args.param: v, **row})
-    cols = [args.param] + report.TABLE1_COLUMNS
+            for row in report.table1_rows(r["results"]):
+                rows.append({name: v, **row})
+    cols = [name] + report.TABLE1_COLUMNS
     csv = ",".join(cols) + "\n" + "".join(",".join(str(r[c]) for c in cols) + "\n" for r in rows)
     write_text(out / "sweep.csv", csv)
-    md = [f"# Sweep of {args.param}", "", f"| {args.param} | arena | method | p1 median | p1 mean | p2 mean | collisions/epoch |",
+    md = [f"# Sweep of {name}", "", f"| {name} | arena | method | p1 median | p1 mean | p2 mean | collisions/epoch |",
           "| ---: | --- | --- | ---: | ---: | ---: | ---: |"]
-    md += [f"| {r[args.param]} | {r['arena']} | {report.METHOD_LABELS[r['method']]} | {r['p1_median']:.0f} | {r['p1_mean']:.1f} | "
+    md += [f"| {r[name]} | {r['arena']} | {report.METHOD_LABELS[r['method']]} | {r['p1_median']:.0f} | {r['p1_mean']:.1f} | "
            f"{r['p2_mean']:.1f} | {r['collisions_mean']:.1f} |" for r in rows]
     write_text(out / "sweep.md", "\n".join(md) + "\n")
     print("\n".join(md))
     return 0
 
 
-def _cmd_explore(args) -> int:
-    from evite import _core, arenas
-    from evite.evolution.archive import load_archive
-    from evite.experiment.discretise import discretise, load_discretisation, save_discretisation
-    from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
-
-    p1 = Path(args.phase1)
+def explore_config(args) -> tuple[params.Config, Path]:
+    """The tree of an ``explore`` run and the phase-1 folder it reads, every field checked before any work."""
+    if args.config:
+        config = params.read_toml(args.config)
+        cfg_file = Path(args.config) / "config.toml" if Path(args.config).is_dir() else Path(args.config)
+        p1 = Path(args.phase1) if args.phase1 else Path(params.read_facts(cfg_file).get("phase1_dir", ""))
+        if not str(p1) or str(p1) == ".":
+            raise ValueError(f"{cfg_file}: no phase1_dir in its [run] table: give --phase1")
+    else:
+        if not args.phase1:
+            raise ValueError("give --phase1 DIR (a phase-1 run directory), or --config FILE of an explore run")
+        p1 = Path(args.phase1)
+        base = p1 / "config.toml"
+        if not base.is_file():
+            raise FileNotFoundError(f"{base}: not a finished phase-1 run directory (evite evolve --out {p1})")
+        config = params.read_toml(base)
+        given = params.flag_values(args)
+        if "experiment.arenas" not in given:
+            config = config.with_values({"experiment.arenas": (config.phase1.arena,)})
+    config = config.with_values(params.flag_values(args))
     for f in ("archive.npz", "best.npz", "config.toml"):
         if not (p1 / f).is_file():
             raise FileNotFoundError(f"{p1 / f}: not a finished phase-1 run directory (evite evolve --out {p1})")
-    if args.epochs < 1 or args.steps < 1:
-        raise ValueError("--epochs and --steps must be >= 1")
+    e = config.experiment
+    if len(e.methods) != 1 or e.methods[0] not in EXPLORE_METHODS:
+        raise ValueError(f"explore runs one method: give --methods with one of {', '.join(EXPLORE_METHODS)}")
+    if len(e.arenas) != 1:
+        raise ValueError(f"explore runs in one arena: give --arenas with one arena, got {', '.join(e.arenas)}")
+    from evite import arenas
+
+    arenas.arena_path(e.arenas[0])
+    return config, p1
+
+
+def _cmd_explore(args) -> int:
+    from evite import arenas
+    from evite.experiment.discretise import ensure_discretisation
+    from evite.experiment.explore import method_controller, run_controller, write_table_file
+
+    config, p1 = explore_config(args)
+    method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
+    epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
     out = Path(args.out)
-    arena = arenas.load(args.arena)
-    k = load_archive(p1 / "archive.npz")
-    disc_path = out / "discretisation.npz"
-    if disc_path.is_file():
-        disc = load_discretisation(disc_path)
-    else:
-        disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=k.eps_sensor, eps_motor=k.eps_motor,
-                          restarts=args.restarts, seed=args.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                          max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
-        save_discretisation(disc, disc_path)
-    controller = method_controller(args.method, p1, disc, PhaseTwoParams(lam=args.lam, mu=args.mu, alpha=args.alpha),
-                                   run_seed=args.seed)
-    if args.method != "curiosity":
+    arena = arenas.load(arena_name)
+    disc_path, disc = ensure_discretisation(p1, config)
+    write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
+        "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
+    controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
+    if method != "curiosity":
         write_table_file(controller, out / "tables-initial.evtab")
-    r = run_controller(arena, controller, epochs=args.epochs, steps=args.steps, seed=args.seed)
+    r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed)
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
-    lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}" for e in range(args.epochs)]
+    lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
+              for e in range(epochs)]
     write_text(out / "epochs.csv", "\n".join(lines) + "\n")
-    if args.method != "curiosity":
+    if method != "curiosity":
         write_table_file(controller, out / "tables.evtab")
-    summary = {"method": args.method, "arena": arena.name, "seed": args.seed, "epochs": args.epochs, "steps": args.steps,
+    summary = {"method": method, "arena": arena.name, "seed": seed, "epochs": epochs, "steps": steps,
                "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
                "collisions_mean": float(np.mean(r["collisions"])), "n_s": disc.n_s, "n_a": disc.n_a,
                "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
     write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
     print(json.dumps(summary))
-    if args.method != "curiosity":
+    if method != "curiosity":
         print(f"tables: {out / 'tables.evtab'} (learned), {out / 'tables-initial.evtab'} (as the run began: "
               f"evite-controller sim --table {out / 'tables-initial.evtab'} --arena {arena.source} "
-              f"--epochs {args.epochs} --steps {args.steps} --seed {args.seed} gives epochs.csv's p1, p2, collisions)")
+              f"--epochs {epochs} --steps {steps} --seed {seed} gives epochs.csv's p1, p2, collisions)")
     return 0

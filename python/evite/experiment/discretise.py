@@ -13,12 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import _core
+from evite.evolution.fitness import epsilon_count
 from evite.io import atomic_path
-
-#: SPEC §5: the paper's sensor ε, raw IR units
-DEFAULT_EPS_SENSOR = 450.0
-
 
 @dataclass(frozen=True)
 class Discretisation:
@@ -46,14 +42,6 @@ class Discretisation:
     motor_distortion: float
     sensor_restart_distortions: np.ndarray = field(repr=False)
     motor_restart_distortions: np.ndarray = field(repr=False)
-
-
-def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
-    """Number of ε-clusters of the vectors taken in row order (fresh clusters)."""
-    v = np.ascontiguousarray(vectors, dtype=np.float32)
-    clusters = _core.EpsilonClusters(v.shape[1], float(epsilon))
-    clusters.assign(v)
-    return len(clusters)
 
 
 def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -86,8 +74,8 @@ def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float32)
 
 
-def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = DEFAULT_EPS_SENSOR, eps_motor: float,
-               restarts: int = 10, seed: int, max_sensor_clusters: int | None = None,
+def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, eps_motor: float,
+               restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as SPEC §5 says.
 
@@ -143,3 +131,36 @@ def load_discretisation(path: str | os.PathLike) -> Discretisation:
             v = z[f.name]
             kw[f.name] = v if v.ndim else v.item()
     return Discretisation(**kw)
+
+
+def discretisation_key(archive_path, config) -> str:
+    """What a discretisation depends on, hashed: the archive's bytes and the tree's fields that k-means reads."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(archive_path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    c = config.clusters
+    h.update(repr((c.eps_sensor, c.eps_motor, c.restarts, config.seed)).encode())
+    return h.hexdigest()[:16]
+
+
+def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
+    """The k-means discretisation of a phase-1 run's archive under a config: computed once and cached in the
+    phase-1 folder as ``discretisation-KEY.npz``, KEY hashing everything it depends on, so a change of
+    restarts, ε or seed never reuses a stale file."""
+    from evite import _core
+    from evite.evolution.archive import load_archive
+
+    archive_path = Path(phase1_dir) / "archive.npz"
+    path = Path(phase1_dir) / f"discretisation-{discretisation_key(archive_path, config)}.npz"
+    if path.is_file():
+        return path, load_discretisation(path)
+    k = load_archive(archive_path)
+    c = config.clusters
+    disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=c.eps_sensor, eps_motor=c.eps_motor,
+                      restarts=c.restarts, seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
+                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
+    save_discretisation(disc, path)
+    return path, disc

@@ -4,52 +4,16 @@ exploring an arena; and the binary's counterpart, a table file run in the simula
 from __future__ import annotations
 
 import os
-from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
 from evite import _core
 from evite.io import write_bytes
+from evite.params import Phase2Params
 
 
-@dataclass(frozen=True)
-class PhaseTwoParams:
-    """The controller's parameters (SPEC §5).
-
-    Attributes:
-        lam: λ, the window of next states kept per (state, action) pair.
-        mu: μ, the visits of a state whose actions the exploratory mode counts.
-        alpha: weight of the leaving term in the curious score (the paper gives none).
-        curious_probability: probability of the curious mode once out of babbling.
-        babble_threshold: babbling while every |Z(i, j)| is below it; 0 means λ.
-        sample_tries: motor draws inside the cluster's box before taking its centre.
-    """
-
-    lam: int = 500
-    mu: int = 60
-    alpha: float = 0.5
-    curious_probability: float = 0.95
-    babble_threshold: int = 0
-    sample_tries: int = 16
-
-    def __post_init__(self):
-        if not (1 <= self.lam <= _core.Controller.MAX_LAMBDA):
-            raise ValueError(f"lam must be in [1, {_core.Controller.MAX_LAMBDA}], got {self.lam}")
-        if not (1 <= self.mu <= _core.Controller.MAX_MU):
-            raise ValueError(f"mu must be in [1, {_core.Controller.MAX_MU}], got {self.mu}")
-        if not (0.0 <= self.alpha <= 1.0):
-            raise ValueError(f"alpha must be in [0, 1], got {self.alpha}")
-        if not (0.0 <= self.curious_probability <= 1.0):
-            raise ValueError(f"curious_probability must be in [0, 1], got {self.curious_probability}")
-        if not (0 <= self.babble_threshold <= self.lam):
-            raise ValueError(f"babble_threshold must be in [0, lam], got {self.babble_threshold}")
-
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-
-def make_controller(disc, params: PhaseTwoParams, *, run_seed: int) -> _core.Controller:
+def make_controller(disc, params: Phase2Params, *, run_seed: int) -> _core.Controller:
     """An EvITE controller over a discretisation, with empty tables (the IM start).
 
     Its generator is seeded with ``_core.controller_seed(run_seed)``, as the
@@ -68,14 +32,14 @@ def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors:
 
     Trajectories are taken genome by genome, epoch by epoch; no transition links two of them.
     """
-    if sensors.ndim != 4 or sensors.shape[-1] != 8 or motors.shape != sensors.shape[:-1] + (2,):
+    if sensors.ndim != 4 or sensors.shape[-1] != _core.NUM_IR or motors.shape != sensors.shape[:-1] + (2,):
         raise ValueError(f"archive trajectories must be (M, E, T, 8) and (M, E, T, 2), got {sensors.shape} and {motors.shape}")
     for g in range(sensors.shape[0]):
         for e in range(sensors.shape[1]):
             controller.learn_trajectory(sensors[g, e], motors[g, e])
 
 
-def method_controller(method: str, phase1: str | os.PathLike, disc, params: PhaseTwoParams, *, run_seed: int):
+def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phase2Params, *, run_seed: int):
     """The controller of a method at the start of a run, from a phase-1 run directory.
 
     ``curiosity``: the best network of phase 1's last generation; ``im``: the
@@ -97,9 +61,9 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
     return controller
 
 
-def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int = 0) -> dict:
+def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None) -> dict:
     """E epochs × T steps of one robot in C++ (EvITE / IM controller or a network); see ``_core.simulate``."""
-    return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch)
+    return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch or 0)
 
 
 def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> Path:

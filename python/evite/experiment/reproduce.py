@@ -8,148 +8,40 @@ uninterrupted one.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import time
-import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from evite import _core, arenas
-from evite.evolution.archive import load_archive
-from evite.evolution.config import EvolutionConfig
 from evite.evolution.run import run_evolution
 from evite.experiment import report
-from evite.experiment.discretise import Discretisation, discretise, load_discretisation, save_discretisation
-from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
+from evite.experiment.discretise import ensure_discretisation, load_discretisation
+from evite.experiment.explore import method_controller, run_controller, write_table_file
 from evite.io import atomic_path, write_text
+from evite.params import Config, read_toml, to_toml
 
-#: methods a reproduction runs; evite_local is the control whose phase 1 ran on the target arena
-ALL_METHODS = ("curiosity", "im", "evite", "evite_local")
 RESULT_FORMAT = "evite-run-1"
 
 
-@dataclasses.dataclass(frozen=True)
-class ReproduceConfig:
-    """Everything that decides a reproduction's results.
-
-    Attributes:
-        preset: the preset it started from (``quick``, ``full``) or ``custom``.
-        arenas: target arenas, names or ``.arena`` paths.
-        runs: independent runs per (arena, method).
-        epochs: epochs per run; the robot restarts at the start pose each epoch.
-        steps: control steps per epoch.
-        snapshot_epoch: the early heat map of Fig. 3 is taken after this many epochs.
-        seed: every seed derives from it.
-        control: also run phase 1 on each target arena and EvITE from it (method ``evite_local``).
-        phase1_arena: where phase 1 runs for every method but the control.
-        generations, lam, mu, archive_epochs, eps_sensor, eps_motor: phase 1 (SPEC §4).
-        restarts: k-means restarts P of the discretisation.
-        lam_table, mu_table, alpha, curious_probability: phase 2 (SPEC §5).
-    """
-
-    preset: str = "custom"
-    arenas: tuple = ("easy", "graph", "maze")
-    runs: int = 15
-    epochs: int = 2000
-    steps: int = 2000
-    snapshot_epoch: int = 500
-    seed: int = 0
-    control: bool = True
-    phase1_arena: str = "easy"
-    generations: int = 200
-    lam: int = 20
-    mu: int = 5
-    archive_epochs: int = 10
-    eps_sensor: float = 450.0
-    eps_motor: float = EvolutionConfig.eps_motor
-    restarts: int = 10
-    lam_table: int = 500
-    mu_table: int = 60
-    alpha: float = 0.5
-    curious_probability: float = 0.95
-
-    def __post_init__(self):
-        for name in ("runs", "epochs", "steps", "generations", "restarts"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or v < 1:
-                raise ValueError(f"config field '{name}' must be an integer >= 1, got {v!r}")
-        if not (1 <= self.snapshot_epoch <= self.epochs):
-            raise ValueError(f"config field 'snapshot_epoch' must be in [1, epochs={self.epochs}], got {self.snapshot_epoch}")
-        if not self.arenas:
-            raise ValueError("config field 'arenas' is empty")
-        for a in (*self.arenas, self.phase1_arena):
-            arenas.arena_path(a)  # FileNotFoundError naming it
-        self.phase2_params()  # checks lam_table, mu_table, alpha, curious_probability
-        self.phase1_config(self.phase1_arena)
-
-    def phase2_params(self) -> PhaseTwoParams:
-        return PhaseTwoParams(lam=self.lam_table, mu=self.mu_table, alpha=self.alpha, curious_probability=self.curious_probability)
-
-    def phase1_config(self, arena: str) -> EvolutionConfig:
-        return EvolutionConfig(arena=arena, generations=self.generations, seed=self.seed, mu=self.mu, lam=self.lam,
-                               steps=self.steps, eps_sensor=self.eps_sensor, eps_motor=self.eps_motor,
-                               archive_epochs=self.archive_epochs)
-
-    def methods(self) -> tuple:
-        return ALL_METHODS if self.control else ALL_METHODS[:3]
-
-    def to_dict(self) -> dict:
-        d = dataclasses.asdict(self)
-        d["arenas"] = list(self.arenas)
-        return d
-
-    def replace(self, **kw) -> "ReproduceConfig":
-        return dataclasses.replace(self, **kw)
+def check_config(config: Config) -> None:
+    """Refuses a tree whose arenas are not found, before any work (FileNotFoundError naming it)."""
+    for a in (*config.experiment.arenas, config.phase1.arena):
+        arenas.arena_path(a)
 
 
-PRESETS = {
-    # the paper's scale: 15 runs x 2,000 epochs x 2,000 steps, 200 generations
-    "full": ReproduceConfig(preset="full"),
-    # the same shape, small: what `make run` runs
-    "quick": ReproduceConfig(preset="quick", runs=5, epochs=60, snapshot_epoch=15, generations=30, archive_epochs=4,
-                             restarts=3),
-}
+def methods_in(config: Config, arena: str) -> tuple:
+    """The methods run in an arena: evite_local is EvITE itself where phase 1 ran."""
+    same = _arena_name(arena) == _arena_name(config.phase1.arena)
+    return tuple(m for m in config.experiment.methods if not (m == "evite_local" and same))
 
 
-def preset(name: str, **overrides) -> ReproduceConfig:
-    if name not in PRESETS:
-        raise ValueError(f"unknown preset '{name}': choose {', '.join(PRESETS)}")
-    return PRESETS[name].replace(**overrides) if overrides else PRESETS[name]
+def write_config(config: Config, path: Path) -> None:
+    write_text(path, to_toml(config, title="reproduction"))
 
 
-def _toml(d: dict) -> str:
-    lines = ["# evite reproduction (SPEC §6)", "[reproduce]"]
-    for k, v in d.items():
-        if isinstance(v, bool):
-            lines.append(f"{k} = {'true' if v else 'false'}")
-        elif isinstance(v, (int, float)):
-            lines.append(f"{k} = {v!r}")
-        elif isinstance(v, str):
-            lines.append(f"{k} = {json.dumps(v)}")
-        else:
-            lines.append(f"{k} = [{', '.join(json.dumps(x) for x in v)}]")
-    return "\n".join(lines) + "\n"
-
-
-def read_config(path: Path) -> ReproduceConfig:
-    """A reproduction's config.toml (ValueError naming the file on unknown keys or bad values)."""
-    with open(path, "rb") as f:
-        d = tomllib.load(f).get("reproduce")
-    if not isinstance(d, dict):
-        raise ValueError(f"{path}: no [reproduce] table")
-    known = {f.name for f in dataclasses.fields(ReproduceConfig)}
-    if set(d) - known:
-        raise ValueError(f"{path}: unknown key(s) {', '.join(sorted(set(d) - known))}")
-    d["arenas"] = tuple(d.get("arenas", ()))
-    try:
-        return ReproduceConfig(**d)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{path}: {e}") from None
-
-
-def run_seed(config: ReproduceConfig, arena: str, method: str, run: int) -> int:
+def run_seed(config: Config, arena: str, method: str, run: int) -> int:
     """The world seed of one run: from the config's seed, the arena, the method and the run index."""
     key = [config.seed, *(ord(c) for c in arena), 0, *(ord(c) for c in method), 0, run]
     return int(np.random.SeedSequence(key).generate_state(1, dtype=np.uint64)[0] >> 1)
@@ -166,28 +58,13 @@ def phase1_dir(out: Path, arena: str) -> Path:
     return Path(out) / "phase1" / _arena_name(arena)
 
 
-def ensure_phase1(config: ReproduceConfig, out: Path, arena: str, *, executor, progress: bool) -> Path:
-    """Runs (or resumes, or reuses) phase 1 on an arena; returns its run directory."""
-    d = phase1_dir(out, arena)
+def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
+    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d."""
     if (d / "archive.npz").is_file() and (d / "best.npz").is_file():
         return d
     resume = (d / "checkpoint.npz").is_file()
-    run_evolution(config.phase1_config(arena), d, executor=executor, resume=resume, progress=progress)
+    run_evolution(config, d, executor=executor, resume=resume, progress=progress)
     return d
-
-
-def ensure_discretisation(config: ReproduceConfig, p1: Path) -> Discretisation:
-    """k-means over the phase-1 archive (SPEC §5), computed once and kept beside it."""
-    path = p1 / "discretisation.npz"
-    if path.is_file():
-        return load_discretisation(path)
-    k = load_archive(p1 / "archive.npz")
-    disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor,
-                      restarts=config.restarts, seed=config.seed,
-                      max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
-    save_discretisation(disc, path)
-    return disc
 
 
 # ---------------------------------------------------------------- one run
@@ -200,16 +77,16 @@ def result_path(out: Path, arena: str, method: str, run: int) -> Path:
 def run_one(task: dict) -> str:
     """One (arena, method, run), written atomically to its result file (and its learned tables)."""
     out = Path(task["out"])
-    config = ReproduceConfig(**{**task["config"], "arenas": tuple(task["config"]["arenas"])})
+    config = Config().with_values(task["config"])
     arena_name, method, run = task["arena"], task["method"], task["run"]
     arena = arenas.load(arena_name)
     seed = run_seed(config, _arena_name(arena_name), method, run)
-    p1 = phase1_dir(Path(task["phase1_root"]), arena_name if method == "evite_local" else config.phase1_arena)
-    disc = load_discretisation(p1 / "discretisation.npz")
-    controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2_params(),
+    p1 = Path(task["phase1"])
+    disc = load_discretisation(Path(task["discretisation"]))
+    controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
                                    run_seed=seed)
-    r = run_controller(arena, controller, epochs=config.epochs, steps=config.steps, seed=seed,
-                       snapshot_epoch=config.snapshot_epoch)
+    r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
+                       snapshot_epoch=config.experiment.snapshot())
     path = result_path(out, arena_name, method, run)
     if method != "curiosity" and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
@@ -236,19 +113,43 @@ def load_result(path: Path) -> report.RunResult:
 # ---------------------------------------------------------------- the whole reproduction
 
 
-def tasks(config: ReproduceConfig, out: Path, phase1_root: Path | None = None) -> list[dict]:
+def phase1_runs(config: Config, root: Path) -> dict:
+    """Every phase-1 run the reproduction needs, {(arena, run): (directory, config)}: on the phase-1 arena, and on
+    each target arena for evite_local; run is None when every run shares one phase 1
+    (``experiment.phase1_runs = "shared"``), otherwise each run has its own, seeded from the run."""
+    arenas_needed = [config.phase1.arena]
+    if "evite_local" in config.experiment.methods:
+        arenas_needed += [a for a in config.experiment.arenas if _arena_name(a) != _arena_name(config.phase1.arena)]
+    out = {}
+    for a in arenas_needed:
+        c = config.with_values({"phase1.arena": a})
+        if config.experiment.phase1_runs == "shared":
+            out[(_arena_name(a), None)] = (phase1_dir(root, a), c)
+            continue
+        for r in range(config.experiment.runs):
+            seed = run_seed(config, _arena_name(a), "phase1", r)
+            out[(_arena_name(a), r)] = (phase1_dir(root, a) / f"run{r:02d}", c.with_values({"seed": seed}))
+    return out
+
+
+def tasks(config: Config, out: Path, phase1_root: Path | None = None) -> list[dict]:
+    """One task per (arena, method, run), with the phase-1 folder and discretisation file it reads."""
     items = []
-    p1 = str(phase1_root if phase1_root is not None else out)
-    for a in config.arenas:
-        for m in config.methods():
-            if m == "evite_local" and _arena_name(a) == _arena_name(config.phase1_arena):
-                continue  # phase 1 already ran here: the control is EvITE itself
-            for r in range(config.runs):
-                items.append({"out": str(out), "phase1_root": p1, "config": config.to_dict(), "arena": a, "method": m, "run": r})
+    root = Path(phase1_root if phase1_root is not None else out)
+    p1 = phase1_runs(config, root)
+    shared = config.experiment.phase1_runs == "shared"
+    disc = {key: str(ensure_discretisation(d, c)[0]) for key, (d, c) in p1.items()}
+    for a in config.experiment.arenas:
+        for m in methods_in(config, a):
+            for r in range(config.experiment.runs):
+                source = _arena_name(a) if m == "evite_local" else _arena_name(config.phase1.arena)
+                key = (source, None if shared else r)
+                items.append({"out": str(out), "phase1": str(p1[key][0]), "config": config.to_dict(), "arena": a,
+                              "method": m, "run": r, "discretisation": disc[key]})
     return items
 
 
-def reproduce(config: ReproduceConfig, out, *, executor, resume: bool = False, progress: bool = True,
+def reproduce(config: Config, out, *, executor, resume: bool = False, progress: bool = True,
               phase1_root=None) -> dict:
     """Runs the whole reproduction into ``out``; returns the written report's paths and the wall time.
 
@@ -260,26 +161,23 @@ def reproduce(config: ReproduceConfig, out, *, executor, resume: bool = False, p
     """
     t0 = time.perf_counter()
     out = Path(out)
+    check_config(config)
     cfg_path = out / "config.toml"
     if cfg_path.is_file():
-        old = read_config(cfg_path)
+        old = read_toml(cfg_path)
         if not resume:
             raise ValueError(f"{out} already holds a reproduction: add --resume to continue it, or choose another --out")
         if old != config:
-            diff = [k for k, v in config.to_dict().items() if old.to_dict().get(k) != v]
-            raise ValueError(f"{cfg_path}: the reproduction there has another config (fields {', '.join(diff)}); "
-                             "resume it with the same preset and options")
+            raise ValueError(f"{cfg_path}: the reproduction there has another config (fields {', '.join(old.diff(config))}); "
+                             f"resume it with the same options, or with --config {cfg_path}")
     elif resume and out.exists() and any(out.iterdir()):
         raise ValueError(f"{out}: --resume but no config.toml there")
-    write_text(cfg_path, _toml(config.to_dict()))
+    write_config(config, cfg_path)
 
-    # phase 1 on the source arena, and on each target arena for the control
-    p1_arenas = [config.phase1_arena]
-    if config.control:
-        p1_arenas += [a for a in config.arenas if _arena_name(a) != _arena_name(config.phase1_arena)]
+    # every phase 1 the methods read, and its discretisation
     p1_root = Path(phase1_root) if phase1_root is not None else out
-    for a in p1_arenas:
-        ensure_discretisation(config, ensure_phase1(config, p1_root, a, executor=executor, progress=progress))
+    for d, c in phase1_runs(config, p1_root).values():
+        ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c)
 
     todo = [t for t in tasks(config, out, p1_root) if not result_path(out, t["arena"], t["method"], t["run"]).is_file()]
     from tqdm import tqdm
@@ -291,9 +189,9 @@ def reproduce(config: ReproduceConfig, out, *, executor, resume: bool = False, p
             bar.update(1)
 
     results = [load_result(result_path(out, t["arena"], t["method"], t["run"])) for t in all_tasks]
-    paths = report.write_all(results, out, early_epoch=config.snapshot_epoch)
+    paths = report.write_all(results, out, early_epoch=config.experiment.snapshot())
     wall = time.perf_counter() - t0
-    steps = sum(r.p1.size for r in results) * config.steps
+    steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
                                                 "workers": getattr(executor, "workers", 1)}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}

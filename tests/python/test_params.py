@@ -1,0 +1,181 @@
+"""The configuration tree: one declaration per field, TOML that reruns a run, flags that mean one thing."""
+
+import argparse
+import ast
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+import evite
+from evite import _core, params
+from evite.cli import build_parser, main
+from evite.params import Config
+
+PACKAGE = Path(evite.__file__).parent
+
+
+def test_every_field_has_a_meaning_and_a_flag_of_its_own():
+    names = params.field_names()
+    assert len(names) >= 25
+    flags = [params.flag(n) for n in names]
+    assert len(set(flags)) == len(flags), "two fields share a flag"
+    for name, spec, _ in params.walk():
+        assert spec.doc, name
+
+
+def test_defaults_the_cpp_core_has_come_from_it():
+    cpp = _core.defaults()
+    sourced = [(n, s.source, v) for n, s, v in params.walk() if s.source]
+    assert len(sourced) >= 9
+    for name, source, value in sourced:
+        section, key = source[len("cpp:"):].split(".")
+        assert value == cpp[section][key], name
+
+
+def _literal(node):
+    try:
+        return ast.literal_eval(node)
+    except (ValueError, TypeError, SyntaxError):
+        return None
+
+
+def test_no_default_of_the_tree_is_declared_again_in_the_package():
+    # a keyword default, a dataclass field or an argparse default named like a field of the tree and equal to
+    # its default is the same parameter declared twice
+    defaults = {n.rsplit(".", 1)[-1]: v for n, _, v in params.walk()}
+    found = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if path.name == "params.py":
+            continue
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            pairs = []
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                a = node.args
+                pos = a.posonlyargs + a.args
+                pairs += list(zip([x.arg for x in pos[len(pos) - len(a.defaults):]], a.defaults))
+                pairs += [(x.arg, d) for x, d in zip(a.kwonlyargs, a.kw_defaults) if d is not None]
+            elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and node.value is not None:
+                pairs.append((node.target.id, node.value))
+            elif isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument" and node.args:
+                flag = _literal(node.args[0])
+                for kw in node.keywords:
+                    if kw.arg == "default" and isinstance(flag, str):
+                        pairs.append((flag.lstrip("-").replace("-", "_"), kw.value))
+            for name, value in pairs:
+                v = _literal(value)
+                if name in defaults and v is not None and not isinstance(v, bool) and v == defaults[name]:
+                    found.append(f"{path.relative_to(PACKAGE)}:{value.lineno} {name} = {v!r}")
+    assert not found, "defaults declared outside evite.params: " + "; ".join(found)
+
+
+def test_toml_round_trip_keeps_every_field():
+    c = params.preset("quick").with_values({"phase2.alpha": 0.25, "experiment.arenas": ("maze",), "seed": 7})
+    text = params.to_toml(c, title="t", facts={"n_s": 12})
+    assert params.from_toml_text(text) == c
+    assert text.splitlines()[0].startswith(f"# {params.TOML_FORMAT}")
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[phase2]\nalpa = 0.3\n", "unknown key 'alpa' in \\[phase2\\]"),
+    ("[phase3]\nalpha = 0.3\n", "unknown key or table 'phase3'"),
+    ("[phase2]\nalpha = 2.0\n", "'phase2.alpha' must be >= 0 and <= 1, got 2.0"),
+    ("[phase2]\nlam = 'big'\n", "'phase2.lam' must be an integer"),
+    ("[experiment]\nmethods = ['im', 'foo']\n", "'experiment.methods' has 'foo'"),
+    ("[experiment]\nepochs = 10\nsnapshot_epoch = 20\n", "'experiment.snapshot_epoch' must be <= experiment.epochs"),
+    ("seed = [\n", "not valid TOML"),
+])
+def test_a_bad_toml_file_is_refused_naming_the_file_and_the_field(tmp_path, text, message):
+    f = tmp_path / "config.toml"
+    f.write_text(text)
+    with pytest.raises(ValueError, match=message) as e:
+        params.read_toml(f)
+    assert str(f) in str(e.value)
+
+
+def test_dotted_names_reach_every_field_and_refuse_unknown_ones():
+    c = Config()
+    for name in params.field_names():
+        assert c.with_values({name: c.get(name)}) == c
+    with pytest.raises(ValueError, match="unknown config field 'phase2.alfa'"):
+        c.with_values({"phase2.alfa": 1.0})
+    assert c.with_values({"phase2.alpha": 1}).phase2.alpha == 1.0  # an integer is a number
+
+
+def _subparsers(parser):
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices
+    return {}
+
+
+def test_a_flag_sets_the_same_field_in_every_subcommand_and_says_its_default():
+    flags = {params.flag(n): n for n in params.field_names()}
+    seen = {}
+    for command, sub in _subparsers(build_parser()).items():
+        for action in sub._actions:
+            for opt in action.option_strings:
+                if opt.startswith("--no-") and opt[5:] and f"--{opt[5:]}" in flags:
+                    opt = f"--{opt[5:]}"
+                if opt in flags:
+                    assert action.dest == "field:" + flags[opt], f"{command} {opt} -> {action.dest}"
+                    assert "(default: " in action.help, f"{command} {opt}"
+                    seen.setdefault(opt, set()).add(command)
+                elif action.dest.startswith("field:"):
+                    pytest.fail(f"{command} {opt} sets {action.dest} but is not its flag")
+    assert {"evolve", "reproduce", "sweep"} <= seen["--seed"]
+    assert "--lam" in seen and "--offspring" in seen
+
+
+def test_bad_flag_values_are_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "x"
+    assert main(["reproduce", "--alpha", "2", "--out", str(out), "--executor", "local"]) == 2
+    assert "'phase2.alpha' must be >= 0 and <= 1" in capsys.readouterr().err
+    assert not out.exists()
+    assert main(["sweep", "--param", "phase2.alfa", "--values", "0,1", "--out", str(out)]) == 2
+    assert "unknown config field 'phase2.alfa'" in capsys.readouterr().err
+    assert main(["reproduce", "--methods", "im,foo", "--out", str(out)]) == 2
+    assert "'experiment.methods' has 'foo'" in capsys.readouterr().err
+    assert not out.exists()
+
+
+TINY = {"experiment.arenas": ("easy",), "experiment.methods": ("curiosity", "evite"), "experiment.runs": 1,
+        "experiment.epochs": 2, "sim.steps": 120, "phase1.generations": 2, "phase1.offspring": 4,
+        "phase1.parents": 2, "phase1.archive_epochs": 1, "clusters.restarts": 1, "clusters.eps_motor": 300.0,
+        "phase2.lam": 30, "phase2.mu": 8,
+        "seed": 5}
+
+
+def test_a_reproduction_repeats_from_its_config_toml_alone(tmp_path):
+    first = tmp_path / "first"
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(params.to_toml(Config().with_values(TINY)))
+    common = ["--executor", "local", "--no-progress"]
+    assert main(["reproduce", "--config", str(cfg), "--out", str(first), *common]) == 0
+    again = tmp_path / "again"
+    assert main(["reproduce", "--config", str(first / "config.toml"), "--out", str(again), *common]) == 0
+    assert (again / "table1.csv").read_bytes() == (first / "table1.csv").read_bytes()
+    assert (again / "config.toml").read_bytes() == (first / "config.toml").read_bytes()
+    # a flag overrides the file's field, and the rerun says so in its own config.toml
+    other = tmp_path / "other"
+    assert main(["reproduce", "--config", str(first), "--seed", "6", "--out", str(other), *common]) == 0
+    assert params.read_toml(other).diff(params.read_toml(first)) == ["seed"]
+
+
+def test_a_phase1_run_repeats_from_its_config_toml_alone(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    flags = ["--generations", "2", "--offspring", "4", "--parents", "2", "--steps", "100", "--archive-epochs", "1",
+             "--seed", "3", "--executor", "local", "--no-progress"]
+    assert main(["evolve", *flags, "--out", str(a)]) == 0
+    assert main(["evolve", "--config", str(a / "config.toml"), "--executor", "local", "--no-progress",
+                 "--out", str(b)]) == 0
+    for name in ("log.csv", "best.npz", "archive.npz", "config.toml"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_sections_are_frozen_and_checked_when_made():
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        Config().phase2.alpha = 0.1
+    with pytest.raises(ValueError, match="'phase1.parents' must be <= phase1.offspring"):
+        Config().with_values({"phase1.parents": 30})
