@@ -228,8 +228,9 @@ class Phase2Params(Section):
                              f"got {self.babble_threshold}")
 
 
-#: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena
-METHODS = ("curiosity", "im", "evite", "evite_local")
+#: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena, braitenberg the
+#: reference: the e-puck's classic obstacle avoider, which learns nothing
+METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg")
 
 
 @dataclasses.dataclass(frozen=True)

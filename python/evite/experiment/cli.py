@@ -20,7 +20,7 @@ EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "c
 #: the fields ``reproduce`` and ``sweep`` take: the whole tree
 REPRODUCE_FIELDS = params.field_names()
 #: what explore runs: one method of the experiment
-EXPLORE_METHODS = ("curiosity", "im", "evite")
+EXPLORE_METHODS = ("curiosity", "im", "evite", "braitenberg")
 
 
 def add_parsers(sub) -> None:
@@ -171,14 +171,15 @@ def _cmd_explore(args) -> int:
     write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
         "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
     controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
-    if method != "curiosity":
+    learns = method in ("im", "evite")
+    if learns:
         write_table_file(controller, out / "tables-initial.evtab")
     r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed)
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
     lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
               for e in range(epochs)]
     write_text(out / "epochs.csv", "\n".join(lines) + "\n")
-    if method != "curiosity":
+    if learns:
         write_table_file(controller, out / "tables.evtab")
     summary = {"method": method, "arena": arena.name, "seed": seed, "epochs": epochs, "steps": steps,
                "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
@@ -186,7 +187,7 @@ def _cmd_explore(args) -> int:
                "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
     write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
     print(json.dumps(summary))
-    if method != "curiosity":
+    if learns:
         print(f"tables: {out / 'tables.evtab'} (learned), {out / 'tables-initial.evtab'} (as the run began: "
               f"evite-controller sim --table {out / 'tables-initial.evtab'} --arena {arena.source} "
               f"--epochs {epochs} --steps {steps} --seed {seed} gives epochs.csv's p1, p2, collisions)")

@@ -10,11 +10,15 @@ from pathlib import Path
 
 import numpy as np
 
+from evite.params import METHODS
+
 from evite.experiment.stats import mann_whitney
 from evite.io import atomic_path, write_text
 
-METHODS = ("curiosity", "im", "evite", "evite_local")
-METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE (phase 1 here)"}
+METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE (phase 1 here)",
+                 "braitenberg": "Braitenberg"}
+#: methods without the EvITE controller's modes
+NO_MODES = ("curiosity", "braitenberg")
 
 
 @dataclass
@@ -94,7 +98,7 @@ def table1_csv(rows: list[dict]) -> str:
 
 def table1_markdown(rows: list[dict]) -> str:
     """The paper's layout: per arena, median / average / (std) rows; per method, 1-visit and 2-visit columns."""
-    methods = [m for m in ("im", "curiosity", "evite", "evite_local") if any(r["method"] == m for r in rows)]
+    methods = [m for m in ("im", "curiosity", "evite", "evite_local", "braitenberg") if any(r["method"] == m for r in rows)]
     head = "| arena | | " + " | ".join(f"{METHOD_LABELS[m]} 1 visit | {METHOD_LABELS[m]} 2 visits" for m in methods) + " |"
     sep = "| --- | --- | " + " | ".join("---: | ---:" for _ in methods) + " |"
     out = [head, sep]
@@ -121,7 +125,7 @@ def safety_markdown(rows: list[dict]) -> str:
     out = ["| arena | method | collisions per epoch | babbling | curious | exploratory |",
            "| --- | --- | ---: | ---: | ---: | ---: |"]
     for r in rows:
-        modes = ("—", "—", "—") if r["method"] == "curiosity" else tuple(
+        modes = ("—", "—", "—") if r["method"] in NO_MODES else tuple(
             f"{100 * r[k]:.1f} %" for k in ("babbling_frac", "curious_frac", "exploratory_frac"))
         out.append(f"| {r['arena']} | {METHOD_LABELS[r['method']]} | {r['collisions_mean']:.1f} | " + " | ".join(modes) + " |")
     return "\n".join(out) + "\n\nA collision is a step that ends in contact with a wall; modes are those of the EvITE controller.\n"

@@ -88,7 +88,7 @@ def run_one(task: dict) -> str:
     r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
                        snapshot_epoch=config.experiment.snapshot())
     path = result_path(out, arena_name, method, run)
-    if method != "curiosity" and run == 0:
+    if method in ("im", "evite", "evite_local") and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
         # (every run's would take several MB each at the paper's sensor epsilon)
         write_table_file(controller, path.with_suffix(".evtab"))
