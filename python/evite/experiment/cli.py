@@ -44,13 +44,25 @@ def add_parsers(sub) -> None:
     s.add_argument("--values", required=True, help="comma-separated values, e.g. 0,0.25,0.5,0.75,1")
     s.set_defaults(func=_cmd_sweep, sweep_methods=("im", "evite"))
 
+    c = sub.add_parser("screen", help="a screen of readings: one reproduction per set of changes to a base tree",
+                       description="Runs the base tree and each reading (one-at-a-time values with --vary, sets of "
+                       "changes with --reading), resumes what a previous screen into --out left, and writes "
+                       "screen.md, screen.csv and screen.png (docs/fidelity.md).")
+    _reproduce_args(c, preset_default="screen")
+    c.add_argument("--vary", action="append", default=[], metavar="FIELD=V1,V2",
+                   help="one reading per value, each alone changed from the base (repeatable)")
+    c.add_argument("--reading", action="append", default=[], metavar="FIELD=V;FIELD=V",
+                   help="one reading changing several fields at once (repeatable)")
+    c.set_defaults(func=_cmd_screen)
 
-def _reproduce_args(p) -> None:
+
+def _reproduce_args(p, *, preset_default: str = "quick") -> None:
     p.add_argument("--preset", choices=tuple(params.PRESETS), default=None,
-                   help="the experiment's scale (default: quick, unless --config is given)")
+                   help=f"the experiment's scale (default: {preset_default}, unless --config is given)")
     params.add_config_flag(p)
-    p.add_argument("--out", required=True, help="the reproduction's folder")
-    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset("quick"))
+    p.add_argument("--out", required=True, help="the folder of the results")
+    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset(preset_default))
+    p.set_defaults(preset_default=preset_default)
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
                    help="where runs execute (default: %(default)s)")
@@ -63,7 +75,7 @@ def reproduce_config(args, **defaults) -> params.Config:
     """The tree of ``reproduce``/``sweep`` arguments: the preset (or --config), then ``defaults``, then the flags."""
     if args.config and args.preset:
         raise ValueError("--preset and --config both give the whole tree: choose one")
-    base = params.read_toml(args.config) if args.config else params.preset(args.preset or "quick")
+    base = params.read_toml(args.config) if args.config else params.preset(args.preset or args.preset_default)
     return base.with_values({**defaults, **params.flag_values(args)})
 
 
@@ -120,6 +132,18 @@ def _cmd_sweep(args) -> int:
            f"{r['p2_mean']:.1f} | {r['collisions_mean']:.1f} |" for r in rows]
     write_text(out / "sweep.md", "\n".join(md) + "\n")
     print("\n".join(md))
+    return 0
+
+
+def _cmd_screen(args) -> int:
+    from evite.experiment.screen import one_at_a_time, parse_change, plan, run_screen
+
+    base = reproduce_config(args)
+    readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.reading]
+    plan(base, readings)  # every reading checked before any work
+    with _executor(args) as ex:
+        run_screen(base, readings, args.out, executor=ex, progress=not args.no_progress)
+    print((Path(args.out) / "screen.md").read_text())
     return 0
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
+from evite.evolution.config import phase1_key
 from evite.evolution.run import run_evolution
 from evite.experiment import report
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
@@ -59,8 +60,17 @@ def phase1_dir(out: Path, arena: str) -> Path:
 
 
 def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
-    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d."""
+    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d.
+
+    Raises:
+        ValueError: d holds a finished phase 1 of another config.
+    """
     if (d / "archive.npz").is_file() and (d / "best.npz").is_file():
+        have = phase1_key(read_toml(d / "config.toml"))
+        want = phase1_key(config)
+        if have != want:
+            diff = ", ".join(k for k in want if have.get(k) != want[k])
+            raise ValueError(f"{d}: holds a phase 1 of another config (fields {diff})")
         return d
     resume = (d / "checkpoint.npz").is_file()
     run_evolution(config, d, executor=executor, resume=resume, progress=progress)

@@ -1,0 +1,239 @@
+"""A screen of readings: one reproduction per set of changes to a base tree, summarised in one table and one figure.
+
+A reading is a set of field changes from the base (``{}`` is the base
+itself). Each reading runs as a reproduction in a folder of its own, whose
+``config.toml`` reruns it; readings that share every field phase 1 reads
+share one phase 1. Everything resumes: a killed screen rerun into the same
+folder finishes what is missing.
+
+Per reading the summary gives, for the arena the screen runs in: each
+method's p1 median and collisions per epoch, the discretisation's n_s and
+n_a, and for the EvITE controller (IM, EvITE) the share of babbling steps
+over the run and over its last tenth, and the epoch at which its windows
+first fill (the first epoch with a step out of babbling). The rule that
+chooses among readings (docs/fidelity.md) is evaluated on these figures.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+
+from evite import params
+from evite.evolution.config import phase1_key
+from evite.io import write_text
+
+#: the robot's budget of (state, action) pairs at lambda = 500, mu = 60 (docs/controller.md)
+ROBOT_PAIRS = 288
+#: the paper's Curiosity p1 median on easy is 2,884; a reading whose evolved controllers explore reaches this
+EXPLORES_P1 = 2000
+#: "most visited states leave babbling": the babbling share of the last tenth of the epochs is below this
+BABBLING_LEFT = 0.5
+#: the methods a screen runs
+SCREEN_METHODS = ("curiosity", "im", "evite", "braitenberg")
+CONTROLLER_METHODS = ("im", "evite")
+_COLOURS = {"curiosity": "tab:blue", "im": "tab:orange", "evite": "tab:green", "braitenberg": "tab:grey"}
+
+
+def reading_name(changes: dict) -> str:
+    """``base`` or ``field=value+field=value`` in the order given."""
+    if not changes:
+        return "base"
+    return "+".join(f"{k}={_text(v)}" for k, v in changes.items())
+
+
+def _text(v) -> str:
+    return ",".join(v) if isinstance(v, tuple) else str(v)
+
+
+def _folder(name: str) -> str:
+    return name.replace("/", "_").replace(" ", "")
+
+
+def parse_change(text: str) -> dict:
+    """``field=value[;field=value...]`` (lists comma-separated) as {dotted name: value}."""
+    out = {}
+    for part in text.split(";"):
+        if not part.strip():
+            continue
+        if "=" not in part:
+            raise ValueError(f"a change must be FIELD=VALUE, got {part!r}")
+        name, value = part.split("=", 1)
+        name = name.strip()
+        out[name] = params.parse_value(name, value)
+    if not out:
+        raise ValueError(f"empty change {text!r}")
+    return out
+
+
+def one_at_a_time(vary: list[str]) -> list[dict]:
+    """The readings of ``--vary FIELD=V1,V2,...``: each value alone, changed from the base."""
+    readings = []
+    for spec in vary:
+        if "=" not in spec:
+            raise ValueError(f"--vary takes FIELD=V1,V2,..., got {spec!r}")
+        name, values = spec.split("=", 1)
+        name = name.strip()
+        kind = params.field_kind(name)
+        if kind is tuple:
+            raise ValueError(f"--vary {name}: a list field; give each reading with --reading")
+        for v in values.split(","):
+            if v.strip():
+                readings.append({name: params.parse_value(name, v)})
+    return readings
+
+
+def _key_hash(config: params.Config) -> str:
+    return hashlib.sha256(json.dumps(phase1_key(config), sort_keys=True).encode()).hexdigest()[:12]
+
+
+def plan(base: params.Config, readings: list[dict]) -> list[tuple[str, params.Config]]:
+    """(name, tree) of the base and of each reading, every tree checked before any work; duplicates dropped."""
+    out, seen = [], set()
+    for changes in [{}, *readings]:
+        name = reading_name(changes)
+        config = base.with_values(changes)
+        if name in seen:
+            continue
+        seen.add(name)
+        out.append((name, config))
+    return out
+
+
+def run_screen(base: params.Config, readings: list[dict], out, *, executor, progress: bool = True) -> dict:
+    """Runs (or resumes) every reading into ``out``; writes screen.csv, screen.md, screen.png; returns the rows."""
+    from evite.experiment.reproduce import check_config, reproduce
+
+    out = Path(out)
+    todo = plan(base, readings)
+    for _, c in todo:
+        check_config(c)
+    out.mkdir(parents=True, exist_ok=True)
+    write_text(out / "config.toml", params.to_toml(base, title="the screen's base reading"))
+    write_text(out / "readings.json", json.dumps([{"name": n, "changes": {k: _text(v) for k, v in _diff(base, c).items()},
+                                                   "folder": f"readings/{_folder(n)}"} for n, c in todo], indent=1) + "\n")
+    rows = []
+    for name, config in todo:
+        sub = out / "readings" / _folder(name)
+        p1_root = out / "phase1" / _key_hash(config)
+        r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root)
+        rows.append(summarise(name, config, r["results"], base=base))
+    write_screen(rows, out)
+    return {"rows": rows}
+
+
+def _diff(base: params.Config, config: params.Config) -> dict:
+    a, b = base.to_dict(), config.to_dict()
+    return {k: config.get(k) for k in a if a[k] != b[k]}
+
+
+def summarise(name: str, config: params.Config, results, *, base: params.Config) -> dict:
+    """The screen's figures of one reading (its first arena), and the rule's verdicts on them."""
+    arena = Path(config.experiment.arenas[0]).stem
+    by = {}
+    for r in results:
+        if r.arena == arena:
+            by.setdefault(r.method, []).append(r)
+    row = {"reading": name, "changes": len(_diff(base, config)), "arena": arena}
+    for m in SCREEN_METHODS:
+        runs = by.get(m, [])
+        p1 = np.concatenate([r.p1 for r in runs]) if runs else np.array([])
+        coll = np.concatenate([r.collisions for r in runs]) if runs else np.array([])
+        row[f"{m}_p1_median"] = float(np.median(p1)) if p1.size else float("nan")
+        row[f"{m}_collisions"] = float(np.mean(coll)) if coll.size else float("nan")
+        if m in CONTROLLER_METHODS and runs:
+            modes = np.stack([r.modes for r in runs]).astype(float)  # runs x epochs x 3
+            steps = modes.sum(axis=2)
+            row[f"{m}_babbling"] = float(modes[:, :, 0].sum() / steps.sum())
+            tail = max(1, modes.shape[1] // 10)
+            row[f"{m}_babbling_last"] = float(modes[:, -tail:, 0].sum() / steps[:, -tail:].sum())
+            firsts = []
+            for run in modes:
+                left = np.nonzero(run[:, 1] + run[:, 2] > 0)[0]
+                firsts.append(int(left[0]) if left.size else -1)
+            filled = [f for f in firsts if f >= 0]
+            row[f"{m}_windows_fill_epoch"] = float(np.median(filled)) if len(filled) == len(firsts) else -1.0
+    ctl = by.get("evite") or by.get("im") or []
+    row["n_s"] = int(ctl[0].n_s) if ctl else 0
+    row["n_a"] = int(ctl[0].n_a) if ctl else 0
+    row["pairs"] = row["n_s"] * row["n_a"]
+    row["explores"] = bool(row["curiosity_p1_median"] >= EXPLORES_P1)
+    row["leaves_babbling"] = bool(all(row.get(f"{m}_babbling_last", 1.0) < BABBLING_LEFT for m in CONTROLLER_METHODS))
+    row["fits_robot"] = bool(0 < row["pairs"] <= ROBOT_PAIRS)
+    return row
+
+
+COLUMNS = ["reading", "changes", "arena", "curiosity_p1_median", "curiosity_collisions", "im_p1_median", "im_collisions",
+           "im_babbling", "im_babbling_last", "im_windows_fill_epoch", "evite_p1_median", "evite_collisions",
+           "evite_babbling", "evite_babbling_last", "evite_windows_fill_epoch", "braitenberg_p1_median",
+           "braitenberg_collisions", "n_s", "n_a", "pairs", "explores", "leaves_babbling", "fits_robot"]
+
+
+def _cell(v) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return "" if np.isnan(v) else (f"{v:.3f}" if abs(v) < 1 and v != 0 else f"{v:.0f}" if v.is_integer() else f"{v:.1f}")
+    return str(v)
+
+
+def write_screen(rows: list[dict], out: Path) -> None:
+    csv = ",".join(COLUMNS) + "\n" + "".join(",".join(_cell(r.get(c, "")) for c in COLUMNS) + "\n" for r in rows)
+    write_text(out / "screen.csv", csv)
+    head = ["reading", "Curiosity p1", "Curiosity coll.", "IM p1", "IM coll.", "IM babbling (last 10 %)",
+            "IM windows fill", "EvITE p1", "EvITE coll.", "EvITE babbling (last 10 %)", "EvITE windows fill",
+            "Braitenberg p1", "n_s x n_a", "explores", "leaves babbling", "fits robot"]
+    md = ["| " + " | ".join(head) + " |", "| --- | " + " | ".join("---:" for _ in head[1:]) + " |"]
+    for r in rows:
+        def fill(m):
+            e = r.get(f"{m}_windows_fill_epoch", -1.0)
+            return "never" if e < 0 else f"{e:.0f}"
+        md.append("| " + " | ".join([
+            f"`{r['reading']}`", _cell(r["curiosity_p1_median"]), _cell(r["curiosity_collisions"]),
+            _cell(r["im_p1_median"]), _cell(r["im_collisions"]),
+            f"{100 * r['im_babbling']:.0f} % ({100 * r['im_babbling_last']:.0f} %)", fill("im"),
+            _cell(r["evite_p1_median"]), _cell(r["evite_collisions"]),
+            f"{100 * r['evite_babbling']:.0f} % ({100 * r['evite_babbling_last']:.0f} %)", fill("evite"),
+            _cell(r["braitenberg_p1_median"]), f"{r['n_s']} x {r['n_a']} = {r['pairs']}",
+            _cell(r["explores"]), _cell(r["leaves_babbling"]), _cell(r["fits_robot"])]) + " |")
+    note = (f"\np1: median over every epoch of every run, in {rows[0]['arena'] if rows else ''}; coll.: collision steps "
+            f"per epoch; babbling: share of steps over the run (over its last tenth); windows fill: the median epoch "
+            f"(from 0) with a first step out of babbling. explores: Curiosity's p1 median >= {EXPLORES_P1}; leaves "
+            f"babbling: IM's and EvITE's last-tenth babbling share < {BABBLING_LEFT}; fits robot: "
+            f"n_s x n_a <= {ROBOT_PAIRS}.\n")
+    write_text(out / "screen.md", "\n".join(md) + "\n" + note)
+    _figure(rows, out / "screen.png")
+
+
+def _figure(rows: list[dict], path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    from evite.io import atomic_path
+
+    names = [r["reading"] for r in rows]
+    y = np.arange(len(rows))
+    fig = Figure(figsize=(11, 0.35 * len(rows) + 1.6), dpi=100)
+    ax, bx = fig.subplots(1, 2, sharey=True, gridspec_kw={"width_ratios": [3, 1.2]})
+    width = 0.2
+    for k, (m, label) in enumerate((("curiosity", "Curiosity"), ("im", "IM"), ("evite", "EvITE"),
+                                    ("braitenberg", "Braitenberg"))):
+        ax.barh(y + (k - 1.5) * width, [r[f"{m}_p1_median"] for r in rows], height=width, label=label,
+                color=_COLOURS[m])
+    ax.axvline(EXPLORES_P1, color="k", lw=0.8, ls="--")
+    ax.set_yticks(y, names, fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlabel("p1 median (squares visited per epoch)")
+    ax.legend(fontsize=7, loc="lower right")
+    for k, (m, label) in enumerate((("im", "IM"), ("evite", "EvITE"))):
+        bx.barh(y + (k - 0.5) * 0.35, [100 * r[f"{m}_babbling_last"] for r in rows], height=0.35, label=label,
+                color=_COLOURS[m])
+    bx.axvline(100 * BABBLING_LEFT, color="k", lw=0.8, ls="--")
+    bx.set_xlabel("babbling share, last tenth (%)")
+    bx.set_xlim(0, 100)
+    bx.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")

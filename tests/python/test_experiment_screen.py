@@ -1,0 +1,43 @@
+"""The screen: a reading per change, phase 1 shared only where it reads the same fields, figures per reading."""
+
+import csv
+import json
+
+import pytest
+
+from evite import params
+from evite.cli import main
+from evite.experiment.screen import one_at_a_time, parse_change, plan, reading_name
+
+TINY = ["--runs", "2", "--epochs", "4", "--generations", "2", "--archive-epochs", "1", "--restarts", "1", "--steps", "150",
+        "--eps-motor", "300", "--executor", "local", "--no-progress"]
+
+
+def test_readings_are_named_by_their_changes_and_checked_before_any_work():
+    assert one_at_a_time(["phase2.alpha=0,1"]) == [{"phase2.alpha": 0.0}, {"phase2.alpha": 1.0}]
+    assert parse_change("phase2.lam=50;phase2.mu=10") == {"phase2.lam": 50, "phase2.mu": 10}
+    assert reading_name({"phase2.lam": 50, "phase2.mu": 10}) == "phase2.lam=50+phase2.mu=10"
+    names = [n for n, _ in plan(params.preset("screen"), [{"phase2.alpha": 0.5}, {"phase2.alpha": 0.2}])]
+    assert names == ["base", "phase2.alpha=0.5", "phase2.alpha=0.2"]
+    with pytest.raises(ValueError, match="'phase2.alpha' must be >= 0 and <= 1"):
+        plan(params.preset("screen"), [{"phase2.alpha": 3.0}])
+
+
+def test_a_screen_writes_one_row_per_reading_and_shares_phase1_only_when_it_may(tmp_path, capsys):
+    out = tmp_path / "s"
+    args = ["screen", "--out", str(out), *TINY, "--vary", "phase2.alpha=0", "--vary", "clusters.eps_sensor=900"]
+    assert main(args) == 0
+    rows = list(csv.DictReader((out / "screen.csv").open()))
+    assert [r["reading"] for r in rows] == ["base", "phase2.alpha=0.0", "clusters.eps_sensor=900.0"]
+    # alpha is read by phase 2 alone: its reading shares the base's phase 1; the sensor epsilon is not
+    assert len(list((out / "phase1").iterdir())) == 2
+    assert rows[0]["curiosity_p1_median"] == rows[1]["curiosity_p1_median"]
+    for r in rows:
+        assert float(r["im_babbling"]) <= 1.0 and int(r["n_s"]) >= 1
+    for entry in json.loads((out / "readings.json").read_text()):
+        assert params.read_toml(out / entry["folder"] / "config.toml").experiment.runs == 2
+    assert (out / "screen.png").stat().st_size > 0 and "| `base` |" in (out / "screen.md").read_text()
+    # a rerun resumes: nothing is computed again, the table is the same
+    before = (out / "screen.csv").read_bytes()
+    assert main(args) == 0
+    assert (out / "screen.csv").read_bytes() == before
