@@ -1,14 +1,10 @@
-"""evite: evolution and information theory for autonomous robotic exploration."""
+"""evite: evolution and information theory for autonomous robotic exploration.
+
+The stable modules: ``evite.params`` (the configuration tree), ``evite.sim``
+(the simulator), ``evite.evolution`` (phase 1), ``evite.experiment`` (phase 2
+and the paper's experiment), ``evite.env`` (the gymnasium environment, which
+registers ``evite/EPuck-v0`` when imported). ``evite._core`` is the compiled
+extension behind them.
+"""
 
 __version__ = "0.1.0"
-
-
-def _register_env() -> None:
-    try:
-        from evite.env import register
-    except ImportError:  # gymnasium missing: the environment is simply not registered
-        return
-    register()
-
-
-_register_env()

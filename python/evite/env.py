@@ -103,6 +103,10 @@ class EPuckEnv(gym.Env):
 
 
 def register() -> None:
-    """Registers ``evite/EPuck-v0`` with gymnasium (done on ``import evite``)."""
+    """Registers ``evite/EPuck-v0`` with gymnasium (done when ``evite.env`` is imported, so that
+    ``gym.make("evite.env:evite/EPuck-v0")`` finds it; ``import evite`` alone does not import gymnasium)."""
     if "evite/EPuck-v0" not in gym.registry:
         gym.register(id="evite/EPuck-v0", entry_point="evite.env:EPuckEnv")
+
+
+register()

@@ -179,3 +179,12 @@ def test_sections_are_frozen_and_checked_when_made():
         Config().phase2.alpha = 0.1
     with pytest.raises(ValueError, match="'phase1.parents' must be <= phase1.offspring"):
         Config().with_values({"phase1.parents": 30})
+
+
+def test_importing_evite_imports_neither_gymnasium_nor_matplotlib():
+    import subprocess
+    import sys
+
+    code = "import sys, evite, evite.params, evite.experiment.reproduce; print(sorted(m for m in ('gymnasium', 'matplotlib') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
