@@ -8,13 +8,22 @@ JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: run test deps venv cpp-test py-test bench clean
+.PHONY: run test check deps venv cpp-test py-test bench clean
 
 run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
 
 # pytest runs last, so that the run closes on its summary
 test: venv cpp-test embedded fuzz py-test
+
+# the edit-compile-test loop on a built tree: the package rebuilt only when a source changed, the C++ tests
+# in parallel, the Python tests but the slow ones, stopping at the first failure (make test is the full gate)
+check: venv
+	@[ -f build/cpp-asan/CMakeCache.txt ] || cmake -S . -B build/cpp-asan -DCMAKE_BUILD_TYPE=Debug -DEVITE_SANITIZE=ON \
+	  -DEVITE_BUILD_TESTS=ON -DEVITE_BUILD_PYTHON=OFF
+	cmake --build build/cpp-asan -j $(JOBS)
+	cd build/cpp-asan && ctest -j $(JOBS) --output-on-failure
+	$(VENV)/bin/pytest -x -q -m "not slow"
 
 # Debian packages, installed only when missing
 APT_PKGS := libbox2d-dev libeigen3-dev

@@ -19,6 +19,7 @@ def _run(tmp_path, name, executor):
     return (tmp_path / name / "log.csv").read_bytes(), r
 
 
+@pytest.mark.slow
 def test_process_pool_matches_in_process_run(tmp_path):
     log_local, local = _run(tmp_path, "local", LocalExecutor())
     log_pool, pool = _run(tmp_path, "pool", ProcessExecutor(workers=2))
@@ -27,6 +28,7 @@ def test_process_pool_matches_in_process_run(tmp_path):
     np.testing.assert_array_equal(load_archive(local.archive_path).sensors, load_archive(pool.archive_path).sensors)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_matches_process_pool(tmp_path):
 
     log_pool, pool = _run(tmp_path, "pool", ProcessExecutor(workers=2))

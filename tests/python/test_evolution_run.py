@@ -30,6 +30,7 @@ def _fresh_fitness(genome, *, seed, epochs=4, steps=1000):
     return float(SensorimotorFitness(eps_sensor=Config().clusters.eps_sensor, eps_motor=Config().clusters.eps_motor).score(r["sensors"], r["motors"])[0])
 
 
+@pytest.mark.slow
 def test_seeded_evolution_on_easy_beats_generation_zero(tmp_path):
     cfg = phase1(arena="easy", generations=20, parents=3, offspring=10, steps=1000, seed=2, archive_epochs=1)
     with LocalExecutor() as ex:

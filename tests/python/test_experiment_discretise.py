@@ -49,6 +49,7 @@ def test_the_lowest_distortion_restart_is_kept():
     assert (labels == d.argmin(axis=1)).mean() > 0.999
 
 
+@pytest.mark.slow
 def test_same_seed_same_discretisation_other_seed_other_restarts():
     s, m = _vectors(4)
     a = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=9)

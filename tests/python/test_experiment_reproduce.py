@@ -7,6 +7,8 @@ import subprocess
 
 import pytest
 
+pytestmark = pytest.mark.slow
+
 from evite import arenas
 from evite.cli import main
 from evite.evolution.executors import LocalExecutor

@@ -5,6 +5,8 @@ import json
 
 import pytest
 
+pytestmark = pytest.mark.slow
+
 from evite import params
 from evite.cli import main
 from evite.experiment.screen import one_at_a_time, parse_change, plan, reading_name

@@ -147,6 +147,7 @@ TINY = {"experiment.arenas": ("easy",), "experiment.methods": ("curiosity", "evi
         "seed": 5}
 
 
+@pytest.mark.slow
 def test_a_reproduction_repeats_from_its_config_toml_alone(tmp_path):
     first = tmp_path / "first"
     cfg = tmp_path / "tiny.toml"
