@@ -11,13 +11,16 @@
 #include <pybind11/stl.h>
 
 #include "bindings/arrays.hpp"
+#include "bindings/options.hpp"
 #include "evite/controller/benchmark.hpp"
 #include "evite/controller/controller.hpp"
 #include "evite/controller/host.hpp"
 
 namespace py = pybind11;
 namespace ctl = evite::ctl;
+using evite::bindings::parse_option;
 using evite::bindings::shape_of;
+namespace robot = evite::robot;
 
 namespace {
 
@@ -75,7 +78,10 @@ std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, 
                                               const py::object& box_lo, const py::object& box_hi, std::uint32_t lam,
                                               std::uint32_t mu, std::uint32_t babble_threshold,
                                               std::uint32_t sample_tries, float alpha, float curious_probability,
-                                              float epsilon_sensor, float epsilon_motor, std::uint64_t seed) {
+                                              float epsilon_sensor, float epsilon_motor,
+                                              const std::string& sensor_space, const std::string& ir_table,
+                                              const std::string& babble_test, const std::string& motor_vector,
+                                              std::uint64_t seed) {
   FArray s = matrix(sensor_centres, "sensor_centres", -1, kSD);
   const py::ssize_t n_s = s.shape(0);
   FArray m = matrix(motor_centres, "motor_centres", -1, kMD);
@@ -99,6 +105,19 @@ std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, 
   p.curious_probability = curious_probability;
   p.epsilon_sensor = epsilon_sensor;
   p.epsilon_motor = epsilon_motor;
+  p.sensor_space = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("sensor_space", sensor_space,
+                                                                              robot::sensor_space_name);
+  p.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
+  p.babble_test = parse_option<ctl::BabbleTest, ctl::kBabbleTestCount>("babble_test", babble_test, ctl::babble_test_name);
+  p.motor_vector =
+      parse_option<ctl::MotorVector, ctl::kMotorVectorCount>("motor_vector", motor_vector, ctl::motor_vector_name);
+  if (p.babble_test == ctl::BabbleTest::SumBelow
+          ? std::uint64_t{babble_threshold} > std::uint64_t{lam} * static_cast<std::uint64_t>(kMaxA)
+          : babble_threshold > lam)
+    throw py::value_error("babble_threshold = " + std::to_string(babble_threshold) + " not in [0, " +
+                          (p.babble_test == ctl::BabbleTest::SumBelow ? "lam * " + std::to_string(kMaxA)
+                                                                      : std::string("lam")) +
+                          "] for babble_test '" + babble_test + "'");
   auto c = std::make_unique<PyController>(seed);
   check(c->configure(p, static_cast<int>(n_s), static_cast<int>(n_a), s.data(), m.data(), lo.data(), hi.data()),
         "Controller");
@@ -151,13 +170,23 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
   cls.attr("MAX_MU") = kMu;
   cls.attr("SENSOR_DIM") = kSD;
   cls.attr("MOTOR_DIM") = kMD;
+  const ctl::ControllerParams def;
   cls.def(py::init(&make_controller), py::arg("sensor_centres"), py::arg("motor_centres"), py::arg("box_lo"),
-          py::arg("box_hi"), py::kw_only(), py::arg("lam") = 500u, py::arg("mu") = 60u,
-          py::arg("babble_threshold") = 0u, py::arg("sample_tries") = 16u, py::arg("alpha") = 0.5f,
-          py::arg("curious_probability") = 0.95f, py::arg("epsilon_sensor") = 450.0f,
-          py::arg("epsilon_motor") = 500.0f, py::arg("seed") = 0u,
+          py::arg("box_hi"), py::kw_only(), py::arg("lam") = def.lambda, py::arg("mu") = def.mu,
+          py::arg("babble_threshold") = def.babble_threshold, py::arg("sample_tries") = def.sample_tries,
+          py::arg("alpha") = def.alpha, py::arg("curious_probability") = def.curious_probability,
+          py::arg("epsilon_sensor") = def.epsilon_sensor, py::arg("epsilon_motor") = def.epsilon_motor,
+          py::arg("sensor_space") = robot::sensor_space_name(def.sensor_space),
+          py::arg("ir_table") = robot::ir_table_name(def.ir_table),
+          py::arg("babble_test") = ctl::babble_test_name(def.babble_test),
+          py::arg("motor_vector") = ctl::motor_vector_name(def.motor_vector), py::arg("seed") = 0u,
           "Configure from centres (n_s, 8), (n_a, 2) and sampling boxes (n_a, 2); empty tables. "
-          "babble_threshold 0 means lam.");
+          "babble_threshold 0 means lam. Sensor centres are in sensor_space ('raw', 'distance', 'log'; "
+          "ir_table 'webots2022' or 'webots6' for the distance space), and every raw reading given to step, "
+          "observe or learn_trajectory is transformed into it before the lookup. babble_test: 'all_below' "
+          "(babbling while every |Z(i, j)| < babble_threshold), 'some_untried' (while some |Z(i, j)| = 0), "
+          "'sum_below' (while the sum over j of |Z(i, j)| < babble_threshold). motor_vector: 'redraw' "
+          "(every step) or 'hold' (kept while the state stays).");
   cls.def_static(
       "from_table_bytes",
       [](py::bytes data, std::uint64_t seed) {
@@ -337,10 +366,33 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
     d["curious_probability"] = p.curious_probability;
     d["epsilon_sensor"] = p.epsilon_sensor;
     d["epsilon_motor"] = p.epsilon_motor;
+    d["sensor_space"] = robot::sensor_space_name(p.sensor_space);
+    d["ir_table"] = robot::ir_table_name(p.ir_table);
+    d["babble_test"] = ctl::babble_test_name(p.babble_test);
+    d["motor_vector"] = ctl::motor_vector_name(p.motor_vector);
     return d;
   });
 
   m.attr("CONTROLLER_MODES") = py::make_tuple("babbling", "curious", "exploratory");
+  m.def(
+      "sensor_transform",
+      [](const py::object& raw, const std::string& space, const std::string& ir_table) {
+        FArray a = matrix(raw, "raw", -1, robot::kNumIR);
+        const auto sp = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("space", space, robot::sensor_space_name);
+        const auto tb = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
+        py::array_t<float> out({a.shape(0), static_cast<py::ssize_t>(robot::kNumIR)});
+        const float* in = a.data();
+        float* o = out.mutable_data();
+        const long n = static_cast<long>(a.shape(0)) * robot::kNumIR;
+        {
+          py::gil_scoped_release release;
+          robot::sensor_transform(sp, tb, in, o, n);
+        }
+        return out;
+      },
+      py::arg("raw"), py::kw_only(), py::arg("space"), py::arg("ir_table") = robot::ir_table_name(def.ir_table),
+      "Raw IR readings (N, 8) in a sensor space, float32 (N, 8): 'raw' as they are, 'distance' "
+      "4095 (1 - d / 0.07) with d the distance on ir_table's noise-free curve, 'log' 4095 ln(1 + raw) / ln(4096).");
   m.attr("TABLE_FORMAT_VERSION") = ctl::table::kVersion;
   m.def("bench_controller", &bench_controller, py::arg("n_s") = 30, py::arg("n_a") = 16, py::arg("steps") = 1000000L,
         py::arg("seed") = 0u, "Nanoseconds per controller step (decide + update), GIL released.");

@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "bindings/arrays.hpp"
+#include "bindings/options.hpp"
 #include "sim/arena.hpp"
 #include "sim/epsilon_clusters.hpp"
 #include "sim/evaluation.hpp"
 #include "sim/neural_controller.hpp"
 
 namespace py = pybind11;
+namespace robot = evite::robot;
 using namespace evite::sim;
 
 namespace evite::bindings {
@@ -75,7 +77,11 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
 
 // fitness (N,) of trajectories (N, E, T, 8) and (N, E, T, 2); grows the clusters
 py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClusters& sc, EpsilonClusters& mc,
-               bool labels, int threads) {
+               bool labels, int threads, const std::string& sensor_space, const std::string& ir_table) {
+  ScoreDef def;
+  def.sensor_space = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("sensor_space", sensor_space,
+                                                                                robot::sensor_space_name);
+  def.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
   check_shape(sensors, "sensors", {-1, -1, -1, epuck::kNumIR}, "(N, E, T, 8)");
   const py::ssize_t n = sensors.shape(0), e = sensors.shape(1), t = sensors.shape(2);
   check_shape(motors, "motors", {n, e, t, 2},
@@ -95,7 +101,7 @@ py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClust
   int32_t* alp = labels ? a_lab.mutable_data() : nullptr;
   {
     py::gil_scoped_release release;
-    score_trajectories(sp, mp, int(n), int(e), int(t), sc, mc, fp, slp, alp, threads);
+    score_trajectories(sp, mp, int(n), int(e), int(t), sc, mc, fp, slp, alp, threads, def);
   }
   py::dict out;
   out["fitness"] = fitness;
@@ -188,7 +194,11 @@ void bind_evolution(py::module_& m) {
         "collisions (N, E).");
   m.def("score_trajectories", &score, py::arg("sensors"), py::arg("motors"), py::arg("sensor_clusters"),
         py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false, py::arg("threads") = 0,
-        "Fitness (N,) of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2): ε-assigns every vector in\n"
+        py::arg("sensor_space") = robot::sensor_space_name(ScoreDef{}.sensor_space),
+        py::arg("ir_table") = robot::ir_table_name(ScoreDef{}.ir_table),
+        "Fitness (N,) of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2): transforms the raw sensor\n"
+        "vectors into sensor_space ('raw'; 'distance' on ir_table's curve; 'log'; see sensor_transform),\n"
+        "then ε-assigns every vector in\n"
         "genome, epoch, step order (growing the clusters) and averages over epochs the entropy, in nats, of\n"
         "the (sensor cluster, motor cluster) states. Returns a dict: fitness and, with labels=True,\n"
         "sensor_labels and motor_labels (N, E, T). The search runs on `threads` threads (0: all cores);\n"

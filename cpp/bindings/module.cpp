@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings/controller.hpp"
+#include "bindings/defaults.hpp"
 #include "bindings/evolution.hpp"
 #include "bindings/sim.hpp"
 
@@ -12,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   evite::bindings::bind_sim(m);
   evite::bindings::bind_evolution(m);
   bind_controller(m);
+  evite::bindings::bind_defaults(m);
 }

@@ -57,12 +57,14 @@ double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_l
 
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
                         EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
-                        int32_t* sensor_labels, int32_t* motor_labels, int threads) {
+                        int32_t* sensor_labels, int32_t* motor_labels, int threads, const ScoreDef& def) {
   if (sensor_clusters.dim() != epuck::kNumIR)
     throw std::invalid_argument("sensor clusters must have dim 8, got " + std::to_string(sensor_clusters.dim()));
   if (motor_clusters.dim() != 2)
     throw std::invalid_argument("motor clusters must have dim 2, got " + std::to_string(motor_clusters.dim()));
   if (genomes < 0 || epochs < 1 || steps < 1) throw std::invalid_argument("score_trajectories: empty epochs or steps");
+  if (int(def.sensor_space) >= robot::kSensorSpaceCount || int(def.ir_table) >= robot::kIrTableCount)
+    throw std::invalid_argument("ScoreDef: sensor_space or ir_table out of range");
   // ε-assign every vector in genome, epoch, step order
   const int64_t n = int64_t(genomes) * epochs * steps;
   std::vector<int32_t> s_own, a_own;
@@ -73,6 +75,13 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
   if (!motor_labels) {
     a_own.resize(static_cast<size_t>(n));
     motor_labels = a_own.data();
+  }
+  // the sensor vectors in the clustering space (raw: as they are)
+  std::vector<float> transformed;
+  if (def.sensor_space != robot::SensorSpace::Raw) {
+    transformed.resize(static_cast<size_t>(n) * epuck::kNumIR);
+    robot::sensor_transform(def.sensor_space, def.ir_table, sensors, transformed.data(), long(n) * epuck::kNumIR);
+    sensors = transformed.data();
   }
   sensor_clusters.assign_batch(sensors, n, sensor_labels, threads);
   motor_clusters.assign_batch(motors, n, motor_labels, threads);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "evite/robot/ir.hpp"
 #include "sim/arena.hpp"
 #include "sim/epsilon_clusters.hpp"
 #include "sim/runner.hpp"
@@ -27,18 +28,28 @@ struct RolloutDef {
 void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def, float* sensors,
                     float* motors, EpochStats* stats);
 
+/// How trajectories are scored; checked by score_trajectories.
+struct ScoreDef {
+  /// the space in which sensor vectors are ε-clustered (the ε-clusters' units)
+  robot::SensorSpace sensor_space = robot::SensorSpace::Raw;
+  /// the IR table whose noise-free curve the distance space inverts (the rollouts' table)
+  robot::IrTable ir_table = robot::IrTable::Webots2022;
+};
+
 /// Entropy, in nats, of the empirical distribution of the n pairs
 /// (sensor[t], motor[t]) of cluster labels (Eq. 2 with natural log).
 double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n);
 
 /// Fitness of `genomes` trajectories laid out as genomes × epochs × steps
-/// (sensors × 8, motors × 2): each vector is ε-assigned in that order, which
+/// (sensors × 8 raw IR, motors × 2): each sensor vector is transformed into
+/// def.sensor_space, then each vector is ε-assigned in that order, which
 /// grows the clusters, and a genome's fitness is the mean over its epochs of
 /// the epoch's sensori-motor entropy. Writes `genomes` fitness values and,
 /// if not null, the labels (genomes × epochs × steps each). The search runs
 /// on `threads` threads (0: all cores); the result does not depend on it.
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
                         EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
-                        int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr, int threads = 0);
+                        int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr, int threads = 0,
+                        const ScoreDef& def = {});
 
 }  // namespace evite::sim

@@ -25,11 +25,12 @@ class Archive:
         genomes: (M, 112) float32, the networks that made them.
         fitness: (M,) their fitness in the run, nats.
         seeds: (M,) uint64, the world seed of each genome's re-run.
-        eps_sensor: sensor ε of the run, raw IR units.
+        eps_sensor: sensor ε of the run, in the units of its sensor space.
         eps_motor: motor ε of the run, steps/s.
         n_s: sensor ε-clusters of K alone (fresh clusters, vectors in order).
         n_a: motor ε-clusters of K alone.
         arena: the arena name or path of the run.
+        sensor_space: the space the run clustered sensor vectors in (n_s is counted there).
     """
 
     sensors: np.ndarray
@@ -43,6 +44,7 @@ class Archive:
     n_s: int
     n_a: int
     arena: str
+    sensor_space: str = "raw"
 
     @property
     def sensor_vectors(self) -> np.ndarray:
@@ -69,6 +71,7 @@ class Archive:
                 eps=np.array([self.eps_sensor, self.eps_motor]),
                 n_clusters=np.array([self.n_s, self.n_a]),
                 arena=np.array(self.arena),
+                sensor_space=np.array(self.sensor_space),
             )
 
 
@@ -105,4 +108,6 @@ def load_archive(path) -> Archive:
         return Archive(
             sensors=s, motors=m, collisions=z["collisions"], genomes=g, fitness=z["fitness"], seeds=z["seeds"],
             eps_sensor=float(eps[0]), eps_motor=float(eps[1]), n_s=int(n[0]), n_a=int(n[1]), arena=str(z["arena"]),
+            # archives written before the sensor spaces clustered raw values
+            sensor_space=str(z["sensor_space"]) if "sensor_space" in z.files else "raw",
         )

@@ -7,6 +7,7 @@ import hashlib
 import tomllib
 from pathlib import Path
 
+from evite import _core
 from evite.io import write_text
 
 #: Default motor ε, in steps/s (Euclidean, on (left, right) wheel speeds).
@@ -18,6 +19,8 @@ DEFAULT_EPS_MOTOR = 150.0
 DEFAULT_EPS_SENSOR = 450.0
 
 ALGOS = ("es", "cmaes")
+
+_SCORE = _core.defaults()["score"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,8 +39,10 @@ class EvolutionConfig:
         lam: genomes evaluated per generation (λ).
         eval_epochs: epochs per evaluation; the fitness is their mean entropy.
         steps: control steps per epoch (32 ms each).
-        eps_sensor: sensor ε, raw IR units.
+        eps_sensor: sensor ε, in the units of the sensor space.
         eps_motor: motor ε, steps/s.
+        sensor_space: the space the fitness clusters sensor vectors in: ``raw``,
+            ``distance`` (linear in the distance the IR table's curve gives) or ``log``.
         motor_noise: std of each wheel speed, fraction of the command.
         ir_noise_scale: multiplies the IR lookup table's noise fractions.
         init_scale: std of the weights of generation 0 (CMA-ES: its σ0).
@@ -55,6 +60,7 @@ class EvolutionConfig:
     steps: int = 2000
     eps_sensor: float = DEFAULT_EPS_SENSOR
     eps_motor: float = DEFAULT_EPS_MOTOR
+    sensor_space: str = _SCORE["sensor_space"]
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
     init_scale: float = 1.0
@@ -84,6 +90,8 @@ class EvolutionConfig:
         for name in ("motor_noise", "ir_noise_scale"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v >= 0 and v < float("inf"), name, "must be a number >= 0")
+        for name, accepted in (("sensor_space", _core.OPTIONS["sensor_space"]),):
+            need(getattr(self, name) in accepted, name, f"must be one of {', '.join(accepted)}")
         if not isinstance(self.arena, str) or not self.arena:
             raise ValueError("config field 'arena' must be a non-empty string")
 

@@ -1,7 +1,9 @@
 """The curiosity fitness (SPEC §4; the paper's Eq. 2 and ref [3]).
 
-A sensori-motor state is the pair (sensor ε-cluster, motor ε-cluster). The
-clusters live for the whole evolution run and grow as trajectories are scored,
+A sensori-motor state is the pair (sensor ε-cluster, motor ε-cluster). Sensor
+vectors are clustered in a sensor space (``raw`` IR values, ``distance``:
+linear in the distance the IR table's curve gives, or ``log``; see
+``_core.sensor_transform``). The clusters live for the whole evolution run and grow as trajectories are scored,
 always in genome order, so a run's fitness values depend only on its seed.
 The ε-assignment runs in C++ (``evite._core``).
 """
@@ -11,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from evite import _core
+
+_SCORE = _core.defaults()["score"]
 
 
 def entropy(sensor_labels, motor_labels) -> float:
@@ -27,13 +31,18 @@ class SensorimotorFitness:
     """Run-long ε-clusters of sensor and motor vectors, and the entropy fitness.
 
     Args:
-        eps_sensor: sensor ε, raw IR units.
+        eps_sensor: sensor ε, in the units of the sensor space.
         eps_motor: motor ε, steps/s.
+        sensor_space: the space the sensor vectors are clustered in (``_core.OPTIONS["sensor_space"]``).
+        ir_table: the IR table whose curve the ``distance`` space inverts (the rollouts' table).
     """
 
-    def __init__(self, *, eps_sensor: float, eps_motor: float):
+    def __init__(self, *, eps_sensor: float, eps_motor: float, sensor_space: str = _SCORE["sensor_space"],
+                 ir_table: str = _SCORE["ir_table"]):
         self.sensor_clusters = _core.EpsilonClusters(8, float(eps_sensor))
         self.motor_clusters = _core.EpsilonClusters(2, float(eps_motor))
+        self.options = {"sensor_space": sensor_space, "ir_table": ir_table}
+        _core.sensor_transform(np.zeros((0, 8), np.float32), space=sensor_space, ir_table=ir_table)  # refuses a bad name
 
     @property
     def n_s(self) -> int:
@@ -52,7 +61,8 @@ class SensorimotorFitness:
         clusters); a genome's fitness is the mean over its E epochs of the
         entropy of that epoch's sensori-motor states.
         """
-        return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters)["fitness"]
+        return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters,
+                                        **self.options)["fitness"]
 
     def state(self) -> dict[str, np.ndarray]:
         """The clusters as arrays (for a checkpoint)."""
@@ -60,13 +70,15 @@ class SensorimotorFitness:
             "sensor_centres": self.sensor_clusters.centres,
             "motor_centres": self.motor_clusters.centres,
             "eps": np.array([self.sensor_clusters.epsilon, self.motor_clusters.epsilon]),
+            **{k: np.array(v) for k, v in self.options.items()},
         }
 
     @classmethod
     def from_state(cls, state: dict[str, np.ndarray]) -> "SensorimotorFitness":
         """Restores the clusters saved by state()."""
         eps = np.asarray(state["eps"], dtype=float)
-        f = cls(eps_sensor=eps[0], eps_motor=eps[1])
+        options = {k: str(state[k]) for k in _SCORE if k in state}  # states saved before the options: defaults
+        f = cls(eps_sensor=eps[0], eps_motor=eps[1], **options)
         f.sensor_clusters = _core.EpsilonClusters.from_centres(np.asarray(state["sensor_centres"], np.float32), eps[0])
         f.motor_clusters = _core.EpsilonClusters.from_centres(np.asarray(state["motor_centres"], np.float32), eps[1])
         return f

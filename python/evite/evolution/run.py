@@ -97,6 +97,10 @@ def _config_key(config: EvolutionConfig) -> str:
     return json.dumps(d, sort_keys=True)
 
 
+def _default_key() -> dict:
+    return {f.name: f.default for f in dataclasses.fields(EvolutionConfig) if f.name != "generations"}
+
+
 def _write_log(path: Path, log: list[dict]) -> None:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -135,7 +139,8 @@ def _load_checkpoint(path: Path, config: EvolutionConfig, arena_sha: str):
     with z:
         if "format" not in z.files or str(z["format"]) != CHECKPOINT_FORMAT:
             raise ValueError(f"{path}: not an evite evolution checkpoint")
-        saved = json.loads(str(z["config"]))
+        # a field the checkpoint predates had its default then
+        saved = {**_default_key(), **json.loads(str(z["config"]))}
         now = json.loads(_config_key(config))
         diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
         if diff:
@@ -199,7 +204,8 @@ def run_evolution(
         if ckpt.exists():
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
-        fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor)
+        fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor,
+                                      sensor_space=config.sensor_space)
     out.mkdir(parents=True, exist_ok=True)
     write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
 
@@ -267,12 +273,12 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     k_spec = dataclasses.replace(spec, epochs=config.archive_epochs)
     r = executor.rollout(k_spec, best_x, seeds)
     n_s = _core.EpsilonClusters(8, config.eps_sensor)
-    n_s.assign(r.sensors.reshape(-1, 8))
+    n_s.assign(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.sensor_space))
     n_a = _core.EpsilonClusters(2, config.eps_motor)
     n_a.assign(r.motors.reshape(-1, 2))
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor, n_s=n_s.size,
-                      n_a=n_a.size, arena=config.arena)
+                      n_a=n_a.size, arena=config.arena, sensor_space=config.sensor_space)
     archive.save(out / "archive.npz")
     write_config_toml(config, out / "config.toml", extra={
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s.size, "archive_n_a": n_a.size,

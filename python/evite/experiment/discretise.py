@@ -1,7 +1,10 @@
 """Phase 2's discretisation (SPEC §5): k-means over the archive's sensor and motor vectors.
 
 k is the number of ε-clusters of those vectors (n_s, n_a); P restarts of
-k-means, the lowest distortion kept.
+k-means, the lowest distortion kept. Sensor vectors are clustered in a sensor
+space (``raw``, ``distance`` or ``log``; ``_core.sensor_transform``) and the
+centres are stored in it: the controller transforms each raw reading into
+the same space before its lookup.
 """
 
 from __future__ import annotations
@@ -19,19 +22,23 @@ from evite.io import atomic_path
 #: SPEC §5: the paper's sensor ε, raw IR units
 DEFAULT_EPS_SENSOR = 450.0
 
+_SCORE = _core.defaults()["score"]
+
 
 @dataclass(frozen=True)
 class Discretisation:
     """Cluster centres and what produced them.
 
     Attributes:
-        sensor_centres: (n_s, 8) float32, raw IR units.
+        sensor_centres: (n_s, 8) float32, in the sensor space (raw IR units for ``raw``).
         motor_centres: (n_a, 2) float32, steps/s.
         box_lo, box_hi: (n_a, 2) float32: the bounding box of each motor cluster's members.
         n_s, n_a: number of ε-clusters of the sensor and motor vectors (= k of each k-means).
         eps_sensor, eps_motor: the ε used.
         sensor_distortion, motor_distortion: within-cluster sum of squares of the kept restart.
         sensor_restart_distortions, motor_restart_distortions: (P,) every restart's distortion.
+        sensor_space: the space of the sensor centres.
+        ir_table: the IR table whose curve the ``distance`` space inverts.
     """
 
     sensor_centres: np.ndarray
@@ -46,6 +53,8 @@ class Discretisation:
     motor_distortion: float
     sensor_restart_distortions: np.ndarray = field(repr=False)
     motor_restart_distortions: np.ndarray = field(repr=False)
+    sensor_space: str = _SCORE["sensor_space"]
+    ir_table: str = _SCORE["ir_table"]
 
 
 def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
@@ -88,7 +97,8 @@ def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
 
 def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = DEFAULT_EPS_SENSOR, eps_motor: float,
                restarts: int = 10, seed: int, max_sensor_clusters: int | None = None,
-               max_motor_clusters: int | None = None) -> Discretisation:
+               max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
+               ir_table: str = _SCORE["ir_table"]) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as SPEC §5 says.
 
     Args:
@@ -98,11 +108,13 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = D
         restarts: P, k-means runs per space.
         seed: seeds every restart.
         max_sensor_clusters, max_motor_clusters: refuse a k above these (the controller's capacities).
+        sensor_space: the space the sensor vectors are clustered in, and the centres given in.
+        ir_table: the IR table whose curve the ``distance`` space inverts.
 
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
     """
-    s = _check("sensors", sensors, 8)
+    s = _core.sensor_transform(_check("sensors", sensors, 8), space=sensor_space, ir_table=ir_table)
     a = _check("motors", motors, 2)
     if s.shape[0] != a.shape[0]:
         raise ValueError(f"sensors and motors must have as many rows, got {s.shape[0]} and {a.shape[0]}")
@@ -122,7 +134,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = D
     for j in range(n_a):
         members = a[ml == j]
         lo[j], hi[j] = members.min(axis=0), members.max(axis=0)
-    return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md)
+    return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md,
+                          sensor_space, ir_table)
 
 
 def save_discretisation(disc: Discretisation, path: str | os.PathLike) -> Path:
@@ -138,6 +151,8 @@ def load_discretisation(path: str | os.PathLike) -> Discretisation:
     with np.load(path, allow_pickle=False) as z:
         kw = {}
         for f in dataclasses.fields(Discretisation):
+            if f.name not in z.files and f.default is not dataclasses.MISSING:
+                continue  # written before the field existed: its default
             if f.name not in z.files:
                 raise ValueError(f"{path}: not a discretisation file (no key '{f.name}')")
             v = z[f.name]

@@ -12,6 +12,8 @@ import numpy as np
 from evite import _core
 from evite.io import write_bytes
 
+_CONTROLLER = _core.defaults()["controller"]
+
 
 @dataclass(frozen=True)
 class PhaseTwoParams:
@@ -22,8 +24,13 @@ class PhaseTwoParams:
         mu: μ, the visits of a state whose actions the exploratory mode counts.
         alpha: weight of the leaving term in the curious score (the paper gives none).
         curious_probability: probability of the curious mode once out of babbling.
-        babble_threshold: babbling while every |Z(i, j)| is below it; 0 means λ.
+        babble_threshold: the threshold of the babbling test; 0 means λ.
         sample_tries: motor draws inside the cluster's box before taking its centre.
+        babble_test: when a state babbles: ``all_below`` (every |Z(i, j)| below the
+            threshold), ``some_untried`` (some |Z(i, j)| = 0) or ``sum_below`` (Σ_j |Z(i, j)|
+            below the threshold).
+        motor_vector: ``redraw`` (a new decision and motor vector every step) or ``hold``
+            (both kept while the state stays).
     """
 
     lam: int = 500
@@ -32,6 +39,8 @@ class PhaseTwoParams:
     curious_probability: float = 0.95
     babble_threshold: int = 0
     sample_tries: int = 16
+    babble_test: str = _CONTROLLER["babble_test"]
+    motor_vector: str = _CONTROLLER["motor_vector"]
 
     def __post_init__(self):
         if not (1 <= self.lam <= _core.Controller.MAX_LAMBDA):
@@ -42,8 +51,14 @@ class PhaseTwoParams:
             raise ValueError(f"alpha must be in [0, 1], got {self.alpha}")
         if not (0.0 <= self.curious_probability <= 1.0):
             raise ValueError(f"curious_probability must be in [0, 1], got {self.curious_probability}")
-        if not (0 <= self.babble_threshold <= self.lam):
-            raise ValueError(f"babble_threshold must be in [0, lam], got {self.babble_threshold}")
+        for name in ("babble_test", "motor_vector"):
+            accepted = _core.OPTIONS[name]
+            if getattr(self, name) not in accepted:
+                raise ValueError(f"{name} must be one of {', '.join(accepted)}, got {getattr(self, name)!r}")
+        most = self.lam * _core.Controller.MAX_ACTION_CLUSTERS if self.babble_test == "sum_below" else self.lam
+        if not (0 <= self.babble_threshold <= most):
+            raise ValueError(f"babble_threshold must be in [0, {most}] for babble_test {self.babble_test!r}, "
+                             f"got {self.babble_threshold}")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -55,11 +70,14 @@ def make_controller(disc, params: PhaseTwoParams, *, run_seed: int) -> _core.Con
     Its generator is seeded with ``_core.controller_seed(run_seed)``, as the
     standalone binary does, the world taking ``run_seed`` itself.
     """
+    # a discretisation without a sensor space (made by hand) is in raw units
+    space = {k: getattr(disc, k, _CONTROLLER[k]) for k in ("sensor_space", "ir_table")}
     return _core.Controller(
         disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
         lam=params.lam, mu=params.mu, babble_threshold=params.babble_threshold, sample_tries=params.sample_tries,
-        alpha=params.alpha, curious_probability=params.curious_probability,
-        epsilon_sensor=disc.eps_sensor, epsilon_motor=disc.eps_motor, seed=_core.controller_seed(run_seed),
+        alpha=params.alpha, curious_probability=params.curious_probability, babble_test=params.babble_test,
+        motor_vector=params.motor_vector,
+        epsilon_sensor=disc.eps_sensor, epsilon_motor=disc.eps_motor, seed=_core.controller_seed(run_seed), **space,
     )
 
 

@@ -10,6 +10,9 @@ set(EVITE_CONTROLLER_TESTS
   test_sampling
   test_table_file
   test_ram
+  test_sensor_space
+  test_babbling
+  test_motor_vector
 )
 foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
   add_executable(controller_${t} ${t}.cpp)

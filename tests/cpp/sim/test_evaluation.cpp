@@ -66,6 +66,58 @@ TEST_CASE("fitness_equals_entropy_of_returned_labels") {
   CHECK(f > 0.0);  // it meets a wall: more than one sensor cluster
 }
 
+// ε-clustering by full scan, the oracle: the nearest centre within ε (ties: the oldest) or a new one
+static std::vector<int32_t> brute_epsilon_labels(const std::vector<float>& v, int dim, double eps) {
+  std::vector<float> centres;
+  std::vector<int32_t> labels;
+  for (size_t r = 0; r < v.size() / size_t(dim); ++r) {
+    int best = -1;
+    double best_d = 0;
+    for (size_t c = 0; c < centres.size() / size_t(dim); ++c) {
+      double d = 0;
+      for (int k = 0; k < dim; ++k) d += double(v[r * dim + k] - centres[c * dim + k]) * (v[r * dim + k] - centres[c * dim + k]);
+      if (d <= eps * eps && (best < 0 || d < best_d)) {
+        best = int(c);
+        best_d = d;
+      }
+    }
+    if (best < 0) {
+      best = int(centres.size() / size_t(dim));
+      centres.insert(centres.end(), v.begin() + long(r * dim), v.begin() + long((r + 1) * dim));
+    }
+    labels.push_back(best);
+  }
+  return labels;
+}
+
+TEST_CASE("scoring_clusters_the_sensor_vectors_in_the_chosen_space") {
+  const Arena a = easy();
+  const auto g = forward_genome();
+  RolloutDef d;
+  d.steps = 400;
+  std::vector<float> s(400 * 8), m(400 * 2);
+  rollout_genome(a, g.data(), 5, d, s.data(), m.data(), nullptr);
+  const evite::robot::SensorSpace spaces[] = {evite::robot::SensorSpace::Raw, evite::robot::SensorSpace::Distance,
+                                              evite::robot::SensorSpace::Log};
+  std::vector<int> counts;
+  for (auto space : spaces) {
+    ScoreDef def;
+    def.sensor_space = space;
+    EpsilonClusters sc(8, 450), mc(2, 100);
+    std::vector<int32_t> sl(400), ml(400);
+    double f = 0;
+    score_trajectories(s.data(), m.data(), 1, 1, 400, sc, mc, &f, sl.data(), ml.data(), 1, def);
+    std::vector<float> t(s.size());
+    evite::robot::sensor_transform(space, def.ir_table, s.data(), t.data(), long(s.size()));
+    CHECK(sl == brute_epsilon_labels(t, 8, 450));
+    CHECK_NEAR(f, sensorimotor_entropy(sl.data(), ml.data(), 400), 1e-12);
+    counts.push_back(sc.size());
+  }
+  // far from walls raw readings sit within ε of each other, linear-in-distance ones do not
+  CHECK(counts[1] > counts[0]);
+  CHECK(counts[2] > counts[0]);
+}
+
 TEST_CASE("bad_rollout_def_is_refused") {
   const Arena a = easy();
   const auto g = forward_genome();

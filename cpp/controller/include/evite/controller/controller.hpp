@@ -19,6 +19,7 @@
 #include "evite/controller/rng.hpp"
 #include "evite/controller/status.hpp"
 #include "evite/controller/table_format.hpp"
+#include "evite/robot/ir.hpp"
 
 namespace evite::ctl {
 
@@ -30,13 +31,41 @@ enum class Mode : std::uint8_t {
 };
 inline constexpr int kModeCount = 3;
 
+using robot::IrTable;
+using robot::SensorSpace;
+
+/// When a state is in babbling mode (the paper's section 3.3: "a state
+/// where few actions have been tried"), Z(i, j) being the window of pair
+/// (i, j) and T the babbling threshold.
+enum class BabbleTest : std::uint8_t {
+  AllBelow = 0,     ///< while |Z(i, j)| < T for every action j
+  SomeUntried = 1,  ///< while some action j has |Z(i, j)| = 0 (T unused)
+  SumBelow = 2,     ///< while the sum over j of |Z(i, j)| < T
+};
+inline constexpr int kBabbleTestCount = 3;
+
+/// How the motor vector follows the chosen action cluster.
+enum class MotorVector : std::uint8_t {
+  Redraw = 0,  ///< a new decision and a new draw in the cluster every step
+  Hold = 1,    ///< while the state stays that of the previous step, keep its action and motor vector
+};
+inline constexpr int kMotorVectorCount = 2;
+
+/// "all_below", "some_untried", "sum_below".
+constexpr const char* babble_test_name(BabbleTest t) {
+  return t == BabbleTest::SomeUntried ? "some_untried" : (t == BabbleTest::SumBelow ? "sum_below" : "all_below");
+}
+/// "redraw", "hold".
+constexpr const char* motor_vector_name(MotorVector m) { return m == MotorVector::Hold ? "hold" : "redraw"; }
+
 /// Run-time parameters of a controller; checked by configure().
 struct ControllerParams {
   /// window length lambda: next states kept per (state, action) pair, in [1, compiled Lambda]
   std::uint32_t lambda = 500;
   /// visits of a state whose actions the exploratory mode remembers, in [1, compiled Mu]
   std::uint32_t mu = 60;
-  /// babbling while |Z(i, j)| < this for every j; 0 means "equal to lambda"; in [0, lambda]
+  /// the babbling threshold T of babble_test; 0 means "equal to lambda"; in [0, lambda]
+  /// (sum_below: in [0, lambda * compiled MaxA])
   std::uint32_t babble_threshold = 0;
   /// motor draws tried inside the box before falling back to the centre, in [0, 65535]
   std::uint32_t sample_tries = 16;
@@ -48,6 +77,14 @@ struct ControllerParams {
   float epsilon_sensor = 450.0f;
   /// motor epsilon of the discretisation, steps/s (recorded in the table, not used by step)
   float epsilon_motor = 500.0f;
+  /// the space of the sensor centres: each raw reading is transformed into it before the lookup
+  SensorSpace sensor_space = SensorSpace::Raw;
+  /// the IR table whose noise-free curve the distance space inverts
+  IrTable ir_table = IrTable::Webots2022;
+  /// when a state is in babbling mode
+  BabbleTest babble_test = BabbleTest::AllBelow;
+  /// whether the motor vector is redrawn every step or held while the state stays
+  MotorVector motor_vector = MotorVector::Redraw;
 };
 
 /// What step() decided, for logging and tests.
@@ -58,6 +95,7 @@ struct Decision {
   int draws = 0;             ///< motor draws made; draws == sample_tries and used_centre when all missed
   bool used_centre = false;  ///< the motor vector is the cluster centre
   float score = 0.0f;        ///< curious score of the chosen action (0 in the other modes)
+  bool held = false;         ///< motor_vector hold: the previous step's decision and motor vector were kept
 };
 
 /// The EvITE controller with compiled capacities.
@@ -78,6 +116,9 @@ class Controller {
   using ActionIndex = std::conditional_t<(MaxA <= 256), std::uint8_t, std::uint16_t>;
   using WindowCount = std::conditional_t<(Lambda <= 255), std::uint8_t, std::uint16_t>;
   using MuCount = std::conditional_t<(Mu <= 255), std::uint8_t, std::uint16_t>;
+  // per-state babbling counter: pairs counted, or the sum of window sizes (at most MaxA * Lambda)
+  using BabbleCount =
+      std::conditional_t<(static_cast<long long>(MaxA) * Lambda <= 65535), std::uint16_t, std::uint32_t>;
 
   static constexpr int kMaxSensorClusters = MaxS;
   static constexpr int kMaxActionClusters = MaxA;
@@ -107,10 +148,8 @@ class Controller {
     for (int k = 0; k < n_a * MDim; ++k)
       if (!(box_lo[k] <= box_hi[k])) return Status::BadParameter;
     clear_all();
-    params_ = p;
-    one_minus_alpha_ = 1.0f - p.alpha;
+    set_params(p, n_a);
     n_s_ = n_s;
-    n_a_ = n_a;
     std::memcpy(sensor_centres_.data(), sensor_centres, sizeof(float) * n_s * SDim);
     sensor_index_.build(sensor_centres_.data(), n_s);
     std::memcpy(motor_centres_.data(), motor_centres, sizeof(float) * n_a * MDim);
@@ -134,24 +173,37 @@ class Controller {
     if (n_s_ == 0) return Status::NotConfigured;
     if (!sensors || !motor_out) return Status::BadParameter;
     if (!all_finite(sensors, SDim)) return Status::NonFinite;
-    const int i = sensor_index_.nearest(sensors);
+    const int i = lookup(sensors);
     if (has_prev_) record_transition(prev_i_, prev_j_, i);
 
     Decision d;
     d.state = i;
-    // mode: babbling until some |Z(i, j)| reaches the threshold
-    if (saturated_[i] == 0) {
-      d.mode = Mode::Babbling;
-      d.action = static_cast<int>(rng_.below(static_cast<std::uint32_t>(n_a_)));
-    } else if (rng_.uniform01() < params_.curious_probability) {
-      d.mode = Mode::Curious;
-      d.action = choose_curious(i, &d.score);
+    if (params_.motor_vector == MotorVector::Hold && has_prev_ && i == prev_i_) {
+      // the state stays: the previous decision holds, nothing is drawn
+      d.mode = prev_mode_;
+      d.action = prev_j_;
+      d.held = true;
+      push_mu(i, d.action);
+      for (int k = 0; k < MDim; ++k) motor_out[k] = prev_motor_[k];
     } else {
-      d.mode = Mode::Exploratory;
-      d.action = choose_exploratory(i);
+      // mode: babbling while the babbling test holds for state i
+      if (babbling(i)) {
+        d.mode = Mode::Babbling;
+        d.action = static_cast<int>(rng_.below(static_cast<std::uint32_t>(n_a_)));
+      } else if (rng_.uniform01() < params_.curious_probability) {
+        d.mode = Mode::Curious;
+        d.action = choose_curious(i, &d.score);
+      } else {
+        d.mode = Mode::Exploratory;
+        d.action = choose_exploratory(i);
+      }
+      push_mu(i, d.action);
+      sample_motor(d.action, motor_out, &d.draws, &d.used_centre);
+      if (params_.motor_vector == MotorVector::Hold) {
+        prev_mode_ = d.mode;
+        for (int k = 0; k < MDim; ++k) prev_motor_[k] = motor_out[k];
+      }
     }
-    push_mu(i, d.action);
-    sample_motor(d.action, motor_out, &d.draws, &d.used_centre);
 
     ++mode_count_[static_cast<int>(d.mode)];
     ++steps_;
@@ -233,8 +285,8 @@ class Controller {
     EVITE_CTL_ASSERT(age >= 0 && age < mu_size_[i]);
     return mu_window_[static_cast<std::size_t>(i) * Mu + wrap(mu_head_[i] + age, params_.mu)];
   }
-  /// True while state i is in babbling mode (every |Z(i, j)| below the threshold).
-  bool babbling(int i) const { return saturated_[i] == 0; }
+  /// True while state i is in babbling mode (params().babble_test holds for it).
+  bool babbling(int i) const { return babble_count_[i] < babble_target_; }
   /// Steps taken in a mode since configure / load.
   std::uint32_t mode_count(Mode m) const { return mode_count_[static_cast<int>(m)]; }
   /// Steps taken since configure / load.
@@ -246,8 +298,13 @@ class Controller {
   const float* motor_centre(int j) const { return motor_centres_.data() + j * MDim; }
   const float* box_lo(int j) const { return box_lo_.data() + j * MDim; }
   const float* box_hi(int j) const { return box_hi_.data() + j * MDim; }
-  /// Nearest sensor cluster of a reading (configured controller).
-  int classify_sensor(const float* s) const { return sensor_index_.nearest(s); }
+  /// Nearest sensor cluster of a raw reading, transformed into the sensor space first (configured controller).
+  int classify_sensor(const float* s) const { return lookup(s); }
+  /// A raw reading (SDim floats) in the controller's sensor space, as the lookup sees it.
+  void transform_sensor(const float* raw, float* out) const {
+    const robot::IrCurve& c = robot::ir_curve(params_.ir_table);
+    for (int d = 0; d < SDim; ++d) out[d] = robot::sensor_transform(params_.sensor_space, c, raw[d]);
+  }
   /// Nearest action cluster of a motor vector (configured controller).
   int classify_motor(const float* a) const { return nearest_centre<MDim>(motor_centres_.data(), n_a_, a); }
   /// The generator (for snapshots in tests).
@@ -391,10 +448,8 @@ class Controller {
     check_params(&p);
     const Layout l = layout(n_s, n_a, SDim, MDim, p.lambda, p.mu);
     clear_all();
-    params_ = p;
-    one_minus_alpha_ = 1.0f - p.alpha;
+    set_params(p, n_a);
     n_s_ = n_s;
-    n_a_ = n_a;
     for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = load_f32(data + l.sensor_centres + 4 * k);
     sensor_index_.build(sensor_centres_.data(), n_s);
     for (int k = 0; k < n_a * MDim; ++k) {
@@ -434,8 +489,15 @@ class Controller {
     if (p->lambda == 0 || p->mu == 0) return Status::BadParameter;
     if (p->lambda > static_cast<std::uint32_t>(Lambda) || p->mu > static_cast<std::uint32_t>(Mu))
       return Status::CapacityExceeded;
+    if (static_cast<int>(p->sensor_space) >= robot::kSensorSpaceCount ||
+        static_cast<int>(p->ir_table) >= robot::kIrTableCount ||
+        static_cast<int>(p->babble_test) >= kBabbleTestCount || static_cast<int>(p->motor_vector) >= kMotorVectorCount)
+      return Status::BadParameter;
     if (p->babble_threshold == 0) p->babble_threshold = p->lambda;
-    if (p->babble_threshold > p->lambda) return Status::BadParameter;
+    const std::uint64_t most = p->babble_test == BabbleTest::SumBelow
+                                   ? std::uint64_t{p->lambda} * static_cast<std::uint64_t>(MaxA)
+                                   : std::uint64_t{p->lambda};
+    if (p->babble_threshold > most) return Status::BadParameter;
     if (p->sample_tries > 65535u) return Status::BadParameter;
     if (!(p->alpha >= 0.0f && p->alpha <= 1.0f)) return Status::BadParameter;
     if (!(p->curious_probability >= 0.0f && p->curious_probability <= 1.0f)) return Status::BadParameter;
@@ -469,7 +531,7 @@ class Controller {
     std::memset(mu_head_, 0, sizeof mu_head_);
     std::memset(mu_size_, 0, sizeof mu_size_);
     std::memset(mu_count_, 0, sizeof mu_count_);
-    std::memset(saturated_, 0, sizeof saturated_);
+    std::memset(babble_count_, 0, sizeof babble_count_);
     sensor_centres_.setZero();
     sensor_index_.build(sensor_centres_.data(), 0);
     motor_centres_.setZero();
@@ -479,11 +541,44 @@ class Controller {
     steps_ = 0;
     has_prev_ = false;
     prev_i_ = prev_j_ = 0;
+    prev_mode_ = Mode::Babbling;
+    for (auto& v : prev_motor_) v = 0.0f;
     one_minus_alpha_ = 1.0f - params_.alpha;
   }
 
+  // checked parameters and what follows from them: the pair size at which a
+  // window counts for the babbling test (0: every growth counts) and the
+  // count that ends babbling
+  void set_params(const ControllerParams& p, int n_a) {
+    params_ = p;
+    one_minus_alpha_ = 1.0f - p.alpha;
+    n_a_ = n_a;
+    switch (p.babble_test) {
+      case BabbleTest::SomeUntried:
+        count_at_ = 1;
+        babble_target_ = static_cast<std::uint32_t>(n_a);
+        break;
+      case BabbleTest::SumBelow:
+        count_at_ = 0;
+        babble_target_ = p.babble_threshold;
+        break;
+      case BabbleTest::AllBelow:
+        count_at_ = p.babble_threshold;
+        babble_target_ = 1;
+        break;
+    }
+  }
+
+  // the nearest sensor centre of a raw reading, in the sensor space
+  int lookup(const float* raw) const {
+    if (params_.sensor_space == SensorSpace::Raw) return sensor_index_.nearest(raw);
+    float v[SDim];
+    transform_sensor(raw, v);
+    return sensor_index_.nearest(v);
+  }
+
   void observe_unchecked(const float* sensors, const float* motor) {
-    const int i = sensor_index_.nearest(sensors);
+    const int i = lookup(sensors);
     const int j = nearest_centre<MDim>(motor_centres_.data(), n_a_, motor, has_prev_ ? prev_j_ : -1);
     if (has_prev_) record_transition(prev_i_, prev_j_, i);
     push_mu(i, j);
@@ -513,7 +608,7 @@ class Controller {
     } else {
       win[wrap(head_[p] + size_[p], lam)] = static_cast<StateIndex>(k);
       ++size_[p];
-      if (size_[p] == params_.babble_threshold) ++saturated_[i];
+      if (count_at_ == 0 || size_[p] == count_at_) ++babble_count_[i];
     }
     const int c = cnt[k];
     sum += kClogc[c + 1] - kClogc[c];
@@ -609,16 +704,20 @@ class Controller {
   std::uint32_t mode_count_[kModeCount] = {0, 0, 0};
   Rng rng_;
   float one_minus_alpha_ = 0.5f;
+  float prev_motor_[MDim];        // motor_vector hold: the motor vector of the held decision
+  std::uint32_t count_at_ = 0;
+  std::uint32_t babble_target_ = 1;
   int n_s_ = 0;
   int n_a_ = 0;
   int prev_i_ = 0;
   int prev_j_ = 0;
   bool has_prev_ = false;
+  Mode prev_mode_ = Mode::Babbling;
   std::uint16_t head_[MaxS * MaxA];
   std::uint16_t size_[MaxS * MaxA];
   std::uint16_t mu_head_[MaxS];
   std::uint16_t mu_size_[MaxS];
-  std::uint16_t saturated_[MaxS];
+  BabbleCount babble_count_[MaxS];
   WindowCount next_count_[MaxS * MaxA * MaxS];
   WindowCount stay_count_[MaxS * MaxA];  // next_count_ of (i, j, i)
   MuCount mu_count_[MaxS * MaxA];
