@@ -66,6 +66,7 @@ py::dict score_defaults() {
   py::dict d;
   d["sensor_space"] = robot::sensor_space_name(s.sensor_space);
   d["ir_table"] = robot::ir_table_name(s.ir_table);
+  d["entropy"] = phase1_entropy_name(s.entropy);
   return d;
 }
 
@@ -104,6 +105,7 @@ void bind_defaults(py::module_& m) {
   options["sensor_space"] = names<robot::SensorSpace, robot::kSensorSpaceCount>(robot::sensor_space_name);
   options["ir_table"] = names<robot::IrTable, robot::kIrTableCount>(robot::ir_table_name);
   options["babble_test"] = names<ctl::BabbleTest, ctl::kBabbleTestCount>(ctl::babble_test_name);
+  options["entropy"] = names<Phase1Entropy, kPhase1EntropyCount>(phase1_entropy_name);
   options["motor_vector"] = names<ctl::MotorVector, ctl::kMotorVectorCount>(ctl::motor_vector_name);
   m.attr("OPTIONS") = options;
 }

@@ -77,11 +77,13 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
 
 // fitness (N,) of trajectories (N, E, T, 8) and (N, E, T, 2); grows the clusters
 py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClusters& sc, EpsilonClusters& mc,
-               bool labels, int threads, const std::string& sensor_space, const std::string& ir_table) {
+               bool labels, int threads, const std::string& sensor_space, const std::string& ir_table,
+               const std::string& entropy) {
   ScoreDef def;
   def.sensor_space = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("sensor_space", sensor_space,
                                                                                 robot::sensor_space_name);
   def.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
+  def.entropy = parse_option<Phase1Entropy, kPhase1EntropyCount>("entropy", entropy, phase1_entropy_name);
   check_shape(sensors, "sensors", {-1, -1, -1, epuck::kNumIR}, "(N, E, T, 8)");
   const py::ssize_t n = sensors.shape(0), e = sensors.shape(1), t = sensors.shape(2);
   check_shape(motors, "motors", {n, e, t, 2},
@@ -196,11 +198,13 @@ void bind_evolution(py::module_& m) {
         py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false, py::arg("threads") = 0,
         py::arg("sensor_space") = robot::sensor_space_name(ScoreDef{}.sensor_space),
         py::arg("ir_table") = robot::ir_table_name(ScoreDef{}.ir_table),
+        py::arg("entropy") = phase1_entropy_name(ScoreDef{}.entropy),
         "Fitness (N,) of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2): transforms the raw sensor\n"
         "vectors into sensor_space ('raw'; 'distance' on ir_table's curve; 'log'; see sensor_transform),\n"
         "then ε-assigns every vector in\n"
         "genome, epoch, step order (growing the clusters) and averages over epochs the entropy, in nats, of\n"
-        "the (sensor cluster, motor cluster) states. Returns a dict: fitness and, with labels=True,\n"
+        "the (sensor cluster, motor cluster) states (entropy='pairs'), of the sensor clusters alone ('sensor')\n"
+        "or the sum of the sensor and motor clusters' entropies ('sum'). Returns a dict: fitness and, with labels=True,\n"
         "sensor_labels and motor_labels (N, E, T). The search runs on `threads` threads (0: all cores);\n"
         "the result does not depend on it.");
   m.def("sensorimotor_entropy", [](const Int32Array& s, const Int32Array& a) {
@@ -208,6 +212,13 @@ void bind_evolution(py::module_& m) {
     check_shape(a, "motor_labels", {s.shape(0)}, ("(" + std::to_string(s.shape(0)) + ",) to match sensor_labels").c_str());
     return sensorimotor_entropy(s.data(), a.data(), s.shape(0));
   }, py::arg("sensor_labels"), py::arg("motor_labels"), "Entropy in nats of the (sensor, motor) label pairs.");
+  m.def("phase1_entropy", [](const Int32Array& s, const Int32Array& a, const std::string& entropy) {
+    check_shape(s, "sensor_labels", {-1}, "(n,)");
+    check_shape(a, "motor_labels", {s.shape(0)}, ("(" + std::to_string(s.shape(0)) + ",) to match sensor_labels").c_str());
+    const auto kind = parse_option<Phase1Entropy, kPhase1EntropyCount>("entropy", entropy, phase1_entropy_name);
+    return phase1_entropy(kind, s.data(), a.data(), s.shape(0));
+  }, py::arg("sensor_labels"), py::arg("motor_labels"), py::kw_only(), py::arg("entropy"),
+     "Phase 1's entropy in nats of one epoch's labels: 'pairs', 'sensor' or 'sum' (see score_trajectories).");
 }
 
 }  // namespace evite::bindings

@@ -32,16 +32,15 @@ void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, cons
   }
 }
 
-double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n) {
-  if (n <= 0) return 0.0;
-  // one 64-bit key per state, sorted so that equal states are adjacent
-  std::vector<uint64_t> keys(static_cast<size_t>(n));
-  for (int64_t t = 0; t < n; ++t)
-    keys[size_t(t)] = (uint64_t(uint32_t(sensor_labels[t])) << 32) | uint64_t(uint32_t(motor_labels[t]));
+namespace {
+
+// H = -sum p ln p of the values of `keys` (sorted here, so that equal values are adjacent)
+double entropy_of_keys(std::vector<uint64_t>& keys) {
+  if (keys.empty()) return 0.0;
   std::sort(keys.begin(), keys.end());
   // H = -sum p ln p over the runs of equal keys
   double h = 0.0;
-  const double inv_n = 1.0 / double(n);
+  const double inv_n = 1.0 / double(keys.size());
   size_t run = 1;
   for (size_t k = 1; k <= keys.size(); ++k) {
     if (k < keys.size() && keys[k] == keys[k - 1]) {
@@ -55,6 +54,33 @@ double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_l
   return h > 0.0 ? h : 0.0;
 }
 
+}  // namespace
+
+double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n) {
+  if (n <= 0) return 0.0;
+  // one 64-bit key per state
+  std::vector<uint64_t> keys(static_cast<size_t>(n));
+  for (int64_t t = 0; t < n; ++t)
+    keys[size_t(t)] = (uint64_t(uint32_t(sensor_labels[t])) << 32) | uint64_t(uint32_t(motor_labels[t]));
+  return entropy_of_keys(keys);
+}
+
+double label_entropy(const int32_t* labels, int64_t n) {
+  if (n <= 0) return 0.0;
+  std::vector<uint64_t> keys(static_cast<size_t>(n));
+  for (int64_t t = 0; t < n; ++t) keys[size_t(t)] = uint64_t(uint32_t(labels[t]));
+  return entropy_of_keys(keys);
+}
+
+double phase1_entropy(Phase1Entropy kind, const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n) {
+  switch (kind) {
+    case Phase1Entropy::Sensor: return label_entropy(sensor_labels, n);
+    case Phase1Entropy::Sum: return label_entropy(sensor_labels, n) + label_entropy(motor_labels, n);
+    case Phase1Entropy::Pairs: break;
+  }
+  return sensorimotor_entropy(sensor_labels, motor_labels, n);
+}
+
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
                         EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
                         int32_t* sensor_labels, int32_t* motor_labels, int threads, const ScoreDef& def) {
@@ -63,8 +89,9 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
   if (motor_clusters.dim() != 2)
     throw std::invalid_argument("motor clusters must have dim 2, got " + std::to_string(motor_clusters.dim()));
   if (genomes < 0 || epochs < 1 || steps < 1) throw std::invalid_argument("score_trajectories: empty epochs or steps");
-  if (int(def.sensor_space) >= robot::kSensorSpaceCount || int(def.ir_table) >= robot::kIrTableCount)
-    throw std::invalid_argument("ScoreDef: sensor_space or ir_table out of range");
+  if (int(def.sensor_space) >= robot::kSensorSpaceCount || int(def.ir_table) >= robot::kIrTableCount ||
+      int(def.entropy) >= kPhase1EntropyCount)
+    throw std::invalid_argument("ScoreDef: sensor_space, ir_table or entropy out of range");
   // ε-assign every vector in genome, epoch, step order
   const int64_t n = int64_t(genomes) * epochs * steps;
   std::vector<int32_t> s_own, a_own;
@@ -90,7 +117,7 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
     double sum = 0.0;
     for (int e = 0; e < epochs; ++e) {
       const size_t off = (size_t(g) * size_t(epochs) + size_t(e)) * size_t(steps);
-      sum += sensorimotor_entropy(sensor_labels + off, motor_labels + off, steps);
+      sum += phase1_entropy(def.entropy, sensor_labels + off, motor_labels + off, steps);
     }
     fitness[g] = sum / double(epochs);
   }

@@ -28,23 +28,44 @@ struct RolloutDef {
 void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def, float* sensors,
                     float* motors, EpochStats* stats);
 
+/// What phase 1's entropy (the paper's Eq. 2) is taken over, per epoch.
+enum class Phase1Entropy : uint8_t {
+  Pairs = 0,   ///< the (sensor cluster, motor cluster) pairs
+  Sensor = 1,  ///< the sensor clusters alone (the paper's section 3.1 text)
+  Sum = 2,     ///< the sensor clusters' entropy plus the motor clusters'
+};
+inline constexpr int kPhase1EntropyCount = 3;
+
+/// "pairs", "sensor", "sum".
+constexpr const char* phase1_entropy_name(Phase1Entropy e) {
+  return e == Phase1Entropy::Sensor ? "sensor" : (e == Phase1Entropy::Sum ? "sum" : "pairs");
+}
+
 /// How trajectories are scored; checked by score_trajectories.
 struct ScoreDef {
   /// the space in which sensor vectors are ε-clustered (the ε-clusters' units)
   robot::SensorSpace sensor_space = robot::SensorSpace::Raw;
   /// the IR table whose noise-free curve the distance space inverts (the rollouts' table)
   robot::IrTable ir_table = robot::IrTable::Webots2022;
+  /// what each epoch's entropy is taken over
+  Phase1Entropy entropy = Phase1Entropy::Pairs;
 };
 
 /// Entropy, in nats, of the empirical distribution of the n pairs
 /// (sensor[t], motor[t]) of cluster labels (Eq. 2 with natural log).
 double sensorimotor_entropy(const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n);
 
+/// Entropy, in nats, of the empirical distribution of n cluster labels.
+double label_entropy(const int32_t* labels, int64_t n);
+
+/// Phase 1's entropy of one epoch's n steps, in nats, as `kind` says.
+double phase1_entropy(Phase1Entropy kind, const int32_t* sensor_labels, const int32_t* motor_labels, int64_t n);
+
 /// Fitness of `genomes` trajectories laid out as genomes × epochs × steps
 /// (sensors × 8 raw IR, motors × 2): each sensor vector is transformed into
 /// def.sensor_space, then each vector is ε-assigned in that order, which
 /// grows the clusters, and a genome's fitness is the mean over its epochs of
-/// the epoch's sensori-motor entropy. Writes `genomes` fitness values and,
+/// the epoch's entropy (def.entropy: of the sensori-motor pairs by default). Writes `genomes` fitness values and,
 /// if not null, the labels (genomes × epochs × steps each). The search runs
 /// on `threads` threads (0: all cores); the result does not depend on it.
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,

@@ -97,3 +97,32 @@ def _EASY_TEXT():
     from evite.evolution.config import resolve_arena
 
     return resolve_arena("easy").read_text()
+
+
+def test_phase1_entropies_of_a_hand_made_trajectory():
+    s = np.array([0, 0, 0, 0, 1, 1, 2, 2], np.int32)
+    a = np.array([0, 1, 0, 1, 0, 0, 0, 0], np.int32)
+    h_s = 1.5 * np.log(2.0)
+    h_a = -(0.75 * np.log(0.75) + 0.25 * np.log(0.25))
+    assert _core.phase1_entropy(s, a, entropy="pairs") == pytest.approx(np.log(4.0), abs=1e-12)
+    assert _core.phase1_entropy(s, a, entropy="sensor") == pytest.approx(h_s, abs=1e-12)
+    assert _core.phase1_entropy(s, a, entropy="sum") == pytest.approx(h_s + h_a, abs=1e-12)
+    with pytest.raises(ValueError, match="entropy: unknown value 'joint'; accepted: pairs, sensor, sum"):
+        _core.phase1_entropy(s, a, entropy="joint")
+
+
+def test_fitness_takes_the_configured_entropy():
+    # two genomes of one epoch of 4 steps; sensors in 2 far-apart places, motors in 2 corners
+    sensors = np.zeros((2, 1, 4, 8), np.float32)
+    sensors[0, 0, 2:, 0] = 4000.0
+    motors = np.zeros((2, 1, 4, 2), np.float32)
+    motors[:, 0, 1::2] = 1000.0
+    got = {}
+    for kind in ("pairs", "sensor", "sum"):
+        got[kind] = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy=kind).score(sensors, motors)
+    # genome 0: sensor 0 0 1 1, motor 0 1 0 1: pairs ln 4, sensor ln 2, sum 2 ln 2; genome 1: sensor constant
+    np.testing.assert_allclose(got["pairs"], [np.log(4), np.log(2)], atol=1e-12)
+    np.testing.assert_allclose(got["sensor"], [np.log(2), 0.0], atol=1e-12)
+    np.testing.assert_allclose(got["sum"], [2 * np.log(2), np.log(2)], atol=1e-12)
+    with pytest.raises(ValueError, match="entropy: unknown value"):
+        SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="joint")

@@ -43,6 +43,8 @@ class EvolutionConfig:
         eps_motor: motor ε, steps/s.
         sensor_space: the space the fitness clusters sensor vectors in: ``raw``,
             ``distance`` (linear in the distance the IR table's curve gives) or ``log``.
+        entropy: what the fitness's entropy is taken over: ``pairs`` of (sensor, motor)
+            clusters, ``sensor`` clusters alone, or ``sum`` of the two entropies.
         motor_noise: std of each wheel speed, fraction of the command.
         ir_noise_scale: multiplies the IR lookup table's noise fractions.
         init_scale: std of the weights of generation 0 (CMA-ES: its σ0).
@@ -61,6 +63,7 @@ class EvolutionConfig:
     eps_sensor: float = DEFAULT_EPS_SENSOR
     eps_motor: float = DEFAULT_EPS_MOTOR
     sensor_space: str = _SCORE["sensor_space"]
+    entropy: str = _SCORE["entropy"]
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
     init_scale: float = 1.0
@@ -90,7 +93,8 @@ class EvolutionConfig:
         for name in ("motor_noise", "ir_noise_scale"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v >= 0 and v < float("inf"), name, "must be a number >= 0")
-        for name, accepted in (("sensor_space", _core.OPTIONS["sensor_space"]),):
+        for name in ("sensor_space", "entropy"):
+            accepted = _core.OPTIONS[name]
             need(getattr(self, name) in accepted, name, f"must be one of {', '.join(accepted)}")
         if not isinstance(self.arena, str) or not self.arena:
             raise ValueError("config field 'arena' must be a non-empty string")

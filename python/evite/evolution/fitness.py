@@ -35,14 +35,18 @@ class SensorimotorFitness:
         eps_motor: motor ε, steps/s.
         sensor_space: the space the sensor vectors are clustered in (``_core.OPTIONS["sensor_space"]``).
         ir_table: the IR table whose curve the ``distance`` space inverts (the rollouts' table).
+        entropy: what an epoch's entropy is taken over: ``pairs`` of (sensor, motor) clusters,
+            ``sensor`` clusters alone (the paper's §3.1 text), or ``sum`` of both entropies.
     """
 
     def __init__(self, *, eps_sensor: float, eps_motor: float, sensor_space: str = _SCORE["sensor_space"],
-                 ir_table: str = _SCORE["ir_table"]):
+                 ir_table: str = _SCORE["ir_table"], entropy: str = _SCORE["entropy"]):
         self.sensor_clusters = _core.EpsilonClusters(8, float(eps_sensor))
         self.motor_clusters = _core.EpsilonClusters(2, float(eps_motor))
-        self.options = {"sensor_space": sensor_space, "ir_table": ir_table}
-        _core.sensor_transform(np.zeros((0, 8), np.float32), space=sensor_space, ir_table=ir_table)  # refuses a bad name
+        self.options = {"sensor_space": sensor_space, "ir_table": ir_table, "entropy": entropy}
+        # refuse a bad name now rather than at the first score
+        _core.sensor_transform(np.zeros((0, 8), np.float32), space=sensor_space, ir_table=ir_table)
+        _core.phase1_entropy(np.zeros(0, np.int32), np.zeros(0, np.int32), entropy=entropy)
 
     @property
     def n_s(self) -> int:
@@ -59,7 +63,7 @@ class SensorimotorFitness:
 
         Every vector is ε-assigned in genome, epoch, step order (which may add
         clusters); a genome's fitness is the mean over its E epochs of the
-        entropy of that epoch's sensori-motor states.
+        entropy of that epoch's sensori-motor states (as ``entropy`` says).
         """
         return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters,
                                         **self.options)["fitness"]

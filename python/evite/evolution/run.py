@@ -205,7 +205,7 @@ def run_evolution(
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
         fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor,
-                                      sensor_space=config.sensor_space)
+                                      sensor_space=config.sensor_space, entropy=config.entropy)
     out.mkdir(parents=True, exist_ok=True)
     write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
 

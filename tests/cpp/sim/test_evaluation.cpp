@@ -6,6 +6,7 @@
 #include "check.hpp"
 #include "sim/evaluation.hpp"
 #include "sim/neural_controller.hpp"
+#include "sim/rng.hpp"
 
 using namespace evite::sim;
 
@@ -116,6 +117,47 @@ TEST_CASE("scoring_clusters_the_sensor_vectors_in_the_chosen_space") {
   // far from walls raw readings sit within ε of each other, linear-in-distance ones do not
   CHECK(counts[1] > counts[0]);
   CHECK(counts[2] > counts[0]);
+}
+
+TEST_CASE("phase1_entropies_of_a_hand_made_trajectory") {
+  // 8 steps: sensor clusters 0 0 0 0 1 1 2 2, motor clusters 0 1 0 1 0 0 0 0
+  const int32_t s[8] = {0, 0, 0, 0, 1, 1, 2, 2};
+  const int32_t a[8] = {0, 1, 0, 1, 0, 0, 0, 0};
+  // pairs (0,0) x2, (0,1) x2, (1,0) x2, (2,0) x2: ln 4
+  CHECK_NEAR(phase1_entropy(Phase1Entropy::Pairs, s, a, 8), std::log(4.0), 1e-12);
+  // sensor 1/2, 1/4, 1/4: 1.5 ln 2
+  CHECK_NEAR(phase1_entropy(Phase1Entropy::Sensor, s, a, 8), 1.5 * std::log(2.0), 1e-12);
+  // motor 6/8, 2/8: -(3/4 ln 3/4 + 1/4 ln 1/4)
+  const double hm = -(0.75 * std::log(0.75) + 0.25 * std::log(0.25));
+  CHECK_NEAR(phase1_entropy(Phase1Entropy::Sum, s, a, 8), 1.5 * std::log(2.0) + hm, 1e-12);
+  CHECK_NEAR(label_entropy(a, 8), hm, 1e-12);
+}
+
+TEST_CASE("fitness_follows_the_chosen_entropy") {
+  const Arena a = easy();
+  // a random network: its commands change with its readings
+  std::vector<float> g(neural::kGenomeSize);
+  evite::sim::Rng r(12);
+  for (float& w : g) w = float(r.normal());
+  RolloutDef d;
+  d.steps = 300;
+  d.epochs = 2;
+  std::vector<float> s(600 * 8), m(600 * 2);
+  rollout_genome(a, g.data(), 9, d, s.data(), m.data(), nullptr);
+  const Phase1Entropy kinds[] = {Phase1Entropy::Pairs, Phase1Entropy::Sensor, Phase1Entropy::Sum};
+  double f[3];
+  for (int k = 0; k < 3; ++k) {
+    ScoreDef def;
+    def.entropy = kinds[k];
+    EpsilonClusters sc(8, 450), mc(2, 20);
+    std::vector<int32_t> sl(600), ml(600);
+    score_trajectories(s.data(), m.data(), 1, 2, 300, sc, mc, &f[k], sl.data(), ml.data(), 1, def);
+    const double e0 = phase1_entropy(kinds[k], sl.data(), ml.data(), 300);
+    const double e1 = phase1_entropy(kinds[k], sl.data() + 300, ml.data() + 300, 300);
+    CHECK_NEAR(f[k], 0.5 * (e0 + e1), 1e-12);
+  }
+  // H(S) <= H(S, A) <= H(S) + H(A), strictly when the commands vary with the readings
+  CHECK(f[1] < f[0] && f[0] < f[2]);
 }
 
 TEST_CASE("bad_rollout_def_is_refused") {
