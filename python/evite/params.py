@@ -190,6 +190,8 @@ class Phase1Params(Section):
     init_scale: float = param(1.0, "std of the weights of generation 0 (CMA-ES: its sigma0)", lo=0, above=True)
     sigma0: float = param(0.5, "the ES's initial mutation step size", lo=0, above=True)
     archive_epochs: int = param(10, "epochs each of the best genomes is re-run for the archive K", lo=1)
+    entropy: str = cpp_param("score.entropy", "the fitness's entropy: of (sensor, motor) cluster pairs, of the sensor "
+                             "clusters alone, or the sum of both spaces' entropies", choices=_core.OPTIONS["entropy"])
 
     def check(self) -> None:
         if self.parents > self.offspring:
@@ -201,7 +203,11 @@ class Phase1Params(Section):
 class ClusterParams(Section):
     """The epsilon-clustering of phase 1's fitness and the k-means of phase 2's discretisation."""
 
-    eps_sensor: float = param(450.0, "sensor epsilon (the paper's 450)", unit="raw IR units", lo=0, above=True)
+    sensor_space: str = cpp_param("score.sensor_space", "the space sensor vectors are clustered in: raw IR values, "
+                                  "linear in distance (the IR table inverted), or log of the raw value",
+                                  choices=_core.OPTIONS["sensor_space"])
+    eps_sensor: float = param(450.0, "sensor epsilon (the paper's 450)", unit="units of the sensor space", lo=0,
+                              above=True)
     eps_motor: float = param(150.0, "motor epsilon, Euclidean on (left, right)", unit="steps/s", lo=0, above=True)
     restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
 
@@ -210,7 +216,7 @@ class ClusterParams(Section):
 class Phase2Params(Section):
     """The EvITE controller (docs/controller.md)."""
 
-    lam: int = cpp_param("controller.lambda", "window lambda: next states kept per (state, action) pair", lo=1,
+    lam: int = cpp_param("controller.lam", "window lambda: next states kept per (state, action) pair", lo=1,
                          hi=_core.Controller.MAX_LAMBDA)
     mu: int = cpp_param("controller.mu", "window mu: visits of a state whose actions the exploratory mode counts", lo=1,
                         hi=_core.Controller.MAX_MU)
@@ -221,11 +227,18 @@ class Phase2Params(Section):
                                       "babbling while every |Z(i, j)| is below it; 0 means lam", lo=0)
     sample_tries: int = cpp_param("controller.sample_tries",
                                   "motor draws inside the cluster's box before taking its centre", lo=0, hi=65535)
+    babble_test: str = cpp_param("controller.babble_test", "when a state babbles: every |Z(i, j)| below the threshold, "
+                                 "some action never tried, or the sum of |Z(i, j)| below the threshold",
+                                 choices=_core.OPTIONS["babble_test"])
+    motor_vector: str = cpp_param("controller.motor_vector", "a new decision and motor vector every step, or both held "
+                                  "while the state stays", choices=_core.OPTIONS["motor_vector"])
 
     def check(self) -> None:
-        if self.babble_threshold > self.lam:
-            raise ValueError(f"config field 'phase2.babble_threshold' must be <= phase2.lam ({self.lam}), "
-                             f"got {self.babble_threshold}")
+        most = self.lam * _core.Controller.MAX_ACTION_CLUSTERS if self.babble_test == "sum_below" else self.lam
+        if self.babble_threshold > most:
+            what = "phase2.lam x the action clusters" if self.babble_test == "sum_below" else "phase2.lam"
+            raise ValueError(f"config field 'phase2.babble_threshold' must be <= {what} ({most}) with babble_test "
+                             f"{self.babble_test}, got {self.babble_threshold}")
 
 
 #: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena, braitenberg the

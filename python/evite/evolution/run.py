@@ -206,7 +206,8 @@ def run_evolution(
         if ckpt.exists():
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
-        fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor)
+        fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
+                                      sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy)
     out.mkdir(parents=True, exist_ok=True)
     write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
 
@@ -274,10 +275,11 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs)
     r = executor.rollout(k_spec, best_x, seeds)
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
-    n_s = epsilon_count(r.sensors.reshape(-1, 8), eps_s)
+    n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.clusters.sensor_space), eps_s)
     n_a = epsilon_count(r.motors.reshape(-1, 2), eps_a)
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
-                      seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena)
+                      seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena,
+                      sensor_space=config.clusters.sensor_space)
     archive.save(out / "archive.npz")
     write_run_config(config, out / "config.toml", {
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,

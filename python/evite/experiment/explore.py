@@ -12,6 +12,8 @@ from evite import _core
 from evite.io import write_bytes
 from evite.params import Phase2Params
 
+_CONTROLLER = _core.defaults()["controller"]
+
 
 def make_controller(disc, params: Phase2Params, *, run_seed: int) -> _core.Controller:
     """An EvITE controller over a discretisation, with empty tables (the IM start).
@@ -19,11 +21,14 @@ def make_controller(disc, params: Phase2Params, *, run_seed: int) -> _core.Contr
     Its generator is seeded with ``_core.controller_seed(run_seed)``, as the
     standalone binary does, the world taking ``run_seed`` itself.
     """
+    # a discretisation without a sensor space (made by hand) is in raw units
+    space = {k: getattr(disc, k, _CONTROLLER[k]) for k in ("sensor_space", "ir_table")}
     return _core.Controller(
         disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
         lam=params.lam, mu=params.mu, babble_threshold=params.babble_threshold, sample_tries=params.sample_tries,
-        alpha=params.alpha, curious_probability=params.curious_probability,
-        epsilon_sensor=disc.eps_sensor, epsilon_motor=disc.eps_motor, seed=_core.controller_seed(run_seed),
+        alpha=params.alpha, curious_probability=params.curious_probability, babble_test=params.babble_test,
+        motor_vector=params.motor_vector,
+        epsilon_sensor=disc.eps_sensor, epsilon_motor=disc.eps_motor, seed=_core.controller_seed(run_seed), **space,
     )
 
 
