@@ -20,10 +20,11 @@ SIMULATE_FIELDS = ["seed", *params.section_fields("sim", top=False), "experiment
 
 
 def _cmd_params(args) -> int:
+    config = params.with_reading(params.Config(), args.reading)
     if args.toml:
-        print(params.to_toml(params.Config(), title="the defaults"), end="")
+        print(params.to_toml(config, title=f"reading {args.reading}" if args.reading else "the defaults"), end="")
         return 0
-    for name, spec, value in params.walk():
+    for name, spec, value in params.walk(config):
         shown = ",".join(value) if isinstance(value, tuple) else value
         extra = "; ".join(x for x in (spec.unit, spec.range_text()) if x)
         src = "  [C++ default]" if spec.source else ""
@@ -105,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
     q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")
+    q.add_argument("--reading", choices=tuple(params.READINGS), default=None, help="show a named reading's values")
     q.set_defaults(func=_cmd_params)
 
     b = sub.add_parser("bench", help="benchmarks (print numbers)")

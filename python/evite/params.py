@@ -409,6 +409,24 @@ def preset(name: str, base: Config | None = None) -> Config:
     return (base or Config()).with_values(PRESETS[name])
 
 
+# ---------------------------------------------------------------- readings
+
+
+#: the open modelling choices: the fields a reading of the paper sets (docs/fidelity.md)
+OPEN_CHOICES = ("clusters.sensor_space", "clusters.eps_sensor", "clusters.eps_motor", "phase1.entropy",
+                "phase1.eval_epochs", "phase2.babble_test", "phase2.babble_threshold", "phase2.motor_vector",
+                "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs")
+
+#: named readings of the paper: a value for every open choice. ``first`` is the project's first reading, under
+#: which the results before the fidelity screen were made; it reruns them byte for byte.
+READINGS: dict[str, dict] = {
+    "first": {"clusters.sensor_space": "raw", "clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0,
+              "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase2.babble_test": "all_below",
+              "phase2.babble_threshold": 0, "phase2.motor_vector": "redraw", "phase2.lam": 500, "phase2.mu": 60,
+              "phase2.alpha": 0.5, "experiment.phase1_runs": "shared"},
+}
+
+
 # ---------------------------------------------------------------- TOML
 
 
@@ -569,10 +587,22 @@ def section_fields(*sections: str, top: bool = True) -> list[str]:
 def add_config_flag(parser) -> None:
     parser.add_argument("--config", metavar="FILE",
                         help="start from the tree in FILE (a run folder's config.toml, or the folder); flags override it")
+    parser.add_argument("--reading", choices=tuple(READINGS), default=None,
+                        help="set every open modelling choice as a named reading does (docs/fidelity.md); "
+                        "flags override it")
 
 
 def config_from_args(args, base: Config) -> Config:
-    """``base`` (or the tree of ``--config`` when given) with the fields the flags set."""
+    """``base`` (or the tree of ``--config`` when given), then the named ``--reading``, then the fields the flags set."""
     if getattr(args, "config", None):
         base = read_toml(args.config)
-    return base.with_values(flag_values(args))
+    return with_reading(base, getattr(args, "reading", None)).with_values(flag_values(args))
+
+
+def with_reading(config: Config, name: str | None) -> Config:
+    """The tree with the values of a named reading (none: unchanged)."""
+    if name is None:
+        return config
+    if name not in READINGS:
+        raise ValueError(f"unknown reading '{name}': choose {', '.join(READINGS)}")
+    return config.with_values(READINGS[name])

@@ -189,3 +189,16 @@ def test_importing_evite_imports_neither_gymnasium_nor_matplotlib():
     code = "import sys, evite, evite.params, evite.experiment.reproduce; print(sorted(m for m in ('gymnasium', 'matplotlib') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_a_named_reading_sets_every_open_choice_and_flags_override_it(capsys):
+    for name, values in params.READINGS.items():
+        assert set(values) == set(params.OPEN_CHOICES), name
+        c = params.with_reading(Config(), name)
+        assert all(c.get(k) == v for k, v in values.items())
+    assert main(["params", "--reading", "first", "--toml"]) == 0
+    text = capsys.readouterr().out
+    assert params.from_toml_text(text) == params.with_reading(Config(), "first")
+    args = build_parser().parse_args(["evolve", "--reading", "first", "--sensor-space", "log", "--out", "x"])
+    c = params.config_from_args(args, Config())
+    assert c.clusters.sensor_space == "log" and c.phase1.entropy == params.READINGS["first"]["phase1.entropy"]

@@ -46,12 +46,12 @@ def add_parsers(sub) -> None:
 
     c = sub.add_parser("screen", help="a screen of readings: one reproduction per set of changes to a base tree",
                        description="Runs the base tree and each reading (one-at-a-time values with --vary, sets of "
-                       "changes with --reading), resumes what a previous screen into --out left, and writes "
+                       "changes with --change), resumes what a previous screen into --out left, and writes "
                        "screen.md, screen.csv and screen.png (docs/fidelity.md).")
     _reproduce_args(c, preset_default="screen")
     c.add_argument("--vary", action="append", default=[], metavar="FIELD=V1,V2",
                    help="one reading per value, each alone changed from the base (repeatable)")
-    c.add_argument("--reading", action="append", default=[], metavar="FIELD=V;FIELD=V",
+    c.add_argument("--change", action="append", default=[], metavar="FIELD=V;FIELD=V",
                    help="one reading changing several fields at once (repeatable)")
     c.set_defaults(func=_cmd_screen)
 
@@ -76,7 +76,7 @@ def reproduce_config(args, **defaults) -> params.Config:
     if args.config and args.preset:
         raise ValueError("--preset and --config both give the whole tree: choose one")
     base = params.read_toml(args.config) if args.config else params.preset(args.preset or args.preset_default)
-    return base.with_values({**defaults, **params.flag_values(args)})
+    return params.with_reading(base, args.reading).with_values({**defaults, **params.flag_values(args)})
 
 
 def _executor(args):
@@ -139,7 +139,7 @@ def _cmd_screen(args) -> int:
     from evite.experiment.screen import one_at_a_time, parse_change, plan, run_screen
 
     base = reproduce_config(args)
-    readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.reading]
+    readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.change]
     plan(base, readings)  # every reading checked before any work
     with _executor(args) as ex:
         run_screen(base, readings, args.out, executor=ex, progress=not args.no_progress)
@@ -166,6 +166,8 @@ def explore_config(args) -> tuple[params.Config, Path]:
         given = params.flag_values(args)
         if "experiment.arenas" not in given:
             config = config.with_values({"experiment.arenas": (config.phase1.arena,)})
+    if args.reading:  # of a reading, explore takes the fields it has flags for: the rest is the phase-1 run's
+        config = config.with_values({k: v for k, v in params.READINGS[args.reading].items() if k in EXPLORE_FIELDS})
     config = config.with_values(params.flag_values(args))
     for f in ("archive.npz", "best.npz", "config.toml"):
         if not (p1 / f).is_file():

@@ -79,7 +79,7 @@ def one_at_a_time(vary: list[str]) -> list[dict]:
         name = name.strip()
         kind = params.field_kind(name)
         if kind is tuple:
-            raise ValueError(f"--vary {name}: a list field; give each reading with --reading")
+            raise ValueError(f"--vary {name}: a list field; give each reading with --change")
         for v in values.split(","):
             if v.strip():
                 readings.append({name: params.parse_value(name, v)})
