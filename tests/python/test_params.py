@@ -202,3 +202,13 @@ def test_a_named_reading_sets_every_open_choice_and_flags_override_it(capsys):
     args = build_parser().parse_args(["evolve", "--reading", "first", "--sensor-space", "log", "--out", "x"])
     c = params.config_from_args(args, Config())
     assert c.clusters.sensor_space == "log" and c.phase1.entropy == params.READINGS["first"]["phase1.entropy"]
+
+
+def test_the_stable_modules_name_what_the_core_binds():
+    import evite.experiment
+    import evite.sim
+
+    for module in (evite.sim, evite.experiment):
+        for name in module.__all__:
+            assert getattr(module, name) is not None, f"{module.__name__}.{name}"
+    assert evite.sim.World is _core.World and evite.experiment.Controller is _core.Controller
