@@ -203,6 +203,10 @@ void bind_sim(py::module_& m) {
       .def("begin_epoch", &RobotController::begin_epoch);
   py::class_<BraitenbergController, RobotController>(m, "BraitenbergController")
       .def(py::init<float>(), py::arg("cruise") = 600.0f);
+  py::class_<RandomController, RobotController>(m, "RandomController",
+                                                "Random actions: each wheel uniform in [-1000, 1000] steps/s, a new "
+                                                "draw every `hold` steps, from its own seeded generator.")
+      .def(py::init<uint64_t, int>(), py::kw_only(), py::arg("seed"), py::arg("hold") = 1);
 
   m.def("simulate", &simulate, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
         py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,

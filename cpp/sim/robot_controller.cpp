@@ -1,5 +1,8 @@
 #include "sim/robot_controller.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace evite::sim {
 
 namespace {
@@ -32,6 +35,20 @@ void BraitenbergController::act(const float* ir, float* wheels) {
   // obstacle on the right (ps0, ps1): turn > 0, so the left wheel slows and the right speeds up
   wheels[0] = clamp(cruise_ - turn);
   wheels[1] = clamp(cruise_ + turn);
+}
+
+RandomController::RandomController(uint64_t seed, int hold) : rng_(seed), hold_(hold) {
+  if (hold < 1) throw std::invalid_argument("RandomController hold must be >= 1 step, got " + std::to_string(hold));
+}
+
+void RandomController::act(const float*, float* wheels) {
+  if (left_in_hold_ == 0) {
+    for (float& w : wheels_) w = float((2.0 * rng_.uniform() - 1.0) * epuck::kMaxSpeed);
+    left_in_hold_ = hold_;
+  }
+  --left_in_hold_;
+  wheels[0] = wheels_[0];
+  wheels[1] = wheels_[1];
 }
 
 }  // namespace evite::sim

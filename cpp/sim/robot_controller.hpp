@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "sim/epuck.hpp"
+#include "sim/rng.hpp"
 
 namespace evite::sim {
 
@@ -36,6 +37,21 @@ class BraitenbergController final : public RobotController {
 
  private:
   float cruise_;
+};
+
+/// Random actions, the reference a learner must beat: every `hold` steps a new
+/// (left, right) pair, each wheel uniform in [-1000, 1000] steps/s, from its
+/// own generator (seeded explicitly, restarted by nothing but reseed()).
+class RandomController final : public RobotController {
+ public:
+  /// seed: the generator's seed; hold: steps each draw is kept (>= 1)
+  explicit RandomController(uint64_t seed, int hold = 1);
+  void act(const float* ir, float* wheels) override;
+
+ private:
+  Rng rng_;
+  int hold_, left_in_hold_ = 0;
+  float wheels_[2] = {0.0f, 0.0f};
 };
 
 }  // namespace evite::sim

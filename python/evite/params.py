@@ -241,9 +241,9 @@ class Phase2Params(Section):
                              f"{self.babble_test}, got {self.babble_threshold}")
 
 
-#: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena, braitenberg the
-#: reference: the e-puck's classic obstacle avoider, which learns nothing
-METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg")
+#: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena; braitenberg and
+#: random are references that learn nothing: the e-puck's classic obstacle avoider, and random wheel speeds
+METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg", "random")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -16,6 +16,7 @@ from evite._core import (
     Coverage,
     NeuralController,
     Pose,
+    RandomController,
     RobotController,
     World,
     ir_lookup,
@@ -28,6 +29,6 @@ from evite._core import (
 
 __all__ = [
     "ARENA_FORMAT_VERSION", "BODY_RADIUS", "CONTROL_STEP", "MAX_SPEED", "NUM_IR", "Arena", "ArenaError",
-    "BraitenbergController", "Coverage", "NeuralController", "Pose", "RobotController", "World", "ir_lookup",
+    "BraitenbergController", "Coverage", "NeuralController", "Pose", "RandomController", "RobotController", "World", "ir_lookup",
     "load_arena", "parse_arena", "scatter_poses", "sensor_transform", "simulate",
 ]

@@ -60,10 +60,11 @@ def test_every_output_file_is_written_and_the_csv_parses(done):
         assert (done / name).is_file(), name
     rows = list(csv.DictReader((done / "table1.csv").open()))
     assert list(rows[0]) == report.TABLE1_COLUMNS
-    # easy: curiosity, im, evite, the Braitenberg reference; maze: the same and the control whose phase 1 ran on maze
+    # easy: curiosity, im, evite, the two references; maze: the same and the control whose phase 1 ran on maze
     assert [(r["arena"], r["method"]) for r in rows] == [
-        ("easy", "curiosity"), ("easy", "im"), ("easy", "evite"), ("easy", "braitenberg"),
-        ("maze", "curiosity"), ("maze", "im"), ("maze", "evite"), ("maze", "evite_local"), ("maze", "braitenberg")]
+        ("easy", "curiosity"), ("easy", "im"), ("easy", "evite"), ("easy", "braitenberg"), ("easy", "random"),
+        ("maze", "curiosity"), ("maze", "im"), ("maze", "evite"), ("maze", "evite_local"), ("maze", "braitenberg"),
+        ("maze", "random")]
     for r in rows:
         assert int(r["runs"]) == 2 and int(r["epochs"]) == 3
         assert float(r["p1_median"]) > 0 and float(r["p2_mean"]) <= float(r["p1_mean"])
@@ -81,7 +82,7 @@ def test_a_killed_reproduction_resumes_to_the_same_results(done, tmp_path):
         reproduce(TINY, out, executor=LocalExecutor(), progress=False)
     with pytest.raises(Killed):  # resumed, dies again among the runs
         reproduce(TINY, out, executor=KillingExecutor(runs=5), resume=True, progress=False)
-    assert 0 < len(list((out / "runs").rglob("run*.npz"))) < 18
+    assert 0 < len(list((out / "runs").rglob("run*.npz"))) < 22
     reproduce(TINY, out, executor=LocalExecutor(), resume=True, progress=False)
     assert (out / "table1.csv").read_bytes() == (done / "table1.csv").read_bytes()
     assert (out / "stats.md").read_bytes() == (done / "stats.md").read_bytes()

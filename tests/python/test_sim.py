@@ -114,3 +114,23 @@ def test_box2d_calls_the_modules_clock():
     # the replacement clock (0 ms) in the default build, its own (> 0 ms) otherwise
     ms = _core.box2d_profile_probe_ms()
     assert (ms == 0.0) if _core.box2d_clock_is_off() else (ms > 0.0)
+
+
+def test_random_actions_are_uniform_seeded_and_held_for_hold_steps():
+    from evite import sim
+
+    ir = np.zeros(8, np.float32)
+    a = sim.RandomController(seed=5, hold=3)
+    draws = np.array([a.act(ir) for _ in range(3000)])
+    assert (np.abs(draws) <= 1000).all()
+    # each draw is held for exactly three steps, then a new one comes
+    assert (draws[0::3] == draws[1::3]).all() and (draws[0::3] == draws[2::3]).all()
+    assert (draws[0::3][1:] != draws[0::3][:-1]).all()
+    # uniform: the mean of 1000 draws within 4 standard errors of 0, the quartiles near +-500
+    fresh = draws[0::3]
+    assert np.abs(fresh.mean(axis=0)).max() < 4 * 577 / np.sqrt(len(fresh))
+    assert np.allclose(np.percentile(fresh, [25, 75], axis=0), [[-500, -500], [500, 500]], atol=80)
+    b = sim.RandomController(seed=5, hold=3)
+    assert (np.array([b.act(ir) for _ in range(3000)]) == draws).all()
+    with pytest.raises(ValueError, match="hold must be >= 1"):
+        sim.RandomController(seed=1, hold=0)

@@ -20,7 +20,7 @@ EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "c
 #: the fields ``reproduce`` and ``sweep`` take: the whole tree
 REPRODUCE_FIELDS = params.field_names()
 #: what explore runs: one method of the experiment
-EXPLORE_METHODS = ("curiosity", "im", "evite", "braitenberg")
+EXPLORE_METHODS = ("curiosity", "im", "evite", "braitenberg", "random")
 
 
 def add_parsers(sub) -> None:

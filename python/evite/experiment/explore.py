@@ -57,10 +57,12 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
     phase1 = Path(phase1)
     if method == "braitenberg":
         return _core.BraitenbergController()
+    if method == "random":
+        return _core.RandomController(seed=_core.controller_seed(run_seed))
     if method == "curiosity":
         return _core.NeuralController(load_best(phase1 / "best.npz")[0][0])
     if method not in ("im", "evite"):
-        raise ValueError(f"unknown method '{method}': choose curiosity, im, evite or braitenberg")
+        raise ValueError(f"unknown method '{method}': choose curiosity, im, evite, braitenberg or random")
     controller = make_controller(disc, params, run_seed=run_seed)
     if method == "evite":
         k = load_archive(phase1 / "archive.npz")

@@ -16,9 +16,9 @@ from evite.experiment.stats import mann_whitney
 from evite.io import atomic_path, write_text
 
 METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE (phase 1 here)",
-                 "braitenberg": "Braitenberg"}
+                 "braitenberg": "Braitenberg", "random": "random actions"}
 #: methods without the EvITE controller's modes
-NO_MODES = ("curiosity", "braitenberg")
+NO_MODES = ("curiosity", "braitenberg", "random")
 
 
 @dataclass
@@ -98,7 +98,8 @@ def table1_csv(rows: list[dict]) -> str:
 
 def table1_markdown(rows: list[dict]) -> str:
     """The paper's layout: per arena, median / average / (std) rows; per method, 1-visit and 2-visit columns."""
-    methods = [m for m in ("im", "curiosity", "evite", "evite_local", "braitenberg") if any(r["method"] == m for r in rows)]
+    methods = [m for m in ("im", "curiosity", "evite", "evite_local", "braitenberg", "random")
+               if any(r["method"] == m for r in rows)]
     head = "| arena | | " + " | ".join(f"{METHOD_LABELS[m]} 1 visit | {METHOD_LABELS[m]} 2 visits" for m in methods) + " |"
     sep = "| --- | --- | " + " | ".join("---: | ---:" for _ in methods) + " |"
     out = [head, sep]

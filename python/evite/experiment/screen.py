@@ -33,9 +33,10 @@ EXPLORES_P1 = 2000
 #: "most visited states leave babbling": the babbling share of the last tenth of the epochs is below this
 BABBLING_LEFT = 0.5
 #: the methods a screen runs
-SCREEN_METHODS = ("curiosity", "im", "evite", "braitenberg")
+SCREEN_METHODS = ("curiosity", "im", "evite", "braitenberg", "random")
 CONTROLLER_METHODS = ("im", "evite")
-_COLOURS = {"curiosity": "tab:blue", "im": "tab:orange", "evite": "tab:green", "braitenberg": "tab:grey"}
+_COLOURS = {"curiosity": "tab:blue", "im": "tab:orange", "evite": "tab:green", "braitenberg": "tab:grey",
+            "random": "tab:brown"}
 
 
 def reading_name(changes: dict) -> str:
