@@ -396,9 +396,11 @@ PRESETS: dict[str, dict] = {
     "full": {},
     # the same shape, small: what `make run` runs
     "quick": {"experiment.runs": 5, "experiment.epochs": 60, "phase1.generations": 30, "phase1.archive_epochs": 4, "clusters.restarts": 3},
-    # a screen of readings: phase 1 at the paper's scale, 5 runs x 200 epochs in the arena phase 1 learns in
-    "screen": {"experiment.arenas": ("easy",), "experiment.methods": ("curiosity", "im", "evite", "braitenberg"),
-               "experiment.runs": 5, "experiment.epochs": 200},
+    # a screen of readings: phase 1 at the paper's scale, 5 runs x 200 epochs in the arena phase 1 learns in,
+    # the two references beside the three methods; 3 k-means restarts, as quick has
+    "screen": {"experiment.arenas": ("easy",),
+               "experiment.methods": ("curiosity", "im", "evite", "braitenberg", "random"),
+               "experiment.runs": 5, "experiment.epochs": 200, "clusters.restarts": 3},
 }
 
 
