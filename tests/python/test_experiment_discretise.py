@@ -106,3 +106,35 @@ def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(
     np.savez(tmp_path / "other.npz", x=np.zeros(3))
     with pytest.raises(ValueError, match="other.npz: not a discretisation file"):
         load_discretisation(tmp_path / "other.npz")
+
+
+_DISCRETISE_AND_PRINT_BYTES = """
+import hashlib, numpy as np
+from evite.experiment.discretise import discretise
+rng = np.random.default_rng(0)
+n = 2000
+s = (rng.choice([70.0, 400.0, 1500.0, 3000.0], size=(n, 8)) + rng.normal(0, 300, size=(n, 8))).astype(np.float32)
+m = rng.uniform(-1000, 1000, size=(n, 2)).astype(np.float32)
+d = discretise(s, m, eps_motor=150.0, restarts=3, seed=1)
+h = hashlib.sha256()
+for a in (d.sensor_centres, d.motor_centres, d.box_lo, d.box_hi, d.sensor_restart_distortions, d.motor_restart_distortions):
+    h.update(np.ascontiguousarray(a).tobytes())
+print(h.hexdigest())
+"""
+
+
+def test_discretisation_is_the_same_bytes_under_one_and_two_threads():
+    # scikit-learn's k-means sums centres per thread chunk: without the
+    # one-thread pin these vectors give other centres under 1 and 2 threads
+    import os
+    import subprocess
+    import sys
+
+    digests = {}
+    for threads in ("1", "2"):
+        env = dict(os.environ, OMP_NUM_THREADS=threads, OPENBLAS_NUM_THREADS=threads, MKL_NUM_THREADS=threads)
+        r = subprocess.run([sys.executable, "-c", _DISCRETISE_AND_PRINT_BYTES], env=env, capture_output=True, text=True,
+                           check=True)
+        digests[threads] = r.stdout.strip()
+    assert len(digests["1"]) == 64
+    assert digests["1"] == digests["2"]

@@ -59,19 +59,27 @@ def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
 def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """P independent k-means runs (k-means++ starts), the lowest distortion kept.
 
+    The runs use one thread, so that the result is the same bytes for any
+    thread count, core count, executor and worker count.
+
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
     """
     from sklearn.cluster import KMeans
+    from threadpoolctl import threadpool_limits
 
     seeds = np.random.SeedSequence(seed).generate_state(restarts)
     best = None
     distortions = np.empty(restarts)
-    for r, s in enumerate(seeds):
-        km = KMeans(n_clusters=k, n_init=1, init="k-means++", random_state=int(s)).fit(vectors)
-        distortions[r] = km.inertia_
-        if best is None or km.inertia_ < best.inertia_:
-            best = km
+    # one thread (OpenMP and BLAS): scikit-learn's Lloyd iterations sum the
+    # centres per thread chunk, so their float rounding, and then the labels,
+    # would depend on the thread count (docs/reliability.md)
+    with threadpool_limits(limits=1):
+        for r, s in enumerate(seeds):
+            km = KMeans(n_clusters=k, n_init=1, init="k-means++", random_state=int(s)).fit(vectors)
+            distortions[r] = km.inertia_
+            if best is None or km.inertia_ < best.inertia_:
+                best = km
     return best.cluster_centers_.astype(np.float32), best.labels_.astype(np.int32), distortions
 
 
