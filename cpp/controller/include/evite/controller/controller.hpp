@@ -60,12 +60,26 @@ struct Decision {
   float score = 0.0f;        ///< curious score of the chosen action (0 in the other modes)
 };
 
+/// Where a controller keeps its S(i, j) windows: Pairs rows of Lambda
+/// slots of type T, row p at row(p). This one keeps them inside the
+/// controller object; a firmware may give a type of its own whose rows live
+/// in other memory regions (the same three members, no state needed).
+template <class T, int Pairs, int Lambda>
+struct InlineWindows {
+  T* row(int p) { return data_ + static_cast<std::size_t>(p) * Lambda; }
+  const T* row(int p) const { return data_ + static_cast<std::size_t>(p) * Lambda; }
+  void clear() { std::memset(data_, 0, sizeof data_); }
+  T data_[static_cast<std::size_t>(Pairs) * Lambda];
+};
+
 /// The EvITE controller with compiled capacities.
 ///
 /// MaxS, MaxA: most sensor / action clusters; Lambda: longest S(i, j)
 /// window; Mu: longest per-state action window; SDim, MDim: sensor and
-/// motor dimensions (8 IR sensors, 2 wheels on the e-puck).
-template <int MaxS, int MaxA, int Lambda, int Mu, int SDim = 8, int MDim = 2>
+/// motor dimensions (8 IR sensors, 2 wheels on the e-puck); Windows: where
+/// the S(i, j) windows live (InlineWindows: inside the object).
+template <int MaxS, int MaxA, int Lambda, int Mu, int SDim = 8, int MDim = 2,
+          template <class, int, int> class Windows = InlineWindows>
 class Controller {
   static_assert(MaxS >= 1 && MaxS <= 65535, "sensor clusters are stored as 16-bit indices in the table file");
   static_assert(MaxA >= 1 && MaxA <= 65535, "action clusters are stored as 16-bit indices in the table file");
@@ -218,7 +232,7 @@ class Controller {
   int window_state(int i, int j, int age) const {
     const int p = pair(i, j);
     EVITE_CTL_ASSERT(age >= 0 && age < size_[p]);
-    return window_[static_cast<std::size_t>(p) * Lambda + wrap(head_[p] + age, params_.lambda)];
+    return window_.row(p)[wrap(head_[p] + age, params_.lambda)];
   }
   /// Fixed-point sum of c ln c over S(i, j) (units 2^-32), for exact checks.
   std::int64_t clogc_sum(int i, int j) const { return clogc_sum_[pair(i, j)]; }
@@ -459,7 +473,7 @@ class Controller {
   }
 
   void clear_all() {
-    std::memset(window_, 0, sizeof window_);
+    window_.clear();
     std::memset(head_, 0, sizeof head_);
     std::memset(size_, 0, sizeof size_);
     std::memset(clogc_sum_, 0, sizeof clogc_sum_);
@@ -499,7 +513,7 @@ class Controller {
   void record_transition(int i, int j, int k) {
     const int p = pair(i, j);
     const std::uint32_t lam = params_.lambda;
-    StateIndex* win = window_ + static_cast<std::size_t>(p) * Lambda;
+    StateIndex* win = window_.row(p);
     WindowCount* cnt = next_count_ + static_cast<std::size_t>(p) * MaxS;
     std::int64_t sum = clogc_sum_[p];
     if (size_[p] == lam) {
@@ -622,7 +636,7 @@ class Controller {
   WindowCount next_count_[MaxS * MaxA * MaxS];
   WindowCount stay_count_[MaxS * MaxA];  // next_count_ of (i, j, i)
   MuCount mu_count_[MaxS * MaxA];
-  StateIndex window_[MaxS * MaxA * Lambda];
+  Windows<StateIndex, MaxS * MaxA, Lambda> window_;
   ActionIndex mu_window_[MaxS * Mu];
 };
 
