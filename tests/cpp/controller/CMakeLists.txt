@@ -10,6 +10,8 @@ set(EVITE_CONTROLLER_TESTS
   test_sampling
   test_table_file
   test_ram
+  test_table_fit
+  test_window_storage
 )
 foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
   add_executable(controller_${t} ${t}.cpp)
