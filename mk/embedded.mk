@@ -5,6 +5,10 @@
 #                   linked, print text/data/bss, run it under QEMU
 #                   (netduinoplus2, an STM32F405) and require output
 #                   byte-identical to the host build of the same program
+#                   then links the processor-in-the-loop firmware for the
+#                   e-puck2 in each robot-sized configuration and for QEMU,
+#                   printing text/data/bss per memory region (a region that
+#                   overflows fails)
 #   make fuzz       libFuzzer + ASan/UBSan on the C++ table reader for a
 #                   fixed budget, from the checked-in seed corpus
 
@@ -30,7 +34,18 @@ EMB_HEADERS  := $(wildcard cpp/controller/include/evite/*.hpp cpp/controller/inc
 EMB_QEMU     := qemu-system-arm -machine netduinoplus2 -display none -monitor none -serial none \
                 -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost
 
-.PHONY: embedded embedded-deps fuzz fuzz-deps
+# the processor-in-the-loop firmware: n_s x n_a x lambda x mu configurations
+# of docs/controller.md that fit the e-puck2, and the one run under QEMU
+PIL_CONFIGS  ?= 24x12x500x60 18x16x500x60 32x9x500x60
+PIL_QEMU_CONFIG ?= 24x12x500x60
+PIL_SOURCES  := cpp/embedded/startup.cpp cpp/embedded/main_pil.cpp
+PIL_LDS      := cpp/embedded/epuck2.ld cpp/embedded/netduinoplus2.ld cpp/embedded/stm32f4_pil_sections.ld
+
+.PHONY: embedded embedded-deps embedded-pil fuzz fuzz-deps
+
+# $(call no_allocator,ELF): fails when malloc, free or sbrk is linked into ELF
+no_allocator = if arm-none-eabi-nm $(1) | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
+	  echo "embedded: an allocator is linked into $(1)" >&2; exit 1; fi
 
 # $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing
 apt_missing = missing=""; \
@@ -53,10 +68,24 @@ $(EMB_DIR)/firmware_host: cpp/examples/firmware/main_host.cpp $(EMB_HEADERS)
 	@mkdir -p $(EMB_DIR)
 	$(CXX) $(EMB_COMMON) $(EMB_INCLUDES) cpp/examples/firmware/main_host.cpp -o $@
 
-embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host
+# $(call pil_defs,SxAxLxM): the capacity definitions of one configuration
+pil_defs = $(shell echo $(1) | awk -Fx '{ printf "-DEVITE_PIL_MAX_S=%s -DEVITE_PIL_MAX_A=%s -DEVITE_PIL_LAMBDA=%s -DEVITE_PIL_MU=%s", $$1, $$2, $$3, $$4 }')
+
+# pil-epuck2-SxAxLxM.elf links for the robot's memory map, pil-qemu-SxAxLxM.elf for QEMU 7.2's
+pil_ld = cpp/embedded/$(if $(filter qemu-%,$(1)),netduinoplus2,epuck2).ld
+$(EMB_DIR)/pil-%.elf: $(PIL_SOURCES) $(PIL_LDS) $(EMB_HEADERS) | embedded-deps
+	@mkdir -p $(EMB_DIR)
+	arm-none-eabi-g++ $(EMB_COMMON) $(EMB_ARMFLAGS) $(EMB_INCLUDES) $(call pil_defs,$(lastword $(subst -, ,$*))) \
+	  $(PIL_SOURCES) --specs=nosys.specs -nostartfiles -Lcpp/embedded -T $(call pil_ld,$*) -Wl,--gc-sections \
+	  -Wl,-Map=$(@:.elf=.map) -o $@
+
+# every configuration links for the robot; sizes per region; no allocator
+embedded-pil: $(foreach c,$(PIL_CONFIGS),$(EMB_DIR)/pil-epuck2-$(c).elf) $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
+	@for f in $^; do $(call no_allocator,$$f); sh mk/region-sizes.sh $$f $${f%.elf}.map || exit 1; done
+
+embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host embedded-pil
 	@# no allocator may be linked
-	@if arm-none-eabi-nm $(EMB_DIR)/firmware.elf | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$'; then \
-	  echo "embedded: an allocator is linked into the firmware" >&2; exit 1; fi
+	@$(call no_allocator,$(EMB_DIR)/firmware.elf)
 	@echo "embedded: no malloc/sbrk linked"
 	arm-none-eabi-size $(EMB_DIR)/firmware.elf
 	$(EMB_DIR)/firmware_host $(EMB_SEED) $(EMB_STEPS) > $(EMB_DIR)/host.txt

@@ -1,5 +1,5 @@
 // Cortex-M4 start-up for the STM32F405/407 (QEMU netduinoplus2, e-puck2):
-// vector table, FPU enable, .data copy, .bss clear, static constructors,
+// vector table, FPU enable, .data copy, .bss (and CCM .ccm_bss) clear, static constructors,
 // main, then a semihosting exit with main's status.
 #include <cstdint>
 
@@ -7,6 +7,8 @@
 
 extern "C" {
 extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+// zero-initialised data in the CCM, where a linker script defines it (weak: absent is empty)
+extern std::uint32_t _sccm_bss __attribute__((weak)), _eccm_bss __attribute__((weak));
 extern void (*__preinit_array_start[])();
 extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
@@ -37,6 +39,7 @@ void reset_continue() {
   const std::uint32_t* src = &_sidata;
   for (std::uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0u;
+  for (std::uint32_t* dst = &_sccm_bss; dst < &_eccm_bss;) *dst++ = 0u;
   // static constructors
   for (auto f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
   for (auto f = __init_array_start; f < __init_array_end; ++f) (*f)();
