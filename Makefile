@@ -14,7 +14,7 @@ run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
 
 # pytest runs last, so that the run closes on its summary
-test: venv cpp-test embedded fuzz py-test
+test: venv cpp-test embedded fuzz pil-check py-test
 
 # Debian packages, installed only when missing
 APT_PKGS := libbox2d-dev libeigen3-dev

@@ -9,6 +9,10 @@
 #                   e-puck2 in each robot-sized configuration and for QEMU,
 #                   printing text/data/bss per memory region (a region that
 #                   overflows fails)
+#   make pil-check  a table learned by a short phase 1 and `evite explore
+#                   --target epuck2`, run in closed loop on QEMU
+#                   (evite-controller pil): its per-epoch p1, p2, collisions
+#                   must equal `evite-controller sim`'s byte for byte
 #   make fuzz       libFuzzer + ASan/UBSan on the C++ table reader for a
 #                   fixed budget, from the checked-in seed corpus
 
@@ -40,8 +44,12 @@ PIL_CONFIGS  ?= 24x12x500x60 18x16x500x60 32x9x500x60
 PIL_QEMU_CONFIG ?= 24x12x500x60
 PIL_SOURCES  := cpp/embedded/startup.cpp cpp/embedded/main_pil.cpp
 PIL_LDS      := cpp/embedded/epuck2.ld cpp/embedded/netduinoplus2.ld cpp/embedded/stm32f4_pil_sections.ld
+PIL_EPOCHS   ?= 3
+PIL_STEPS    ?= 300
+PIL_SEED     ?= 7
+PIL_DIR      ?= build/pil-check
 
-.PHONY: embedded embedded-deps embedded-pil fuzz fuzz-deps
+.PHONY: embedded embedded-deps embedded-pil pil-check fuzz fuzz-deps
 
 # $(call no_allocator,ELF): fails when malloc, free or sbrk is linked into ELF
 no_allocator = if arm-none-eabi-nm $(1) | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
@@ -95,6 +103,17 @@ embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host embedded-pil
 	  echo "embedded: QEMU output differs from the host build:" >&2; \
 	  diff $(EMB_DIR)/host.txt $(EMB_DIR)/qemu.txt | head -20 >&2; exit 1; fi
 	@echo "embedded: QEMU (Cortex-M4) output identical to host, $$(wc -l < $(EMB_DIR)/qemu.txt) lines, $$(tail -1 $(EMB_DIR)/qemu.txt)"
+
+# a real (short) phase 1, a robot-sized exploration, then the table in closed
+# loop on QEMU against the host simulator
+pil-check: venv $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
+	rm -rf $(PIL_DIR) && mkdir -p $(PIL_DIR)
+	$(VENV)/bin/evite evolve --arena easy --generations 2 --mu 2 --lam 4 --steps 300 --archive-epochs 1 \
+	  --seed $(PIL_SEED) --out $(PIL_DIR)/phase1 --no-progress > $(PIL_DIR)/evolve.log
+	$(VENV)/bin/evite explore --method evite --target epuck2 --arena easy --phase1 $(PIL_DIR)/phase1 \
+	  --epochs 1 --steps 300 --restarts 1 --seed $(PIL_SEED) --out $(PIL_DIR)/explore > $(PIL_DIR)/explore.log
+	EVITE_PIL_FIRMWARE=$(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf sh mk/pil-check.sh $(VENV)/bin/evite-controller \
+	  $(PIL_DIR) arenas/easy.arena $(PIL_EPOCHS) $(PIL_STEPS) $(PIL_SEED)
 
 # clang, and the runtime of libFuzzer and the sanitizers (only a Recommends of clang in Debian 12)
 FUZZ_PKGS := clang libclang-rt-dev

@@ -2,6 +2,7 @@
 //
 //   evite-controller sim  --table FILE --arena ARENA_FILE --epochs E --steps T --seed S [--save-table OUT]
 //   evite-controller loop --table FILE --seed S
+//   evite-controller pil  --table FILE --arena ARENA_FILE --epochs E --seed S ... (pil.cpp)
 //
 // `sim` runs the controller in the simulator (tables keep learning across
 // epochs) and prints `epoch,p1,p2,collisions` per epoch: for the same table,
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "evite/controller/host.hpp"
+#include "pil.hpp"
 #include "sim/arena.hpp"
 #include "sim/coverage.hpp"
 #include "sim/evite_driver.hpp"
@@ -36,7 +38,8 @@ using evite::ctl::Status;
 
 constexpr const char* kUsage =
     "usage: evite-controller sim  --table FILE --arena ARENA_FILE --epochs E --steps T --seed S [--save-table OUT]\n"
-    "       evite-controller loop --table FILE --seed S\n";
+    "       evite-controller loop --table FILE --seed S\n"
+    "       evite-controller pil  --table FILE --arena ARENA_FILE --epochs E --seed S [--steps T] [--firmware ELF] ...\n";
 
 [[noreturn]] void die(const std::string& msg, int code = 2) {
   std::fprintf(stderr, "evite-controller: %s\n", msg.c_str());
@@ -166,6 +169,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "sim") return run_sim(argc, argv);
   if (cmd == "loop") return run_loop(argc, argv);
+  if (cmd == "pil") return evite::tools::run_pil(argc, argv);
   if (cmd == "--help" || cmd == "-h") {
     std::fputs(kUsage, stdout);
     return 0;
