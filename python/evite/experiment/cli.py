@@ -23,6 +23,7 @@ def add_parsers(sub) -> None:
     e.add_argument("--lam", type=int, default=500, help="window lambda of the tables")
     e.add_argument("--mu", type=int, default=60, help="window mu of the exploratory mode")
     e.add_argument("--restarts", type=int, default=10, help="k-means restarts P")
+    e.add_argument("--target", default="host", help="where the tables run: host, epuck2 or SxAxLxM capacities (default: %(default)s)")
     e.add_argument("--out", required=True)
     e.set_defaults(func=_cmd_explore)
 
@@ -48,13 +49,14 @@ def _reproduce_args(p) -> None:
     p.add_argument("--seed", type=int, default=None, help="override the preset's seed")
     p.add_argument("--runs", type=int, default=None, help="override the preset's runs per (arena, method)")
     p.add_argument("--epochs", type=int, default=None, help="override the preset's epochs per run")
+    p.add_argument("--target", default=None, help="where the tables run: host, epuck2 or SxAxLxM (default: the preset's, host)")
     p.add_argument("--no-progress", action="store_true")
 
 
 def _config(args, **extra):
     from evite.experiment.reproduce import preset
 
-    over = {k: getattr(args, k) for k in ("seed", "runs", "epochs") if getattr(args, k) is not None}
+    over = {k: getattr(args, k) for k in ("seed", "runs", "epochs", "target") if getattr(args, k) is not None}
     if "epochs" in over:
         over["snapshot_epoch"] = min(preset(args.preset).snapshot_epoch, over["epochs"])
     over.update(extra)
@@ -119,7 +121,10 @@ def _cmd_explore(args) -> int:
     from evite.evolution.archive import load_archive
     from evite.experiment.discretise import discretise, load_discretisation, save_discretisation
     from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
+    from evite.experiment.target import parse_target
 
+    target = parse_target(args.target)
+    target.check_windows(args.lam, args.mu)
     p1 = Path(args.phase1)
     for f in ("archive.npz", "best.npz", "config.toml"):
         if not (p1 / f).is_file():
@@ -135,8 +140,9 @@ def _cmd_explore(args) -> int:
     else:
         disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=k.eps_sensor, eps_motor=k.eps_motor,
                           restarts=args.restarts, seed=args.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                          max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
+                          max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, target=target)
         save_discretisation(disc, disc_path)
+    target.check_table(disc.n_s, disc.n_a, args.lam, args.mu)
     controller = method_controller(args.method, p1, disc, PhaseTwoParams(lam=args.lam, mu=args.mu, alpha=args.alpha),
                                    run_seed=args.seed)
     if args.method != "curiosity":
@@ -149,7 +155,7 @@ def _cmd_explore(args) -> int:
         write_table_file(controller, out / "tables.evtab")
     summary = {"method": args.method, "arena": arena.name, "seed": args.seed, "epochs": args.epochs, "steps": args.steps,
                "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
-               "collisions_mean": float(np.mean(r["collisions"])), "n_s": disc.n_s, "n_a": disc.n_a,
+               "collisions_mean": float(np.mean(r["collisions"])), "target": target.name, "n_s": disc.n_s, "n_a": disc.n_a,
                "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
     write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
     print(json.dumps(summary))

@@ -88,7 +88,7 @@ def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
 
 def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = DEFAULT_EPS_SENSOR, eps_motor: float,
                restarts: int = 10, seed: int, max_sensor_clusters: int | None = None,
-               max_motor_clusters: int | None = None) -> Discretisation:
+               max_motor_clusters: int | None = None, target=None) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as SPEC §5 says.
 
     Args:
@@ -98,6 +98,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = D
         restarts: P, k-means runs per space.
         seed: seeds every restart.
         max_sensor_clusters, max_motor_clusters: refuse a k above these (the controller's capacities).
+        target: an :class:`evite.experiment.target.Target` whose rule sets k from the ε-cluster
+            counts (capped for a firmware), before the two maxima are checked.
 
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
@@ -111,6 +113,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float = D
     if restarts < 1:
         raise ValueError(f"restarts must be >= 1, got {restarts}")
     n_s, n_a = epsilon_count(s, eps_sensor), epsilon_count(a, eps_motor)
+    if target is not None:
+        n_s, n_a = target.cluster_counts(n_s, n_a)
     for name, k, cap in (("sensor", n_s, max_sensor_clusters), ("motor", n_a, max_motor_clusters)):
         if cap is not None and k > cap:
             raise ValueError(f"{k} {name} ε-clusters exceed the controller's capacity of {cap}: raise the {name} ε")

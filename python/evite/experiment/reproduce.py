@@ -23,6 +23,7 @@ from evite.evolution.run import run_evolution
 from evite.experiment import report
 from evite.experiment.discretise import Discretisation, discretise, load_discretisation, save_discretisation
 from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
+from evite.experiment.target import parse_target
 from evite.io import atomic_path, write_text
 
 #: methods a reproduction runs; evite_local is the control whose phase 1 ran on the target arena
@@ -47,6 +48,8 @@ class ReproduceConfig:
         generations, lam, mu, archive_epochs, eps_sensor, eps_motor: phase 1 (SPEC §4).
         restarts: k-means restarts P of the discretisation.
         lam_table, mu_table, alpha, curious_probability: phase 2 (SPEC §5).
+        target: where the tables are to run (``host``, ``epuck2``, ``SxAxLxM``; evite.experiment.target):
+            its capacities set n_s and n_a.
     """
 
     preset: str = "custom"
@@ -69,6 +72,7 @@ class ReproduceConfig:
     mu_table: int = 60
     alpha: float = 0.5
     curious_probability: float = 0.95
+    target: str = "host"
 
     def __post_init__(self):
         for name in ("runs", "epochs", "steps", "generations", "restarts"):
@@ -82,6 +86,7 @@ class ReproduceConfig:
         for a in (*self.arenas, self.phase1_arena):
             arenas.arena_path(a)  # FileNotFoundError naming it
         self.phase2_params()  # checks lam_table, mu_table, alpha, curious_probability
+        parse_target(self.target).check_windows(self.lam_table, self.mu_table)
         self.phase1_config(self.phase1_arena)
 
     def phase2_params(self) -> PhaseTwoParams:
@@ -176,16 +181,21 @@ def ensure_phase1(config: ReproduceConfig, out: Path, arena: str, *, executor, p
     return d
 
 
+def discretisation_path(p1: Path, target: str) -> Path:
+    """Where a phase-1 run keeps the discretisation for a target (the host's keeps its old name)."""
+    return Path(p1) / ("discretisation.npz" if target == "host" else f"discretisation-{target}.npz")
+
+
 def ensure_discretisation(config: ReproduceConfig, p1: Path) -> Discretisation:
-    """k-means over the phase-1 archive (SPEC §5), computed once and kept beside it."""
-    path = p1 / "discretisation.npz"
+    """k-means over the phase-1 archive (SPEC §5), computed once per target and kept beside it."""
+    path = discretisation_path(p1, config.target)
     if path.is_file():
         return load_discretisation(path)
     k = load_archive(p1 / "archive.npz")
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor,
                       restarts=config.restarts, seed=config.seed,
                       max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
+                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, target=parse_target(config.target))
     save_discretisation(disc, path)
     return disc
 
@@ -205,7 +215,7 @@ def run_one(task: dict) -> str:
     arena = arenas.load(arena_name)
     seed = run_seed(config, _arena_name(arena_name), method, run)
     p1 = phase1_dir(Path(task["phase1_root"]), arena_name if method == "evite_local" else config.phase1_arena)
-    disc = load_discretisation(p1 / "discretisation.npz")
+    disc = load_discretisation(discretisation_path(p1, config.target))
     controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2_params(),
                                    run_seed=seed)
     r = run_controller(arena, controller, epochs=config.epochs, steps=config.steps, seed=seed,

@@ -1,0 +1,102 @@
+"""Targets: the capacities a table must fit, the capped-k rule, and --target in explore and reproduce."""
+
+import json
+
+import numpy as np
+import pytest
+
+from evite import _core, tables
+from evite.cli import main
+from evite.experiment.discretise import discretise, epsilon_count
+from evite.experiment.reproduce import ReproduceConfig, discretisation_path
+from evite.experiment.target import EPUCK2, host, parse_target
+
+
+def _many_clusters(seed=0, n=3000):
+    # far more sensor and motor ε-clusters than the e-puck2 holds
+    rng = np.random.default_rng(seed)
+    s = rng.uniform(0, 4095, size=(n, 8)).astype(np.float32)
+    m = rng.uniform(-1000, 1000, size=(n, 2)).astype(np.float32)
+    return s, m
+
+
+def test_epuck2_caps_k_at_its_capacities_and_fits_the_robot():
+    assert EPUCK2.cluster_counts(700, 20) == (24, 12)
+    assert EPUCK2.cluster_counts(10, 5) == (10, 5)  # fewer ε-clusters than capacity: k is their count
+    n_s, n_a = EPUCK2.cluster_counts(10**6, 10**6)
+    assert n_s * n_a <= 288 and (EPUCK2.max_lam, EPUCK2.max_mu) == (500, 60)
+
+
+def test_host_keeps_the_epsilon_count_and_refuses_more_than_it_holds():
+    h = host()
+    assert h.name == "host" and h.max_sensor_clusters == _core.Controller.MAX_SENSOR_CLUSTERS
+    assert h.cluster_counts(700, 20) == (700, 20)
+    with pytest.raises(ValueError, match="2000 sensor ε-clusters exceed the host controller's capacity of 1280"):
+        h.cluster_counts(2000, 20)
+
+
+def test_parse_target_names_and_capacities():
+    assert parse_target("epuck2") is EPUCK2
+    t = parse_target("32x9x500x60")
+    assert (t.max_sensor_clusters, t.max_action_clusters, t.max_lam, t.max_mu, t.cap) == (32, 9, 500, 60, True)
+    for bad, msg in (("robot", "host, epuck2 or SxAxLxM"), ("32x9", "SxAxLxM"), ("0x9x500x60", "n_s capacity"),
+                     ("32x9x501x60", r"lambda capacity must be in \[1, 500\]")):
+        with pytest.raises(ValueError, match=msg):
+            parse_target(bad)
+
+
+def test_a_target_refuses_windows_and_tables_it_cannot_hold():
+    EPUCK2.check_windows(500, 60)
+    with pytest.raises(ValueError, match="mu = 61 > 60"):
+        EPUCK2.check_windows(500, 61)
+    with pytest.raises(ValueError, match="the table needs n_s = 25 > 24"):
+        EPUCK2.check_table(25, 12, 500, 60)
+
+
+def test_discretise_for_the_robot_runs_k_means_with_the_capped_k():
+    s, m = _many_clusters()
+    assert epsilon_count(s, 450.0) > 24 and epsilon_count(m, 150.0) > 12
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=2, target=EPUCK2)
+    assert (d.n_s, d.n_a) == (24, 12)
+    assert d.sensor_centres.shape == (24, 8) and d.motor_centres.shape == (12, 2)
+    # without a target k stays the ε-cluster count
+    h = discretise(s[:400], m[:400], eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=2)
+    assert h.n_s == epsilon_count(s[:400], 450.0)
+
+
+def test_reproduce_config_records_the_target_and_checks_its_windows():
+    c = ReproduceConfig(target="epuck2")
+    assert c.to_dict()["target"] == "epuck2" and ReproduceConfig().target == "host"
+    with pytest.raises(ValueError, match="lam = 500 > 100, the most target 32x9x100x60 holds"):
+        ReproduceConfig(target="32x9x100x60")
+    with pytest.raises(ValueError, match="target must be"):
+        ReproduceConfig(target="phone")
+    # each target keeps its own discretisation beside phase 1; the host's keeps its old name
+    assert discretisation_path("p", "host").name == "discretisation.npz"
+    assert discretisation_path("p", "epuck2").name == "discretisation-epuck2.npz"
+
+
+@pytest.fixture(scope="module")
+def phase1(tmp_path_factory):
+    out = tmp_path_factory.mktemp("p1") / "run"
+    assert main(["evolve", "--arena", "easy", "--generations", "2", "--mu", "2", "--lam", "4", "--steps", "300",
+                 "--archive-epochs", "1", "--seed", "5", "--executor", "local", "--out", str(out), "--no-progress"]) == 0
+    return out
+
+
+def test_explore_for_the_epuck2_writes_tables_that_fit_it(phase1, tmp_path, capsys):
+    out = tmp_path / "ex"
+    capsys.readouterr()
+    assert main(["explore", "--method", "evite", "--target", "epuck2", "--phase1", str(phase1), "--epochs", "1",
+                 "--steps", "200", "--restarts", "1", "--seed", "3", "--out", str(out)]) == 0
+    summary = json.loads(capsys.readouterr().out.splitlines()[0])
+    assert summary["target"] == "epuck2" and summary["n_s"] <= 24 and summary["n_a"] <= 12
+    t = tables.read_tables(out / "tables.evtab")
+    assert (t.sensor_centres.shape[0], t.motor_centres.shape[0]) == (summary["n_s"], summary["n_a"])
+    assert json.loads((out / "summary.json").read_text())["target"] == "epuck2"
+
+
+def test_explore_refuses_windows_the_target_cannot_hold(phase1, tmp_path, capsys):
+    assert main(["explore", "--method", "im", "--target", "epuck2", "--mu", "61", "--phase1", str(phase1),
+                 "--out", str(tmp_path / "o")]) == 2
+    assert "mu = 61 > 60" in capsys.readouterr().err
