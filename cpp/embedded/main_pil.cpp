@@ -147,12 +147,13 @@ Status load_slot(const char* slot_name, const std::uint8_t* slot, std::size_t sl
 }
 
 // reads one line (without its newline) into buf; false when it is too long
-// (the rest of it is read and dropped)
+// or bytes of it were lost (the rest of it is read and dropped)
 bool read_line(char* buf, std::size_t* len) {
   std::size_t n = 0;
   bool fits = true;
   for (;;) {
-    const char c = embedded::link_read();
+    char c;
+    fits = embedded::link_read(&c) && fits;
     if (c == '\n') break;
     if (n < wire::kMaxLine) buf[n++] = c;
     else fits = false;
@@ -233,7 +234,7 @@ int main() {
   for (;;) {
     std::size_t len = 0;
     if (!read_line(line, &len)) {
-      error("line_too_long");
+      error("bad_line: longer than the protocol allows, or bytes lost");
       continue;
     }
     const int n = wire::split_words(line, len, word, word_len, 8);
