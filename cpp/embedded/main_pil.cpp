@@ -90,10 +90,11 @@ using Printer = example::Printer<LinkSink>;
   embedded::semihost_exit(4);
 }
 
-// time spent in step(): steps, counter ticks, and the counter's own cost
+// time spent in step(), per mode: steps and counter ticks; and the longest step
 struct StepClock {
-  std::uint32_t steps = 0;
-  std::uint64_t ticks = 0;
+  std::uint32_t steps[ctl::kModeCount] = {0, 0, 0};
+  std::uint64_t ticks[ctl::kModeCount] = {0, 0, 0};
+  std::uint32_t max_ticks = 0;
 };
 StepClock g_clock;
 
@@ -178,8 +179,10 @@ void do_step(const char* const* word, const std::size_t* word_len) {
   const Status s = g_controller.step(ir, m, &d);
   const std::uint32_t t1 = embedded::ticks();
   if (s != Status::Ok) return error(ctl::status_name(s));
-  ++g_clock.steps;
-  g_clock.ticks += t1 - t0;
+  const int mode = static_cast<int>(d.mode);
+  ++g_clock.steps[mode];
+  g_clock.ticks[mode] += t1 - t0;
+  if (t1 - t0 > g_clock.max_ticks) g_clock.max_ticks = t1 - t0;
   char a[wire::kMaxFloatChars], b[wire::kMaxFloatChars];
   wire::format_float(m[0], a);
   wire::format_float(m[1], b);
@@ -205,12 +208,15 @@ void do_stats() {
   const std::uint32_t t0 = embedded::ticks();
   const std::uint32_t read_ticks = embedded::ticks() - t0;
   const std::uint32_t per_2000 = ticks_of_spin(2000) - ticks_of_spin(1000);
+  // per mode (b babbling, c curious, e exploratory): steps, then ticks as two 32-bit halves
   Printer p(g_sink);
-  p.str(wire::kOk).str(" stats steps=").dec(g_clock.steps)
-      .str(" step_ticks_hi=").dec(static_cast<std::uint32_t>(g_clock.ticks >> 32))
-      .str(" step_ticks_lo=").dec(static_cast<std::uint32_t>(g_clock.ticks))
-      .str(" read_ticks=").dec(read_ticks).str(" ticks_per_2000_instructions=").dec(per_2000)
-      .endl();
+  p.str(wire::kOk).str(" stats");
+  const char* name[ctl::kModeCount] = {"b", "c", "e"};
+  for (int m = 0; m < ctl::kModeCount; ++m)
+    p.str(" ").str(name[m]).str("=").dec(g_clock.steps[m])
+        .str(",").dec(static_cast<std::uint32_t>(g_clock.ticks[m] >> 32))
+        .str(",").dec(static_cast<std::uint32_t>(g_clock.ticks[m]));
+  p.str(" max=").dec(g_clock.max_ticks).str(" read=").dec(read_ticks).str(" per2000=").dec(per_2000).endl();
 }
 
 }  // namespace

@@ -314,13 +314,34 @@ int run_pil(int argc, char** argv) {
   const std::string stats = fw.command(wire::kCmdStats);
   if (o.icount) {
     // ticks per instruction from the firmware's own 2,000-instruction loop; the counter's cost taken off
-    const double steps = static_cast<double>(field(stats, "steps"));
-    const double ticks = static_cast<double>((field(stats, "step_ticks_hi") << 32) + field(stats, "step_ticks_lo"));
-    const double per = static_cast<double>(field(stats, "ticks_per_2000_instructions")) / 2000.0;
-    const double read = static_cast<double>(field(stats, "read_ticks"));
-    if (steps > 0 && per > 0)
-      std::fprintf(stderr, "firmware: %.0f steps, %.1f instructions per step (QEMU instruction count, not cycles)\n",
-                   steps, (ticks / steps - read) / per);
+    const double per = static_cast<double>(field(stats, "per2000")) / 2000.0;
+    const double read = static_cast<double>(field(stats, "read"));
+    auto instructions = [&](double ticks, double steps) { return (ticks / steps - read) / per; };
+    double all_steps = 0, all_ticks = 0;
+    std::string modes;
+    const char* names[] = {"babbling", "curious", "exploratory"};
+    const char* keys[] = {"b", "c", "e"};
+    for (int m = 0; m < 3; ++m) {
+      // "b=STEPS,TICKS_HI,TICKS_LO"
+      const std::size_t at = stats.find(std::string(" ") + keys[m] + "=");
+      unsigned long long n = 0, hi = 0, lo = 0;
+      if (at == std::string::npos || std::sscanf(stats.c_str() + at + 3, "%llu,%llu,%llu", &n, &hi, &lo) != 3)
+        fail("the firmware's stats are malformed: " + stats, 1);
+      const double steps = static_cast<double>(n);
+      const double ticks = static_cast<double>((hi << 32) + lo);
+      all_steps += steps;
+      all_ticks += ticks;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s%s %.0f steps %.1f", m ? ", " : "", names[m], steps,
+                    steps > 0 ? instructions(ticks, steps) : 0.0);
+      modes += buf;
+    }
+    if (all_steps > 0 && per > 0)
+      std::fprintf(stderr,
+                   "firmware: %.0f steps, %.1f instructions per step (%s), longest %.0f "
+                   "(QEMU instruction count, not cycles)\n",
+                   all_steps, instructions(all_ticks, all_steps), modes.c_str(),
+                   instructions(static_cast<double>(field(stats, "max")), 1.0));
   }
   fw.command(wire::kCmdQuit);
   const int status = fw.wait();
