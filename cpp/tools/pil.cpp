@@ -38,8 +38,12 @@ namespace {
 
 constexpr const char* kPilUsage =
     "usage: evite-controller pil --table FILE --arena ARENA_FILE --epochs E --seed S [--steps T (2000)]\n"
-    "         [--firmware ELF ($EVITE_PIL_FIRMWARE)] [--qemu BIN (qemu-system-arm)] [--update FILE --update-epoch K]\n"
+    "         [--firmware ELF ($EVITE_PIL_FIRMWARE, else build/embedded/pil-qemu-24x12x500x60.elf)]\n"
+    "         [--qemu BIN (qemu-system-arm)] [--update FILE --update-epoch K]\n"
     "         [--icount] [--timeout SECONDS (60)]\n";
+
+// what `make embedded` builds for QEMU, from the repository's root
+constexpr const char* kDefaultFirmware = "build/embedded/pil-qemu-24x12x500x60.elf";
 
 [[noreturn]] void fail(const std::string& msg, int code = 2) {
   std::fprintf(stderr, "evite-controller pil: %s\n", msg.c_str());
@@ -65,7 +69,7 @@ long long to_integer(const std::string& key, const char* v, long long lo) {
 Options parse(int argc, char** argv) {
   Options o;
   const char* env = std::getenv("EVITE_PIL_FIRMWARE");
-  if (env) o.firmware = env;
+  o.firmware = env && *env ? env : kDefaultFirmware;
   for (int k = 2; k < argc; ++k) {
     const std::string key = argv[k];
     if (key == "--icount") {
@@ -97,7 +101,6 @@ Options parse(int argc, char** argv) {
   if (o.arena.empty()) fail(std::string("missing argument --arena\n") + kPilUsage);
   if (o.epochs < 0) fail(std::string("missing argument --epochs\n") + kPilUsage);
   if (!o.has_seed) fail(std::string("missing argument --seed\n") + kPilUsage);
-  if (o.firmware.empty()) fail("no firmware: give --firmware ELF or set EVITE_PIL_FIRMWARE (make embedded builds build/embedded/pil-qemu-*.elf)");
   if (o.update.empty() != (o.update_epoch < 0)) fail("--update and --update-epoch go together");
   return o;
 }
@@ -278,7 +281,8 @@ int run_pil(int argc, char** argv) {
   check_slot_file(o.table, "table file");
   if (!o.update.empty()) check_slot_file(o.update, "update table file");
   struct stat st;
-  if (::stat(o.firmware.c_str(), &st) != 0) fail(o.firmware + ": no such firmware (make embedded builds it)");
+  if (::stat(o.firmware.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    fail(o.firmware + ": no such firmware (make embedded builds it; or give --firmware ELF)");
   sim::Arena arena;
   try {
     arena = sim::load_arena(o.arena);
