@@ -104,14 +104,15 @@ embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host embedded-pil
 	  diff $(EMB_DIR)/host.txt $(EMB_DIR)/qemu.txt | head -20 >&2; exit 1; fi
 	@echo "embedded: QEMU (Cortex-M4) output identical to host, $$(wc -l < $(EMB_DIR)/qemu.txt) lines, $$(tail -1 $(EMB_DIR)/qemu.txt)"
 
-# a real (short) phase 1, a robot-sized exploration, then the table in closed
-# loop on QEMU against the host simulator
+# a real (short) phase 1, a robot-sized exploration long enough that states
+# leave babbling, then the learned table in closed loop on QEMU against the
+# host simulator
 pil-check: venv $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
 	rm -rf $(PIL_DIR) && mkdir -p $(PIL_DIR)
 	$(VENV)/bin/evite evolve --arena easy --generations 2 --mu 2 --lam 4 --steps 300 --archive-epochs 1 \
 	  --seed $(PIL_SEED) --out $(PIL_DIR)/phase1 --no-progress > $(PIL_DIR)/evolve.log
 	$(VENV)/bin/evite explore --method evite --target epuck2 --arena easy --phase1 $(PIL_DIR)/phase1 \
-	  --epochs 1 --steps 300 --restarts 1 --seed $(PIL_SEED) --out $(PIL_DIR)/explore > $(PIL_DIR)/explore.log
+	  --epochs 20 --steps 2000 --restarts 1 --seed $(PIL_SEED) --out $(PIL_DIR)/explore > $(PIL_DIR)/explore.log
 	EVITE_PIL_FIRMWARE=$(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf sh mk/pil-check.sh $(VENV)/bin/evite-controller \
 	  $(PIL_DIR) arenas/easy.arena $(PIL_EPOCHS) $(PIL_STEPS) $(PIL_SEED)
 

@@ -4,7 +4,8 @@
 # QEMU and, with the same seed, in the host simulator; the per-epoch p1, p2
 # and collisions must be the same bytes. Then the firmware must refuse an
 # update whose CRC is wrong (and run on unchanged, so the bytes stay the
-# same) and a table larger than it was built for, saying which size.
+# same) and a table larger than it was built for, saying which size. The
+# table must drive all three modes (babbling, curious, exploratory).
 #   usage: pil-check.sh EVITE_CONTROLLER DIR ARENA EPOCHS STEPS SEED   (EVITE_PIL_FIRMWARE set)
 set -eu
 bin=$1 dir=$2 arena=$3 epochs=$4 steps=$5 seed=$6
@@ -21,6 +22,10 @@ if ! cmp -s "$dir/sim.csv" "$dir/pil.csv"; then
 fi
 echo "pil-check: QEMU closed loop = host simulator, $epochs epochs x $steps steps: $(tr '\n' ' ' < "$dir/pil.csv")"
 grep "^firmware:" "$dir/pil.err"
+# the learned table must drive every mode, so that the comparison covers the curious and exploratory paths
+for mode in curious exploratory; do
+  grep -Eq "$mode [1-9][0-9]* steps" "$dir/pil.err" || fail "no $mode step in the closed loop: learn the table longer"
+done
 
 # an update with one payload byte flipped: refused for its CRC, the run goes on unchanged
 "$py" - "$table" "$dir/bad-crc.evtab" <<'PY'
@@ -34,6 +39,14 @@ PY
 grep -q "update before epoch 1: refused table_bad_crc" "$dir/pil-bad-update.err" || { cat "$dir/pil-bad-update.err" >&2; fail "a bad CRC was not refused"; }
 cmp -s "$dir/sim.csv" "$dir/pil-bad-update.csv" || fail "a refused update changed the controller"
 echo "pil-check: update with a bad CRC refused, the run unchanged"
+
+# a good update (the tables as exploration began) is taken: the epochs before it are unchanged
+"$bin" pil $run --update "$dir/explore/tables-initial.evtab" --update-epoch 2 > "$dir/pil-update.csv" 2> "$dir/pil-update.err" \
+  || { cat "$dir/pil-update.err" >&2; fail "the run with an update failed"; }
+grep -q "update before epoch 2: ok slot=B" "$dir/pil-update.err" || { cat "$dir/pil-update.err" >&2; fail "a good update was not taken"; }
+head -3 "$dir/sim.csv" > "$dir/sim-head.csv"  # the header and epochs 0, 1
+head -3 "$dir/pil-update.csv" | cmp -s "$dir/sim-head.csv" - || fail "the epochs before an update differ from sim"
+echo "pil-check: a good update taken before epoch 2: $(grep 'update before' "$dir/pil-update.err")"
 
 # a table with more sensor clusters than the firmware holds: refused at boot, naming the size
 "$py" - "$dir/too-large.evtab" <<'PY'
