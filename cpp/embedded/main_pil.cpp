@@ -232,7 +232,7 @@ int main() {
     return 5;
   }
   const std::size_t slot_bytes = embedded::kTableSlotBytes;
-  const bool loaded = load_slot("A", _table_a_start, slot_bytes, wire::kReady) == Status::Ok;
+  load_slot("A", _table_a_start, slot_bytes, wire::kReady);  // refused: only load, stats and quit work
 
   char line[wire::kMaxLine];
   const char* word[9];
@@ -253,7 +253,7 @@ int main() {
       do_stats();
     } else if (wire::word_is(word[0], word_len[0], wire::kCmdLoad)) {
       load_slot("B", _table_b_start, slot_bytes, wire::kOk);
-    } else if (!loaded && g_controller.n_sensor_clusters() == 0) {
+    } else if (g_controller.n_sensor_clusters() == 0) {
       error("not_configured: no table loaded");
     } else if (wire::word_is(word[0], word_len[0], wire::kCmdEpoch)) {
       g_controller.begin_epoch();

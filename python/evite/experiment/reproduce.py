@@ -187,7 +187,7 @@ def discretisation_path(p1: Path, target: str) -> Path:
 
 
 def ensure_discretisation(config: ReproduceConfig, p1: Path) -> Discretisation:
-    """k-means over the phase-1 archive (SPEC §5), computed once per target and kept beside it."""
+    """k-means over the phase-1 archive (docs/experiment.md), computed once per target and kept beside it."""
     path = discretisation_path(p1, config.target)
     if path.is_file():
         return load_discretisation(path)
