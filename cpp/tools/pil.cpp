@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -130,6 +131,17 @@ std::string hex_address(std::uint32_t a) {
   return buf;
 }
 
+// QEMU's process while it runs: every way out of this program (fail() calls
+// std::exit, which skips destructors) stops it first
+pid_t g_qemu = -1;
+void stop_qemu() {
+  if (g_qemu > 0) {
+    ::kill(g_qemu, SIGTERM);
+    ::waitpid(g_qemu, nullptr, 0);
+    g_qemu = -1;
+  }
+}
+
 // QEMU running the firmware, its USART1 on two pipes
 class Firmware {
  public:
@@ -145,9 +157,11 @@ class Firmware {
     // one instruction is one nanosecond of the emulated clock
     if (o.icount) args.insert(args.end(), {"-icount", "shift=0,sleep=off"});
     args.insert(args.end(), {"-kernel", o.firmware});
+    std::atexit(stop_qemu);
     pid_ = ::fork();
     if (pid_ < 0) fail(std::string("fork: ") + std::strerror(errno), 1);
     if (pid_ == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // and if this program is killed, QEMU goes too
       ::dup2(to_fw[0], 0);
       ::dup2(from_fw[1], 1);
       ::close(to_fw[0]);
@@ -161,18 +175,14 @@ class Firmware {
       std::fprintf(stderr, "evite-controller pil: cannot run %s: %s\n", argv[0], std::strerror(errno));
       ::_exit(127);
     }
+    g_qemu = pid_;
     ::close(to_fw[0]);
     ::close(from_fw[1]);
     out_ = to_fw[1];
     in_ = from_fw[0];
   }
 
-  ~Firmware() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
+  ~Firmware() { stop_qemu(); }
 
   void send(const std::string& line) {
     const std::string s = line + "\n";
@@ -219,7 +229,7 @@ class Firmware {
     int st = 0;
     ::close(out_);
     if (::waitpid(pid_, &st, 0) < 0) return -1;
-    pid_ = -1;
+    pid_ = g_qemu = -1;
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   }
 
@@ -227,7 +237,7 @@ class Firmware {
   std::string exit_note() {
     int st = 0;
     if (pid_ > 0 && ::waitpid(pid_, &st, 0) == pid_) {
-      pid_ = -1;
+      pid_ = g_qemu = -1;
       return WIFEXITED(st) ? ", status " + std::to_string(WEXITSTATUS(st)) : ", signal " + std::to_string(WTERMSIG(st));
     }
     return "";
