@@ -14,7 +14,7 @@ run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
 
 # pytest runs last, so that the run closes on its summary
-test: venv cpp-test embedded fuzz py-test
+test: venv cpp-test embedded fuzz pil-check py-test
 
 # the edit-compile-test loop on a built tree: the package rebuilt only when a source changed, the C++ tests
 # in parallel, the Python tests but the slow ones, stopping at the first failure (make test is the full gate)

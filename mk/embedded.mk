@@ -5,6 +5,14 @@
 #                   linked, print text/data/bss, run it under QEMU
 #                   (netduinoplus2, an STM32F405) and require output
 #                   byte-identical to the host build of the same program
+#                   then links the processor-in-the-loop firmware for the
+#                   e-puck2 in each robot-sized configuration and for QEMU,
+#                   printing text/data/bss per memory region (a region that
+#                   overflows fails)
+#   make pil-check  a table learned by a short phase 1 and `evite explore
+#                   --target epuck2`, run in closed loop on QEMU
+#                   (evite-controller pil): its per-epoch p1, p2, collisions
+#                   must equal `evite-controller sim`'s byte for byte
 #   make fuzz       libFuzzer + ASan/UBSan on the C++ table reader for a
 #                   fixed budget, from the checked-in seed corpus
 
@@ -30,7 +38,22 @@ EMB_HEADERS  := $(wildcard cpp/robot/include/evite/robot/*.hpp cpp/controller/in
 EMB_QEMU     := qemu-system-arm -machine netduinoplus2 -display none -monitor none -serial none \
                 -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost
 
-.PHONY: embedded embedded-deps fuzz fuzz-deps
+# the processor-in-the-loop firmware: n_s x n_a x lambda x mu configurations
+# of docs/controller.md that fit the e-puck2, and the one run under QEMU
+PIL_CONFIGS  ?= 24x12x500x60 18x16x500x60 32x9x500x60
+PIL_QEMU_CONFIG ?= 24x12x500x60
+PIL_SOURCES  := cpp/embedded/startup.cpp cpp/embedded/main_pil.cpp
+PIL_LDS      := cpp/embedded/epuck2.ld cpp/embedded/netduinoplus2.ld cpp/embedded/stm32f4_pil_sections.ld
+PIL_EPOCHS   ?= 3
+PIL_STEPS    ?= 300
+PIL_SEED     ?= 7
+PIL_DIR      ?= build/pil-check
+
+.PHONY: embedded embedded-deps embedded-pil pil-check fuzz fuzz-deps
+
+# $(call no_allocator,ELF): fails when malloc, free or sbrk is linked into ELF
+no_allocator = if arm-none-eabi-nm $(1) | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
+	  echo "embedded: an allocator is linked into $(1)" >&2; exit 1; fi
 
 # $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing
 apt_missing = missing=""; \
@@ -53,10 +76,24 @@ $(EMB_DIR)/firmware_host: cpp/examples/firmware/main_host.cpp $(EMB_HEADERS)
 	@mkdir -p $(EMB_DIR)
 	$(CXX) $(EMB_COMMON) $(EMB_INCLUDES) cpp/examples/firmware/main_host.cpp -o $@
 
-embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host
+# $(call pil_defs,SxAxLxM): the capacity definitions of one configuration
+pil_defs = $(shell echo $(1) | awk -Fx '{ printf "-DEVITE_PIL_MAX_S=%s -DEVITE_PIL_MAX_A=%s -DEVITE_PIL_LAMBDA=%s -DEVITE_PIL_MU=%s", $$1, $$2, $$3, $$4 }')
+
+# pil-epuck2-SxAxLxM.elf links for the robot's memory map, pil-qemu-SxAxLxM.elf for QEMU 7.2's
+pil_ld = cpp/embedded/$(if $(filter qemu-%,$(1)),netduinoplus2,epuck2).ld
+$(EMB_DIR)/pil-%.elf: $(PIL_SOURCES) $(PIL_LDS) $(EMB_HEADERS) | embedded-deps
+	@mkdir -p $(EMB_DIR)
+	arm-none-eabi-g++ $(EMB_COMMON) $(EMB_ARMFLAGS) $(EMB_INCLUDES) $(call pil_defs,$(lastword $(subst -, ,$*))) \
+	  $(PIL_SOURCES) --specs=nosys.specs -nostartfiles -Lcpp/embedded -T $(call pil_ld,$*) -Wl,--gc-sections \
+	  -Wl,-Map=$(@:.elf=.map) -o $@
+
+# every configuration links for the robot; sizes per region; no allocator
+embedded-pil: $(foreach c,$(PIL_CONFIGS),$(EMB_DIR)/pil-epuck2-$(c).elf) $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
+	@for f in $^; do $(call no_allocator,$$f); sh mk/region-sizes.sh $$f $${f%.elf}.map || exit 1; done
+
+embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host embedded-pil
 	@# no allocator may be linked
-	@if arm-none-eabi-nm $(EMB_DIR)/firmware.elf | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$'; then \
-	  echo "embedded: an allocator is linked into the firmware" >&2; exit 1; fi
+	@$(call no_allocator,$(EMB_DIR)/firmware.elf)
 	@echo "embedded: no malloc/sbrk linked"
 	arm-none-eabi-size $(EMB_DIR)/firmware.elf
 	$(EMB_DIR)/firmware_host $(EMB_SEED) $(EMB_STEPS) > $(EMB_DIR)/host.txt
@@ -66,6 +103,18 @@ embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host
 	  echo "embedded: QEMU output differs from the host build:" >&2; \
 	  diff $(EMB_DIR)/host.txt $(EMB_DIR)/qemu.txt | head -20 >&2; exit 1; fi
 	@echo "embedded: QEMU (Cortex-M4) output identical to host, $$(wc -l < $(EMB_DIR)/qemu.txt) lines, $$(tail -1 $(EMB_DIR)/qemu.txt)"
+
+# a real (short) phase 1, a robot-sized exploration long enough that states
+# leave babbling, then the learned table in closed loop on QEMU against the
+# host simulator
+pil-check: venv $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
+	rm -rf $(PIL_DIR) && mkdir -p $(PIL_DIR)
+	$(VENV)/bin/evite evolve --arena easy --generations 2 --parents 2 --offspring 4 --steps 300 --archive-epochs 1 \
+	  --seed $(PIL_SEED) --out $(PIL_DIR)/phase1 --no-progress > $(PIL_DIR)/evolve.log
+	$(VENV)/bin/evite explore --methods evite --target epuck2 --arenas easy --phase1 $(PIL_DIR)/phase1 \
+	  --epochs 20 --steps 2000 --restarts 1 --seed $(PIL_SEED) --out $(PIL_DIR)/explore > $(PIL_DIR)/explore.log
+	EVITE_PIL_FIRMWARE=$(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf sh mk/pil-check.sh $(VENV)/bin/evite-controller \
+	  $(PIL_DIR) arenas/easy.arena $(PIL_EPOCHS) $(PIL_STEPS) $(PIL_SEED)
 
 # clang, and the runtime of libFuzzer and the sanitizers (only a Recommends of clang in Debian 12)
 FUZZ_PKGS := clang libclang-rt-dev

@@ -210,6 +210,16 @@ class ClusterParams(Section):
                               above=True)
     eps_motor: float = param(150.0, "motor epsilon, Euclidean on (left, right)", unit="steps/s", lo=0, above=True)
     restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
+    target: str = param("host", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
+                        "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
+
+    def check(self) -> None:
+        from evite.experiment.target import parse_target
+
+        try:
+            parse_target(self.target)
+        except ValueError as e:
+            raise ValueError(f"config field 'clusters.target': {e}") from None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -286,6 +296,14 @@ class Config(Section):
     experiment: ExperimentParams = dataclasses.field(default_factory=ExperimentParams)
 
     # ---- dotted names
+
+    def check(self) -> None:
+        from evite.experiment.target import parse_target
+
+        try:
+            parse_target(self.clusters.target).check_windows(self.phase2.lam, self.phase2.mu)
+        except ValueError as e:
+            raise ValueError(f"config fields 'phase2.lam', 'phase2.mu': {e}") from None
 
     def get(self, name: str):
         """The value of a field by its dotted name (``phase2.alpha``, ``seed``)."""

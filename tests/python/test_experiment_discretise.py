@@ -116,7 +116,7 @@ rng = np.random.default_rng(0)
 n = 2000
 s = (rng.choice([70.0, 400.0, 1500.0, 3000.0], size=(n, 8)) + rng.normal(0, 300, size=(n, 8))).astype(np.float32)
 m = rng.uniform(-1000, 1000, size=(n, 2)).astype(np.float32)
-d = discretise(s, m, eps_motor=150.0, restarts=3, seed=1)
+d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=3, seed=1)
 h = hashlib.sha256()
 for a in (d.sensor_centres, d.motor_centres, d.box_lo, d.box_hi, d.sensor_restart_distortions, d.motor_restart_distortions):
     h.update(np.ascontiguousarray(a).tobytes())

@@ -15,7 +15,7 @@ from evite import params
 from evite.io import write_text
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
-EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts",
+EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",
                   "experiment.arenas", "experiment.methods", "experiment.epochs"]
 #: the fields ``reproduce`` and ``sweep`` take: the whole tree
 REPRODUCE_FIELDS = params.field_names()
@@ -194,6 +194,9 @@ def _cmd_explore(args) -> int:
     out = Path(args.out)
     arena = arenas.load(arena_name)
     disc_path, disc = ensure_discretisation(p1, config)
+    from evite.experiment.target import parse_target
+
+    parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
     write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
         "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
     controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
@@ -209,7 +212,8 @@ def _cmd_explore(args) -> int:
         write_table_file(controller, out / "tables.evtab")
     summary = {"method": method, "arena": arena.name, "seed": seed, "epochs": epochs, "steps": steps,
                "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
-               "collisions_mean": float(np.mean(r["collisions"])), "n_s": disc.n_s, "n_a": disc.n_a,
+               "collisions_mean": float(np.mean(r["collisions"])), "target": config.clusters.target,
+               "n_s": disc.n_s, "n_a": disc.n_a,
                "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
     write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
     print(json.dumps(summary))

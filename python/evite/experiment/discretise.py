@@ -95,7 +95,7 @@ def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
 def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, eps_motor: float,
                restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
-               ir_table: str = _SCORE["ir_table"]) -> Discretisation:
+               ir_table: str = _SCORE["ir_table"], target=None) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as SPEC §5 says.
 
     Args:
@@ -107,6 +107,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         max_sensor_clusters, max_motor_clusters: refuse a k above these (the controller's capacities).
         sensor_space: the space the sensor vectors are clustered in, and the centres given in.
         ir_table: the IR table whose curve the ``distance`` space inverts.
+        target: an :class:`evite.experiment.target.Target` whose rule sets k from the ε-cluster
+            counts (capped for a firmware), before the two maxima are checked.
 
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
@@ -120,6 +122,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
     if restarts < 1:
         raise ValueError(f"restarts must be >= 1, got {restarts}")
     n_s, n_a = epsilon_count(s, eps_sensor), epsilon_count(a, eps_motor)
+    if target is not None:
+        n_s, n_a = target.cluster_counts(n_s, n_a)
     for name, k, cap in (("sensor", n_s, max_sensor_clusters), ("motor", n_a, max_motor_clusters)):
         if cap is not None and k > cap:
             raise ValueError(f"{k} {name} ε-clusters exceed the controller's capacity of {cap}: raise the {name} ε")
@@ -166,7 +170,7 @@ def discretisation_key(archive_path, config) -> str:
         for block in iter(lambda: f.read(1 << 20), b""):
             h.update(block)
     c = config.clusters
-    h.update(repr((c.sensor_space, c.eps_sensor, c.eps_motor, c.restarts, config.seed)).encode())
+    h.update(repr((c.sensor_space, c.eps_sensor, c.eps_motor, c.restarts, c.target, config.seed)).encode())
     return h.hexdigest()[:16]
 
 
@@ -176,6 +180,7 @@ def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
     restarts, ε or seed never reuses a stale file."""
     from evite import _core
     from evite.evolution.archive import load_archive
+    from evite.experiment.target import parse_target
 
     archive_path = Path(phase1_dir) / "archive.npz"
     path = Path(phase1_dir) / f"discretisation-{discretisation_key(archive_path, config)}.npz"
@@ -187,7 +192,7 @@ def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
         raise ValueError(f"{archive_path}: the archive's sensor space is {k.sensor_space}, the config's "
                          f"{c.sensor_space}")
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=c.eps_sensor, eps_motor=c.eps_motor,
-                      sensor_space=c.sensor_space, restarts=c.restarts, seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
+                      sensor_space=c.sensor_space, restarts=c.restarts, target=parse_target(c.target), seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                       max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
     save_discretisation(disc, path)
     return path, disc

@@ -13,6 +13,8 @@ set(EVITE_CONTROLLER_TESTS
   test_sensor_space
   test_babbling
   test_motor_vector
+  test_table_fit
+  test_window_storage
 )
 foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
   add_executable(controller_${t} ${t}.cpp)
