@@ -1,4 +1,4 @@
-"""The k-means discretisation of phase 2 (SPEC §5)."""
+"""The k-means discretisation of phase 2 (the paper's §3.2)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Phase 1: curiosity-driven neuroevolution (SPEC §4).
+"""Phase 1: curiosity-driven neuroevolution (the paper's §3.1; docs/evolution.md).
 
 The network and the ε-clustering run in C++ (``evite._core``); this package
 holds the strategies (ask/tell), the executors, the resumable run and its

@@ -1,4 +1,4 @@
-"""Phase 2's discretisation (SPEC §5): k-means over the archive's sensor and motor vectors.
+"""Phase 2's discretisation (the paper's §3.2; docs/model.md): k-means over the archive's sensor and motor vectors.
 
 k is the number of ε-clusters of those vectors (n_s, n_a); P restarts of
 k-means, the lowest distortion kept. Sensor vectors are clustered in a sensor
@@ -96,7 +96,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
                ir_table: str = _SCORE["ir_table"], target=None) -> Discretisation:
-    """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as SPEC §5 says.
+    """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as the paper's §3.2 does.
 
     Args:
         sensors: raw IR vectors of the archive, (n, 8).

@@ -1,4 +1,4 @@
-"""Phase 2 (SPEC §5): the EvITE controller, initialised from an archive (EvITE) or empty (IM),
+"""Phase 2 (the paper's §3.2–3.3): the EvITE controller, initialised from an archive (EvITE) or empty (IM),
 exploring an arena; and the binary's counterpart, a table file run in the simulator."""
 
 from __future__ import annotations

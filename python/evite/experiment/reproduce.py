@@ -1,4 +1,4 @@
-"""The paper's experiment (SPEC §6): phase 1, then every (arena, method, run), then its tables and figures.
+"""The paper's experiment (its §4; docs/experiment.md): phase 1, then every (arena, method, run), then its tables and figures.
 
 Each finished piece is written atomically where a rerun with ``resume`` finds
 it: phase-1 runs resume from their checkpoints, discretisations and run
