@@ -112,10 +112,10 @@ std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, 
   p.motor_vector =
       parse_option<ctl::MotorVector, ctl::kMotorVectorCount>("motor_vector", motor_vector, ctl::motor_vector_name);
   if (p.babble_test == ctl::BabbleTest::SumBelow
-          ? std::uint64_t{babble_threshold} > std::uint64_t{lam} * static_cast<std::uint64_t>(kMaxA)
+          ? std::uint64_t{babble_threshold} > std::uint64_t{lam} * static_cast<std::uint64_t>(n_a)
           : babble_threshold > lam)
     throw py::value_error("babble_threshold = " + std::to_string(babble_threshold) + " not in [0, " +
-                          (p.babble_test == ctl::BabbleTest::SumBelow ? "lam * " + std::to_string(kMaxA)
+                          (p.babble_test == ctl::BabbleTest::SumBelow ? "lam * n_a = " + std::to_string(lam * n_a)
                                                                       : std::string("lam")) +
                           "] for babble_test '" + babble_test + "'");
   auto c = std::make_unique<PyController>(seed);

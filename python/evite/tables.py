@@ -16,11 +16,24 @@ from typing import Union
 import numpy as np
 
 MAGIC = b"EVITETBL"
-VERSION = 1
+#: version 1: every option at its default, header bytes 68..79 zero
+VERSION_1 = 1
+#: version 2: the four options in header bytes 68..71 (one u8 each), one at least not the default
+VERSION_2 = 2
+VERSION = VERSION_2  #: the newest version read and written
 HEADER_BYTES = 80
 ALIGN = 8
 SENSOR_DIM = 8
 MOTOR_DIM = 2
+
+#: the options' values in header order; a value's index is its byte, the first is the default
+OPTIONS = {
+    "sensor_space": ("raw", "distance", "log"),
+    "ir_table": ("webots2022", "webots6"),
+    "babble_test": ("all_below", "some_untried", "sum_below"),
+    "motor_vector": ("redraw", "hold"),
+}
+_OFF_OPTIONS = 68
 
 _U32 = np.dtype("<u4")
 _U16 = np.dtype("<u2")
@@ -44,12 +57,16 @@ class ControllerTables:
         mu_actions: (n_s, mu) uint16, each state's last actions, oldest first, zero padded.
         lam: window length lambda.
         mu: mu-window length.
-        babble_threshold: babbling while every |Z(i, j)| is below it, in [1, lam].
+        babble_threshold: the babbling test's threshold, in [1, lam] (``sum_below``: [1, lam * n_a]).
         sample_tries: motor draws before falling back to the cluster centre.
         alpha: weight of the leaving term in the curious score, in [0, 1].
         curious_probability: probability of the curious mode out of babbling, in [0, 1].
         epsilon_sensor: epsilon of the sensor discretisation, raw IR units.
         epsilon_motor: epsilon of the motor discretisation, steps/s.
+        sensor_space: the space of the sensor centres (``raw``, ``distance``, ``log``).
+        ir_table: the IR table whose curve the ``distance`` space inverts.
+        babble_test: ``all_below``, ``some_untried`` or ``sum_below``.
+        motor_vector: ``redraw`` or ``hold``.
     """
 
     sensor_centres: np.ndarray
@@ -68,6 +85,10 @@ class ControllerTables:
     curious_probability: float = 0.95
     epsilon_sensor: float = 450.0
     epsilon_motor: float = 500.0
+    sensor_space: str = "raw"
+    ir_table: str = "webots2022"
+    babble_test: str = "all_below"
+    motor_vector: str = "redraw"
 
     @property
     def n_s(self) -> int:
@@ -105,6 +126,10 @@ def empty_tables(
     curious_probability: float = 0.95,
     epsilon_sensor: float = 450.0,
     epsilon_motor: float = 500.0,
+    sensor_space: str = "raw",
+    ir_table: str = "webots2022",
+    babble_test: str = "all_below",
+    motor_vector: str = "redraw",
 ) -> ControllerTables:
     """Tables with a discretisation and empty windows (the IM start).
 
@@ -121,6 +146,7 @@ def empty_tables(
         curious_probability: probability of the curious mode.
         epsilon_sensor: recorded sensor epsilon.
         epsilon_motor: recorded motor epsilon.
+        sensor_space, ir_table, babble_test, motor_vector: the controller's options (OPTIONS).
     """
     sc = np.asarray(sensor_centres, dtype=np.float32)
     mc = np.asarray(motor_centres, dtype=np.float32)
@@ -142,6 +168,10 @@ def empty_tables(
         curious_probability=float(np.float32(curious_probability)),
         epsilon_sensor=float(np.float32(epsilon_sensor)),
         epsilon_motor=float(np.float32(epsilon_motor)),
+        sensor_space=sensor_space,
+        ir_table=ir_table,
+        babble_test=babble_test,
+        motor_vector=motor_vector,
     )
     _check(t, "<tables>")
     return t
@@ -224,8 +254,12 @@ def _check(t: ControllerTables, name: str) -> None:
         got = np.shape(getattr(t, field))
         if got != shape:
             raise bad(f"{field}: expected shape {shape}, got {got}")
-    if not 1 <= t.babble_threshold <= lam:
-        raise bad(f"babble_threshold {t.babble_threshold} not in [1, lambda={lam}]")
+    for field, accepted in OPTIONS.items():
+        if getattr(t, field) not in accepted:
+            raise bad(f"{field} {getattr(t, field)!r} not one of {', '.join(accepted)}")
+    most = lam * n_a if t.babble_test == "sum_below" else lam
+    if not 1 <= t.babble_threshold <= most:
+        raise bad(f"babble_threshold {t.babble_threshold} not in [1, {most}]")
     if not 0 <= t.sample_tries <= 65535:
         raise bad(f"sample_tries {t.sample_tries} not in [0, 65535]")
     if not 0.0 <= t.alpha <= 1.0:
@@ -268,11 +302,14 @@ def to_bytes(t: ControllerTables, name: str = "<tables>") -> bytes:
     lay = _layout(t.n_s, t.n_a, t.lam, t.mu)
     buf = bytearray(lay["file_bytes"])
     buf[0:8] = MAGIC
-    ints = [VERSION, HEADER_BYTES, lay["file_bytes"], t.n_s, t.n_a, SENSOR_DIM, MOTOR_DIM, t.lam, t.mu,
+    codes = [OPTIONS[field].index(getattr(t, field)) for field in OPTIONS]
+    ints = [VERSION_2 if any(codes) else VERSION_1, HEADER_BYTES, lay["file_bytes"], t.n_s, t.n_a, SENSOR_DIM, MOTOR_DIM, t.lam, t.mu,
             t.babble_threshold, t.sample_tries]
     buf[8:52] = np.asarray(ints, dtype=_U32).tobytes()
     floats = [t.alpha, t.curious_probability, t.epsilon_sensor, t.epsilon_motor]
     buf[52:68] = np.asarray(floats, dtype=_F32).tobytes()
+    if any(codes):
+        buf[_OFF_OPTIONS : _OFF_OPTIONS + 4] = bytes(codes)
     for field, dt in (
         ("sensor_centres", _F32),
         ("motor_centres", _F32),
@@ -305,8 +342,8 @@ def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
     if n < 12:
         raise bad(f"truncated: {n} bytes, the header alone needs {HEADER_BYTES}")
     version = int.from_bytes(data[8:12], "little")
-    if version != VERSION:
-        raise bad(f"unknown format version {version}, this reader knows {VERSION}")
+    if version not in (VERSION_1, VERSION_2):
+        raise bad(f"unknown format version {version}, this reader knows {VERSION_1} and {VERSION_2}")
     if n < HEADER_BYTES:
         raise bad(f"truncated: {n} bytes, the header alone needs {HEADER_BYTES}")
     h = np.frombuffer(data, dtype=_U32, count=HEADER_BYTES // 4)
@@ -328,8 +365,16 @@ def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
     stored = int.from_bytes(data[lay["crc"] : lay["crc"] + 4], "little")
     if crc != stored:
         raise bad(f"CRC mismatch: stored {stored:#010x}, computed {crc:#010x}")
-    if any(int(x) != 0 for x in h[17:20]):
+    if any(int(x) != 0 for x in h[18:20]):
         raise bad("reserved header fields are not zero")
+    codes = data[_OFF_OPTIONS : _OFF_OPTIONS + 4]
+    if version == VERSION_1 and any(codes):
+        raise bad("version 1 has options set (bytes 68..71 must be zero)")
+    if version == VERSION_2 and not any(codes):
+        raise bad("version 2 with every option at its default (that file is version 1)")
+    for (field, accepted), code in zip(OPTIONS.items(), codes):
+        if code >= len(accepted):
+            raise bad(f"{field} code {code} not in [0, {len(accepted)})")
     sizes = {
         "sensor_centres": 4 * n_s * SENSOR_DIM,
         "motor_centres": 4 * n_a * MOTOR_DIM,
@@ -368,6 +413,7 @@ def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
         curious_probability=pcur,
         epsilon_sensor=eps_s,
         epsilon_motor=eps_a,
+        **{field: accepted[code] for (field, accepted), code in zip(OPTIONS.items(), codes)},
     )
     _check(t, name)
     return t

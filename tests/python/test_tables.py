@@ -95,7 +95,12 @@ CORRUPTIONS = [
     ("truncated", "table_truncated", lambda b: bytes(b[:-1])),
     ("truncated", "table_truncated", lambda b: bytes(b[:40])),
     ("wrong magic", "table_bad_magic", lambda b: bytes(b"EVITEXBL" + b[8:])),
-    ("unknown format version", "table_bad_version", lambda b: (_set_u32(b, 8, 2), bytes(b))[-1]),
+    ("unknown format version", "table_bad_version", lambda b: (_set_u32(b, 8, 3), bytes(b))[-1]),
+    ("version 1 has options set", "table_bad_header", lambda b: (b.__setitem__(71, 1), _refix_crc(b))[-1]),
+    ("version 2 with every option at its default", "table_bad_header",
+     lambda b: (_set_u32(b, 8, 2), _refix_crc(b))[-1]),
+    ("sensor_space code 3", "table_bad_parameter",
+     lambda b: (_set_u32(b, 8, 2), b.__setitem__(68, 3), _refix_crc(b))[-1]),
     ("CRC mismatch", "table_bad_crc", lambda b: (b.__setitem__(300, b[300] ^ 1), bytes(b))[-1]),
     ("trailing bytes", "table_size_mismatch", lambda b: bytes(b) + b"\0"),
     ("dimensions", "table_dimension_mismatch", lambda b: (_set_u32(b, 28, 6), bytes(b))[-1]),
@@ -162,3 +167,49 @@ def test_sampling_boxes_bound_members():
     assert hi.tolist() == [[10, 0], [120, 100], [500, 500]]
     with pytest.raises(ValueError, match="labels: expected shape"):
         T.sampling_boxes(mv, lab[:3], mc)
+
+
+def test_option_names_are_the_cores():
+    assert T.OPTIONS == {k: _core.OPTIONS[k] for k in T.OPTIONS}
+    d = _core.defaults()["controller"]
+    assert {k: v[0] for k, v in T.OPTIONS.items()} == {k: d[k] for k in T.OPTIONS}
+
+
+@pytest.mark.parametrize("options", [
+    {"sensor_space": "distance"}, {"ir_table": "webots6"}, {"babble_test": "some_untried"},
+    {"motor_vector": "hold"}, {"sensor_space": "log", "ir_table": "webots6", "babble_test": "sum_below",
+                               "motor_vector": "hold", "babble_threshold": 25},
+])
+def test_options_round_trip_as_version_2_on_both_sides(options):
+    t = _line_tables(**options)
+    data = T.to_bytes(t)
+    assert int.from_bytes(data[8:12], "little") == 2
+    c = _core.Controller.from_table_bytes(data)
+    assert all(c.params[k] == v for k, v in options.items())
+    assert c.to_table_bytes() == data
+    assert T.from_bytes(data).equals(t)
+    # the C++ writer gives the same bytes from a configured controller
+    kw = {k: v for k, v in options.items()}
+    c2 = _core.Controller(t.sensor_centres, t.motor_centres, t.box_lo, t.box_hi, lam=t.lam, mu=t.mu,
+                          epsilon_motor=t.epsilon_motor, **kw)
+    assert c2.to_table_bytes() == data
+
+
+def test_default_options_keep_version_1_and_the_checked_in_files():
+    assert int.from_bytes(T.to_bytes(_line_tables())[8:12], "little") == 1
+    import pathlib
+
+    corpus = pathlib.Path(__file__).resolve().parents[1] / "fuzz" / "corpus"
+    for name in ("empty_3x2.evt", "trained_3x2.evt", "single_cluster.evt"):
+        data = (corpus / name).read_bytes()
+        t = T.from_bytes(data, name)
+        assert T.to_bytes(t) == data
+        assert t.sensor_space == "raw" and t.motor_vector == "redraw"
+
+
+def test_sum_below_threshold_is_bounded_by_lambda_times_n_a():
+    _line_tables(babble_test="sum_below", babble_threshold=30)  # lambda 10 x n_a 3
+    with pytest.raises(ValueError, match=r"babble_threshold 31 not in \[1, 30\]"):
+        _line_tables(babble_test="sum_below", babble_threshold=31)
+    with pytest.raises(ValueError, match="motor_vector 'keep' not one of redraw, hold"):
+        _line_tables(motor_vector="keep")

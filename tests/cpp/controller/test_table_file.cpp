@@ -97,7 +97,25 @@ static void test_bad_files_are_refused_with_their_reason() {
   expect_refused("header cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 40; });
   expect_refused("payload cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n -= 1; });
   expect_refused("magic", Status::TableBadMagic, [](std::uint8_t* f, std::size_t*) { f[3] = 'X'; });
-  expect_refused("version", Status::TableBadVersion, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffVersion, 2); });
+  expect_refused("version", Status::TableBadVersion, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffVersion, 3); });
+  expect_refused("option in version 1", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
+    f[kOffMotorVector] = 1;
+    refix_crc(f, *n);
+  });
+  expect_refused("version 2 with default options", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + kOffVersion, 2);
+    refix_crc(f, *n);
+  });
+  expect_refused("sensor space out of range", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + kOffVersion, 2);
+    f[kOffSensorSpace] = 3;
+    refix_crc(f, *n);
+  });
+  expect_refused("babble test out of range", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
+    store_u32(f + kOffVersion, 2);
+    f[kOffBabbleTest] = 3;
+    refix_crc(f, *n);
+  });
   expect_refused("header size", Status::TableBadHeader,
                  [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffHeaderBytes, 96); });
   expect_refused("file size", Status::TableBadHeader,
@@ -174,10 +192,70 @@ static void test_bad_files_are_refused_with_their_reason() {
   });
 }
 
+// every option away from its default: version 2, the options at bytes 68..71
+static void test_options_go_into_a_version_2_header() {
+  static C a(1), b(2);
+  ControllerParams p;
+  p.lambda = 10;
+  p.mu = 8;
+  p.babble_threshold = 25;
+  p.sensor_space = SensorSpace::Log;
+  p.ir_table = IrTable::Webots6;
+  p.babble_test = BabbleTest::SumBelow;
+  p.motor_vector = MotorVector::Hold;
+  CHECK(configure_line(&a, p, 5, 3) == Status::Ok);
+  Rng r(3);
+  float s[8], m[2];
+  for (int t = 0; t < 300; ++t) {
+    evite_test::sensor_of(static_cast<int>(r.below(5)), s);
+    CHECK(a.step(s, m, nullptr) == Status::Ok);
+  }
+  static std::uint8_t f[16384], again[16384];
+  std::size_t n = 0, n2 = 0;
+  CHECK(a.save_table(f, sizeof f, &n) == Status::Ok);
+  CHECK_EQ(load_u32(f + kOffVersion), 2u);
+  CHECK_EQ(f[kOffSensorSpace], 2);
+  CHECK_EQ(f[kOffIrTable], 1);
+  CHECK_EQ(f[kOffBabbleTest], 2);
+  CHECK_EQ(f[kOffMotorVector], 1);
+  CHECK_EQ(load_u32(f + kOffReserved1), 0u);
+  CHECK(b.load_table(f, n) == Status::Ok);
+  CHECK(b.params().sensor_space == SensorSpace::Log && b.params().ir_table == IrTable::Webots6);
+  CHECK(b.params().babble_test == BabbleTest::SumBelow && b.params().motor_vector == MotorVector::Hold);
+  CHECK(b.save_table(again, sizeof again, &n2) == Status::Ok);
+  CHECK(n2 == n && std::memcmp(again, f, n) == 0);
+  int babbling = 0;
+  for (int i = 0; i < 5; ++i) {
+    CHECK_EQ(b.babbling(i), a.babbling(i));
+    babbling += a.babbling(i);
+  }
+  CHECK(babbling < 5);
+  // a sum_below threshold above lambda * n_a is refused
+  store_u32(f + kOffBabbleThreshold, 10 * 3 + 1);
+  refix_crc(f, n);
+  CHECK(C::validate_table(f, n) == Status::TableBadParameter);
+  // one option alone makes version 2; none, version 1
+  p = ControllerParams{};
+  p.lambda = 10;
+  p.mu = 8;
+  for (int k = 0; k < 5; ++k) {
+    ControllerParams q = p;
+    if (k == 1) q.sensor_space = SensorSpace::Distance;
+    if (k == 2) q.ir_table = IrTable::Webots6;
+    if (k == 3) q.babble_test = BabbleTest::SomeUntried;
+    if (k == 4) q.motor_vector = MotorVector::Hold;
+    CHECK(configure_line(&a, q, 5, 3) == Status::Ok);
+    CHECK(a.save_table(f, sizeof f, &n) == Status::Ok);
+    CHECK_EQ(load_u32(f + kOffVersion), k == 0 ? 1u : 2u);
+    CHECK(b.load_table(f, n) == Status::Ok);
+  }
+}
+
 int main() {
   static C c(1);
   make_file(&c);
   test_round_trip_is_exact();
   test_bad_files_are_refused_with_their_reason();
+  test_options_go_into_a_version_2_header();
   return evite_test::report("test_table_file");
 }

@@ -65,7 +65,7 @@ struct ControllerParams {
   /// visits of a state whose actions the exploratory mode remembers, in [1, compiled Mu]
   std::uint32_t mu = 60;
   /// the babbling threshold T of babble_test; 0 means "equal to lambda"; in [0, lambda]
-  /// (sum_below: in [0, lambda * compiled MaxA])
+  /// (sum_below: in [0, lambda * n_a])
   std::uint32_t babble_threshold = 0;
   /// motor draws tried inside the box before falling back to the centre, in [0, 65535]
   std::uint32_t sample_tries = 16;
@@ -93,7 +93,7 @@ struct Decision {
   int action = -1;           ///< chosen action cluster j
   Mode mode = Mode::Babbling;
   int draws = 0;             ///< motor draws made; draws == sample_tries and used_centre when all missed
-  bool used_centre = false;  ///< the motor vector is the cluster centre
+  bool used_centre = false;  ///< the motor vector is the cluster centre (held steps: that of the held decision)
   float score = 0.0f;        ///< curious score of the chosen action (0 in the other modes)
   bool held = false;         ///< motor_vector hold: the previous step's decision and motor vector were kept
 };
@@ -139,7 +139,7 @@ class Controller {
     if (n_s <= 0 || n_a <= 0) return Status::BadParameter;
     if (n_s > MaxS || n_a > MaxA) return Status::CapacityExceeded;
     ControllerParams p = params;
-    const Status ps = check_params(&p);
+    const Status ps = check_params(&p, static_cast<std::uint32_t>(n_a));
     if (ps != Status::Ok) return ps;
     if (!sensor_centres || !motor_centres || !box_lo || !box_hi) return Status::BadParameter;
     if (!all_finite(sensor_centres, n_s * SDim) || !all_finite(motor_centres, n_a * MDim) ||
@@ -182,6 +182,7 @@ class Controller {
       // the state stays: the previous decision holds, nothing is drawn
       d.mode = prev_mode_;
       d.action = prev_j_;
+      d.used_centre = prev_used_centre_;
       d.held = true;
       push_mu(i, d.action);
       for (int k = 0; k < MDim; ++k) motor_out[k] = prev_motor_[k];
@@ -201,6 +202,7 @@ class Controller {
       sample_motor(d.action, motor_out, &d.draws, &d.used_centre);
       if (params_.motor_vector == MotorVector::Hold) {
         prev_mode_ = d.mode;
+        prev_used_centre_ = d.used_centre;
         for (int k = 0; k < MDim; ++k) prev_motor_[k] = motor_out[k];
       }
     }
@@ -328,7 +330,9 @@ class Controller {
     if (!out || capacity < l.file_bytes) return Status::BufferTooSmall;
     std::memset(out, 0, static_cast<std::size_t>(l.file_bytes));
     std::memcpy(out + kOffMagic, kMagic, sizeof kMagic);
-    store_u32(out + kOffVersion, kVersion);
+    const bool v2 = params_.sensor_space != SensorSpace::Raw || params_.ir_table != IrTable::Webots2022 ||
+                    params_.babble_test != BabbleTest::AllBelow || params_.motor_vector != MotorVector::Redraw;
+    store_u32(out + kOffVersion, v2 ? kVersion2 : kVersion1);
     store_u32(out + kOffHeaderBytes, kHeaderBytes);
     store_u32(out + kOffFileBytes, static_cast<std::uint32_t>(l.file_bytes));
     store_u32(out + kOffNs, static_cast<std::uint32_t>(n_s_));
@@ -343,6 +347,12 @@ class Controller {
     store_f32(out + kOffCuriousProbability, params_.curious_probability);
     store_f32(out + kOffEpsilonSensor, params_.epsilon_sensor);
     store_f32(out + kOffEpsilonMotor, params_.epsilon_motor);
+    if (v2) {
+      out[kOffSensorSpace] = static_cast<std::uint8_t>(params_.sensor_space);
+      out[kOffIrTable] = static_cast<std::uint8_t>(params_.ir_table);
+      out[kOffBabbleTest] = static_cast<std::uint8_t>(params_.babble_test);
+      out[kOffMotorVector] = static_cast<std::uint8_t>(params_.motor_vector);
+    }
     // centres and boxes, row-major
     for (int k = 0; k < n_s_ * SDim; ++k) store_f32(out + l.sensor_centres + 4 * k, sensor_centres_.data()[k]);
     for (int k = 0; k < n_a_ * MDim; ++k) {
@@ -379,7 +389,8 @@ class Controller {
     if (!data || n < sizeof kMagic) return Status::TableTruncated;
     if (std::memcmp(data, kMagic, sizeof kMagic) != 0) return Status::TableBadMagic;
     if (n < kOffVersion + 4) return Status::TableTruncated;
-    if (load_u32(data + kOffVersion) != kVersion) return Status::TableBadVersion;
+    const std::uint32_t version = load_u32(data + kOffVersion);
+    if (version != kVersion1 && version != kVersion2) return Status::TableBadVersion;
     if (n < kHeaderBytes) return Status::TableTruncated;
     if (load_u32(data + kOffHeaderBytes) != kHeaderBytes) return Status::TableBadHeader;
     const std::uint32_t n_s = load_u32(data + kOffNs), n_a = load_u32(data + kOffNa);
@@ -393,13 +404,17 @@ class Controller {
     if (n < l.file_bytes) return Status::TableTruncated;
     if (n > l.file_bytes) return Status::TableSizeMismatch;
     if (load_u32(data + l.crc) != crc32(data, static_cast<std::size_t>(l.crc))) return Status::TableBadCrc;
-    if (load_u32(data + kOffReserved0) != 0 || load_u32(data + kOffReserved1) != 0 ||
-        load_u32(data + kOffReserved2) != 0)
-      return Status::TableBadHeader;
+    if (load_u32(data + kOffReserved1) != 0 || load_u32(data + kOffReserved2) != 0) return Status::TableBadHeader;
+    // the options: zero in version 1; in version 2 not all zero (that file is version 1)
+    const std::uint32_t options = load_u32(data + kOffSensorSpace);
+    if ((version == kVersion1) != (options == 0)) return Status::TableBadHeader;
+    if (data[kOffSensorSpace] >= robot::kSensorSpaceCount || data[kOffIrTable] >= robot::kIrTableCount ||
+        data[kOffBabbleTest] >= kBabbleTestCount || data[kOffMotorVector] >= kMotorVectorCount)
+      return Status::TableBadParameter;
     if (!padding_is_zero(data, l, n_s, n_a, SDim, MDim, lambda, mu)) return Status::TableBadPadding;
     // parameters
     ControllerParams p = header_params(data);
-    if (p.babble_threshold == 0 || check_params(&p) != Status::Ok) return Status::TableBadParameter;
+    if (p.babble_threshold == 0 || check_params(&p, n_a) != Status::Ok) return Status::TableBadParameter;
     // centres and boxes
     for (std::uint64_t k = 0; k < std::uint64_t{n_s} * SDim; ++k) {
       const float v = load_f32(data + l.sensor_centres + 4 * k);
@@ -445,7 +460,7 @@ class Controller {
     const int n_s = static_cast<int>(load_u32(data + kOffNs));
     const int n_a = static_cast<int>(load_u32(data + kOffNa));
     ControllerParams p = header_params(data);
-    check_params(&p);
+    check_params(&p, static_cast<std::uint32_t>(n_a));
     const Layout l = layout(n_s, n_a, SDim, MDim, p.lambda, p.mu);
     clear_all();
     set_params(p, n_a);
@@ -484,8 +499,8 @@ class Controller {
     return true;
   }
 
-  // range checks; resolves babble_threshold 0 to lambda
-  static Status check_params(ControllerParams* p) {
+  // range checks for n_a action clusters; resolves babble_threshold 0 to lambda
+  static Status check_params(ControllerParams* p, std::uint32_t n_a) {
     if (p->lambda == 0 || p->mu == 0) return Status::BadParameter;
     if (p->lambda > static_cast<std::uint32_t>(Lambda) || p->mu > static_cast<std::uint32_t>(Mu))
       return Status::CapacityExceeded;
@@ -495,7 +510,7 @@ class Controller {
       return Status::BadParameter;
     if (p->babble_threshold == 0) p->babble_threshold = p->lambda;
     const std::uint64_t most = p->babble_test == BabbleTest::SumBelow
-                                   ? std::uint64_t{p->lambda} * static_cast<std::uint64_t>(MaxA)
+                                   ? std::uint64_t{p->lambda} * n_a
                                    : std::uint64_t{p->lambda};
     if (p->babble_threshold > most) return Status::BadParameter;
     if (p->sample_tries > 65535u) return Status::BadParameter;
@@ -517,6 +532,11 @@ class Controller {
     p.curious_probability = load_f32(data + kOffCuriousProbability);
     p.epsilon_sensor = load_f32(data + kOffEpsilonSensor);
     p.epsilon_motor = load_f32(data + kOffEpsilonMotor);
+    // version 1 holds zeros here: the defaults
+    p.sensor_space = static_cast<SensorSpace>(data[kOffSensorSpace]);
+    p.ir_table = static_cast<IrTable>(data[kOffIrTable]);
+    p.babble_test = static_cast<BabbleTest>(data[kOffBabbleTest]);
+    p.motor_vector = static_cast<MotorVector>(data[kOffMotorVector]);
     return p;
   }
 
@@ -542,6 +562,7 @@ class Controller {
     has_prev_ = false;
     prev_i_ = prev_j_ = 0;
     prev_mode_ = Mode::Babbling;
+    prev_used_centre_ = false;
     for (auto& v : prev_motor_) v = 0.0f;
     one_minus_alpha_ = 1.0f - params_.alpha;
   }
@@ -713,6 +734,7 @@ class Controller {
   int prev_j_ = 0;
   bool has_prev_ = false;
   Mode prev_mode_ = Mode::Babbling;
+  bool prev_used_centre_ = false;
   std::uint16_t head_[MaxS * MaxA];
   std::uint16_t size_[MaxS * MaxA];
   std::uint16_t mu_head_[MaxS];

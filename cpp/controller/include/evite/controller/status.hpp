@@ -18,13 +18,14 @@ enum class Status : std::uint8_t {
   TableTruncated,        ///< the table file ends before its declared size
   TableBadMagic,         ///< the table file does not start with "EVITETBL"
   TableBadVersion,       ///< the table file has a format version this build does not know
-  TableBadHeader,        ///< header fields are inconsistent (header size, file size, reserved, zero sizes)
+  TableBadHeader,        ///< header fields are inconsistent (header size, file size, reserved, zero sizes,
+                         ///< options set in version 1 or all at their defaults in version 2)
   TableBadPadding,       ///< an alignment gap between sections is not zero
   TableDimensionMismatch,///< sensor or motor dimension differs from the compiled one
   TableTooLarge,         ///< n_s, n_a, lambda or mu is above the compiled capacity
   TableSizeMismatch,     ///< the buffer is longer than the file size the header declares
   TableBadCrc,           ///< the CRC-32 does not match the contents
-  TableBadParameter,     ///< alpha, curious probability, threshold or tries out of range
+  TableBadParameter,     ///< alpha, curious probability, threshold, tries or an option out of range
   TableNonFiniteCentre,  ///< a sensor or motor centre holds a NaN or an infinity
   TableBadBox,           ///< a sampling box is non-finite or has lo > hi
   TableBadWindow,        ///< an S(i, j) window is longer than lambda, names an unknown state, or has non-zero padding

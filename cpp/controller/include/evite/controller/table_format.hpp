@@ -11,14 +11,23 @@ namespace evite::ctl::table {
 
 /// The eight bytes every table file starts with.
 inline constexpr char kMagic[8] = {'E', 'V', 'I', 'T', 'E', 'T', 'B', 'L'};
-/// The one format version this build reads and writes.
-inline constexpr std::uint32_t kVersion = 1;
+/// Format version 1: the options of the controller are the defaults (raw
+/// sensor space, Webots R2022 table, all_below babbling, redrawn motor
+/// vector) and bytes 68..79 are zero. A file whose options are all the
+/// defaults is always written as version 1, so that it has one encoding.
+inline constexpr std::uint32_t kVersion1 = 1;
+/// Format version 2: bytes 68..71 hold the four options (one u8 each) and
+/// at least one of them is not the default.
+inline constexpr std::uint32_t kVersion2 = 2;
+/// The newest version this build reads and writes.
+inline constexpr std::uint32_t kVersion = kVersion2;
 /// Size of the fixed header in bytes.
 inline constexpr std::uint32_t kHeaderBytes = 80;
 /// Every payload section starts at a multiple of this many bytes.
 inline constexpr std::uint32_t kAlign = 8;
 
-/// Byte offsets of the header fields (all little-endian, 4 bytes each).
+/// Byte offsets of the header fields (little-endian, 4 bytes each but the
+/// four u8 options of version 2).
 enum HeaderOffset : std::uint32_t {
   kOffMagic = 0,
   kOffVersion = 8,
@@ -36,7 +45,10 @@ enum HeaderOffset : std::uint32_t {
   kOffCuriousProbability = 56,
   kOffEpsilonSensor = 60,
   kOffEpsilonMotor = 64,
-  kOffReserved0 = 68,
+  kOffSensorSpace = 68,  ///< u8, version 2 (0 in version 1)
+  kOffIrTable = 69,      ///< u8, version 2 (0 in version 1)
+  kOffBabbleTest = 70,   ///< u8, version 2 (0 in version 1)
+  kOffMotorVector = 71,  ///< u8, version 2 (0 in version 1)
   kOffReserved1 = 72,
   kOffReserved2 = 76,
 };
