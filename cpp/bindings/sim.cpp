@@ -64,7 +64,7 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   World world(arena, make_def(seed, motor_noise, ir_noise_scale, epuck::kControlStep));
   const int robot = world.add_robot();
   Coverage coverage(arena);
-  py::array_t<int32_t> p1(epochs), p2(epochs);
+  py::array_t<int32_t> p1(epochs), p2(epochs), p1c(epochs), p2c(epochs), p1r(epochs), p2r(epochs);
   py::array_t<int64_t> collisions(epochs);
   py::array_t<int64_t> modes({epochs, kNumModes});
   std::vector<uint32_t> snapshot;
@@ -80,6 +80,10 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   float* pp = record ? poses.mutable_data() : nullptr;
   int32_t* p1p = p1.mutable_data();
   int32_t* p2p = p2.mutable_data();
+  int32_t* p1cp = p1c.mutable_data();
+  int32_t* p2cp = p2c.mutable_data();
+  int32_t* p1rp = p1r.mutable_data();
+  int32_t* p2rp = p2r.mutable_data();
   int64_t* cp = collisions.mutable_data();
   int64_t* mop = modes.mutable_data();
   {
@@ -90,6 +94,10 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
       const EpochStats s = run_epoch(world, robot, controller, steps, &coverage, rec);
       p1p[e] = s.p1;
       p2p[e] = s.p2;
+      p1cp[e] = s.p1_centre;
+      p2cp[e] = s.p2_centre;
+      p1rp[e] = s.p1_run;
+      p2rp[e] = s.p2_run;
       cp[e] = s.collisions;
       for (int k = 0; k < kNumModes; ++k) mop[e * kNumModes + k] = s.modes[k];
       if (e + 1 == snapshot_epoch) snapshot = coverage.cumulative_visits();
@@ -98,6 +106,10 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   py::dict out;
   out["p1"] = p1;
   out["p2"] = p2;
+  out["p1_centre"] = p1c;
+  out["p2_centre"] = p2c;
+  out["p1_run"] = p1r;
+  out["p2_run"] = p2r;
   out["collisions"] = collisions;
   out["modes"] = modes;
   out["cumulative"] = copy_grid(coverage.cumulative_visits(), coverage.grid());
@@ -188,6 +200,10 @@ void bind_sim(py::module_& m) {
       .def("update", &Coverage::update, py::arg("x"), py::arg("y"))
       .def_property_readonly("p1", &Coverage::p1)
       .def_property_readonly("p2", &Coverage::p2)
+      .def_property_readonly("p1_centre", &Coverage::p1_centre)
+      .def_property_readonly("p2_centre", &Coverage::p2_centre)
+      .def_property_readonly("p1_run", &Coverage::p1_run)
+      .def_property_readonly("p2_run", &Coverage::p2_run)
       .def_property_readonly("grid", &Coverage::grid)
       .def_property_readonly("epoch_visits", [](const Coverage& c) { return copy_grid(c.epoch_visits(), c.grid()); })
       .def_property_readonly("cumulative_visits", [](const Coverage& c) { return copy_grid(c.cumulative_visits(), c.grid()); })
@@ -208,7 +224,10 @@ void bind_sim(py::module_& m) {
         py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
         py::arg("record") = false, py::arg("snapshot_epoch") = 0,
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
-        "Returns a dict: p1, p2, collisions (epochs,), modes (epochs, 3) steps per mode (babbling,\n"
+        "Returns a dict: p1, p2 (squares whose centres the disk covered, once / twice in the epoch),\n"
+        "p1_centre, p2_centre (squares the robot's centre entered once / twice in the epoch), p1_run,\n"
+        "p2_run (squares the disk visited once / twice since the run began, at each epoch's end),\n"
+        "collisions (epochs,), modes (epochs, 3) steps per mode (babbling,\n"
         "curious, exploratory; zero for controllers without modes), cumulative (grid, grid) visits;\n"
         "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
         "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).");

@@ -12,6 +12,7 @@ Coverage::Coverage(const Arena& arena, double radius)
       y0_(arena.ymin),
       cell_(arena.square_side() / arena.grid),
       radius_(radius),
+      centre_epoch_(size_t(arena.grid) * arena.grid, 0),
       epoch_(size_t(arena.grid) * arena.grid, 0),
       cumulative_(size_t(arena.grid) * arena.grid, 0),
       lo_(arena.grid, 0),
@@ -19,7 +20,16 @@ Coverage::Coverage(const Arena& arena, double radius)
   if (!(radius > 0) || !std::isfinite(radius)) throw std::invalid_argument("Coverage radius must be > 0 m");
 }
 
-void Coverage::clear_cumulative() { std::fill(cumulative_.begin(), cumulative_.end(), 0u); }
+void Coverage::clear_cumulative() {
+  std::fill(cumulative_.begin(), cumulative_.end(), 0u);
+  p1r_ = p2r_ = 0;
+}
+
+int Coverage::square_of(double x, double y) const {
+  const double c = std::floor((x - x0_) / cell_), r = std::floor((y - y0_) / cell_);
+  if (!(c >= 0 && c < n_ && r >= 0 && r < n_)) return -1;
+  return int(r) * n_ + int(c);
+}
 
 void Coverage::row_span(int row, double x, double y, int* lo, int* hi) const {
   const double dy = y0_ + (row + 0.5) * cell_ - y;
@@ -43,6 +53,8 @@ void Coverage::visit(int row, int col) {
   if (v == 0) ++p1_;
   if (v == 1) ++p2_;
   if (v != UINT16_MAX) epoch_[k] = uint16_t(v + 1);
+  if (cumulative_[k] == 0) ++p1r_;
+  if (cumulative_[k] == 1) ++p2r_;
   ++cumulative_[k];
 }
 
@@ -50,13 +62,25 @@ void Coverage::begin_epoch(double x, double y) {
   std::fill(epoch_.begin(), epoch_.end(), uint16_t(0));
   std::fill(lo_.begin(), lo_.end(), 0);
   std::fill(hi_.begin(), hi_.end(), -1);
+  std::fill(centre_epoch_.begin(), centre_epoch_.end(), uint16_t(0));
   p1_ = p2_ = 0;
+  p1c_ = p2c_ = 0;
+  centre_square_ = -1;
   row_lo_ = n_;
   row_hi_ = -1;
   update(x, y);
 }
 
 void Coverage::update(double x, double y) {
+  // the centre's square: one visit each time the centre enters it
+  const int sq = square_of(x, y);
+  if (sq != centre_square_ && sq >= 0) {
+    const uint16_t v = centre_epoch_[size_t(sq)];
+    if (v == 0) ++p1c_;
+    if (v == 1) ++p2c_;
+    if (v != UINT16_MAX) centre_epoch_[size_t(sq)] = uint16_t(v + 1);
+  }
+  centre_square_ = sq;
   // rows the disk can reach now
   int r0 = std::max(0, int(std::floor((y - radius_ - y0_) / cell_ - 0.5)));
   int r1 = std::min(n_ - 1, int(std::ceil((y + radius_ - y0_) / cell_ - 0.5)));

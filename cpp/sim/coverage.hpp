@@ -9,7 +9,8 @@
 
 namespace evite::sim {
 
-/// Per-epoch visit counts (p1, p2) and a cumulative visit map for one robot.
+/// Per-epoch visit counts (p1, p2) by the disk and by the centre, run-long
+/// counts, and a cumulative visit map for one robot.
 class Coverage {
  public:
   /// radius: the disk whose covering counts, metres (the robot's body by default).
@@ -25,6 +26,14 @@ class Coverage {
   int p1() const { return p1_; }
   /// squares visited at least twice in this epoch
   int p2() const { return p2_; }
+  /// squares the robot's centre entered at least once in this epoch (each entry is one visit)
+  int p1_centre() const { return p1c_; }
+  /// squares the robot's centre entered at least twice in this epoch
+  int p2_centre() const { return p2c_; }
+  /// squares visited (by the disk) at least once since construction or clear_cumulative
+  int p1_run() const { return p1r_; }
+  /// squares visited (by the disk) at least twice since construction or clear_cumulative
+  int p2_run() const { return p2r_; }
   int grid() const { return n_; }
   double cell() const { return cell_; }
   /// visits in this epoch, row-major: row = y index from the bottom, column = x index
@@ -35,12 +44,18 @@ class Coverage {
 
  private:
   void visit(int row, int col);
+  // the square under (x, y), row-major, or -1 outside the grid
+  int square_of(double x, double y) const;
   // columns whose centres lie in the disk on a given row; empty when lo > hi
   void row_span(int row, double x, double y, int* lo, int* hi) const;
 
   int n_;
   double x0_, y0_, cell_, radius_;
   int p1_ = 0, p2_ = 0;
+  int p1c_ = 0, p2c_ = 0;
+  int p1r_ = 0, p2r_ = 0;
+  int centre_square_ = -1;             // the square under the centre at the last update
+  std::vector<uint16_t> centre_epoch_;  // centre entries per square in this epoch
   std::vector<uint16_t> epoch_;
   std::vector<uint32_t> cumulative_;
   std::vector<int> lo_, hi_;  // the previous span per row

@@ -20,6 +20,16 @@ inline void sense_and_act(World& world, int robot, RobotController& controller, 
   world.set_wheels(robot, wheels[0], wheels[1]);
 }
 
+// the coverage figures at an epoch's end
+inline void read_coverage(const Coverage& c, EpochStats* s) {
+  s->p1 = c.p1();
+  s->p2 = c.p2();
+  s->p1_centre = c.p1_centre();
+  s->p2_centre = c.p2_centre();
+  s->p1_run = c.p1_run();
+  s->p2_run = c.p2_run();
+}
+
 }  // namespace
 
 EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
@@ -51,10 +61,7 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
       rec.poses[size_t(t) * 3 + 2] = float(p.theta);
     }
   }
-  if (coverage) {
-    s.p1 = coverage->p1();
-    s.p2 = coverage->p2();
-  }
+  if (coverage) read_coverage(*coverage, &s);
   s.collisions = world.collisions(robot) - collisions0;
   return s;
 }
@@ -83,10 +90,7 @@ std::vector<EpochStats> run_together(World& world, RobotController* const* contr
       }
   }
   for (int r = 0; r < n; ++r) {
-    if (coverages[r]) {
-      stats[r].p1 = coverages[r]->p1();
-      stats[r].p2 = coverages[r]->p2();
-    }
+    if (coverages[r]) read_coverage(*coverages[r], &stats[r]);
     stats[r].collisions = world.collisions(r) - collisions0[r];
   }
   return stats;

@@ -14,6 +14,10 @@ namespace evite::sim {
 struct EpochStats {
   int p1 = 0;              ///< squares visited at least once
   int p2 = 0;              ///< squares visited at least twice
+  int p1_centre = 0;       ///< squares the robot's centre entered at least once
+  int p2_centre = 0;       ///< squares the robot's centre entered at least twice
+  int p1_run = 0;          ///< squares visited at least once since the coverage began (the run), at the epoch's end
+  int p2_run = 0;          ///< squares visited at least twice since the coverage began, at the epoch's end
   int64_t collisions = 0;  ///< steps in contact with a wall or a robot
   int64_t modes[kNumModes] = {0, 0, 0};  ///< steps in each mode of the controller (if it has modes)
 };

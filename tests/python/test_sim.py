@@ -114,3 +114,25 @@ def test_box2d_calls_the_modules_clock():
     # the replacement clock (0 ms) in the default build, its own (> 0 ms) otherwise
     ms = _core.box2d_profile_probe_ms()
     assert (ms == 0.0) if _core.box2d_clock_is_off() else (ms > 0.0)
+
+
+def test_simulate_returns_centre_and_run_coverage():
+    from evite import arenas
+
+    arena = arenas.load("easy")
+    r = _core.simulate(arena, _core.BraitenbergController(), epochs=3, steps=300, seed=4, record=True)
+    for k in ("p1_centre", "p2_centre", "p1_run", "p2_run"):
+        assert r[k].shape == (3,)
+    # the run counts only grow and bound the epochs' counts; they read the cumulative map at the end
+    assert (np.diff(r["p1_run"]) >= 0).all() and (r["p1_run"] >= r["p1"]).all() and (r["p2_run"] <= r["p1_run"]).all()
+    assert r["p1_run"][-1] == (r["cumulative"] >= 1).sum() and r["p2_run"][-1] == (r["cumulative"] >= 2).sum()
+    # the centre's squares, recounted from the recorded poses (an epoch starts at the arena's start pose)
+    x0, y0, _, _ = arena.bounds
+    cell = arena.square_side / arena.grid
+    for e in range(3):
+        xs = np.r_[arena.start.x, r["poses"][e, :, 0].astype(float)]
+        ys = np.r_[arena.start.y, r["poses"][e, :, 1].astype(float)]
+        sq = np.floor((ys - y0) / cell).astype(int) * arena.grid + np.floor((xs - x0) / cell).astype(int)
+        entries = sq[np.r_[True, sq[1:] != sq[:-1]]]
+        counts = np.bincount(entries)
+        assert r["p1_centre"][e] == (counts >= 1).sum() and r["p2_centre"][e] == (counts >= 2).sum()

@@ -99,4 +99,50 @@ TEST_CASE("going back and forth counts second visits; the cumulative map spans e
   CHECK(total == uint64_t(brute_total + cov.p1()));
 }
 
+TEST_CASE("the centre counts the squares it enters, once per entry") {
+  // 10 x 10 squares of 0.1 m; the centre walks across squares by hand
+  const Arena a = square(1.0, 10);
+  Coverage cov(a, 0.037);
+  cov.begin_epoch(0.05, 0.05);  // square (0, 0)
+  cov.update(0.07, 0.05);       // still (0, 0): no new visit
+  cov.update(0.15, 0.05);       // (0, 1)
+  cov.update(0.25, 0.05);       // (0, 2)
+  cov.update(0.15, 0.05);       // (0, 1) again
+  cov.update(0.15, 0.15);       // (1, 1)
+  cov.update(0.15, 0.05);       // (0, 1) a third time
+  cov.update(1.20, 0.05);       // off the grid: nothing
+  cov.update(0.05, 0.05);       // (0, 0) again
+  CHECK(cov.p1_centre() == 4);  // (0,0), (0,1), (0,2), (1,1)
+  CHECK(cov.p2_centre() == 2);  // (0,0), (0,1)
+  cov.begin_epoch(0.55, 0.55);
+  CHECK(cov.p1_centre() == 1 && cov.p2_centre() == 0);
+}
+
+TEST_CASE("run counts span epochs and follow the cumulative map") {
+  const Arena a = square(0.6, 100);
+  Coverage cov(a);
+  Brute b(100, 0.6, 0.037);
+  cov.begin_epoch(0.1, 0.3);
+  b.at(0.1, 0.3);
+  cov.update(0.3, 0.3);
+  b.at(0.3, 0.3);
+  const int epoch1 = cov.p1();
+  CHECK(cov.p1_run() == epoch1 && cov.p2_run() == 0);
+  // epoch 2 starts where epoch 1 began: its squares are second visits of the run, not of the epoch
+  cov.begin_epoch(0.1, 0.3);
+  b.inside.assign(b.inside.size(), 0);
+  b.at(0.1, 0.3);
+  CHECK(cov.p2() == 0);
+  CHECK(cov.p1_run() == b.count_at_least(1) && cov.p1_run() == epoch1);
+  CHECK(cov.p2_run() == b.count_at_least(2) && cov.p2_run() == cov.p1());
+  int from_map1 = 0, from_map2 = 0;
+  for (uint32_t v : cov.cumulative_visits()) {
+    from_map1 += v >= 1;
+    from_map2 += v >= 2;
+  }
+  CHECK(cov.p1_run() == from_map1 && cov.p2_run() == from_map2);
+  cov.clear_cumulative();
+  CHECK(cov.p1_run() == 0 && cov.p2_run() == 0);
+}
+
 TEST_MAIN()
