@@ -48,6 +48,7 @@ py::dict world_defaults() {
   d["ir_noise_scale"] = w.ir_noise_scale;
   d["velocity_iterations"] = w.velocity_iterations;
   d["position_iterations"] = w.position_iterations;
+  d["ir_table"] = robot::ir_table_name(w.ir_table);
   return d;
 }
 
@@ -58,6 +59,7 @@ py::dict rollout_defaults() {
   d["steps"] = r.steps;
   d["motor_noise"] = r.motor_noise;
   d["ir_noise_scale"] = r.ir_noise_scale;
+  d["ir_table"] = robot::ir_table_name(r.ir_table);
   return d;
 }
 

@@ -26,7 +26,7 @@ using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>
 using Int32Array = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
 using SeedArray = py::array_t<uint64_t, py::array::c_style | py::array::forcecast>;
 
-RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noise_scale) {
+RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noise_scale, const std::string& ir_table) {
   if (epochs < 1) throw py::value_error("epochs must be >= 1, got " + std::to_string(epochs));
   if (steps < 1) throw py::value_error("steps must be >= 1, got " + std::to_string(steps));
   RolloutDef d;
@@ -34,6 +34,7 @@ RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noi
   d.steps = steps;
   d.motor_noise = motor_noise;
   d.ir_noise_scale = ir_noise_scale;
+  d.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
   return d;
 }
 
@@ -47,8 +48,8 @@ py::ssize_t check_genomes(const FloatArray& genomes, const SeedArray& seeds) {
 
 // roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), p1/p2 unused
 py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds, int epochs, int steps,
-                         double motor_noise, double ir_noise_scale) {
-  const RolloutDef def = make_rollout(epochs, steps, motor_noise, ir_noise_scale);
+                         double motor_noise, double ir_noise_scale, const std::string& ir_table) {
+  const RolloutDef def = make_rollout(epochs, steps, motor_noise, ir_noise_scale, ir_table);
   const py::ssize_t n = check_genomes(genomes, seeds);
   py::array_t<float> sensors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(epuck::kNumIR)});
   py::array_t<float> motors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(2)});
@@ -191,9 +192,10 @@ void bind_evolution(py::module_& m) {
 
   m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"), py::kw_only(),
         py::arg("epochs") = 1, py::arg("steps") = 2000, py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
+        py::arg("ir_table") = robot::ir_table_name(RolloutDef{}.ir_table),
         "Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
         "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
-        "collisions (N, E).");
+        "collisions (N, E). ir_table: the worlds' IR table ('webots2022', 'webots6').");
   m.def("score_trajectories", &score, py::arg("sensors"), py::arg("motors"), py::arg("sensor_clusters"),
         py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false, py::arg("threads") = 0,
         py::arg("sensor_space") = robot::sensor_space_name(ScoreDef{}.sensor_space),

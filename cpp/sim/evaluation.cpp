@@ -20,6 +20,7 @@ void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, cons
   wd.seed = seed;
   wd.motor_noise = def.motor_noise;
   wd.ir_noise_scale = def.ir_noise_scale;
+  wd.ir_table = def.ir_table;
   World world(arena, wd);
   const int robot = world.add_robot();
   for (int e = 0; e < def.epochs; ++e) {

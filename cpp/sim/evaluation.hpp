@@ -18,6 +18,8 @@ struct RolloutDef {
   int steps = 2000;             ///< control steps per epoch (32 ms each)
   double motor_noise = 0.05;    ///< std of each wheel speed, fraction of the command
   double ir_noise_scale = 1.0;  ///< multiplies the IR lookup table's noise fractions
+  /// the IR lookup table of the world (see WorldDef)
+  robot::IrTable ir_table = robot::IrTable::Webots2022;
 };
 
 /// Rolls out one genome (kGenomeSize weights) in a fresh world seeded with

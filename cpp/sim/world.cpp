@@ -51,6 +51,7 @@ void check_def(const WorldDef& d) {
   if (!(d.motor_noise >= 0) || !std::isfinite(d.motor_noise)) throw std::invalid_argument("WorldDef.motor_noise must be >= 0");
   if (!(d.ir_noise_scale >= 0) || !std::isfinite(d.ir_noise_scale))
     throw std::invalid_argument("WorldDef.ir_noise_scale must be >= 0");
+  if (int(d.ir_table) >= robot::kIrTableCount) throw std::invalid_argument("WorldDef.ir_table out of range");
   if (d.velocity_iterations < 1 || d.position_iterations < 1)
     throw std::invalid_argument("WorldDef.velocity_iterations and position_iterations must be >= 1");
 }
@@ -192,9 +193,10 @@ std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
 void World::sense(int robot, float* out) {
   const std::array<double, epuck::kNumIR> d = ray_distances(robot);
   Rng& rng = robots_[robot].rng;
+  const robot::IrCurve& curve = robot::ir_curve(def_.ir_table);
   for (int k = 0; k < epuck::kNumIR; ++k) {
     double value, frac;
-    epuck::ir_lookup(d[k], &value, &frac);
+    robot::ir_lookup(curve, d[k], &value, &frac);
     if (def_.ir_noise_scale > 0) value += rng.normal() * frac * def_.ir_noise_scale * value;
     out[k] = float(value < 0 ? 0 : (value > epuck::kIRMaxValue ? epuck::kIRMaxValue : value));
   }

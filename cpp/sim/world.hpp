@@ -24,6 +24,8 @@ struct WorldDef {
   double ir_noise_scale = 1.0;       ///< multiplies the lookup table's noise fractions (0: noise-free)
   int velocity_iterations = 4;       ///< Box2D contact solver iterations (see docs/simulator.md)
   int position_iterations = 2;       ///< Box2D position correction iterations
+  /// the IR lookup table the sensors follow (robot::IrTable; Webots R2022 with its noise by default)
+  robot::IrTable ir_table = robot::IrTable::Webots2022;
 };
 
 /// Raw IR values of one robot, ps0..ps7.

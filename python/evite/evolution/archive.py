@@ -31,6 +31,7 @@ class Archive:
         n_a: motor ε-clusters of K alone.
         arena: the arena name or path of the run.
         sensor_space: the space the run clustered sensor vectors in (n_s is counted there).
+        ir_table: the IR lookup table of the run's worlds.
     """
 
     sensors: np.ndarray
@@ -45,6 +46,7 @@ class Archive:
     n_a: int
     arena: str
     sensor_space: str = "raw"
+    ir_table: str = "webots2022"
 
     @property
     def sensor_vectors(self) -> np.ndarray:
@@ -72,6 +74,7 @@ class Archive:
                 n_clusters=np.array([self.n_s, self.n_a]),
                 arena=np.array(self.arena),
                 sensor_space=np.array(self.sensor_space),
+                ir_table=np.array(self.ir_table),
             )
 
 
@@ -110,4 +113,5 @@ def load_archive(path) -> Archive:
             eps_sensor=float(eps[0]), eps_motor=float(eps[1]), n_s=int(n[0]), n_a=int(n[1]), arena=str(z["arena"]),
             # archives written before the sensor spaces clustered raw values
             sensor_space=str(z["sensor_space"]) if "sensor_space" in z.files else "raw",
+            ir_table=str(z["ir_table"]) if "ir_table" in z.files else "webots2022",
         )

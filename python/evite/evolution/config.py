@@ -43,6 +43,8 @@ class EvolutionConfig:
         eps_motor: motor ε, steps/s.
         sensor_space: the space the fitness clusters sensor vectors in: ``raw``,
             ``distance`` (linear in the distance the IR table's curve gives) or ``log``.
+        ir_table: the IR lookup table of the worlds (``webots2022``, with its noise, or the
+            noise-free ``webots6``); the ``distance`` sensor space inverts it too.
         entropy: what the fitness's entropy is taken over: ``pairs`` of (sensor, motor)
             clusters, ``sensor`` clusters alone, or ``sum`` of the two entropies.
         motor_noise: std of each wheel speed, fraction of the command.
@@ -64,6 +66,7 @@ class EvolutionConfig:
     eps_motor: float = DEFAULT_EPS_MOTOR
     sensor_space: str = _SCORE["sensor_space"]
     entropy: str = _SCORE["entropy"]
+    ir_table: str = _SCORE["ir_table"]
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
     init_scale: float = 1.0
@@ -93,7 +96,7 @@ class EvolutionConfig:
         for name in ("motor_noise", "ir_noise_scale"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v >= 0 and v < float("inf"), name, "must be a number >= 0")
-        for name in ("sensor_space", "entropy"):
+        for name in ("sensor_space", "entropy", "ir_table"):
             accepted = _core.OPTIONS[name]
             need(getattr(self, name) in accepted, name, f"must be one of {', '.join(accepted)}")
         if not isinstance(self.arena, str) or not self.arena:

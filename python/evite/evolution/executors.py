@@ -40,6 +40,7 @@ class RolloutSpec:
         steps: steps per epoch.
         motor_noise: std of each wheel speed, fraction of the command.
         ir_noise_scale: multiplies the IR noise fractions.
+        ir_table: the worlds' IR lookup table (``webots2022`` or ``webots6``).
     """
 
     arena_text: str
@@ -48,6 +49,7 @@ class RolloutSpec:
     steps: int = 2000
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
+    ir_table: str = "webots2022"
 
 
 @dataclasses.dataclass
@@ -79,6 +81,7 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         steps=spec.steps,
         motor_noise=spec.motor_noise,
         ir_noise_scale=spec.ir_noise_scale,
+        ir_table=spec.ir_table,
     )
     return r["sensors"], r["motors"], r["collisions"]
 

@@ -205,12 +205,13 @@ def run_evolution(
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
         fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor,
-                                      sensor_space=config.sensor_space, entropy=config.entropy)
+                                      sensor_space=config.sensor_space, entropy=config.entropy,
+                                      ir_table=config.ir_table)
     out.mkdir(parents=True, exist_ok=True)
     write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
 
     spec = RolloutSpec(text, source, epochs=config.eval_epochs, steps=config.steps, motor_noise=config.motor_noise,
-                       ir_noise_scale=config.ir_noise_scale)
+                       ir_noise_scale=config.ir_noise_scale, ir_table=config.ir_table)
     own = executor is None
     if own:
         executor = make_executor("process", workers=workers)
@@ -273,12 +274,13 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     k_spec = dataclasses.replace(spec, epochs=config.archive_epochs)
     r = executor.rollout(k_spec, best_x, seeds)
     n_s = _core.EpsilonClusters(8, config.eps_sensor)
-    n_s.assign(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.sensor_space))
+    n_s.assign(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.sensor_space, ir_table=config.ir_table))
     n_a = _core.EpsilonClusters(2, config.eps_motor)
     n_a.assign(r.motors.reshape(-1, 2))
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor, n_s=n_s.size,
-                      n_a=n_a.size, arena=config.arena, sensor_space=config.sensor_space)
+                      n_a=n_a.size, arena=config.arena, sensor_space=config.sensor_space,
+                      ir_table=config.ir_table)
     archive.save(out / "archive.npz")
     write_config_toml(config, out / "config.toml", extra={
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s.size, "archive_n_a": n_a.size,

@@ -134,7 +134,7 @@ def _cmd_explore(args) -> int:
         disc = load_discretisation(disc_path)
     else:
         disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=k.eps_sensor, eps_motor=k.eps_motor,
-                          sensor_space=k.sensor_space,
+                          sensor_space=k.sensor_space, ir_table=k.ir_table,
                           restarts=args.restarts, seed=args.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                           max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
         save_discretisation(disc, disc_path)

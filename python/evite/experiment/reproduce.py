@@ -183,7 +183,7 @@ def ensure_discretisation(config: ReproduceConfig, p1: Path) -> Discretisation:
         return load_discretisation(path)
     k = load_archive(p1 / "archive.npz")
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=config.eps_sensor, eps_motor=config.eps_motor,
-                      sensor_space=k.sensor_space,
+                      sensor_space=k.sensor_space, ir_table=k.ir_table,
                       restarts=config.restarts, seed=config.seed,
                       max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                       max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
