@@ -49,6 +49,8 @@ py::dict world_defaults() {
   d["velocity_iterations"] = w.velocity_iterations;
   d["position_iterations"] = w.position_iterations;
   d["ir_table"] = robot::ir_table_name(w.ir_table);
+  d["contact"] = contact_name(w.contact);
+  d["wall_friction"] = w.wall_friction;
   return d;
 }
 
@@ -60,6 +62,8 @@ py::dict rollout_defaults() {
   d["motor_noise"] = r.motor_noise;
   d["ir_noise_scale"] = r.ir_noise_scale;
   d["ir_table"] = robot::ir_table_name(r.ir_table);
+  d["contact"] = contact_name(r.contact);
+  d["wall_friction"] = r.wall_friction;
   return d;
 }
 
@@ -107,6 +111,7 @@ void bind_defaults(py::module_& m) {
   options["sensor_space"] = names<robot::SensorSpace, robot::kSensorSpaceCount>(robot::sensor_space_name);
   options["ir_table"] = names<robot::IrTable, robot::kIrTableCount>(robot::ir_table_name);
   options["babble_test"] = names<ctl::BabbleTest, ctl::kBabbleTestCount>(ctl::babble_test_name);
+  options["contact"] = names<Contact, kContactCount>(contact_name);
   options["entropy"] = names<Phase1Entropy, kPhase1EntropyCount>(phase1_entropy_name);
   options["motor_vector"] = names<ctl::MotorVector, ctl::kMotorVectorCount>(ctl::motor_vector_name);
   m.attr("OPTIONS") = options;

@@ -5,6 +5,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <string>
 
 namespace evite::bindings {
@@ -20,6 +21,13 @@ E parse_option(const char* param, const std::string& value, const char* (*name)(
     accepted += (k ? ", " : "") + std::string(n);
   }
   throw pybind11::value_error(std::string(param) + ": unknown value '" + value + "'; accepted: " + accepted);
+}
+
+/// A coefficient that must be a finite number >= 0; ValueError naming `param` otherwise.
+inline double non_negative(const char* param, double v) {
+  if (!(v >= 0) || !std::isfinite(v))
+    throw pybind11::value_error(std::string(param) + " must be a number >= 0, got " + std::to_string(v));
+  return v;
 }
 
 }  // namespace evite::bindings

@@ -21,6 +21,8 @@ void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, cons
   wd.motor_noise = def.motor_noise;
   wd.ir_noise_scale = def.ir_noise_scale;
   wd.ir_table = def.ir_table;
+  wd.contact = def.contact;
+  wd.wall_friction = def.wall_friction;
   World world(arena, wd);
   const int robot = world.add_robot();
   for (int e = 0; e < def.epochs; ++e) {

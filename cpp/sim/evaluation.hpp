@@ -9,6 +9,7 @@
 #include "sim/arena.hpp"
 #include "sim/epsilon_clusters.hpp"
 #include "sim/runner.hpp"
+#include "sim/world.hpp"
 
 namespace evite::sim {
 
@@ -20,6 +21,10 @@ struct RolloutDef {
   double ir_noise_scale = 1.0;  ///< multiplies the IR lookup table's noise fractions
   /// the IR lookup table of the world (see WorldDef)
   robot::IrTable ir_table = robot::IrTable::Webots2022;
+  /// the contact model of the world (see WorldDef)
+  Contact contact = Contact::Slide;
+  /// the friction coefficient under Contact::Friction (see WorldDef)
+  double wall_friction = WorldDef{}.wall_friction;
 };
 
 /// Rolls out one genome (kGenomeSize weights) in a fresh world seeded with

@@ -4,6 +4,7 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -52,6 +53,9 @@ void check_def(const WorldDef& d) {
   if (!(d.ir_noise_scale >= 0) || !std::isfinite(d.ir_noise_scale))
     throw std::invalid_argument("WorldDef.ir_noise_scale must be >= 0");
   if (int(d.ir_table) >= robot::kIrTableCount) throw std::invalid_argument("WorldDef.ir_table out of range");
+  if (int(d.contact) >= kContactCount) throw std::invalid_argument("WorldDef.contact out of range");
+  if (!(d.wall_friction >= 0) || !std::isfinite(d.wall_friction))
+    throw std::invalid_argument("WorldDef.wall_friction must be >= 0");
   if (d.velocity_iterations < 1 || d.position_iterations < 1)
     throw std::invalid_argument("WorldDef.velocity_iterations and position_iterations must be >= 1");
 }
@@ -73,7 +77,7 @@ World::World(const Arena& arena, const WorldDef& def) : arena_(arena), def_(def)
     edge.SetTwoSided(b2Vec2(float(s.x1 * kScale), float(s.y1 * kScale)), b2Vec2(float(s.x2 * kScale), float(s.y2 * kScale)));
     b2FixtureDef fd;
     fd.shape = &edge;
-    fd.friction = 0.0f;
+    fd.friction = def_.contact == Contact::Friction ? float(def_.wall_friction) : 0.0f;
     fd.userData.pointer = 0;
     walls->CreateFixture(&fd);
   }
@@ -99,7 +103,7 @@ int World::add_robot(const Pose& pose) {
   b2FixtureDef fd;
   fd.shape = &disk;
   fd.density = float(epuck::kMass / (M_PI * disk.m_radius * disk.m_radius));
-  fd.friction = 0.0f;
+  fd.friction = def_.contact == Contact::Friction ? float(def_.wall_friction) : 0.0f;
   fd.restitution = 0.0f;
   fd.userData.pointer = uintptr_t(index + 1);
   body->CreateFixture(&fd);
@@ -202,7 +206,46 @@ void World::sense(int robot, float* out) {
   }
 }
 
+double World::clearance(int robot, double x, double y) const {
+  double c = distance_to_walls(arena_, x, y) - epuck::kBodyRadius;
+  for (int k = 0; k < num_robots(); ++k) {
+    if (k == robot) continue;
+    const b2Vec2 q = robots_[k].body->GetPosition();
+    c = std::min(c, std::hypot(x - q.x / kScale, y - q.y / kScale) - 2 * epuck::kBodyRadius);
+  }
+  return c;
+}
+
+void World::grip(int robot, double x0, double y0) {
+  b2Body* b = robots_[robot].body;
+  const b2Vec2 p1 = b->GetPosition();
+  const double x1 = p1.x / kScale, y1 = p1.y / kScale;
+  const double hx = b->GetTransform().q.c, hy = b->GetTransform().q.s;
+  // the step's displacement along the heading; the part across it is dropped
+  const double s = (x1 - x0) * hx + (y1 - y0) * hy;
+  // no deeper into a wall or robot than the pose before or after Box2D's step
+  const double floor = std::min({0.0, clearance(robot, x0, y0), clearance(robot, x1, y1)}) - 1e-9;
+  auto fits = [&](double f) { return clearance(robot, x0 + f * s * hx, y0 + f * s * hy) >= floor; };
+  double f = 1.0;
+  if (!fits(1.0)) {
+    // the largest fraction that fits, by bisection (0, the pose before, always does)
+    double lo = 0.0, hi = 1.0;
+    for (int k = 0; k < 20; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (fits(mid) ? lo : hi) = mid;
+    }
+    f = lo;
+  }
+  b->SetTransform(b2Vec2(float((x0 + f * s * hx) * kScale), float((y0 + f * s * hy) * kScale)), b->GetAngle());
+}
+
 void World::step() {
+  // where each body starts the step (for the grip model)
+  std::vector<b2Vec2>& start = step_start_;
+  if (def_.contact == Contact::Grip) {
+    start.resize(robots_.size());
+    for (size_t k = 0; k < robots_.size(); ++k) start[k] = robots_[k].body->GetPosition();
+  }
   // drive every body by the velocity its noisy wheel speeds give
   for (Robot& r : robots_) {
     double left = r.left, right = r.right;
@@ -229,6 +272,10 @@ void World::step() {
     r.in_contact = touching;
     r.collisions += touching ? 1 : 0;
   }
+  // wheels that cannot slip: a body pushed by a contact keeps only its motion along its heading
+  if (def_.contact == Contact::Grip)
+    for (size_t k = 0; k < robots_.size(); ++k)
+      if (robots_[k].in_contact) grip(int(k), start[k].x / kScale, start[k].y / kScale);
 }
 
 Pose World::pose(int robot) const {

@@ -13,8 +13,22 @@
 
 class b2World;
 class b2Body;
+struct b2Vec2;
 
 namespace evite::sim {
+
+/// How the body meets walls and other robots (docs/simulator.md, "Contact").
+enum class Contact : uint8_t {
+  Slide = 0,     ///< frictionless walls: the disk slides along them
+  Grip = 1,      ///< wheels that cannot slip sideways: in contact, the body moves only along its heading
+  Friction = 2,  ///< Coulomb friction of coefficient wall_friction between the disk and walls or robots
+};
+inline constexpr int kContactCount = 3;
+
+/// "slide", "grip", "friction".
+constexpr const char* contact_name(Contact c) {
+  return c == Contact::Grip ? "grip" : (c == Contact::Friction ? "friction" : "slide");
+}
 
 /// Creation parameters of a World; checked once when it is made.
 struct WorldDef {
@@ -26,6 +40,11 @@ struct WorldDef {
   int position_iterations = 2;       ///< Box2D position correction iterations
   /// the IR lookup table the sensors follow (robot::IrTable; Webots R2022 with its noise by default)
   robot::IrTable ir_table = robot::IrTable::Webots2022;
+  /// the contact model
+  Contact contact = Contact::Slide;
+  /// friction coefficient of walls and bodies under Contact::Friction (unused otherwise), >= 0;
+  /// Webots' ContactProperties default coulombFriction
+  double wall_friction = 1.0;
 };
 
 /// Raw IR values of one robot, ps0..ps7.
@@ -86,12 +105,17 @@ class World {
     Rng rng;
   };
   void check_robot(int robot) const;
+  // Contact::Grip: move robot back from p0 along its heading, as far as its step went and walls allow
+  void grip(int robot, double x0, double y0);
+  // metres from the disk of robot at (x, y) to the nearest wall or other robot (negative: overlapping)
+  double clearance(int robot, double x, double y) const;
   double cast(int robot, double x0, double y0, double dx, double dy) const;
 
   Arena arena_;
   WorldDef def_;
   std::unique_ptr<b2World> world_;
   std::vector<Robot> robots_;
+  std::vector<b2Vec2> step_start_;  // scratch of step(): the bodies' positions before it
   int64_t steps_ = 0;
 };
 

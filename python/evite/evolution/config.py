@@ -21,6 +21,7 @@ DEFAULT_EPS_SENSOR = 450.0
 ALGOS = ("es", "cmaes")
 
 _SCORE = _core.defaults()["score"]
+_ROLLOUT = _core.defaults()["rollout"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,6 +46,9 @@ class EvolutionConfig:
             ``distance`` (linear in the distance the IR table's curve gives) or ``log``.
         ir_table: the IR lookup table of the worlds (``webots2022``, with its noise, or the
             noise-free ``webots6``); the ``distance`` sensor space inverts it too.
+        contact: how the robot meets walls: ``slide`` (frictionless), ``grip`` (wheels that
+            cannot slip sideways) or ``friction``.
+        wall_friction: the friction coefficient of walls and body under ``friction``.
         entropy: what the fitness's entropy is taken over: ``pairs`` of (sensor, motor)
             clusters, ``sensor`` clusters alone, or ``sum`` of the two entropies.
         motor_noise: std of each wheel speed, fraction of the command.
@@ -67,6 +71,8 @@ class EvolutionConfig:
     sensor_space: str = _SCORE["sensor_space"]
     entropy: str = _SCORE["entropy"]
     ir_table: str = _SCORE["ir_table"]
+    contact: str = _ROLLOUT["contact"]
+    wall_friction: float = _ROLLOUT["wall_friction"]
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
     init_scale: float = 1.0
@@ -93,10 +99,10 @@ class EvolutionConfig:
         for name in ("eps_sensor", "eps_motor", "init_scale", "sigma0"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v > 0 and v < float("inf"), name, "must be a number > 0")
-        for name in ("motor_noise", "ir_noise_scale"):
+        for name in ("motor_noise", "ir_noise_scale", "wall_friction"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v >= 0 and v < float("inf"), name, "must be a number >= 0")
-        for name in ("sensor_space", "entropy", "ir_table"):
+        for name in ("sensor_space", "entropy", "ir_table", "contact"):
             accepted = _core.OPTIONS[name]
             need(getattr(self, name) in accepted, name, f"must be one of {', '.join(accepted)}")
         if not isinstance(self.arena, str) or not self.arena:

@@ -41,6 +41,8 @@ class RolloutSpec:
         motor_noise: std of each wheel speed, fraction of the command.
         ir_noise_scale: multiplies the IR noise fractions.
         ir_table: the worlds' IR lookup table (``webots2022`` or ``webots6``).
+        contact: the worlds' contact model (``slide``, ``grip``, ``friction``).
+        wall_friction: the friction coefficient under ``friction``.
     """
 
     arena_text: str
@@ -50,6 +52,8 @@ class RolloutSpec:
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
     ir_table: str = "webots2022"
+    contact: str = "slide"
+    wall_friction: float = 1.0
 
 
 @dataclasses.dataclass
@@ -82,6 +86,8 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         motor_noise=spec.motor_noise,
         ir_noise_scale=spec.ir_noise_scale,
         ir_table=spec.ir_table,
+        contact=spec.contact,
+        wall_friction=spec.wall_friction,
     )
     return r["sensors"], r["motors"], r["collisions"]
 

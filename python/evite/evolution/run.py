@@ -211,7 +211,8 @@ def run_evolution(
     write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
 
     spec = RolloutSpec(text, source, epochs=config.eval_epochs, steps=config.steps, motor_noise=config.motor_noise,
-                       ir_noise_scale=config.ir_noise_scale, ir_table=config.ir_table)
+                       ir_noise_scale=config.ir_noise_scale, ir_table=config.ir_table, contact=config.contact,
+                       wall_friction=config.wall_friction)
     own = executor is None
     if own:
         executor = make_executor("process", workers=workers)
