@@ -64,6 +64,8 @@ py::dict rollout_defaults() {
   d["ir_table"] = robot::ir_table_name(r.ir_table);
   d["contact"] = contact_name(r.contact);
   d["wall_friction"] = r.wall_friction;
+  d["start_jitter_m"] = r.start_jitter_m;
+  d["start_jitter_rad"] = r.start_jitter_rad;
   return d;
 }
 

@@ -27,7 +27,8 @@ using Int32Array = py::array_t<int32_t, py::array::c_style | py::array::forcecas
 using SeedArray = py::array_t<uint64_t, py::array::c_style | py::array::forcecast>;
 
 RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noise_scale, const std::string& ir_table,
-                        const std::string& contact, double wall_friction) {
+                        const std::string& contact, double wall_friction, double start_jitter_m,
+                        double start_jitter_rad) {
   if (epochs < 1) throw py::value_error("epochs must be >= 1, got " + std::to_string(epochs));
   if (steps < 1) throw py::value_error("steps must be >= 1, got " + std::to_string(steps));
   RolloutDef d;
@@ -38,6 +39,8 @@ RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noi
   d.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
   d.contact = parse_option<Contact, kContactCount>("contact", contact, contact_name);
   d.wall_friction = non_negative("wall_friction", wall_friction);
+  d.start_jitter_m = non_negative("start_jitter_m", start_jitter_m);
+  d.start_jitter_rad = non_negative("start_jitter_rad", start_jitter_rad);
   return d;
 }
 
@@ -52,8 +55,10 @@ py::ssize_t check_genomes(const FloatArray& genomes, const SeedArray& seeds) {
 // roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), p1/p2 unused
 py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds, int epochs, int steps,
                          double motor_noise, double ir_noise_scale, const std::string& ir_table,
-                         const std::string& contact, double wall_friction) {
-  const RolloutDef def = make_rollout(epochs, steps, motor_noise, ir_noise_scale, ir_table, contact, wall_friction);
+                         const std::string& contact, double wall_friction, double start_jitter_m,
+                         double start_jitter_rad) {
+  const RolloutDef def = make_rollout(epochs, steps, motor_noise, ir_noise_scale, ir_table, contact, wall_friction,
+                                      start_jitter_m, start_jitter_rad);
   const py::ssize_t n = check_genomes(genomes, seeds);
   py::array_t<float> sensors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(epuck::kNumIR)});
   py::array_t<float> motors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(2)});
@@ -198,9 +203,13 @@ void bind_evolution(py::module_& m) {
         py::arg("epochs") = 1, py::arg("steps") = 2000, py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
         py::arg("ir_table") = robot::ir_table_name(RolloutDef{}.ir_table),
         py::arg("contact") = contact_name(RolloutDef{}.contact), py::arg("wall_friction") = RolloutDef{}.wall_friction,
+        py::arg("start_jitter_m") = RolloutDef{}.start_jitter_m, py::arg("start_jitter_rad") = RolloutDef{}.start_jitter_rad,
         "Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
         "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
-        "collisions (N, E). ir_table, contact, wall_friction: the worlds' options (see World).");
+        "collisions (N, E). ir_table, contact, wall_friction: the worlds' options (see World). start_jitter_m,\n"
+        "start_jitter_rad: stds of each epoch's start position (m, per axis) and heading (rad) offsets, drawn\n"
+        "from a stream of their own seeded by (seed, epoch); a position is redrawn until the disk lies 5 mm\n"
+        "clear of every wall (after 1000 misses, the start position). 0 and 0: the arena's start pose.");
   m.def("score_trajectories", &score, py::arg("sensors"), py::arg("motors"), py::arg("sensor_clusters"),
         py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false, py::arg("threads") = 0,
         py::arg("sensor_space") = robot::sensor_space_name(ScoreDef{}.sensor_space),

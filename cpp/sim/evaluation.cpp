@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/neural_controller.hpp"
+#include "sim/rng.hpp"
 #include "sim/world.hpp"
 
 namespace evite::sim {
@@ -15,6 +16,9 @@ void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, cons
                     float* motors, EpochStats* stats) {
   if (def.epochs < 1) throw std::invalid_argument("RolloutDef.epochs must be >= 1, got " + std::to_string(def.epochs));
   if (def.steps < 1) throw std::invalid_argument("RolloutDef.steps must be >= 1, got " + std::to_string(def.steps));
+  if (!(def.start_jitter_m >= 0) || !std::isfinite(def.start_jitter_m) || !(def.start_jitter_rad >= 0) ||
+      !std::isfinite(def.start_jitter_rad))
+    throw std::invalid_argument("RolloutDef.start_jitter_m and start_jitter_rad must be >= 0");
   NeuralController controller(genome, neural::kGenomeSize);
   WorldDef wd;
   wd.seed = seed;
@@ -30,9 +34,33 @@ void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, cons
     Recording rec;
     rec.sensors = sensors + off * epuck::kNumIR;
     rec.motors = motors + off * 2;
-    const EpochStats s = run_epoch(world, robot, controller, def.steps, nullptr, rec);
+    const Pose start = jittered_start(arena, def, seed, e);
+    const EpochStats s = run_epoch(world, robot, controller, def.steps, nullptr, rec, &start);
     if (stats) stats[e] = s;
   }
+}
+
+Pose jittered_start(const Arena& arena, const RolloutDef& def, uint64_t seed, int epoch) {
+  Pose p = arena.start;
+  if (def.start_jitter_m == 0.0 && def.start_jitter_rad == 0.0) return p;
+  // a stream of its own: (seed, epoch) through splitmix64, apart from the world's robot streams
+  uint64_t sm = seed ^ 0x6A09E667F3BCC909ull;
+  for (int k = 0; k <= epoch; ++k) splitmix64(sm);
+  Rng rng(splitmix64(sm));
+  if (def.start_jitter_m > 0) {
+    const double r = epuck::kBodyRadius;
+    for (int t = 0; t < kJitterTries; ++t) {
+      const double x = arena.start.x + def.start_jitter_m * rng.normal();
+      const double y = arena.start.y + def.start_jitter_m * rng.normal();
+      if (x < arena.xmin + r || x > arena.xmax - r || y < arena.ymin + r || y > arena.ymax - r) continue;
+      if (distance_to_walls(arena, x, y) < r + kJitterClearance) continue;
+      p.x = x;
+      p.y = y;
+      break;
+    }
+  }
+  p.theta = arena.start.theta + def.start_jitter_rad * rng.normal();
+  return p;
 }
 
 namespace {

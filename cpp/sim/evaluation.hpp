@@ -25,7 +25,26 @@ struct RolloutDef {
   Contact contact = Contact::Slide;
   /// the friction coefficient under Contact::Friction (see WorldDef)
   double wall_friction = WorldDef{}.wall_friction;
+  /// std of each epoch's start position offset from the arena's start, m (0: the start itself)
+  double start_jitter_m = 0.0;
+  /// std of each epoch's start heading offset, rad (0: the start heading)
+  double start_jitter_rad = 0.0;
 };
+
+/// Clearance from every wall that a jittered start position keeps beyond the body's radius, m.
+inline constexpr double kJitterClearance = 0.005;
+/// Draws of a jittered start position before the arena's own start position is used.
+inline constexpr int kJitterTries = 1000;
+
+/// Epoch e's start pose under def's jitter for a rollout seeded with `seed`:
+/// the arena's start pose when both stds are 0; otherwise its position plus
+/// a Gaussian offset (std start_jitter_m per axis), redrawn until the disk
+/// lies kJitterClearance clear of every wall inside the bounds (after
+/// kJitterTries misses, the start position), and its heading plus a Gaussian
+/// offset (std start_jitter_rad). The draws come from a generator of their
+/// own, seeded from (seed, e), so the world's noise is that of an unjittered
+/// rollout.
+Pose jittered_start(const Arena& arena, const RolloutDef& def, uint64_t seed, int epoch);
 
 /// Rolls out one genome (kGenomeSize weights) in a fresh world seeded with
 /// `seed`: def.epochs epochs of def.steps steps. Writes sensors

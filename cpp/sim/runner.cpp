@@ -33,9 +33,9 @@ inline void read_coverage(const Coverage& c, EpochStats* s) {
 }  // namespace
 
 EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
-                     const Recording& rec) {
+                     const Recording& rec, const Pose* start_pose) {
   if (steps < 0) throw std::invalid_argument("steps must be >= 0");
-  const Pose start = world.arena().start;
+  const Pose start = start_pose ? *start_pose : world.arena().start;
   world.reset_robot(robot, start);
   controller.begin_epoch();
   if (coverage) coverage->begin_epoch(start.x, start.y);

@@ -29,11 +29,12 @@ struct Recording {
   float* poses = nullptr;    ///< steps × 3 (x m, y m, theta rad) after each step
 };
 
-/// Runs one epoch of `steps` control steps for robot `robot`: it restarts at the
-/// arena's start pose, and each step it senses, asks the controller, drives and
-/// updates coverage (if given). Other robots in the world stand still.
+/// Runs one epoch of `steps` control steps for robot `robot`: it restarts at
+/// `start` (the arena's start pose if null), and each step it senses, asks the
+/// controller, drives and updates coverage (if given). Other robots in the
+/// world stand still.
 EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
-                     const Recording& rec = {});
+                     const Recording& rec = {}, const Pose* start = nullptr);
 
 
 /// Runs every robot of the world together for `steps` control steps from

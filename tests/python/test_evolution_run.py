@@ -117,3 +117,18 @@ def test_cli_runs_and_resumes(tmp_path, capsys):
     assert len(read_log(tmp_path / "log.csv")) == 4
     assert main(args[:-2] + ["--seed", "6", "--resume", "--out", str(tmp_path)]) == 2
     assert "another config" in capsys.readouterr().err
+
+
+def test_reevaluate_parents_and_start_jitter_runs_are_reproducible(tmp_path):
+    cfg = SMALL.replace(generations=3, steps=150, reevaluate_parents=True, start_jitter_m=0.01, start_jitter_rad=0.3)
+    with LocalExecutor() as ex:
+        a = run_evolution(cfg, tmp_path / "a", executor=ex, progress=False)
+        b = run_evolution(cfg, tmp_path / "b", executor=ex, progress=False)
+        plain = run_evolution(SMALL.replace(generations=3, steps=150), tmp_path / "c", executor=ex, progress=False)
+    assert (tmp_path / "a" / "log.csv").read_bytes() == (tmp_path / "b" / "log.csv").read_bytes()
+    # generation 0 asks lam, later ones mu + lam
+    assert [r["evaluations"] for r in a.log] == [6, 15, 24]
+    assert [r["evaluations"] for r in plain.log] == [6, 12, 18]
+    assert a.log[0]["best"] != plain.log[0]["best"]  # jittered starts change the very first rollouts
+    with pytest.raises(ValueError, match="reevaluate_parents' needs algo"):
+        SMALL.replace(algo="cmaes", reevaluate_parents=True)

@@ -96,3 +96,42 @@ def test_cmaes_leaves_numpy_global_state_alone():
     x = s.ask()
     s.tell(-np.sum(x**2, 1))
     np.testing.assert_array_equal(np.random.get_state()[1], before)
+
+
+def _sphere(x):
+    return -np.sum(np.asarray(x, float) ** 2, axis=1)
+
+
+def test_reevaluated_parents_are_asked_again_and_take_their_new_fitness():
+    es = MuPlusLambdaES(dim=4, mu=2, lam=5, seed=3, reevaluate_parents=True)
+    plain = MuPlusLambdaES(dim=4, mu=2, lam=5, seed=3)
+    g0 = es.ask()
+    assert g0.shape == (5, 4) and np.array_equal(g0, plain.ask())
+    es.tell(_sphere(g0))
+    plain.tell(_sphere(g0))
+    g1 = es.ask()
+    parents, old = es.best()
+    assert g1.shape == (7, 4) and np.array_equal(g1[:2], parents)
+    assert np.array_equal(g1[2:], plain.ask())  # offspring drawn exactly as without the option
+    with pytest.raises(ValueError, match="needs 7 fitness values"):
+        es.tell(np.zeros(5))
+    # the best parent is now unlucky: its new fitness replaces its old one and it is dropped
+    f = np.r_[-1e9, old[1], np.full(5, -1e6)]
+    es.tell(f)
+    kept, kept_f = es.best()
+    assert not any(np.array_equal(k, parents[0]) for k in kept)
+    assert kept_f[0] == old[1] and np.array_equal(kept[0], parents[1])
+
+
+def test_reevaluating_es_is_deterministic_for_a_seed():
+    runs = []
+    for _ in range(2):
+        es = MuPlusLambdaES(dim=3, mu=2, lam=4, seed=9, reevaluate_parents=True)
+        rng = np.random.default_rng(0)  # a noisy fitness, the same noise in both runs
+        out = []
+        for _ in range(5):
+            x = es.ask()
+            es.tell(_sphere(x) + rng.normal(0, 0.1, len(x)))
+            out.append(x)
+        runs.append(np.concatenate(out))
+    assert np.array_equal(runs[0], runs[1])

@@ -49,6 +49,11 @@ class EvolutionConfig:
         contact: how the robot meets walls: ``slide`` (frictionless), ``grip`` (wheels that
             cannot slip sideways) or ``friction``.
         wall_friction: the friction coefficient of walls and body under ``friction``.
+        start_jitter_m, start_jitter_rad: stds of the start position (m) and heading (rad)
+            offsets of each evaluation epoch (0: the arena's start pose); the archive's re-runs
+            start at the start pose, as phase 2 does.
+        reevaluate_parents: the ES rolls its parents out again each generation, with fresh
+            seeds, instead of keeping their old fitness (``es`` only).
         entropy: what the fitness's entropy is taken over: ``pairs`` of (sensor, motor)
             clusters, ``sensor`` clusters alone, or ``sum`` of the two entropies.
         motor_noise: std of each wheel speed, fraction of the command.
@@ -73,6 +78,9 @@ class EvolutionConfig:
     ir_table: str = _SCORE["ir_table"]
     contact: str = _ROLLOUT["contact"]
     wall_friction: float = _ROLLOUT["wall_friction"]
+    start_jitter_m: float = _ROLLOUT["start_jitter_m"]
+    start_jitter_rad: float = _ROLLOUT["start_jitter_rad"]
+    reevaluate_parents: bool = False
     motor_noise: float = 0.05
     ir_noise_scale: float = 1.0
     init_scale: float = 1.0
@@ -99,7 +107,9 @@ class EvolutionConfig:
         for name in ("eps_sensor", "eps_motor", "init_scale", "sigma0"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v > 0 and v < float("inf"), name, "must be a number > 0")
-        for name in ("motor_noise", "ir_noise_scale", "wall_friction"):
+        need(isinstance(self.reevaluate_parents, bool), "reevaluate_parents", "must be true or false")
+        need(not self.reevaluate_parents or self.algo == "es", "reevaluate_parents", "needs algo = \"es\"")
+        for name in ("motor_noise", "ir_noise_scale", "wall_friction", "start_jitter_m", "start_jitter_rad"):
             v = getattr(self, name)
             need(isinstance(v, (int, float)) and v >= 0 and v < float("inf"), name, "must be a number >= 0")
         for name in ("sensor_space", "entropy", "ir_table", "contact"):

@@ -6,6 +6,12 @@ its genome (x' = x + σ' N(0, I)). The μ best of parents and offspring survive
 (ties: parents first, then offspring in order). Generation 0 is λ genomes
 drawn from N(0, init_scale²). Fitness is maximised.
 
+With ``reevaluate_parents``, each generation after the first asks for the μ
+parents (first) and the λ offspring together, and the parents' new fitness
+replaces their old one before the μ best are kept: under a noisy fitness a
+parent that was lucky once does not stay for good. The offspring are drawn
+exactly as without it.
+
 Random draws of generation g come from ``np.random.default_rng([seed, g])``,
 so the strategy's whole state is a few arrays (state_dict / load_state_dict).
 """
@@ -40,9 +46,12 @@ class MuPlusLambdaES:
         seed: seeds every draw.
         init_scale: std of generation 0's genomes.
         sigma0: the initial step size of every individual.
+        reevaluate_parents: ask for the parents again each generation (their new fitness
+            replaces the old).
     """
 
-    def __init__(self, *, dim: int, mu: int = 5, lam: int = 20, seed: int, init_scale: float = 1.0, sigma0: float = 0.5):
+    def __init__(self, *, dim: int, mu: int = 5, lam: int = 20, seed: int, init_scale: float = 1.0, sigma0: float = 0.5,
+                 reevaluate_parents: bool = False):
         if dim < 1:
             raise ValueError(f"dim must be >= 1, got {dim}")
         if not 1 <= mu <= lam:
@@ -51,6 +60,7 @@ class MuPlusLambdaES:
             raise ValueError(f"init_scale and sigma0 must be > 0, got {init_scale}, {sigma0}")
         self.dim, self.mu, self.lam, self.seed = int(dim), int(mu), int(lam), int(seed)
         self.init_scale, self.sigma0 = float(init_scale), float(sigma0)
+        self.reevaluate_parents = bool(reevaluate_parents)
         self.tau = 1.0 / np.sqrt(2.0 * self.dim)
         self.generation = 0  # generations told so far
         self.parents = np.zeros((0, self.dim), np.float32)
@@ -59,7 +69,8 @@ class MuPlusLambdaES:
         self._pending: tuple[np.ndarray, np.ndarray] | None = None
 
     def ask(self) -> np.ndarray:
-        """The λ genomes (λ, dim) float32 of the current generation."""
+        """The genomes (n, dim) float32 of the current generation: the λ offspring, preceded by the
+        parents (n = μ + λ) with ``reevaluate_parents`` after generation 0."""
         if self._pending is not None:
             raise RuntimeError("ask() called twice: tell() the fitness of the last ask() first")
         rng = np.random.default_rng([self.seed, self.generation])
@@ -72,15 +83,19 @@ class MuPlusLambdaES:
             x = self.parents[pick].astype(np.float64) + sigma[:, None] * rng.standard_normal((self.lam, self.dim))
         x = x.astype(np.float32)
         self._pending = (x, sigma)
+        if self.reevaluate_parents and len(self.parents):
+            return np.concatenate([self.parents, x])
         return x.copy()
 
     def tell(self, fitness) -> None:
-        """The fitness (λ,) of the genomes of the last ask(), higher is better."""
-        f = checked_fitness(fitness, lam=self.lam, pending=self._pending)
+        """The fitness of the genomes of the last ask(), in its order, higher is better."""
+        again = len(self.parents) if self.reevaluate_parents else 0
+        f = checked_fitness(fitness, lam=self.lam + again, pending=self._pending)
         x, sigma = self._pending
+        parent_f = f[:again] if again else self.parent_fitness
         pool_x = np.concatenate([self.parents, x])
         pool_s = np.concatenate([self.parent_sigma, sigma])
-        pool_f = np.concatenate([self.parent_fitness, f])
+        pool_f = np.concatenate([parent_f, f[again:]])
         keep = np.argsort(-pool_f, kind="stable")[: self.mu]
         self.parents, self.parent_sigma, self.parent_fitness = pool_x[keep], pool_s[keep], pool_f[keep]
         self._pending = None

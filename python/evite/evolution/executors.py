@@ -43,6 +43,8 @@ class RolloutSpec:
         ir_table: the worlds' IR lookup table (``webots2022`` or ``webots6``).
         contact: the worlds' contact model (``slide``, ``grip``, ``friction``).
         wall_friction: the friction coefficient under ``friction``.
+        start_jitter_m, start_jitter_rad: stds of each epoch's start position (m) and heading
+            (rad) offsets; 0 starts every epoch at the arena's start pose.
     """
 
     arena_text: str
@@ -54,6 +56,8 @@ class RolloutSpec:
     ir_table: str = "webots2022"
     contact: str = "slide"
     wall_friction: float = 1.0
+    start_jitter_m: float = 0.0
+    start_jitter_rad: float = 0.0
 
 
 @dataclasses.dataclass
@@ -88,6 +92,8 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         ir_table=spec.ir_table,
         contact=spec.contact,
         wall_friction=spec.wall_friction,
+        start_jitter_m=spec.start_jitter_m,
+        start_jitter_rad=spec.start_jitter_rad,
     )
     return r["sensors"], r["motors"], r["collisions"]
 

@@ -58,7 +58,8 @@ def make_strategy(config: EvolutionConfig):
     """The config's strategy, fresh."""
     if config.algo == "es":
         return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=config.mu, lam=config.lam, seed=config.seed,
-                              init_scale=config.init_scale, sigma0=config.sigma0)
+                              init_scale=config.init_scale, sigma0=config.sigma0,
+                              reevaluate_parents=config.reevaluate_parents)
     return CMAES(dim=_core.GENOME_SIZE, lam=config.lam, mu=config.mu, seed=config.seed, sigma0=config.init_scale)
 
 
@@ -212,7 +213,8 @@ def run_evolution(
 
     spec = RolloutSpec(text, source, epochs=config.eval_epochs, steps=config.steps, motor_noise=config.motor_noise,
                        ir_noise_scale=config.ir_noise_scale, ir_table=config.ir_table, contact=config.contact,
-                       wall_friction=config.wall_friction)
+                       wall_friction=config.wall_friction, start_jitter_m=config.start_jitter_m,
+                       start_jitter_rad=config.start_jitter_rad)
     own = executor is None
     if own:
         executor = make_executor("process", workers=workers)
@@ -236,7 +238,7 @@ def run_evolution(
                 t3 = time.perf_counter()
                 strategy.tell(f)
                 log.append({
-                    "generation": g, "evaluations": (g + 1) * config.lam, "best": float(f.max()), "mean": float(f.mean()),
+                    "generation": g, "evaluations": (log[-1]["evaluations"] if log else 0) + len(genomes), "best": float(f.max()), "mean": float(f.mean()),
                     "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
                     "sigma": strategy.sigma,
                 })
@@ -272,7 +274,8 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
 
     # the archive K: the μ best re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.generations, len(best_x))
-    k_spec = dataclasses.replace(spec, epochs=config.archive_epochs)
+    # from the arena's start pose, as phase 2 starts
+    k_spec = dataclasses.replace(spec, epochs=config.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
     r = executor.rollout(k_spec, best_x, seeds)
     n_s = _core.EpsilonClusters(8, config.eps_sensor)
     n_s.assign(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.sensor_space, ir_table=config.ir_table))

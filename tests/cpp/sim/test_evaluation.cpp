@@ -160,6 +160,44 @@ TEST_CASE("fitness_follows_the_chosen_entropy") {
   CHECK(f[1] < f[0] && f[0] < f[2]);
 }
 
+TEST_CASE("start_jitter_draws_free_poses_from_its_own_stream") {
+  const Arena a = easy();
+  RolloutDef d;
+  CHECK(jittered_start(a, d, 5, 0).x == a.start.x && jittered_start(a, d, 5, 3).theta == a.start.theta);
+  d.start_jitter_m = 0.03;
+  d.start_jitter_rad = 0.5;
+  double sx = 0, sxx = 0, st = 0, stt = 0;
+  const int n = 400;
+  for (int e = 0; e < n; ++e) {
+    const Pose p = jittered_start(a, d, 5, e);
+    const Pose q = jittered_start(a, d, 5, e);
+    CHECK(p.x == q.x && p.y == q.y && p.theta == q.theta);  // a function of (seed, epoch)
+    CHECK(distance_to_walls(a, p.x, p.y) >= epuck::kBodyRadius + kJitterClearance);
+    sx += p.x - a.start.x;
+    sxx += (p.x - a.start.x) * (p.x - a.start.x);
+    st += p.theta - a.start.theta;
+    stt += (p.theta - a.start.theta) * (p.theta - a.start.theta);
+  }
+  // the start sits 0.049 m from the bottom wall and 0.095 m from the left one: x is barely cut
+  CHECK(std::fabs(std::sqrt(sxx / n) - 0.03) < 0.006);
+  CHECK(std::fabs(std::sqrt(stt / n) - 0.5) < 0.06 && std::fabs(st / n) < 0.08);
+  CHECK(jittered_start(a, d, 5, 0).x != jittered_start(a, d, 6, 0).x);
+  // a jittered rollout starts from the jittered pose and is reproducible
+  const auto g = forward_genome();
+  d.steps = 50;
+  d.epochs = 2;
+  std::vector<float> s1(100 * 8), m1(100 * 2), s2(100 * 8), m2(100 * 2), s0(100 * 8), m0(100 * 2);
+  rollout_genome(a, g.data(), 7, d, s1.data(), m1.data(), nullptr);
+  rollout_genome(a, g.data(), 7, d, s2.data(), m2.data(), nullptr);
+  CHECK(s1 == s2);
+  RolloutDef plain = d;
+  plain.start_jitter_m = plain.start_jitter_rad = 0.0;
+  rollout_genome(a, g.data(), 7, plain, s0.data(), m0.data(), nullptr);
+  CHECK(s1 != s0);
+  d.start_jitter_m = -1;
+  CHECK_THROWS_WITH(rollout_genome(a, g.data(), 7, d, s1.data(), m1.data(), nullptr), "start_jitter_m");
+}
+
 TEST_CASE("bad_rollout_def_is_refused") {
   const Arena a = easy();
   const auto g = forward_genome();
