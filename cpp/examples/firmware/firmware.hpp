@@ -2,13 +2,15 @@
 // build: make a table from a recorded run of the fake robot, write it to a
 // table file in memory, load it back, then loop read sensors -> decide ->
 // write motors. Each step prints one line with the decision and the two
-// wheel commands as IEEE-754 bit patterns, so outputs compare byte for byte.
+// wheel commands as IEEE-754 bit patterns, so outputs compare byte for byte;
+// then the sensor spaces' transforms of a few readings, as bit patterns too.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "evite/controller.hpp"
+#include "evite/robot/ir.hpp"
 #include "fake_robot.hpp"
 
 namespace evite::example {
@@ -176,6 +178,24 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
   }
   const std::uint32_t crc = p.crc();
   if (checksum) *checksum = crc;
+  // the sensor spaces' transforms of a few readings, bit for bit (not in the checksum)
+  {
+    FakeRobot probe(seed ^ 0xBEEFu);
+    const robot::SensorSpace spaces[] = {robot::SensorSpace::Distance, robot::SensorSpace::Log};
+    const robot::IrTable tables[] = {robot::IrTable::Webots2022, robot::IrTable::Webots6};
+    for (int t = 0; t < 8; ++t) {
+      float raw[8], v[8];
+      probe.read(raw);
+      raw[t] = 4095.0f * static_cast<float>(t) / 7.0f;  // the whole range, one sensor at a time
+      for (robot::SensorSpace space : spaces)
+        for (robot::IrTable tab : tables) {
+          robot::sensor_transform(space, tab, raw, v, 8);
+          p.str("space ").str(robot::sensor_space_name(space)).str(" ").str(robot::ir_table_name(tab));
+          for (int d = 0; d < 8; ++d) p.str(" ").bits(v[d]);
+          p.endl();
+        }
+    }
+  }
   p.str("modes babbling=").dec(runner.mode_count(Mode::Babbling))
       .str(" curious=").dec(runner.mode_count(Mode::Curious))
       .str(" exploratory=").dec(runner.mode_count(Mode::Exploratory))
