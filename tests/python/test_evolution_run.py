@@ -132,3 +132,30 @@ def test_reevaluate_parents_and_start_jitter_runs_are_reproducible(tmp_path):
     assert a.log[0]["best"] != plain.log[0]["best"]  # jittered starts change the very first rollouts
     with pytest.raises(ValueError, match="reevaluate_parents' needs algo"):
         SMALL.replace(algo="cmaes", reevaluate_parents=True)
+
+
+def test_a_checkpoint_from_before_the_options_resumes_with_their_defaults(tmp_path):
+    import io
+    import json
+
+    with LocalExecutor() as ex:
+        whole = run_evolution(SMALL.replace(generations=3), tmp_path / "whole", executor=ex, progress=False)
+        run_evolution(SMALL.replace(generations=3), tmp_path / "old", executor=ex, progress=False, stop_after=2)
+        # the checkpoint as a build without the options wrote it: no option keys in its config or clusters
+        path = tmp_path / "old" / "checkpoint.npz"
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files if k not in ("fitness_sensor_space", "fitness_ir_table", "fitness_entropy")}
+        config = json.loads(str(arrays["config"]))
+        for k in ("sensor_space", "entropy", "ir_table", "contact", "wall_friction", "start_jitter_m",
+                  "start_jitter_rad", "reevaluate_parents"):
+            del config[k]
+        arrays["config"] = np.array(json.dumps(config, sort_keys=True))
+        buf = io.BytesIO()
+        np.savez(buf, **arrays)
+        path.write_bytes(buf.getvalue())
+        resumed = run_evolution(SMALL.replace(generations=3), tmp_path / "old", executor=ex, progress=False,
+                                resume=True)
+        with pytest.raises(ValueError, match="sensor_space: checkpoint 'raw', now 'log'"):
+            run_evolution(SMALL.replace(generations=3, sensor_space="log"), tmp_path / "old", executor=ex,
+                          progress=False, resume=True)
+    assert resumed.log == whole.log

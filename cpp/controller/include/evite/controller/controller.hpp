@@ -94,7 +94,7 @@ struct Decision {
   Mode mode = Mode::Babbling;
   int draws = 0;             ///< motor draws made; draws == sample_tries and used_centre when all missed
   bool used_centre = false;  ///< the motor vector is the cluster centre (held steps: that of the held decision)
-  float score = 0.0f;        ///< curious score of the chosen action (0 in the other modes)
+  float score = 0.0f;        ///< curious score of the chosen action (0 in the other modes and held steps)
   bool held = false;         ///< motor_vector hold: the previous step's decision and motor vector were kept
 };
 
