@@ -48,6 +48,9 @@ py::dict world_defaults() {
   d["ir_noise_scale"] = w.ir_noise_scale;
   d["velocity_iterations"] = w.velocity_iterations;
   d["position_iterations"] = w.position_iterations;
+  d["ir_table"] = robot::ir_table_name(w.ir_table);
+  d["contact"] = contact_name(w.contact);
+  d["wall_friction"] = w.wall_friction;
   return d;
 }
 
@@ -58,6 +61,11 @@ py::dict rollout_defaults() {
   d["steps"] = r.steps;
   d["motor_noise"] = r.motor_noise;
   d["ir_noise_scale"] = r.ir_noise_scale;
+  d["ir_table"] = robot::ir_table_name(r.ir_table);
+  d["contact"] = contact_name(r.contact);
+  d["wall_friction"] = r.wall_friction;
+  d["start_jitter_m"] = r.start_jitter_m;
+  d["start_jitter_rad"] = r.start_jitter_rad;
   return d;
 }
 
@@ -105,6 +113,7 @@ void bind_defaults(py::module_& m) {
   options["sensor_space"] = names<robot::SensorSpace, robot::kSensorSpaceCount>(robot::sensor_space_name);
   options["ir_table"] = names<robot::IrTable, robot::kIrTableCount>(robot::ir_table_name);
   options["babble_test"] = names<ctl::BabbleTest, ctl::kBabbleTestCount>(ctl::babble_test_name);
+  options["contact"] = names<Contact, kContactCount>(contact_name);
   options["entropy"] = names<Phase1Entropy, kPhase1EntropyCount>(phase1_entropy_name);
   options["motor_vector"] = names<ctl::MotorVector, ctl::kMotorVectorCount>(ctl::motor_vector_name);
   m.attr("OPTIONS") = options;

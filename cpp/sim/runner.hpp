@@ -14,6 +14,10 @@ namespace evite::sim {
 struct EpochStats {
   int p1 = 0;              ///< squares visited at least once
   int p2 = 0;              ///< squares visited at least twice
+  int p1_centre = 0;       ///< squares the robot's centre entered at least once
+  int p2_centre = 0;       ///< squares the robot's centre entered at least twice
+  int p1_run = 0;          ///< squares visited at least once since the coverage began (the run), at the epoch's end
+  int p2_run = 0;          ///< squares visited at least twice since the coverage began, at the epoch's end
   int64_t collisions = 0;  ///< steps in contact with a wall or a robot
   int64_t modes[kNumModes] = {0, 0, 0};  ///< steps in each mode of the controller (if it has modes)
 };
@@ -25,11 +29,12 @@ struct Recording {
   float* poses = nullptr;    ///< steps × 3 (x m, y m, theta rad) after each step
 };
 
-/// Runs one epoch of `steps` control steps for robot `robot`: it restarts at the
-/// arena's start pose, and each step it senses, asks the controller, drives and
-/// updates coverage (if given). Other robots in the world stand still.
+/// Runs one epoch of `steps` control steps for robot `robot`: it restarts at
+/// `start` (the arena's start pose if null), and each step it senses, asks the
+/// controller, drives and updates coverage (if given). Other robots in the
+/// world stand still.
 EpochStats run_epoch(World& world, int robot, RobotController& controller, int steps, Coverage* coverage,
-                     const Recording& rec = {});
+                     const Recording& rec = {}, const Pose* start = nullptr);
 
 
 /// Runs every robot of the world together for `steps` control steps from

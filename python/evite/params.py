@@ -175,6 +175,12 @@ class SimParams(Section):
                                    lo=0)
     ir_noise_scale: float = cpp_param("world.ir_noise_scale", "multiplies the IR lookup table's noise fractions (0: noise-free)",
                                       lo=0)
+    ir_table: str = cpp_param("world.ir_table", "the IR lookup table: Webots R2022's with its noise, or Webots 6-7's "
+                              "noise-free one", choices=_core.OPTIONS["ir_table"])
+    contact: str = cpp_param("world.contact", "how the disk meets a wall: it slides along it, its wheels grip (no "
+                             "sideways slip), or Coulomb friction", choices=_core.OPTIONS["contact"])
+    wall_friction: float = cpp_param("world.wall_friction", "the friction coefficient of walls and bodies under "
+                                     "contact = friction", lo=0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -190,10 +196,18 @@ class Phase1Params(Section):
     init_scale: float = param(1.0, "std of the weights of generation 0 (CMA-ES: its sigma0)", lo=0, above=True)
     sigma0: float = param(0.5, "the ES's initial mutation step size", lo=0, above=True)
     archive_epochs: int = param(10, "epochs each of the best genomes is re-run for the archive K", lo=1)
+    reevaluate_parents: bool = param(False, "the ES rolls its parents out again each generation instead of keeping "
+                                     "their first fitness")
+    start_jitter_m: float = cpp_param("rollout.start_jitter_m", "std of each evaluation epoch's start position offset",
+                                      unit="m", lo=0)
+    start_jitter_rad: float = cpp_param("rollout.start_jitter_rad", "std of each evaluation epoch's start heading offset",
+                                        unit="rad", lo=0)
     entropy: str = cpp_param("score.entropy", "the fitness's entropy: of (sensor, motor) cluster pairs, of the sensor "
                              "clusters alone, or the sum of both spaces' entropies", choices=_core.OPTIONS["entropy"])
 
     def check(self) -> None:
+        if self.reevaluate_parents and self.algo != "es":
+            raise ValueError("config field 'phase1.reevaluate_parents' needs phase1.algo = es (CMA-ES keeps no parents)")
         if self.parents > self.offspring:
             raise ValueError(f"config field 'phase1.parents' must be <= phase1.offspring ({self.offspring}), "
                              f"got {self.parents}")
@@ -268,6 +282,9 @@ class ExperimentParams(Section):
                                 "0 means a quarter of the epochs (the paper's 500 of 2,000)", lo=0)
     phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
                              choices=("shared", "per_run"))
+    measure: str = param("footprint", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
+                         "enters in an epoch, or squares covered since the run began (read at each epoch's end)",
+                         choices=("footprint", "centre", "run"))
 
     def check(self) -> None:
         if self.snapshot_epoch > self.epochs:
@@ -433,17 +450,21 @@ def preset(name: str, base: Config | None = None) -> Config:
 
 
 #: the open modelling choices: the fields a reading of the paper sets (docs/fidelity.md)
-OPEN_CHOICES = ("clusters.sensor_space", "clusters.eps_sensor", "clusters.eps_motor", "phase1.entropy",
-                "phase1.eval_epochs", "phase2.babble_test", "phase2.babble_threshold", "phase2.motor_vector",
-                "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs")
+OPEN_CHOICES = ("sim.ir_table", "sim.contact", "sim.wall_friction", "clusters.sensor_space", "clusters.eps_sensor",
+                "clusters.eps_motor", "phase1.entropy", "phase1.eval_epochs", "phase1.reevaluate_parents",
+                "phase1.start_jitter_m", "phase1.start_jitter_rad", "phase2.babble_test", "phase2.babble_threshold",
+                "phase2.motor_vector", "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs",
+                "experiment.measure")
 
 #: named readings of the paper: a value for every open choice. ``first`` is the project's first reading, under
 #: which the results before the fidelity screen were made; it reruns them byte for byte.
 READINGS: dict[str, dict] = {
-    "first": {"clusters.sensor_space": "raw", "clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0,
-              "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase2.babble_test": "all_below",
+    "first": {"sim.ir_table": "webots2022", "sim.contact": "slide", "sim.wall_friction": 1.0,
+              "clusters.sensor_space": "raw", "clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0,
+              "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase1.reevaluate_parents": False,
+              "phase1.start_jitter_m": 0.0, "phase1.start_jitter_rad": 0.0, "phase2.babble_test": "all_below",
               "phase2.babble_threshold": 0, "phase2.motor_vector": "redraw", "phase2.lam": 500, "phase2.mu": 60,
-              "phase2.alpha": 0.5, "experiment.phase1_runs": "shared"},
+              "phase2.alpha": 0.5, "experiment.phase1_runs": "shared", "experiment.measure": "footprint"},
 }
 
 

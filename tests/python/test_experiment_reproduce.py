@@ -5,6 +5,7 @@ import json
 import shutil
 import subprocess
 
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.slow
@@ -128,3 +129,13 @@ def test_sweep_of_alpha_writes_one_row_per_value_arena_and_method(done, tmp_path
     assert [(r["phase2.alpha"], r["arena"], r["method"]) for r in rows] == [
         (a, ar, m) for a in ("0.0", "1.0") for ar in ("easy", "maze") for m in ("im", "evite")]
     assert (out / "alpha=0.0" / "table1.csv").is_file() and (out / "phase1" / "easy" / "archive.npz").is_file()
+
+
+def test_each_coverage_measure_reads_its_own_counts(done):
+    from evite.experiment.reproduce import load_result
+
+    for f in sorted((done / "runs").rglob("run*.npz")):
+        foot, centre, run = (load_result(f, m) for m in ("footprint", "centre", "run"))
+        # the run's count only grows and bounds every epoch's; the centre enters fewer squares than the disk covers
+        assert (np.diff(run.p1) >= 0).all() and (run.p1 >= foot.p1).all() and (run.p2 <= run.p1).all()
+        assert (centre.p1 <= foot.p1).all() and (centre.p1 > 0).all()

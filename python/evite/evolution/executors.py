@@ -28,6 +28,12 @@ import multiprocessing
 
 import numpy as np
 
+from evite import _core
+
+
+#: the C++ rollout's defaults (RolloutDef)
+_ROLLOUT = _core.defaults()["rollout"]
+
 
 @dataclasses.dataclass(frozen=True)
 class RolloutSpec:
@@ -40,14 +46,24 @@ class RolloutSpec:
         steps: steps per epoch.
         motor_noise: std of each wheel speed, fraction of the command.
         ir_noise_scale: multiplies the IR noise fractions.
+        ir_table: the worlds' IR lookup table (``webots2022`` or ``webots6``).
+        contact: the worlds' contact model (``slide``, ``grip``, ``friction``).
+        wall_friction: the friction coefficient under ``friction``.
+        start_jitter_m, start_jitter_rad: stds of each epoch's start position (m) and heading
+            (rad) offsets; 0 starts every epoch at the arena's start pose.
     """
 
     arena_text: str
     arena_source: str
-    epochs: int
-    steps: int
-    motor_noise: float
-    ir_noise_scale: float
+    epochs: int = _ROLLOUT["epochs"]
+    steps: int = _ROLLOUT["steps"]
+    motor_noise: float = _ROLLOUT["motor_noise"]
+    ir_noise_scale: float = _ROLLOUT["ir_noise_scale"]
+    ir_table: str = _ROLLOUT["ir_table"]
+    contact: str = _ROLLOUT["contact"]
+    wall_friction: float = _ROLLOUT["wall_friction"]
+    start_jitter_m: float = _ROLLOUT["start_jitter_m"]
+    start_jitter_rad: float = _ROLLOUT["start_jitter_rad"]
 
 
 @dataclasses.dataclass
@@ -79,6 +95,11 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         steps=spec.steps,
         motor_noise=spec.motor_noise,
         ir_noise_scale=spec.ir_noise_scale,
+        ir_table=spec.ir_table,
+        contact=spec.contact,
+        wall_friction=spec.wall_friction,
+        start_jitter_m=spec.start_jitter_m,
+        start_jitter_rad=spec.start_jitter_rad,
     )
     return r["sensors"], r["motors"], r["collisions"]
 

@@ -60,7 +60,7 @@ def make_strategy(config: Config):
     p = config.phase1
     if p.algo == "es":
         return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=p.parents, lam=p.offspring, seed=config.seed,
-                              init_scale=p.init_scale, sigma0=p.sigma0)
+                              init_scale=p.init_scale, sigma0=p.sigma0, reevaluate_parents=p.reevaluate_parents)
     return CMAES(dim=_core.GENOME_SIZE, lam=p.offspring, mu=p.parents, seed=config.seed, sigma0=p.init_scale)
 
 
@@ -207,12 +207,16 @@ def run_evolution(
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
         fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
-                                      sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy)
+                                      sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy,
+                                      ir_table=config.sim.ir_table)
     out.mkdir(parents=True, exist_ok=True)
     write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
 
-    spec = RolloutSpec(text, source, epochs=p1.eval_epochs, steps=config.sim.steps, motor_noise=config.sim.motor_noise,
-                       ir_noise_scale=config.sim.ir_noise_scale)
+    sim = config.sim
+    spec = RolloutSpec(text, source, epochs=p1.eval_epochs, steps=sim.steps, motor_noise=sim.motor_noise,
+                       ir_noise_scale=sim.ir_noise_scale, ir_table=sim.ir_table, contact=sim.contact,
+                       wall_friction=sim.wall_friction, start_jitter_m=p1.start_jitter_m,
+                       start_jitter_rad=p1.start_jitter_rad)
     own = executor is None
     if own:
         executor = make_executor("process", workers=workers)
@@ -236,7 +240,7 @@ def run_evolution(
                 t3 = time.perf_counter()
                 strategy.tell(f)
                 log.append({
-                    "generation": g, "evaluations": (g + 1) * p1.offspring, "best": float(f.max()), "mean": float(f.mean()),
+                    "generation": g, "evaluations": (log[-1]["evaluations"] if log else 0) + len(genomes), "best": float(f.max()), "mean": float(f.mean()),
                     "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
                     "sigma": strategy.sigma,
                 })
@@ -272,14 +276,16 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
 
     # the archive K: the μ best re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
-    k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs)
+    # from the arena's start pose, as phase 2 starts
+    k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
     r = executor.rollout(k_spec, best_x, seeds)
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
-    n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.clusters.sensor_space), eps_s)
+    n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.clusters.sensor_space,
+                                               ir_table=config.sim.ir_table), eps_s)
     n_a = epsilon_count(r.motors.reshape(-1, 2), eps_a)
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena,
-                      sensor_space=config.clusters.sensor_space)
+                      sensor_space=config.clusters.sensor_space, ir_table=config.sim.ir_table)
     archive.save(out / "archive.npz")
     write_run_config(config, out / "config.toml", {
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,

@@ -186,7 +186,7 @@ def explore_config(args) -> tuple[params.Config, Path]:
 def _cmd_explore(args) -> int:
     from evite import arenas
     from evite.experiment.discretise import ensure_discretisation
-    from evite.experiment.explore import method_controller, run_controller, write_table_file
+    from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 
     config, p1 = explore_config(args)
     method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
@@ -203,7 +203,7 @@ def _cmd_explore(args) -> int:
     learns = method in ("im", "evite")
     if learns:
         write_table_file(controller, out / "tables-initial.evtab")
-    r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed)
+    r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim))
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
     lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
               for e in range(epochs)]

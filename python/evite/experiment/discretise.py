@@ -188,11 +188,12 @@ def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
         return path, load_discretisation(path)
     k = load_archive(archive_path)
     c = config.clusters
-    if k.sensor_space != c.sensor_space:
-        raise ValueError(f"{archive_path}: the archive's sensor space is {k.sensor_space}, the config's "
-                         f"{c.sensor_space}")
+    if (k.sensor_space, k.ir_table) != (c.sensor_space, config.sim.ir_table):
+        raise ValueError(f"{archive_path}: the archive's sensor space and IR table are {k.sensor_space}, {k.ir_table}; "
+                         f"the config's {c.sensor_space}, {config.sim.ir_table}")
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=c.eps_sensor, eps_motor=c.eps_motor,
-                      sensor_space=c.sensor_space, restarts=c.restarts, target=parse_target(c.target), seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
+                      sensor_space=c.sensor_space, ir_table=k.ir_table, restarts=c.restarts,
+                      target=parse_target(c.target), seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                       max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
     save_discretisation(disc, path)
     return path, disc

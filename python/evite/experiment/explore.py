@@ -70,9 +70,17 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
     return controller
 
 
-def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None) -> dict:
+def world_options(sim) -> dict:
+    """The keyword arguments of ``_core.simulate`` that the tree's ``sim`` section sets (its noise, IR table, contact)."""
+    return {"motor_noise": sim.motor_noise, "ir_noise_scale": sim.ir_noise_scale, "ir_table": sim.ir_table,
+            "contact": sim.contact, "wall_friction": sim.wall_friction}
+
+
+def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None,
+                   world: dict | None = None) -> dict:
     """E epochs × T steps of one robot in C++ (EvITE / IM controller or a network); see ``_core.simulate``."""
-    return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch or 0)
+    return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch or 0,
+                          **(world or {}))
 
 
 def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> Path:

@@ -19,7 +19,7 @@ from evite.evolution.config import phase1_key
 from evite.evolution.run import run_evolution
 from evite.experiment import report
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
-from evite.experiment.explore import method_controller, run_controller, write_table_file
+from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.io import atomic_path, write_text
 from evite.params import Config, read_toml, to_toml
 
@@ -96,7 +96,7 @@ def run_one(task: dict) -> str:
     controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
                                    run_seed=seed)
     r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
-                       snapshot_epoch=config.experiment.snapshot())
+                       snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim))
     path = result_path(out, arena_name, method, run)
     if method in ("im", "evite", "evite_local") and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
@@ -106,16 +106,25 @@ def run_one(task: dict) -> str:
         with open(tmp, "wb") as f:
             np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(_arena_name(arena_name)), method=np.array(method),
                      run=np.array(run), seed=np.array(seed, dtype=np.uint64), p1=r["p1"], p2=r["p2"],
+                     p1_centre=r["p1_centre"], p2_centre=r["p2_centre"], p1_run=r["p1_run"], p2_run=r["p2_run"],
                      collisions=r["collisions"], modes=r["modes"], visits_early=r["cumulative_snapshot"],
                      visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a))
     return str(path)
 
 
-def load_result(path: Path) -> report.RunResult:
+#: the coverage measures (experiment.measure): the arrays of a result file that hold each one's p1 and p2
+MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run")}
+
+
+def load_result(path: Path, measure: str) -> report.RunResult:
+    """A run's result, its p1 and p2 by the given coverage measure (experiment.measure)."""
     with np.load(path, allow_pickle=False) as z:
         if str(z["format"]) != RESULT_FORMAT:
             raise ValueError(f"{path}: not a run result ({RESULT_FORMAT})")
-        return report.RunResult(arena=str(z["arena"]), method=str(z["method"]), run=int(z["run"]), p1=z["p1"], p2=z["p2"],
+        k1, k2 = MEASURES[measure]
+        if k1 not in z.files:
+            raise ValueError(f"{path}: written before the {measure} measure was recorded: rerun it")
+        return report.RunResult(arena=str(z["arena"]), method=str(z["method"]), run=int(z["run"]), p1=z[k1], p2=z[k2],
                                 collisions=z["collisions"], visits_early=z["visits_early"], visits_all=z["visits_all"],
                                 n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"])
 
@@ -198,7 +207,8 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
         for _ in executor.map_unordered(run_one, todo):
             bar.update(1)
 
-    results = [load_result(result_path(out, t["arena"], t["method"], t["run"])) for t in all_tasks]
+    results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
+               for t in all_tasks]
     paths = report.write_all(results, out, early_epoch=config.experiment.snapshot())
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
