@@ -43,3 +43,15 @@ def test_a_screen_writes_one_row_per_reading_and_shares_phase1_only_when_it_may(
     before = (out / "screen.csv").read_bytes()
     assert main(args) == 0
     assert (out / "screen.csv").read_bytes() == before
+
+
+def test_a_reading_the_controller_cannot_hold_is_reported_and_the_screen_goes_on(tmp_path):
+    out = tmp_path / "s"
+    # a sensor epsilon of 1 raw unit on 3,000 archive vectors: more sensor clusters than the host controller holds
+    assert main(["screen", "--out", str(out), *TINY, "--change", "clusters.eps_sensor=1;phase1.archive_epochs=10",
+                 "--vary", "phase2.alpha=0"]) == 0
+    rows = {r["reading"]: r for r in csv.DictReader((out / "screen.csv").open())}
+    bad = rows["clusters.eps_sensor=1.0+phase1.archive_epochs=10"]
+    assert "exceed the host controller's capacity" in bad["error"] and bad["fits_robot"] == "no"
+    assert rows["phase2.alpha=0.0"]["error"] == "" and float(rows["phase2.alpha=0.0"]["im_p1_median"]) > 0
+    assert "not run: " in (out / "screen.md").read_text()

@@ -120,10 +120,25 @@ def run_screen(base: params.Config, readings: list[dict], out, *, executor, prog
     for name, config in todo:
         sub = out / "readings" / _folder(name)
         p1_root = out / "phase1" / _key_hash(config)
-        r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root)
+        try:
+            r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root)
+        except ValueError as e:
+            # a reading the controller cannot run (e.g. more clusters than it holds) is a finding, not a stop
+            rows.append(failed(name, config, str(e), base=base))
+            continue
         rows.append(summarise(name, config, r["results"], base=base))
     write_screen(rows, out)
     return {"rows": rows}
+
+
+def failed(name: str, config: params.Config, reason: str, *, base: params.Config) -> dict:
+    """The row of a reading that could not run, with the reason."""
+    row = {"reading": name, "changes": len(_diff(base, config)), "arena": Path(config.experiment.arenas[0]).stem,
+           "error": reason}
+    for c in COLUMNS:
+        row.setdefault(c, float("nan"))
+    row.update(n_s=0, n_a=0, pairs=0, explores=False, leaves_babbling=False, fits_robot=False)
+    return row
 
 
 def _diff(base: params.Config, config: params.Config) -> dict:
@@ -164,13 +179,15 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config)
     row["explores"] = bool(row["curiosity_p1_median"] >= EXPLORES_P1)
     row["leaves_babbling"] = bool(all(row.get(f"{m}_babbling_last", 1.0) < BABBLING_LEFT for m in CONTROLLER_METHODS))
     row["fits_robot"] = bool(0 < row["pairs"] <= ROBOT_PAIRS)
+    row["error"] = ""
     return row
 
 
 COLUMNS = ["reading", "changes", "arena", "curiosity_p1_median", "curiosity_collisions", "im_p1_median", "im_collisions",
            "im_babbling", "im_babbling_last", "im_windows_fill_epoch", "evite_p1_median", "evite_collisions",
            "evite_babbling", "evite_babbling_last", "evite_windows_fill_epoch", "braitenberg_p1_median",
-           "braitenberg_collisions", "n_s", "n_a", "pairs", "explores", "leaves_babbling", "fits_robot"]
+           "braitenberg_collisions", "random_p1_median", "random_collisions", "n_s", "n_a", "pairs", "explores",
+           "leaves_babbling", "fits_robot", "error"]
 
 
 def _cell(v) -> str:
@@ -181,14 +198,23 @@ def _cell(v) -> str:
     return str(v)
 
 
+def _csv(v) -> str:
+    text = _cell(v)
+    return '"' + text.replace('"', "'") + '"' if ("," in text or '"' in text) else text
+
+
 def write_screen(rows: list[dict], out: Path) -> None:
-    csv = ",".join(COLUMNS) + "\n" + "".join(",".join(_cell(r.get(c, "")) for c in COLUMNS) + "\n" for r in rows)
+    csv = ",".join(COLUMNS) + "\n" + "".join(",".join(_csv(r.get(c, "")) for c in COLUMNS) + "\n" for r in rows)
     write_text(out / "screen.csv", csv)
     head = ["reading", "Curiosity p1", "Curiosity coll.", "IM p1", "IM coll.", "IM babbling (last 10 %)",
             "IM windows fill", "EvITE p1", "EvITE coll.", "EvITE babbling (last 10 %)", "EvITE windows fill",
-            "Braitenberg p1", "n_s x n_a", "explores", "leaves babbling", "fits robot"]
+            "Braitenberg p1", "random p1", "n_s x n_a", "explores", "leaves babbling", "fits robot"]
     md = ["| " + " | ".join(head) + " |", "| --- | " + " | ".join("---:" for _ in head[1:]) + " |"]
     for r in rows:
+        if r.get("error"):
+            md.append(f"| `{r['reading']}` | not run: {r['error']} |" + " |" * (len(head) - 2))
+            continue
+
         def fill(m):
             e = r.get(f"{m}_windows_fill_epoch", -1.0)
             return "never" if e < 0 else f"{e:.0f}"
@@ -198,7 +224,7 @@ def write_screen(rows: list[dict], out: Path) -> None:
             f"{100 * r['im_babbling']:.0f} % ({100 * r['im_babbling_last']:.0f} %)", fill("im"),
             _cell(r["evite_p1_median"]), _cell(r["evite_collisions"]),
             f"{100 * r['evite_babbling']:.0f} % ({100 * r['evite_babbling_last']:.0f} %)", fill("evite"),
-            _cell(r["braitenberg_p1_median"]), f"{r['n_s']} x {r['n_a']} = {r['pairs']}",
+            _cell(r["braitenberg_p1_median"]), _cell(r["random_p1_median"]), f"{r['n_s']} x {r['n_a']} = {r['pairs']}",
             _cell(r["explores"]), _cell(r["leaves_babbling"]), _cell(r["fits_robot"])]) + " |")
     note = (f"\np1: median over every epoch of every run, in {rows[0]['arena'] if rows else ''}; coll.: collision steps "
             f"per epoch; babbling: share of steps over the run (over its last tenth); windows fill: the median epoch "
@@ -218,10 +244,10 @@ def _figure(rows: list[dict], path: Path) -> None:
     y = np.arange(len(rows))
     fig = Figure(figsize=(11, 0.35 * len(rows) + 1.6), dpi=100)
     ax, bx = fig.subplots(1, 2, sharey=True, gridspec_kw={"width_ratios": [3, 1.2]})
-    width = 0.2
+    width = 0.16
     for k, (m, label) in enumerate((("curiosity", "Curiosity"), ("im", "IM"), ("evite", "EvITE"),
-                                    ("braitenberg", "Braitenberg"))):
-        ax.barh(y + (k - 1.5) * width, [r[f"{m}_p1_median"] for r in rows], height=width, label=label,
+                                    ("braitenberg", "Braitenberg"), ("random", "random actions"))):
+        ax.barh(y + (k - 2) * width, [r[f"{m}_p1_median"] for r in rows], height=width, label=label,
                 color=_COLOURS[m])
     ax.axvline(EXPLORES_P1, color="k", lw=0.8, ls="--")
     ax.set_yticks(y, names, fontsize=7)
