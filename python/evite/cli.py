@@ -20,7 +20,7 @@ SIMULATE_FIELDS = ["seed", *params.section_fields("sim", top=False), "experiment
 
 
 def _cmd_params(args) -> int:
-    config = params.with_reading(params.Config(), args.reading)
+    config = params.with_reading(params.Config(), args.reading or params.DEFAULT_READING)
     if args.toml:
         print(params.to_toml(config, title=f"reading {args.reading}" if args.reading else "the defaults"), end="")
         return 0
@@ -101,12 +101,13 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="the demo: a Braitenberg e-puck explores an arena")
     s.add_argument("--out", default="out/demo", help="the demo's folder (default: %(default)s)")
     params.add_config_flag(s)
-    params.add_flags(s, SIMULATE_FIELDS, defaults=params.Config().with_values(DEMO))
+    params.add_flags(s, SIMULATE_FIELDS, defaults=params.default_config(params.Config().with_values(DEMO)))
     s.set_defaults(func=_cmd_simulate)
 
     q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
     q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")
-    q.add_argument("--reading", choices=tuple(params.READINGS), default=None, help="show a named reading's values")
+    q.add_argument("--reading", choices=tuple(params.READINGS), default=None,
+                   help=f"show a named reading's values (default: {params.DEFAULT_READING})")
     q.set_defaults(func=_cmd_params)
 
     b = sub.add_parser("bench", help="benchmarks (print numbers)")
@@ -121,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--executor", choices=("process", "dask", "local"), default="process",
                    help="evolve: where rollouts run (default: %(default)s)")
     b.add_argument("--json", action="store_true", help="print one JSON object")
-    params.add_flags(b, BENCH_FIELDS, defaults=params.Config().with_values({"experiment.arenas": ("easy",)}))
+    params.add_flags(b, BENCH_FIELDS, defaults=params.default_config(params.Config().with_values({"experiment.arenas": ("easy",)})))
     b.set_defaults(func=_cmd_bench)
 
     add_evolve_parser(sub)

@@ -456,6 +456,9 @@ OPEN_CHOICES = ("sim.ir_table", "sim.contact", "sim.wall_friction", "clusters.se
                 "phase2.motor_vector", "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs",
                 "experiment.measure")
 
+#: the reading every command runs unless ``--reading`` or ``--config`` says otherwise
+DEFAULT_READING = "first"
+
 #: named readings of the paper: a value for every open choice. ``first`` is the project's first reading, under
 #: which the results before the fidelity screen were made; it reruns them byte for byte.
 READINGS: dict[str, dict] = {
@@ -629,15 +632,28 @@ def add_config_flag(parser) -> None:
     parser.add_argument("--config", metavar="FILE",
                         help="start from the tree in FILE (a run folder's config.toml, or the folder); flags override it")
     parser.add_argument("--reading", choices=tuple(READINGS), default=None,
-                        help="set every open modelling choice as a named reading does (docs/fidelity.md); "
-                        "flags override it")
+                        help="set every open modelling choice as a named reading does (docs/fidelity.md; default: "
+                        f"{DEFAULT_READING}, or none on a --config file); flags override it")
 
 
 def config_from_args(args, base: Config) -> Config:
-    """``base`` (or the tree of ``--config`` when given), then the named ``--reading``, then the fields the flags set."""
+    """The tree of ``--config`` when given (a whole tree: no reading is applied to it unless ``--reading`` names
+    one), otherwise ``base`` with the named ``--reading`` or the default reading; then the fields the flags set."""
+    return base_of_args(args, base).with_values(flag_values(args))
+
+
+def base_of_args(args, base: Config) -> Config:
+    """What the flags apply to: the ``--config`` file's tree, or ``base`` under ``--reading`` (default: the
+    default reading)."""
+    reading = getattr(args, "reading", None)
     if getattr(args, "config", None):
-        base = read_toml(args.config)
-    return with_reading(base, getattr(args, "reading", None)).with_values(flag_values(args))
+        return with_reading(read_toml(args.config), reading)
+    return with_reading(base, reading or DEFAULT_READING)
+
+
+def default_config(base: Config | None = None) -> Config:
+    """The tree every command starts from: the defaults (or ``base``) under the default reading."""
+    return with_reading(base or Config(), DEFAULT_READING)
 
 
 def with_reading(config: Config, name: str | None) -> Config:

@@ -175,7 +175,7 @@ def main(argv=None) -> int:
     from evite import params
 
     p = argparse.ArgumentParser(prog="python -m evite.evolution.bench", description=__doc__.split("\n\n")[0])
-    params.add_flags(p, BENCH_FIELDS)
+    params.add_flags(p, BENCH_FIELDS, defaults=params.default_config())
     p.add_argument("--workers", type=int, default=None)
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process")
     p.add_argument("--json", action="store_true", help="print one JSON object")

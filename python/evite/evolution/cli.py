@@ -27,7 +27,7 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     )
     p.add_argument("--out", required=True, help="run directory")
     params.add_config_flag(p)
-    params.add_flags(p, EVOLVE_FIELDS)
+    params.add_flags(p, EVOLVE_FIELDS, defaults=params.default_config())
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
                    help="where rollouts run (default: %(default)s)")

@@ -61,7 +61,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
                    help=f"the experiment's scale (default: {preset_default}, unless --config is given)")
     params.add_config_flag(p)
     p.add_argument("--out", required=True, help="the folder of the results")
-    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset(preset_default))
+    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.default_config(params.preset(preset_default)))
     p.set_defaults(preset_default=preset_default)
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
@@ -75,8 +75,8 @@ def reproduce_config(args, **defaults) -> params.Config:
     """The tree of ``reproduce``/``sweep`` arguments: the preset (or --config), then ``defaults``, then the flags."""
     if args.config and args.preset:
         raise ValueError("--preset and --config both give the whole tree: choose one")
-    base = params.read_toml(args.config) if args.config else params.preset(args.preset or args.preset_default)
-    return params.with_reading(base, args.reading).with_values({**defaults, **params.flag_values(args)})
+    base = params.base_of_args(args, params.preset(args.preset or args.preset_default))
+    return base.with_values({**defaults, **params.flag_values(args)})
 
 
 def _executor(args):
