@@ -147,7 +147,24 @@ void bind_sim(py::module_& m) {
 
   m.def("load_arena", &load_arena, py::arg("path"), "Reads an arena file; raises ArenaError naming the file, line and key.");
   m.def("parse_arena", &parse_arena, py::arg("text"), py::arg("source") = "<string>");
+  m.def("distance_field", [](const Arena& a, py::array_t<double, py::array::c_style | py::array::forcecast> xs,
+                             py::array_t<double, py::array::c_style | py::array::forcecast> ys, double cap) {
+    if (xs.ndim() != 1 || ys.ndim() != 1) throw std::invalid_argument("xs and ys must be 1-D arrays of ascending cell centres");
+    py::array_t<double> out({ys.shape(0), xs.shape(0)});
+    double* o = out.mutable_data();
+    const double *x = xs.data(), *y = ys.data();
+    const size_t nx = size_t(xs.shape(0)), ny = size_t(ys.shape(0));
+    {
+      py::gil_scoped_release release;
+      distance_field(a, x, nx, y, ny, cap, o);
+    }
+    return out;
+  }, py::arg("arena"), py::arg("xs"), py::arg("ys"), py::arg("cap"),
+        "Distance (m) from each cell centre (xs[i], ys[j]) to the nearest wall, (len(ys), len(xs)), capped at cap.");
   m.attr("ARENA_FORMAT_VERSION") = kArenaFormatVersion;
+  m.attr("MAX_ARENA_SIDE") = kMaxArenaSide;
+  m.attr("MAX_WALLS") = kMaxWalls;
+  m.attr("MAX_WALL_PAIRS") = kMaxWallPairs;
   m.attr("BODY_RADIUS") = epuck::kBodyRadius;
   m.attr("CONTROL_STEP") = epuck::kControlStep;
   m.attr("MAX_SPEED") = epuck::kMaxSpeed;

@@ -6,8 +6,9 @@ the standalone binary uses; this module adds the checks and pictures.
 
 from __future__ import annotations
 
+import functools
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -40,7 +41,9 @@ def arena_path(name_or_path: str | os.PathLike) -> Path:
     """
     p = Path(name_or_path)
     if p.suffix == ".arena" or os.sep in str(name_or_path) or p.exists():
-        if not p.is_file():
+        if p.is_dir():
+            raise ValueError(f"{p}: is a directory, not an arena file")
+        if not p.exists():
             raise FileNotFoundError(f"unknown arena '{name_or_path}': no such file")
         return p
     for d in search_dirs():
@@ -61,16 +64,32 @@ def shipped() -> list[Path]:
     return sorted(arenas_dir().glob("*.arena"))
 
 
-def distance_field(arena: _core.Arena, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """Distance (m) from each point of the grid ``xs × ys`` to the nearest wall, shape (len(ys), len(xs))."""
-    px, py = np.meshgrid(xs, ys)
-    best = np.full(px.shape, np.inf)
-    for x1, y1, x2, y2 in arena.walls:
-        dx, dy = x2 - x1, y2 - y1
-        len2 = dx * dx + dy * dy
-        t = np.clip(((px - x1) * dx + (py - y1) * dy) / len2, 0.0, 1.0) if len2 > 0 else 0.0
-        best = np.minimum(best, np.hypot(x1 + t * dx - px, y1 + t * dy - py))
-    return best
+def distance_field(arena: _core.Arena, xs: np.ndarray, ys: np.ndarray, cap: float = np.inf) -> np.ndarray:
+    """Distance (m) from each point of the grid ``xs × ys`` (ascending) to the nearest wall, shape (len(ys), len(xs)).
+
+    Distances of ``cap`` or more are written as ``cap``: each wall then only
+    visits the cells within ``cap`` of it, so the cost follows the walls' length.
+    """
+    return _core.distance_field(arena, np.asarray(xs, np.float64), np.asarray(ys, np.float64), float(cap))
+
+
+def _raster(arena: _core.Arena, resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cell centres over the arena's bounds, ``resolution`` (m) apart."""
+    x0, y0, x1, y1 = arena.bounds
+    return np.arange(x0 + resolution / 2, x1, resolution), np.arange(y0 + resolution / 2, y1, resolution)
+
+
+def _start_label(arena: _core.Arena, labels: np.ndarray, free: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> int:
+    """The label of the start's cell; for a disk that does not fit there, of the nearest free cell."""
+    resolution = xs[1] - xs[0] if len(xs) > 1 else 1.0
+    sx = int(np.clip(round((arena.start.x - xs[0]) / resolution), 0, len(xs) - 1))
+    sy = int(np.clip(round((arena.start.y - ys[0]) / resolution), 0, len(ys) - 1))
+    label = int(labels[sy, sx])
+    if not label and free.any():
+        fy, fx = np.nonzero(free)
+        k = int(np.argmin((fx - sx) ** 2 + (fy - sy) ** 2))
+        label = int(labels[fy[k], fx[k]])
+    return label
 
 
 @dataclass(frozen=True)
@@ -93,55 +112,96 @@ class FreeSpace:
         return float((self.free & ~self.reachable).sum() / max(1, self.free.sum()))
 
 
-def free_space(arena: _core.Arena, radius: float = _core.BODY_RADIUS, resolution: float = 0.002) -> FreeSpace:
+def free_space(arena: _core.Arena, radius: float = _core.BODY_RADIUS, resolution: float = 0.002, *,
+               distance: np.ndarray | None = None) -> FreeSpace:
     """Where a disk of ``radius`` (m) fits inside the arena, and which of it the start reaches.
 
     Cells are 8-connected; a cell is free when its centre is farther than
     ``radius`` from every wall and inside the bounds by ``radius``.
+    ``distance`` is this arena's :func:`distance_field` on this raster,
+    capped above ``radius``, to share between radii.
     """
     from scipy import ndimage
 
     x0, y0, x1, y1 = arena.bounds
-    xs = np.arange(x0 + resolution / 2, x1, resolution)
-    ys = np.arange(y0 + resolution / 2, y1, resolution)
-    d = distance_field(arena, xs, ys)
+    xs, ys = _raster(arena, resolution)
+    d = distance_field(arena, xs, ys, cap=2 * radius + resolution) if distance is None else distance
     inside = (
         (xs[None, :] >= x0 + radius) & (xs[None, :] <= x1 - radius) & (ys[:, None] >= y0 + radius) & (ys[:, None] <= y1 - radius)
     )
     free = (d > radius) & inside
     labels, _ = ndimage.label(free, structure=np.ones((3, 3), dtype=int))
-    sx = int(np.clip(round((arena.start.x - xs[0]) / resolution), 0, len(xs) - 1))
-    sy = int(np.clip(round((arena.start.y - ys[0]) / resolution), 0, len(ys) - 1))
-    start_label = labels[sy, sx]
-    if not start_label and free.any():
-        # a disk larger than the robot may not fit at the start pose: grow from the nearest free cell
-        fy, fx = np.nonzero(free)
-        k = int(np.argmin((fx - sx) ** 2 + (fy - sy) ** 2))
-        start_label = labels[fy[k], fx[k]]
+    start_label = _start_label(arena, labels, free, xs, ys)
     reachable = (labels == start_label) if start_label else np.zeros_like(free)
     return FreeSpace(resolution, free, reachable, xs, ys)
 
 
+def leaks(arena: _core.Arena, radius: float = _core.BODY_RADIUS, resolution: float = 0.002, *,
+          distance: np.ndarray | None = None) -> bool:
+    """Whether a disk of ``radius`` (m) can drive from the start to the edge of the bounds.
+
+    No wall lies outside the bounds, so a disk that reaches their edge can
+    leave: the walls do not close the arena around the start.
+    """
+    from scipy import ndimage
+
+    xs, ys = _raster(arena, resolution)
+    d = distance_field(arena, xs, ys, cap=2 * radius + resolution) if distance is None else distance
+    open_ = d > radius
+    labels, _ = ndimage.label(open_, structure=np.ones((3, 3), dtype=int))
+    label = _start_label(arena, labels, open_, xs, ys)
+    if not label:
+        return False
+    edge = np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]])
+    return bool((edge == label).any())
+
+
+#: the widest disk radius (m) the narrowest-passage search tries
+_PASSAGE_MAX_RADIUS = 0.075
+
+
 @dataclass(frozen=True)
 class ArenaCheck:
+    """What ``evite arenas --check`` reports of one arena; the narrowest passage is measured when first read."""
+
     name: str
     path: str
     walls: int
     robot_space_connected: bool  #: the e-puck's disk reaches all its free space from the start
-    narrowest_passage: float  #: metres, see :func:`narrowest_passage`
+    closed: bool  #: the walls keep the e-puck's disk inside the bounds (see :func:`leaks`)
     unreachable_fraction: float
+    _arena: _core.Arena = field(repr=False, compare=False)
+    _distance: np.ndarray = field(repr=False, compare=False)
 
     @property
     def ok(self) -> bool:
-        return self.robot_space_connected
+        return self.robot_space_connected and self.closed
+
+    @property
+    def reason(self) -> str:
+        """Why the arena fails, or '' when it passes."""
+        if not self.closed:
+            return "the robot's free space leaks out of the walls to the edge of the bounds: the arena is not closed"
+        if not self.robot_space_connected:
+            return f"{self.unreachable_fraction:.1%} of the robot's free space is unreachable from the start"
+        return ""
+
+    @functools.cached_property
+    def narrowest_passage(self) -> float:
+        """metres, see :func:`narrowest_passage`"""
+        return narrowest_passage(self._arena, distance=self._distance)
 
 
 def check(name_or_path: str | os.PathLike) -> ArenaCheck:
-    """Loads an arena and checks its free space (see :func:`free_space`)."""
+    """Loads an arena and checks its free space (see :func:`free_space` and :func:`leaks`)."""
     path = arena_path(name_or_path)
     arena = _core.load_arena(str(path))
-    robot = free_space(arena)
-    return ArenaCheck(arena.name, str(path), len(arena.walls), robot.connected, narrowest_passage(arena), robot.unreachable_fraction)
+    # one distance field serves the checks and, when asked, the narrowest passage
+    distance = distance_field(arena, *_raster(arena, 0.002), cap=_PASSAGE_MAX_RADIUS + 0.005)
+    robot = free_space(arena, distance=distance)
+    closed = not leaks(arena, distance=distance)
+    return ArenaCheck(arena.name, str(path), len(arena.walls), robot.connected, closed, robot.unreachable_fraction,
+                      arena, distance)
 
 
 def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = None) -> None:
@@ -189,20 +249,29 @@ def render(name_or_path: str | os.PathLike, out_png: str | os.PathLike) -> Path:
     return out
 
 
-def narrowest_passage(arena: _core.Arena, *, resolution: float = 0.002, tol: float = 0.001) -> float:
+def narrowest_passage(arena: _core.Arena, *, resolution: float = 0.002, tol: float = 0.001,
+                      distance: np.ndarray | None = None) -> float:
     """The widest disk (diameter, m) whose free space is still connected: the arena's narrowest passage.
 
     Bisection over the disk's radius, from the robot's up to 0.15 m diameter; a
     disk that does not fit at the start grows from the nearest free cell.
+    ``distance``: the arena's :func:`distance_field` on this raster, capped
+    above 0.075 m (computed once here when not given).
     """
-    lo, hi = _core.BODY_RADIUS, 0.075
-    if not free_space(arena, radius=lo, resolution=resolution).connected:
+    lo, hi = _core.BODY_RADIUS, _PASSAGE_MAX_RADIUS
+    if distance is None:
+        distance = distance_field(arena, *_raster(arena, resolution), cap=hi + 0.005)
+
+    def connected(radius: float) -> bool:
+        return free_space(arena, radius=radius, resolution=resolution, distance=distance).connected
+
+    if not connected(lo):
         return 0.0
-    if free_space(arena, radius=hi, resolution=resolution).connected:
+    if connected(hi):
         return 2 * hi
     while hi - lo > tol / 2:
         mid = 0.5 * (lo + hi)
-        if free_space(arena, radius=mid, resolution=resolution).connected:
+        if connected(mid):
             lo = mid
         else:
             hi = mid

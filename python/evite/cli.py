@@ -21,7 +21,7 @@ def _cmd_arenas(args) -> int:
             c = arenas.check(n)
             status = "ok" if c.ok else "FAIL"
             print(f"{status:4} {c.name:8} {c.walls:3} walls  free space connected: {c.robot_space_connected}  "
-                  f"narrowest passage {c.narrowest_passage:.3f} m  ({c.path})")
+                  f"narrowest passage {c.narrowest_passage:.3f} m  ({c.path})" + (f": {c.reason}" if c.reason else ""))
             failed += 0 if c.ok else 1
     if args.render:
         for n in names:

@@ -87,3 +87,78 @@ def test_distance_field_matches_the_cpp_distance():
     for i, y in enumerate(ys):
         for j, x in enumerate(xs):
             assert d[i, j] == pytest.approx(a.distance_to_walls(x, y), abs=1e-12)
+
+
+def _text(walls: str, bounds: str = "0 0 0.6 0.6", start: str = "0.1 0.1 0") -> str:
+    return f"evite-arena 1\nname t\nunits m\nbounds {bounds}\nstart {start}\n{walls}"
+
+
+def test_an_arena_that_is_not_closed_fails_the_check_with_the_reason(tmp_path):
+    f = tmp_path / "open.arena"
+    f.write_text(_text("wall 0.3 0.1 0.3 0.5\n"))
+    c = arenas.check(f)
+    assert c.robot_space_connected  # connected, yet the robot can drive out of the bounds
+    assert not c.closed and not c.ok
+    assert "not closed" in c.reason
+
+
+def test_a_gap_narrower_than_the_robot_keeps_the_arena_closed():
+    # the box's right side has a 0.06 m gap: narrower than the 0.074 m e-puck, so it stays in
+    a = _core.parse_arena(_text("polyline 0.6 0.33 0.6 0.6 0 0.6 0 0 0.6 0 0.6 0.27\n"), "gap.arena")
+    assert not arenas.leaks(a)
+    wide = _core.parse_arena(_text("polyline 0.6 0.35 0.6 0.6 0 0.6 0 0 0.6 0 0.6 0.25\n"), "gap.arena")
+    assert arenas.leaks(wide)
+
+
+def _brute_force_distance(arena, xs, ys):
+    # every wall against every cell, in NumPy: the oracle of the C++ field
+    px, py = np.meshgrid(xs, ys)
+    best = np.full(px.shape, np.inf)
+    for x1, y1, x2, y2 in arena.walls:
+        dx, dy = x2 - x1, y2 - y1
+        len2 = dx * dx + dy * dy
+        t = np.clip(((px - x1) * dx + (py - y1) * dy) / len2, 0.0, 1.0) if len2 > 0 else 0.0
+        best = np.minimum(best, np.hypot(x1 + t * dx - px, y1 + t * dy - py))
+    return best
+
+
+@pytest.mark.parametrize("cap", [0.04, 0.08, np.inf])
+def test_distance_field_matches_every_wall_against_every_cell_below_its_cap(cap):
+    a = arenas.load("graph")
+    xs, ys = np.arange(0.001, 0.6, 0.007), np.arange(0.001, 0.6, 0.011)
+    got = arenas.distance_field(a, xs, ys, cap=cap)
+    want = np.minimum(_brute_force_distance(a, xs, ys), cap)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+
+
+def test_check_measures_the_narrowest_passage_only_when_read(monkeypatch):
+    calls = []
+    real = arenas.narrowest_passage
+    monkeypatch.setattr(arenas, "narrowest_passage", lambda *a, **k: calls.append(1) or real(*a, **k))
+    c = arenas.check("maze")
+    assert c.ok and calls == []
+    assert c.narrowest_passage == pytest.approx(real(arenas.load("maze")))
+    assert calls == [1]
+
+
+def test_a_directory_is_refused_as_a_directory(tmp_path):
+    with pytest.raises(ValueError, match=f"{tmp_path}: is a directory, not an arena file"):
+        arenas.load(tmp_path)
+
+
+@pytest.mark.parametrize(
+    "body, fragment",
+    [
+        ("evite-arena 1\nname t\nunits m\nbounds 0 0 1e6 1e6\n", "bad.arena:4: key 'bounds': 1e+06 is beyond the limit"),
+        ("evite-arena 1\nname t\nunits m\nbounds -1e300 0 1e300 1\n", "bad.arena:4: key 'bounds': -1e+300 is beyond"),
+        ("evite-arena 1\nname t\nunits m\nbounds 0 0 20 20\n", "at most 10 m on a side"),
+        ("evite-arena 1\n\xff\xfe garbage", "bad.arena: not an arena file: byte 0xff at offset 14"),
+        (_text("box 0 0 0.6 0.6\n" + "wall 0.5 0.1 0.5 0.5\n" * 6400), "walls whose boxes overlap in 20476804 pairs"),
+    ],
+)
+def test_arenas_beyond_the_limits_or_not_text_are_refused_naming_file_and_key(tmp_path, body, fragment):
+    f = tmp_path / "bad.arena"
+    f.write_bytes(body.encode("latin-1"))
+    with pytest.raises(_core.ArenaError) as e:
+        arenas.load(f)
+    assert fragment in str(e.value)
