@@ -5,8 +5,8 @@
 #                   linked, print text/data/bss, run it under QEMU
 #                   (netduinoplus2, an STM32F405) and require output
 #                   byte-identical to the host build of the same program
-#   make fuzz       libFuzzer + ASan/UBSan on the C++ table reader for a
-#                   fixed budget, from the checked-in seed corpus
+#   make fuzz       libFuzzer + ASan/UBSan on the C++ table reader and on the
+#                   arena parser, each for a fixed budget, from its checked-in seed corpus
 
 EMB_DIR      ?= build/embedded
 EMB_SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -78,9 +78,18 @@ $(EMB_DIR)/fuzz_table_reader: tests/fuzz/table_reader_fuzz.cpp $(EMB_HEADERS) | 
 	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(EMB_INCLUDES) \
 	  tests/fuzz/table_reader_fuzz.cpp -o $@
 
+$(EMB_DIR)/fuzz_arena_parser: tests/fuzz/arena_parser_fuzz.cpp cpp/sim/arena.cpp cpp/sim/arena.hpp cpp/sim/epuck.hpp | fuzz-deps
+	@mkdir -p $(EMB_DIR)
+	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Icpp \
+	  tests/fuzz/arena_parser_fuzz.cpp cpp/sim/arena.cpp -o $@
+
 # the checked-in corpus seeds a scratch copy, so the run never writes into the tree
-fuzz: $(EMB_DIR)/fuzz_table_reader
+fuzz: $(EMB_DIR)/fuzz_table_reader $(EMB_DIR)/fuzz_arena_parser
 	rm -rf $(EMB_DIR)/fuzz-corpus && mkdir -p $(EMB_DIR)/fuzz-corpus && cp tests/fuzz/corpus/* $(EMB_DIR)/fuzz-corpus/
 	timeout $$(( $(FUZZ_SECONDS) + 60 )) $(EMB_DIR)/fuzz_table_reader -max_total_time=$(FUZZ_SECONDS) -runs=$(FUZZ_RUNS) \
 	  -timeout=5 -rss_limit_mb=2048 -max_len=8192 -seed=1 -print_final_stats=1 \
 	  -artifact_prefix=$(EMB_DIR)/fuzz- $(EMB_DIR)/fuzz-corpus
+	rm -rf $(EMB_DIR)/fuzz-arena-corpus && mkdir -p $(EMB_DIR)/fuzz-arena-corpus && cp tests/fuzz/arena-corpus/* $(EMB_DIR)/fuzz-arena-corpus/
+	timeout $$(( $(FUZZ_SECONDS) + 60 )) $(EMB_DIR)/fuzz_arena_parser -max_total_time=$(FUZZ_SECONDS) -runs=$(FUZZ_RUNS) \
+	  -timeout=5 -rss_limit_mb=2048 -max_len=8192 -seed=1 -print_final_stats=1 \
+	  -artifact_prefix=$(EMB_DIR)/fuzz-arena- $(EMB_DIR)/fuzz-arena-corpus
