@@ -1,14 +1,22 @@
 // evite-controller: runs a learned EvITE table file without Python.
 //
-//   evite-controller sim  --table FILE --arena ARENA_FILE --epochs E --steps T --seed S [--save-table OUT]
+//   evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT]
 //   evite-controller loop --table FILE --seed S
+//
+// ARENA is an .arena file or the name of one, looked up in $EVITE_ARENAS, then
+// beside the install (share/evite/arenas), then in the source tree's arenas/.
 //
 // `sim` runs the controller in the simulator (tables keep learning across
 // epochs) and prints `epoch,p1,p2,collisions` per epoch: for the same table,
 // arena and seed, the numbers of evite's Python API. `loop` is a firmware-like
-// loop: each stdin line holds 8 raw IR values, each stdout line the two wheel
-// speeds (steps/s) the controller chose.
+// loop: each stdin line holds 8 raw IR values in [0, 4095], each stdout line the
+// two wheel speeds (steps/s) the controller chose; blank lines are skipped.
+// A user error prints one line and exits 2; a controller failure exits 1.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,21 +43,35 @@ using evite::ctl::HostController;
 using evite::ctl::Status;
 
 constexpr const char* kUsage =
-    "usage: evite-controller sim  --table FILE --arena ARENA_FILE --epochs E --steps T --seed S [--save-table OUT]\n"
-    "       evite-controller loop --table FILE --seed S\n";
+    "usage: evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT]\n"
+    "       evite-controller loop --table FILE --seed S\n"
+    "ARENA: an .arena file, or a name looked up in $EVITE_ARENAS, then the shipped arenas\n"
+    "loop: each stdin line holds 8 raw IR values in [0, 4095]; each output line the two wheel speeds (steps/s)\n";
+
+// at most this many characters of bad input are quoted in a message
+constexpr size_t kQuoteChars = 40;
+// the IR sensors' raw range (Webots E-puckDistanceSensor.proto: 0 to 4095)
+constexpr float kIrMin = 0.0f, kIrMax = 4095.0f;
 
 [[noreturn]] void die(const std::string& msg, int code = 2) {
   std::fprintf(stderr, "evite-controller: %s\n", msg.c_str());
   std::exit(code);
 }
 
+std::string quoted(const std::string& s) { return "'" + evite::sim::printable(s, kQuoteChars) + "'"; }
+
 std::map<std::string, std::string> parse_flags(int argc, char** argv, int first, const std::vector<std::string>& allowed) {
   std::map<std::string, std::string> out;
+  for (int k = first; k < argc; ++k)
+    if (std::strcmp(argv[k], "--help") == 0 || std::strcmp(argv[k], "-h") == 0) {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
   for (int k = first; k < argc; ++k) {
     const std::string key = argv[k];
     bool ok = false;
     for (const auto& a : allowed) ok = ok || key == a;
-    if (!ok) die("unknown argument '" + key + "'\n" + kUsage);
+    if (!ok) die("unknown argument " + quoted(key) + "\n" + kUsage);
     if (k + 1 >= argc) die("argument " + key + " needs a value");
     out[key] = argv[++k];
   }
@@ -62,43 +84,115 @@ const std::string& need(const std::map<std::string, std::string>& f, const std::
   return it->second;
 }
 
-long long integer(const std::string& key, const std::string& v, long long lo) {
+int integer(const std::string& key, const std::string& v, long long lo) {
   errno = 0;
   char* end = nullptr;
   const long long x = std::strtoll(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno == ERANGE || x < lo)
-    die("argument " + key + " must be an integer >= " + std::to_string(lo) + ", got '" + v + "'");
-  return x;
+  if (v.empty() || *end != '\0' || errno == ERANGE || x < lo || x > INT_MAX)
+    die("argument " + key + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(INT_MAX) + "], got " +
+        quoted(v));
+  return int(x);
 }
 
 uint64_t seed_of(const std::string& v) {
   errno = 0;
   char* end = nullptr;
   const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
-  if (v.empty() || v[0] == '-' || *end != '\0' || errno == ERANGE) die("argument --seed must be an integer >= 0, got '" + v + "'");
+  if (v.empty() || v[0] == '-' || *end != '\0' || errno == ERANGE)
+    die("argument --seed must be an integer in [0, 2^64), got " + quoted(v));
   return x;
+}
+
+// a file's bytes; a directory or a read error is a user error naming the file
+std::vector<char> read_file(const std::string& path, const char* what) {
+  const std::string name = evite::sim::printable(path);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) die(name + ": cannot read the " + what + ": " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) die(name + ": is a directory, not a " + what);
+  std::ifstream f(path, std::ios::binary);
+  if (!f) die(name + ": cannot read the " + what);
+  try {
+    return std::vector<char>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  } catch (const std::exception& e) {
+    die(name + ": cannot read the " + what + ": " + e.what());
+  }
+}
+
+uint32_t header_u32(const std::vector<char>& b, uint32_t offset) {
+  uint32_t v = 0;
+  for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(b[offset + k]);
+  return v;
+}
+
+// which of the table's sizes is above this build's capacity, as Python's reader would say it
+std::string too_large(const std::vector<char>& b) {
+  namespace tf = evite::ctl::table;
+  if (b.size() < tf::kOffMu + 4) return "";
+  const struct {
+    const char* name;
+    uint32_t offset;
+    int cap;
+  } sizes[] = {{"n_s (sensor clusters)", tf::kOffNs, HostController::kMaxSensorClusters},
+               {"n_a (motor clusters)", tf::kOffNa, HostController::kMaxActionClusters},
+               {"lambda", tf::kOffLambda, HostController::kLambda},
+               {"mu", tf::kOffMu, HostController::kMu}};
+  std::string out;
+  for (const auto& s : sizes) {
+    const uint32_t v = header_u32(b, s.offset);
+    if (v > uint32_t(s.cap))
+      out += std::string(out.empty() ? "" : "; ") + s.name + " = " + std::to_string(v) + ", above this build's capacity of " +
+             std::to_string(s.cap);
+  }
+  return out;
 }
 
 // the table file, checked by the library's reader (it never trusts the bytes)
 std::unique_ptr<HostController> load(const std::string& path, uint64_t seed) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) die(path + ": cannot read the table file");
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::vector<char> bytes = read_file(path, "table file");
   auto c = std::make_unique<HostController>(evite::ctl::controller_seed(seed));
   const Status s = c->load_table(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  if (s != Status::Ok) die(path + ": table refused: " + evite::ctl::status_name(s));
+  if (s == Status::TableTooLarge) die(evite::sim::printable(path) + ": table refused: table_too_large: " + too_large(bytes));
+  if (s != Status::Ok) die(evite::sim::printable(path) + ": table refused: " + evite::ctl::status_name(s));
   return c;
+}
+
+bool is_file(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// an .arena path, or a name looked up as the Python package does ($EVITE_ARENAS, then the shipped arenas)
+std::string arena_path(const std::string& arg) {
+  if (arg.find('/') != std::string::npos || (arg.size() > 6 && arg.compare(arg.size() - 6, 6, ".arena") == 0) || is_file(arg))
+    return arg;
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("EVITE_ARENAS"); env && *env) dirs.push_back(env);
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    std::string dir(exe, size_t(n));
+    dir = dir.substr(0, dir.rfind('/'));
+    dirs.push_back(dir + "/../share/evite/arenas");
+  }
+  dirs.push_back(EVITE_SOURCE_ARENAS);
+  std::string searched;
+  for (const std::string& d : dirs) {
+    const std::string f = d + "/" + arg + ".arena";
+    if (is_file(f)) return f;
+    searched += (searched.empty() ? "" : ", ") + d;
+  }
+  die("unknown arena " + quoted(arg) + ": not a file, and no " + evite::sim::printable(arg, kQuoteChars) + ".arena in " + searched);
 }
 
 int run_sim(int argc, char** argv) {
   const auto f = parse_flags(argc, argv, 2, {"--table", "--arena", "--epochs", "--steps", "--seed", "--save-table"});
   const uint64_t seed = seed_of(need(f, "--seed"));
-  const int epochs = int(integer("--epochs", need(f, "--epochs"), 0));
-  const int steps = int(integer("--steps", need(f, "--steps"), 0));
+  const int epochs = integer("--epochs", need(f, "--epochs"), 1);
+  const int steps = integer("--steps", need(f, "--steps"), 1);
   auto controller = load(need(f, "--table"), seed);
   evite::sim::Arena arena;
   try {
-    arena = evite::sim::load_arena(need(f, "--arena"));
+    arena = evite::sim::load_arena(arena_path(need(f, "--arena")));
   } catch (const evite::sim::ArenaError& e) {
     die(e.what());
   }
@@ -136,20 +230,23 @@ int run_loop(int argc, char** argv) {
   long long number = 0;
   while (std::getline(std::cin, line)) {
     ++number;
+    const std::string where = "stdin line " + std::to_string(number) + ": ";
     std::istringstream in(line);
     float ir[8];
     std::string tok;
     int k = 0;
     while (in >> tok) {
-      if (k == 8) die("stdin line " + std::to_string(number) + ": more than 8 values");
+      if (k == 8) die(where + "more than 8 values (expected 8 raw IR values in [0, 4095])");
       errno = 0;
       char* end = nullptr;
       const float v = std::strtof(tok.c_str(), &end);
-      if (*end != '\0' || errno == ERANGE || !std::isfinite(v))
-        die("stdin line " + std::to_string(number) + ": '" + tok + "' is not a finite number");
+      if (tok.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        die(where + quoted(tok) + " is not a finite number (expected a raw IR value in [0, 4095])");
+      if (v < kIrMin || v > kIrMax) die(where + quoted(tok) + " is outside [0, 4095], the raw IR range");
       ir[k++] = v;
     }
-    if (k != 8) die("stdin line " + std::to_string(number) + ": expected 8 IR values, got " + std::to_string(k));
+    if (k == 0) continue;  // a blank line
+    if (k != 8) die(where + "expected 8 IR values, got " + std::to_string(k) + " (raw values in [0, 4095])");
     float motor[2];
     const Status s = controller->step(ir, motor);
     if (s != Status::Ok) die("stdin line " + std::to_string(number) + ": " + evite::ctl::status_name(s));
@@ -170,5 +267,5 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  die("unknown command '" + cmd + "'\n" + kUsage);
+  die("unknown command " + quoted(cmd) + "\n" + kUsage);
 }
