@@ -187,8 +187,7 @@ void bind_sim(py::module_& m) {
       .def("reset_robot", &World::reset_robot, py::arg("robot"), py::arg("pose"))
       .def("set_wheels", &World::set_wheels, py::arg("robot"), py::arg("left"), py::arg("right"))
       .def("sense", [](World& w, int robot) {
-        if (robot < 0 || robot >= w.num_robots()) throw py::index_error("robot index out of range");
-        py::array_t<float> a(epuck::kNumIR);
+        py::array_t<float> a(epuck::kNumIR);  // World::sense checks the index
         w.sense(robot, a.mutable_data());
         return a;
       }, py::arg("robot"))

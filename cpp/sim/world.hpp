@@ -66,9 +66,15 @@ class World {
 
   Pose pose(int robot) const;
   /// true when the robot touched a wall or another robot during the last step
-  bool in_contact(int robot) const { return robots_[robot].in_contact; }
+  bool in_contact(int robot) const {
+    check_robot(robot);
+    return robots_[robot].in_contact;
+  }
   /// steps spent in contact since the robot was added
-  int64_t collisions(int robot) const { return robots_[robot].collisions; }
+  int64_t collisions(int robot) const {
+    check_robot(robot);
+    return robots_[robot].collisions;
+  }
   /// number of steps taken by the world
   int64_t steps() const { return steps_; }
 

@@ -114,3 +114,36 @@ def test_box2d_calls_the_modules_clock():
     # the replacement clock (0 ms) in the default build, its own (> 0 ms) otherwise
     ms = _core.box2d_profile_probe_ms()
     assert (ms == 0.0) if _core.box2d_clock_is_off() else (ms > 0.0)
+
+
+# every World method that takes a robot index, with the other arguments it needs
+_ROBOT_ACCESSORS = {
+    "reset_robot": lambda w, r: w.reset_robot(r, _core.Pose(0.3, 0.3, 0.0)),
+    "set_wheels": lambda w, r: w.set_wheels(r, 100.0, 100.0),
+    "sense": lambda w, r: w.sense(r),
+    "ray_distances": lambda w, r: w.ray_distances(r),
+    "pose": lambda w, r: w.pose(r),
+    "in_contact": lambda w, r: w.in_contact(r),
+    "collisions": lambda w, r: w.collisions(r),
+}
+
+
+def test_the_accessor_list_covers_every_robot_method_of_world():
+    import inspect
+
+    takes_robot = {name for name, f in inspect.getmembers(_core.World) if not name.startswith("_")
+                   and "robot:" in (getattr(f, "__doc__", "") or "") and name != "add_robot"}
+    assert takes_robot == set(_ROBOT_ACCESSORS)
+
+
+@pytest.mark.parametrize("name", sorted(_ROBOT_ACCESSORS))
+@pytest.mark.parametrize("robots", [0, 2])
+def test_every_robot_accessor_refuses_an_index_out_of_range(name, robots):
+    w = _core.World(arenas.load("easy"), seed=1)
+    for k in range(robots):
+        w.add_robot(_core.Pose(0.1 + 0.2 * k, 0.05, 0.0) if k else arenas.load("easy").start)
+    for bad in (-1, robots, robots + 1000):
+        with pytest.raises(IndexError, match=f"robot index {bad} not in \\[0, {robots}\\)"):
+            _ROBOT_ACCESSORS[name](w, bad)
+    for good in range(robots):
+        _ROBOT_ACCESSORS[name](w, good)

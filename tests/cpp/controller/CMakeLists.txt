@@ -17,6 +17,8 @@ foreach(t IN LISTS EVITE_CONTROLLER_TESTS)
   target_compile_options(controller_${t} PRIVATE -Wall -Wextra)
   add_test(NAME controller.${t} COMMAND controller_${t})
 endforeach()
+# test_ram compares its table with the one docs/controller.md prints
+target_compile_definitions(controller_test_ram PRIVATE EVITE_CONTROLLER_DOC="${PROJECT_SOURCE_DIR}/docs/controller.md")
 
 # determinism: the firmware example's fixed scenario (seed 2014, 500 steps)
 # must reproduce its golden checksum; the QEMU run (make embedded) must

@@ -2,6 +2,7 @@
 // mu = 60 with n_s * n_a <= 288 must fit the e-puck2's 192 KB; the table
 // printed here is the one in docs/controller.md.
 #include <cstdio>
+#include <cstring>
 
 #include "check.hpp"
 #include "evite/controller/controller.hpp"
@@ -14,12 +15,25 @@ static_assert(sizeof(Controller<24, 12, 500, 60>) <= kEpuck2Ram, "24 x 12 (288 p
 static_assert(sizeof(Controller<18, 16, 500, 60>) <= kEpuck2Ram, "18 x 16 (288 pairs) must fit");
 static_assert(sizeof(Controller<32, 9, 500, 60>) <= kEpuck2Ram, "32 x 9 (288 pairs) must fit");
 
+// whether the file holds `line` as one of its lines
+static bool doc_has_line(const char* path, const char* line) {
+  std::FILE* f = std::fopen(path, "r");
+  if (f == nullptr) return false;
+  char buf[256];
+  bool found = false;
+  while (!found && std::fgets(buf, sizeof buf, f) != nullptr) found = std::strcmp(buf, line) == 0;
+  std::fclose(f);
+  return found;
+}
+
 template <int S, int A, int L, int M>
 static void row() {
   const unsigned long b = sizeof(Controller<S, A, L, M>);
-  std::printf("| %d | %d | %d | %d | %d | %lu | %.1f |\n", S, A, S * A, L, M, b, b / 1024.0);
-  // the windows dominate: at least one byte per S(i, j) slot
-  CHECK(b >= static_cast<unsigned long>(S) * A * L);
+  char line[128];
+  std::snprintf(line, sizeof line, "| %d | %d | %d | %d | %d | %lu | %.1f |\n", S, A, S * A, L, M, b, b / 1024.0);
+  std::fputs(line, stdout);
+  // docs/controller.md prints this very row (its λ and μ headers aside)
+  CHECK(doc_has_line(EVITE_CONTROLLER_DOC, line));
 }
 
 int main() {
@@ -31,6 +45,5 @@ int main() {
   row<32, 16, 500, 60>();
   row<12, 8, 100, 20>();
   row<64, 32, 500, 60>();
-  CHECK(sizeof(Controller<24, 12, 500, 60>) <= kEpuck2Ram);
   return evite_test::report("test_ram");
 }
