@@ -1,9 +1,10 @@
-"""Writing results atomically: a reader never sees half a file."""
+"""Writing results atomically (a reader never sees half a file), and the lock and leftovers of an output folder."""
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import uuid
 from pathlib import Path
 
@@ -41,3 +42,68 @@ def write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     with atomic_path(path) as tmp:
         Path(tmp).write_bytes(data)
     return Path(path)
+
+
+#: what atomic_path names its temporaries: .NAME.PID.UUID.tmp
+_TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.(?P<uuid>[0-9a-f]{32})\.tmp$")
+
+#: the lock file of an output folder
+LOCK_NAME = ".evite.lock"
+
+
+def _running(pid: int) -> bool:
+    """Whether a process of this id runs on this host."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def clean_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+    """Removes, under ``folder``, the temporaries of :func:`atomic_path` whose writer no longer runs.
+
+    A writer killed between creating its temporary and renaming it leaves
+    ``.NAME.PID.UUID.tmp`` behind; a resumed run calls this (holding the
+    folder's lock) before it writes. Returns the files removed.
+    """
+    removed = []
+    for p in Path(folder).rglob(".*.tmp"):
+        m = _TEMPORARY.match(p.name)
+        if m and p.is_file() and not _running(int(m["pid"])):
+            with contextlib.suppress(FileNotFoundError):
+                p.unlink()
+                removed.append(p)
+    return removed
+
+
+@contextlib.contextmanager
+def folder_lock(folder: str | os.PathLike, command: str):
+    """Holds an exclusive lock on an output folder (created if needed) while the block runs.
+
+    The lock is ``flock`` on ``FOLDER/.evite.lock``, which also records who holds
+    it; the system releases it when its holder ends, however it ends.
+
+    Raises:
+        ValueError: another process holds the lock, naming its command, pid and host.
+    """
+    import fcntl
+    import socket
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / LOCK_NAME
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 512, 0).decode("utf-8", "replace").strip() or "another process"
+            raise ValueError(f"{folder}: in use by {holder}; wait for it to end or choose another folder") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{command} (pid {os.getpid()} on host {socket.gethostname()})\n".encode(), 0)
+        yield path
+    finally:
+        os.close(fd)

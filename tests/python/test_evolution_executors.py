@@ -1,5 +1,6 @@
 """Executors: the same seed gives the same run whatever runs the rollouts."""
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -82,3 +83,105 @@ def test_map_unordered_runs_every_task_once(make):
     with make() as ex:
         got = list(ex.map_unordered(_square, range(12)))
     assert sorted(got) == [k * k for k in range(12)]
+
+
+# --- no process or shared block outlives the calling process ---------------------------------
+
+_HOLD_A_POOL = """
+import json, time
+from evite.evolution.executors import ProcessExecutor
+if __name__ == "__main__":
+    ex = ProcessExecutor(workers=2)
+    ex._block(1 << 20)
+    print(json.dumps({"shm": ex._shm.name}), flush=True)
+    time.sleep(600)
+"""
+
+
+def _descendants(pid: int) -> set[int]:
+    """Every process below pid, read from /proc."""
+    found, todo = set(), [pid]
+    while todo:
+        p = todo.pop()
+        for task in Path(f"/proc/{p}/task").glob("*"):
+            try:
+                kids = {int(x) for x in (task / "children").read_text().split()}
+            except OSError:
+                continue
+            todo += sorted(kids - found)
+            found |= kids
+    return found
+
+
+def _alive(pid: int) -> bool:
+    # a zombie has exited; only its parent's wait is missing
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def _wait_gone(pids, paths=(), seconds: float = 30.0) -> tuple[set, list]:
+    import time
+
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        alive = {p for p in pids if _alive(p)}
+        left = [p for p in paths if Path(p).exists()]
+        if not alive and not left:
+            break
+        time.sleep(0.2)
+    return alive, left
+
+
+@pytest.mark.parametrize("sig", ["SIGKILL", "SIGTERM"])
+def test_workers_forkserver_and_tracker_die_with_a_killed_caller_and_the_block_is_unlinked(tmp_path, sig):
+    import json
+    import signal
+    import subprocess
+    import sys
+
+    script = tmp_path / "hold.py"
+    script.write_text(_HOLD_A_POOL)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        shm = Path("/dev/shm") / json.loads(proc.stdout.readline())["shm"]
+        tree = _descendants(proc.pid)
+        # the forkserver, its two workers and the resource tracker
+        assert len(tree) == 4 and shm.exists()
+        proc.send_signal(getattr(signal, sig))
+        proc.wait(timeout=30)
+        alive, left = _wait_gone(tree, [shm])
+        assert alive == set(), f"still running after the caller's {sig}: {sorted(alive)}"
+        assert left == []
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_ctrl_c_during_an_evolution_prints_one_line_and_leaves_no_process(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cmd = [sys.executable, "-m", "evite", "evolve", "--arena", "easy", "--generations", "1000", "--lam", "8",
+           "--steps", "2000", "--workers", "2", "--no-progress", "--out", str(tmp_path / "run")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while len(_descendants(proc.pid)) < 4 and time.monotonic() < deadline:
+            time.sleep(0.2)
+        tree = _descendants(proc.pid)
+        assert len(tree) >= 4
+        time.sleep(1.0)  # the workers are inside their rollouts
+        os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130
+        assert err == "evite evolve: interrupted\n"
+        alive, _ = _wait_gone(tree)
+        assert alive == set()
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()

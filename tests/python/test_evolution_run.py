@@ -117,3 +117,19 @@ def test_cli_runs_and_resumes(tmp_path, capsys):
     assert len(read_log(tmp_path / "log.csv")) == 4
     assert main(args[:-2] + ["--seed", "6", "--resume", "--out", str(tmp_path)]) == 2
     assert "another config" in capsys.readouterr().err
+
+
+def test_resume_removes_the_temporaries_of_a_killed_writer(tmp_path):
+    import subprocess
+    import sys
+    import uuid
+
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    stale = tmp_path / "run" / f".log.csv.{int(dead.stdout)}.{uuid.uuid4().hex}.tmp"
+    with LocalExecutor() as ex:
+        run_evolution(SMALL, tmp_path / "run", executor=ex, progress=False, stop_after=1)
+        stale.write_text("a killed writer's half file")
+        run_evolution(SMALL.replace(generations=2), tmp_path / "run", executor=ex, progress=False, resume=True,
+                      stop_after=2)
+    assert not stale.exists()
+    assert not [p for p in (tmp_path / "run").iterdir() if p.name.endswith(".tmp")]

@@ -13,6 +13,12 @@ takes the next genome and uneven genomes balance out without a round trip
 per genome. They write the trajectories straight into one block of shared
 memory that the calling process allocated: a generation's 1.6 MB of
 trajectories are neither pickled nor piped (docs/evolution.md).
+
+The workers never outlive the calling process: each watches a pipe whose
+only writer is the caller, and exits when it closes, however the caller
+died (kill -9 included). The shared block is then unlinked by
+multiprocessing's resource tracker, which exits once the workers are gone.
+Workers ignore Ctrl-C: the calling process alone reports it.
 """
 
 from __future__ import annotations
@@ -21,6 +27,8 @@ import abc
 import dataclasses
 import functools
 import os
+import signal
+import threading
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import shared_memory
 
@@ -144,10 +152,21 @@ def rollout_from_counter(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarr
 _counter = None  # a worker's handle on its pool's genome counter
 
 
-def _start_worker(counter) -> None:
-    """A worker's start: keep the pool's genome counter, load the extension
-    before the first task needs it."""
+def _exit_when_closed(lifeline) -> None:
+    """Blocks until the calling process's end of the lifeline closes, then ends this worker."""
+    try:
+        lifeline.recv_bytes()
+    except (EOFError, OSError):
+        pass
+    os._exit(1)
+
+
+def _start_worker(counter, lifeline) -> None:
+    """A worker's start: die with the calling process, leave Ctrl-C to it,
+    keep the pool's genome counter, load the extension before the first task needs it."""
     global _counter
+    threading.Thread(target=_exit_when_closed, args=(lifeline,), daemon=True, name="evite-lifeline").start()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _counter = counter
     import evite._core  # noqa: F401
 
@@ -231,8 +250,10 @@ class ProcessExecutor(Executor):
             methods = multiprocessing.get_all_start_methods()
             ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
             self._counter = ctx.Value("q", 0)  # the next genome of the current call, shared by the workers
+            # the workers read the lifeline; only this process holds its writing end
+            lifeline, self._lifeline = ctx.Pipe(duplex=False)
             self._pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_start_worker,
-                                             initargs=(self._counter,))
+                                             initargs=(self._counter, lifeline))
             # start every worker now (each submit finding no idle worker spawns one), so that
             # the processes' start and imports are not paid inside the first rollout
             for f in [self._pool.submit(os.getpid) for _ in range(workers)]:
@@ -280,11 +301,22 @@ class ProcessExecutor(Executor):
         for f in as_completed(futures):
             yield f.result()
 
-    def close(self):
+    def close(self, *, kill: bool = False):
+        """Stops the workers (at once with ``kill``, else once their tasks end) and frees the shared block."""
         if self._pool is not None:
-            self._pool.shutdown()
+            if kill:
+                for p in list((self._pool._processes or {}).values()):
+                    p.kill()
+                self._pool.shutdown(wait=True, cancel_futures=True)
+            else:
+                self._pool.shutdown()
             self._pool = None
+            self._lifeline.close()
         self._free_block()
+
+    def __exit__(self, exc_type, *exc):
+        # an error or Ctrl-C in the caller: the workers' tasks are of no use any more
+        self.close(kill=exc_type is not None)
 
 
 class DaskExecutor(Executor):

@@ -18,6 +18,7 @@ killed and resumed ends exactly as an uninterrupted one.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import io
@@ -34,7 +35,7 @@ from evite.evolution.config import EvolutionConfig, arena_text, write_config_tom
 from evite.evolution.es import MuPlusLambdaES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness
-from evite.io import write_bytes
+from evite.io import clean_stale_temporaries, folder_lock, write_bytes
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -200,17 +201,20 @@ def run_evolution(
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log = 0, make_strategy(config), []
         fitness = SensorimotorFitness(eps_sensor=config.eps_sensor, eps_motor=config.eps_motor)
-    out.mkdir(parents=True, exist_ok=True)
-    write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
-
     spec = RolloutSpec(text, source, epochs=config.eval_epochs, steps=config.steps, motor_noise=config.motor_noise,
                        ir_noise_scale=config.ir_noise_scale)
     own = executor is None
-    if own:
-        executor = make_executor("process", workers=workers)
     end = config.generations if stop_after is None else min(config.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
+    # one writer per run directory; a resumed run first drops a killed writer's temporaries
+    lock = contextlib.ExitStack()
+    lock.enter_context(folder_lock(out, "evite evolve"))
     try:
+        if resume:
+            clean_stale_temporaries(out)
+        write_config_toml(config, out / "config.toml", extra={"arena_file": source, "arena_sha256": sha})
+        if own:
+            executor = make_executor("process", workers=workers)
         from tqdm import tqdm
 
         bar = tqdm(total=config.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
@@ -250,8 +254,9 @@ def run_evolution(
             archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
             seconds["outputs"] = time.perf_counter() - t0
     finally:
-        if own:
+        if own and executor is not None:
             executor.close()
+        lock.close()
     return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
 
 

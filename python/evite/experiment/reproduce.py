@@ -23,7 +23,7 @@ from evite.evolution.run import run_evolution
 from evite.experiment import report
 from evite.experiment.discretise import Discretisation, discretise, load_discretisation, save_discretisation
 from evite.experiment.explore import PhaseTwoParams, method_controller, run_controller, write_table_file
-from evite.io import atomic_path, write_text
+from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 
 #: methods a reproduction runs; evite_local is the control whose phase 1 ran on the target arena
 ALL_METHODS = ("curiosity", "im", "evite", "evite_local")
@@ -269,8 +269,17 @@ def reproduce(config: ReproduceConfig, out, *, executor, resume: bool = False, p
             diff = [k for k, v in config.to_dict().items() if old.to_dict().get(k) != v]
             raise ValueError(f"{cfg_path}: the reproduction there has another config (fields {', '.join(diff)}); "
                              "resume it with the same preset and options")
-    elif resume and out.exists() and any(out.iterdir()):
+    elif resume and out.exists() and any(p.name != LOCK_NAME for p in out.iterdir()):
         raise ValueError(f"{out}: --resume but no config.toml there")
+    # one writer per output folder; a resumed run first drops a killed writer's temporaries
+    with folder_lock(out, "evite reproduce"):
+        if resume:
+            clean_stale_temporaries(out)
+        return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0)
+
+
+def _reproduce_locked(config: ReproduceConfig, out: Path, *, executor, progress: bool, phase1_root, t0: float) -> dict:
+    cfg_path = out / "config.toml"
     write_text(cfg_path, _toml(config.to_dict()))
 
     # phase 1 on the source arena, and on each target arena for the control
