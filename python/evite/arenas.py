@@ -204,8 +204,13 @@ def check(name_or_path: str | os.PathLike) -> ArenaCheck:
                       arena, distance)
 
 
-def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = None) -> None:
-    """Draws an arena's walls, start pose and (lightly) its coverage grid on a matplotlib axis."""
+def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = None,
+         robot: _core.Pose | None = None) -> None:
+    """Draws an arena's walls, start pose and (lightly) its coverage grid on a matplotlib axis.
+
+    With ``robot``, the robot is drawn at that pose (a red disk and heading)
+    and the start as a grey outline.
+    """
     from matplotlib.patches import Circle
 
     x0, y0, x1, y1 = arena.bounds
@@ -221,6 +226,9 @@ def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = 
     for xa, ya, xb, yb in arena.walls:
         ax.plot([xa, xb], [ya, yb], color="k", lw=2, solid_capstyle="round")
     s = arena.start
+    if robot is not None:
+        ax.add_patch(Circle((s.x, s.y), _core.BODY_RADIUS, fc="none", ec="0.5", ls="--", lw=0.8))
+        s = robot
     ax.add_patch(Circle((s.x, s.y), _core.BODY_RADIUS, fc="tab:red", alpha=0.6))
     ax.arrow(s.x, s.y, 0.05 * np.cos(s.theta), 0.05 * np.sin(s.theta), width=0.004, color="tab:red")
     ax.set_xlim(x0 - 0.01, x0 + side + 0.01)

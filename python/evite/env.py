@@ -4,9 +4,13 @@ Observation: the 8 raw IR values, ``Box(0, 4095, (8,), float32)``.
 Action: ``Box(-1, 1, (2,), float32)``, scaled to ±1000 steps/s per wheel.
 Reward: squares of the coverage grid newly visited this step (first visits of the episode).
 ``info``: p1, p2, collisions (steps in contact this episode), pose.
+An episode truncates after ``max_steps`` steps, which ``spec.max_episode_steps`` reports.
+``render()`` draws on its own Figure; matplotlib's global state is never touched.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import gymnasium as gym
 import numpy as np
@@ -20,6 +24,7 @@ class EPuckEnv(gym.Env):
 
     def __init__(self, *, arena: str = "easy", max_steps: int = 2000, motor_noise: float = 0.05, ir_noise_scale: float = 1.0,
                  render_mode: str | None = None):
+        self._spec = None
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         if max_steps < 1:
@@ -36,6 +41,15 @@ class EPuckEnv(gym.Env):
         self._t = 0
         self._collisions0 = 0
         self._path: list[tuple[float, float]] = []
+
+    @property
+    def spec(self):
+        """The environment's EnvSpec (set by gymnasium.make), its max_episode_steps the truncation at ``max_steps``."""
+        return self._spec
+
+    @spec.setter
+    def spec(self, value) -> None:
+        self._spec = None if value is None else dataclasses.replace(value, max_episode_steps=self.max_steps)
 
     def _obs(self) -> np.ndarray:
         return self._world.sense(0).astype(np.float32)
@@ -65,6 +79,8 @@ class EPuckEnv(gym.Env):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != (2,):
             raise ValueError(f"action must have shape (2,), got {np.shape(action)}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action must be finite, in [-1, 1] per wheel, got {a.tolist()}")
         a = np.clip(a, -1.0, 1.0) * _core.MAX_SPEED
         before = self._cov.p1
         self._world.set_wheels(0, float(a[0]), float(a[1]))
@@ -78,23 +94,21 @@ class EPuckEnv(gym.Env):
         return self._obs(), reward, False, truncated, self._info()
 
     def render(self):
+        """The arena, the path so far and the robot at its pose, as an RGB array (``render_mode="rgb_array"``)."""
         if self.render_mode != "rgb_array" or self._world is None:
             return None
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
         from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
 
-        fig, ax = plt.subplots(figsize=(3, 3), dpi=80)
-        FigureCanvasAgg(fig)
-        arenas.draw(ax, self.arena, grid=False)
+        fig = Figure(figsize=(3, 3), dpi=80)
+        canvas = FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+        p = self._world.pose(0)
+        arenas.draw(ax, self.arena, grid=False, robot=_core.Pose(p.x, p.y, p.theta))
         path = np.array(self._path)
         ax.plot(path[:, 0], path[:, 1], lw=0.8, color="tab:blue")
-        fig.canvas.draw()
-        img = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
-        plt.close(fig)
-        return img
+        canvas.draw()
+        return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
 def register() -> None:
