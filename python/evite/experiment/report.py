@@ -14,7 +14,7 @@ from evite.experiment.stats import mann_whitney
 from evite.io import atomic_path, write_text
 
 METHODS = ("curiosity", "im", "evite", "evite_local")
-METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE (phase 1 here)"}
+METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE, phase 1 on this arena"}
 
 
 @dataclass
@@ -153,66 +153,122 @@ def _savefig(fig, path: Path) -> None:
 
 
 def fig2(results: list[RunResult], path: Path) -> None:
-    """p1 against epoch: median and quartiles over runs, one panel per arena."""
-    import matplotlib
+    """Writes :func:`fig2_figure` as a PNG."""
+    _savefig(fig2_figure(results), path)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def fig2_figure(results: list[RunResult]):
+    """p1 against epoch: median and quartiles over runs, one panel per arena, the legend below the panels."""
+    from matplotlib.figure import Figure
 
     g = _group(results)
     arenas = _arenas_in_order(results)
-    fig, axes = plt.subplots(1, len(arenas), figsize=(4.5 * len(arenas), 3.6), dpi=100, squeeze=False)
+    runs_n = max(len(v) for v in g.values())
+    fig = Figure(figsize=(4.5 * len(arenas), 4.2), dpi=100)
+    axes = fig.subplots(1, len(arenas), squeeze=False)
+    handles = {}
     for ax, arena in zip(axes[0], arenas):
-        for m in METHODS:
+        for k, m in enumerate(METHODS):
             runs = g.get((arena, m))
             if not runs:
                 continue
             p1 = np.stack([r.p1 for r in runs]).astype(float)
             epochs = np.arange(1, p1.shape[1] + 1)
             q1, med, q3 = np.percentile(p1, [25, 50, 75], axis=0)
-            ax.plot(epochs, med, label=METHOD_LABELS[m])
-            ax.fill_between(epochs, q1, q3, alpha=0.25)
+            (line,) = ax.plot(epochs, med, color=f"C{k}", label=METHOD_LABELS[m])
+            ax.fill_between(epochs, q1, q3, color=f"C{k}", alpha=0.25, lw=0)
+            handles[m] = line
         ax.set_title(arena)
         ax.set_xlabel("epoch")
-        ax.set_ylabel("p1 (squares visited)")
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    _savefig(fig, path)
-    plt.close(fig)
+        ax.set_ylabel("p1 (squares visited at least once)")
+    fig.legend([handles[m] for m in METHODS if m in handles], [METHOD_LABELS[m] for m in METHODS if m in handles],
+               loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
+    fig.suptitle(f"line: median over {runs_n} runs; band: quartiles (25th to 75th percentile)", fontsize=9)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return fig
 
 
-def fig3(results: list[RunResult], path: Path, *, early_epoch: int) -> None:
-    """Cumulative visit heat maps (summed over runs) after `early_epoch` and after all epochs, per method and arena."""
-    import matplotlib
+def _arena_of(name: str, given: dict | None):
+    """The arena a result names, to draw its walls: from ``given``, else a name :mod:`evite.arenas` knows."""
+    if given and name in given:
+        return given[name]
+    from evite import arenas
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    try:
+        return arenas.load(name)
+    except (ValueError, FileNotFoundError):
+        return None
+
+
+def fig3(results: list[RunResult], path: Path, *, early_epoch: int, arenas: dict | None = None) -> None:
+    """Writes :func:`fig3_figure` as a PNG."""
+    _savefig(fig3_figure(results, early_epoch=early_epoch, arenas=arenas), path)
+
+
+def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | None = None):
+    """Cumulative visit maps (summed over runs) after `early_epoch` and after all epochs, per method and arena.
+
+    Colour is the number of visits per coverage square on a log scale (one
+    colour bar for every panel); never-visited squares are left blank. Walls
+    are drawn over the map, axes in metres. ``arenas`` maps a result's arena
+    name to its Arena (default: looked up by name).
+    """
+    from matplotlib.colors import LogNorm
+    from matplotlib.figure import Figure
 
     g = _group(results)
-    arenas = _arenas_in_order(results)
-    methods = [m for m in METHODS if any((a, m) in g for a in arenas)]
-    cols = [(a, "early") for a in arenas] + [(a, "all") for a in arenas]
-    fig, axes = plt.subplots(len(methods), len(cols), figsize=(2.2 * len(cols), 2.3 * len(methods)), dpi=100, squeeze=False)
+    names = _arenas_in_order(results)
+    methods = [m for m in METHODS if any((a, m) in g for a in names)]
+    cols = [(a, "early") for a in names] + [(a, "all") for a in names]
     epochs = max(r.p1.size for r in results)
+    runs_n = max(len(v) for v in g.values())
+    maps = {(a, m, when): np.sum([r.visits_early if when == "early" else r.visits_all for r in g[(a, m)]], axis=0)
+            for a in names for m in methods if (a, m) in g for when in ("early", "all")}
+    top = max([float(v.max()) for v in maps.values()] + [1.0])
+    norm = LogNorm(vmin=1.0, vmax=max(top, 10.0))
+    fig = Figure(figsize=(2.5 * len(cols) + 1.2, 2.5 * len(methods) + 0.4), dpi=100)
+    axes = fig.subplots(len(methods), len(cols), squeeze=False)
+    image = None
     for i, m in enumerate(methods):
         for j, (a, when) in enumerate(cols):
             ax = axes[i, j]
-            ax.set_xticks([])
-            ax.set_yticks([])
-            runs = g.get((a, m))
-            if runs:
-                maps = np.sum([r.visits_early if when == "early" else r.visits_all for r in runs], axis=0)
-                ax.imshow(np.log1p(maps), origin="lower", cmap="magma")
+            arena = _arena_of(a, arenas)
+            if arena is not None:
+                x0, y0 = arena.bounds[0], arena.bounds[1]
+                extent = (x0, x0 + arena.square_side, y0, y0 + arena.square_side)
+            else:
+                extent = None
+            if (a, m, when) in maps:
+                shown = np.ma.masked_less(maps[(a, m, when)], 1)
+                image = ax.imshow(shown, origin="lower", cmap="magma", norm=norm, extent=extent, interpolation="nearest")
             else:
                 ax.text(0.5, 0.5, "not run here", ha="center", va="center", fontsize=7, transform=ax.transAxes)
-            ax.set_title(f"{METHOD_LABELS[m]}, {a}: {early_epoch if when == 'early' else epochs}", fontsize=7)
-    fig.tight_layout()
-    _savefig(fig, path)
-    plt.close(fig)
+            if arena is not None:
+                for xa, ya, xb, yb in arena.walls:
+                    ax.plot([xa, xb], [ya, yb], color="0.55", lw=1.0)
+                ax.set_xlim(extent[0], extent[1])
+                ax.set_ylim(extent[2], extent[3])
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=6)
+            if i == len(methods) - 1:
+                ax.set_xlabel("x (m)", fontsize=7)
+            if j == 0:
+                ax.set_ylabel("y (m)", fontsize=7)
+            after = early_epoch if when == "early" else epochs
+            ax.set_title(f"{METHOD_LABELS[m]}, {a}:\nafter {after} epochs", fontsize=7)
+    fig.tight_layout(rect=(0, 0, 0.9, 1))
+    if image is not None:
+        bar = fig.colorbar(image, ax=axes.ravel().tolist(), fraction=0.03, pad=0.02)
+        bar.set_label(f"visits per square, summed over {runs_n} runs (log scale; blank: never)", fontsize=7)
+        bar.ax.tick_params(labelsize=6)
+    return fig
 
 
-def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int) -> dict[str, Path]:
-    """Writes table1.md, table1.csv, stats.md, fig2.png and fig3.png into out_dir; returns their paths."""
+def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int, arenas: dict | None = None) -> dict[str, Path]:
+    """Writes table1.md, table1.csv, stats.md, fig2.png and fig3.png into out_dir; returns their paths.
+
+    ``arenas``: a result's arena name to its Arena, for fig3's walls (default: looked up by name).
+    """
     out_dir = Path(out_dir)
     rows = table1_rows(results)
     paths = {
@@ -222,7 +278,7 @@ def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int) -> d
         "stats.md": write_text(out_dir / "stats.md", stats_markdown(results)),
     }
     fig2(results, out_dir / "fig2.png")
-    fig3(results, out_dir / "fig3.png", early_epoch=early_epoch)
+    fig3(results, out_dir / "fig3.png", early_epoch=early_epoch, arenas=arenas)
     paths["fig2.png"] = out_dir / "fig2.png"
     paths["fig3.png"] = out_dir / "fig3.png"
     return paths

@@ -300,7 +300,8 @@ def _reproduce_locked(config: ReproduceConfig, out: Path, *, executor, progress:
             bar.update(1)
 
     results = [load_result(result_path(out, t["arena"], t["method"], t["run"])) for t in all_tasks]
-    paths = report.write_all(results, out, early_epoch=config.snapshot_epoch)
+    paths = report.write_all(results, out, early_epoch=config.snapshot_epoch,
+                             arenas={_arena_name(a): arenas.load(a) for a in config.arenas})
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
