@@ -240,7 +240,7 @@ int run_loop(int argc, char** argv) {
       errno = 0;
       char* end = nullptr;
       const float v = std::strtof(tok.c_str(), &end);
-      if (tok.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+      if (tok.empty() || end != tok.c_str() + tok.size() || errno == ERANGE || !std::isfinite(v))
         die(where + quoted(tok) + " is not a finite number (expected a raw IR value in [0, 4095])");
       if (v < kIrMin || v > kIrMax) die(where + quoted(tok) + " is outside [0, 4095], the raw IR range");
       ir[k++] = v;
