@@ -1,0 +1,168 @@
+"""Bad input, table by table: arena files, table files and evite-controller loop lines.
+
+Every case asserts the exit code, one line of stderr naming the file and the
+field at fault, no traceback, and an output folder left exactly as it was.
+"""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from evite import _core
+from evite import tables as T
+
+ARENA_HEAD = "evite-arena 1\nname t\nunits m\n"
+GOOD_REST = "bounds 0 0 1 1\nstart 0.5 0.5 90\nbox 0 0 1 1\n"
+
+#: (case, file content, or None for a directory, what stderr must hold beside the file name)
+ARENA_CASES = [
+    ("binary", bytes(range(256)) * 4, "not an arena file: byte 0x00 at offset 0 is not UTF-8 text"),
+    ("utf16", "evite-arena 1\n".encode("utf-16"), "not an arena file: byte 0xff at offset 0"),
+    ("directory", None, "is a directory, not an arena file"),
+    ("empty", b"", "empty file: expected 'evite-arena <version>'"),
+    ("no_format_line", b"name t\n" + GOOD_REST.encode(), ":1: key 'name': the file must start with 'evite-arena <version>'"),
+    ("version", b"evite-arena 9\n", ":1: key 'evite-arena': unknown format version 9"),
+    ("missing_start", (ARENA_HEAD + "bounds 0 0 1 1\nbox 0 0 1 1\n").encode(), ": key 'start': missing key"),
+    ("unknown_key", (ARENA_HEAD + GOOD_REST + "door 1 2\n").encode(), ":7: key 'door': unknown key"),
+    ("not_a_number", (ARENA_HEAD + "bounds 0 0 1 one\n").encode(), ":4: key 'bounds': 'one' is not a finite number"),
+    ("huge_bounds", (ARENA_HEAD + "bounds 0 0 1e6 1e6\n").encode(), ":4: key 'bounds': 1e+06 is beyond the limit"),
+    ("absurd_bounds", (ARENA_HEAD + "bounds -1e300 -1e300 1e300 1e300\n").encode(), ":4: key 'bounds': -1e+300 is beyond"),
+    ("wide_bounds", (ARENA_HEAD + "bounds 0 0 12 1\n").encode(), ":4: key 'bounds': the bounds are 12 m x 1 m"),
+    ("wall_outside", (ARENA_HEAD + GOOD_REST + "wall 0.5 0.5 3 0.5\n").encode(), ":7: key 'wall': wall point outside"),
+    ("start_in_wall", (ARENA_HEAD + GOOD_REST + "wall 0.5 0.4 0.5 0.6\n").encode(), ":5: key 'start': start inside a wall"),
+    ("crossing_walls", (ARENA_HEAD + GOOD_REST + "wall 0.8 0.1 0.8 0.9\n" * 6400).encode(),
+     ": key 'wall': 6404 walls whose boxes overlap in 20476804 pairs; the simulator takes at most 20000000"),
+    ("long_token", (ARENA_HEAD + "bounds 0 0 1 " + "9" * 100000 + "\n").encode(),
+     ":4: key 'bounds': '" + "9" * 32 + "...' is not a finite number"),
+]
+
+#: (command, its arguments with ARENA and OUT placeholders)
+ARENA_COMMANDS = {
+    "evite arenas --check": [sys.executable, "-m", "evite", "arenas", "--check", "ARENA"],
+    "evite simulate": [sys.executable, "-m", "evite", "simulate", "--arena", "ARENA", "--epochs", "1", "--steps", "10",
+                       "--out", "OUT"],
+    "evite-controller sim": ["BINARY", "sim", "--table", "TABLE", "--arena", "ARENA", "--epochs", "1", "--steps", "10",
+                             "--seed", "1", "--save-table", "OUT/t.evtab"],
+}
+
+TABLE = str(Path(__file__).resolve().parents[1] / "fuzz" / "corpus" / "trained_3x2.evt")
+
+
+def _snapshot(folder: Path) -> dict:
+    return {str(p.relative_to(folder)): (p.read_bytes() if p.is_file() else None) for p in sorted(folder.rglob("*"))}
+
+
+def _out_folder(tmp_path: Path) -> Path:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("a result from before\n")
+    return out
+
+
+def _check_refusal(r: subprocess.CompletedProcess, code: int, *fragments: str) -> None:
+    err = r.stderr.decode("ascii")  # printable ASCII only: no raw bytes reach the terminal
+    assert r.returncode == code, err
+    assert "Traceback" not in err and err.count("\n") == 1, err
+    for f in fragments:
+        assert f in err, err
+
+
+@pytest.mark.parametrize("command", sorted(ARENA_COMMANDS))
+@pytest.mark.parametrize("case, content, fragment", ARENA_CASES, ids=[c[0] for c in ARENA_CASES])
+def test_a_bad_arena_file_is_one_line_naming_the_file_and_key(tmp_path, controller_binary, command, case, content, fragment):
+    arena = tmp_path / f"{case}.arena"
+    if content is None:
+        arena.mkdir()
+    else:
+        arena.write_bytes(content)
+    out = _out_folder(tmp_path)
+    before = _snapshot(out)
+    args = [a.replace("ARENA", str(arena)).replace("OUT", str(out)).replace("BINARY", controller_binary)
+            .replace("TABLE", TABLE) for a in ARENA_COMMANDS[command]]
+    r = subprocess.run(args, capture_output=True, timeout=300)
+    _check_refusal(r, 2, str(arena), fragment)
+    assert _snapshot(out) == before
+
+
+def test_an_arena_that_is_not_closed_fails_the_check_with_its_reason(tmp_path):
+    arena = tmp_path / "open.arena"
+    arena.write_text(ARENA_HEAD + "bounds 0 0 0.6 0.6\nstart 0.1 0.1 0\nwall 0.3 0.1 0.3 0.5\n")
+    r = subprocess.run([sys.executable, "-m", "evite", "arenas", "--check", str(arena)], capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr == ""
+    assert r.stdout.startswith("FAIL") and str(arena) in r.stdout and "the arena is not closed" in r.stdout
+
+
+def _too_large_table(path: Path) -> Path:
+    cap = _core.Controller.MAX_SENSOR_CLUSTERS
+    sc = np.zeros((cap + 1, 8), np.float32)
+    sc[:, 0] = np.arange(cap + 1)
+    mc = np.array([[-500.0, 500.0], [500.0, -500.0]], np.float32)
+    T.write_tables(path, T.empty_tables(sc, mc, mc - 100, mc + 100, lam=4, mu=4))
+    return path
+
+
+def _corrupt(data: bytes, offset: int) -> bytes:
+    b = bytearray(data)
+    b[offset] ^= 0xFF
+    return bytes(b)
+
+
+GOOD_TABLE = Path(TABLE).read_bytes()
+
+#: (case, how to make the table file in a folder, what stderr must hold beside the file name)
+TABLE_CASES = [
+    ("binary", lambda d: (d / "t").write_bytes(os.urandom(3000)) and d / "t", "table refused: table_bad_magic"),
+    ("empty", lambda d: (d / "t").write_bytes(b"") or d / "t", "table refused: table_truncated"),
+    ("truncated", lambda d: (d / "t").write_bytes(GOOD_TABLE[:-9]) and d / "t", "table refused: table_truncated"),
+    ("crc", lambda d: (d / "t").write_bytes(_corrupt(GOOD_TABLE, len(GOOD_TABLE) - 20)) and d / "t", "table refused: table_bad_crc"),
+    ("directory", lambda d: d, "is a directory, not a table file"),
+    ("missing", lambda d: d / "nowhere.evtab", "cannot read the table file: No such file or directory"),
+    ("too_large", lambda d: _too_large_table(d / "big.evtab"),
+     "table_too_large: n_s (sensor clusters) = 1281, above this build's capacity of 1280"),
+]
+
+
+@pytest.mark.parametrize("command", ["sim", "loop"])
+@pytest.mark.parametrize("case, make, fragment", TABLE_CASES, ids=[c[0] for c in TABLE_CASES])
+def test_a_bad_table_file_is_one_line_naming_the_file_and_reason(tmp_path, controller_binary, command, case, make, fragment):
+    src = tmp_path / "tables"
+    src.mkdir()
+    table = make(src)
+    out = _out_folder(tmp_path)
+    before = _snapshot(out)
+    if command == "sim":
+        args = [controller_binary, "sim", "--table", str(table), "--arena", "maze", "--epochs", "1", "--steps", "10",
+                "--seed", "1", "--save-table", str(out / "t.evtab")]
+    else:
+        args = [controller_binary, "loop", "--table", str(table), "--seed", "1"]
+    r = subprocess.run(args, input=b"1 2 3 4 5 6 7 8\n", capture_output=True, timeout=60)
+    _check_refusal(r, 2, f"evite-controller: {table}: ", fragment)
+    assert r.stdout == b""
+    assert _snapshot(out) == before
+
+
+#: (case, stdin, what stderr must hold; every case is on stdin line 2, after one good line)
+LOOP_CASES = [
+    ("negative", b"1 2 3 4 5 6 7 -5000\n", "'-5000' is outside [0, 4095], the raw IR range"),
+    ("huge", b"1 2 3 4 5 6 7 1e38\n", "'1e38' is outside [0, 4095]"),
+    ("overflow", b"1 2 3 4 5 6 7 1e39\n", "'1e39' is not a finite number"),
+    ("nan", b"nan 2 3 4 5 6 7 8\n", "'nan' is not a finite number"),
+    ("word", b"1 2 3 4 five 6 7 8\n", "'five' is not a finite number"),
+    ("too_few", b"1 2 3\n", "expected 8 IR values, got 3"),
+    ("too_many", b"1 2 3 4 5 6 7 8 9\n", "more than 8 values"),
+    ("megabyte_token", b"1 2 3 4 5 6 7 " + b"x" * 1_000_000 + b"\n", "'" + "x" * 40 + "...' is not a finite number"),
+    ("binary", b"\x00\xff\x1b[31m\x07 2 3 4 5 6 7 8\n", "'\\x00\\xff\\x1b[31m\\x07' is not a finite number"),
+]
+
+
+@pytest.mark.parametrize("case, line, fragment", LOOP_CASES, ids=[c[0] for c in LOOP_CASES])
+def test_a_bad_loop_line_is_one_line_naming_the_line_and_the_range(controller_binary, case, line, fragment):
+    r = subprocess.run([controller_binary, "loop", "--table", TABLE, "--seed", "1"],
+                       input=b"100 100 100 100 100 100 100 100\n" + line, capture_output=True, timeout=60)
+    _check_refusal(r, 2, "evite-controller: stdin line 2: ", fragment)
+    assert len(r.stderr) < 200
+    assert len(r.stdout.splitlines()) == 1  # the good line was answered before the bad one
