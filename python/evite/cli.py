@@ -42,7 +42,7 @@ def _cmd_arenas(args) -> int:
             c = arenas.check(n)
             status = "ok" if c.ok else "FAIL"
             print(f"{status:4} {c.name:8} {c.walls:3} walls  free space connected: {c.robot_space_connected}  "
-                  f"narrowest passage {c.narrowest_passage:.3f} m  ({c.path})")
+                  f"narrowest passage {c.narrowest_passage:.3f} m  ({c.path})" + (f": {c.reason}" if c.reason else ""))
             failed += 0 if c.ok else 1
     if args.render:
         for n in names:
@@ -127,6 +127,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_evolve_parser(sub)
     add_experiment_parsers(sub)
+    # a flag is its field's whole name: no abbreviation may stand for another field's flag (--arena, --arenas)
+    p.allow_abbrev = False
+    for command in sub.choices.values():
+        command.allow_abbrev = False
     return p
 
 

@@ -144,3 +144,19 @@ def test_reevaluate_parents_and_start_jitter_runs_are_reproducible(tmp_path):
     assert a.log[0]["best"] != plain.log[0]["best"]  # jittered starts change the very first rollouts
     with pytest.raises(ValueError, match="reevaluate_parents' needs phase1.algo = es"):
         SMALL.with_values({"phase1.algo": "cmaes", "phase1.reevaluate_parents": True})
+
+
+def test_resume_removes_the_temporaries_of_a_killed_writer(tmp_path):
+    import subprocess
+    import sys
+    import uuid
+
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    stale = tmp_path / "run" / f".log.csv.{int(dead.stdout)}.{uuid.uuid4().hex}.tmp"
+    with LocalExecutor() as ex:
+        run_evolution(SMALL, tmp_path / "run", executor=ex, progress=False, stop_after=1)
+        stale.write_text("a killed writer's half file")
+        run_evolution(SMALL.with_values({"phase1.generations": 2}), tmp_path / "run", executor=ex, progress=False, resume=True,
+                      stop_after=2)
+    assert not stale.exists()
+    assert not [p for p in (tmp_path / "run").iterdir() if p.name.endswith(".tmp")]

@@ -212,3 +212,9 @@ def test_the_stable_modules_name_what_the_core_binds():
         for name in module.__all__:
             assert getattr(module, name) is not None, f"{module.__name__}.{name}"
     assert evite.sim.World is _core.World and evite.experiment.Controller is _core.Controller
+
+
+def test_no_abbreviation_stands_for_a_flag():
+    parser = build_parser()
+    with pytest.raises(SystemExit):
+        parser.parse_args(["simulate", "--arena", "maze"])  # simulate's field is --arenas; --arena is phase 1's

@@ -18,6 +18,7 @@ killed and resumed ends exactly as an uninterrupted one.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import io
@@ -34,7 +35,7 @@ from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import MuPlusLambdaES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
-from evite.io import write_bytes, write_text
+from evite.io import clean_stale_temporaries, folder_lock, write_bytes, write_text
 from evite.params import Config, to_toml
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
@@ -209,20 +210,23 @@ def run_evolution(
         fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
                                       sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy,
                                       ir_table=config.sim.ir_table)
-    out.mkdir(parents=True, exist_ok=True)
-    write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
-
     sim = config.sim
     spec = RolloutSpec(text, source, epochs=p1.eval_epochs, steps=sim.steps, motor_noise=sim.motor_noise,
                        ir_noise_scale=sim.ir_noise_scale, ir_table=sim.ir_table, contact=sim.contact,
                        wall_friction=sim.wall_friction, start_jitter_m=p1.start_jitter_m,
                        start_jitter_rad=p1.start_jitter_rad)
     own = executor is None
-    if own:
-        executor = make_executor("process", workers=workers)
     end = p1.generations if stop_after is None else min(p1.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
+    # one writer per run directory; a resumed run first drops a killed writer's temporaries
+    lock = contextlib.ExitStack()
+    lock.enter_context(folder_lock(out, "evite evolve"))
     try:
+        if resume:
+            clean_stale_temporaries(out)
+        write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
+        if own:
+            executor = make_executor("process", workers=workers)
         from tqdm import tqdm
 
         bar = tqdm(total=p1.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
@@ -262,8 +266,9 @@ def run_evolution(
             archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
             seconds["outputs"] = time.perf_counter() - t0
     finally:
-        if own:
+        if own and executor is not None:
             executor.close()
+        lock.close()
     return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
 
 

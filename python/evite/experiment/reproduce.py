@@ -20,7 +20,7 @@ from evite.evolution.run import run_evolution
 from evite.experiment import report
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
-from evite.io import atomic_path, write_text
+from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, read_toml, to_toml
 
 RESULT_FORMAT = "evite-run-1"
@@ -189,9 +189,17 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
         if old != config:
             raise ValueError(f"{cfg_path}: the reproduction there has another config (fields {', '.join(old.diff(config))}); "
                              f"resume it with the same options, or with --config {cfg_path}")
-    elif resume and out.exists() and any(out.iterdir()):
+    elif resume and out.exists() and any(p.name != LOCK_NAME for p in out.iterdir()):
         raise ValueError(f"{out}: --resume but no config.toml there")
-    write_config(config, cfg_path)
+    # one writer per output folder; a resumed run first drops a killed writer's temporaries
+    with folder_lock(out, "evite reproduce"):
+        if resume:
+            clean_stale_temporaries(out)
+        return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0)
+
+
+def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float) -> dict:
+    write_config(config, out / "config.toml")
 
     # every phase 1 the methods read, and its discretisation
     p1_root = Path(phase1_root) if phase1_root is not None else out
@@ -209,7 +217,8 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
 
     results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
                for t in all_tasks]
-    paths = report.write_all(results, out, early_epoch=config.experiment.snapshot())
+    paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
+                             arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
