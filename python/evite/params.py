@@ -451,24 +451,27 @@ def preset(name: str, base: Config | None = None) -> Config:
 
 #: the open modelling choices: the fields a reading of the paper sets (docs/fidelity.md)
 OPEN_CHOICES = ("sim.ir_table", "sim.contact", "sim.wall_friction", "clusters.sensor_space", "clusters.eps_sensor",
-                "clusters.eps_motor", "phase1.entropy", "phase1.eval_epochs", "phase1.reevaluate_parents",
+                "clusters.eps_motor", "clusters.target", "phase1.entropy", "phase1.eval_epochs", "phase1.reevaluate_parents",
                 "phase1.start_jitter_m", "phase1.start_jitter_rad", "phase2.babble_test", "phase2.babble_threshold",
                 "phase2.motor_vector", "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs",
                 "experiment.measure")
 
 #: the reading every command runs unless ``--reading`` or ``--config`` says otherwise
-DEFAULT_READING = "first"
+DEFAULT_READING = "second"
 
 #: named readings of the paper: a value for every open choice. ``first`` is the project's first reading, under
 #: which the results before the fidelity screen were made; it reruns them byte for byte.
 READINGS: dict[str, dict] = {
     "first": {"sim.ir_table": "webots2022", "sim.contact": "slide", "sim.wall_friction": 1.0,
               "clusters.sensor_space": "raw", "clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0,
-              "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase1.reevaluate_parents": False,
+              "clusters.target": "host", "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase1.reevaluate_parents": False,
               "phase1.start_jitter_m": 0.0, "phase1.start_jitter_rad": 0.0, "phase2.babble_test": "all_below",
               "phase2.babble_threshold": 0, "phase2.motor_vector": "redraw", "phase2.lam": 500, "phase2.mu": 60,
               "phase2.alpha": 0.5, "experiment.phase1_runs": "shared", "experiment.measure": "footprint"},
 }
+#: ``second``: the reading the fidelity screen chose by its rule (docs/fidelity.md): the first reading with the sensor
+#: epsilon doubled to 900 raw units and the discretisation capped at the e-puck2's 24 x 12 clusters
+READINGS["second"] = {**READINGS["first"], "clusters.eps_sensor": 900.0, "clusters.target": "epuck2"}
 
 
 # ---------------------------------------------------------------- TOML
