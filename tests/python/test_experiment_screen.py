@@ -11,7 +11,7 @@ from evite import params
 from evite.cli import main
 from evite.experiment.screen import one_at_a_time, parse_change, plan, reading_name
 
-TINY = ["--runs", "2", "--epochs", "4", "--generations", "2", "--archive-epochs", "1", "--restarts", "1", "--steps", "150",
+TINY = ["--reading", "first", "--runs", "2", "--epochs", "4", "--generations", "2", "--archive-epochs", "1", "--restarts", "1", "--steps", "150",
         "--eps-motor", "300", "--executor", "local", "--no-progress"]
 
 
@@ -55,3 +55,8 @@ def test_a_reading_the_controller_cannot_hold_is_reported_and_the_screen_goes_on
     assert "exceed the host controller's capacity" in bad["error"] and bad["fits_robot"] == "no"
     assert rows["phase2.alpha=0.0"]["error"] == "" and float(rows["phase2.alpha=0.0"]["im_p1_median"]) > 0
     assert "not run: " in (out / "screen.md").read_text()
+    # the table rebuilt from the folder alone, running nothing, is the same table
+    before = (out / "screen.csv").read_bytes()
+    (out / "screen.csv").unlink()
+    assert main(["screen", "--report-only", "--out", str(out)]) == 0
+    assert (out / "screen.csv").read_bytes() == before

@@ -53,6 +53,8 @@ def add_parsers(sub) -> None:
                    help="one reading per value, each alone changed from the base (repeatable)")
     c.add_argument("--change", action="append", default=[], metavar="FIELD=V;FIELD=V",
                    help="one reading changing several fields at once (repeatable)")
+    c.add_argument("--report-only", action="store_true",
+                   help="rebuild screen.md, screen.csv and screen.png from the readings --out holds; run nothing")
     c.set_defaults(func=_cmd_screen)
 
 
@@ -136,8 +138,12 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_screen(args) -> int:
-    from evite.experiment.screen import one_at_a_time, parse_change, plan, run_screen
+    from evite.experiment.screen import one_at_a_time, parse_change, plan, report_screen, run_screen
 
+    if args.report_only:
+        report_screen(args.out)
+        print((Path(args.out) / "screen.md").read_text())
+        return 0
     base = reproduce_config(args)
     readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.change]
     plan(base, readings)  # every reading checked before any work

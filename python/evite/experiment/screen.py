@@ -35,6 +35,8 @@ BABBLING_LEFT = 0.5
 #: the methods a screen runs
 SCREEN_METHODS = ("curiosity", "im", "evite", "braitenberg", "random")
 CONTROLLER_METHODS = ("im", "evite")
+#: the file a reading's folder holds when the reading could not run: the reason
+NOT_RUN = "not-run.txt"
 _COLOURS = {"curiosity": "tab:blue", "im": "tab:orange", "evite": "tab:green", "braitenberg": "tab:grey",
             "random": "tab:brown"}
 
@@ -104,6 +106,29 @@ def plan(base: params.Config, readings: list[dict]) -> list[tuple[str, params.Co
     return out
 
 
+def report_screen(out) -> dict:
+    """Rebuilds screen.md, screen.csv and screen.png from the readings a screen folder holds, running nothing."""
+    from evite.experiment.reproduce import load_result
+
+    out = Path(out)
+    base = params.read_toml(out / "config.toml")
+    entries = json.loads((out / "readings.json").read_text())
+    rows = []
+    for e in entries:
+        folder = out / e["folder"]
+        files = sorted(folder.glob("runs/*/*/run*.npz")) if folder.is_dir() else []
+        config = params.read_toml(folder / "config.toml") if (folder / "config.toml").is_file() else None
+        if config is None or not files:
+            c = base.with_values({k: params.parse_value(k, v) for k, v in e["changes"].items()})
+            why = (folder / NOT_RUN).read_text().strip() if (folder / NOT_RUN).is_file() else "not run yet"
+            rows.append(failed(e["name"], c, why, base=base))
+            continue
+        results = [load_result(f, config.experiment.measure) for f in files]
+        rows.append(summarise(e["name"], config, results, base=base))
+    write_screen(rows, out)
+    return {"rows": rows}
+
+
 def run_screen(base: params.Config, readings: list[dict], out, *, executor, progress: bool = True) -> dict:
     """Runs (or resumes) every reading into ``out``; writes screen.csv, screen.md, screen.png; returns the rows."""
     from evite.experiment.reproduce import check_config, reproduce
@@ -124,8 +149,11 @@ def run_screen(base: params.Config, readings: list[dict], out, *, executor, prog
             r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root)
         except ValueError as e:
             # a reading the controller cannot run (e.g. more clusters than it holds) is a finding, not a stop
+            write_text(sub / NOT_RUN, str(e) + "\n")
             rows.append(failed(name, config, str(e), base=base))
             continue
+        if (sub / NOT_RUN).exists():
+            (sub / NOT_RUN).unlink()
         rows.append(summarise(name, config, r["results"], base=base))
     write_screen(rows, out)
     return {"rows": rows}
@@ -235,12 +263,17 @@ def write_screen(rows: list[dict], out: Path) -> None:
     _figure(rows, out / "screen.png")
 
 
+def _short(name: str) -> str:
+    return "+".join(part.split(".", 1)[-1] for part in name.split("+"))
+
+
 def _figure(rows: list[dict], path: Path) -> None:
     from matplotlib.figure import Figure
 
     from evite.io import atomic_path
 
-    names = [r["reading"] for r in rows]
+    # the fields' last names are unique in the tree: the short labels say the same
+    names = [_short(r["reading"]) + (" (not run: too many clusters)" if r.get("error") else "") for r in rows]
     y = np.arange(len(rows))
     fig = Figure(figsize=(11, 0.35 * len(rows) + 1.6), dpi=100)
     ax, bx = fig.subplots(1, 2, sharey=True, gridspec_kw={"width_ratios": [3, 1.2]})
