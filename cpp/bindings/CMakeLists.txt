@@ -8,7 +8,7 @@ foreach(extra controller.cpp evolution.cpp)
   endif()
 endforeach()
 pybind11_add_module(_core ${EVITE_CORE_SOURCES})
-target_link_libraries(_core PRIVATE evite_sim evite_controller)
+target_link_libraries(_core PRIVATE evite_sim evite_evolution evite_driver evite_controller)
 install(TARGETS _core DESTINATION evite)
 # the shipped arenas travel with the package
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/arenas/ DESTINATION evite/arenas FILES_MATCHING PATTERN "*.arena")

@@ -10,7 +10,7 @@
 
 #include "evite/controller/controller.hpp"
 #include "evite/robot/ir.hpp"
-#include "sim/evaluation.hpp"
+#include "evolution/evaluation.hpp"
 #include "sim/world.hpp"
 
 namespace py = pybind11;

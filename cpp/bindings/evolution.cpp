@@ -10,9 +10,9 @@
 #include "bindings/arrays.hpp"
 #include "bindings/options.hpp"
 #include "sim/arena.hpp"
-#include "sim/epsilon_clusters.hpp"
-#include "sim/evaluation.hpp"
-#include "sim/neural_controller.hpp"
+#include "evolution/epsilon_clusters.hpp"
+#include "evolution/evaluation.hpp"
+#include "evolution/neural_controller.hpp"
 
 namespace py = pybind11;
 namespace robot = evite::robot;

@@ -16,7 +16,7 @@
 #include "sim/bench.hpp"
 #include "sim/box2d_clock.hpp"
 #include "sim/coverage.hpp"
-#include "sim/evite_driver.hpp"
+#include "driver/evite_driver.hpp"
 #include "sim/robot_controller.hpp"
 #include "sim/runner.hpp"
 #include "sim/world.hpp"

@@ -1,19 +1,17 @@
-# the simulator: Box2D world, e-puck, IR sensors, arenas, coverage, batch runner
+# the simulator alone: Box2D world, e-puck, IR sensors, arenas, coverage, batch runner
+# (it links nothing of the EvITE controller; cpp/driver adapts the controller to it)
 add_library(evite_sim STATIC
   arena.cpp
   bench.cpp
   box2d_clock.cpp
   coverage.cpp
-  epsilon_clusters.cpp
-  evaluation.cpp
-  neural_controller.cpp
   robot_controller.cpp
   runner.cpp
   world.cpp
 )
 target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(Threads REQUIRED)
-target_link_libraries(evite_sim PUBLIC box2d::box2d evite_robot evite_controller Threads::Threads)
+target_link_libraries(evite_sim PUBLIC box2d::box2d evite_robot Threads::Threads)
 target_compile_options(evite_sim PRIVATE -Wall -Wextra)
 # Box2D's own profiling clock (gettimeofday several times a step) is replaced by
 # a null one unless this is ON (cpp/sim/box2d_clock.cpp)

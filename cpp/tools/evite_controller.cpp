@@ -35,7 +35,7 @@
 #include "pil.hpp"
 #include "sim/arena.hpp"
 #include "sim/coverage.hpp"
-#include "sim/evite_driver.hpp"
+#include "driver/evite_driver.hpp"
 #include "sim/runner.hpp"
 #include "sim/world.hpp"
 

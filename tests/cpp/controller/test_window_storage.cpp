@@ -1,6 +1,7 @@
 // A controller whose S(i, j) windows live outside the object (two blocks,
 // as the firmware splits them between CCM and SRAM) decides, learns and
 // saves exactly as the same controller with its windows inside.
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -76,7 +77,9 @@ static void test_split_windows_give_the_same_steps_and_table() {
 static void test_inline_windows_keep_the_controller_size() {
   // the default storage is the array it replaced: one state index per slot, inside the object
   static_assert(sizeof(InlineWindows<std::uint8_t, 288, 500>) == 288 * 500, "no overhead");
-  static_assert(sizeof(Split) + sizeof g_first + sizeof g_second >= sizeof(Inline), "the windows moved out");
+  // (up to one alignment's padding may go with the array that moved out)
+  static_assert(sizeof(Split) + sizeof g_first + sizeof g_second + alignof(std::max_align_t) >= sizeof(Inline),
+                "the windows moved out");
   CHECK(sizeof(Inline) - sizeof(Split) >= kS * kA * kLam - 8);
 }
 

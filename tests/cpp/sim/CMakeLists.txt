@@ -1,4 +1,4 @@
-foreach(name arena ir_sensor ir_tables kinematics walls contact coverage determinism neural_controller epsilon_clusters evaluation box2d_clock)
+foreach(name arena ir_sensor ir_tables kinematics walls contact coverage determinism box2d_clock)
   add_executable(test_sim_${name} test_${name}.cpp)
   target_link_libraries(test_sim_${name} PRIVATE evite_sim)
   target_include_directories(test_sim_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,4 +1,4 @@
-#include "sim/neural_controller.hpp"
+#include "evolution/neural_controller.hpp"
 
 #include <cmath>
 #include <stdexcept>

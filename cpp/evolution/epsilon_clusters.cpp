@@ -1,4 +1,4 @@
-#include "sim/epsilon_clusters.hpp"
+#include "evolution/epsilon_clusters.hpp"
 
 #include <algorithm>
 #include <cmath>

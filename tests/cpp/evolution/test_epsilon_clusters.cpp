@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "check.hpp"
-#include "sim/epsilon_clusters.hpp"
-#include "sim/evaluation.hpp"
+#include "evolution/epsilon_clusters.hpp"
+#include "evolution/evaluation.hpp"
 #include "sim/rng.hpp"
 
 using namespace evite::sim;

@@ -1,4 +1,4 @@
-#include "sim/evaluation.hpp"
+#include "evolution/evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/neural_controller.hpp"
+#include "evolution/neural_controller.hpp"
 #include "sim/rng.hpp"
 #include "sim/world.hpp"
 

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "check.hpp"
-#include "sim/neural_controller.hpp"
+#include "evolution/neural_controller.hpp"
 
 using namespace evite::sim;
 using namespace evite::sim::neural;

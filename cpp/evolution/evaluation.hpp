@@ -7,7 +7,7 @@
 
 #include "evite/robot/ir.hpp"
 #include "sim/arena.hpp"
-#include "sim/epsilon_clusters.hpp"
+#include "evolution/epsilon_clusters.hpp"
 #include "sim/runner.hpp"
 #include "sim/world.hpp"
 

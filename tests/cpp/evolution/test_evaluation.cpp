@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "check.hpp"
-#include "sim/evaluation.hpp"
-#include "sim/neural_controller.hpp"
+#include "evolution/evaluation.hpp"
+#include "evolution/neural_controller.hpp"
 #include "sim/rng.hpp"
 
 using namespace evite::sim;
