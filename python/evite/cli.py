@@ -57,6 +57,11 @@ def _cmd_simulate(args) -> int:
     config = params.config_from_args(args, params.Config().with_values(DEMO))
     if len(config.experiment.arenas) != 1:
         raise ValueError(f"simulate runs in one arena: give --arenas with one arena, got {', '.join(config.experiment.arenas)}")
+    from evite import arenas
+    from evite.io import prepare_out
+
+    arenas.load(config.experiment.arenas[0])  # a bad arena is refused before --out is touched
+    prepare_out(args.out, force=args.force)
     r = run_demo(config, args.out)
     print("epoch     p1     p2  collisions")
     for e in range(config.experiment.epochs):
@@ -89,7 +94,10 @@ def _cmd_bench(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from evite import __version__
+
     p = argparse.ArgumentParser(prog="evite", description="Evolution and information theory for robotic exploration.")
+    p.add_argument("--version", action="version", version=f"evite {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     a = sub.add_parser("arenas", help="check and draw arena files")
@@ -100,6 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("simulate", help="the demo: a Braitenberg e-puck explores an arena")
     s.add_argument("--out", default="out/demo", help="the demo's folder (default: %(default)s)")
+    s.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     params.add_config_flag(s)
     params.add_flags(s, SIMULATE_FIELDS, defaults=params.default_config(params.Config().with_values(DEMO)))
     s.set_defaults(func=_cmd_simulate)
@@ -134,6 +143,10 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: exit status of an internal error (a bug: the traceback is printed); user errors exit 2
+INTERNAL_ERROR = 3
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
@@ -141,9 +154,20 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, FileNotFoundError, RuntimeError) as e:
         print(f"evite {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a folder that cannot be written, a full disk: the path and the reason, no traceback
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"evite {args.command}: error: {where}{e.strerror or e}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"evite {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Exception:  # noqa: BLE001  (anything else is a bug: show it, with its own exit status)
+        import traceback
+
+        traceback.print_exc()
+        print(f"evite {args.command}: internal error (exit {INTERNAL_ERROR}): please report it with the traceback above",
+              file=sys.stderr)
+        return INTERNAL_ERROR
 
 
 if __name__ == "__main__":

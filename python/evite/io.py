@@ -51,6 +51,28 @@ _TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.(?P<uuid>[0-9a-f]{32})\
 LOCK_NAME = ".evite.lock"
 
 
+def prepare_out(out: str | os.PathLike, *, resume: bool = False, force: bool = False) -> Path:
+    """The one rule of every command's ``--out``: a folder (made if missing) that is empty, unless ``resume``
+    continues what is there or ``force`` clears it first.
+
+    Raises:
+        ValueError: ``out`` is a file, or not empty without ``resume`` or ``force``.
+    """
+    import shutil
+
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{out}: --out exists and is not a folder")
+    held = [p for p in out.iterdir() if p.name != LOCK_NAME] if out.is_dir() else []
+    if held and force:
+        for p in held:
+            shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+    elif held and not resume:
+        raise ValueError(f"{out}: --out is not empty: add --resume to continue what is there, or --force to clear it")
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
 def _running(pid: int) -> bool:
     """Whether a process of this id runs on this host."""
     try:

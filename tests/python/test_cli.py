@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from evite import arenas
 from evite.cli import main
 
@@ -30,3 +32,38 @@ def test_unknown_arena_is_one_line_and_exit_2(capsys):
     assert main(["simulate", "--arenas", "nowhere", "--out", "/tmp/x"]) == 2
     err = capsys.readouterr().err
     assert "unknown arena 'nowhere'" in err and "Traceback" not in err
+
+
+def test_one_rule_for_out_in_every_command(tmp_path, capsys):
+    # a file is no folder; a folder that holds something is refused without --resume or --force
+    afile = tmp_path / "file"
+    afile.write_text("x")
+    full = tmp_path / "full"
+    full.mkdir()
+    (full / "old.txt").write_text("a result from before")
+    tiny = ["--epochs", "1", "--steps", "20"]
+    for out in (afile, full):
+        assert main(["simulate", *tiny, "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert str(out) in err and err.count("\n") == 1 and "Traceback" not in err
+        assert main(["evolve", "--generations", "1", "--steps", "20", "--out", str(out)]) == 2
+        assert str(out) in capsys.readouterr().err
+    assert (full / "old.txt").is_file()
+    # --force clears the folder first
+    assert main(["simulate", *tiny, "--force", "--out", str(full)]) == 0
+    assert not (full / "old.txt").exists() and (full / "coverage.csv").is_file()
+
+
+def test_an_out_that_cannot_be_made_is_one_line_naming_the_path(tmp_path, capsys):
+    # a folder inside a file cannot be created, whoever runs the test (root writes into read-only folders)
+    afile = tmp_path / "file"
+    afile.write_text("x")
+    assert main(["simulate", "--epochs", "1", "--steps", "20", "--out", str(afile / "demo")]) == 2
+    err = capsys.readouterr().err
+    assert str(afile) in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_version():
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0

@@ -33,6 +33,7 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
                    help="where rollouts run (default: %(default)s)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://HOST:8786 (with --executor dask)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run_evolve_command)
     return p
@@ -54,6 +55,11 @@ def run_evolve_command(args) -> int:
         resolve_arena(config.phase1.arena)
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
+        from evite import arenas
+        from evite.io import prepare_out
+
+        arenas.load(config.phase1.arena)  # a bad arena is refused before --out is touched
+        prepare_out(args.out, resume=args.resume, force=args.force)
         executor = make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
         try:
             result = run_evolution(config, args.out, executor=executor, resume=args.resume,
@@ -62,6 +68,9 @@ def run_evolve_command(args) -> int:
             executor.close()
     except (ValueError, FileNotFoundError) as e:
         print(f"evite evolve: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"evite evolve: error: {(e.filename or '')}{': ' if e.filename else ''}{e.strerror or e}", file=sys.stderr)
         return 2
     last = result.log[-1]
     print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} nats, "

@@ -29,6 +29,7 @@ def add_parsers(sub) -> None:
                        "from a phase-1 run directory whose config.toml gives the robot, phase 1 and the clusters.")
     e.add_argument("--phase1", help="a phase-1 run directory (evite evolve --out); with --config, the one it names")
     e.add_argument("--out", required=True, help="the run's folder")
+    e.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     params.add_config_flag(e)
     params.add_flags(e, EXPLORE_FIELDS)
     e.set_defaults(func=_cmd_explore)
@@ -70,6 +71,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
                    help="where runs execute (default: %(default)s)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (with --executor dask)")
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
+    p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
@@ -94,6 +96,9 @@ def _cmd_reproduce(args) -> int:
 
     config = reproduce_config(args)
     check_config(config)
+    from evite.io import prepare_out
+
+    prepare_out(args.out, resume=args.resume, force=args.force)
     with _executor(args) as ex:
         r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress)
     print((Path(args.out) / "table1.md").read_text())
@@ -115,6 +120,9 @@ def _cmd_sweep(args) -> int:
     configs = [base.with_values({name: v}) for v in values]  # every value checked before any work
     for c in configs:
         check_config(c)
+    from evite.io import prepare_out
+
+    prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
     out = Path(args.out)
     rows = []
     label = name.rsplit(".", 1)[-1]
@@ -147,6 +155,9 @@ def _cmd_screen(args) -> int:
     base = reproduce_config(args)
     readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.change]
     plan(base, readings)  # every reading checked before any work
+    from evite.io import prepare_out
+
+    prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds
     with _executor(args) as ex:
         run_screen(base, readings, args.out, executor=ex, progress=not args.no_progress)
     print((Path(args.out) / "screen.md").read_text())
@@ -185,7 +196,7 @@ def explore_config(args) -> tuple[params.Config, Path]:
         raise ValueError(f"explore runs in one arena: give --arenas with one arena, got {', '.join(e.arenas)}")
     from evite import arenas
 
-    arenas.arena_path(e.arenas[0])
+    arenas.load(e.arenas[0])
     return config, p1
 
 
@@ -195,6 +206,9 @@ def _cmd_explore(args) -> int:
     from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 
     config, p1 = explore_config(args)
+    from evite.io import prepare_out
+
+    prepare_out(args.out, force=args.force)
     method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
     epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
     out = Path(args.out)

@@ -126,7 +126,9 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         n_s, n_a = target.cluster_counts(n_s, n_a)
     for name, k, cap in (("sensor", n_s, max_sensor_clusters), ("motor", n_a, max_motor_clusters)):
         if cap is not None and k > cap:
-            raise ValueError(f"{k} {name} ε-clusters exceed the controller's capacity of {cap}: raise the {name} ε")
+            raise ValueError(f"{k} {name} ε-clusters exceed the controller's capacity of {cap}: raise the {name} ε "
+                             f"(clusters.eps_{name}: --eps-{name} of evite evolve or evite reproduce) or cap k with "
+                             f"--target epuck2")
     ss, sm = np.random.SeedSequence(seed).spawn(2)
     sc, _, sd = best_kmeans(s, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]))
     mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]))

@@ -27,9 +27,9 @@ RESULT_FORMAT = "evite-run-1"
 
 
 def check_config(config: Config) -> None:
-    """Refuses a tree whose arenas are not found, before any work (FileNotFoundError naming it)."""
+    """Refuses a tree whose arenas are not found or not valid, before any work (naming the file)."""
     for a in (*config.experiment.arenas, config.phase1.arena):
-        arenas.arena_path(a)
+        arenas.load(a)
 
 
 def methods_in(config: Config, arena: str) -> tuple:

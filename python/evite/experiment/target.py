@@ -59,7 +59,8 @@ class Target:
         for what, k, limit in (("sensor", n_s_eps, self.max_sensor_clusters), ("motor", n_a_eps, self.max_action_clusters)):
             if k > limit:
                 raise ValueError(f"{k} {what} ε-clusters exceed the {self.name} controller's capacity of {limit}: "
-                                 f"raise the {what} ε")
+                                 f"raise the {what} ε (clusters.eps_{what}: --eps-{what} of evite evolve or evite "
+                                 f"reproduce; phase 1 clusters with it too) or cap k with --target epuck2")
         return n_s_eps, n_a_eps
 
     def check_windows(self, lam: int, mu: int) -> None:
