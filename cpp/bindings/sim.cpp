@@ -230,7 +230,7 @@ void bind_sim(py::module_& m) {
       .def("collisions", &World::collisions, py::arg("robot"))
       .def_property_readonly("steps", &World::steps);
 
-  py::class_<Coverage>(m, "Coverage", "Per-epoch p1/p2 and a cumulative visit map (SPEC §3).")
+  py::class_<Coverage>(m, "Coverage", "Per-epoch p1/p2 and a cumulative visit map (docs/model.md).")
       .def(py::init<const Arena&, double>(), py::arg("arena"), py::arg("radius") = epuck::kBodyRadius)
       .def("begin_epoch", &Coverage::begin_epoch, py::arg("x"), py::arg("y"))
       .def("update", &Coverage::update, py::arg("x"), py::arg("y"))

@@ -1,4 +1,4 @@
-// ε-clustering (the paper's ref [4]; SPEC §4): a vector farther than ε from
+// ε-clustering (the paper's §3.1 and its ref [4]): a vector farther than ε from
 // every centre so far founds a new cluster and is its centre for good; any
 // other vector belongs to its nearest centre. Centres are kept in creation
 // order, so the same vectors in the same order give the same clusters.

@@ -1,4 +1,4 @@
-// Phase-1 batch evaluation (SPEC §4): roll out neural genomes in the
+// Phase-1 batch evaluation (the paper's §3.1): roll out neural genomes in the
 // simulator, then score each trajectory by the entropy of its sensori-motor
 // states under run-long ε-clusters.
 #pragma once

@@ -1,4 +1,4 @@
-// The phase-1 controller (SPEC §4): a 9-10-2 tanh network from IR readings to
+// The phase-1 controller (docs/evolution.md): a 9-10-2 tanh network from IR readings to
 // wheel speeds, whose flat weight vector is the genome that evolution mutates.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Coverage (SPEC §3): the arena's bounding square cut into grid × grid squares;
+// Coverage (the paper's §4; docs/model.md): the arena's bounding square cut into grid × grid squares;
 // a square is visited each time its centre enters the robot's disk.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The e-puck as Webots models it (SPEC §1; Webots E-puck.proto).
+// The e-puck as Webots models it (docs/model.md; Webots E-puck.proto).
 #pragma once
 
 #include <array>

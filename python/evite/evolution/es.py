@@ -1,4 +1,4 @@
-"""A (μ+λ) evolution strategy with self-adaptive Gaussian mutation (SPEC §4).
+"""A (μ+λ) evolution strategy with self-adaptive Gaussian mutation (docs/evolution.md).
 
 Each individual carries one step size σ. An offspring copies a parent drawn
 uniformly, mutates σ log-normally (σ' = σ exp(τ N(0, 1)), τ = 1/√(2n)), then

@@ -1,4 +1,4 @@
-"""The curiosity fitness (SPEC §4; the paper's Eq. 2 and ref [3]).
+"""The curiosity fitness (the paper's §3.1, Eq. 2 and ref [3]).
 
 A sensori-motor state is the pair (sensor ε-cluster, motor ε-cluster). Sensor
 vectors are clustered in a sensor space (``raw`` IR values, ``distance``:

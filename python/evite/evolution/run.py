@@ -1,4 +1,4 @@
-"""A resumable phase-1 evolution run (SPEC §4).
+"""A resumable phase-1 evolution run (the paper's §3.1; docs/evolution.md).
 
 One run directory holds:
 
