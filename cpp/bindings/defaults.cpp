@@ -40,17 +40,23 @@ py::tuple names(const char* (*name)(E)) {
   return t;
 }
 
+// the fields a world and a phase-1 rollout both have: its noise, IR table and contact model
+template <class Def>
+void world_fields(const Def& w, py::dict& d) {
+  d["motor_noise"] = w.motor_noise;
+  d["ir_noise_scale"] = w.ir_noise_scale;
+  d["ir_table"] = robot::ir_table_name(w.ir_table);
+  d["contact"] = contact_name(w.contact);
+  d["wall_friction"] = w.wall_friction;
+}
+
 py::dict world_defaults() {
   const WorldDef w;
   py::dict d;
   d["time_step"] = w.time_step;
-  d["motor_noise"] = w.motor_noise;
-  d["ir_noise_scale"] = w.ir_noise_scale;
   d["velocity_iterations"] = w.velocity_iterations;
   d["position_iterations"] = w.position_iterations;
-  d["ir_table"] = robot::ir_table_name(w.ir_table);
-  d["contact"] = contact_name(w.contact);
-  d["wall_friction"] = w.wall_friction;
+  world_fields(w, d);
   return d;
 }
 
@@ -59,13 +65,9 @@ py::dict rollout_defaults() {
   py::dict d;
   d["epochs"] = r.epochs;
   d["steps"] = r.steps;
-  d["motor_noise"] = r.motor_noise;
-  d["ir_noise_scale"] = r.ir_noise_scale;
-  d["ir_table"] = robot::ir_table_name(r.ir_table);
-  d["contact"] = contact_name(r.contact);
-  d["wall_friction"] = r.wall_friction;
   d["start_jitter_m"] = r.start_jitter_m;
   d["start_jitter_rad"] = r.start_jitter_rad;
+  world_fields(r, d);
   return d;
 }
 
