@@ -129,7 +129,7 @@ $(EMB_DIR)/fuzz_table_reader: tests/fuzz/table_reader_fuzz.cpp $(EMB_HEADERS) | 
 
 $(EMB_DIR)/fuzz_arena_parser: tests/fuzz/arena_parser_fuzz.cpp cpp/sim/arena.cpp cpp/sim/arena.hpp cpp/sim/epuck.hpp | fuzz-deps
 	@mkdir -p $(EMB_DIR)
-	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Icpp \
+	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Icpp -Icpp/robot/include \
 	  tests/fuzz/arena_parser_fuzz.cpp cpp/sim/arena.cpp -o $@
 
 # the checked-in corpus seeds a scratch copy, so the run never writes into the tree
