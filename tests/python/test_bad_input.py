@@ -12,6 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+#: each case runs a command in a subprocess: make test runs them, make check leaves them out
+pytestmark = pytest.mark.slow
+
 from evite import _core
 from evite import tables as T
 
