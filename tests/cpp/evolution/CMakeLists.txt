@@ -6,3 +6,9 @@ foreach(name neural_controller epsilon_clusters evaluation)
   target_compile_definitions(test_evolution_${name} PRIVATE EVITE_ARENAS_DIR="${PROJECT_SOURCE_DIR}/arenas")
   add_test(NAME evolution_${name} COMMAND test_evolution_${name})
 endforeach()
+
+# the controller's heap-free epsilon-clustering against phase 1's
+add_executable(test_evolution_two_clusterings test_two_clusterings.cpp)
+target_link_libraries(test_evolution_two_clusterings PRIVATE evite_evolution evite_controller)
+target_include_directories(test_evolution_two_clusterings PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_test(NAME evolution_two_clusterings COMMAND test_evolution_two_clusterings)
