@@ -151,20 +151,19 @@ def phase1_runs(config: Config, root: Path) -> dict:
     return out
 
 
-def tasks(config: Config, out: Path, phase1_root: Path | None = None) -> list[dict]:
-    """One task per (arena, method, run), with the phase-1 folder and discretisation file it reads."""
+def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
+    """One task per (arena, method, run), with the phase-1 folder and discretisation file it reads:
+    ``p1`` is :func:`phase1_runs`'s map, ``disc`` the discretisation file of each of its keys."""
     items = []
-    root = Path(phase1_root if phase1_root is not None else out)
-    p1 = phase1_runs(config, root)
     shared = config.experiment.phase1_runs == "shared"
-    disc = {key: str(ensure_discretisation(d, c)[0]) for key, (d, c) in p1.items()}
+    tree = config.to_dict()
     for a in config.experiment.arenas:
         for m in methods_in(config, a):
             for r in range(config.experiment.runs):
                 source = _arena_name(a) if m == "evite_local" else _arena_name(config.phase1.arena)
                 key = (source, None if shared else r)
-                items.append({"out": str(out), "phase1": str(p1[key][0]), "config": config.to_dict(), "arena": a,
-                              "method": m, "run": r, "discretisation": disc[key]})
+                items.append({"out": str(out), "phase1": str(p1[key][0]), "config": tree, "arena": a,
+                              "method": m, "run": r, "discretisation": str(disc[key])})
     return items
 
 
@@ -201,15 +200,16 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
 def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float) -> dict:
     write_config(config, out / "config.toml")
 
-    # every phase 1 the methods read, and its discretisation
+    # every phase 1 the methods read, and its discretisation, each made (or found) once
     p1_root = Path(phase1_root) if phase1_root is not None else out
-    for d, c in phase1_runs(config, p1_root).values():
-        ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c)
+    p1 = phase1_runs(config, p1_root)
+    disc = {key: ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c)[0]
+            for key, (d, c) in p1.items()}
 
-    todo = [t for t in tasks(config, out, p1_root) if not result_path(out, t["arena"], t["method"], t["run"]).is_file()]
+    all_tasks = tasks(config, out, p1, disc)
+    todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).is_file()]
     from tqdm import tqdm
 
-    all_tasks = tasks(config, out, p1_root)
     with tqdm(total=len(all_tasks), initial=len(all_tasks) - len(todo), desc="runs", unit="run",
               disable=not progress, dynamic_ncols=True) as bar:
         for _ in executor.map_unordered(run_one, todo):
