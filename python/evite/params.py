@@ -18,12 +18,14 @@ not part of the tree: the same tree gives the same bytes on any executor.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 import typing
 from pathlib import Path
 
 from evite import _core
+from evite.target import parse_target
 
 _CPP = _core.defaults()
 
@@ -104,9 +106,13 @@ class Section:
         return dataclasses.replace(self, **changes)
 
 
+@functools.lru_cache(maxsize=None)
+def _hints(section_cls) -> dict:
+    return typing.get_type_hints(section_cls)
+
+
 def _kind(section_cls, name: str):
-    hints = typing.get_type_hints(section_cls)
-    return hints[name]
+    return _hints(section_cls)[name]
 
 
 def _check_value(section, f: dataclasses.Field) -> None:
@@ -228,8 +234,6 @@ class ClusterParams(Section):
                         "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
 
     def check(self) -> None:
-        from evite.experiment.target import parse_target
-
         try:
             parse_target(self.target)
         except ValueError as e:
@@ -315,8 +319,6 @@ class Config(Section):
     # ---- dotted names
 
     def check(self) -> None:
-        from evite.experiment.target import parse_target
-
         try:
             parse_target(self.clusters.target).check_windows(self.phase2.lam, self.phase2.mu)
         except ValueError as e:

@@ -169,9 +169,10 @@ def explore_config(args) -> tuple[params.Config, Path]:
     if args.config:
         config = params.read_toml(args.config)
         cfg_file = Path(args.config) / "config.toml" if Path(args.config).is_dir() else Path(args.config)
-        p1 = Path(args.phase1) if args.phase1 else Path(params.read_facts(cfg_file).get("phase1_dir", ""))
-        if not str(p1) or str(p1) == ".":
+        fact = args.phase1 or params.read_facts(cfg_file).get("phase1_dir")
+        if not fact:
             raise ValueError(f"{cfg_file}: no phase1_dir in its [run] table: give --phase1")
+        p1 = Path(fact)
     else:
         if not args.phase1:
             raise ValueError("give --phase1 DIR (a phase-1 run directory), or --config FILE of an explore run")
@@ -214,7 +215,7 @@ def _cmd_explore(args) -> int:
     out = Path(args.out)
     arena = arenas.load(arena_name)
     disc_path, disc = ensure_discretisation(p1, config)
-    from evite.experiment.target import parse_target
+    from evite.target import parse_target
 
     parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
     write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={

@@ -107,7 +107,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         max_sensor_clusters, max_motor_clusters: refuse a k above these (the controller's capacities).
         sensor_space: the space the sensor vectors are clustered in, and the centres given in.
         ir_table: the IR table whose curve the ``distance`` space inverts.
-        target: an :class:`evite.experiment.target.Target` whose rule sets k from the ε-cluster
+        target: an :class:`evite.target.Target` whose rule sets k from the ε-cluster
             counts (capped for a firmware), before the two maxima are checked.
 
     Raises:
@@ -182,7 +182,7 @@ def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
     restarts, ε or seed never reuses a stale file."""
     from evite import _core
     from evite.evolution.archive import load_archive
-    from evite.experiment.target import parse_target
+    from evite.target import parse_target
 
     archive_path = Path(phase1_dir) / "archive.npz"
     path = Path(phase1_dir) / f"discretisation-{discretisation_key(archive_path, config)}.npz"

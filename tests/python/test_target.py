@@ -10,7 +10,7 @@ from evite.cli import main
 from evite.evolution.fitness import epsilon_count
 from evite.experiment.discretise import discretisation_key, discretise
 from evite.params import Config
-from evite.experiment.target import EPUCK2, host, parse_target
+from evite.target import EPUCK2, host, parse_target
 
 
 def _many_clusters(seed=0, n=3000):
