@@ -18,7 +18,6 @@ killed and resumed ends exactly as an uninterrupted one.
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import dataclasses
 import io
@@ -219,56 +218,54 @@ def run_evolution(
     end = p1.generations if stop_after is None else min(p1.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
     # one writer per run directory; a resumed run first drops a killed writer's temporaries
-    lock = contextlib.ExitStack()
-    lock.enter_context(folder_lock(out, "evite evolve"))
-    try:
-        if resume:
-            clean_stale_temporaries(out)
-        write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
-        if own:
-            executor = make_executor("process", workers=workers)
-        from tqdm import tqdm
+    with folder_lock(out, "evite evolve"):
+        try:
+            if resume:
+                clean_stale_temporaries(out)
+            write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
+            if own:
+                executor = make_executor("process", workers=workers)
+            from tqdm import tqdm
 
-        bar = tqdm(total=p1.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
-                   dynamic_ncols=True)
-        with bar:
-            for g in range(done, end):
-                # ask, roll out anywhere, score here in genome order, tell
+            bar = tqdm(total=p1.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
+                       dynamic_ncols=True)
+            with bar:
+                for g in range(done, end):
+                    # ask, roll out anywhere, score here in genome order, tell
+                    t0 = time.perf_counter()
+                    genomes = strategy.ask()
+                    seeds = world_seeds(config.seed, STREAM_EVALUATION, g, len(genomes))
+                    t1 = time.perf_counter()
+                    r = executor.rollout(spec, genomes, seeds)
+                    t2 = time.perf_counter()
+                    f = fitness.score(r.sensors, r.motors)
+                    t3 = time.perf_counter()
+                    strategy.tell(f)
+                    log.append({
+                        "generation": g, "evaluations": (log[-1]["evaluations"] if log else 0) + len(genomes), "best": float(f.max()), "mean": float(f.mean()),
+                        "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
+                        "sigma": strategy.sigma,
+                    })
+                    _write_log(out / "log.csv", log)
+                    _save_checkpoint(ckpt, config, sha, g + 1, strategy, fitness, log)
+                    done = g + 1
+                    bar.set_postfix(best=f"{f.max():.3f}", mean=f"{f.mean():.3f}", n_s=fitness.n_s, n_a=fitness.n_a)
+                    bar.update(1)
+                    seconds["rollout"] += t2 - t1
+                    seconds["score"] += t3 - t2
+                    seconds["other"] += time.perf_counter() - t3 + t1 - t0
+            if not log:
+                raise ValueError("no generation to report: stop_after=0 on a fresh run")
+            best_x, best_f = strategy.best()
+            finished = done == p1.generations
+            archive_path = None
+            if finished:
                 t0 = time.perf_counter()
-                genomes = strategy.ask()
-                seeds = world_seeds(config.seed, STREAM_EVALUATION, g, len(genomes))
-                t1 = time.perf_counter()
-                r = executor.rollout(spec, genomes, seeds)
-                t2 = time.perf_counter()
-                f = fitness.score(r.sensors, r.motors)
-                t3 = time.perf_counter()
-                strategy.tell(f)
-                log.append({
-                    "generation": g, "evaluations": (log[-1]["evaluations"] if log else 0) + len(genomes), "best": float(f.max()), "mean": float(f.mean()),
-                    "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
-                    "sigma": strategy.sigma,
-                })
-                _write_log(out / "log.csv", log)
-                _save_checkpoint(ckpt, config, sha, g + 1, strategy, fitness, log)
-                done = g + 1
-                bar.set_postfix(best=f"{f.max():.3f}", mean=f"{f.mean():.3f}", n_s=fitness.n_s, n_a=fitness.n_a)
-                bar.update(1)
-                seconds["rollout"] += t2 - t1
-                seconds["score"] += t3 - t2
-                seconds["other"] += time.perf_counter() - t3 + t1 - t0
-        if not log:
-            raise ValueError("no generation to report: stop_after=0 on a fresh run")
-        best_x, best_f = strategy.best()
-        finished = done == p1.generations
-        archive_path = None
-        if finished:
-            t0 = time.perf_counter()
-            archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
-            seconds["outputs"] = time.perf_counter() - t0
-    finally:
-        if own and executor is not None:
-            executor.close()
-        lock.close()
+                archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
+                seconds["outputs"] = time.perf_counter() - t0
+        finally:
+            if own and executor is not None:
+                executor.close()
     return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
 
 

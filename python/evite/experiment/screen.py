@@ -170,8 +170,7 @@ def failed(name: str, config: params.Config, reason: str, *, base: params.Config
 
 
 def _diff(base: params.Config, config: params.Config) -> dict:
-    a, b = base.to_dict(), config.to_dict()
-    return {k: config.get(k) for k in a if a[k] != b[k]}
+    return {k: config.get(k) for k in base.diff(config)}
 
 
 def summarise(name: str, config: params.Config, results, *, base: params.Config) -> dict:
