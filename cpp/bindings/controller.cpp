@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -212,6 +213,52 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
         return py::bytes(out.data(), n);
       },
       "The table file bytes (docs/table-format.md).");
+  cls.def(
+      "tables",
+      [](const PyController& c) {
+        if (c.n_sensor_clusters() == 0) check(ctl::Status::NotConfigured, "tables");
+        const py::ssize_t n_s = c.n_sensor_clusters(), n_a = c.n_action_clusters();
+        const ctl::ControllerParams& p = c.params();
+        py::array_t<float> sc({n_s, static_cast<py::ssize_t>(kSD)}), mc({n_a, static_cast<py::ssize_t>(kMD)}),
+            lo({n_a, static_cast<py::ssize_t>(kMD)}), hi({n_a, static_cast<py::ssize_t>(kMD)});
+        for (py::ssize_t i = 0; i < n_s; ++i)
+          for (int d = 0; d < kSD; ++d) sc.mutable_at(i, d) = c.sensor_centre(static_cast<int>(i))[d];
+        for (py::ssize_t j = 0; j < n_a; ++j)
+          for (int d = 0; d < kMD; ++d) {
+            mc.mutable_at(j, d) = c.motor_centre(static_cast<int>(j))[d];
+            lo.mutable_at(j, d) = c.box_lo(static_cast<int>(j))[d];
+            hi.mutable_at(j, d) = c.box_hi(static_cast<int>(j))[d];
+          }
+        // windows oldest first, zero after their size, as the table file holds them
+        py::array_t<std::uint32_t> sizes({n_s, n_a}), mu_sizes(n_s);
+        py::array_t<std::uint16_t> states({n_s, n_a, static_cast<py::ssize_t>(p.lambda)}),
+            mu_actions({n_s, static_cast<py::ssize_t>(p.mu)});
+        std::fill_n(states.mutable_data(), states.size(), std::uint16_t{0});
+        std::fill_n(mu_actions.mutable_data(), mu_actions.size(), std::uint16_t{0});
+        for (int i = 0; i < n_s; ++i) {
+          for (int j = 0; j < n_a; ++j) {
+            sizes.mutable_at(i, j) = static_cast<std::uint32_t>(c.window_size(i, j));
+            for (int a = 0; a < c.window_size(i, j); ++a)
+              states.mutable_at(i, j, a) = static_cast<std::uint16_t>(c.window_state(i, j, a));
+          }
+          mu_sizes.mutable_at(i) = static_cast<std::uint32_t>(c.mu_window_size(i));
+          for (int a = 0; a < c.mu_window_size(i); ++a)
+            mu_actions.mutable_at(i, a) = static_cast<std::uint16_t>(c.mu_window_action(i, a));
+        }
+        py::dict d;
+        d["sensor_centres"] = sc;
+        d["motor_centres"] = mc;
+        d["box_lo"] = lo;
+        d["box_hi"] = hi;
+        d["window_sizes"] = sizes;
+        d["window_states"] = states;
+        d["mu_sizes"] = mu_sizes;
+        d["mu_actions"] = mu_actions;
+        return d;
+      },
+      "The discretisation and the windows, as arrays (the params property holds the rest): sensor_centres "
+      "(n_s, 8), motor_centres / box_lo / box_hi (n_a, 2) float32; window_sizes (n_s, n_a) and mu_sizes (n_s,) "
+      "uint32; window_states (n_s, n_a, lam) and mu_actions (n_s, mu) uint16, oldest first, zero padded.");
   cls.def(
       "step",
       [](PyController& c, const py::object& sensors) {

@@ -114,6 +114,10 @@ class ControllerTables:
         return True
 
 
+#: the fields of ControllerTables that the controller's ``params`` property holds
+_PARAM_FIELDS = ("lam", "mu", "babble_threshold", "sample_tries", "alpha", "curious_probability", "epsilon_sensor",
+                 "epsilon_motor", "sensor_space", "ir_table", "babble_test", "motor_vector")
+
 #: the configuration tree's defaults: those of the tables a controller starts with
 _DEFAULTS = Config()
 
@@ -422,6 +426,19 @@ def from_bytes(data: bytes, name: str = "<bytes>") -> ControllerTables:
         **{field: accepted[code] for (field, accepted), code in zip(OPTIONS.items(), codes)},
     )
     _check(t, name)
+    return t
+
+
+def from_controller(controller) -> ControllerTables:
+    """The tables of a configured ``_core.Controller``: its discretisation, parameters and windows.
+
+    ``to_bytes(from_controller(c))`` is the table file of ``c``; the C++ writer
+    (``c.to_table_bytes()``, kept for the robot and ``evite-controller``) gives the same bytes.
+    """
+    a = controller.tables()
+    p = controller.params
+    t = ControllerTables(**a, **{f: p[f] for f in _PARAM_FIELDS})
+    _check(t, "<controller>")
     return t
 
 

@@ -69,6 +69,28 @@ def test_python_to_cpp_to_python_is_exact():
                 assert c.stay_probability(i, j) == pytest.approx(np.mean(w == i))
 
 
+@pytest.mark.parametrize("options", [{}, {"sensor_space": "log", "ir_table": "webots6", "babble_test": "sum_below",
+                                          "motor_vector": "hold", "babble_threshold": 25}])
+@pytest.mark.parametrize("steps", [0, 7, 600, 5000])
+def test_python_writer_and_cpp_writer_give_the_same_bytes(options, steps):
+    # from empty tables to windows that have wrapped round many times (lam 10, mu 8)
+    t = _line_tables(**options)
+    c = _core.Controller(t.sensor_centres, t.motor_centres, t.box_lo, t.box_hi, lam=t.lam, mu=t.mu, seed=steps,
+                         **options)
+    rng = np.random.default_rng(steps)
+    sensors = np.zeros((steps, 8), np.float32)
+    sensors[:, 0] = 1000.0 * rng.integers(0, 5, steps) + 3.0
+    c.step_many(sensors)
+    mine = T.from_controller(c)
+    assert T.to_bytes(mine) == c.to_table_bytes()
+    assert mine.equals(T.from_bytes(c.to_table_bytes()))
+    # the cases cover empty windows, part-filled ones and full ones whose ring has wrapped
+    if steps == 0:
+        assert mine.window_sizes.sum() == 0 and mine.mu_sizes.sum() == 0
+    if steps == 5000:
+        assert mine.window_sizes.max() == t.lam and mine.mu_sizes.max() == t.mu
+
+
 def test_file_write_and_read(tmp_path):
     t = T.from_bytes(_trained().to_table_bytes())
     path = tmp_path / "k.evt"

@@ -8,8 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import _core
-from evite.io import write_bytes
+from evite import _core, tables
 from evite.params import Phase2Params
 
 _CONTROLLER = _core.defaults()["controller"]
@@ -84,8 +83,13 @@ def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, s
 
 
 def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> Path:
-    """The controller's discretisation and tables as a table file (docs/table-format.md), written atomically."""
-    return write_bytes(path, controller.to_table_bytes())
+    """The controller's discretisation and tables as a table file (docs/table-format.md), written atomically.
+
+    Python writes every table file of the pipeline (``evite.tables``); the C++ reader loads it.
+    """
+    path = Path(path)
+    tables.write_tables(path, tables.from_controller(controller))
+    return path
 
 
 def load_table_file(path: str | os.PathLike, *, run_seed: int) -> _core.Controller:
