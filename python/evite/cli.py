@@ -70,6 +70,44 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _cmd_table_show(args) -> int:
+    from evite import tables
+
+    t = tables.read_tables(args.file)
+    d = tables.describe(t)
+    if args.json:
+        print(json.dumps(d))
+        return 0
+    thr = f"{d['babble_threshold']} ({d['babble_test']})"
+    q = "no window yet" if d["q_median"] is None else f"median {d['q_median']:.3f}, max {d['q_max']:.3f} nats"
+    rows = [
+        ("file", f"{args.file} ({d['file_bytes']:,} bytes, format version {d['version']}, CRC checked)"),
+        ("sizes", f"n_s {d['n_s']} sensor clusters, n_a {d['n_a']} action clusters, lam {d['lam']}, mu {d['mu']}"),
+        ("params", f"babble threshold {thr}, sample tries {d['sample_tries']}, alpha {d['alpha']:g}, "
+                   f"curious probability {d['curious_probability']:g}"),
+        ("epsilons", f"sensor {d['epsilon_sensor']:g}, motor {d['epsilon_motor']:g} (as the discretisation recorded them)"),
+        ("options", f"sensor space {d['sensor_space']}, IR table {d['ir_table']}, motor vector {d['motor_vector']}"),
+        ("windows", f"{d['pairs_nonempty']:,} of {d['n_s'] * d['n_a']:,} pairs (i, j) hold transitions, "
+                    f"{d['pairs_full']:,} full; {d['transitions']:,} transitions"),
+        ("mu-windows", f"{d['mu_nonempty']} of {d['n_s']} states hold actions, {d['mu_full']} full"),
+        ("babbling", f"{d['babbling_states']} of {d['n_s']} states still babbling"),
+        ("Q(i, j)", q),
+    ]
+    for k, v in rows:
+        print(f"{k:11} {v}")
+    if args.centres:
+        def np_print(a) -> str:
+            return " ".join(f"{x:8.1f}" for x in a)
+
+        print(f"\nsensor centres ({t.sensor_space} units), one per row:")
+        for i, c in enumerate(t.sensor_centres):
+            print(f"{i:5d} {np_print(c)}")
+        print("\naction clusters (steps/s): centre, box lo, box hi")
+        for j in range(t.n_a):
+            print(f"{j:5d} {np_print(t.motor_centres[j])}   {np_print(t.box_lo[j])}   {np_print(t.box_hi[j])}")
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from evite import bench
 
@@ -133,6 +171,14 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print one JSON object")
     params.add_flags(b, BENCH_FIELDS, defaults=params.default_config(params.Config().with_values({"experiment.arenas": ("easy",)})))
     b.set_defaults(func=_cmd_bench)
+
+    t = sub.add_parser("table", help="inspect a table file (the controller's learned discretisation and windows)")
+    tsub = t.add_subparsers(dest="table_command", required=True)
+    ts = tsub.add_parser("show", help="sizes, parameters, options and how full the windows of a table file are")
+    ts.add_argument("file", help="a table file (.evtab), as explore and reproduce write them")
+    ts.add_argument("--json", action="store_true", help="print one JSON object")
+    ts.add_argument("--centres", action="store_true", help="also print every cluster centre and sampling box")
+    ts.set_defaults(func=_cmd_table_show)
 
     add_evolve_parser(sub)
     add_experiment_parsers(sub)

@@ -442,6 +442,46 @@ def from_controller(controller) -> ControllerTables:
     return t
 
 
+def babbling_states(t: ControllerTables) -> np.ndarray:
+    """(n_s,) bool: the states whose babbling test still holds (the controller's ``babbling(i)``)."""
+    z = t.window_sizes
+    if t.babble_test == "all_below":
+        return (z < t.babble_threshold).all(axis=1)
+    if t.babble_test == "some_untried":
+        return (z == 0).any(axis=1)
+    return z.sum(axis=1, dtype=np.int64) < t.babble_threshold  # sum_below
+
+
+def entropies(t: ControllerTables) -> np.ndarray:
+    """(n_s, n_a) float64: Q(i, j), the entropy of S(i, j) in nats (0 for an empty window)."""
+    q = np.zeros(t.window_sizes.shape)
+    for i, j in zip(*np.nonzero(t.window_sizes)):
+        counts = np.bincount(t.window_states[i, j, : t.window_sizes[i, j]])
+        p = counts[counts > 0] / t.window_sizes[i, j]
+        q[i, j] = float(-(p * np.log(p)).sum())
+    return q
+
+
+def describe(t: ControllerTables) -> dict:
+    """What a table file holds, in numbers a reader can check: sizes, parameters, options, how full the
+    windows are, how many states still babble and the entropies Q(i, j) of the non-empty windows."""
+    z, m = t.window_sizes, t.mu_sizes
+    q = entropies(t)[z > 0]
+    lo, hi = t.sensor_centres.min(axis=0), t.sensor_centres.max(axis=0)
+    return {
+        "n_s": t.n_s, "n_a": t.n_a, "lam": t.lam, "mu": t.mu,
+        "version": VERSION_2 if any(OPTIONS[k].index(getattr(t, k)) for k in OPTIONS) else VERSION_1,
+        "file_bytes": _layout(t.n_s, t.n_a, t.lam, t.mu)["file_bytes"],
+        **{f: getattr(t, f) for f in _PARAM_FIELDS if f not in ("lam", "mu")},
+        "pairs_nonempty": int((z > 0).sum()), "pairs_full": int((z == t.lam).sum()), "transitions": int(z.sum()),
+        "mu_nonempty": int((m > 0).sum()), "mu_full": int((m == t.mu).sum()),
+        "babbling_states": int(babbling_states(t).sum()),
+        "q_median": float(np.median(q)) if q.size else None, "q_max": float(q.max()) if q.size else None,
+        "sensor_range": [[float(a), float(b)] for a, b in zip(lo, hi)],
+        "motor_centres": t.motor_centres.tolist(),
+    }
+
+
 def write_tables(path: PathLike, t: ControllerTables) -> None:
     """Write a table file to `path`, atomically (ValueError names the file when `t` is bad)."""
     from evite.io import write_bytes
@@ -451,6 +491,10 @@ def write_tables(path: PathLike, t: ControllerTables) -> None:
 
 def read_tables(path: PathLike) -> ControllerTables:
     """Read and check a table file; FileNotFoundError or ValueError naming the file."""
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"{os.fspath(path)}: no such table file")
+    if os.path.isdir(path):
+        raise ValueError(f"{os.fspath(path)}: a directory, not a table file")
     with open(path, "rb") as f:
         data = f.read()
     return from_bytes(data, os.fspath(path))

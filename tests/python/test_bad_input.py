@@ -52,7 +52,7 @@ ARENA_COMMANDS = {
                              "--seed", "1", "--save-table", "OUT/t.evtab"],
 }
 
-TABLE = str(Path(__file__).resolve().parents[1] / "fuzz" / "corpus" / "trained_3x2.evt")
+TABLE = str(Path(__file__).resolve().parents[1] / "fuzz" / "corpus" / "trained_3x2.evtab")
 
 
 def _snapshot(folder: Path) -> dict:

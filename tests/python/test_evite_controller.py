@@ -10,7 +10,7 @@ from evite import _core
 from evite import tables as T
 
 CORPUS = Path(__file__).resolve().parents[1] / "fuzz" / "corpus"
-TABLE = str(CORPUS / "trained_3x2.evt")
+TABLE = str(CORPUS / "trained_3x2.evtab")
 
 
 def _run(binary, *args, stdin: bytes = b"", env=None):

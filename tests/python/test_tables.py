@@ -93,7 +93,7 @@ def test_python_writer_and_cpp_writer_give_the_same_bytes(options, steps):
 
 def test_file_write_and_read(tmp_path):
     t = T.from_bytes(_trained().to_table_bytes())
-    path = tmp_path / "k.evt"
+    path = tmp_path / "k.evtab"
     T.write_tables(path, t)
     assert T.read_tables(path).equals(t)
     assert path.read_bytes() == T.to_bytes(t)
@@ -144,7 +144,7 @@ CORRUPTIONS = [
 @pytest.mark.parametrize("reason,status,corrupt", CORRUPTIONS, ids=[c[1] + ":" + c[0] for c in CORRUPTIONS])
 def test_bad_file_is_refused_with_its_reason(tmp_path, reason, status, corrupt):
     bad = corrupt(bytearray(_good()))
-    path = tmp_path / "bad.evt"
+    path = tmp_path / "bad.evtab"
     path.write_bytes(bad)
     with pytest.raises(ValueError) as e:
         T.read_tables(path)
@@ -165,9 +165,9 @@ def test_too_large_for_the_compiled_capacities_refused_by_cpp_only():
 def test_writer_refuses_bad_tables_naming_the_file(tmp_path):
     t = _line_tables()
     t.sensor_centres[2, 3] = np.nan
-    with pytest.raises(ValueError, match="bad.evt: sensor_centres: non-finite"):
-        T.write_tables(tmp_path / "bad.evt", t)
-    assert not (tmp_path / "bad.evt").exists()
+    with pytest.raises(ValueError, match="bad.evtab: sensor_centres: non-finite"):
+        T.write_tables(tmp_path / "bad.evtab", t)
+    assert not (tmp_path / "bad.evtab").exists()
     t = _line_tables()
     t.window_sizes[0, 0] = 2
     t.window_states[0, 0, 5] = 1
@@ -177,7 +177,7 @@ def test_writer_refuses_bad_tables_naming_the_file(tmp_path):
 
 def test_missing_file_raises_file_not_found(tmp_path):
     with pytest.raises(FileNotFoundError):
-        T.read_tables(tmp_path / "none.evt")
+        T.read_tables(tmp_path / "none.evtab")
 
 
 def test_sampling_boxes_bound_members():
@@ -222,7 +222,7 @@ def test_default_options_keep_version_1_and_the_checked_in_files():
     import pathlib
 
     corpus = pathlib.Path(__file__).resolve().parents[1] / "fuzz" / "corpus"
-    for name in ("empty_3x2.evt", "trained_3x2.evt", "single_cluster.evt"):
+    for name in ("empty_3x2.evtab", "trained_3x2.evtab", "single_cluster.evtab"):
         data = (corpus / name).read_bytes()
         t = T.from_bytes(data, name)
         assert T.to_bytes(t) == data
@@ -235,3 +235,47 @@ def test_sum_below_threshold_is_bounded_by_lambda_times_n_a():
         _line_tables(babble_test="sum_below", babble_threshold=31)
     with pytest.raises(ValueError, match="motor_vector 'keep' not one of redraw, hold"):
         _line_tables(motor_vector="keep")
+
+
+@pytest.mark.parametrize("options", [{"babble_test": "all_below", "babble_threshold": 4},
+                                     {"babble_test": "some_untried"},
+                                     {"babble_test": "sum_below", "babble_threshold": 25}])
+def test_describe_agrees_with_the_controller(options):
+    t = _line_tables(**options)
+    c = _core.Controller(t.sensor_centres, t.motor_centres, t.box_lo, t.box_hi, lam=t.lam, mu=t.mu, seed=5, **options)
+    rng = np.random.default_rng(5)
+    sensors = np.zeros((40, 8), np.float32)
+    sensors[:, 0] = 1000.0 * rng.integers(0, 5, 40) + 3.0
+    c.step_many(sensors)
+    t = T.from_controller(c)
+    d = T.describe(t)
+    assert d["babbling_states"] == sum(c.babbling(i) for i in range(c.n_sensor_clusters))
+    assert 0 < d["babbling_states"] < t.n_s or options["babble_test"] != "all_below"
+    assert d["pairs_nonempty"] == int((c.window_sizes() > 0).sum())
+    assert d["transitions"] == 39
+    np.testing.assert_allclose(T.entropies(t), c.q_matrix(), atol=2e-6)
+    assert d["q_max"] == pytest.approx(float(c.q_matrix().max()), abs=2e-6)
+
+
+def test_table_show_prints_the_file_and_refuses_bad_ones(tmp_path, capsys):
+    import json
+
+    from evite.cli import main
+
+    path = tmp_path / "run.evtab"
+    T.write_tables(path, T.from_controller(_trained()))
+    assert main(["table", "show", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert f"{path} ({path.stat().st_size:,} bytes, format version 1" in out
+    assert "n_s 5 sensor clusters, n_a 3 action clusters, lam 10, mu 8" in out
+    assert main(["table", "show", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == json.loads(json.dumps(T.describe(T.read_tables(path))))
+    assert main(["table", "show", str(path), "--centres"]) == 0
+    assert len(capsys.readouterr().out.splitlines()) == 9 + 2 + 5 + 2 + 3
+    bad = tmp_path / "bad.evtab"
+    bad.write_bytes(path.read_bytes()[:-1])
+    for target, reason in ((bad, "truncated"), (tmp_path / "none.evtab", "no such table file"),
+                           (tmp_path, "a directory, not a table file")):
+        assert main(["table", "show", str(target)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"evite table: error: {target}: ") and reason in err and "Traceback" not in err
