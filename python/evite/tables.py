@@ -2,8 +2,9 @@
 mu-windows of the controller, in one versioned little-endian binary file.
 
 The layout is described in ``docs/table-format.md`` and matches the C++
-reader and writer in ``cpp/controller/include/evite/controller/``. Only
-NumPy and the standard library are used; nothing is pickled.
+reader and writer in ``cpp/controller/include/evite/controller/``. NumPy and
+the standard library encode and decode it (the core gives only the
+dimensions); nothing is pickled.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import Union
 
 import numpy as np
 
+from evite import _core
 from evite.params import Config
 
 MAGIC = b"EVITETBL"
@@ -25,8 +27,8 @@ VERSION_2 = 2
 VERSION = VERSION_2  #: the newest version read and written
 HEADER_BYTES = 80
 ALIGN = 8
-SENSOR_DIM = 8
-MOTOR_DIM = 2
+SENSOR_DIM = _core.Controller.SENSOR_DIM  #: IR sensors per reading (8)
+MOTOR_DIM = _core.Controller.MOTOR_DIM  #: wheels per motor command (2)
 
 #: the options' values in header order; a value's index is its byte, the first is the default
 OPTIONS = {

@@ -7,7 +7,8 @@ directory, timed.
 (the flags of the configuration tree that a phase-1 run reads: --arena, --generations, --offspring, --steps, ...)
 
 Prints wall seconds, simulated steps per second, the workers, where the time
-went (rollout, ε-scoring, the rest, final outputs), and the rollout
+went (rollout, ε-scoring, the rest, final outputs; per generation, the
+rollout, a copy of its trajectories and their scoring), and the rollout
 throughput against the same rollouts on one core, split into what the cores
 give side by side (parallel_ceiling) and what the pool keeps of it
 (pool_efficiency).
@@ -46,7 +47,7 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
         rec = _Recording(ex, lam=lam, every=sample_every)
         try:
             r = run_evolution(config, out, executor=rec, progress=False)
-            wall = time.perf_counter() - t0 - rec.reference_seconds
+            wall = time.perf_counter() - t0 - rec.reference_seconds - rec.copy_seconds
             ceiling, random_one_core = parallel_ceiling(ex, arena, lam, steps, seed)
         finally:
             ex.close()
@@ -74,6 +75,11 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
         "rollout_seconds": round(rollout, 3),
         "rollout_steps_per_s": round(evolution_steps / rollout, 1),
         "score_seconds": round(r.seconds["score"], 3),
+        # per generation: the rollout, one more copy of its trajectories (what the executor's copy out of
+        # shared memory costs), and their ε-labelling and entropy in the calling process
+        "rollout_ms_per_generation": round(1e3 * rollout / generations, 3),
+        "copy_ms_per_generation": round(1e3 * rec.copy_seconds / max(rec.sampled, 1), 3),
+        "score_ms_per_generation": round(1e3 * r.seconds["score"] / generations, 3),
         "other_seconds": round(r.seconds["other"], 3),
         "outputs_seconds": round(r.seconds["outputs"], 3),
         "final_n_s": r.n_s,
@@ -105,6 +111,7 @@ class _Recording:
         self.sampled = 0
         self.sampled_seconds = 0.0  # the executor's time on the sampled generations
         self.reference_seconds = 0.0  # this process's time on the same rollouts
+        self.copy_seconds = 0.0  # one more copy of the sampled generations' trajectories
 
     def rollout(self, spec, genomes, seeds):
         t = time.perf_counter()
@@ -115,6 +122,9 @@ class _Recording:
                 t = time.perf_counter()
                 LocalExecutor().rollout(spec, genomes, seeds)
                 self.reference_seconds += time.perf_counter() - t
+                t = time.perf_counter()
+                r.sensors.copy(), r.motors.copy()
+                self.copy_seconds += time.perf_counter() - t
                 self.sampled_seconds += dt
                 self.sampled += 1
             self.generation_calls += 1

@@ -41,6 +41,8 @@ from evite import _core
 
 #: the C++ rollout's defaults (RolloutDef)
 _ROLLOUT = _core.defaults()["rollout"]
+#: wheel speeds per motor command
+_MOTOR_DIM = _core.Controller.MOTOR_DIM
 
 
 @dataclasses.dataclass(frozen=True)
@@ -118,14 +120,14 @@ class TrajectoryBlock:
     collisions (n, E) int64. The calling process creates it; workers attach by name."""
 
     def __init__(self, shm: shared_memory.SharedMemory, n: int, epochs: int, steps: int):
-        steps_total = n * epochs * steps
-        self.sensors = np.ndarray((n, epochs, steps, 8), np.float32, shm.buf, 0)
-        self.motors = np.ndarray((n, epochs, steps, 2), np.float32, shm.buf, steps_total * 32)
-        self.collisions = np.ndarray((n, epochs), np.int64, shm.buf, steps_total * 40)
+        sensor_bytes, motor_bytes = (4 * d * n * epochs * steps for d in (_core.NUM_IR, _MOTOR_DIM))
+        self.sensors = np.ndarray((n, epochs, steps, _core.NUM_IR), np.float32, shm.buf, 0)
+        self.motors = np.ndarray((n, epochs, steps, _MOTOR_DIM), np.float32, shm.buf, sensor_bytes)
+        self.collisions = np.ndarray((n, epochs), np.int64, shm.buf, sensor_bytes + motor_bytes)
 
     @staticmethod
     def nbytes(n: int, epochs: int, steps: int) -> int:
-        return n * epochs * steps * 40 + n * epochs * 8
+        return 4 * (_core.NUM_IR + _MOTOR_DIM) * n * epochs * steps + 8 * n * epochs
 
     def release(self) -> None:
         # views first: the buffer cannot close while an array still exports it

@@ -113,8 +113,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
     """
-    s = _core.sensor_transform(_check("sensors", sensors, 8), space=sensor_space, ir_table=ir_table)
-    a = _check("motors", motors, 2)
+    s = _core.sensor_transform(_check("sensors", sensors, _core.NUM_IR), space=sensor_space, ir_table=ir_table)
+    a = _check("motors", motors, _core.Controller.MOTOR_DIM)
     if s.shape[0] != a.shape[0]:
         raise ValueError(f"sensors and motors must have as many rows, got {s.shape[0]} and {a.shape[0]}")
     if not (eps_sensor > 0 and eps_motor > 0):
@@ -132,8 +132,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
     ss, sm = np.random.SeedSequence(seed).spawn(2)
     sc, _, sd = best_kmeans(s, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]))
     mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]))
-    lo = np.empty((n_a, 2), np.float32)
-    hi = np.empty((n_a, 2), np.float32)
+    lo = np.empty((n_a, a.shape[1]), np.float32)
+    hi = np.empty((n_a, a.shape[1]), np.float32)
     for j in range(n_a):
         members = a[ml == j]
         lo[j], hi[j] = members.min(axis=0), members.max(axis=0)

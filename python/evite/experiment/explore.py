@@ -36,7 +36,7 @@ def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors:
 
     Trajectories are taken genome by genome, epoch by epoch; no transition links two of them.
     """
-    if sensors.ndim != 4 or sensors.shape[-1] != _core.NUM_IR or motors.shape != sensors.shape[:-1] + (2,):
+    if sensors.ndim != 4 or sensors.shape[-1] != _core.NUM_IR or motors.shape != sensors.shape[:-1] + (_core.Controller.MOTOR_DIM,):
         raise ValueError(f"archive trajectories must be (M, E, T, 8) and (M, E, T, 2), got {sensors.shape} and {motors.shape}")
     for g in range(sensors.shape[0]):
         for e in range(sensors.shape[1]):
