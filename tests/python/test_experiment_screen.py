@@ -9,7 +9,7 @@ pytestmark = pytest.mark.slow
 
 from evite import params
 from evite.cli import main
-from evite.experiment.screen import one_at_a_time, parse_change, plan, reading_name
+from evite.experiment.screen import one_at_a_time, parse_change, plan, reading_name, same_trees
 
 TINY = ["--reading", "first", "--runs", "2", "--epochs", "4", "--generations", "2", "--archive-epochs", "1", "--restarts", "1", "--steps", "150",
         "--eps-motor", "300", "--executor", "local", "--no-progress"]
@@ -19,8 +19,15 @@ def test_readings_are_named_by_their_changes_and_checked_before_any_work():
     assert one_at_a_time(["phase2.alpha=0,1"]) == [{"phase2.alpha": 0.0}, {"phase2.alpha": 1.0}]
     assert parse_change("phase2.lam=50;phase2.mu=10") == {"phase2.lam": 50, "phase2.mu": 10}
     assert reading_name({"phase2.lam": 50, "phase2.mu": 10}) == "phase2.lam=50+phase2.mu=10"
-    names = [n for n, _ in plan(params.preset("screen"), [{"phase2.alpha": 0.5}, {"phase2.alpha": 0.2}])]
-    assert names == ["base", "phase2.alpha=0.5", "phase2.alpha=0.2"]
+    names = [n for n, _ in plan(params.preset("screen"), [{"phase2.alpha": 0.25}, {"phase2.alpha": 0.2}])]
+    assert names == ["base", "phase2.alpha=0.25", "phase2.alpha=0.2"]
+    # the same tree runs once, whatever its name: the base's own value, or one tree reached two ways
+    base = params.preset("screen")
+    same = [{"phase2.alpha": base.phase2.alpha}, {"phase2.lam": 50, "phase2.mu": 10}, {"phase2.mu": 10, "phase2.lam": 50},
+            {"phase2.alpha": 0.2}, {"phase2.alpha": 0.2}]
+    assert [n for n, _ in plan(base, same)] == ["base", "phase2.lam=50+phase2.mu=10", "phase2.alpha=0.2"]
+    assert same_trees(base, same) == {f"phase2.alpha={base.phase2.alpha}": "base",
+                                      "phase2.mu=10+phase2.lam=50": "phase2.lam=50+phase2.mu=10"}
     with pytest.raises(ValueError, match="'phase2.alpha' must be >= 0 and <= 1"):
         plan(params.preset("screen"), [{"phase2.alpha": 3.0}])
 

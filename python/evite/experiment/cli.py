@@ -7,6 +7,7 @@ flag sets the same field in every command.
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -146,7 +147,7 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_screen(args) -> int:
-    from evite.experiment.screen import one_at_a_time, parse_change, plan, report_screen, run_screen
+    from evite.experiment.screen import one_at_a_time, parse_change, plan, report_screen, run_screen, same_trees
 
     if args.report_only:
         report_screen(args.out)
@@ -155,6 +156,8 @@ def _cmd_screen(args) -> int:
     base = reproduce_config(args)
     readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.change]
     plan(base, readings)  # every reading checked before any work
+    for dropped, kept in same_trees(base, readings).items():
+        print(f"evite screen: reading {dropped} is the same tree as {kept}: it runs once, as {kept}", file=sys.stderr)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds

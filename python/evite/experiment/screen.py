@@ -94,16 +94,32 @@ def _key_hash(config: params.Config) -> str:
 
 
 def plan(base: params.Config, readings: list[dict]) -> list[tuple[str, params.Config]]:
-    """(name, tree) of the base and of each reading, every tree checked before any work; duplicates dropped."""
-    out, seen = [], set()
+    """(name, tree) of the base and of each reading, every tree checked before any work.
+
+    A reading whose tree is one already planned (a change to the base's own value, or two sets of changes
+    that give the same tree) runs once, under the first name; ``same_trees`` names what was dropped.
+    """
+    return _plan(base, readings)[0]
+
+
+def same_trees(base: params.Config, readings: list[dict]) -> dict[str, str]:
+    """{dropped reading: the planned reading with the same tree}."""
+    return _plan(base, readings)[1]
+
+
+def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, params.Config]], dict[str, str]]:
+    out, first, dropped = [], {}, {}
     for changes in [{}, *readings]:
         name = reading_name(changes)
         config = base.with_values(changes)
-        if name in seen:
+        key = params.to_toml(config)  # the whole tree, as its config.toml would hold it
+        if key in first:
+            if name != first[key]:
+                dropped[name] = first[key]
             continue
-        seen.add(name)
+        first[key] = name
         out.append((name, config))
-    return out
+    return out, dropped
 
 
 def report_screen(out) -> dict:
