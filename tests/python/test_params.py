@@ -40,34 +40,59 @@ def _literal(node):
         return None
 
 
-def test_no_default_of_the_tree_is_declared_again_in_the_package():
-    # a keyword default, a dataclass field or an argparse default named like a field of the tree and equal to
-    # its default is the same parameter declared twice
+#: other names the package gives fields of the tree (the C++ controller's, the table file's)
+SYNONYMS = {"epsilon_sensor": "eps_sensor", "epsilon_motor": "eps_motor", "lambda_": "lam", "n_restarts": "restarts"}
+
+
+def _declared_again(source: str, where: str) -> list[str]:
+    """The defaults in `source` that repeat a tree default: a keyword default, a dataclass field or an argparse
+    default named like a field of the tree (or by one of its synonyms) and equal to its default, written as a
+    literal or as a module constant holding one."""
     defaults = {n.rsplit(".", 1)[-1]: v for n, _, v in params.walk()}
+    defaults.update({alias: defaults[name] for alias, name in SYNONYMS.items()})
+    tree = ast.parse(source)
+    constants = {t.id: _literal(n.value) for n in tree.body if isinstance(n, ast.Assign)
+                 for t in n.targets if isinstance(t, ast.Name)}
+
+    def value_of(node):
+        return constants.get(node.id) if isinstance(node, ast.Name) else _literal(node)
+
     found = []
-    for path in sorted(PACKAGE.rglob("*.py")):
-        if path.name == "params.py":
-            continue
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
-            pairs = []
-            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-                a = node.args
-                pos = a.posonlyargs + a.args
-                pairs += list(zip([x.arg for x in pos[len(pos) - len(a.defaults):]], a.defaults))
-                pairs += [(x.arg, d) for x, d in zip(a.kwonlyargs, a.kw_defaults) if d is not None]
-            elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and node.value is not None:
-                pairs.append((node.target.id, node.value))
-            elif isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument" and node.args:
-                flag = _literal(node.args[0])
-                for kw in node.keywords:
-                    if kw.arg == "default" and isinstance(flag, str):
-                        pairs.append((flag.lstrip("-").replace("-", "_"), kw.value))
-            for name, value in pairs:
-                v = _literal(value)
-                if name in defaults and v is not None and not isinstance(v, bool) and v == defaults[name]:
-                    found.append(f"{path.relative_to(PACKAGE)}:{value.lineno} {name} = {v!r}")
+    for node in ast.walk(tree):
+        pairs = []
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            a = node.args
+            pos = a.posonlyargs + a.args
+            pairs += list(zip([x.arg for x in pos[len(pos) - len(a.defaults):]], a.defaults))
+            pairs += [(x.arg, d) for x, d in zip(a.kwonlyargs, a.kw_defaults) if d is not None]
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and node.value is not None:
+            pairs.append((node.target.id, node.value))
+        elif isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument" and node.args:
+            flag = _literal(node.args[0])
+            for kw in node.keywords:
+                if kw.arg == "default" and isinstance(flag, str):
+                    pairs.append((flag.lstrip("-").replace("-", "_"), kw.value))
+        for name, value in pairs:
+            v = value_of(value)
+            if name in defaults and v is not None and not isinstance(v, bool) and v == defaults[name]:
+                found.append(f"{where}:{value.lineno} {name} = {v!r}")
+    return found
+
+
+def test_no_default_of_the_tree_is_declared_again_in_the_package():
+    found = [f for path in sorted(PACKAGE.rglob("*.py")) if path.name != "params.py"
+             for f in _declared_again(path.read_text(), str(path.relative_to(PACKAGE)))]
     assert not found, "defaults declared outside evite.params: " + "; ".join(found)
+
+
+def test_the_declared_twice_check_finds_literals_constants_synonyms_and_flags():
+    c = Config()
+    planted = (f"EPS = {c.clusters.eps_sensor!r}\n"
+               f"def f(lam={c.phase2.lam}, *, epsilon_sensor=EPS, other=EPS): pass\n"
+               f"def g(alpha=0.123): pass\n"
+               f"p.add_argument('--restarts', type=int, default={c.clusters.restarts})\n")
+    found = _declared_again(planted, "x.py")
+    assert [f.split(" ")[1] for f in found] == ["lam", "epsilon_sensor", "restarts"]
 
 
 def test_toml_round_trip_keeps_every_field():
