@@ -308,14 +308,23 @@ def _check(t: ControllerTables, name: str) -> None:
         raise bad("mu-window has non-zero padding")
 
 
+def _option_codes(t: ControllerTables) -> list[int]:
+    return [OPTIONS[field].index(getattr(t, field)) for field in OPTIONS]
+
+
+def _version(codes: list[int]) -> int:
+    """Version 2 only when an option is not its default, so that one set of tables has one encoding."""
+    return VERSION_2 if any(codes) else VERSION_1
+
+
 def to_bytes(t: ControllerTables, name: str = "<tables>") -> bytes:
     """Encode tables as a table file (checked first; ValueError names `name`)."""
     _check(t, name)
     lay = _layout(t.n_s, t.n_a, t.lam, t.mu)
     buf = bytearray(lay["file_bytes"])
     buf[0:8] = MAGIC
-    codes = [OPTIONS[field].index(getattr(t, field)) for field in OPTIONS]
-    ints = [VERSION_2 if any(codes) else VERSION_1, HEADER_BYTES, lay["file_bytes"], t.n_s, t.n_a, SENSOR_DIM, MOTOR_DIM, t.lam, t.mu,
+    codes = _option_codes(t)
+    ints = [_version(codes), HEADER_BYTES, lay["file_bytes"], t.n_s, t.n_a, SENSOR_DIM, MOTOR_DIM, t.lam, t.mu,
             t.babble_threshold, t.sample_tries]
     buf[8:52] = np.asarray(ints, dtype=_U32).tobytes()
     floats = [t.alpha, t.curious_probability, t.epsilon_sensor, t.epsilon_motor]
@@ -472,7 +481,7 @@ def describe(t: ControllerTables) -> dict:
     lo, hi = t.sensor_centres.min(axis=0), t.sensor_centres.max(axis=0)
     return {
         "n_s": t.n_s, "n_a": t.n_a, "lam": t.lam, "mu": t.mu,
-        "version": VERSION_2 if any(OPTIONS[k].index(getattr(t, k)) for k in OPTIONS) else VERSION_1,
+        "version": _version(_option_codes(t)),
         "file_bytes": _layout(t.n_s, t.n_a, t.lam, t.mu)["file_bytes"],
         **{f: getattr(t, f) for f in _PARAM_FIELDS if f not in ("lam", "mu")},
         "pairs_nonempty": int((z > 0).sum()), "pairs_full": int((z == t.lam).sum()), "transitions": int(z.sum()),
