@@ -239,22 +239,15 @@ def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = 
 
 def render(name_or_path: str | os.PathLike, out_png: str | os.PathLike) -> Path:
     """Draws an arena (walls, start pose, grid, the robot's reachable free space) to a PNG."""
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from evite.io import atomic_path
+    from evite.io import save_png
 
     arena = load(name_or_path)
-    fig, ax = plt.subplots(figsize=(5, 5), dpi=100)
-    draw(ax, arena, free=free_space(arena))
+    fig = Figure(figsize=(5, 5), dpi=100)
+    draw(fig.add_subplot(), arena, free=free_space(arena))
     fig.tight_layout()
-    out = Path(out_png)
-    with atomic_path(out) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return out
+    return save_png(fig, out_png)
 
 
 def narrowest_passage(arena: _core.Arena, *, resolution: float = 0.002, tol: float = 0.001,

@@ -44,6 +44,14 @@ def write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     return Path(path)
 
 
+def save_png(fig, path: str | os.PathLike) -> Path:
+    """Writes a ``matplotlib.figure.Figure`` as a PNG atomically. The figure is drawn by its own Agg canvas:
+    neither pyplot nor the session's backend is touched."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")
+    return Path(path)
+
+
 #: what atomic_path names its temporaries: .NAME.PID.UUID.tmp
 _TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.(?P<uuid>[0-9a-f]{32})\.tmp$")
 

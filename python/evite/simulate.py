@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
-from evite.io import atomic_path, write_text
+from evite.io import save_png, write_text
 from evite.params import Config
 
 
@@ -37,19 +37,15 @@ def run_demo(config: Config, out: str | os.PathLike) -> dict:
 
 def plot_paths(arena: _core.Arena, poses: np.ndarray, cumulative: np.ndarray, png: Path) -> None:
     """Draws the cumulative visit map and each epoch's path over the arena."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     x0, y0, _, _ = arena.bounds
     side = arena.square_side
-    fig, ax = plt.subplots(figsize=(5, 5), dpi=100)
+    fig = Figure(figsize=(5, 5), dpi=100)
+    ax = fig.add_subplot()
     visits = np.ma.masked_equal(cumulative, 0)
     ax.imshow(visits, origin="lower", extent=(x0, x0 + side, y0, y0 + side), cmap="viridis", alpha=0.6)
     arenas.draw(ax, arena, grid=False)
     for e in range(poses.shape[0]):
         ax.plot(poses[e, :, 0], poses[e, :, 1], lw=0.7)
-    with atomic_path(png) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
+    save_png(fig, png)

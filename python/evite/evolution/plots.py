@@ -12,13 +12,13 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
         log: rows as run_evolution writes them (generation, best, mean, elite, n_s, n_a, ...).
         png: the image to write.
     """
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from evite.io import save_png
 
     g = [r["generation"] for r in log]
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    fig = Figure(figsize=(7, 4), dpi=120)
+    ax = fig.add_subplot()
     ax.plot(g, [r["elite"] for r in log], label="elite (best kept)", color="tab:red")
     ax.plot(g, [r["best"] for r in log], label="best of generation", color="tab:orange", lw=0.8)
     ax.plot(g, [r["mean"] for r in log], label="mean of generation", color="tab:blue", lw=0.8)
@@ -35,5 +35,4 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
     if title:
         ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(png)
-    plt.close(fig)
+    save_png(fig, png)

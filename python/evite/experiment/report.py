@@ -13,7 +13,7 @@ import numpy as np
 from evite.params import METHODS
 
 from evite.experiment.stats import mann_whitney
-from evite.io import atomic_path, write_text
+from evite.io import save_png, write_text
 
 METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE, phase 1 on this arena",
                  "braitenberg": "Braitenberg", "random": "random actions"}
@@ -152,14 +152,9 @@ def stats_markdown(results: list[RunResult]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _savefig(fig, path: Path) -> None:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
-
-
 def fig2(results: list[RunResult], path: Path) -> None:
     """Writes :func:`fig2_figure` as a PNG."""
-    _savefig(fig2_figure(results), path)
+    save_png(fig2_figure(results), path)
 
 
 def fig2_figure(results: list[RunResult]):
@@ -207,7 +202,7 @@ def _arena_of(name: str, given: dict | None):
 
 def fig3(results: list[RunResult], path: Path, *, early_epoch: int, arenas: dict | None = None) -> None:
     """Writes :func:`fig3_figure` as a PNG."""
-    _savefig(fig3_figure(results, early_epoch=early_epoch, arenas=arenas), path)
+    save_png(fig3_figure(results, early_epoch=early_epoch, arenas=arenas), path)
 
 
 def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | None = None):

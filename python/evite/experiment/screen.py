@@ -269,7 +269,7 @@ def _short(name: str) -> str:
 def _figure(rows: list[dict], path: Path) -> None:
     from matplotlib.figure import Figure
 
-    from evite.io import atomic_path
+    from evite.io import save_png
 
     # the fields' last names are unique in the tree: the short labels say the same
     names = [_short(r["reading"]) + (" (not run: too many clusters)" if r.get("error") else "") for r in rows]
@@ -294,5 +294,4 @@ def _figure(rows: list[dict], path: Path) -> None:
     bx.set_xlim(0, 100)
     bx.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
+    save_png(fig, path)
