@@ -189,3 +189,34 @@ def test_ctrl_c_during_an_evolution_prints_one_line_and_leaves_no_process(tmp_pa
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", ["SIGKILL", "SIGTERM"])
+def test_dask_workers_die_with_a_killed_reproduction(tmp_path, sig):
+    # the LocalCluster's worker processes are Dask's: each watches a pipe whose only writer is the caller
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--executor", "dask", "--workers", "2",
+           "--no-progress", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        log = out / "phase1" / "easy" / "log.csv"
+        while not log.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert log.exists(), "phase 1 did not begin"  # the workers are inside their rollouts
+        tree = _descendants(proc.pid)
+        assert len(tree) >= 3  # two workers and multiprocessing's resource tracker
+        proc.send_signal(getattr(signal, sig))
+        proc.wait(timeout=30)
+        alive, _ = _wait_gone(tree, seconds=10)
+        assert alive == set(), f"still running after the caller's {sig}: {sorted(alive)}"
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
