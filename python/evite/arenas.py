@@ -59,6 +59,20 @@ def load(name_or_path: str | os.PathLike) -> _core.Arena:
     return _core.load_arena(str(arena_path(name_or_path)))
 
 
+def load_closed(name_or_path: str | os.PathLike) -> _core.Arena:
+    """Loads an arena a robot is to run in: as :func:`load`, and an arena whose walls do not close the robot in
+    (:func:`leaks`) is refused too, a ValueError naming the file. The narrowest passage is not measured."""
+    path = arena_path(name_or_path)
+    arena = _core.load_arena(str(path))
+    if leaks(arena):
+        raise ValueError(f"{path}: {NOT_CLOSED}")
+    return arena
+
+
+#: why an arena whose free space reaches the edge of its bounds is refused
+NOT_CLOSED = "the robot's free space leaks out of the walls to the edge of the bounds: the arena is not closed"
+
+
 def shipped() -> list[Path]:
     """Every ``.arena`` file shipped with the package, sorted by name."""
     return sorted(arenas_dir().glob("*.arena"))
@@ -181,7 +195,7 @@ class ArenaCheck:
     def reason(self) -> str:
         """Why the arena fails, or '' when it passes."""
         if not self.closed:
-            return "the robot's free space leaks out of the walls to the edge of the bounds: the arena is not closed"
+            return NOT_CLOSED
         if not self.robot_space_connected:
             return f"{self.unreachable_fraction:.1%} of the robot's free space is unreachable from the start"
         return ""

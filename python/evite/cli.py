@@ -60,7 +60,7 @@ def _cmd_simulate(args) -> int:
     from evite import arenas
     from evite.io import prepare_out
 
-    arenas.load(config.experiment.arenas[0])  # a bad arena is refused before --out is touched
+    arenas.load_closed(config.experiment.arenas[0])  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, force=args.force)
     r = run_demo(config, args.out)
     print("epoch     p1     p2  collisions")

@@ -1,7 +1,8 @@
-"""Bad input, table by table: arena files, table files and evite-controller loop lines.
+"""Bad input, table by table: arena files, table files, evite-controller loop lines, and runs refused before any work.
 
 Every case asserts the exit code, one line of stderr naming the file and the
-field at fault, no traceback, and an output folder left exactly as it was.
+field at fault, no traceback, and an output folder left exactly as it was; a
+refused run into an --out that does not exist makes no folder at all.
 """
 
 import os
@@ -91,12 +92,61 @@ def test_a_bad_arena_file_is_one_line_naming_the_file_and_key(tmp_path, controll
     assert _snapshot(out) == before
 
 
+#: an arena whose walls leave the robot a way out to the edge of its bounds
+OPEN_ARENA = ARENA_HEAD + "bounds 0 0 0.6 0.6\nstart 0.1 0.1 0\nwall 0.3 0.1 0.3 0.5\n"
+
+
 def test_an_arena_that_is_not_closed_fails_the_check_with_its_reason(tmp_path):
     arena = tmp_path / "open.arena"
-    arena.write_text(ARENA_HEAD + "bounds 0 0 0.6 0.6\nstart 0.1 0.1 0\nwall 0.3 0.1 0.3 0.5\n")
+    arena.write_text(OPEN_ARENA)
     r = subprocess.run([sys.executable, "-m", "evite", "arenas", "--check", str(arena)], capture_output=True, text=True)
     assert r.returncode == 1 and r.stderr == ""
     assert r.stdout.startswith("FAIL") and str(arena) in r.stdout and "the arena is not closed" in r.stdout
+
+
+NOT_CLOSED = ["OPEN: ", "the arena is not closed"]
+#: (case, the arguments of evite before --out, what stderr must hold); OPEN is an open arena file, PHASE1 a folder
+#: that looks like a finished phase-1 run
+RUN_REFUSALS = [
+    ("simulate_open_arena", ["simulate", "--arenas", "OPEN", "--epochs", "1", "--steps", "10"], NOT_CLOSED),
+    ("evolve_open_arena", ["evolve", "--arena", "OPEN", "--generations", "1"], NOT_CLOSED),
+    ("explore_open_arena", ["explore", "--phase1", "PHASE1", "--methods", "im", "--arenas", "OPEN"], NOT_CLOSED),
+    ("reproduce_open_arena", ["reproduce", "--arenas", "OPEN"], NOT_CLOSED),
+    ("reproduce_open_phase1_arena", ["reproduce", "--arena", "OPEN"], NOT_CLOSED),
+    ("sweep_open_arena", ["sweep", "--param", "phase2.alpha", "--values", "0.5", "--arenas", "OPEN"], NOT_CLOSED),
+    ("screen_open_arena", ["screen", "--arenas", "OPEN"], NOT_CLOSED),
+]
+
+
+def _fake_phase1(folder: Path) -> Path:
+    from evite import params
+
+    folder.mkdir()
+    (folder / "config.toml").write_text(params.to_toml(params.Config(), title="phase-1 evolution run"))
+    for f in ("archive.npz", "best.npz"):
+        (folder / f).write_bytes(b"")
+    return folder
+
+
+@pytest.mark.parametrize("folder", ["existing", "new"])
+@pytest.mark.parametrize("case, args, fragments", RUN_REFUSALS, ids=[c[0] for c in RUN_REFUSALS])
+def test_a_refused_run_leaves_its_out_folder_as_it_was_or_makes_none(tmp_path, case, args, fragments, folder):
+    arena = tmp_path / "open.arena"
+    arena.write_text(OPEN_ARENA)
+    phase1 = _fake_phase1(tmp_path / "phase1")
+    if folder == "existing":
+        out = _out_folder(tmp_path)
+        before = _snapshot(out)
+    else:
+        out = tmp_path / "new" / "out"  # neither it nor its parent exists
+    fill = {"OPEN": str(arena), "PHASE1": str(phase1), "OUT": str(out)}
+    r = subprocess.run([sys.executable, "-m", "evite", *[fill.get(a, a) for a in args], "--out", str(out)],
+                       capture_output=True, timeout=120)
+    _check_refusal(r, 2, *[f.replace("OPEN", str(arena)).replace("OUT", str(out)) for f in fragments])
+    if folder == "existing":
+        assert _snapshot(out) == before
+    else:
+        assert not (tmp_path / "new").exists(), sorted(str(p) for p in (tmp_path / "new").rglob("*"))
 
 
 def _too_large_table(path: Path) -> Path:

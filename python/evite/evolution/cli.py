@@ -58,7 +58,7 @@ def run_evolve_command(args) -> int:
         from evite import arenas
         from evite.io import prepare_out
 
-        arenas.load(config.phase1.arena)  # a bad arena is refused before --out is touched
+        arenas.load_closed(config.phase1.arena)  # a bad or open arena is refused before --out is touched
         prepare_out(args.out, resume=args.resume, force=args.force)
         executor = make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
         try:

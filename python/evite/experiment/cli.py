@@ -197,7 +197,7 @@ def explore_config(args) -> tuple[params.Config, Path]:
         raise ValueError(f"explore runs in one arena: give --arenas with one arena, got {', '.join(e.arenas)}")
     from evite import arenas
 
-    arenas.load(e.arenas[0])
+    arenas.load_closed(e.arenas[0])
     return config, p1
 
 

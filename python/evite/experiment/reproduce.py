@@ -27,9 +27,9 @@ RESULT_FORMAT = "evite-run-1"
 
 
 def check_config(config: Config) -> None:
-    """Refuses a tree whose arenas are not found or not valid, before any work (naming the file)."""
+    """Refuses a tree whose arenas are not found, not valid or not closed, before any work (naming the file)."""
     for a in (*config.experiment.arenas, config.phase1.arena):
-        arenas.load(a)
+        arenas.load_closed(a)
 
 
 def methods_in(config: Config, arena: str) -> tuple:

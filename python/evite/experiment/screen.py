@@ -94,7 +94,10 @@ def _key_hash(config: params.Config) -> str:
 
 
 def plan(base: params.Config, readings: list[dict]) -> list[tuple[str, params.Config]]:
-    """(name, tree) of the base and of each reading, every tree checked before any work; duplicates dropped."""
+    """(name, tree) of the base and of each reading, every tree and its arenas checked before any work; duplicates
+    dropped."""
+    from evite.experiment.reproduce import check_config
+
     out, seen = [], set()
     for changes in [{}, *readings]:
         name = reading_name(changes)
@@ -102,6 +105,7 @@ def plan(base: params.Config, readings: list[dict]) -> list[tuple[str, params.Co
         if name in seen:
             continue
         seen.add(name)
+        check_config(config)
         out.append((name, config))
     return out
 
@@ -131,12 +135,10 @@ def report_screen(out) -> dict:
 
 def run_screen(base: params.Config, readings: list[dict], out, *, executor, progress: bool = True) -> dict:
     """Runs (or resumes) every reading into ``out``; writes screen.csv, screen.md, screen.png; returns the rows."""
-    from evite.experiment.reproduce import check_config, reproduce
+    from evite.experiment.reproduce import reproduce
 
     out = Path(out)
     todo = plan(base, readings)
-    for _, c in todo:
-        check_config(c)
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "config.toml", params.to_toml(base, title="the screen's base reading"))
     write_text(out / "readings.json", json.dumps([{"name": n, "changes": {k: _text(v) for k, v in _diff(base, c).items()},
