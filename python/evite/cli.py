@@ -148,7 +148,23 @@ INTERNAL_ERROR = 3
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    return run(build_parser().parse_args(argv))
+
+
+def run(args) -> int:
+    """Runs a parsed command and returns its exit status. A run that fails leaves no folder of its ``--out`` that it
+    made, unless it wrote something there: a refused run leaves the file system as it was."""
+    from evite.io import missing_root, remove_unwritten
+
+    made = missing_root(args.out) if getattr(args, "out", None) else None
+    status = _status(args)
+    if status and made is not None:
+        remove_unwritten(made)
+    return status
+
+
+def _status(args) -> int:
+    """The exit status of a command: a user error is one line and 2, an interrupt 130, a bug a traceback and 3."""
     try:
         return args.func(args)
     except (ValueError, FileNotFoundError, RuntimeError) as e:

@@ -59,6 +59,21 @@ _TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.(?P<uuid>[0-9a-f]{32})\
 LOCK_NAME = ".evite.lock"
 
 
+def check_out(out: str | os.PathLike, *, resume: bool = False, force: bool = False) -> list[Path]:
+    """Refuses what :func:`prepare_out` refuses, touching nothing; returns what ``out`` holds besides its lock.
+
+    Raises:
+        ValueError: ``out`` is a file, or not empty without ``resume`` or ``force``.
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{out}: --out exists and is not a folder")
+    held = [p for p in out.iterdir() if p.name != LOCK_NAME] if out.is_dir() else []
+    if held and not (resume or force):
+        raise ValueError(f"{out}: --out is not empty: add --resume to continue what is there, or --force to clear it")
+    return held
+
+
 def prepare_out(out: str | os.PathLike, *, resume: bool = False, force: bool = False) -> Path:
     """The one rule of every command's ``--out``: a folder (made if missing) that is empty, unless ``resume``
     continues what is there or ``force`` clears it first.
@@ -69,16 +84,47 @@ def prepare_out(out: str | os.PathLike, *, resume: bool = False, force: bool = F
     import shutil
 
     out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"{out}: --out exists and is not a folder")
-    held = [p for p in out.iterdir() if p.name != LOCK_NAME] if out.is_dir() else []
-    if held and force:
+    held = check_out(out, resume=resume, force=force)
+    if force:
         for p in held:
             shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
-    elif held and not resume:
-        raise ValueError(f"{out}: --out is not empty: add --resume to continue what is there, or --force to clear it")
     out.mkdir(parents=True, exist_ok=True)
     return out
+
+
+def missing_root(path: str | os.PathLike) -> Path | None:
+    """The outermost folder of ``path`` that does not exist yet (``path`` itself or one of its parents), or None
+    when ``path`` exists: what a run into ``path`` would make."""
+    path = Path(path).absolute()
+    if os.path.lexists(path):
+        return None
+    while not os.path.lexists(path.parent):
+        path = path.parent
+    return path
+
+
+def remove_unwritten(folder: str | os.PathLike) -> bool:
+    """Removes ``folder``, made by a run that was then refused, when it holds nothing but folders and lock files
+    no process holds; a folder holding anything else is kept. Returns whether it was removed."""
+    import fcntl
+    import shutil
+
+    folder = Path(folder)
+    if not folder.is_dir() or folder.is_symlink():
+        return False
+    for p in folder.rglob("*"):
+        if p.is_symlink() or not (p.is_dir() or p.name == LOCK_NAME):
+            return False
+        if p.name == LOCK_NAME:
+            fd = os.open(p, os.O_RDONLY)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)  # held: another run uses the folder
+            except BlockingIOError:
+                return False
+            finally:
+                os.close(fd)
+    shutil.rmtree(folder)
+    return True
 
 
 def _running(pid: int) -> bool:

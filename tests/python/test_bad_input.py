@@ -105,6 +105,7 @@ def test_an_arena_that_is_not_closed_fails_the_check_with_its_reason(tmp_path):
 
 
 NOT_CLOSED = ["OPEN: ", "the arena is not closed"]
+SCHEDULER = ["--scheduler", "tcp://127.0.0.1:1"]
 #: (case, the arguments of evite before --out, what stderr must hold); OPEN is an open arena file, PHASE1 a folder
 #: that looks like a finished phase-1 run
 RUN_REFUSALS = [
@@ -115,6 +116,13 @@ RUN_REFUSALS = [
     ("reproduce_open_phase1_arena", ["reproduce", "--arena", "OPEN"], NOT_CLOSED),
     ("sweep_open_arena", ["sweep", "--param", "phase2.alpha", "--values", "0.5", "--arenas", "OPEN"], NOT_CLOSED),
     ("screen_open_arena", ["screen", "--arenas", "OPEN"], NOT_CLOSED),
+    ("evolve_scheduler", ["evolve", *SCHEDULER, "--generations", "1"], ["--scheduler needs --executor dask"]),
+    ("reproduce_scheduler", ["reproduce", *SCHEDULER], ["--scheduler needs --executor dask"]),
+    ("sweep_scheduler", ["sweep", "--param", "phase2.alpha", "--values", "0.5", *SCHEDULER],
+     ["--scheduler needs --executor dask"]),
+    ("screen_scheduler", ["screen", *SCHEDULER], ["--scheduler needs --executor dask"]),
+    ("reproduce_workers", ["reproduce", "--workers", "0"], ["--workers must be >= 1, got 0"]),
+    ("evolve_resume_without_checkpoint", ["evolve", "--resume", "--generations", "1"], ["OUT/checkpoint.npz: no checkpoint"]),
 ]
 
 

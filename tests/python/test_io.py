@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
+from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, remove_unwritten, write_text
 
 _WRITE_AND_HANG = """
 import sys, time
@@ -82,6 +82,39 @@ def test_a_second_reproduction_into_a_held_folder_exits_2_saying_who_holds_it(tm
     finally:
         holder.kill()
         holder.wait()
+
+
+def test_a_run_refused_after_taking_its_lock_leaves_no_folder_and_a_run_that_wrote_keeps_its_results(tmp_path, capsys):
+    from types import SimpleNamespace
+
+    from evite.cli import run
+
+    def refused_in_the_lock(args):
+        with folder_lock(args.out, "evite test"):
+            raise ValueError("a bad argument found late")
+
+    def failed_after_a_result(args):
+        with folder_lock(args.out, "evite test"):
+            write_text(Path(args.out) / "log.csv", "generation\n")
+            raise ValueError("a failure after some work")
+
+    out = tmp_path / "new" / "out"
+    assert run(SimpleNamespace(command="test", out=str(out), func=refused_in_the_lock)) == 2
+    assert capsys.readouterr().err == "evite test: error: a bad argument found late\n"
+    assert not (tmp_path / "new").exists()
+    assert run(SimpleNamespace(command="test", out=str(out), func=failed_after_a_result)) == 2
+    assert sorted(p.name for p in out.iterdir()) == [LOCK_NAME, "log.csv"]  # kept, to resume
+
+
+def test_a_folder_whose_lock_is_held_is_not_removed(tmp_path):
+    held = tmp_path / "held"
+    holder, _ = _child(_HOLD_LOCK, str(held))
+    try:
+        assert not remove_unwritten(held) and (held / LOCK_NAME).is_file()
+    finally:
+        holder.kill()
+        holder.wait()
+    assert remove_unwritten(held) and not held.exists()
 
 
 def test_atomic_write_replaces_in_one_rename(tmp_path):

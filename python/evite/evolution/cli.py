@@ -9,7 +9,6 @@ configuration tree that a phase-1 run reads (``evite.params``).
 from __future__ import annotations
 
 import argparse
-import sys
 
 from evite import params
 
@@ -45,33 +44,21 @@ def config_from_args(args) -> params.Config:
 
 
 def run_evolve_command(args) -> int:
-    """Runs ``evolve``; a user error is one line on stderr and exit status 2."""
+    """Runs ``evolve`` (a user error raises: the package's CLI prints it in one line, exit status 2)."""
     from evite.evolution.config import resolve_arena
-    from evite.evolution.executors import make_executor
+    from evite.evolution.executors import check_choice, make_executor
     from evite.evolution.run import run_evolution
 
-    try:
-        config = config_from_args(args)
-        resolve_arena(config.phase1.arena)
-        if args.workers is not None and args.workers < 1:
-            raise ValueError(f"--workers must be >= 1, got {args.workers}")
-        from evite import arenas
-        from evite.io import prepare_out
+    config = config_from_args(args)
+    resolve_arena(config.phase1.arena)
+    check_choice(args.executor, workers=args.workers, scheduler=args.scheduler)
+    from evite import arenas
+    from evite.io import prepare_out
 
-        arenas.load_closed(config.phase1.arena)  # a bad or open arena is refused before --out is touched
-        prepare_out(args.out, resume=args.resume, force=args.force)
-        executor = make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
-        try:
-            result = run_evolution(config, args.out, executor=executor, resume=args.resume,
-                                   progress=not args.no_progress)
-        finally:
-            executor.close()
-    except (ValueError, FileNotFoundError) as e:
-        print(f"evite evolve: error: {e}", file=sys.stderr)
-        return 2
-    except OSError as e:
-        print(f"evite evolve: error: {(e.filename or '')}{': ' if e.filename else ''}{e.strerror or e}", file=sys.stderr)
-        return 2
+    arenas.load_closed(config.phase1.arena)  # a bad or open arena is refused before --out is touched
+    prepare_out(args.out, resume=args.resume, force=args.force)
+    with make_executor(args.executor, workers=args.workers, scheduler=args.scheduler) as executor:
+        result = run_evolution(config, args.out, executor=executor, resume=args.resume, progress=not args.no_progress)
     last = result.log[-1]
     print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} nats, "
           f"n_s {last['n_s']}, n_a {last['n_a']}; archive {result.archive_path}")
@@ -83,5 +70,6 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="evite")
     sub = parser.add_subparsers(dest="command", required=True)
     add_evolve_parser(sub)
-    args = parser.parse_args(argv)
-    return args.func(args)
+    from evite.cli import run
+
+    return run(parser.parse_args(argv))

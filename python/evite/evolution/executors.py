@@ -393,14 +393,21 @@ class DaskExecutor(Executor):
             self._cluster.close()
 
 
-def make_executor(kind: str = "process", *, workers: int | None = None, scheduler: str | None = None) -> Executor:
-    """An executor by name: ``local``, ``process`` (default) or ``dask``."""
+def check_choice(kind: str, *, workers: int | None = None, scheduler: str | None = None) -> None:
+    """Refuses, before any work, what :func:`make_executor` would refuse of its arguments (named as the flags)."""
+    if kind not in ("local", "process", "dask"):
+        raise ValueError(f"unknown executor '{kind}': choose process, dask or local")
     if scheduler and kind != "dask":
         raise ValueError("--scheduler needs --executor dask")
+    if workers is not None and workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {workers}")
+
+
+def make_executor(kind: str = "process", *, workers: int | None = None, scheduler: str | None = None) -> Executor:
+    """An executor by name: ``local``, ``process`` (default) or ``dask``."""
+    check_choice(kind, workers=workers, scheduler=scheduler)
     if kind == "local":
         return LocalExecutor()
     if kind == "process":
         return ProcessExecutor(workers=workers)
-    if kind == "dask":
-        return DaskExecutor(scheduler=scheduler, workers=workers)
-    raise ValueError(f"unknown executor '{kind}': choose process, dask or local")
+    return DaskExecutor(scheduler=scheduler, workers=workers)

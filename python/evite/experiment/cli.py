@@ -83,11 +83,15 @@ def reproduce_config(args, **defaults) -> params.Config:
     return base.with_values({**defaults, **params.flag_values(args)})
 
 
+def _check_executor(args) -> None:
+    from evite.evolution.executors import check_choice
+
+    check_choice(args.executor, workers=args.workers, scheduler=args.scheduler)
+
+
 def _executor(args):
     from evite.evolution.executors import make_executor
 
-    if args.workers is not None and args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
     return make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
 
 
@@ -96,6 +100,7 @@ def _cmd_reproduce(args) -> int:
 
     config = reproduce_config(args)
     check_config(config)
+    _check_executor(args)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=args.resume, force=args.force)
@@ -120,6 +125,7 @@ def _cmd_sweep(args) -> int:
     configs = [base.with_values({name: v}) for v in values]  # every value checked before any work
     for c in configs:
         check_config(c)
+    _check_executor(args)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
@@ -155,6 +161,7 @@ def _cmd_screen(args) -> int:
     base = reproduce_config(args)
     readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.change]
     plan(base, readings)  # every reading checked before any work
+    _check_executor(args)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds
@@ -207,17 +214,19 @@ def _cmd_explore(args) -> int:
     from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 
     config, p1 = explore_config(args)
-    from evite.io import prepare_out
+    from evite.io import check_out, prepare_out
 
-    prepare_out(args.out, force=args.force)
+    check_out(args.out, force=args.force)
     method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
     epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
     out = Path(args.out)
     arena = arenas.load(arena_name)
+    # the discretisation is cached beside the phase-1 run: what it refuses is refused before --out is touched
     disc_path, disc = ensure_discretisation(p1, config)
     from evite.target import parse_target
 
     parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
+    prepare_out(args.out, force=args.force)
     write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
         "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
     controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)

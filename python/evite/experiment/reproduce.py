@@ -59,18 +59,26 @@ def phase1_dir(out: Path, arena: str) -> Path:
     return Path(out) / "phase1" / _arena_name(arena)
 
 
-def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
-    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d.
+def finished_phase1(config: Config, d: Path) -> bool:
+    """Whether directory d holds a finished phase 1 of a config.
 
     Raises:
         ValueError: d holds a finished phase 1 of another config.
     """
-    if (d / "archive.npz").is_file() and (d / "best.npz").is_file():
-        have = phase1_key(read_toml(d / "config.toml"))
-        want = phase1_key(config)
-        if have != want:
-            diff = ", ".join(k for k in want if have.get(k) != want[k])
-            raise ValueError(f"{d}: holds a phase 1 of another config (fields {diff})")
+    if not ((d / "archive.npz").is_file() and (d / "best.npz").is_file()):
+        return False
+    have = phase1_key(read_toml(d / "config.toml"))
+    want = phase1_key(config)
+    if have != want:
+        diff = ", ".join(k for k in want if have.get(k) != want[k])
+        raise ValueError(f"{d}: holds a phase 1 of another config (fields {diff})")
+    return True
+
+
+def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
+    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d (ValueError: d holds a
+    finished phase 1 of another config)."""
+    if finished_phase1(config, d):
         return d
     resume = (d / "checkpoint.npz").is_file()
     run_evolution(config, d, executor=executor, resume=resume, progress=progress)
@@ -190,6 +198,8 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
                              f"resume it with the same options, or with --config {cfg_path}")
     elif resume and out.exists() and any(p.name != LOCK_NAME for p in out.iterdir()):
         raise ValueError(f"{out}: --resume but no config.toml there")
+    for d, c in phase1_runs(config, Path(phase1_root) if phase1_root is not None else out).values():
+        finished_phase1(c, d)  # a phase 1 of another config is refused before anything is written
     # one writer per output folder; a resumed run first drops a killed writer's temporaries
     with folder_lock(out, "evite reproduce"):
         if resume:
