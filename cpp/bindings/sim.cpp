@@ -61,10 +61,12 @@ WorldDef make_def(uint64_t seed, double motor_noise, double ir_noise_scale, doub
   return d;
 }
 
-// run E epochs of one robot with a C++ controller; the GIL is released for the loop
+// run E epochs of one robot with a C++ controller; the GIL is released for the loop, taken back only to call
+// on_epoch (when not None) after each epoch
 py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
                   double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
-                  const std::string& ir_table, const std::string& contact, double wall_friction) {
+                  const std::string& ir_table, const std::string& contact, double wall_friction,
+                  const py::object& on_epoch) {
   if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
   if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
   if (snapshot_epoch < 0) throw py::value_error("snapshot_epoch must be >= 0, got " + std::to_string(snapshot_epoch));
@@ -108,6 +110,10 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
       cp[e] = s.collisions;
       for (int k = 0; k < kNumModes; ++k) mop[e * kNumModes + k] = s.modes[k];
       if (e + 1 == snapshot_epoch) snapshot = coverage.cumulative_visits();
+      if (!on_epoch.is_none()) {
+        py::gil_scoped_acquire gil;
+        on_epoch();
+      }
     }
   }
   py::dict out;
@@ -264,6 +270,7 @@ void bind_sim(py::module_& m) {
         py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
         py::arg("record") = false, py::arg("snapshot_epoch") = 0, py::arg("ir_table") = default_table,
         py::arg("contact") = default_contact, py::arg("wall_friction") = defaults.wall_friction,
+        py::arg("on_epoch") = py::none(),
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
         "Returns a dict: p1, p2 (squares whose centres the disk covered, once / twice in the epoch),\n"
         "p1_centre, p2_centre (squares the robot's centre entered once / twice in the epoch), p1_run,\n"
@@ -272,21 +279,23 @@ void bind_sim(py::module_& m) {
         "curious, exploratory; zero for controllers without modes), cumulative (grid, grid) visits;\n"
         "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
         "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).\n"
-        "The world's options (ir_table, contact, wall_friction) are those of World.");
+        "The world's options (ir_table, contact, wall_friction) are those of World. on_epoch, when given, is\n"
+        "called with no arguments after each epoch (a progress bar's update); it does not change the run.");
 
   m.def("simulate", [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
                        double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
-                       const std::string& ir_table, const std::string& contact, double wall_friction) {
+                       const std::string& ir_table, const std::string& contact, double wall_friction,
+                       const py::object& on_epoch) {
     EviteDriver<ctl::HostController> driver(controller);
     py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
-                            ir_table, contact, wall_friction);
+                            ir_table, contact, wall_friction, on_epoch);
     if (driver.status() != ctl::Status::Ok)
       throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
     return out;
   }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"), py::arg("seed"),
      py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0, py::arg("record") = false, py::arg("snapshot_epoch") = 0,
      py::arg("ir_table") = default_table, py::arg("contact") = default_contact,
-     py::arg("wall_friction") = defaults.wall_friction,
+     py::arg("wall_friction") = defaults.wall_friction, py::arg("on_epoch") = py::none(),
      "The same, driven by an EvITE Controller, which goes on learning across epochs.");
   m.def("controller_seed", &ctl::controller_seed, py::arg("run_seed"),
         "The EvITE controller's seed for a run seed (the world takes the run seed itself).");

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from evite import params
+from evite import params, progress
 from evite.evolution.cli import add_evolve_parser
 from evite.experiment.cli import add_parsers as add_experiment_parsers
 from evite.simulate import DEMO
@@ -62,7 +62,7 @@ def _cmd_simulate(args) -> int:
 
     arenas.load_closed(config.experiment.arenas[0])  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, force=args.force)
-    r = run_demo(config, args.out)
+    r = run_demo(config, args.out, progress=not args.no_progress)
     print("epoch     p1     p2  collisions")
     for e in range(config.experiment.epochs):
         print(f"{e:5d} {r['p1'][e]:6d} {r['p2'][e]:6d} {r['collisions'][e]:11d}")
@@ -84,7 +84,7 @@ def _cmd_bench(args) -> int:
     else:
         from evite.evolution.bench import bench_evolve
 
-        r = bench_evolve(config, workers=args.workers, executor=args.executor)
+        r = bench_evolve(config, workers=args.workers, executor=args.executor, progress=not args.no_progress)
     if args.json:
         print(json.dumps(r))
     else:
@@ -109,6 +109,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="the demo: a Braitenberg e-puck explores an arena")
     s.add_argument("--out", default="out/demo", help="the demo's folder (default: %(default)s)")
     s.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
+    progress.add_flag(s)
     params.add_config_flag(s)
     params.add_flags(s, SIMULATE_FIELDS, defaults=params.default_config(params.Config().with_values(DEMO)))
     s.set_defaults(func=_cmd_simulate)
@@ -131,6 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--executor", choices=("process", "dask", "local"), default="process",
                    help="evolve: where rollouts run (default: %(default)s)")
     b.add_argument("--json", action="store_true", help="print one JSON object")
+    progress.add_flag(b)
     params.add_flags(b, BENCH_FIELDS, defaults=params.default_config(params.Config().with_values({"experiment.arenas": ("easy",)})))
     b.set_defaults(func=_cmd_bench)
 

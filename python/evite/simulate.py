@@ -10,22 +10,26 @@ import numpy as np
 from evite import _core, arenas
 from evite.io import save_png, write_text
 from evite.params import Config
+from evite.progress import bar
 
 
 #: the demo's own scale: a few epochs in one arena
 DEMO = {"experiment.arenas": ("easy",), "experiment.epochs": 3}
 
 
-def run_demo(config: Config, out: str | os.PathLike) -> dict:
+def run_demo(config: Config, out: str | os.PathLike, *, progress: bool = False) -> dict:
     """Runs the reactive controller for ``experiment.epochs`` epochs of ``sim.steps`` steps in the first of
-    ``experiment.arenas``; writes a CSV of p1/p2 and a PNG of the paths.
+    ``experiment.arenas``; writes a CSV of p1/p2 and a PNG of the paths. ``progress``: a bar of the epochs on stderr.
 
     Returns the batch runner's dict (p1, p2, collisions, cumulative, poses, ...).
     """
     a = arenas.load(config.experiment.arenas[0])
     epochs = config.experiment.epochs
-    result = _core.simulate(a, _core.BraitenbergController(), epochs=epochs, steps=config.sim.steps, seed=config.seed,
-                            motor_noise=config.sim.motor_noise, ir_noise_scale=config.sim.ir_noise_scale, record=True)
+    with bar(f"braitenberg in {a.name}", epochs, unit="epoch", enabled=progress) as b:
+        result = _core.simulate(a, _core.BraitenbergController(), epochs=epochs, steps=config.sim.steps,
+                                seed=config.seed, motor_noise=config.sim.motor_noise,
+                                ir_noise_scale=config.sim.ir_noise_scale, record=True,
+                                on_epoch=b.update if progress else None)
     out = Path(out)
     rows = ["epoch,p1,p2,collisions"] + [
         f"{e},{result['p1'][e]},{result['p2'][e]},{result['collisions'][e]}" for e in range(epochs)

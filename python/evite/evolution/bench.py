@@ -27,7 +27,7 @@ from evite.evolution.run import run_evolution
 
 
 def bench_evolve(config: Config, *, workers: int | None = None, executor: str = "process",
-                 sample_every: int = 10) -> dict:
+                 sample_every: int = 10, progress: bool = False) -> dict:
     """Runs and times one evolution; returns the figures as a dict.
 
     The throughput reference is the same work on one core: every
@@ -45,7 +45,7 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
         start_seconds = time.perf_counter() - t0
         rec = _Recording(ex, lam=lam, every=sample_every)
         try:
-            r = run_evolution(config, out, executor=rec, progress=False)
+            r = run_evolution(config, out, executor=rec, progress=progress)
             wall = time.perf_counter() - t0 - rec.reference_seconds
             ceiling, random_one_core = parallel_ceiling(ex, arena, lam, steps, seed)
         finally:
@@ -172,16 +172,18 @@ BENCH_FIELDS = ["seed", "sim.steps", "phase1.arena", "phase1.generations", "phas
 
 
 def main(argv=None) -> int:
-    from evite import params
+    from evite import params, progress
 
     p = argparse.ArgumentParser(prog="python -m evite.evolution.bench", description=__doc__.split("\n\n")[0])
     params.add_flags(p, BENCH_FIELDS, defaults=params.default_config())
     p.add_argument("--workers", type=int, default=None)
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    progress.add_flag(p)
     a = p.parse_args(argv)
     try:
-        res = bench_evolve(params.config_from_args(a, Config()), workers=a.workers, executor=a.executor)
+        res = bench_evolve(params.config_from_args(a, Config()), workers=a.workers, executor=a.executor,
+                           progress=not a.no_progress)
     except (ValueError, FileNotFoundError) as e:
         print(f"evite bench evolve: error: {e}", file=os.sys.stderr)
         return 2

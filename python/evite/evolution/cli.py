@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from evite import params
+from evite import params, progress
 
 #: the fields of the tree that ``evolve`` takes as flags
 EVOLVE_FIELDS = params.section_fields("sim", "phase1", "clusters")
@@ -33,7 +33,7 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://HOST:8786 (with --executor dask)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    progress.add_flag(p)
     p.set_defaults(func=run_evolve_command)
     return p
 

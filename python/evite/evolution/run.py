@@ -181,7 +181,7 @@ def run_evolution(
             come from the same config, generations aside).
         stop_after: stop once this many generations are done, without the
             final outputs (to split a run; resume finishes it).
-        progress: show a tqdm bar.
+        progress: show the generations' bar and the archive's stage on stderr (evite.progress).
 
     Raises:
         ValueError: a bad config, an unknown arena, a run directory that
@@ -225,10 +225,9 @@ def run_evolution(
             write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
             if own:
                 executor = make_executor("process", workers=workers)
-            from tqdm import tqdm
+            from evite.progress import bar as progress_bar
 
-            bar = tqdm(total=p1.generations, initial=done, desc="evolve", unit="gen", disable=not progress,
-                       dynamic_ncols=True)
+            bar = progress_bar("evolve", p1.generations, initial=done, unit="gen", enabled=progress)
             with bar:
                 for g in range(done, end):
                     # ask, roll out anywhere, score here in genome order, tell
@@ -261,7 +260,8 @@ def run_evolution(
             archive_path = None
             if finished:
                 t0 = time.perf_counter()
-                archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log)
+                archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log,
+                                              progress=progress)
                 seconds["outputs"] = time.perf_counter() - t0
         finally:
             if own and executor is not None:
@@ -269,8 +269,9 @@ def run_evolution(
     return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
 
 
-def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log) -> Path:
+def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, *, progress: bool) -> Path:
     from evite.evolution.plots import plot_fitness
+    from evite.progress import stage
 
     buf = io.BytesIO()
     np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT))
@@ -280,7 +281,8 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
     k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
-    r = executor.rollout(k_spec, best_x, seeds)
+    with stage(f"archive: the {len(best_x)} best re-run for {k_spec.epochs} epochs each", enabled=progress):
+        r = executor.rollout(k_spec, best_x, seeds)
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
     n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.clusters.sensor_space,
                                                ir_table=config.sim.ir_table), eps_s)

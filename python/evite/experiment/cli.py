@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import params
+from evite import params, progress
 from evite.io import write_text
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
@@ -30,6 +30,7 @@ def add_parsers(sub) -> None:
     e.add_argument("--phase1", help="a phase-1 run directory (evite evolve --out); with --config, the one it names")
     e.add_argument("--out", required=True, help="the run's folder")
     e.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
+    progress.add_flag(e)
     params.add_config_flag(e)
     params.add_flags(e, EXPLORE_FIELDS)
     e.set_defaults(func=_cmd_explore)
@@ -72,7 +73,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (with --executor dask)")
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
-    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    progress.add_flag(p)
 
 
 def reproduce_config(args, **defaults) -> params.Config:
@@ -222,7 +223,8 @@ def _cmd_explore(args) -> int:
     out = Path(args.out)
     arena = arenas.load(arena_name)
     # the discretisation is cached beside the phase-1 run: what it refuses is refused before --out is touched
-    disc_path, disc = ensure_discretisation(p1, config)
+    show = not args.no_progress
+    disc_path, disc = ensure_discretisation(p1, config, progress=show)
     from evite.target import parse_target
 
     parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
@@ -233,7 +235,9 @@ def _cmd_explore(args) -> int:
     learns = method in ("im", "evite")
     if learns:
         write_table_file(controller, out / "tables-initial.evtab")
-    r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim))
+    with progress.bar(f"{method} in {arena.name}", epochs, unit="epoch", enabled=show) as b:
+        r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim),
+                           on_epoch=b.update if show else None)
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
     lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
               for e in range(epochs)]

@@ -54,11 +54,13 @@ class Discretisation:
     ir_table: str = _SCORE["ir_table"]
 
 
-def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
+                progress: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """P independent k-means runs (k-means++ starts), the lowest distortion kept.
 
     The runs use one thread, so that the result is the same bytes for any
-    thread count, core count, executor and worker count.
+    thread count, core count, executor and worker count. ``progress`` names
+    a bar on stderr that counts the restarts (none if None).
 
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
@@ -66,18 +68,21 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int) -> tup
     from sklearn.cluster import KMeans
     from threadpoolctl import threadpool_limits
 
+    from evite.progress import bar
+
     seeds = np.random.SeedSequence(seed).generate_state(restarts)
     best = None
     distortions = np.empty(restarts)
     # one thread (OpenMP and BLAS): scikit-learn's Lloyd iterations sum the
     # centres per thread chunk, so their float rounding, and then the labels,
     # would depend on the thread count (docs/reliability.md)
-    with threadpool_limits(limits=1):
+    with threadpool_limits(limits=1), bar(progress or "", restarts, unit="restart", enabled=bool(progress)) as b:
         for r, s in enumerate(seeds):
             km = KMeans(n_clusters=k, n_init=1, init="k-means++", random_state=int(s)).fit(vectors)
             distortions[r] = km.inertia_
             if best is None or km.inertia_ < best.inertia_:
                 best = km
+            b.update(1)
     return best.cluster_centers_.astype(np.float32), best.labels_.astype(np.int32), distortions
 
 
@@ -95,7 +100,7 @@ def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
 def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, eps_motor: float,
                restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
-               ir_table: str = _SCORE["ir_table"], target=None) -> Discretisation:
+               ir_table: str = _SCORE["ir_table"], target=None, progress: bool = False) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as the paper's §3.2 does.
 
     Args:
@@ -109,6 +114,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         ir_table: the IR table whose curve the ``distance`` space inverts.
         target: an :class:`evite.target.Target` whose rule sets k from the ε-cluster
             counts (capped for a firmware), before the two maxima are checked.
+        progress: a bar on stderr per space, counting its restarts (``k-means sensors, k=24``).
 
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
@@ -130,8 +136,10 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                              f"(clusters.eps_{name}: --eps-{name} of evite evolve or evite reproduce) or cap k with "
                              f"--target epuck2")
     ss, sm = np.random.SeedSequence(seed).spawn(2)
-    sc, _, sd = best_kmeans(s, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]))
-    mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]))
+    sc, _, sd = best_kmeans(s, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]),
+                            progress=f"k-means sensors, k={n_s}" if progress else None)
+    mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]),
+                             progress=f"k-means motors, k={n_a}" if progress else None)
     lo = np.empty((n_a, 2), np.float32)
     hi = np.empty((n_a, 2), np.float32)
     for j in range(n_a):
@@ -176,10 +184,10 @@ def discretisation_key(archive_path, config) -> str:
     return h.hexdigest()[:16]
 
 
-def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
+def ensure_discretisation(phase1_dir, config, *, progress: bool = False) -> tuple[Path, Discretisation]:
     """The k-means discretisation of a phase-1 run's archive under a config: computed once and cached in the
     phase-1 folder as ``discretisation-KEY.npz``, KEY hashing everything it depends on, so a change of
-    restarts, ε or seed never reuses a stale file."""
+    restarts, ε or seed never reuses a stale file. ``progress``: the restarts' bars on stderr."""
     from evite import _core
     from evite.evolution.archive import load_archive
     from evite.target import parse_target
@@ -196,6 +204,6 @@ def ensure_discretisation(phase1_dir, config) -> tuple[Path, Discretisation]:
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=c.eps_sensor, eps_motor=c.eps_motor,
                       sensor_space=c.sensor_space, ir_table=k.ir_table, restarts=c.restarts,
                       target=parse_target(c.target), seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS)
+                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, progress=progress)
     save_discretisation(disc, path)
     return path, disc

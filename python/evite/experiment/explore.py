@@ -77,10 +77,11 @@ def world_options(sim) -> dict:
 
 
 def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None,
-                   world: dict | None = None) -> dict:
-    """E epochs × T steps of one robot in C++ (EvITE / IM controller or a network); see ``_core.simulate``."""
+                   world: dict | None = None, on_epoch=None) -> dict:
+    """E epochs × T steps of one robot in C++ (EvITE / IM controller or a network); see ``_core.simulate``
+    (``on_epoch``, called after each epoch, e.g. a progress bar's update)."""
     return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch or 0,
-                          **(world or {}))
+                          on_epoch=on_epoch, **(world or {}))
 
 
 def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> Path:

@@ -22,6 +22,7 @@ from evite.experiment.discretise import ensure_discretisation, load_discretisati
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, read_toml, to_toml
+from evite.progress import bar, stage
 
 RESULT_FORMAT = "evite-run-1"
 
@@ -213,22 +214,21 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     # every phase 1 the methods read, and its discretisation, each made (or found) once
     p1_root = Path(phase1_root) if phase1_root is not None else out
     p1 = phase1_runs(config, p1_root)
-    disc = {key: ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c)[0]
+    disc = {key: ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c,
+                                       progress=progress)[0]
             for key, (d, c) in p1.items()}
 
     all_tasks = tasks(config, out, p1, disc)
     todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).is_file()]
-    from tqdm import tqdm
-
-    with tqdm(total=len(all_tasks), initial=len(all_tasks) - len(todo), desc="runs", unit="run",
-              disable=not progress, dynamic_ncols=True) as bar:
+    with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
         for _ in executor.map_unordered(run_one, todo):
-            bar.update(1)
+            b.update(1)
 
-    results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
-               for t in all_tasks]
-    paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
-                             arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+    with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
+        results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
+                   for t in all_tasks]
+        paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
+                                 arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
