@@ -59,6 +59,20 @@ def load(name_or_path: str | os.PathLike) -> _core.Arena:
     return _core.load_arena(str(arena_path(name_or_path)))
 
 
+def load_closed(name_or_path: str | os.PathLike) -> _core.Arena:
+    """Loads an arena a robot is to run in: as :func:`load`, and an arena whose walls do not close the robot in
+    (:func:`leaks`) is refused too, a ValueError naming the file. The narrowest passage is not measured."""
+    path = arena_path(name_or_path)
+    arena = _core.load_arena(str(path))
+    if leaks(arena):
+        raise ValueError(f"{path}: {NOT_CLOSED}")
+    return arena
+
+
+#: why an arena whose free space reaches the edge of its bounds is refused
+NOT_CLOSED = "the robot's free space leaks out of the walls to the edge of the bounds: the arena is not closed"
+
+
 def shipped() -> list[Path]:
     """Every ``.arena`` file shipped with the package, sorted by name."""
     return sorted(arenas_dir().glob("*.arena"))
@@ -181,7 +195,7 @@ class ArenaCheck:
     def reason(self) -> str:
         """Why the arena fails, or '' when it passes."""
         if not self.closed:
-            return "the robot's free space leaks out of the walls to the edge of the bounds: the arena is not closed"
+            return NOT_CLOSED
         if not self.robot_space_connected:
             return f"{self.unreachable_fraction:.1%} of the robot's free space is unreachable from the start"
         return ""
@@ -239,22 +253,15 @@ def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = 
 
 def render(name_or_path: str | os.PathLike, out_png: str | os.PathLike) -> Path:
     """Draws an arena (walls, start pose, grid, the robot's reachable free space) to a PNG."""
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from evite.io import atomic_path
+    from evite.io import save_png
 
     arena = load(name_or_path)
-    fig, ax = plt.subplots(figsize=(5, 5), dpi=100)
-    draw(ax, arena, free=free_space(arena))
+    fig = Figure(figsize=(5, 5), dpi=100)
+    draw(fig.add_subplot(), arena, free=free_space(arena))
     fig.tight_layout()
-    out = Path(out_png)
-    with atomic_path(out) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return out
+    return save_png(fig, out_png)
 
 
 def narrowest_passage(arena: _core.Arena, *, resolution: float = 0.002, tol: float = 0.001,

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import params
+from evite import params, progress
 from evite.io import write_text
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
@@ -31,6 +31,7 @@ def add_parsers(sub) -> None:
     e.add_argument("--phase1", help="a phase-1 run directory (evite evolve --out); with --config, the one it names")
     e.add_argument("--out", required=True, help="the run's folder")
     e.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
+    progress.add_flag(e)
     params.add_config_flag(e)
     params.add_flags(e, EXPLORE_FIELDS)
     e.set_defaults(func=_cmd_explore)
@@ -73,7 +74,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (with --executor dask)")
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
-    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    progress.add_flag(p)
 
 
 def reproduce_config(args, **defaults) -> params.Config:
@@ -84,11 +85,15 @@ def reproduce_config(args, **defaults) -> params.Config:
     return base.with_values({**defaults, **params.flag_values(args)})
 
 
+def _check_executor(args) -> None:
+    from evite.evolution.executors import check_choice
+
+    check_choice(args.executor, workers=args.workers, scheduler=args.scheduler)
+
+
 def _executor(args):
     from evite.evolution.executors import make_executor
 
-    if args.workers is not None and args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
     return make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
 
 
@@ -97,6 +102,7 @@ def _cmd_reproduce(args) -> int:
 
     config = reproduce_config(args)
     check_config(config)
+    _check_executor(args)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=args.resume, force=args.force)
@@ -121,6 +127,7 @@ def _cmd_sweep(args) -> int:
     configs = [base.with_values({name: v}) for v in values]  # every value checked before any work
     for c in configs:
         check_config(c)
+    _check_executor(args)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
@@ -147,7 +154,7 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_screen(args) -> int:
-    from evite.experiment.screen import one_at_a_time, parse_change, plan, report_screen, run_screen, same_trees
+    from evite.experiment.screen import one_at_a_time, parse_change, report_screen, run_screen, same_trees
 
     if args.report_only:
         report_screen(args.out)
@@ -155,9 +162,10 @@ def _cmd_screen(args) -> int:
         return 0
     base = reproduce_config(args)
     readings = one_at_a_time(args.vary) + [parse_change(r) for r in args.change]
-    plan(base, readings)  # every reading checked before any work
+    # every reading checked before any work (same_trees plans them)
     for dropped, kept in same_trees(base, readings).items():
         print(f"evite screen: reading {dropped} is the same tree as {kept}: it runs once, as {kept}", file=sys.stderr)
+    _check_executor(args)
     from evite.io import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds
@@ -200,7 +208,7 @@ def explore_config(args) -> tuple[params.Config, Path]:
         raise ValueError(f"explore runs in one arena: give --arenas with one arena, got {', '.join(e.arenas)}")
     from evite import arenas
 
-    arenas.load(e.arenas[0])
+    arenas.load_closed(e.arenas[0])
     return config, p1
 
 
@@ -210,24 +218,29 @@ def _cmd_explore(args) -> int:
     from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 
     config, p1 = explore_config(args)
-    from evite.io import prepare_out
+    from evite.io import check_out, prepare_out
 
-    prepare_out(args.out, force=args.force)
+    check_out(args.out, force=args.force)
     method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
     epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
     out = Path(args.out)
     arena = arenas.load(arena_name)
-    disc_path, disc = ensure_discretisation(p1, config)
+    # the discretisation is cached beside the phase-1 run: what it refuses is refused before --out is touched
+    show = not args.no_progress
+    disc_path, disc = ensure_discretisation(p1, config, progress=show)
     from evite.target import parse_target
 
     parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
+    prepare_out(args.out, force=args.force)
     write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
         "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
     controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
     learns = method in ("im", "evite")
     if learns:
         write_table_file(controller, out / "tables-initial.evtab")
-    r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim))
+    with progress.bar(f"{method} in {arena.name}", epochs, unit="epoch", enabled=show) as b:
+        r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim),
+                           on_epoch=b.update if show else None)
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
     lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
               for e in range(epochs)]

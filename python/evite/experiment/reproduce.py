@@ -22,14 +22,15 @@ from evite.experiment.discretise import ensure_discretisation, load_discretisati
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, read_toml, to_toml
+from evite.progress import bar, stage
 
 RESULT_FORMAT = "evite-run-1"
 
 
 def check_config(config: Config) -> None:
-    """Refuses a tree whose arenas are not found or not valid, before any work (naming the file)."""
+    """Refuses a tree whose arenas are not found, not valid or not closed, before any work (naming the file)."""
     for a in (*config.experiment.arenas, config.phase1.arena):
-        arenas.load(a)
+        arenas.load_closed(a)
 
 
 def methods_in(config: Config, arena: str) -> tuple:
@@ -59,18 +60,26 @@ def phase1_dir(out: Path, arena: str) -> Path:
     return Path(out) / "phase1" / _arena_name(arena)
 
 
-def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
-    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d.
+def finished_phase1(config: Config, d: Path) -> bool:
+    """Whether directory d holds a finished phase 1 of a config.
 
     Raises:
         ValueError: d holds a finished phase 1 of another config.
     """
-    if (d / "archive.npz").is_file() and (d / "best.npz").is_file():
-        have = phase1_key(read_toml(d / "config.toml"))
-        want = phase1_key(config)
-        if have != want:
-            diff = ", ".join(k for k in want if have.get(k) != want[k])
-            raise ValueError(f"{d}: holds a phase 1 of another config (fields {diff})")
+    if not ((d / "archive.npz").is_file() and (d / "best.npz").is_file()):
+        return False
+    have = phase1_key(read_toml(d / "config.toml"))
+    want = phase1_key(config)
+    if have != want:
+        diff = ", ".join(k for k in want if have.get(k) != want[k])
+        raise ValueError(f"{d}: holds a phase 1 of another config (fields {diff})")
+    return True
+
+
+def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
+    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d (ValueError: d holds a
+    finished phase 1 of another config)."""
+    if finished_phase1(config, d):
         return d
     resume = (d / "checkpoint.npz").is_file()
     run_evolution(config, d, executor=executor, resume=resume, progress=progress)
@@ -190,6 +199,8 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
                              f"resume it with the same options, or with --config {cfg_path}")
     elif resume and out.exists() and any(p.name != LOCK_NAME for p in out.iterdir()):
         raise ValueError(f"{out}: --resume but no config.toml there")
+    for d, c in phase1_runs(config, Path(phase1_root) if phase1_root is not None else out).values():
+        finished_phase1(c, d)  # a phase 1 of another config is refused before anything is written
     # one writer per output folder; a resumed run first drops a killed writer's temporaries
     with folder_lock(out, "evite reproduce"):
         if resume:
@@ -203,22 +214,21 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     # every phase 1 the methods read, and its discretisation, each made (or found) once
     p1_root = Path(phase1_root) if phase1_root is not None else out
     p1 = phase1_runs(config, p1_root)
-    disc = {key: ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c)[0]
+    disc = {key: ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c,
+                                       progress=progress)[0]
             for key, (d, c) in p1.items()}
 
     all_tasks = tasks(config, out, p1, disc)
     todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).is_file()]
-    from tqdm import tqdm
-
-    with tqdm(total=len(all_tasks), initial=len(all_tasks) - len(todo), desc="runs", unit="run",
-              disable=not progress, dynamic_ncols=True) as bar:
+    with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
         for _ in executor.map_unordered(run_one, todo):
-            bar.update(1)
+            b.update(1)
 
-    results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
-               for t in all_tasks]
-    paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
-                             arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+    with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
+        results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
+                   for t in all_tasks]
+        paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
+                                 arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,

@@ -94,7 +94,7 @@ def _key_hash(config: params.Config) -> str:
 
 
 def plan(base: params.Config, readings: list[dict]) -> list[tuple[str, params.Config]]:
-    """(name, tree) of the base and of each reading, every tree checked before any work.
+    """(name, tree) of the base and of each reading, every tree and its arenas checked before any work.
 
     A reading whose tree is one already planned (a change to the base's own value, or two sets of changes
     that give the same tree) runs once, under the first name; ``same_trees`` names what was dropped.
@@ -108,6 +108,8 @@ def same_trees(base: params.Config, readings: list[dict]) -> dict[str, str]:
 
 
 def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, params.Config]], dict[str, str]]:
+    from evite.experiment.reproduce import check_config
+
     out, first, dropped = [], {}, {}
     for changes in [{}, *readings]:
         name = reading_name(changes)
@@ -118,6 +120,7 @@ def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, pa
                 dropped[name] = first[key]
             continue
         first[key] = name
+        check_config(config)
         out.append((name, config))
     return out, dropped
 
@@ -147,12 +150,10 @@ def report_screen(out) -> dict:
 
 def run_screen(base: params.Config, readings: list[dict], out, *, executor, progress: bool = True) -> dict:
     """Runs (or resumes) every reading into ``out``; writes screen.csv, screen.md, screen.png; returns the rows."""
-    from evite.experiment.reproduce import check_config, reproduce
+    from evite.experiment.reproduce import reproduce
 
     out = Path(out)
     todo = plan(base, readings)
-    for _, c in todo:
-        check_config(c)
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "config.toml", params.to_toml(base, title="the screen's base reading"))
     write_text(out / "readings.json", json.dumps([{"name": n, "changes": {k: _text(v) for k, v in _diff(base, c).items()},
@@ -285,7 +286,7 @@ def _short(name: str) -> str:
 def _figure(rows: list[dict], path: Path) -> None:
     from matplotlib.figure import Figure
 
-    from evite.io import atomic_path
+    from evite.io import save_png
 
     # the fields' last names are unique in the tree: the short labels say the same
     names = [_short(r["reading"]) + (" (not run: too many clusters)" if r.get("error") else "") for r in rows]
@@ -310,5 +311,4 @@ def _figure(rows: list[dict], path: Path) -> None:
     bx.set_xlim(0, 100)
     bx.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
+    save_png(fig, path)
