@@ -161,14 +161,7 @@ class Controller {
       return Status::NonFinite;
     for (int k = 0; k < n_a * MDim; ++k)
       if (!(box_lo[k] <= box_hi[k])) return Status::BadParameter;
-    clear_all();
-    set_params(p, n_a);
-    n_s_ = n_s;
-    std::memcpy(sensor_centres_.data(), sensor_centres, sizeof(float) * n_s * SDim);
-    sensor_index_.build(sensor_centres_.data(), n_s);
-    std::memcpy(motor_centres_.data(), motor_centres, sizeof(float) * n_a * MDim);
-    std::memcpy(box_lo_.data(), box_lo, sizeof(float) * n_a * MDim);
-    std::memcpy(box_hi_.data(), box_hi, sizeof(float) * n_a * MDim);
+    install(p, n_s, n_a, sensor_centres, motor_centres, box_lo, box_hi);
     return Status::Ok;
   }
 
@@ -476,16 +469,8 @@ class Controller {
     ControllerParams p = header_params(data);
     check_params(&p, static_cast<std::uint32_t>(n_a));
     const Layout l = layout(n_s, n_a, SDim, MDim, p.lambda, p.mu);
-    clear_all();
-    set_params(p, n_a);
-    n_s_ = n_s;
-    for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = load_f32(data + l.sensor_centres + 4 * k);
-    sensor_index_.build(sensor_centres_.data(), n_s);
-    for (int k = 0; k < n_a * MDim; ++k) {
-      motor_centres_.data()[k] = load_f32(data + l.motor_centres + 4 * k);
-      box_lo_.data()[k] = load_f32(data + l.box_lo + 4 * k);
-      box_hi_.data()[k] = load_f32(data + l.box_hi + 4 * k);
-    }
+    install(p, n_s, n_a, F32Section{data + l.sensor_centres}, F32Section{data + l.motor_centres},
+            F32Section{data + l.box_lo}, F32Section{data + l.box_hi});
     for (int i = 0; i < n_s; ++i)
       for (int j = 0; j < n_a; ++j) {
         const std::size_t r = static_cast<std::size_t>(i) * n_a + j;
@@ -552,6 +537,24 @@ class Controller {
     p.babble_test = static_cast<BabbleTest>(data[kOffBabbleTest]);
     p.motor_vector = static_cast<MotorVector>(data[kOffMotorVector]);
     return p;
+  }
+
+  // the state configure and load_table start from: empty tables, the checked
+  // parameters, the centres and boxes (row-major, centres[k] the k-th float:
+  // float pointers, or the sections of a table file)
+  template <class Floats>
+  void install(const ControllerParams& p, int n_s, int n_a, const Floats& sensor_centres, const Floats& motor_centres,
+               const Floats& box_lo, const Floats& box_hi) {
+    clear_all();
+    set_params(p, n_a);
+    n_s_ = n_s;
+    for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = sensor_centres[k];
+    sensor_index_.build(sensor_centres_.data(), n_s);
+    for (int k = 0; k < n_a * MDim; ++k) {
+      motor_centres_.data()[k] = motor_centres[k];
+      box_lo_.data()[k] = box_lo[k];
+      box_hi_.data()[k] = box_hi[k];
+    }
   }
 
   void clear_all() {

@@ -130,6 +130,11 @@ inline float load_f32(const std::uint8_t* p) {
   std::memcpy(&f, &bits, sizeof f);
   return f;
 }
+/// A section of little-endian f32 values read as an array: s[k] is the k-th.
+struct F32Section {
+  const std::uint8_t* bytes;
+  float operator[](std::size_t k) const { return load_f32(bytes + 4 * k); }
+};
 inline void store_u32(std::uint8_t* p, std::uint32_t v) {
   p[0] = static_cast<std::uint8_t>(v);
   p[1] = static_cast<std::uint8_t>(v >> 8);
