@@ -16,6 +16,7 @@
 #include "evite/controller/benchmark.hpp"
 #include "evite/controller/controller.hpp"
 #include "evite/controller/host.hpp"
+#include "evite/controller/table_file.hpp"
 
 namespace py = pybind11;
 namespace ctl = evite::ctl;
@@ -193,7 +194,7 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
       [](py::bytes data, std::uint64_t seed) {
         auto c = std::make_unique<PyController>(seed);
         const std::string buf = data;
-        check(c->load_table(reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
+        check(ctl::load_table(c.get(), reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
         return c;
       },
       py::arg("data"), py::kw_only(), py::arg("seed") = 0u, "A controller loaded from table file bytes.");
@@ -201,15 +202,15 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
       "load_table_bytes",
       [](PyController& c, py::bytes data) {
         const std::string buf = data;
-        check(c.load_table(reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
+        check(ctl::load_table(&c, reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
       },
       py::arg("data"), "Replace discretisation and tables by a table file's; unchanged on error.");
   cls.def(
       "to_table_bytes",
       [](const PyController& c) {
-        std::string out(c.table_bytes(), '\0');
+        std::string out(ctl::table_bytes(c), '\0');
         std::size_t n = 0;
-        check(c.save_table(reinterpret_cast<std::uint8_t*>(&out[0]), out.size(), &n), "to_table_bytes");
+        check(ctl::save_table(c, reinterpret_cast<std::uint8_t*>(&out[0]), out.size(), &n), "to_table_bytes");
         return py::bytes(out.data(), n);
       },
       "The table file bytes (docs/table-format.md).");

@@ -123,7 +123,7 @@ Status load_slot(const char* slot_name, const std::uint8_t* slot, std::size_t sl
   }
   std::size_t n = ctl::table::load_u32(slot + ctl::table::kOffFileBytes);
   if (n > slot_bytes) n = slot_bytes;
-  const Status s = g_controller.load_table(slot, n);
+  const Status s = ctl::load_table(&g_controller, slot, n);
   if (s == Status::Ok) {
     p.str(ok_word).str(" slot=").str(slot_name)
         .str(" n_s=").dec(static_cast<std::uint32_t>(g_controller.n_sensor_clusters()))

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "evite/controller/host.hpp"
+#include "evite/controller/table_file.hpp"
 #include "pil.hpp"
 #include "sim/arena.hpp"
 #include "sim/coverage.hpp"
@@ -153,7 +154,7 @@ std::string too_large(const std::vector<char>& b) {
 std::unique_ptr<HostController> load(const std::string& path, uint64_t seed) {
   const std::vector<char> bytes = read_file(path, "table file");
   auto c = std::make_unique<HostController>(evite::ctl::controller_seed(seed));
-  const Status s = c->load_table(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  const Status s = evite::ctl::load_table(c.get(), reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   if (s == Status::TableTooLarge) die(evite::sim::printable(path) + ": table refused: table_too_large: " + too_large(bytes));
   if (s != Status::Ok) die(evite::sim::printable(path) + ": table refused: " + evite::ctl::status_name(s));
   return c;
@@ -213,9 +214,9 @@ int run_sim(int argc, char** argv) {
   }
   auto out = f.find("--save-table");
   if (out != f.end()) {
-    std::vector<uint8_t> buf(controller->table_bytes());
+    std::vector<uint8_t> buf(evite::ctl::table_bytes(*controller));
     size_t n = 0;
-    const Status s = controller->save_table(buf.data(), buf.size(), &n);
+    const Status s = evite::ctl::save_table(*controller, buf.data(), buf.size(), &n);
     if (s != Status::Ok) die(std::string("cannot write the table: ") + evite::ctl::status_name(s), 1);
     const std::string tmp = out->second + ".tmp";
     std::ofstream o(tmp, std::ios::binary);

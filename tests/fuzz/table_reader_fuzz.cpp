@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "evite/controller/controller.hpp"
+#include "evite/controller/table_file.hpp"
 
 namespace {
 using FuzzController = evite::ctl::Controller<16, 8, 64, 16>;
@@ -16,11 +16,11 @@ std::uint8_t g_out[evite::ctl::table::layout(16, 8, 8, 2, 64, 16).file_bytes];
 // load, and when loaded check the round trip and a few steps
 static void exercise(const std::uint8_t* data, std::size_t size) {
   using evite::ctl::Status;
-  const Status s = g_ctl.load_table(data, size);
-  if (FuzzController::validate_table(data, size) != s) __builtin_trap();
+  const Status s = evite::ctl::load_table(&g_ctl, data, size);
+  if (evite::ctl::validate_table<FuzzController>(data, size) != s) __builtin_trap();
   if (s != Status::Ok) return;
   std::size_t n = 0;
-  if (g_ctl.save_table(g_out, sizeof g_out, &n) != Status::Ok) __builtin_trap();
+  if (evite::ctl::save_table(g_ctl, g_out, sizeof g_out, &n) != Status::Ok) __builtin_trap();
   if (n != size || std::memcmp(g_out, data, size) != 0) __builtin_trap();
   float sensors[8], motor[2];
   for (int t = 0; t < 8; ++t) {

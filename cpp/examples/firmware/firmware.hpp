@@ -150,9 +150,9 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
 
   // the table file round trip, as a robot loading its tables at boot
   std::size_t bytes = 0;
-  st = learner.save_table(table, kTableCapacity, &bytes);
+  st = save_table(learner, table, kTableCapacity, &bytes);
   if (st != Status::Ok) return static_cast<int>(st);
-  st = runner.load_table(table, bytes);
+  st = load_table(&runner, table, bytes);
   if (st != Status::Ok) return static_cast<int>(st);
   runner.reseed(seed);
   p.str("table n_s=").dec(static_cast<std::uint32_t>(runner.n_sensor_clusters()))

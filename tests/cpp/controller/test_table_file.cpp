@@ -6,6 +6,7 @@
 
 #include "check.hpp"
 #include "evite/controller/controller.hpp"
+#include "evite/controller/table_file.hpp"
 #include "fixtures.hpp"
 
 using namespace evite::ctl;
@@ -33,8 +34,8 @@ static void make_file(C* c) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);
     CHECK(c->step(s, m, nullptr) == Status::Ok);
   }
-  CHECK(c->save_table(g_file, sizeof g_file, &g_size) == Status::Ok);
-  CHECK_EQ(g_size, c->table_bytes());
+  CHECK(save_table(*c, g_file, sizeof g_file, &g_size) == Status::Ok);
+  CHECK_EQ(g_size, table_bytes(*c));
 }
 
 static void refix_crc(std::uint8_t* f, std::size_t n) { store_u32(f + n - 4, crc32(f, n - 4)); }
@@ -42,10 +43,10 @@ static void refix_crc(std::uint8_t* f, std::size_t n) { store_u32(f + n - 4, crc
 static void test_round_trip_is_exact() {
   static C a(1), b(2);
   make_file(&a);
-  CHECK(b.load_table(g_file, g_size) == Status::Ok);
+  CHECK(load_table(&b, g_file, g_size) == Status::Ok);
   static std::uint8_t again[16384];
   std::size_t n2 = 0;
-  CHECK(b.save_table(again, sizeof again, &n2) == Status::Ok);
+  CHECK(save_table(b, again, sizeof again, &n2) == Status::Ok);
   CHECK_EQ(n2, g_size);
   CHECK(std::memcmp(again, g_file, g_size) == 0);
   // counts and entropies are rebuilt from the windows
@@ -69,7 +70,7 @@ static void test_round_trip_is_exact() {
   CHECK_EQ(crc32(reinterpret_cast<const std::uint8_t*>("123456789"), 9), 0xCBF43926u);
   // too small an output buffer
   std::size_t n3 = 0;
-  CHECK(a.save_table(again, g_size - 1, &n3) == Status::BufferTooSmall);
+  CHECK(save_table(a, again, g_size - 1, &n3) == Status::BufferTooSmall);
 }
 
 // apply a corruption to a copy of the good file and expect a status;
@@ -82,13 +83,13 @@ static void expect_refused(const char* what, Status want, void (*corrupt)(std::u
   static C probe(9);
   static std::uint8_t before[16384], after[16384];
   std::size_t nb = 0, na = 0;
-  CHECK(probe.load_table(g_file, g_size) == Status::Ok);
-  CHECK(probe.save_table(before, sizeof before, &nb) == Status::Ok);
-  const Status got = probe.load_table(f, n);
+  CHECK(load_table(&probe, g_file, g_size) == Status::Ok);
+  CHECK(save_table(probe, before, sizeof before, &nb) == Status::Ok);
+  const Status got = load_table(&probe, f, n);
   if (got != want) std::fprintf(stderr, "%s: got %s, want %s\n", what, status_name(got), status_name(want));
   CHECK(got == want);
-  CHECK(C::validate_table(f, n) == want);
-  CHECK(probe.save_table(after, sizeof after, &na) == Status::Ok);
+  CHECK(validate_table<C>(f, n) == want);
+  CHECK(save_table(probe, after, sizeof after, &na) == Status::Ok);
   CHECK(na == nb && std::memcmp(before, after, nb) == 0);
 }
 
@@ -212,17 +213,17 @@ static void test_options_go_into_a_version_2_header() {
   }
   static std::uint8_t f[16384], again[16384];
   std::size_t n = 0, n2 = 0;
-  CHECK(a.save_table(f, sizeof f, &n) == Status::Ok);
+  CHECK(save_table(a, f, sizeof f, &n) == Status::Ok);
   CHECK_EQ(load_u32(f + kOffVersion), 2u);
   CHECK_EQ(f[kOffSensorSpace], 2);
   CHECK_EQ(f[kOffIrTable], 1);
   CHECK_EQ(f[kOffBabbleTest], 2);
   CHECK_EQ(f[kOffMotorVector], 1);
   CHECK_EQ(load_u32(f + kOffReserved1), 0u);
-  CHECK(b.load_table(f, n) == Status::Ok);
+  CHECK(load_table(&b, f, n) == Status::Ok);
   CHECK(b.params().sensor_space == SensorSpace::Log && b.params().ir_table == IrTable::Webots6);
   CHECK(b.params().babble_test == BabbleTest::SumBelow && b.params().motor_vector == MotorVector::Hold);
-  CHECK(b.save_table(again, sizeof again, &n2) == Status::Ok);
+  CHECK(save_table(b, again, sizeof again, &n2) == Status::Ok);
   CHECK(n2 == n && std::memcmp(again, f, n) == 0);
   int babbling = 0;
   for (int i = 0; i < 5; ++i) {
@@ -233,7 +234,7 @@ static void test_options_go_into_a_version_2_header() {
   // a sum_below threshold above lambda * n_a is refused
   store_u32(f + kOffBabbleThreshold, 10 * 3 + 1);
   refix_crc(f, n);
-  CHECK(C::validate_table(f, n) == Status::TableBadParameter);
+  CHECK(validate_table<C>(f, n) == Status::TableBadParameter);
   // one option alone makes version 2; none, version 1
   p = ControllerParams{};
   p.lambda = 10;
@@ -245,9 +246,9 @@ static void test_options_go_into_a_version_2_header() {
     if (k == 3) q.babble_test = BabbleTest::SomeUntried;
     if (k == 4) q.motor_vector = MotorVector::Hold;
     CHECK(configure_line(&a, q, 5, 3) == Status::Ok);
-    CHECK(a.save_table(f, sizeof f, &n) == Status::Ok);
+    CHECK(save_table(a, f, sizeof f, &n) == Status::Ok);
     CHECK_EQ(load_u32(f + kOffVersion), k == 0 ? 1u : 2u);
-    CHECK(b.load_table(f, n) == Status::Ok);
+    CHECK(load_table(&b, f, n) == Status::Ok);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "check.hpp"
 #include "evite/controller/controller.hpp"
+#include "evite/controller/table_file.hpp"
 #include "evite/controller/table_fit.hpp"
 #include "fixtures.hpp"
 
@@ -23,7 +24,7 @@ static std::size_t make_table(int n_s, int n_a, std::uint32_t lambda, std::uint3
   p.mu = mu;
   CHECK(evite_test::configure_line(&c, p, n_s, n_a) == Status::Ok);
   std::size_t n = 0;
-  CHECK(c.save_table(g_file, sizeof g_file, &n) == Status::Ok);
+  CHECK(save_table(c, g_file, sizeof g_file, &n) == Status::Ok);
   return n;
 }
 
@@ -67,7 +68,7 @@ static void test_small_build_refuses_exactly_what_does_not_fit() {
     TableSizes need;
     CHECK(table_sizes(g_file, n, &need));
     const bool fits = first_excess(need, cap).name == nullptr;
-    const Status st = s.load_table(g_file, n);
+    const Status st = load_table(&s, g_file, n);
     CHECK(fits ? st == Status::Ok : st == Status::TableTooLarge);
   }
 }

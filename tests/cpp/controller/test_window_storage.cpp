@@ -7,6 +7,7 @@
 
 #include "check.hpp"
 #include "evite/controller/controller.hpp"
+#include "evite/controller/table_file.hpp"
 #include "fixtures.hpp"
 
 using namespace evite::ctl;
@@ -61,12 +62,12 @@ static void test_split_windows_give_the_same_steps_and_table() {
   CHECK(first_used && second_used);
   static std::uint8_t fa[16384], fb[16384];
   std::size_t na = 0, nb = 0;
-  CHECK(a.save_table(fa, sizeof fa, &na) == Status::Ok);
-  CHECK(b.save_table(fb, sizeof fb, &nb) == Status::Ok);
+  CHECK(save_table(a, fa, sizeof fa, &na) == Status::Ok);
+  CHECK(save_table(b, fb, sizeof fb, &nb) == Status::Ok);
   CHECK(na == nb && std::memcmp(fa, fb, na) == 0);
   // and the file loads back into the split build with the same windows
   static Split c(1);
-  CHECK(c.load_table(fa, na) == Status::Ok);
+  CHECK(load_table(&c, fa, na) == Status::Ok);
   for (int i = 0; i < kS; ++i)
     for (int j = 0; j < kA; ++j) {
       CHECK_EQ(c.window_size(i, j), a.window_size(i, j));

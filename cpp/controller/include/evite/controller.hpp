@@ -6,4 +6,5 @@
 #include "evite/controller/entropy.hpp"
 #include "evite/controller/rng.hpp"
 #include "evite/controller/status.hpp"
+#include "evite/controller/table_file.hpp"
 #include "evite/controller/table_format.hpp"

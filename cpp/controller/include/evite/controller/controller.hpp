@@ -1,8 +1,9 @@
 // The EvITE phase-2 controller (Zhang & Sebag 2014, section 3.2-3.3):
 // nearest-centre discretisation, the S(i, j) sliding windows with O(1)
 // entropy and staying-probability updates, the babbling / curious /
-// exploratory modes, motor sampling inside the chosen action cluster,
-// and the table file reader and writer.
+// exploratory modes, motor sampling inside the chosen action cluster
+// (table_file.hpp holds the table file: its writer reads a controller through
+// the inspection accessors, its reader installs a file through install_table).
 //
 // Everything lives inside the object; nothing allocates, throws or uses RTTI.
 #pragma once
@@ -18,7 +19,6 @@
 #include "evite/controller/entropy.hpp"
 #include "evite/controller/rng.hpp"
 #include "evite/controller/status.hpp"
-#include "evite/controller/table_format.hpp"
 #include "evite/robot/ir.hpp"
 
 namespace evite::ctl {
@@ -162,6 +162,55 @@ class Controller {
     for (int k = 0; k < n_a * MDim; ++k)
       if (!(box_lo[k] <= box_hi[k])) return Status::BadParameter;
     install(p, n_s, n_a, sensor_centres, motor_centres, box_lo, box_hi);
+    return Status::Ok;
+  }
+
+  /// Replace the discretisation, parameters and windows by those of table t
+  /// (table_file.hpp's load_table passes a file that validate_table accepted
+  /// for this type): counts and entropies are recomputed from the windows
+  /// and mode counts restart at zero. t gives params(), n_s(), n_a(), the
+  /// row-major centres and boxes sensor_centres()[k], motor_centres()[k],
+  /// box_lo()[k], box_hi()[k], and the windows oldest first: window_size(i,
+  /// j), window_state(i, j, age), mu_window_size(i), mu_window_action(i,
+  /// age). Only the sizes are asserted: t must have been checked.
+  template <class Table>
+  void install_table(const Table& t) {
+    const ControllerParams& p = t.params();
+    const int n_s = t.n_s(), n_a = t.n_a();
+    EVITE_CTL_ASSERT(n_s >= 1 && n_s <= MaxS && n_a >= 1 && n_a <= MaxA);
+    EVITE_CTL_ASSERT(p.lambda <= static_cast<std::uint32_t>(Lambda) && p.mu <= static_cast<std::uint32_t>(Mu));
+    install(p, n_s, n_a, t.sensor_centres(), t.motor_centres(), t.box_lo(), t.box_hi());
+    for (int i = 0; i < n_s; ++i)
+      for (int j = 0; j < n_a; ++j) {
+        const int n = t.window_size(i, j);
+        for (int age = 0; age < n; ++age) record_transition(i, j, t.window_state(i, j, age));
+      }
+    for (int i = 0; i < n_s; ++i) {
+      const int n = t.mu_window_size(i);
+      for (int age = 0; age < n; ++age) push_mu(i, t.mu_window_action(i, age));
+    }
+  }
+
+  /// Check p against the ranges of configure() for n_a action clusters and
+  /// this build's capacities; babble_threshold 0 becomes lambda.
+  static Status check_params(ControllerParams* p, std::uint32_t n_a) {
+    if (p->lambda == 0 || p->mu == 0) return Status::BadParameter;
+    if (p->lambda > static_cast<std::uint32_t>(Lambda) || p->mu > static_cast<std::uint32_t>(Mu))
+      return Status::CapacityExceeded;
+    if (static_cast<int>(p->sensor_space) >= robot::kSensorSpaceCount ||
+        static_cast<int>(p->ir_table) >= robot::kIrTableCount ||
+        static_cast<int>(p->babble_test) >= kBabbleTestCount || static_cast<int>(p->motor_vector) >= kMotorVectorCount)
+      return Status::BadParameter;
+    if (p->babble_threshold == 0) p->babble_threshold = p->lambda;
+    const std::uint64_t most = p->babble_test == BabbleTest::SumBelow
+                                   ? std::uint64_t{p->lambda} * n_a
+                                   : std::uint64_t{p->lambda};
+    if (p->babble_threshold > most) return Status::BadParameter;
+    if (p->sample_tries > 65535u) return Status::BadParameter;
+    if (!(p->alpha >= 0.0f && p->alpha <= 1.0f)) return Status::BadParameter;
+    if (!(p->curious_probability >= 0.0f && p->curious_probability <= 1.0f)) return Status::BadParameter;
+    if (!all_finite(&p->epsilon_sensor, 1) || !all_finite(&p->epsilon_motor, 1)) return Status::BadParameter;
+    if (p->epsilon_sensor < 0.0f || p->epsilon_motor < 0.0f) return Status::BadParameter;
     return Status::Ok;
   }
 
@@ -319,173 +368,6 @@ class Controller {
   /// The generator (for snapshots in tests).
   const Rng& rng() const { return rng_; }
 
-  // ---- table file ---------------------------------------------------------
-
-  /// Bytes of the table file for the current sizes (0 when unconfigured).
-  std::size_t table_bytes() const {
-    if (n_s_ == 0) return 0;
-    return static_cast<std::size_t>(
-        table::layout(n_s_, n_a_, SDim, MDim, params_.lambda, params_.mu).file_bytes);
-  }
-
-  /// Write the table file (docs/table-format.md) to out[0..capacity);
-  /// the size goes to *written.
-  Status save_table(std::uint8_t* out, std::size_t capacity, std::size_t* written) const {
-    using namespace table;
-    if (n_s_ == 0) return Status::NotConfigured;
-    const Layout l = layout(n_s_, n_a_, SDim, MDim, params_.lambda, params_.mu);
-    if (!out || capacity < l.file_bytes) return Status::BufferTooSmall;
-    std::memset(out, 0, static_cast<std::size_t>(l.file_bytes));
-    std::memcpy(out + kOffMagic, kMagic, sizeof kMagic);
-    const bool v2 = params_.sensor_space != SensorSpace::Raw || params_.ir_table != IrTable::Webots2022 ||
-                    params_.babble_test != BabbleTest::AllBelow || params_.motor_vector != MotorVector::Redraw;
-    store_u32(out + kOffVersion, v2 ? kVersion2 : kVersion1);
-    store_u32(out + kOffHeaderBytes, kHeaderBytes);
-    store_u32(out + kOffFileBytes, static_cast<std::uint32_t>(l.file_bytes));
-    store_u32(out + kOffNs, static_cast<std::uint32_t>(n_s_));
-    store_u32(out + kOffNa, static_cast<std::uint32_t>(n_a_));
-    store_u32(out + kOffSensorDim, SDim);
-    store_u32(out + kOffMotorDim, MDim);
-    store_u32(out + kOffLambda, params_.lambda);
-    store_u32(out + kOffMu, params_.mu);
-    store_u32(out + kOffBabbleThreshold, params_.babble_threshold);
-    store_u32(out + kOffSampleTries, params_.sample_tries);
-    store_f32(out + kOffAlpha, params_.alpha);
-    store_f32(out + kOffCuriousProbability, params_.curious_probability);
-    store_f32(out + kOffEpsilonSensor, params_.epsilon_sensor);
-    store_f32(out + kOffEpsilonMotor, params_.epsilon_motor);
-    if (v2) {
-      out[kOffSensorSpace] = static_cast<std::uint8_t>(params_.sensor_space);
-      out[kOffIrTable] = static_cast<std::uint8_t>(params_.ir_table);
-      out[kOffBabbleTest] = static_cast<std::uint8_t>(params_.babble_test);
-      out[kOffMotorVector] = static_cast<std::uint8_t>(params_.motor_vector);
-    }
-    // centres and boxes, row-major
-    for (int k = 0; k < n_s_ * SDim; ++k) store_f32(out + l.sensor_centres + 4 * k, sensor_centres_.data()[k]);
-    for (int k = 0; k < n_a_ * MDim; ++k) {
-      store_f32(out + l.motor_centres + 4 * k, motor_centres_.data()[k]);
-      store_f32(out + l.box_lo + 4 * k, box_lo_.data()[k]);
-      store_f32(out + l.box_hi + 4 * k, box_hi_.data()[k]);
-    }
-    // S windows, oldest entry first
-    const std::size_t lam = params_.lambda;
-    for (int i = 0; i < n_s_; ++i)
-      for (int j = 0; j < n_a_; ++j) {
-        const std::size_t r = static_cast<std::size_t>(i) * n_a_ + j;
-        const int n = size_[pair(i, j)];
-        store_u32(out + l.window_sizes + 4 * r, static_cast<std::uint32_t>(n));
-        for (int age = 0; age < n; ++age)
-          store_u16(out + l.window_states + 2 * (r * lam + age), static_cast<std::uint16_t>(window_state(i, j, age)));
-      }
-    // mu-windows, oldest entry first
-    for (int i = 0; i < n_s_; ++i) {
-      store_u32(out + l.mu_sizes + 4 * static_cast<std::size_t>(i), mu_size_[i]);
-      for (int age = 0; age < mu_size_[i]; ++age)
-        store_u16(out + l.mu_actions + 2 * (static_cast<std::size_t>(i) * params_.mu + age),
-                  static_cast<std::uint16_t>(mu_window_action(i, age)));
-    }
-    store_u32(out + l.crc, crc32(out, static_cast<std::size_t>(l.crc)));
-    if (written) *written = static_cast<std::size_t>(l.file_bytes);
-    return Status::Ok;
-  }
-
-  /// Check a table file in data[0..n) without changing anything; the
-  /// first problem found is returned (see Status for the order of checks).
-  static Status validate_table(const std::uint8_t* data, std::size_t n) {
-    using namespace table;
-    if (!data || n < sizeof kMagic) return Status::TableTruncated;
-    if (std::memcmp(data, kMagic, sizeof kMagic) != 0) return Status::TableBadMagic;
-    if (n < kOffVersion + 4) return Status::TableTruncated;
-    const std::uint32_t version = load_u32(data + kOffVersion);
-    if (version != kVersion1 && version != kVersion2) return Status::TableBadVersion;
-    if (n < kHeaderBytes) return Status::TableTruncated;
-    if (load_u32(data + kOffHeaderBytes) != kHeaderBytes) return Status::TableBadHeader;
-    const std::uint32_t n_s = load_u32(data + kOffNs), n_a = load_u32(data + kOffNa);
-    const std::uint32_t lambda = load_u32(data + kOffLambda), mu = load_u32(data + kOffMu);
-    if (load_u32(data + kOffSensorDim) != SDim || load_u32(data + kOffMotorDim) != MDim)
-      return Status::TableDimensionMismatch;
-    if (n_s == 0 || n_a == 0 || lambda == 0 || mu == 0) return Status::TableBadHeader;
-    if (n_s > MaxS || n_a > MaxA || lambda > Lambda || mu > Mu) return Status::TableTooLarge;
-    const Layout l = layout(n_s, n_a, SDim, MDim, lambda, mu);
-    if (load_u32(data + kOffFileBytes) != l.file_bytes) return Status::TableBadHeader;
-    if (n < l.file_bytes) return Status::TableTruncated;
-    if (n > l.file_bytes) return Status::TableSizeMismatch;
-    if (load_u32(data + l.crc) != crc32(data, static_cast<std::size_t>(l.crc))) return Status::TableBadCrc;
-    if (load_u32(data + kOffReserved1) != 0 || load_u32(data + kOffReserved2) != 0) return Status::TableBadHeader;
-    // the options: zero in version 1; in version 2 not all zero (that file is version 1)
-    const std::uint32_t options = load_u32(data + kOffSensorSpace);
-    if ((version == kVersion1) != (options == 0)) return Status::TableBadHeader;
-    if (data[kOffSensorSpace] >= robot::kSensorSpaceCount || data[kOffIrTable] >= robot::kIrTableCount ||
-        data[kOffBabbleTest] >= kBabbleTestCount || data[kOffMotorVector] >= kMotorVectorCount)
-      return Status::TableBadParameter;
-    if (!padding_is_zero(data, l, n_s, n_a, SDim, MDim, lambda, mu)) return Status::TableBadPadding;
-    // parameters
-    ControllerParams p = header_params(data);
-    if (p.babble_threshold == 0 || check_params(&p, n_a) != Status::Ok) return Status::TableBadParameter;
-    // centres and boxes
-    for (std::uint64_t k = 0; k < std::uint64_t{n_s} * SDim; ++k) {
-      const float v = load_f32(data + l.sensor_centres + 4 * k);
-      if (!all_finite(&v, 1)) return Status::TableNonFiniteCentre;
-    }
-    for (std::uint64_t k = 0; k < std::uint64_t{n_a} * MDim; ++k) {
-      const float v = load_f32(data + l.motor_centres + 4 * k);
-      if (!all_finite(&v, 1)) return Status::TableNonFiniteCentre;
-    }
-    for (std::uint64_t k = 0; k < std::uint64_t{n_a} * MDim; ++k) {
-      const float lo = load_f32(data + l.box_lo + 4 * k), hi = load_f32(data + l.box_hi + 4 * k);
-      if (!all_finite(&lo, 1) || !all_finite(&hi, 1) || !(lo <= hi)) return Status::TableBadBox;
-    }
-    // S windows: size <= lambda, states < n_s, zero padding
-    for (std::uint64_t r = 0; r < std::uint64_t{n_s} * n_a; ++r) {
-      const std::uint32_t sz = load_u32(data + l.window_sizes + 4 * r);
-      if (sz > lambda) return Status::TableBadWindow;
-      for (std::uint64_t a = 0; a < lambda; ++a) {
-        const std::uint16_t k = load_u16(data + l.window_states + 2 * (r * lambda + a));
-        if (a < sz ? k >= n_s : k != 0) return Status::TableBadWindow;
-      }
-    }
-    // mu-windows: size <= mu, actions < n_a, zero padding
-    for (std::uint64_t i = 0; i < n_s; ++i) {
-      const std::uint32_t sz = load_u32(data + l.mu_sizes + 4 * i);
-      if (sz > mu) return Status::TableBadMuWindow;
-      for (std::uint64_t a = 0; a < mu; ++a) {
-        const std::uint16_t j = load_u16(data + l.mu_actions + 2 * (i * mu + a));
-        if (a < sz ? j >= n_a : j != 0) return Status::TableBadMuWindow;
-      }
-    }
-    return Status::Ok;
-  }
-
-  /// Load a table file from data[0..n): on success the discretisation,
-  /// parameters, windows and counts are replaced (counts and entropies are
-  /// recomputed from the windows) and mode counts restart at zero; on any
-  /// failure the controller is unchanged.
-  Status load_table(const std::uint8_t* data, std::size_t n) {
-    using namespace table;
-    const Status s = validate_table(data, n);
-    if (s != Status::Ok) return s;
-    const int n_s = static_cast<int>(load_u32(data + kOffNs));
-    const int n_a = static_cast<int>(load_u32(data + kOffNa));
-    ControllerParams p = header_params(data);
-    check_params(&p, static_cast<std::uint32_t>(n_a));
-    const Layout l = layout(n_s, n_a, SDim, MDim, p.lambda, p.mu);
-    install(p, n_s, n_a, F32Section{data + l.sensor_centres}, F32Section{data + l.motor_centres},
-            F32Section{data + l.box_lo}, F32Section{data + l.box_hi});
-    for (int i = 0; i < n_s; ++i)
-      for (int j = 0; j < n_a; ++j) {
-        const std::size_t r = static_cast<std::size_t>(i) * n_a + j;
-        const std::uint32_t sz = load_u32(data + l.window_sizes + 4 * r);
-        for (std::uint32_t a = 0; a < sz; ++a)
-          record_transition(i, j, load_u16(data + l.window_states + 2 * (r * p.lambda + a)));
-      }
-    for (int i = 0; i < n_s; ++i) {
-      const std::uint32_t sz = load_u32(data + l.mu_sizes + 4 * static_cast<std::size_t>(i));
-      for (std::uint32_t a = 0; a < sz; ++a)
-        push_mu(i, load_u16(data + l.mu_actions + 2 * (static_cast<std::size_t>(i) * p.mu + a)));
-    }
-    return Status::Ok;
-  }
-
  private:
   static constexpr ClogcTable<Lambda> kClogc{};
 
@@ -498,48 +380,7 @@ class Controller {
     return true;
   }
 
-  // range checks for n_a action clusters; resolves babble_threshold 0 to lambda
-  static Status check_params(ControllerParams* p, std::uint32_t n_a) {
-    if (p->lambda == 0 || p->mu == 0) return Status::BadParameter;
-    if (p->lambda > static_cast<std::uint32_t>(Lambda) || p->mu > static_cast<std::uint32_t>(Mu))
-      return Status::CapacityExceeded;
-    if (static_cast<int>(p->sensor_space) >= robot::kSensorSpaceCount ||
-        static_cast<int>(p->ir_table) >= robot::kIrTableCount ||
-        static_cast<int>(p->babble_test) >= kBabbleTestCount || static_cast<int>(p->motor_vector) >= kMotorVectorCount)
-      return Status::BadParameter;
-    if (p->babble_threshold == 0) p->babble_threshold = p->lambda;
-    const std::uint64_t most = p->babble_test == BabbleTest::SumBelow
-                                   ? std::uint64_t{p->lambda} * n_a
-                                   : std::uint64_t{p->lambda};
-    if (p->babble_threshold > most) return Status::BadParameter;
-    if (p->sample_tries > 65535u) return Status::BadParameter;
-    if (!(p->alpha >= 0.0f && p->alpha <= 1.0f)) return Status::BadParameter;
-    if (!(p->curious_probability >= 0.0f && p->curious_probability <= 1.0f)) return Status::BadParameter;
-    if (!all_finite(&p->epsilon_sensor, 1) || !all_finite(&p->epsilon_motor, 1)) return Status::BadParameter;
-    if (p->epsilon_sensor < 0.0f || p->epsilon_motor < 0.0f) return Status::BadParameter;
-    return Status::Ok;
-  }
-
-  static ControllerParams header_params(const std::uint8_t* data) {
-    using namespace table;
-    ControllerParams p;
-    p.lambda = load_u32(data + kOffLambda);
-    p.mu = load_u32(data + kOffMu);
-    p.babble_threshold = load_u32(data + kOffBabbleThreshold);
-    p.sample_tries = load_u32(data + kOffSampleTries);
-    p.alpha = load_f32(data + kOffAlpha);
-    p.curious_probability = load_f32(data + kOffCuriousProbability);
-    p.epsilon_sensor = load_f32(data + kOffEpsilonSensor);
-    p.epsilon_motor = load_f32(data + kOffEpsilonMotor);
-    // version 1 holds zeros here: the defaults
-    p.sensor_space = static_cast<SensorSpace>(data[kOffSensorSpace]);
-    p.ir_table = static_cast<IrTable>(data[kOffIrTable]);
-    p.babble_test = static_cast<BabbleTest>(data[kOffBabbleTest]);
-    p.motor_vector = static_cast<MotorVector>(data[kOffMotorVector]);
-    return p;
-  }
-
-  // the state configure and load_table start from: empty tables, the checked
+  // the state configure and install_table start from: empty tables, the checked
   // parameters, the centres and boxes (row-major, centres[k] the k-th float:
   // float pointers, or the sections of a table file)
   template <class Floats>

@@ -1,6 +1,7 @@
-// The table file's constants, layout, byte order helpers and CRC-32.
-// docs/table-format.md describes the format; python/evite/tables.py is the
-// Python side and must agree with every number here.
+// The table file's constants, layout, byte order helpers and CRC-32 (the
+// reader and writer are table_file.hpp's). docs/table-format.md describes the
+// format; python/evite/tables.py is the Python side and must agree with every
+// number here.
 #pragma once
 
 #include <cstddef>
@@ -93,27 +94,6 @@ constexpr Layout layout(std::uint64_t n_s, std::uint64_t n_a, std::uint64_t sens
   l.crc = off;
   l.file_bytes = off + 4;
   return l;
-}
-
-/// True when every alignment gap between the sections of a file laid out
-/// by l (for these sizes) holds zeros only.
-inline bool padding_is_zero(const std::uint8_t* data, const Layout& l, std::uint64_t n_s, std::uint64_t n_a,
-                            std::uint64_t sensor_dim, std::uint64_t motor_dim, std::uint64_t lambda,
-                            std::uint64_t mu) {
-  const std::uint64_t ends[8][2] = {
-      {l.sensor_centres + 4 * n_s * sensor_dim, l.motor_centres},
-      {l.motor_centres + 4 * n_a * motor_dim, l.box_lo},
-      {l.box_lo + 4 * n_a * motor_dim, l.box_hi},
-      {l.box_hi + 4 * n_a * motor_dim, l.window_sizes},
-      {l.window_sizes + 4 * n_s * n_a, l.window_states},
-      {l.window_states + 2 * n_s * n_a * lambda, l.mu_sizes},
-      {l.mu_sizes + 4 * n_s, l.mu_actions},
-      {l.mu_actions + 2 * n_s * mu, l.crc},
-  };
-  for (const auto& gap : ends)
-    for (std::uint64_t k = gap[0]; k < gap[1]; ++k)
-      if (data[k] != 0) return false;
-  return true;
 }
 
 // little-endian loads and stores, byte by byte (any alignment, any host)

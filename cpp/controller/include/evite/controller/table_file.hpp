@@ -1,0 +1,273 @@
+// The table file reader and writer (docs/table-format.md). The writer reads
+// a controller through its inspection accessors; the reader checks every
+// byte of a file, then hands it to Controller::install_table as a Reader.
+// The controller knows nothing of the file; table_format.hpp holds the
+// constants, layout and byte helpers both directions share.
+//
+// Nothing allocates, throws or uses RTTI: it builds for the Cortex-M4 as the
+// controller does.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "evite/controller/clustering.hpp"
+#include "evite/controller/controller.hpp"
+#include "evite/controller/status.hpp"
+#include "evite/controller/table_format.hpp"
+#include "evite/robot/ir.hpp"
+
+namespace evite::ctl {
+
+namespace table {
+
+/// True when every alignment gap between the sections of a file laid out
+/// by l (for these sizes) holds zeros only.
+inline bool padding_is_zero(const std::uint8_t* data, const Layout& l, std::uint64_t n_s, std::uint64_t n_a,
+                            std::uint64_t sensor_dim, std::uint64_t motor_dim, std::uint64_t lambda,
+                            std::uint64_t mu) {
+  const std::uint64_t ends[8][2] = {
+      {l.sensor_centres + 4 * n_s * sensor_dim, l.motor_centres},
+      {l.motor_centres + 4 * n_a * motor_dim, l.box_lo},
+      {l.box_lo + 4 * n_a * motor_dim, l.box_hi},
+      {l.box_hi + 4 * n_a * motor_dim, l.window_sizes},
+      {l.window_sizes + 4 * n_s * n_a, l.window_states},
+      {l.window_states + 2 * n_s * n_a * lambda, l.mu_sizes},
+      {l.mu_sizes + 4 * n_s, l.mu_actions},
+      {l.mu_actions + 2 * n_s * mu, l.crc},
+  };
+  for (const auto& gap : ends)
+    for (std::uint64_t k = gap[0]; k < gap[1]; ++k)
+      if (data[k] != 0) return false;
+  return true;
+}
+
+/// The controller parameters in a file's header (version 1 holds zeros
+/// where version 2 has the options: the defaults).
+inline ControllerParams header_params(const std::uint8_t* data) {
+  ControllerParams p;
+  p.lambda = load_u32(data + kOffLambda);
+  p.mu = load_u32(data + kOffMu);
+  p.babble_threshold = load_u32(data + kOffBabbleThreshold);
+  p.sample_tries = load_u32(data + kOffSampleTries);
+  p.alpha = load_f32(data + kOffAlpha);
+  p.curious_probability = load_f32(data + kOffCuriousProbability);
+  p.epsilon_sensor = load_f32(data + kOffEpsilonSensor);
+  p.epsilon_motor = load_f32(data + kOffEpsilonMotor);
+  p.sensor_space = static_cast<robot::SensorSpace>(data[kOffSensorSpace]);
+  p.ir_table = static_cast<robot::IrTable>(data[kOffIrTable]);
+  p.babble_test = static_cast<BabbleTest>(data[kOffBabbleTest]);
+  p.motor_vector = static_cast<MotorVector>(data[kOffMotorVector]);
+  return p;
+}
+
+/// A table file that validate_table accepted, read where it lies: what
+/// Controller::install_table takes (the names mirror the controller's own
+/// accessors).
+class Reader {
+ public:
+  explicit Reader(const std::uint8_t* data)
+      : data_(data),
+        params_(header_params(data)),
+        n_s_(static_cast<int>(load_u32(data + kOffNs))),
+        n_a_(static_cast<int>(load_u32(data + kOffNa))),
+        l_(layout(load_u32(data + kOffNs), load_u32(data + kOffNa), load_u32(data + kOffSensorDim),
+                  load_u32(data + kOffMotorDim), params_.lambda, params_.mu)) {}
+
+  const ControllerParams& params() const { return params_; }
+  int n_s() const { return n_s_; }
+  int n_a() const { return n_a_; }
+  F32Section sensor_centres() const { return {data_ + l_.sensor_centres}; }
+  F32Section motor_centres() const { return {data_ + l_.motor_centres}; }
+  F32Section box_lo() const { return {data_ + l_.box_lo}; }
+  F32Section box_hi() const { return {data_ + l_.box_hi}; }
+  /// |S(i, j)|, and its age-th oldest entry.
+  int window_size(int i, int j) const { return static_cast<int>(load_u32(data_ + l_.window_sizes + 4 * row(i, j))); }
+  int window_state(int i, int j, int age) const {
+    return load_u16(data_ + l_.window_states + 2 * (row(i, j) * params_.lambda + static_cast<std::uint64_t>(age)));
+  }
+  /// Entries in state i's mu-window, and its age-th oldest action.
+  int mu_window_size(int i) const {
+    return static_cast<int>(load_u32(data_ + l_.mu_sizes + 4 * static_cast<std::uint64_t>(i)));
+  }
+  int mu_window_action(int i, int age) const {
+    return load_u16(data_ + l_.mu_actions +
+                    2 * (static_cast<std::uint64_t>(i) * params_.mu + static_cast<std::uint64_t>(age)));
+  }
+
+ private:
+  std::uint64_t row(int i, int j) const {
+    return static_cast<std::uint64_t>(i) * static_cast<std::uint64_t>(n_a_) + static_cast<std::uint64_t>(j);
+  }
+  const std::uint8_t* data_;
+  ControllerParams params_;
+  int n_s_, n_a_;
+  Layout l_;
+};
+
+}  // namespace table
+
+/// Bytes of c's table file for its current sizes (0 when unconfigured).
+template <class C>
+std::size_t table_bytes(const C& c) {
+  if (c.n_sensor_clusters() == 0) return 0;
+  return static_cast<std::size_t>(table::layout(c.n_sensor_clusters(), c.n_action_clusters(), C::kSensorDim,
+                                                C::kMotorDim, c.params().lambda, c.params().mu)
+                                      .file_bytes);
+}
+
+/// Write c's table file to out[0..capacity); the size goes to *written.
+template <class C>
+Status save_table(const C& c, std::uint8_t* out, std::size_t capacity, std::size_t* written) {
+  using namespace table;
+  constexpr int SDim = C::kSensorDim, MDim = C::kMotorDim;
+  const int n_s = c.n_sensor_clusters(), n_a = c.n_action_clusters();
+  const ControllerParams& p = c.params();
+  if (n_s == 0) return Status::NotConfigured;
+  const Layout l = layout(n_s, n_a, SDim, MDim, p.lambda, p.mu);
+  if (!out || capacity < l.file_bytes) return Status::BufferTooSmall;
+  std::memset(out, 0, static_cast<std::size_t>(l.file_bytes));
+  std::memcpy(out + kOffMagic, kMagic, sizeof kMagic);
+  const bool v2 = p.sensor_space != robot::SensorSpace::Raw || p.ir_table != robot::IrTable::Webots2022 ||
+                  p.babble_test != BabbleTest::AllBelow || p.motor_vector != MotorVector::Redraw;
+  store_u32(out + kOffVersion, v2 ? kVersion2 : kVersion1);
+  store_u32(out + kOffHeaderBytes, kHeaderBytes);
+  store_u32(out + kOffFileBytes, static_cast<std::uint32_t>(l.file_bytes));
+  store_u32(out + kOffNs, static_cast<std::uint32_t>(n_s));
+  store_u32(out + kOffNa, static_cast<std::uint32_t>(n_a));
+  store_u32(out + kOffSensorDim, SDim);
+  store_u32(out + kOffMotorDim, MDim);
+  store_u32(out + kOffLambda, p.lambda);
+  store_u32(out + kOffMu, p.mu);
+  store_u32(out + kOffBabbleThreshold, p.babble_threshold);
+  store_u32(out + kOffSampleTries, p.sample_tries);
+  store_f32(out + kOffAlpha, p.alpha);
+  store_f32(out + kOffCuriousProbability, p.curious_probability);
+  store_f32(out + kOffEpsilonSensor, p.epsilon_sensor);
+  store_f32(out + kOffEpsilonMotor, p.epsilon_motor);
+  if (v2) {
+    out[kOffSensorSpace] = static_cast<std::uint8_t>(p.sensor_space);
+    out[kOffIrTable] = static_cast<std::uint8_t>(p.ir_table);
+    out[kOffBabbleTest] = static_cast<std::uint8_t>(p.babble_test);
+    out[kOffMotorVector] = static_cast<std::uint8_t>(p.motor_vector);
+  }
+  // centres and boxes, row-major
+  for (int i = 0; i < n_s; ++i)
+    for (int d = 0; d < SDim; ++d) store_f32(out + l.sensor_centres + 4 * (i * SDim + d), c.sensor_centre(i)[d]);
+  for (int j = 0; j < n_a; ++j)
+    for (int d = 0; d < MDim; ++d) {
+      const int k = j * MDim + d;
+      store_f32(out + l.motor_centres + 4 * k, c.motor_centre(j)[d]);
+      store_f32(out + l.box_lo + 4 * k, c.box_lo(j)[d]);
+      store_f32(out + l.box_hi + 4 * k, c.box_hi(j)[d]);
+    }
+  // S windows, oldest entry first
+  const std::size_t lam = p.lambda;
+  for (int i = 0; i < n_s; ++i)
+    for (int j = 0; j < n_a; ++j) {
+      const std::size_t r = static_cast<std::size_t>(i) * n_a + j;
+      const int n = c.window_size(i, j);
+      store_u32(out + l.window_sizes + 4 * r, static_cast<std::uint32_t>(n));
+      for (int age = 0; age < n; ++age)
+        store_u16(out + l.window_states + 2 * (r * lam + age), static_cast<std::uint16_t>(c.window_state(i, j, age)));
+    }
+  // mu-windows, oldest entry first
+  for (int i = 0; i < n_s; ++i) {
+    const int n = c.mu_window_size(i);
+    store_u32(out + l.mu_sizes + 4 * static_cast<std::size_t>(i), static_cast<std::uint32_t>(n));
+    for (int age = 0; age < n; ++age)
+      store_u16(out + l.mu_actions + 2 * (static_cast<std::size_t>(i) * p.mu + age),
+                static_cast<std::uint16_t>(c.mu_window_action(i, age)));
+  }
+  store_u32(out + l.crc, crc32(out, static_cast<std::size_t>(l.crc)));
+  if (written) *written = static_cast<std::size_t>(l.file_bytes);
+  return Status::Ok;
+}
+
+/// Check a table file in data[0..n) against the capacities of controller
+/// type C without changing anything; the first problem found is returned
+/// (see Status for the order of checks).
+template <class C>
+Status validate_table(const std::uint8_t* data, std::size_t n) {
+  using namespace table;
+  constexpr std::uint32_t SDim = C::kSensorDim, MDim = C::kMotorDim;
+  if (!data || n < sizeof kMagic) return Status::TableTruncated;
+  if (std::memcmp(data, kMagic, sizeof kMagic) != 0) return Status::TableBadMagic;
+  if (n < kOffVersion + 4) return Status::TableTruncated;
+  const std::uint32_t version = load_u32(data + kOffVersion);
+  if (version != kVersion1 && version != kVersion2) return Status::TableBadVersion;
+  if (n < kHeaderBytes) return Status::TableTruncated;
+  if (load_u32(data + kOffHeaderBytes) != kHeaderBytes) return Status::TableBadHeader;
+  const std::uint32_t n_s = load_u32(data + kOffNs), n_a = load_u32(data + kOffNa);
+  const std::uint32_t lambda = load_u32(data + kOffLambda), mu = load_u32(data + kOffMu);
+  if (load_u32(data + kOffSensorDim) != SDim || load_u32(data + kOffMotorDim) != MDim)
+    return Status::TableDimensionMismatch;
+  if (n_s == 0 || n_a == 0 || lambda == 0 || mu == 0) return Status::TableBadHeader;
+  if (n_s > static_cast<std::uint32_t>(C::kMaxSensorClusters) ||
+      n_a > static_cast<std::uint32_t>(C::kMaxActionClusters) || lambda > static_cast<std::uint32_t>(C::kLambda) ||
+      mu > static_cast<std::uint32_t>(C::kMu))
+    return Status::TableTooLarge;
+  const Layout l = layout(n_s, n_a, SDim, MDim, lambda, mu);
+  if (load_u32(data + kOffFileBytes) != l.file_bytes) return Status::TableBadHeader;
+  if (n < l.file_bytes) return Status::TableTruncated;
+  if (n > l.file_bytes) return Status::TableSizeMismatch;
+  if (load_u32(data + l.crc) != crc32(data, static_cast<std::size_t>(l.crc))) return Status::TableBadCrc;
+  if (load_u32(data + kOffReserved1) != 0 || load_u32(data + kOffReserved2) != 0) return Status::TableBadHeader;
+  // the options: zero in version 1; in version 2 not all zero (that file is version 1)
+  const std::uint32_t options = load_u32(data + kOffSensorSpace);
+  if ((version == kVersion1) != (options == 0)) return Status::TableBadHeader;
+  if (data[kOffSensorSpace] >= robot::kSensorSpaceCount || data[kOffIrTable] >= robot::kIrTableCount ||
+      data[kOffBabbleTest] >= kBabbleTestCount || data[kOffMotorVector] >= kMotorVectorCount)
+    return Status::TableBadParameter;
+  if (!padding_is_zero(data, l, n_s, n_a, SDim, MDim, lambda, mu)) return Status::TableBadPadding;
+  // parameters
+  ControllerParams p = header_params(data);
+  if (p.babble_threshold == 0 || C::check_params(&p, n_a) != Status::Ok) return Status::TableBadParameter;
+  // centres and boxes
+  for (std::uint64_t k = 0; k < std::uint64_t{n_s} * SDim; ++k) {
+    const float v = load_f32(data + l.sensor_centres + 4 * k);
+    if (!all_finite(&v, 1)) return Status::TableNonFiniteCentre;
+  }
+  for (std::uint64_t k = 0; k < std::uint64_t{n_a} * MDim; ++k) {
+    const float v = load_f32(data + l.motor_centres + 4 * k);
+    if (!all_finite(&v, 1)) return Status::TableNonFiniteCentre;
+  }
+  for (std::uint64_t k = 0; k < std::uint64_t{n_a} * MDim; ++k) {
+    const float lo = load_f32(data + l.box_lo + 4 * k), hi = load_f32(data + l.box_hi + 4 * k);
+    if (!all_finite(&lo, 1) || !all_finite(&hi, 1) || !(lo <= hi)) return Status::TableBadBox;
+  }
+  // S windows: size <= lambda, states < n_s, zero padding
+  for (std::uint64_t r = 0; r < std::uint64_t{n_s} * n_a; ++r) {
+    const std::uint32_t sz = load_u32(data + l.window_sizes + 4 * r);
+    if (sz > lambda) return Status::TableBadWindow;
+    for (std::uint64_t a = 0; a < lambda; ++a) {
+      const std::uint16_t k = load_u16(data + l.window_states + 2 * (r * lambda + a));
+      if (a < sz ? k >= n_s : k != 0) return Status::TableBadWindow;
+    }
+  }
+  // mu-windows: size <= mu, actions < n_a, zero padding
+  for (std::uint64_t i = 0; i < n_s; ++i) {
+    const std::uint32_t sz = load_u32(data + l.mu_sizes + 4 * i);
+    if (sz > mu) return Status::TableBadMuWindow;
+    for (std::uint64_t a = 0; a < mu; ++a) {
+      const std::uint16_t j = load_u16(data + l.mu_actions + 2 * (i * mu + a));
+      if (a < sz ? j >= n_a : j != 0) return Status::TableBadMuWindow;
+    }
+  }
+  return Status::Ok;
+}
+
+/// Load a table file from data[0..n) into *c: on success the
+/// discretisation, parameters, windows and counts are replaced (counts and
+/// entropies are recomputed from the windows) and mode counts restart at
+/// zero; on any failure *c is unchanged.
+template <class C>
+Status load_table(C* c, const std::uint8_t* data, std::size_t n) {
+  const Status s = validate_table<C>(data, n);
+  if (s != Status::Ok) return s;
+  c->install_table(table::Reader(data));
+  return Status::Ok;
+}
+
+}  // namespace evite::ctl
