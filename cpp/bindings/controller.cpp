@@ -76,6 +76,39 @@ void check_action(const PyController& c, int j) {
     throw py::value_error("action " + std::to_string(j) + " not in [0, " + std::to_string(c.n_action_clusters()) + ")");
 }
 
+// the indices of a (state[, action[, next state]]) call, each in range or a ValueError naming it
+void check_indices(const PyController& c, int i) { check_state(c, i, "state"); }
+void check_indices(const PyController& c, int i, int j) {
+  check_indices(c, i);
+  check_action(c, j);
+}
+void check_indices(const PyController& c, int i, int j, int k) {
+  check_indices(c, i, j);
+  check_state(c, k, "next state");
+}
+
+// a const member taking indices, as a Python method that checks them first: checked<&PyController::q>
+template <auto Member, class = decltype(Member)>
+struct Checked;
+template <auto Member, class R, class... Index>
+struct Checked<Member, R (PyController::*)(Index...) const> {
+  static R call(const PyController& c, Index... index) {
+    check_indices(c, index...);
+    return (c.*Member)(index...);
+  }
+};
+template <auto Member>
+constexpr auto checked = &Checked<Member>::call;
+
+// a (state, action) member over every pair, as an (n_s, n_a) array
+template <class T, auto Member>
+py::array_t<T> pair_matrix(const PyController& c) {
+  py::array_t<T> out({c.n_sensor_clusters(), c.n_action_clusters()});
+  for (int i = 0; i < c.n_sensor_clusters(); ++i)
+    for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = (c.*Member)(i, j);
+  return out;
+}
+
 std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, const py::object& motor_centres,
                                               const py::object& box_lo, const py::object& box_hi, std::uint32_t lam,
                                               std::uint32_t mu, std::uint32_t babble_threshold,
@@ -317,82 +350,30 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
   cls.def(
       "add_transition",
       [](PyController& c, int i, int j, int k) {
-        check_state(c, i, "state");
-        check_action(c, j);
-        check_state(c, k, "next state");
+        check_indices(c, i, j, k);
         check(c.add_transition(i, j, k), "add_transition");
       },
       py::arg("state"), py::arg("action"), py::arg("next_state"));
   cls.def("begin_epoch", &PyController::begin_epoch, "Forget the previous (state, action).");
   cls.def("reseed", &PyController::reseed, py::arg("seed"));
-  cls.def(
-      "q",
-      [](const PyController& c, int i, int j) {
-        check_state(c, i, "state");
-        check_action(c, j);
-        return c.q(i, j);
-      },
-      py::arg("state"), py::arg("action"), "Q(i, j), entropy of S(i, j) in nats.");
-  cls.def(
-      "stay_probability",
-      [](const PyController& c, int i, int j) {
-        check_state(c, i, "state");
-        check_action(c, j);
-        return c.stay_probability(i, j);
-      },
-      py::arg("state"), py::arg("action"));
-  cls.def(
-      "window_size",
-      [](const PyController& c, int i, int j) {
-        check_state(c, i, "state");
-        check_action(c, j);
-        return c.window_size(i, j);
-      },
-      py::arg("state"), py::arg("action"));
+  cls.def("q", checked<&PyController::q>, py::arg("state"), py::arg("action"), "Q(i, j), entropy of S(i, j) in nats.");
+  cls.def("stay_probability", checked<&PyController::stay_probability>, py::arg("state"), py::arg("action"));
+  cls.def("window_size", checked<&PyController::window_size>, py::arg("state"), py::arg("action"));
   cls.def(
       "window_states",
       [](const PyController& c, int i, int j) {
-        check_state(c, i, "state");
-        check_action(c, j);
+        check_indices(c, i, j);
         py::array_t<std::int32_t> out(c.window_size(i, j));
         for (int a = 0; a < c.window_size(i, j); ++a) out.mutable_data()[a] = c.window_state(i, j, a);
         return out;
       },
       py::arg("state"), py::arg("action"), "S(i, j), oldest first.");
-  cls.def(
-      "next_state_count",
-      [](const PyController& c, int i, int j, int k) {
-        check_state(c, i, "state");
-        check_action(c, j);
-        check_state(c, k, "next state");
-        return c.next_state_count(i, j, k);
-      },
-      py::arg("state"), py::arg("action"), py::arg("next_state"));
-  cls.def("q_matrix", [](const PyController& c) {
-    py::array_t<float> out({c.n_sensor_clusters(), c.n_action_clusters()});
-    for (int i = 0; i < c.n_sensor_clusters(); ++i)
-      for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = c.q(i, j);
-    return out;
-  });
-  cls.def("stay_matrix", [](const PyController& c) {
-    py::array_t<float> out({c.n_sensor_clusters(), c.n_action_clusters()});
-    for (int i = 0; i < c.n_sensor_clusters(); ++i)
-      for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = c.stay_probability(i, j);
-    return out;
-  });
-  cls.def("window_sizes", [](const PyController& c) {
-    py::array_t<std::int32_t> out({c.n_sensor_clusters(), c.n_action_clusters()});
-    for (int i = 0; i < c.n_sensor_clusters(); ++i)
-      for (int j = 0; j < c.n_action_clusters(); ++j) out.mutable_at(i, j) = c.window_size(i, j);
-    return out;
-  });
-  cls.def(
-      "babbling",
-      [](const PyController& c, int i) {
-        check_state(c, i, "state");
-        return c.babbling(i);
-      },
-      py::arg("state"));
+  cls.def("next_state_count", checked<&PyController::next_state_count>, py::arg("state"), py::arg("action"),
+          py::arg("next_state"));
+  cls.def("q_matrix", &pair_matrix<float, &PyController::q>);
+  cls.def("stay_matrix", &pair_matrix<float, &PyController::stay_probability>);
+  cls.def("window_sizes", &pair_matrix<std::int32_t, &PyController::window_size>);
+  cls.def("babbling", checked<&PyController::babbling>, py::arg("state"));
   cls.def("mode_counts", &mode_counts, "Steps per mode since configure / load.");
   cls.def(
       "classify_sensor", [](const PyController& c, const py::object& v) { return c.classify_sensor(vector(v, "sensors", kSD).data()); },
