@@ -17,6 +17,7 @@ namespace py = pybind11;
 namespace ctl = evite::ctl;
 namespace robot = evite::robot;
 using namespace evite::sim;
+using namespace evite::evolution;
 
 namespace evite::bindings {
 

@@ -17,6 +17,7 @@
 namespace py = pybind11;
 namespace robot = evite::robot;
 using namespace evite::sim;
+using namespace evite::evolution;
 
 namespace evite::bindings {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace evite::sim {
+namespace evite::evolution {
 
 EpsilonClusters::EpsilonClusters(int dim, double epsilon) : dim_(dim), epsilon_(epsilon) {
   if (dim < 1) throw std::invalid_argument("EpsilonClusters: dim must be >= 1, got " + std::to_string(dim));
@@ -220,4 +220,4 @@ void EpsilonClusters::add_centre(const float* x) {
   index_centre(size() - 1);
 }
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

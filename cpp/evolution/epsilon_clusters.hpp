@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace evite::sim {
+namespace evite::evolution {
 
 /// An incremental ε-clustering of `dim`-dimensional vectors, Euclidean distance.
 class EpsilonClusters {
@@ -77,4 +77,4 @@ class EpsilonClusters {
   std::vector<int32_t> stack_;  // scratch for assign()
 };
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

@@ -10,50 +10,50 @@
 #include "sim/rng.hpp"
 #include "sim/world.hpp"
 
-namespace evite::sim {
+namespace evite::evolution {
 
-void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def, float* sensors,
-                    float* motors, EpochStats* stats) {
+void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
+                    float* sensors, float* motors, sim::EpochStats* stats) {
   if (def.epochs < 1) throw std::invalid_argument("RolloutDef.epochs must be >= 1, got " + std::to_string(def.epochs));
   if (def.steps < 1) throw std::invalid_argument("RolloutDef.steps must be >= 1, got " + std::to_string(def.steps));
   if (!(def.start_jitter_m >= 0) || !std::isfinite(def.start_jitter_m) || !(def.start_jitter_rad >= 0) ||
       !std::isfinite(def.start_jitter_rad))
     throw std::invalid_argument("RolloutDef.start_jitter_m and start_jitter_rad must be >= 0");
   NeuralController controller(genome, neural::kGenomeSize);
-  WorldDef wd;
+  sim::WorldDef wd;
   wd.seed = seed;
   wd.motor_noise = def.motor_noise;
   wd.ir_noise_scale = def.ir_noise_scale;
   wd.ir_table = def.ir_table;
   wd.contact = def.contact;
   wd.wall_friction = def.wall_friction;
-  World world(arena, wd);
+  sim::World world(arena, wd);
   const int robot = world.add_robot();
   for (int e = 0; e < def.epochs; ++e) {
     const size_t off = size_t(e) * size_t(def.steps);
-    Recording rec;
-    rec.sensors = sensors + off * epuck::kNumIR;
+    sim::Recording rec;
+    rec.sensors = sensors + off * sim::epuck::kNumIR;
     rec.motors = motors + off * 2;
-    const Pose start = jittered_start(arena, def, seed, e);
-    const EpochStats s = run_epoch(world, robot, controller, def.steps, nullptr, rec, &start);
+    const sim::Pose start = jittered_start(arena, def, seed, e);
+    const sim::EpochStats s = sim::run_epoch(world, robot, controller, def.steps, nullptr, rec, &start);
     if (stats) stats[e] = s;
   }
 }
 
-Pose jittered_start(const Arena& arena, const RolloutDef& def, uint64_t seed, int epoch) {
-  Pose p = arena.start;
+sim::Pose jittered_start(const sim::Arena& arena, const RolloutDef& def, uint64_t seed, int epoch) {
+  sim::Pose p = arena.start;
   if (def.start_jitter_m == 0.0 && def.start_jitter_rad == 0.0) return p;
   // a stream of its own: (seed, epoch) through splitmix64, apart from the world's robot streams
   uint64_t sm = seed ^ 0x6A09E667F3BCC909ull;
-  for (int k = 0; k <= epoch; ++k) splitmix64(sm);
-  Rng rng(splitmix64(sm));
+  for (int k = 0; k <= epoch; ++k) sim::splitmix64(sm);
+  sim::Rng rng(sim::splitmix64(sm));
   if (def.start_jitter_m > 0) {
-    const double r = epuck::kBodyRadius;
+    const double r = sim::epuck::kBodyRadius;
     for (int t = 0; t < kJitterTries; ++t) {
       const double x = arena.start.x + def.start_jitter_m * rng.normal();
       const double y = arena.start.y + def.start_jitter_m * rng.normal();
       if (x < arena.xmin + r || x > arena.xmax - r || y < arena.ymin + r || y > arena.ymax - r) continue;
-      if (distance_to_walls(arena, x, y) < r + kJitterClearance) continue;
+      if (sim::distance_to_walls(arena, x, y) < r + kJitterClearance) continue;
       p.x = x;
       p.y = y;
       break;
@@ -115,7 +115,7 @@ double phase1_entropy(Phase1Entropy kind, const int32_t* sensor_labels, const in
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
                         EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
                         int32_t* sensor_labels, int32_t* motor_labels, int threads, const ScoreDef& def) {
-  if (sensor_clusters.dim() != epuck::kNumIR)
+  if (sensor_clusters.dim() != sim::epuck::kNumIR)
     throw std::invalid_argument("sensor clusters must have dim 8, got " + std::to_string(sensor_clusters.dim()));
   if (motor_clusters.dim() != 2)
     throw std::invalid_argument("motor clusters must have dim 2, got " + std::to_string(motor_clusters.dim()));
@@ -137,8 +137,9 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
   // the sensor vectors in the clustering space (raw: as they are)
   std::vector<float> transformed;
   if (def.sensor_space != robot::SensorSpace::Raw) {
-    transformed.resize(static_cast<size_t>(n) * epuck::kNumIR);
-    robot::sensor_transform(def.sensor_space, def.ir_table, sensors, transformed.data(), long(n) * epuck::kNumIR);
+    transformed.resize(static_cast<size_t>(n) * sim::epuck::kNumIR);
+    robot::sensor_transform(def.sensor_space, def.ir_table, sensors, transformed.data(),
+                            long(n) * sim::epuck::kNumIR);
     sensors = transformed.data();
   }
   sensor_clusters.assign_batch(sensors, n, sensor_labels, threads);
@@ -154,4 +155,4 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
   }
 }
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

@@ -11,7 +11,7 @@
 #include "sim/runner.hpp"
 #include "sim/world.hpp"
 
-namespace evite::sim {
+namespace evite::evolution {
 
 /// How one genome is rolled out; checked by rollout_genome.
 struct RolloutDef {
@@ -22,9 +22,9 @@ struct RolloutDef {
   /// the IR lookup table of the world (see WorldDef)
   robot::IrTable ir_table = robot::IrTable::Webots2022;
   /// the contact model of the world (see WorldDef)
-  Contact contact = Contact::Slide;
+  sim::Contact contact = sim::Contact::Slide;
   /// the friction coefficient under Contact::Friction (see WorldDef)
-  double wall_friction = WorldDef{}.wall_friction;
+  double wall_friction = sim::WorldDef{}.wall_friction;
   /// std of each epoch's start position offset from the arena's start, m (0: the start itself)
   double start_jitter_m = 0.0;
   /// std of each epoch's start heading offset, rad (0: the start heading)
@@ -44,15 +44,15 @@ inline constexpr int kJitterTries = 1000;
 /// offset (std start_jitter_rad). The draws come from a generator of their
 /// own, seeded from (seed, e), so the world's noise is that of an unjittered
 /// rollout.
-Pose jittered_start(const Arena& arena, const RolloutDef& def, uint64_t seed, int epoch);
+sim::Pose jittered_start(const sim::Arena& arena, const RolloutDef& def, uint64_t seed, int epoch);
 
 /// Rolls out one genome (kGenomeSize weights) in a fresh world seeded with
 /// `seed`: def.epochs epochs of def.steps steps. Writes sensors
 /// (epochs × steps × 8 raw IR values) and motors (epochs × steps × 2 commanded
 /// wheel speeds, steps/s); stats (epochs entries) may be null. Throws
 /// std::invalid_argument on a bad def or genome.
-void rollout_genome(const Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def, float* sensors,
-                    float* motors, EpochStats* stats);
+void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
+                    float* sensors, float* motors, sim::EpochStats* stats);
 
 /// What phase 1's entropy (the paper's Eq. 2) is taken over, per epoch.
 enum class Phase1Entropy : uint8_t {
@@ -99,4 +99,4 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
                         int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr, int threads = 0,
                         const ScoreDef& def = {});
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

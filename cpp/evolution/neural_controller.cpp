@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace evite::sim {
+namespace evite::evolution {
 
 void NeuralController::set_genome(const float* genome, int size) {
   if (size != neural::kGenomeSize)
@@ -39,4 +39,4 @@ void NeuralController::act(const float* ir, float* wheels) {
   }
 }
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

@@ -7,7 +7,7 @@
 #include "sim/epuck.hpp"
 #include "sim/robot_controller.hpp"
 
-namespace evite::sim {
+namespace evite::evolution {
 
 /// The network's shape and the layout of its genome, a flat float32 vector of
 /// kGenomeSize weights:
@@ -19,19 +19,19 @@ namespace evite::sim {
 ///
 /// Input i is ps_i's raw value / 4095; output o is tanh(...) × 1000 steps/s.
 namespace neural {
-inline constexpr int kInputs = epuck::kNumIR;                            ///< IR inputs
+inline constexpr int kInputs = sim::epuck::kNumIR;                       ///< IR inputs
 inline constexpr int kHidden = 10;                                       ///< tanh hidden units
 inline constexpr int kOutputs = 2;                                       ///< wheels (left, right)
 inline constexpr int kHiddenStride = kInputs + 1;                        ///< weights of one hidden unit, bias last
 inline constexpr int kOutputStride = kHidden + 1;                        ///< weights of one output, bias last
 inline constexpr int kOutputOffset = kHidden * kHiddenStride;            ///< first output weight
 inline constexpr int kGenomeSize = kOutputOffset + kOutputs * kOutputStride;  ///< 112 weights
-inline constexpr float kInputScale = 1.0f / float(epuck::kIRMaxValue);   ///< raw IR to [0, 1]
-inline constexpr float kOutputScale = float(epuck::kMaxSpeed);           ///< tanh to steps/s
+inline constexpr float kInputScale = 1.0f / float(sim::epuck::kIRMaxValue);  ///< raw IR to [0, 1]
+inline constexpr float kOutputScale = float(sim::epuck::kMaxSpeed);      ///< tanh to steps/s
 }  // namespace neural
 
 /// A fixed-weight neural controller: no state between steps.
-class NeuralController final : public RobotController {
+class NeuralController final : public sim::RobotController {
  public:
   using Genome = std::array<float, neural::kGenomeSize>;
 
@@ -52,4 +52,4 @@ class NeuralController final : public RobotController {
   Genome w_;
 };
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

@@ -9,7 +9,7 @@
 #include "evolution/evaluation.hpp"
 #include "sim/rng.hpp"
 
-using namespace evite::sim;
+using namespace evite::evolution;
 
 TEST_CASE("hand_made_points_found_the_expected_centres") {
   EpsilonClusters c(2, 1.0);

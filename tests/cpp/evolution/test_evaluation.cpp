@@ -9,6 +9,7 @@
 #include "sim/rng.hpp"
 
 using namespace evite::sim;
+using namespace evite::evolution;
 
 static Arena easy() { return load_arena(std::string(EVITE_ARENAS_DIR) + "/easy.arena"); }
 

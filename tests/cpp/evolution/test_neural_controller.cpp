@@ -5,8 +5,8 @@
 #include "check.hpp"
 #include "evolution/neural_controller.hpp"
 
-using namespace evite::sim;
-using namespace evite::sim::neural;
+using namespace evite::evolution;
+using namespace evite::evolution::neural;
 
 TEST_CASE("genome_has_112_weights") { CHECK(kGenomeSize == 10 * 9 + 2 * 11); }
 

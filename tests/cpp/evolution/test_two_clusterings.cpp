@@ -38,7 +38,7 @@ TEST_CASE("phase_1_and_the_controller_give_the_same_labels") {
     for (double eps : {450.0, 900.0, 1500.0}) {
       const int n = 8000;
       const std::vector<float> xs = stream(seed, n);
-      evite::sim::EpsilonClusters grown(kDim, eps);
+      evite::evolution::EpsilonClusters grown(kDim, eps);
       static evite::ctl::EpsilonClustering<kCapacity, kDim> fixed;
       CHECK(fixed.reset(float(eps)) == evite::ctl::Status::Ok);
       int founded = 0;
