@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "evite/random/splitmix64.hpp"
 #include "evolution/neural_controller.hpp"
 #include "sim/rng.hpp"
 #include "sim/world.hpp"
@@ -45,8 +46,8 @@ sim::Pose jittered_start(const sim::Arena& arena, const RolloutDef& def, uint64_
   if (def.start_jitter_m == 0.0 && def.start_jitter_rad == 0.0) return p;
   // a stream of its own: (seed, epoch) through splitmix64, apart from the world's robot streams
   uint64_t sm = seed ^ 0x6A09E667F3BCC909ull;
-  for (int k = 0; k <= epoch; ++k) sim::splitmix64(sm);
-  sim::Rng rng(sim::splitmix64(sm));
+  for (int k = 0; k <= epoch; ++k) random::splitmix64(sm);
+  sim::Rng rng(random::splitmix64(sm));
   if (def.start_jitter_m > 0) {
     const double r = sim::epuck::kBodyRadius;
     for (int t = 0; t < kJitterTries; ++t) {

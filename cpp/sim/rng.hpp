@@ -5,15 +5,9 @@
 #include <cmath>
 #include <cstdint>
 
-namespace evite::sim {
+#include "evite/random/splitmix64.hpp"
 
-/// splitmix64 step: used to expand seeds.
-inline uint64_t splitmix64(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+namespace evite::sim {
 
 /// xoshiro256** (Blackman & Vigna), with a cached second Gaussian.
 class Rng {
@@ -22,7 +16,7 @@ class Rng {
 
   void reseed(uint64_t seed) {
     uint64_t sm = seed;
-    for (auto& w : s_) w = splitmix64(sm);
+    for (auto& w : s_) w = random::splitmix64(sm);
     has_spare_ = false;
   }
 

@@ -1,5 +1,6 @@
 #include "sim/world.hpp"
 
+#include "evite/random/splitmix64.hpp"
 #include "sim/box2d_clock.hpp"
 
 #include <box2d/box2d.h>
@@ -111,8 +112,8 @@ int World::add_robot(const Pose& pose) {
   Robot r;
   r.body = body;
   uint64_t sm = def_.seed;
-  uint64_t stream = splitmix64(sm);
-  for (int k = 0; k < index; ++k) stream = splitmix64(sm);
+  uint64_t stream = random::splitmix64(sm);
+  for (int k = 0; k < index; ++k) stream = random::splitmix64(sm);
   r.rng.reseed(stream);
   robots_.push_back(r);
   return index;

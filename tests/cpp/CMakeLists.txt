@@ -1,4 +1,5 @@
 # C++ tests, one executable per source concept, run by ctest
+add_subdirectory(random)
 add_subdirectory(robot)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
   add_subdirectory(controller)

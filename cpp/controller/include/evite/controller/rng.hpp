@@ -6,16 +6,9 @@
 
 #include <cstdint>
 
-namespace evite::ctl {
+#include "evite/random/splitmix64.hpp"
 
-/// SplitMix64 step (Steele, Lea & Flood 2014); used to expand a seed.
-constexpr std::uint64_t splitmix64(std::uint64_t& state) {
-  state += 0x9E3779B97F4A7C15ull;
-  std::uint64_t z = state;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+namespace evite::ctl {
 
 /// xoshiro128** 1.1: 128-bit state, 32-bit outputs, period 2^128 - 1.
 class Rng {
@@ -26,8 +19,8 @@ class Rng {
   /// Restart the stream from a seed; equal seeds give equal streams.
   constexpr void reseed(std::uint64_t seed) {
     std::uint64_t sm = seed;
-    const std::uint64_t a = splitmix64(sm);
-    const std::uint64_t b = splitmix64(sm);
+    const std::uint64_t a = random::splitmix64(sm);
+    const std::uint64_t b = random::splitmix64(sm);
     s_[0] = static_cast<std::uint32_t>(a);
     s_[1] = static_cast<std::uint32_t>(a >> 32);
     s_[2] = static_cast<std::uint32_t>(b);
