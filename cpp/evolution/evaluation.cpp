@@ -47,7 +47,7 @@ sim::Pose jittered_start(const sim::Arena& arena, const RolloutDef& def, uint64_
   // a stream of its own: (seed, epoch) through splitmix64, apart from the world's robot streams
   uint64_t sm = seed ^ 0x6A09E667F3BCC909ull;
   for (int k = 0; k <= epoch; ++k) random::splitmix64(sm);
-  sim::Rng rng(random::splitmix64(sm));
+  sim::WorldRng rng(random::splitmix64(sm));
   if (def.start_jitter_m > 0) {
     const double r = sim::epuck::kBodyRadius;
     for (int t = 0; t < kJitterTries; ++t) {

@@ -10,9 +10,10 @@
 namespace evite::sim {
 
 /// xoshiro256** (Blackman & Vigna), with a cached second Gaussian.
-class Rng {
+/// ctl::PortableRng is the controller's: integer-only, so that its draws are the same bits on the robot.
+class WorldRng {
  public:
-  explicit Rng(uint64_t seed = 0) { reseed(seed); }
+  explicit WorldRng(uint64_t seed = 0) { reseed(seed); }
 
   void reseed(uint64_t seed) {
     uint64_t sm = seed;

@@ -49,7 +49,7 @@ class RandomController final : public RobotController {
   void act(const float* ir, float* wheels) override;
 
  private:
-  Rng rng_;
+  WorldRng rng_;
   int hold_, left_in_hold_ = 0;
   float wheels_[2] = {0.0f, 0.0f};
 };

@@ -100,7 +100,7 @@ std::vector<Pose> scatter_poses(const Arena& arena, int n, uint64_t seed, double
   std::vector<Pose> poses;
   if (n <= 0) return poses;
   poses.push_back(arena.start);
-  Rng rng(seed);
+  WorldRng rng(seed);
   const double r = epuck::kBodyRadius;
   const int max_tries = 200000;
   for (int tries = 0; int(poses.size()) < n; ++tries) {

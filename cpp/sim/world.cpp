@@ -197,7 +197,7 @@ std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
 
 void World::sense(int robot, float* out) {
   const std::array<double, epuck::kNumIR> d = ray_distances(robot);
-  Rng& rng = robots_[robot].rng;
+  WorldRng& rng = robots_[robot].rng;
   const robot::IrCurve& curve = robot::ir_curve(def_.ir_table);
   for (int k = 0; k < epuck::kNumIR; ++k) {
     double value, frac;

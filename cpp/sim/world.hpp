@@ -108,7 +108,7 @@ class World {
     double left = 0, right = 0;  // commanded wheel speeds, steps/s
     bool in_contact = false;
     int64_t collisions = 0;
-    Rng rng;
+    WorldRng rng;
   };
   void check_robot(int robot) const;
   // Contact::Grip: move robot back from p0 along its heading, as far as its step went and walls allow

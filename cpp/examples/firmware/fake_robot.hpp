@@ -49,7 +49,7 @@ class FakeRobot {
     return 1.0f - (t < 0.0f ? -t : t);
   }
 
-  evite::ctl::Rng noise_;
+  evite::ctl::PortableRng noise_;
   float heading_ = 0.0f;   ///< wall bearing, in sensor positions [0, 8)
   float distance_ = 0.3f;  ///< distance phase, arbitrary units
 };

@@ -38,7 +38,7 @@ static void check_stream(BabbleTest test, std::uint32_t threshold, std::uint64_t
   p.babble_threshold = threshold;
   CHECK(configure_line(&c, p, 6, 5) == Status::Ok);
   const std::uint32_t t = c.params().babble_threshold;  // 0 resolved to lambda
-  Rng r(seed * 31 + 1);
+  PortableRng r(seed * 31 + 1);
   int changes = 0;
   bool was[6];
   for (int i = 0; i < 6; ++i) was[i] = c.babbling(i);

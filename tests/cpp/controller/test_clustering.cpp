@@ -50,7 +50,7 @@ static int full_scan(const float* centres, int n, const float* v) {
 
 static void test_hinted_search_equals_a_full_scan() {
   // random centres on a coarse lattice (many exact ties) and random queries, every hint
-  evite::ctl::Rng rng(7);
+  evite::ctl::PortableRng rng(7);
   constexpr int kN = 40, kDim = 8;
   float centres[kN * kDim];
   int mismatches = 0, ties = 0;
@@ -75,7 +75,7 @@ static void test_hinted_search_equals_a_full_scan() {
 
 static void test_index_matches_a_full_scan_on_spread_centres() {
   // 600 centres in clumps over the IR range (several blocks and a partial one), queries anywhere
-  evite::ctl::Rng rng(11);
+  evite::ctl::PortableRng rng(11);
   constexpr int kN = 600, kDim = 8;
   static float centres[kN * kDim];
   for (int c = 0; c < kN; ++c) {
@@ -96,7 +96,7 @@ static void test_index_matches_a_full_scan_on_spread_centres() {
 static void test_every_kernel_gives_the_full_scan_answer() {
   // lattice centres (exact ties across lanes and blocks) and a partial last block;
   // the portable scan always, the x86 vector scans where this processor runs them
-  evite::ctl::Rng rng(5);
+  evite::ctl::PortableRng rng(5);
   constexpr int kN = 77, kDim = 8;
   static float centres[kN * kDim];
   int mismatches = 0, kernels_run = 0;

@@ -19,7 +19,7 @@ static void test_babbling_exactly_while_all_windows_below_threshold() {
   p.mu = 12;
   p.babble_threshold = 6;
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
-  Rng r(99);
+  PortableRng r(99);
   float s[8], m[2] = {0.0f, 0.0f};
   int babbling = 0, other = 0;
   for (int t = 0; t < 4000; ++t) {
@@ -62,7 +62,7 @@ static void test_curious_and_exploratory_frequencies_and_rules() {
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   // one transition per (i, 0) leaves babbling everywhere
   for (int i = 0; i < 5; ++i) CHECK(c.add_transition(i, 0, (i + 1) % 5) == Status::Ok);
-  Rng r(77);
+  PortableRng r(77);
   float s[8], m[2] = {0.0f, 0.0f};
   long curious = 0, exploratory = 0;
   const long steps = 100000;
@@ -149,7 +149,7 @@ static void test_same_seed_same_decisions() {
   p.babble_threshold = 3;
   CHECK(configure_line(&a, p, 5, 4) == Status::Ok);
   CHECK(configure_line(&b, p, 5, 4) == Status::Ok);
-  Rng r(5);
+  PortableRng r(5);
   float s[8], ma[2] = {0.0f, 0.0f}, mb[2] = {0.0f, 0.0f};
   for (int t = 0; t < 2000; ++t) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);

@@ -12,8 +12,8 @@ using evite_test::configure_line;
 
 using C = Controller<5, 4, 16, 12>;
 
-static bool same_rng(const Rng& a, const Rng& b) {
-  Rng x = a, y = b;
+static bool same_rng(const PortableRng& a, const PortableRng& b) {
+  PortableRng x = a, y = b;
   for (int k = 0; k < 4; ++k)
     if (x.next_u32() != y.next_u32()) return false;
   return true;
@@ -27,7 +27,7 @@ static void test_hold_keeps_the_decision_while_the_state_stays() {
   p.babble_threshold = 2;
   p.motor_vector = MotorVector::Hold;
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
-  Rng r(4);
+  PortableRng r(4);
   float s[8], m[2], prev_m[2] = {0, 0};
   Decision prev;
   bool has_prev = false;
@@ -44,7 +44,7 @@ static void test_hold_keeps_the_decision_while_the_state_stays() {
     --left;
     if (t % 500 == 0) c.begin_epoch();
     evite_test::sensor_of(state, s);
-    const Rng before = c.rng();
+    const PortableRng before = c.rng();
     Decision d;
     CHECK(c.step(s, m, &d) == Status::Ok);
     const bool stays = has_prev && t % 500 != 0 && d.state == prev.state;
@@ -100,7 +100,7 @@ static void test_redraw_draws_a_new_vector_every_step() {
   evite_test::sensor_of(1, s);
   int same = 0;
   for (int t = 0; t < 200; ++t) {
-    const Rng before = c.rng();
+    const PortableRng before = c.rng();
     Decision d;
     CHECK(c.step(s, m, &d) == Status::Ok);
     CHECK(!d.held);

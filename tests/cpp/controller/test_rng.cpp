@@ -4,14 +4,14 @@
 #include "check.hpp"
 #include "evite/controller/rng.hpp"
 
-using evite::ctl::Rng;
+using evite::ctl::PortableRng;
 
 // xoshiro128** 1.1 seeded by two SplitMix64 outputs, computed by an
 // independent Python transcription of the reference C code
 static void test_reference_outputs_match_independent_transcription() {
   const std::uint32_t seed0[6] = {0xDEC9045Du, 0x9A089D75u, 0xAB77D362u, 0xC3E16405u, 0x5C95A8DAu, 0x60DEA056u};
   const std::uint32_t seed42[6] = {0x69E85A2Au, 0xF843FAD0u, 0x0105185Fu, 0x8A1F1EA6u, 0xA66BE2A9u, 0x9844904Eu};
-  Rng a(0), b(42);
+  PortableRng a(0), b(42);
   for (int k = 0; k < 6; ++k) {
     CHECK_EQ(a.next_u32(), seed0[k]);
     CHECK_EQ(b.next_u32(), seed42[k]);
@@ -19,7 +19,7 @@ static void test_reference_outputs_match_independent_transcription() {
 }
 
 static void test_same_seed_same_stream_and_reseed_restarts() {
-  Rng a(7), b(7), c(8);
+  PortableRng a(7), b(7), c(8);
   bool differs = false;
   for (int k = 0; k < 1000; ++k) {
     const std::uint32_t x = a.next_u32();
@@ -28,12 +28,12 @@ static void test_same_seed_same_stream_and_reseed_restarts() {
   }
   CHECK(differs);
   a.reseed(7);
-  Rng d(7);
+  PortableRng d(7);
   for (int k = 0; k < 10; ++k) CHECK_EQ(a.next_u32(), d.next_u32());
 }
 
 static void test_below_is_in_range_and_uniform() {
-  Rng r(1);
+  PortableRng r(1);
   const std::uint32_t n = 7;
   long hist[7] = {0};
   const long draws = 70000;
@@ -53,7 +53,7 @@ static void test_below_is_in_range_and_uniform() {
 }
 
 static void test_uniform01_on_the_2_pow_minus_24_grid() {
-  Rng r(3);
+  PortableRng r(3);
   double mean = 0.0;
   for (int k = 0; k < 100000; ++k) {
     const float u = r.uniform01();

@@ -14,7 +14,7 @@ namespace robot = evite::robot;
 using C = Controller<12, 4, 16, 12>;
 
 // a raw reading: each sensor somewhere on the table's range, near walls often
-static void raw_reading(Rng& r, float out[8]) {
+static void raw_reading(PortableRng& r, float out[8]) {
   for (int d = 0; d < 8; ++d) {
     const float u = r.uniform01();
     out[d] = u < 0.3f ? 4095.0f * r.uniform01() : 34.0f + 600.0f * r.uniform01();
@@ -23,7 +23,7 @@ static void raw_reading(Rng& r, float out[8]) {
 
 // centres: transformed raw readings, so that every cluster is reachable
 static Status configure(C* c, ControllerParams p, SensorSpace space, IrTable table) {
-  Rng r(7);
+  PortableRng r(7);
   float s[12 * 8], raw[8];
   for (int i = 0; i < 12; ++i) {
     raw_reading(r, raw);
@@ -52,7 +52,7 @@ static void test_transformed_controller_steps_as_raw_one_fed_transformed_reading
       pa.ir_table = table;
       CHECK(configure(&a, pa, space, table) == Status::Ok);
       CHECK(configure(&b, ControllerParams{}, space, table) == Status::Ok);
-      Rng r(5);
+      PortableRng r(5);
       int distinct = 0, last = -1;
       for (int t = 0; t < 3000; ++t) {
         float raw[8], tr[8], ma[2], mb[2];
@@ -81,7 +81,7 @@ static void test_transformed_controller_learns_as_raw_one_fed_transformed_readin
   pa.sensor_space = SensorSpace::Distance;
   CHECK(configure(&a, pa, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
   CHECK(configure(&b, ControllerParams{}, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
-  Rng r(3);
+  PortableRng r(3);
   constexpr int kT = 400;
   static float raw[kT * 8], tr[kT * 8], mot[kT * 2];
   for (int t = 0; t < kT; ++t) {
@@ -116,7 +116,7 @@ static void test_a_raw_controller_differs_from_a_transformed_one() {
   pa.sensor_space = SensorSpace::Distance;
   CHECK(configure(&a, pa, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
   CHECK(configure(&b, ControllerParams{}, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
-  Rng r(5);
+  PortableRng r(5);
   int differ = 0;
   for (int t = 0; t < 500; ++t) {
     float raw[8];

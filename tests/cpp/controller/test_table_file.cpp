@@ -28,7 +28,7 @@ static void make_file(C* c) {
   p.epsilon_sensor = 450.0f;
   p.epsilon_motor = 333.0f;
   CHECK(configure_line(c, p, 5, 3) == Status::Ok);
-  Rng r(3);
+  PortableRng r(3);
   float s[8], m[2] = {0.0f, 0.0f};
   for (int t = 0; t < 600; ++t) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);
@@ -205,7 +205,7 @@ static void test_options_go_into_a_version_2_header() {
   p.babble_test = BabbleTest::SumBelow;
   p.motor_vector = MotorVector::Hold;
   CHECK(configure_line(&a, p, 5, 3) == Status::Ok);
-  Rng r(3);
+  PortableRng r(3);
   float s[8], m[2];
   for (int t = 0; t < 300; ++t) {
     evite_test::sensor_of(static_cast<int>(r.below(5)), s);

@@ -42,7 +42,7 @@ static void test_split_windows_give_the_same_steps_and_table() {
   p.babble_threshold = 5;
   CHECK(evite_test::configure_line(&a, p, kS, kA) == Status::Ok);
   CHECK(evite_test::configure_line(&b, p, kS, kA) == Status::Ok);
-  Rng r(4);
+  PortableRng r(4);
   float s[8], ma[2], mb[2];
   int differ = 0, curious = 0;
   for (int t = 0; t < 4000; ++t) {

@@ -143,7 +143,7 @@ static void check_against_recount(std::uint64_t seed, int n_s, int n_a, int lamb
   static int len[MaxS * MaxA];
   for (int k = 0; k < MaxS * MaxA; ++k) len[k] = 0;
   static constexpr ClogcTable<Lam> table{};
-  Rng r(seed ^ 0x5EEDu);
+  PortableRng r(seed ^ 0x5EEDu);
   for (int t = 0; t < transitions; ++t) {
     const int i = static_cast<int>(r.below(n_s)), j = static_cast<int>(r.below(n_a));
     // skewed next states so that entropies vary

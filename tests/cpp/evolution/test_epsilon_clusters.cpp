@@ -86,7 +86,7 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
   for (const double eps : {450.0, 100.0, 37.5}) {
     EpsilonClusters fast(8, eps);
     BruteForce slow{8, eps, {}};
-    evite::sim::Rng rng(17);
+    evite::sim::WorldRng rng(17);
     int prev = -1;
     for (int t = 0; t < 6000; ++t) {
       float x[8];
@@ -115,7 +115,7 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
 
 TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
   // a first batch from scratch, then batches against a grown tree, on 1 and 3 threads
-  evite::sim::Rng rng(5);
+  evite::sim::WorldRng rng(5);
   std::vector<float> xs(3 * 4000 * 8);
   for (size_t i = 0; i < xs.size(); ++i) xs[i] = float(rng.uniform() < 0.5 ? 67 + 3 * rng.normal() : 4095 * rng.uniform());
   EpsilonClusters one(8, 450), b1(8, 450), b3(8, 450);

@@ -138,7 +138,7 @@ TEST_CASE("fitness_follows_the_chosen_entropy") {
   const Arena a = easy();
   // a random network: its commands change with its readings
   std::vector<float> g(neural::kGenomeSize);
-  evite::sim::Rng r(12);
+  evite::sim::WorldRng r(12);
   for (float& w : g) w = float(r.normal());
   RolloutDef d;
   d.steps = 300;

@@ -19,7 +19,7 @@ constexpr int kCapacity = 4096;
 // IR-like vectors: 60 prototype readings (each sensor near one of a few raw levels), each step one of them with
 // noise of a few percent, so that clusters are many, close and within the fixed clustering's capacity
 std::vector<float> stream(std::uint64_t seed, int n) {
-  evite::sim::Rng rng(seed);
+  evite::sim::WorldRng rng(seed);
   const float levels[] = {67.0f, 150.0f, 400.0f, 1500.0f, 4095.0f};
   std::vector<float> protos(60 * kDim);
   for (auto& x : protos) x = levels[rng.next() % 5];

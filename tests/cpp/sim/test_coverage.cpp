@@ -40,7 +40,7 @@ struct Brute {
 };
 
 TEST_CASE("random walks: p1, p2 and the epoch map equal a brute-force count") {
-  Rng rng(5);
+  WorldRng rng(5);
   for (int trial = 0; trial < 20; ++trial) {
     const double side = 0.6;
     const Arena a = square(side, 100);

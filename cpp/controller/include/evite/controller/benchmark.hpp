@@ -19,7 +19,7 @@ Status setup_benchmark(C* c, int n_s, int n_a, std::uint64_t seed) {
   static_assert(MD == 2, "the benchmark places motor centres in a plane");
   if (n_s > C::kMaxSensorClusters || n_a > C::kMaxActionClusters || n_s < 1 || n_a < 1)
     return Status::CapacityExceeded;
-  Rng r(seed);
+  PortableRng r(seed);
   float s[C::kMaxSensorClusters * SD];
   float m[C::kMaxActionClusters * MD], lo[C::kMaxActionClusters * MD], hi[C::kMaxActionClusters * MD];
   for (int k = 0; k < n_s * SD; ++k) s[k] = 4095.0f * r.uniform01();
@@ -47,7 +47,7 @@ Status setup_benchmark(C* c, int n_s, int n_a, std::uint64_t seed) {
 /// Sensor readings for the benchmark: near random centres of c.
 template <class C, int N>
 void benchmark_inputs(const C& c, float (&out)[N][C::kSensorDim], std::uint64_t seed) {
-  Rng r(seed ^ 0xB3Cu);
+  PortableRng r(seed ^ 0xB3Cu);
   for (int t = 0; t < N; ++t) {
     const float* centre = c.sensor_centre(static_cast<int>(r.below(c.n_sensor_clusters())));
     for (int d = 0; d < C::kSensorDim; ++d) out[t][d] = centre[d] + 40.0f * (r.uniform01() - 0.5f);

@@ -366,7 +366,7 @@ class Controller {
   /// Nearest action cluster of a motor vector (configured controller).
   int classify_motor(const float* a) const { return nearest_centre<MDim>(motor_centres_.data(), n_a_, a); }
   /// The generator (for snapshots in tests).
-  const Rng& rng() const { return rng_; }
+  const PortableRng& rng() const { return rng_; }
 
  private:
   static constexpr ClogcTable<Lambda> kClogc{};
@@ -581,7 +581,7 @@ class Controller {
   Eigen::Matrix<float, MDim, MaxA> box_hi_;
   ControllerParams params_;
   std::uint32_t mode_count_[kModeCount] = {0, 0, 0};
-  Rng rng_;
+  PortableRng rng_;
   float one_minus_alpha_ = 0.5f;
   float prev_motor_[MDim];        // motor_vector hold: the motor vector of the held decision
   std::uint32_t count_at_ = 0;

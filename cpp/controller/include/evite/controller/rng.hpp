@@ -11,10 +11,11 @@
 namespace evite::ctl {
 
 /// xoshiro128** 1.1: 128-bit state, 32-bit outputs, period 2^128 - 1.
-class Rng {
+/// sim::WorldRng is the simulator's: double-precision Gaussians for the world's noise, which never runs on the robot.
+class PortableRng {
  public:
   /// Seed the four state words from two SplitMix64 outputs.
-  constexpr explicit Rng(std::uint64_t seed = 0) { reseed(seed); }
+  constexpr explicit PortableRng(std::uint64_t seed = 0) { reseed(seed); }
 
   /// Restart the stream from a seed; equal seeds give equal streams.
   constexpr void reseed(std::uint64_t seed) {
