@@ -87,8 +87,8 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
 }
 
 // fitness (N,) of trajectories (N, E, T, 8) and (N, E, T, 2); grows the clusters
-py::dict score(const FloatArray& sensors, const FloatArray& motors, EpsilonClusters& sc, EpsilonClusters& mc,
-               bool labels, int threads, const std::string& sensor_space, const std::string& ir_table,
+py::dict score(const FloatArray& sensors, const FloatArray& motors, GrowingEpsilonClusters& sc,
+               GrowingEpsilonClusters& mc, bool labels, int threads, const std::string& sensor_space, const std::string& ir_table,
                const std::string& entropy) {
   ScoreDef def;
   def.sensor_space = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("sensor_space", sensor_space,
@@ -147,20 +147,20 @@ void bind_evolution(py::module_& m) {
         return a;
       });
 
-  py::class_<EpsilonClusters>(m, "EpsilonClusters",
+  py::class_<GrowingEpsilonClusters>(m, "EpsilonClusters",
                               "Incremental ε-clustering: a vector farther than ε from every centre founds a new\n"
                               "cluster; others join their nearest centre. Centres never move.")
       .def(py::init<int, double>(), py::arg("dim"), py::arg("epsilon"))
-      .def_property_readonly("dim", &EpsilonClusters::dim)
-      .def_property_readonly("epsilon", &EpsilonClusters::epsilon)
-      .def_property_readonly("size", &EpsilonClusters::size)
-      .def("__len__", &EpsilonClusters::size)
-      .def_property_readonly("centres", [](const EpsilonClusters& c) {
+      .def_property_readonly("dim", &GrowingEpsilonClusters::dim)
+      .def_property_readonly("epsilon", &GrowingEpsilonClusters::epsilon)
+      .def_property_readonly("size", &GrowingEpsilonClusters::size)
+      .def("__len__", &GrowingEpsilonClusters::size)
+      .def_property_readonly("centres", [](const GrowingEpsilonClusters& c) {
         py::array_t<float> a({py::ssize_t(c.size()), py::ssize_t(c.dim())});
         std::copy(c.centres().begin(), c.centres().end(), a.mutable_data());
         return a;
       }, "(size, dim) float32 centres in creation order")
-      .def("assign", [](EpsilonClusters& c, const FloatArray& x) {
+      .def("assign", [](GrowingEpsilonClusters& c, const FloatArray& x) {
         check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
         const py::ssize_t n = x.shape(0);
         py::array_t<int32_t> labels(n);
@@ -173,7 +173,7 @@ void bind_evolution(py::module_& m) {
         }
         return labels;
       }, py::arg("vectors"), "Labels of (n, dim) vectors, assigned in row order; adds clusters as needed.")
-      .def("assign_batch", [](EpsilonClusters& c, const FloatArray& x, int threads) {
+      .def("assign_batch", [](GrowingEpsilonClusters& c, const FloatArray& x, int threads) {
         check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
         py::array_t<int32_t> labels(x.shape(0));
         const float* xp = x.data();
@@ -186,7 +186,7 @@ void bind_evolution(py::module_& m) {
         return labels;
       }, py::arg("vectors"), py::kw_only(), py::arg("threads") = 0,
          "The labels assign() would give, with the search on `threads` threads (0: all cores).")
-      .def("nearest", [](const EpsilonClusters& c, const FloatArray& x) {
+      .def("nearest", [](const GrowingEpsilonClusters& c, const FloatArray& x) {
         check_shape(x, "vectors", {-1, c.dim()}, ("(n, " + std::to_string(c.dim()) + ")").c_str());
         const py::ssize_t n = x.shape(0);
         py::array_t<int32_t> labels(n);
@@ -195,7 +195,7 @@ void bind_evolution(py::module_& m) {
       }, py::arg("vectors"), "Nearest-centre labels of (n, dim) vectors (-1 when empty); adds nothing.")
       .def_static("from_centres", [](const FloatArray& centres, double epsilon) {
         if (centres.ndim() != 2) throw py::value_error("centres must have shape (n, dim), got " + shape_of(centres));
-        EpsilonClusters c(int(centres.shape(1)), epsilon);
+        GrowingEpsilonClusters c(int(centres.shape(1)), epsilon);
         for (py::ssize_t k = 0; k < centres.shape(0); ++k) c.add_centre(centres.data() + size_t(k) * size_t(c.dim()));
         return c;
       }, py::arg("centres"), py::arg("epsilon"), "Restores clusters from saved (n, dim) centres.");

@@ -8,7 +8,7 @@
 
 namespace evite::evolution {
 
-EpsilonClusters::EpsilonClusters(int dim, double epsilon) : dim_(dim), epsilon_(epsilon) {
+GrowingEpsilonClusters::GrowingEpsilonClusters(int dim, double epsilon) : dim_(dim), epsilon_(epsilon) {
   if (dim < 1) throw std::invalid_argument("EpsilonClusters: dim must be >= 1, got " + std::to_string(dim));
   if (!(epsilon > 0) || !std::isfinite(epsilon))
     throw std::invalid_argument("EpsilonClusters: epsilon must be > 0, got " + std::to_string(epsilon));
@@ -21,11 +21,11 @@ constexpr int kLeafSize = 16;         // centres per k-d leaf
 constexpr int kRebuildAfter = 64;    // centres added outside the tree before it is rebuilt
 }  // namespace
 
-void EpsilonClusters::index_centre(int) {
+void GrowingEpsilonClusters::index_centre(int) {
   if (size() - tree_size_ >= kRebuildAfter) rebuild();
 }
 
-void EpsilonClusters::rebuild() {
+void GrowingEpsilonClusters::rebuild() {
   tree_size_ = size();
   ids_.resize(size_t(tree_size_));
   for (int c = 0; c < tree_size_; ++c) ids_[size_t(c)] = c;
@@ -34,7 +34,7 @@ void EpsilonClusters::rebuild() {
   build(0, tree_size_);
 }
 
-int EpsilonClusters::build(int begin, int end) {
+int GrowingEpsilonClusters::build(int begin, int end) {
   // the node's bounding box
   const int n = int(nodes_.size());
   nodes_.push_back(Node{begin, end, -1, -1});
@@ -71,7 +71,7 @@ int EpsilonClusters::build(int begin, int end) {
   return n;
 }
 
-float EpsilonClusters::dist2(const float* x, int c) const {
+float GrowingEpsilonClusters::dist2(const float* x, int c) const {
   const float* m = centres_.data() + size_t(c) * size_t(dim_);
   float d = 0.0f;
   for (int k = 0; k < dim_; ++k) {
@@ -81,7 +81,7 @@ float EpsilonClusters::dist2(const float* x, int c) const {
   return d;
 }
 
-int EpsilonClusters::nearest(const float* x, float* out_dist2) const {
+int GrowingEpsilonClusters::nearest(const float* x, float* out_dist2) const {
   const int n = size();
   int best = -1;
   float best_d = 0.0f;
@@ -96,7 +96,7 @@ int EpsilonClusters::nearest(const float* x, float* out_dist2) const {
   return best;
 }
 
-int EpsilonClusters::assign(const float* x, int hint) {
+int GrowingEpsilonClusters::assign(const float* x, int hint) {
   // fast path: within ε/2 of the hinted centre, no other centre can be nearer
   if (hint >= 0 && hint < size() && dist2(x, hint) < half_eps2_) return hint;
 
@@ -118,7 +118,7 @@ int EpsilonClusters::assign(const float* x, int hint) {
   return size() - 1;
 }
 
-int EpsilonClusters::search_tree(const float* x, float* out_d, std::vector<int32_t>& stack) const {
+int GrowingEpsilonClusters::search_tree(const float* x, float* out_d, std::vector<int32_t>& stack) const {
   int best = -1;
   float best_d = 0.0f;
   // skip a node whose box lies farther than ε (a hair more, against rounding)
@@ -161,7 +161,7 @@ int EpsilonClusters::search_tree(const float* x, float* out_d, std::vector<int32
   return best;
 }
 
-void EpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* labels, int threads) {
+void GrowingEpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* labels, int threads) {
   if (n <= 0) return;
   // every existing centre in the tree, then the tree searched in parallel
   if (tree_size_ < size()) rebuild();
@@ -208,7 +208,7 @@ void EpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* labels, 
   if (size() - tree_size_ >= kRebuildAfter) rebuild();
 }
 
-void EpsilonClusters::add_centre(const float* x) {
+void GrowingEpsilonClusters::add_centre(const float* x) {
   for (int k = 0; k < dim_; ++k)
     if (!std::isfinite(x[k])) throw std::invalid_argument("EpsilonClusters: centre is not finite");
   float d = 0.0f;

@@ -17,10 +17,11 @@
 namespace evite::evolution {
 
 /// An incremental ε-clustering of `dim`-dimensional vectors, Euclidean distance.
-class EpsilonClusters {
+/// ctl::FixedEpsilonClusters exists for the robot, which may not allocate: same labels, fixed capacity, no heap.
+class GrowingEpsilonClusters {
  public:
   /// dim >= 1, epsilon > 0 (in the vectors' units); throws std::invalid_argument otherwise.
-  EpsilonClusters(int dim, double epsilon);
+  GrowingEpsilonClusters(int dim, double epsilon);
 
   int dim() const { return dim_; }
   double epsilon() const { return epsilon_; }

@@ -114,8 +114,9 @@ double phase1_entropy(Phase1Entropy kind, const int32_t* sensor_labels, const in
 }
 
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
-                        EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
-                        int32_t* sensor_labels, int32_t* motor_labels, int threads, const ScoreDef& def) {
+                        GrowingEpsilonClusters& sensor_clusters, GrowingEpsilonClusters& motor_clusters,
+                        double* fitness, int32_t* sensor_labels, int32_t* motor_labels, int threads,
+                        const ScoreDef& def) {
   if (sensor_clusters.dim() != sim::epuck::kNumIR)
     throw std::invalid_argument("sensor clusters must have dim 8, got " + std::to_string(sensor_clusters.dim()));
   if (motor_clusters.dim() != 2)

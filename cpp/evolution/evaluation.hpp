@@ -95,8 +95,8 @@ double phase1_entropy(Phase1Entropy kind, const int32_t* sensor_labels, const in
 /// if not null, the labels (genomes × epochs × steps each). The search runs
 /// on `threads` threads (0: all cores); the result does not depend on it.
 void score_trajectories(const float* sensors, const float* motors, int genomes, int epochs, int steps,
-                        EpsilonClusters& sensor_clusters, EpsilonClusters& motor_clusters, double* fitness,
-                        int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr, int threads = 0,
-                        const ScoreDef& def = {});
+                        GrowingEpsilonClusters& sensor_clusters, GrowingEpsilonClusters& motor_clusters,
+                        double* fitness, int32_t* sensor_labels = nullptr, int32_t* motor_labels = nullptr,
+                        int threads = 0, const ScoreDef& def = {});
 
 }  // namespace evite::evolution

@@ -109,7 +109,7 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
     m[0] = motor_centres[2 * j] + static_cast<float>((t * 37) % 200 - 100);
     m[1] = motor_centres[2 * j + 1] + static_cast<float>((t * 53) % 200 - 100);
   };
-  static EpsilonClustering<FirmwareController::kMaxSensorClusters, 8> clusters;
+  static FixedEpsilonClusters<FirmwareController::kMaxSensorClusters, 8> clusters;
   clusters.reset(kSensorEpsilon);
   {
     FakeRobot robot(seed);

@@ -6,7 +6,7 @@
 using namespace evite::ctl;
 
 static void test_epsilon_clustering_opens_clusters_beyond_epsilon() {
-  EpsilonClustering<3, 2> e(10.0f);
+  FixedEpsilonClusters<3, 2> e(10.0f);
   int idx = -1;
   const float a[2] = {0, 0}, b[2] = {6, 8}, c[2] = {6.1f, 8}, d[2] = {-20, 0}, f[2] = {100, 100};
   CHECK(e.add(a, &idx) == Status::Ok && idx == 0);

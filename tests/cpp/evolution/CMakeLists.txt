@@ -8,7 +8,7 @@ foreach(name neural_controller epsilon_clusters evaluation)
 endforeach()
 
 # the controller's heap-free epsilon-clustering against phase 1's
-add_executable(test_evolution_two_clusterings test_two_clusterings.cpp)
-target_link_libraries(test_evolution_two_clusterings PRIVATE evite_evolution evite_controller)
-target_include_directories(test_evolution_two_clusterings PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_test(NAME evolution_two_clusterings COMMAND test_evolution_two_clusterings)
+add_executable(test_evolution_growing_and_fixed_clusters test_growing_and_fixed_clusters.cpp)
+target_link_libraries(test_evolution_growing_and_fixed_clusters PRIVATE evite_evolution evite_controller)
+target_include_directories(test_evolution_growing_and_fixed_clusters PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_test(NAME evolution_growing_and_fixed_clusters COMMAND test_evolution_growing_and_fixed_clusters)

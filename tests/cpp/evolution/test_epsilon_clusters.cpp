@@ -12,7 +12,7 @@
 using namespace evite::evolution;
 
 TEST_CASE("hand_made_points_found_the_expected_centres") {
-  EpsilonClusters c(2, 1.0);
+  GrowingEpsilonClusters c(2, 1.0);
   const float pts[][2] = {{0, 0}, {0.5f, 0}, {3, 0}, {1.5f, 0}, {2.2f, 0}, {0, 0.9f}, {10, 10}};
   // (0,0) new 0; (0.5,0) joins 0; (3,0) new 1; (1.5,0) is 1.5 from both: new 2;
   // (2.2,0) nearest is 2 (0.7): joins 2; (0,0.9) joins 0; (10,10) new 3
@@ -24,7 +24,7 @@ TEST_CASE("hand_made_points_found_the_expected_centres") {
 }
 
 TEST_CASE("a_point_exactly_at_epsilon_joins") {
-  EpsilonClusters c(1, 2.0);
+  GrowingEpsilonClusters c(1, 2.0);
   const float a = 0, b = 2, d = 4.5f;
   CHECK(c.assign(&a) == 0);
   CHECK(c.assign(&b) == 0);
@@ -32,7 +32,7 @@ TEST_CASE("a_point_exactly_at_epsilon_joins") {
 }
 
 TEST_CASE("nearest_wins_over_oldest_within_epsilon") {
-  EpsilonClusters c(1, 1.0);
+  GrowingEpsilonClusters c(1, 1.0);
   const float p0 = 0, p1 = 1.5f, x = 1.2f;
   c.assign(&p0);
   c.assign(&p1);
@@ -41,7 +41,7 @@ TEST_CASE("nearest_wins_over_oldest_within_epsilon") {
 
 TEST_CASE("hint_never_changes_the_label") {
   // a stream assigned with and without hints: same labels, same centres
-  EpsilonClusters a(3, 0.8), b(3, 0.8);
+  GrowingEpsilonClusters a(3, 0.8), b(3, 0.8);
   int prev = -1;
   for (int t = 0; t < 2000; ++t) {
     const float x[3] = {float(std::sin(0.013 * t) * 3), float(std::cos(0.029 * t) * 2), float(std::sin(0.005 * t))};
@@ -84,7 +84,7 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
   // IR-like 8-d vectors: ambient on most sensors, a few near a wall, with noise,
   // some on the grid's cell borders (multiples of 2ε = 900) and some negative
   for (const double eps : {450.0, 100.0, 37.5}) {
-    EpsilonClusters fast(8, eps);
+    GrowingEpsilonClusters fast(8, eps);
     BruteForce slow{8, eps, {}};
     evite::sim::WorldRng rng(17);
     int prev = -1;
@@ -118,7 +118,7 @@ TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
   evite::sim::WorldRng rng(5);
   std::vector<float> xs(3 * 4000 * 8);
   for (size_t i = 0; i < xs.size(); ++i) xs[i] = float(rng.uniform() < 0.5 ? 67 + 3 * rng.normal() : 4095 * rng.uniform());
-  EpsilonClusters one(8, 450), b1(8, 450), b3(8, 450);
+  GrowingEpsilonClusters one(8, 450), b1(8, 450), b3(8, 450);
   std::vector<int32_t> want(12000), l1(4000), l3(4000);
   for (int i = 0; i < 12000; ++i) want[i] = one.assign(&xs[size_t(i) * 8]);
   for (int part = 0; part < 3; ++part) {
@@ -132,7 +132,7 @@ TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
 }
 
 TEST_CASE("centres_lie_more_than_epsilon_apart") {
-  EpsilonClusters c(2, 0.5);
+  GrowingEpsilonClusters c(2, 0.5);
   for (int t = 0; t < 500; ++t) {
     const float x[2] = {float(std::fmod(t * 0.37, 4.0)), float(std::fmod(t * 0.91, 3.0))};
     c.assign(x);
@@ -143,12 +143,12 @@ TEST_CASE("centres_lie_more_than_epsilon_apart") {
 }
 
 TEST_CASE("restoring_a_centre_within_epsilon_is_refused") {
-  EpsilonClusters c(1, 1.0);
+  GrowingEpsilonClusters c(1, 1.0);
   const float a = 0, b = 0.5f;
   c.add_centre(&a);
   CHECK_THROWS_WITH(c.add_centre(&b), "within epsilon");
-  CHECK_THROWS_WITH(EpsilonClusters(0, 1.0), "dim must be >= 1");
-  CHECK_THROWS_WITH(EpsilonClusters(2, 0.0), "epsilon must be > 0");
+  CHECK_THROWS_WITH(GrowingEpsilonClusters(0, 1.0), "dim must be >= 1");
+  CHECK_THROWS_WITH(GrowingEpsilonClusters(2, 0.0), "epsilon must be > 0");
 }
 
 TEST_CASE("constant_stream_has_zero_entropy") {

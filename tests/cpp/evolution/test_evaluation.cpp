@@ -43,7 +43,7 @@ TEST_CASE("a_still_robot_scores_zero") {
   d.ir_noise_scale = 0.0;
   std::vector<float> s(200 * 8), m(200 * 2);
   rollout_genome(a, g.data(), 1, d, s.data(), m.data(), nullptr);
-  EpsilonClusters sc(8, 450), mc(2, 500);
+  GrowingEpsilonClusters sc(8, 450), mc(2, 500);
   double f = -1;
   score_trajectories(s.data(), m.data(), 1, 1, 200, sc, mc, &f);
   CHECK(f == 0.0);
@@ -58,7 +58,7 @@ TEST_CASE("fitness_equals_entropy_of_returned_labels") {
   d.epochs = 2;
   std::vector<float> s(2 * 500 * 8), m(2 * 500 * 2);
   rollout_genome(a, g.data(), 3, d, s.data(), m.data(), nullptr);
-  EpsilonClusters sc(8, 450), mc(2, 100);
+  GrowingEpsilonClusters sc(8, 450), mc(2, 100);
   std::vector<int32_t> sl(1000), ml(1000);
   double f = 0;
   score_trajectories(s.data(), m.data(), 1, 2, 500, sc, mc, &f, sl.data(), ml.data());
@@ -105,7 +105,7 @@ TEST_CASE("scoring_clusters_the_sensor_vectors_in_the_chosen_space") {
   for (auto space : spaces) {
     ScoreDef def;
     def.sensor_space = space;
-    EpsilonClusters sc(8, 450), mc(2, 100);
+    GrowingEpsilonClusters sc(8, 450), mc(2, 100);
     std::vector<int32_t> sl(400), ml(400);
     double f = 0;
     score_trajectories(s.data(), m.data(), 1, 1, 400, sc, mc, &f, sl.data(), ml.data(), 1, def);
@@ -150,7 +150,7 @@ TEST_CASE("fitness_follows_the_chosen_entropy") {
   for (int k = 0; k < 3; ++k) {
     ScoreDef def;
     def.entropy = kinds[k];
-    EpsilonClusters sc(8, 450), mc(2, 20);
+    GrowingEpsilonClusters sc(8, 450), mc(2, 20);
     std::vector<int32_t> sl(600), ml(600);
     score_trajectories(s.data(), m.data(), 1, 2, 300, sc, mc, &f[k], sl.data(), ml.data(), 1, def);
     const double e0 = phase1_entropy(kinds[k], sl.data(), ml.data(), 300);

@@ -247,8 +247,9 @@ class CentreIndex {
 /// Incremental epsilon-clustering: a vector farther than epsilon from every
 /// centre so far opens a new cluster centred on it; otherwise it belongs to
 /// the nearest centre. Centres never move.
+/// evolution::GrowingEpsilonClusters exists for phase 1's long streams: same labels, heap-grown, a k-d tree.
 template <int MaxClusters, int Dim>
-class EpsilonClustering {
+class FixedEpsilonClusters {
   static_assert(MaxClusters >= 1, "need room for at least one cluster");
   static_assert(Dim >= 1, "vectors need at least one dimension");
 
@@ -256,7 +257,7 @@ class EpsilonClustering {
   using Centres = Eigen::Matrix<float, Dim, MaxClusters>;
 
   /// epsilon: the distance that opens a new cluster, in input units (> 0).
-  explicit EpsilonClustering(float epsilon = 1.0f) : epsilon_(epsilon) { centres_.setZero(); }
+  explicit FixedEpsilonClusters(float epsilon = 1.0f) : epsilon_(epsilon) { centres_.setZero(); }
 
   /// Forget every cluster and set a new epsilon (> 0, finite).
   Status reset(float epsilon) {

@@ -1,7 +1,7 @@
 // The two ε-clusterings agree label for label on the same stream: phase 1's
-// (evolution/epsilon_clusters, heap, a k-d tree, any number of clusters) and
-// the controller's (evite/controller/clustering.hpp, fixed capacity, no heap,
-// for the robot). Two exist because the controller may not allocate; this
+// evolution::GrowingEpsilonClusters (evolution/epsilon_clusters, heap, a k-d
+// tree, any number of clusters) and the controller's ctl::FixedEpsilonClusters
+// (evite/controller/clustering.hpp, fixed capacity, no heap, for the robot). Two exist because the controller may not allocate; this
 // test keeps them one algorithm.
 #include <cstdint>
 #include <vector>
@@ -38,8 +38,8 @@ TEST_CASE("phase_1_and_the_controller_give_the_same_labels") {
     for (double eps : {450.0, 900.0, 1500.0}) {
       const int n = 8000;
       const std::vector<float> xs = stream(seed, n);
-      evite::evolution::EpsilonClusters grown(kDim, eps);
-      static evite::ctl::EpsilonClustering<kCapacity, kDim> fixed;
+      evite::evolution::GrowingEpsilonClusters grown(kDim, eps);
+      static evite::ctl::FixedEpsilonClusters<kCapacity, kDim> fixed;
       CHECK(fixed.reset(float(eps)) == evite::ctl::Status::Ok);
       int founded = 0;
       for (int t = 0; t < n; ++t) {
