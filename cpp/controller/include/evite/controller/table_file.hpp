@@ -43,6 +43,22 @@ inline bool padding_is_zero(const std::uint8_t* data, const Layout& l, std::uint
   return true;
 }
 
+/// True when each of `rows` windows (u32 sizes from byte `sizes`, rows of
+/// `length` u16 entries from byte `entries`) holds at most `length` entries,
+/// each below `bound`, and zeros after them.
+inline bool windows_are_valid(const std::uint8_t* data, std::uint64_t sizes, std::uint64_t entries, std::uint64_t rows,
+                              std::uint32_t length, std::uint32_t bound) {
+  for (std::uint64_t r = 0; r < rows; ++r) {
+    const std::uint32_t n = load_u32(data + sizes + 4 * r);
+    if (n > length) return false;
+    for (std::uint64_t a = 0; a < length; ++a) {
+      const std::uint16_t v = load_u16(data + entries + 2 * (r * length + a));
+      if (a < n ? v >= bound : v != 0) return false;
+    }
+  }
+  return true;
+}
+
 /// The controller parameters in a file's header (version 1 holds zeros
 /// where version 2 has the options: the defaults).
 inline ControllerParams header_params(const std::uint8_t* data) {
@@ -237,24 +253,10 @@ Status validate_table(const std::uint8_t* data, std::size_t n) {
     const float lo = load_f32(data + l.box_lo + 4 * k), hi = load_f32(data + l.box_hi + 4 * k);
     if (!all_finite(&lo, 1) || !all_finite(&hi, 1) || !(lo <= hi)) return Status::TableBadBox;
   }
-  // S windows: size <= lambda, states < n_s, zero padding
-  for (std::uint64_t r = 0; r < std::uint64_t{n_s} * n_a; ++r) {
-    const std::uint32_t sz = load_u32(data + l.window_sizes + 4 * r);
-    if (sz > lambda) return Status::TableBadWindow;
-    for (std::uint64_t a = 0; a < lambda; ++a) {
-      const std::uint16_t k = load_u16(data + l.window_states + 2 * (r * lambda + a));
-      if (a < sz ? k >= n_s : k != 0) return Status::TableBadWindow;
-    }
-  }
-  // mu-windows: size <= mu, actions < n_a, zero padding
-  for (std::uint64_t i = 0; i < n_s; ++i) {
-    const std::uint32_t sz = load_u32(data + l.mu_sizes + 4 * i);
-    if (sz > mu) return Status::TableBadMuWindow;
-    for (std::uint64_t a = 0; a < mu; ++a) {
-      const std::uint16_t j = load_u16(data + l.mu_actions + 2 * (i * mu + a));
-      if (a < sz ? j >= n_a : j != 0) return Status::TableBadMuWindow;
-    }
-  }
+  // S windows: size <= lambda, states < n_s, zero padding; mu-windows: size <= mu, actions < n_a, zero padding
+  if (!windows_are_valid(data, l.window_sizes, l.window_states, std::uint64_t{n_s} * n_a, lambda, n_s))
+    return Status::TableBadWindow;
+  if (!windows_are_valid(data, l.mu_sizes, l.mu_actions, n_s, mu, n_a)) return Status::TableBadMuWindow;
   return Status::Ok;
 }
 
