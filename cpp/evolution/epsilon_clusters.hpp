@@ -14,13 +14,14 @@
 #include <cstdint>
 #include <vector>
 
-namespace evite::sim {
+namespace evite::evolution {
 
 /// An incremental ε-clustering of `dim`-dimensional vectors, Euclidean distance.
-class EpsilonClusters {
+/// ctl::FixedEpsilonClusters exists for the robot, which may not allocate: same labels, fixed capacity, no heap.
+class GrowingEpsilonClusters {
  public:
   /// dim >= 1, epsilon > 0 (in the vectors' units); throws std::invalid_argument otherwise.
-  EpsilonClusters(int dim, double epsilon);
+  GrowingEpsilonClusters(int dim, double epsilon);
 
   int dim() const { return dim_; }
   double epsilon() const { return epsilon_; }
@@ -77,4 +78,4 @@ class EpsilonClusters {
   std::vector<int32_t> stack_;  // scratch for assign()
 };
 
-}  // namespace evite::sim
+}  // namespace evite::evolution

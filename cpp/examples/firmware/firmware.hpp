@@ -109,7 +109,7 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
     m[0] = motor_centres[2 * j] + static_cast<float>((t * 37) % 200 - 100);
     m[1] = motor_centres[2 * j + 1] + static_cast<float>((t * 53) % 200 - 100);
   };
-  static EpsilonClustering<FirmwareController::kMaxSensorClusters, 8> clusters;
+  static FixedEpsilonClusters<FirmwareController::kMaxSensorClusters, 8> clusters;
   clusters.reset(kSensorEpsilon);
   {
     FakeRobot robot(seed);
@@ -150,9 +150,9 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
 
   // the table file round trip, as a robot loading its tables at boot
   std::size_t bytes = 0;
-  st = learner.save_table(table, kTableCapacity, &bytes);
+  st = save_table(learner, table, kTableCapacity, &bytes);
   if (st != Status::Ok) return static_cast<int>(st);
-  st = runner.load_table(table, bytes);
+  st = load_table(&runner, table, bytes);
   if (st != Status::Ok) return static_cast<int>(st);
   runner.reseed(seed);
   p.str("table n_s=").dec(static_cast<std::uint32_t>(runner.n_sensor_clusters()))
