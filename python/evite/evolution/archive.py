@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from evite import _core
 from evite.io import atomic_path
 
 ARCHIVE_FORMAT = "evite-archive-1"
@@ -51,12 +52,12 @@ class Archive:
     @property
     def sensor_vectors(self) -> np.ndarray:
         """All sensor vectors of K, (M·E·T, 8), genome-major then epoch then step."""
-        return self.sensors.reshape(-1, 8)
+        return self.sensors.reshape(-1, self.sensors.shape[-1])
 
     @property
     def motor_vectors(self) -> np.ndarray:
         """All motor vectors of K, (M·E·T, 2), same order as sensor_vectors."""
-        return self.motors.reshape(-1, 2)
+        return self.motors.reshape(-1, self.motors.shape[-1])
 
     def save(self, path: Path) -> None:
         """Writes the archive atomically (tmp file, then rename)."""
@@ -100,10 +101,11 @@ def load_archive(path) -> Archive:
         if str(z["format"]) != ARCHIVE_FORMAT:
             raise ValueError(f"{path}: archive format '{z['format']}', expected '{ARCHIVE_FORMAT}'")
         s, m = z["sensors"], z["motors"]
-        if s.ndim != 4 or s.shape[3] != 8:
-            raise ValueError(f"{path}: key 'sensors' must have shape (M, E, T, 8), got {s.shape}")
-        if m.shape != s.shape[:3] + (2,):
-            raise ValueError(f"{path}: key 'motors' must have shape {s.shape[:3] + (2,)}, got {m.shape}")
+        if s.ndim != 4 or s.shape[3] != _core.NUM_IR:
+            raise ValueError(f"{path}: key 'sensors' must have shape (M, E, T, {_core.NUM_IR}), got {s.shape}")
+        if m.shape != s.shape[:3] + (_core.Controller.MOTOR_DIM,):
+            raise ValueError(f"{path}: key 'motors' must have shape {s.shape[:3] + (_core.Controller.MOTOR_DIM,)}, "
+                             f"got {m.shape}")
         g = z["genomes"]
         if g.shape[0] != s.shape[0] or z["fitness"].shape != (s.shape[0],) or z["seeds"].shape != (s.shape[0],):
             raise ValueError(f"{path}: keys 'genomes', 'fitness', 'seeds' must have {s.shape[0]} rows")

@@ -49,11 +49,11 @@ class SensorimotorFitness:
 
     def __init__(self, *, eps_sensor: float, eps_motor: float, sensor_space: str = _SCORE["sensor_space"],
                  ir_table: str = _SCORE["ir_table"], entropy: str = _SCORE["entropy"]):
-        self.sensor_clusters = _core.EpsilonClusters(8, float(eps_sensor))
-        self.motor_clusters = _core.EpsilonClusters(2, float(eps_motor))
+        self.sensor_clusters = _core.EpsilonClusters(_core.NUM_IR, float(eps_sensor))
+        self.motor_clusters = _core.EpsilonClusters(_core.Controller.MOTOR_DIM, float(eps_motor))
         self.options = {"sensor_space": sensor_space, "ir_table": ir_table, "entropy": entropy}
         # refuse a bad name now rather than at the first score
-        _core.sensor_transform(np.zeros((0, 8), np.float32), space=sensor_space, ir_table=ir_table)
+        _core.sensor_transform(np.zeros((0, _core.NUM_IR), np.float32), space=sensor_space, ir_table=ir_table)
         _core.phase1_entropy(np.zeros(0, np.int32), np.zeros(0, np.int32), entropy=entropy)
 
     @property

@@ -284,9 +284,9 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     with stage(f"archive: the {len(best_x)} best re-run for {k_spec.epochs} epochs each", enabled=progress):
         r = executor.rollout(k_spec, best_x, seeds)
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
-    n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, 8), space=config.clusters.sensor_space,
+    n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, r.sensors.shape[-1]), space=config.clusters.sensor_space,
                                                ir_table=config.sim.ir_table), eps_s)
-    n_a = epsilon_count(r.motors.reshape(-1, 2), eps_a)
+    n_a = epsilon_count(r.motors.reshape(-1, r.motors.shape[-1]), eps_a)
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena,
                       sensor_space=config.clusters.sensor_space, ir_table=config.sim.ir_table)
