@@ -286,7 +286,7 @@ void bind_sim(py::module_& m) {
                        double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
                        const std::string& ir_table, const std::string& contact, double wall_friction,
                        const py::object& on_epoch) {
-    EviteDriver<ctl::HostController> driver(controller);
+    evite::driver::EviteDriver<ctl::HostController> driver(controller);
     py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
                             ir_table, contact, wall_friction, on_epoch);
     if (driver.status() != ctl::Status::Ok)

@@ -5,14 +5,16 @@
 #include "evite/controller/controller.hpp"
 #include "sim/robot_controller.hpp"
 
-namespace evite::sim {
+// the adapter is the one place the simulator and the controller meet, so it
+// belongs to neither's namespace
+namespace evite::driver {
 
 /// Drives a robot with an EvITE controller (any capacities). The controller
 /// keeps learning: its tables persist across epochs; each epoch forgets only
 /// the previous (state, action). The first failing step stops the robot and
 /// is kept in status(); the run's caller checks it.
 template <class C>
-class EviteDriver final : public RobotController {
+class EviteDriver final : public sim::RobotController {
  public:
   explicit EviteDriver(C& controller) : c_(controller) {}
 
@@ -39,4 +41,4 @@ class EviteDriver final : public RobotController {
   int mode_ = -1;
 };
 
-}  // namespace evite::sim
+}  // namespace evite::driver

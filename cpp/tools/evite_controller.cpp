@@ -205,7 +205,7 @@ int run_sim(int argc, char** argv) {
   evite::sim::World world(arena, def);
   const int robot = world.add_robot();
   evite::sim::Coverage coverage(arena);
-  evite::sim::EviteDriver<HostController> driver(*controller);
+  evite::driver::EviteDriver<HostController> driver(*controller);
   std::printf("epoch,p1,p2,collisions\n");
   for (int e = 0; e < epochs; ++e) {
     const evite::sim::EpochStats s = evite::sim::run_epoch(world, robot, driver, steps, &coverage);
