@@ -36,8 +36,10 @@ def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors:
 
     Trajectories are taken genome by genome, epoch by epoch; no transition links two of them.
     """
-    if sensors.ndim != 4 or sensors.shape[-1] != _core.NUM_IR or motors.shape != sensors.shape[:-1] + (_core.Controller.MOTOR_DIM,):
-        raise ValueError(f"archive trajectories must be (M, E, T, 8) and (M, E, T, 2), got {sensors.shape} and {motors.shape}")
+    motor_shape = sensors.shape[:-1] + (_core.Controller.MOTOR_DIM,)
+    if sensors.ndim != 4 or sensors.shape[-1] != _core.NUM_IR or motors.shape != motor_shape:
+        raise ValueError(f"archive trajectories must be (M, E, T, {_core.NUM_IR}) and (M, E, T, "
+                         f"{_core.Controller.MOTOR_DIM}), got {sensors.shape} and {motors.shape}")
     for g in range(sensors.shape[0]):
         for e in range(sensors.shape[1]):
             controller.learn_trajectory(sensors[g, e], motors[g, e])
