@@ -1,6 +1,8 @@
 // Small controllers with hand-placed clusters for the tests.
 #pragma once
 
+#include <cstdint>
+
 #include "evite/controller/controller.hpp"
 
 namespace evite_test {
@@ -23,6 +25,21 @@ evite::ctl::Status configure_line(C* c, const evite::ctl::ControllerParams& p, i
     }
   }
   return c->configure(p, n_s, n_a, s, m, lo, hi);
+}
+
+/// Parameters with window lengths lambda and mu, the rest the defaults.
+inline evite::ctl::ControllerParams params(std::uint32_t lambda, std::uint32_t mu) {
+  evite::ctl::ControllerParams p;
+  p.lambda = lambda;
+  p.mu = mu;
+  return p;
+}
+
+/// The same with a babbling threshold.
+inline evite::ctl::ControllerParams params(std::uint32_t lambda, std::uint32_t mu, std::uint32_t babble_threshold) {
+  evite::ctl::ControllerParams p = params(lambda, mu);
+  p.babble_threshold = babble_threshold;
+  return p;
 }
 
 /// A sensor reading in cluster i of configure_line.

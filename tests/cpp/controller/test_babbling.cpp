@@ -31,9 +31,7 @@ static bool brute_babbling(const C& c, int i, BabbleTest test, std::uint32_t thr
 
 static void check_stream(BabbleTest test, std::uint32_t threshold, std::uint64_t seed) {
   static C c(seed);
-  ControllerParams p;
-  p.lambda = 12;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(12, 8);
   p.babble_test = test;
   p.babble_threshold = threshold;
   CHECK(configure_line(&c, p, 6, 5) == Status::Ok);
@@ -77,9 +75,7 @@ static void test_each_babbling_test_matches_brute_force_over_random_streams() {
 
 static void test_the_three_tests_differ_on_one_state() {
   static C c(1);
-  ControllerParams p;
-  p.lambda = 4;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(4, 8);
   // state 0: action 0 tried 4 times (its window full), the others never
   for (int kind = 0; kind < kBabbleTestCount; ++kind) {
     p.babble_test = static_cast<BabbleTest>(kind);
@@ -93,9 +89,7 @@ static void test_the_three_tests_differ_on_one_state() {
 
 static void test_threshold_ranges_follow_the_test() {
   static C c(1);
-  ControllerParams p;
-  p.lambda = 12;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(12, 8);
   p.babble_test = BabbleTest::SumBelow;
   p.babble_threshold = 12 * 5;  // lambda * compiled MaxA
   CHECK(configure_line(&c, p, 6, 5) == Status::Ok);

@@ -14,10 +14,7 @@ using C = Controller<5, 4, 16, 12>;
 
 static void test_babbling_exactly_while_all_windows_below_threshold() {
   static C c(21);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
-  p.babble_threshold = 6;
+  ControllerParams p = evite_test::params(16, 12, 6);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   PortableRng r(99);
   float s[8], m[2] = {0.0f, 0.0f};
@@ -40,9 +37,7 @@ static void test_babbling_exactly_while_all_windows_below_threshold() {
 
 static void test_default_threshold_is_lambda() {
   static C c(3);
-  ControllerParams p;
-  p.lambda = 9;
-  p.mu = 12;
+  ControllerParams p = evite_test::params(9, 12);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   CHECK_EQ(c.params().babble_threshold, 9u);
   for (int k = 0; k < 8; ++k) CHECK(c.add_transition(2, 1, 0) == Status::Ok);
@@ -55,10 +50,7 @@ static void test_default_threshold_is_lambda() {
 
 static void test_curious_and_exploratory_frequencies_and_rules() {
   static C c(5);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
-  p.babble_threshold = 1;
+  ControllerParams p = evite_test::params(16, 12, 1);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   // one transition per (i, 0) leaves babbling everywhere
   for (int i = 0; i < 5; ++i) CHECK(c.add_transition(i, 0, (i + 1) % 5) == Status::Ok);
@@ -99,10 +91,7 @@ static void test_curious_and_exploratory_frequencies_and_rules() {
 
 static void test_curious_ties_are_broken_at_random() {
   static C c(8);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
-  p.babble_threshold = 1;
+  ControllerParams p = evite_test::params(16, 12, 1);
   p.curious_probability = 1.0f;
   p.alpha = 1.0f;  // score = 1 - stay: actions 1, 2, 3 tie at 1, action 0 stays
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
@@ -125,9 +114,7 @@ static void test_step_refuses_bad_input_and_unconfigured() {
   static C c(1);
   float s[8] = {0}, m[2] = {0.0f, 0.0f};
   CHECK(c.step(s, m, nullptr) == Status::NotConfigured);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
+  ControllerParams p = evite_test::params(16, 12);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   s[4] = 1.0f / 0.0f;
   CHECK(c.step(s, m, nullptr) == Status::NonFinite);
@@ -143,10 +130,7 @@ static void test_step_refuses_bad_input_and_unconfigured() {
 
 static void test_same_seed_same_decisions() {
   static C a(1234), b(1234);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
-  p.babble_threshold = 3;
+  ControllerParams p = evite_test::params(16, 12, 3);
   CHECK(configure_line(&a, p, 5, 4) == Status::Ok);
   CHECK(configure_line(&b, p, 5, 4) == Status::Ok);
   PortableRng r(5);

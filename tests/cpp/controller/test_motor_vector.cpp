@@ -21,10 +21,7 @@ static bool same_rng(const PortableRng& a, const PortableRng& b) {
 
 static void test_hold_keeps_the_decision_while_the_state_stays() {
   static C c(8);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
-  p.babble_threshold = 2;
+  ControllerParams p = evite_test::params(16, 12, 2);
   p.motor_vector = MotorVector::Hold;
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   PortableRng r(4);
@@ -75,9 +72,7 @@ static void test_hold_keeps_the_decision_while_the_state_stays() {
 
 static void test_held_steps_still_record_transitions_and_visits() {
   static C c(8);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
+  ControllerParams p = evite_test::params(16, 12);
   p.motor_vector = MotorVector::Hold;
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   float s[8], m[2];
@@ -92,9 +87,7 @@ static void test_held_steps_still_record_transitions_and_visits() {
 
 static void test_redraw_draws_a_new_vector_every_step() {
   static C c(8);
-  ControllerParams p;
-  p.lambda = 16;
-  p.mu = 12;
+  ControllerParams p = evite_test::params(16, 12);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
   float s[8], m[2], prev[2] = {0, 0};
   evite_test::sensor_of(1, s);

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "check.hpp"
+#include "fixtures.hpp"
 #include "evite/controller/controller.hpp"
 
 using namespace evite::ctl;
@@ -15,9 +16,7 @@ static Status configure_overlapping(C* c, std::uint32_t tries) {
   const float m[4 * 2] = {-500, -500, 500, -500, -500, 500, 500, 500};
   const float lo[4 * 2] = {-1000, -1000, -200, -1000, -1000, -200, -200, -200};
   const float hi[4 * 2] = {200, 200, 1000, 200, 200, 1000, 1000, 1000};
-  ControllerParams p;
-  p.lambda = 8;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(8, 8);
   p.sample_tries = tries;
   return c->configure(p, 2, 4, s, m, lo, hi);
 }

@@ -19,10 +19,7 @@ static std::size_t g_size = 0;
 
 // a trained controller and its file
 static void make_file(C* c) {
-  ControllerParams p;
-  p.lambda = 10;
-  p.mu = 8;
-  p.babble_threshold = 4;
+  ControllerParams p = evite_test::params(10, 8, 4);
   p.alpha = 0.25f;
   p.curious_probability = 0.9f;
   p.epsilon_sensor = 450.0f;
@@ -196,10 +193,7 @@ static void test_bad_files_are_refused_with_their_reason() {
 // every option away from its default: version 2, the options at bytes 68..71
 static void test_options_go_into_a_version_2_header() {
   static C a(1), b(2);
-  ControllerParams p;
-  p.lambda = 10;
-  p.mu = 8;
-  p.babble_threshold = 25;
+  ControllerParams p = evite_test::params(10, 8, 25);
   p.sensor_space = SensorSpace::Log;
   p.ir_table = IrTable::Webots6;
   p.babble_test = BabbleTest::SumBelow;

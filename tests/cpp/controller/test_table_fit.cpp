@@ -19,9 +19,7 @@ static std::uint8_t g_file[32768];
 // a table of n_s x n_a with windows lambda, mu from the big build
 static std::size_t make_table(int n_s, int n_a, std::uint32_t lambda, std::uint32_t mu) {
   static Big c;
-  ControllerParams p;
-  p.lambda = lambda;
-  p.mu = mu;
+  ControllerParams p = evite_test::params(lambda, mu);
   CHECK(evite_test::configure_line(&c, p, n_s, n_a) == Status::Ok);
   std::size_t n = 0;
   CHECK(save_table(c, g_file, sizeof g_file, &n) == Status::Ok);

@@ -36,10 +36,7 @@ using Split = Controller<kS, kA, kLam, kMu, 8, 2, TwoBlocks>;
 static void test_split_windows_give_the_same_steps_and_table() {
   static Inline a(99);
   static Split b(99);
-  ControllerParams p;
-  p.lambda = kLam;
-  p.mu = kMu;
-  p.babble_threshold = 5;
+  ControllerParams p = evite_test::params(kLam, kMu, 5);
   CHECK(evite_test::configure_line(&a, p, kS, kA) == Status::Ok);
   CHECK(evite_test::configure_line(&b, p, kS, kA) == Status::Ok);
   PortableRng r(4);

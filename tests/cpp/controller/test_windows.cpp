@@ -32,9 +32,7 @@ static void learn_fig1(Small* c) {
 
 static void test_fig1_lists_and_entropies() {
   Small c(1);
-  ControllerParams p;
-  p.lambda = 8;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
   learn_fig1(&c);
   // S(1,2) = {1,2,3,2} in time order (0-based states 0,1,2,1)
@@ -75,9 +73,7 @@ static void test_fig1_lists_and_entropies() {
 
 static void test_fig1_with_window_of_three_drops_oldest() {
   Small c(1);
-  ControllerParams p;
-  p.lambda = 3;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(3, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
   learn_fig1(&c);
   // S(1,2) keeps its last three entries {2,3,2}
@@ -92,9 +88,7 @@ static void test_fig1_with_window_of_three_drops_oldest() {
 
 static void test_trajectory_boundary_creates_no_transition() {
   Small c(1);
-  ControllerParams p;
-  p.lambda = 8;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
   learn_fig1(&c);
   // a second trajectory starting in state 1: no (4, 4) -> 1 transition
@@ -115,9 +109,7 @@ static void test_trajectory_boundary_creates_no_transition() {
 
 static void test_nonfinite_trajectory_is_refused_whole() {
   Small c(1);
-  ControllerParams p;
-  p.lambda = 8;
-  p.mu = 8;
+  ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
   float s[3 * 8], a[3 * 2];
   for (int t = 0; t < 3; ++t) {
