@@ -1,7 +1,2 @@
-foreach(name arena ir_sensor ir_tables kinematics walls contact coverage determinism box2d_clock)
-  add_executable(test_sim_${name} test_${name}.cpp)
-  target_link_libraries(test_sim_${name} PRIVATE evite_sim)
-  target_include_directories(test_sim_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  target_compile_definitions(test_sim_${name} PRIVATE EVITE_ARENAS_DIR="${PROJECT_SOURCE_DIR}/arenas")
-  add_test(NAME sim_${name} COMMAND test_sim_${name})
-endforeach()
+# the simulator: arenas, IR, kinematics, walls, contact, coverage, determinism, the Box2D clock
+evite_room_tests(sim evite_sim arena ir_sensor ir_tables kinematics walls contact coverage determinism box2d_clock)
