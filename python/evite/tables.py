@@ -448,36 +448,19 @@ def from_controller(controller) -> ControllerTables:
     """
     a = controller.tables()
     p = controller.params
-    t = ControllerTables(**a, **{f: p[f] for f in _PARAM_FIELDS})
-    _check(t, "<controller>")
-    return t
-
-
-def babbling_states(t: ControllerTables) -> np.ndarray:
-    """(n_s,) bool: the states whose babbling test still holds (the controller's ``babbling(i)``)."""
-    z = t.window_sizes
-    if t.babble_test == "all_below":
-        return (z < t.babble_threshold).all(axis=1)
-    if t.babble_test == "some_untried":
-        return (z == 0).any(axis=1)
-    return z.sum(axis=1, dtype=np.int64) < t.babble_threshold  # sum_below
-
-
-def entropies(t: ControllerTables) -> np.ndarray:
-    """(n_s, n_a) float64: Q(i, j), the entropy of S(i, j) in nats (0 for an empty window)."""
-    q = np.zeros(t.window_sizes.shape)
-    for i, j in zip(*np.nonzero(t.window_sizes)):
-        counts = np.bincount(t.window_states[i, j, : t.window_sizes[i, j]])
-        p = counts[counts > 0] / t.window_sizes[i, j]
-        q[i, j] = float(-(p * np.log(p)).sum())
-    return q
+    return ControllerTables(**a, **{f: p[f] for f in _PARAM_FIELDS})
 
 
 def describe(t: ControllerTables) -> dict:
     """What a table file holds, in numbers a reader can check: sizes, parameters, options, how full the
-    windows are, how many states still babble and the entropies Q(i, j) of the non-empty windows."""
+    windows are, how many states still babble and the entropies Q(i, j) of the non-empty windows.
+
+    The last two are the C++ controller's own (``babbling(i)``, ``q_matrix()``) once the tables are loaded
+    into it, so tables larger than the host build's capacities are refused (ValueError).
+    """
     z, m = t.window_sizes, t.mu_sizes
-    q = entropies(t)[z > 0]
+    c = _core.Controller.from_table_bytes(to_bytes(t))
+    q = c.q_matrix()[z > 0].astype(float)
     lo, hi = t.sensor_centres.min(axis=0), t.sensor_centres.max(axis=0)
     return {
         "n_s": t.n_s, "n_a": t.n_a, "lam": t.lam, "mu": t.mu,
@@ -486,7 +469,7 @@ def describe(t: ControllerTables) -> dict:
         **{f: getattr(t, f) for f in _PARAM_FIELDS if f not in ("lam", "mu")},
         "pairs_nonempty": int((z > 0).sum()), "pairs_full": int((z == t.lam).sum()), "transitions": int(z.sum()),
         "mu_nonempty": int((m > 0).sum()), "mu_full": int((m == t.mu).sum()),
-        "babbling_states": int(babbling_states(t).sum()),
+        "babbling_states": sum(c.babbling(i) for i in range(t.n_s)),
         "q_median": float(np.median(q)) if q.size else None, "q_max": float(q.max()) if q.size else None,
         "sensor_range": [[float(a), float(b)] for a, b in zip(lo, hi)],
         "motor_centres": t.motor_centres.tolist(),

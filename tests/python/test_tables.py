@@ -251,10 +251,20 @@ def test_describe_agrees_with_the_controller(options):
     d = T.describe(t)
     assert d["babbling_states"] == sum(c.babbling(i) for i in range(c.n_sensor_clusters))
     assert 0 < d["babbling_states"] < t.n_s or options["babble_test"] != "all_below"
+    # and both against the babbling tests and the entropy computed here from the windows alone
+    z = t.window_sizes
+    still = {"all_below": (z < t.babble_threshold).all(axis=1), "some_untried": (z == 0).any(axis=1),
+             "sum_below": z.sum(axis=1) < t.babble_threshold}[t.babble_test]
+    assert d["babbling_states"] == int(still.sum())
     assert d["pairs_nonempty"] == int((c.window_sizes() > 0).sum())
     assert d["transitions"] == 39
-    np.testing.assert_allclose(T.entropies(t), c.q_matrix(), atol=2e-6)
-    assert d["q_max"] == pytest.approx(float(c.q_matrix().max()), abs=2e-6)
+    q = np.zeros(z.shape)
+    for i, j in zip(*np.nonzero(z)):
+        p = np.bincount(t.window_states[i, j, : z[i, j]]) / z[i, j]
+        q[i, j] = -sum(x * math.log(x) for x in p if x > 0)
+    np.testing.assert_allclose(q, c.q_matrix(), atol=2e-6)
+    assert d["q_max"] == pytest.approx(float(q.max()), abs=2e-6)
+    assert d["q_median"] == pytest.approx(float(np.median(q[z > 0])), abs=2e-6)
 
 
 def test_table_show_prints_the_file_and_refuses_bad_ones(tmp_path, capsys):
