@@ -114,12 +114,11 @@ def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, pa
     for changes in [{}, *readings]:
         name = reading_name(changes)
         config = base.with_values(changes)
-        key = params.to_toml(config)  # the whole tree, as its config.toml would hold it
-        if key in first:
-            if name != first[key]:
-                dropped[name] = first[key]
+        if config in first:  # the whole tree: a frozen dataclass, compared field by field
+            if name != first[config]:
+                dropped[name] = first[config]
             continue
-        first[key] = name
+        first[config] = name
         check_config(config)
         out.append((name, config))
     return out, dropped
