@@ -96,15 +96,15 @@ def _cmd_table_show(args) -> int:
     for k, v in rows:
         print(f"{k:11} {v}")
     if args.centres:
-        def np_print(a) -> str:
+        def numbers(a) -> str:
             return " ".join(f"{x:8.1f}" for x in a)
 
         print(f"\nsensor centres ({t.sensor_space} units), one per row:")
         for i, c in enumerate(t.sensor_centres):
-            print(f"{i:5d} {np_print(c)}")
+            print(f"{i:5d} {numbers(c)}")
         print("\naction clusters (steps/s): centre, box lo, box hi")
         for j in range(t.n_a):
-            print(f"{j:5d} {np_print(t.motor_centres[j])}   {np_print(t.box_lo[j])}   {np_print(t.box_hi[j])}")
+            print(f"{j:5d} {numbers(t.motor_centres[j])}   {numbers(t.box_lo[j])}   {numbers(t.box_hi[j])}")
     return 0
 
 
