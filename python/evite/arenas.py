@@ -255,7 +255,7 @@ def render(name_or_path: str | os.PathLike, out_png: str | os.PathLike) -> Path:
     """Draws an arena (walls, start pose, grid, the robot's reachable free space) to a PNG."""
     from matplotlib.figure import Figure
 
-    from evite.io import save_png
+    from evite.outputs import save_png
 
     arena = load(name_or_path)
     fig = Figure(figsize=(5, 5), dpi=100)

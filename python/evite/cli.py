@@ -10,7 +10,7 @@ from pathlib import Path
 from evite import params, progress
 from evite.evolution.cli import add_evolve_parser
 from evite.experiment.cli import add_parsers as add_experiment_parsers
-from evite.simulate import DEMO
+from evite.demo import DEMO
 
 #: the fields ``bench`` takes: sim runs in the first of --arenas, evolve is a phase-1 run
 BENCH_FIELDS = ["seed", "experiment.arenas", "sim.steps", "phase1.arena", "phase1.generations", "phase1.offspring",
@@ -52,13 +52,13 @@ def _cmd_arenas(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
-    from evite.simulate import DEMO, run_demo
+    from evite.demo import DEMO, run_demo
 
     config = params.config_from_args(args, params.Config().with_values(DEMO))
     if len(config.experiment.arenas) != 1:
         raise ValueError(f"simulate runs in one arena: give --arenas with one arena, got {', '.join(config.experiment.arenas)}")
     from evite import arenas
-    from evite.io import prepare_out
+    from evite.outputs import prepare_out
 
     arenas.load_closed(config.experiment.arenas[0])  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, force=args.force)
@@ -109,18 +109,18 @@ def _cmd_table_show(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from evite import bench
+    from evite import core_bench
 
     config = params.config_from_args(args, params.Config().with_values({"experiment.arenas": ("easy",)}))
     if args.what in ("sim", "controller") and args.total_steps < 1:
         raise ValueError(f"--total-steps must be >= 1, got {args.total_steps}")
     if args.what == "sim":
-        r = bench.bench_sim(arena=config.experiment.arenas[0], steps=args.total_steps, robots=args.robots,
+        r = core_bench.bench_sim(arena=config.experiment.arenas[0], steps=args.total_steps, robots=args.robots,
                             seed=config.seed, python_loop=args.python_loop)
     elif args.what == "controller":
-        r = bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
+        r = core_bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
-        from evite.evolution.bench import bench_evolve
+        from evite.evolution.evolve_bench import bench_evolve
 
         r = bench_evolve(config, workers=args.workers, executor=args.executor, progress=not args.no_progress)
     if args.json:
@@ -202,7 +202,7 @@ def main(argv: list[str] | None = None) -> int:
 def run(args) -> int:
     """Runs a parsed command and returns its exit status. A run that fails leaves no folder of its ``--out`` that it
     made, unless it wrote something there: a refused run leaves the file system as it was."""
-    from evite.io import missing_root, remove_unwritten
+    from evite.outputs import missing_root, remove_unwritten
 
     made = missing_root(args.out) if getattr(args, "out", None) else None
     status = _status(args)

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
-from evite.io import save_png, write_text
+from evite.outputs import save_png, write_text
 from evite.params import Config
 from evite.progress import bar
 

@@ -478,7 +478,7 @@ def describe(t: ControllerTables) -> dict:
 
 def write_tables(path: PathLike, t: ControllerTables) -> None:
     """Write a table file to `path`, atomically (ValueError names the file when `t` is bad)."""
-    from evite.io import write_bytes
+    from evite.outputs import write_bytes
 
     write_bytes(path, to_bytes(t, os.fspath(path)))
 

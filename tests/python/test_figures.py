@@ -15,7 +15,7 @@ out = Path(sys.argv[1])
 
 from evite import arenas
 from evite.evolution.plots import plot_fitness
-from evite.simulate import plot_paths
+from evite.demo import plot_paths
 
 arenas.render("easy", out / "arena.png")
 arena = arenas.load("easy")

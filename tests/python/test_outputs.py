@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, remove_unwritten, write_text
+from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, remove_unwritten, write_text
 
 _WRITE_AND_HANG = """
 import sys, time
-from evite.io import atomic_path
+from evite.outputs import atomic_path
 with atomic_path(sys.argv[1]) as tmp:
     open(tmp, "w").write("half a figure")
     print(tmp, flush=True)
@@ -22,7 +22,7 @@ with atomic_path(sys.argv[1]) as tmp:
 
 _HOLD_LOCK = """
 import sys, time
-from evite.io import folder_lock
+from evite.outputs import folder_lock
 with folder_lock(sys.argv[1], "evite reproduce"):
     print("locked", flush=True)
     time.sleep(600)

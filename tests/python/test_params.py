@@ -80,7 +80,8 @@ def _declared_again(source: str, where: str) -> list[str]:
 
 
 def test_no_default_of_the_tree_is_declared_again_in_the_package():
-    found = [f for path in sorted(PACKAGE.rglob("*.py")) if path.name != "params.py"
+    assert (PACKAGE / "params" / "tree.py").is_file()  # the package the check leaves out
+    found = [f for path in sorted(PACKAGE.rglob("*.py")) if path.parent.name != "params"
              for f in _declared_again(path.read_text(), str(path.relative_to(PACKAGE)))]
     assert not found, "defaults declared outside evite.params: " + "; ".join(found)
 

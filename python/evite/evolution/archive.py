@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
-from evite.io import atomic_path
+from evite.outputs import atomic_path
 
 ARCHIVE_FORMAT = "evite-archive-1"
 

@@ -53,7 +53,7 @@ def run_evolve_command(args) -> int:
     resolve_arena(config.phase1.arena)
     check_choice(args.executor, workers=args.workers, scheduler=args.scheduler)
     from evite import arenas
-    from evite.io import prepare_out
+    from evite.outputs import prepare_out
 
     arenas.load_closed(config.phase1.arena)  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, resume=args.resume, force=args.force)

@@ -2,7 +2,7 @@
 λ = 20, 2,000-step evaluations = 8 M simulated steps) into a temporary
 directory, timed.
 
-    python -m evite.evolution.bench --json [--generations 200] [--workers N] [--executor process|dask|local]
+    python -m evite.evolution.evolve_bench --json [--generations 200] [--workers N] [--executor process|dask|local]
 
 (the flags of the configuration tree that a phase-1 run reads: --arena, --generations, --offspring, --steps, ...)
 
@@ -184,7 +184,7 @@ BENCH_FIELDS = ["seed", "sim.steps", "phase1.arena", "phase1.generations", "phas
 def main(argv=None) -> int:
     from evite import params, progress
 
-    p = argparse.ArgumentParser(prog="python -m evite.evolution.bench", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="python -m evite.evolution.evolve_bench", description=__doc__.split("\n\n")[0])
     params.add_flags(p, BENCH_FIELDS, defaults=params.default_config())
     p.add_argument("--workers", type=int, default=None)
     p.add_argument("--executor", choices=("process", "dask", "local"), default="process")

@@ -14,7 +14,7 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
     """
     from matplotlib.figure import Figure
 
-    from evite.io import save_png
+    from evite.outputs import save_png
 
     g = [r["generation"] for r in log]
     fig = Figure(figsize=(7, 4), dpi=120)

@@ -34,7 +34,7 @@ from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import MuPlusLambdaES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
-from evite.io import clean_stale_temporaries, folder_lock, write_bytes, write_text
+from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
 from evite.params import Config, to_toml
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"

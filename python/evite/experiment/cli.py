@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import params, progress
-from evite.io import write_text
+from evite.outputs import write_text
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
 EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",
@@ -103,7 +103,7 @@ def _cmd_reproduce(args) -> int:
     config = reproduce_config(args)
     check_config(config)
     _check_executor(args)
-    from evite.io import prepare_out
+    from evite.outputs import prepare_out
 
     prepare_out(args.out, resume=args.resume, force=args.force)
     with _executor(args) as ex:
@@ -128,7 +128,7 @@ def _cmd_sweep(args) -> int:
     for c in configs:
         check_config(c)
     _check_executor(args)
-    from evite.io import prepare_out
+    from evite.outputs import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
     out = Path(args.out)
@@ -166,7 +166,7 @@ def _cmd_screen(args) -> int:
     for dropped, kept in same_trees(base, readings).items():
         print(f"evite screen: reading {dropped} is the same tree as {kept}: it runs once, as {kept}", file=sys.stderr)
     _check_executor(args)
-    from evite.io import prepare_out
+    from evite.outputs import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds
     with _executor(args) as ex:
@@ -218,7 +218,7 @@ def _cmd_explore(args) -> int:
     from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 
     config, p1 = explore_config(args)
-    from evite.io import check_out, prepare_out
+    from evite.outputs import check_out, prepare_out
 
     check_out(args.out, force=args.force)
     method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]

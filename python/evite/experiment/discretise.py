@@ -18,7 +18,7 @@ import numpy as np
 
 from evite import _core
 from evite.evolution.fitness import epsilon_count
-from evite.io import atomic_path
+from evite.outputs import atomic_path
 
 _SCORE = _core.defaults()["score"]
 

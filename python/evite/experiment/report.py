@@ -13,7 +13,7 @@ import numpy as np
 from evite.params import METHODS
 
 from evite.experiment.stats import mann_whitney
-from evite.io import save_png, write_text
+from evite.outputs import save_png, write_text
 
 METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE, phase 1 on this arena",
                  "braitenberg": "Braitenberg", "random": "random actions"}

@@ -20,7 +20,7 @@ from evite.evolution.run import run_evolution
 from evite.experiment import report
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
-from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
+from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, read_toml, to_toml
 from evite.progress import bar, stage
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from evite import params
 from evite.evolution.config import phase1_key
-from evite.io import write_text
+from evite.outputs import write_text
 
 #: the robot's budget of (state, action) pairs at lambda = 500, mu = 60 (docs/controller.md)
 ROBOT_PAIRS = 288
@@ -285,7 +285,7 @@ def _short(name: str) -> str:
 def _figure(rows: list[dict], path: Path) -> None:
     from matplotlib.figure import Figure
 
-    from evite.io import save_png
+    from evite.outputs import save_png
 
     # the fields' last names are unique in the tree: the short labels say the same
     names = [_short(r["reading"]) + (" (not run: too many clusters)" if r.get("error") else "") for r in rows]

@@ -1,0 +1,97 @@
+"""The tree as TOML: every run folder's config.toml, which reruns the run."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, walk
+
+#: the format of the TOML files, written on their first line
+TOML_FORMAT = "evite-config-1"
+#: a table of facts about a run (arena file, hashes, cluster counts): written beside the tree, never read as parameters
+FACTS_TABLE = "run"
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, (tuple, list)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    s = str(v).replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+    return f'"{s}"'
+
+
+def to_toml(config: Config, *, title: str = "", facts: dict | None = None) -> str:
+    """The whole tree as TOML, one table per section, each field with its meaning as a comment;
+    ``facts`` (not parameters: arena hashes, cluster counts) go to a ``[run]`` table."""
+    lines = [f"# {TOML_FORMAT}" + (f": {title}" if title else ""),
+             "# every field of the run; `--config` on this file reruns it"]
+    current = None
+    for name, spec, value in walk(config):
+        section, field = _split(name)
+        if section != current:
+            if section:
+                lines += ["", f"[{section}]"]
+            current = section
+        comment = spec.doc + (f" ({spec.unit})" if spec.unit else "")
+        lines.append(f"{field} = {_toml_value(value)}  # {comment}")
+    if facts:
+        lines += ["", f"[{FACTS_TABLE}]", "# facts of the run, not parameters"]
+        lines += [f"{k} = {_toml_value(v)}" for k, v in facts.items()]
+    return "\n".join(lines) + "\n"
+
+
+def from_toml_text(text: str, *, source: str = "<string>") -> Config:
+    """A Config from TOML text; ValueError naming the source and the table or key at fault."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{source}: not valid TOML: {e}") from None
+    values = {}
+    for key, value in data.items():
+        if key == FACTS_TABLE:
+            continue
+        if key in SECTIONS:
+            if not isinstance(value, dict):
+                raise ValueError(f"{source}: '{key}' must be a table [{key}]")
+            known = _field_names(SECTIONS[key])
+            for k, v in value.items():
+                if k not in known:
+                    raise ValueError(f"{source}: unknown key '{k}' in [{key}] (keys: {', '.join(known)})")
+                values[f"{key}.{k}"] = v
+        elif key in _TOP_FIELDS:
+            values[key] = value
+        else:
+            raise ValueError(f"{source}: unknown key or table '{key}' (tables: {', '.join(SECTIONS)}, {FACTS_TABLE})")
+    try:
+        return Config().with_values(values)
+    except ValueError as e:
+        raise ValueError(f"{source}: {e}") from None
+
+
+def read_toml(path) -> Config:
+    """The Config of a config.toml (FileNotFoundError / ValueError naming the file)."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "config.toml"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{path}: no such config file") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file") from None
+    except OSError as e:
+        raise ValueError(f"{path}: cannot read: {e.strerror}") from None
+    return from_toml_text(text, source=str(path))
+
+
+def read_facts(path) -> dict:
+    """The ``[run]`` facts table of a config.toml ({} if none)."""
+    with open(path, "rb") as f:
+        return dict(tomllib.load(f).get(FACTS_TABLE, {}))
+
