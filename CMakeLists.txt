@@ -30,6 +30,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(cpp/random)
+add_subdirectory(cpp/fields)
 add_subdirectory(cpp/robot)
 add_subdirectory(cpp/controller)
 if(EVITE_BUILD_SIM)

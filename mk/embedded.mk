@@ -26,14 +26,14 @@ EMB_TIMEOUT  ?= 120
 FUZZ_SECONDS ?= 30
 FUZZ_RUNS    ?= 2000000
 
-EMB_INCLUDES := -I$(EMB_EIGEN) -Icpp/random/include -Icpp/robot/include -Icpp/controller/include -Icpp/examples/firmware -Icpp/embedded
+EMB_INCLUDES := -I$(EMB_EIGEN) -Icpp/random/include -Icpp/fields/include -Icpp/robot/include -Icpp/controller/include -Icpp/examples/firmware -Icpp/embedded
 # the library's own rules: no heap for Eigen, no exceptions, no RTTI, no fused multiply-add
 EMB_COMMON   := -std=c++17 -O2 -ffp-contract=off -fno-exceptions -fno-rtti -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -Wall -Wextra
 EMB_ARMFLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -fno-threadsafe-statics \
                 -ffunction-sections -fdata-sections
 EMB_LDFLAGS  := --specs=nosys.specs -nostartfiles -T cpp/embedded/stm32f405.ld -Wl,--gc-sections \
                 -Wl,-Map=$(EMB_DIR)/firmware.map
-EMB_HEADERS  := $(wildcard cpp/random/include/evite/random/*.hpp cpp/robot/include/evite/robot/*.hpp cpp/controller/include/evite/*.hpp cpp/controller/include/evite/controller/*.hpp \
+EMB_HEADERS  := $(wildcard cpp/random/include/evite/random/*.hpp cpp/fields/include/evite/fields/*.hpp cpp/robot/include/evite/robot/*.hpp cpp/controller/include/evite/*.hpp cpp/controller/include/evite/controller/*.hpp \
                   cpp/examples/firmware/*.hpp cpp/embedded/*.hpp)
 EMB_QEMU     := qemu-system-arm -machine netduinoplus2 -display none -monitor none -serial none \
                 -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost

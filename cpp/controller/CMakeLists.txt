@@ -1,11 +1,11 @@
 # The EvITE controller: header-only, Eigen, the robot's IR facts (cpp/robot),
-# the SplitMix64 seed expander (cpp/random) and the C++ standard library's
+# the SplitMix64 seed expander (cpp/random), the field tables (cpp/fields) and the C++ standard library's
 # freestanding headers only, so that it builds for a Cortex-M4 as it is.
 add_library(evite_controller INTERFACE)
 add_library(evite::controller ALIAS evite_controller)
 target_include_directories(evite_controller INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(evite_controller INTERFACE Eigen3::Eigen evite_robot evite_random)
+target_link_libraries(evite_controller INTERFACE Eigen3::Eigen evite_robot evite_random evite_fields)
 target_compile_features(evite_controller INTERFACE cxx_std_17)
 # host and microcontroller must round every float operation alike: no fused multiply-add
 target_compile_options(evite_controller INTERFACE

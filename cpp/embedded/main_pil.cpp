@@ -123,12 +123,12 @@ Status load_slot(const char* slot_name, const std::uint8_t* slot, std::size_t sl
   }
   std::size_t n = ctl::table::load_u32(slot + ctl::table::kOffFileBytes);
   if (n > slot_bytes) n = slot_bytes;
-  const Status s = ctl::load_table(&g_controller, slot, n);
+  const Status s = ctl::load_table(&g_controller, slot, n).status;
   if (s == Status::Ok) {
     p.str(ok_word).str(" slot=").str(slot_name)
         .str(" n_s=").dec(static_cast<std::uint32_t>(g_controller.n_sensor_clusters()))
         .str(" n_a=").dec(static_cast<std::uint32_t>(g_controller.n_action_clusters()))
-        .str(" lambda=").dec(g_controller.params().lambda).str(" mu=").dec(g_controller.params().mu)
+        .str(" lam=").dec(g_controller.params().lam).str(" mu=").dec(g_controller.params().mu)
         .str(" bytes=").dec(static_cast<std::uint32_t>(n)).str(" crc=").hex(ctl::table::load_u32(slot + n - 4))
         .endl();
     return s;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "evite/fields/text.hpp"
 #include "evite/random/splitmix64.hpp"
 #include "evolution/neural_controller.hpp"
 #include "sim/rng.hpp"
@@ -13,21 +14,18 @@
 
 namespace evite::evolution {
 
+void check_rollout(const RolloutDef& def) {
+  fields::check_ranges(def);
+  fields::check_ranges(def.world);
+}
+
 void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
                     float* sensors, float* motors, sim::EpochStats* stats) {
-  if (def.epochs < 1) throw std::invalid_argument("RolloutDef.epochs must be >= 1, got " + std::to_string(def.epochs));
-  if (def.steps < 1) throw std::invalid_argument("RolloutDef.steps must be >= 1, got " + std::to_string(def.steps));
-  if (!(def.start_jitter_m >= 0) || !std::isfinite(def.start_jitter_m) || !(def.start_jitter_rad >= 0) ||
-      !std::isfinite(def.start_jitter_rad))
-    throw std::invalid_argument("RolloutDef.start_jitter_m and start_jitter_rad must be >= 0");
+  check_rollout(def);
   NeuralController controller(genome, neural::kGenomeSize);
   sim::WorldDef wd;
   wd.seed = seed;
-  wd.motor_noise = def.motor_noise;
-  wd.ir_noise_scale = def.ir_noise_scale;
-  wd.ir_table = def.ir_table;
-  wd.contact = def.contact;
-  wd.wall_friction = def.wall_friction;
+  wd.world = def.world;
   sim::World world(arena, wd);
   const int robot = world.add_robot();
   for (int e = 0; e < def.epochs; ++e) {
@@ -122,9 +120,7 @@ void score_trajectories(const float* sensors, const float* motors, int genomes, 
   if (motor_clusters.dim() != 2)
     throw std::invalid_argument("motor clusters must have dim 2, got " + std::to_string(motor_clusters.dim()));
   if (genomes < 0 || epochs < 1 || steps < 1) throw std::invalid_argument("score_trajectories: empty epochs or steps");
-  if (int(def.sensor_space) >= robot::kSensorSpaceCount || int(def.ir_table) >= robot::kIrTableCount ||
-      int(def.entropy) >= kPhase1EntropyCount)
-    throw std::invalid_argument("ScoreDef: sensor_space, ir_table or entropy out of range");
+  fields::check_ranges(def);
   // ε-assign every vector in genome, epoch, step order
   const int64_t n = int64_t(genomes) * epochs * steps;
   std::vector<int32_t> s_own, a_own;

@@ -13,23 +13,24 @@
 
 namespace evite::evolution {
 
-/// How one genome is rolled out; checked by rollout_genome.
+/// How one genome is rolled out besides its world, one line each: name,
+/// type, default, range, unit, meaning (evite/fields/field.hpp).
+#define EVITE_ROLLOUT_FIELDS(F)                                                                                    \
+  F(epochs, int, 1, fields::at_least(1), "epochs", "epochs per genome, each from the arena's start pose")          \
+  F(steps, int, 2000, fields::at_least(1), "steps", "control steps per epoch (32 ms each)")                         \
+  F(start_jitter_m, double, 0.0, fields::at_least(0), "m",                                                          \
+    "std of each epoch's start position offset from the arena's start, per axis (0: the start itself)")            \
+  F(start_jitter_rad, double, 0.0, fields::at_least(0), "rad", "std of each epoch's start heading offset (0: the start heading)")
+
+/// How one genome is rolled out (EVITE_ROLLOUT_FIELDS, and the world's options); checked by check_rollout.
 struct RolloutDef {
-  int epochs = 1;               ///< epochs per genome, each from the arena's start pose
-  int steps = 2000;             ///< control steps per epoch (32 ms each)
-  double motor_noise = 0.05;    ///< std of each wheel speed, fraction of the command
-  double ir_noise_scale = 1.0;  ///< multiplies the IR lookup table's noise fractions
-  /// the IR lookup table of the world (see WorldDef)
-  robot::IrTable ir_table = robot::IrTable::Webots2022;
-  /// the contact model of the world (see WorldDef)
-  sim::Contact contact = sim::Contact::Slide;
-  /// the friction coefficient under Contact::Friction (see WorldDef)
-  double wall_friction = sim::WorldDef{}.wall_friction;
-  /// std of each epoch's start position offset from the arena's start, m (0: the start itself)
-  double start_jitter_m = 0.0;
-  /// std of each epoch's start heading offset, rad (0: the start heading)
-  double start_jitter_rad = 0.0;
+  EVITE_ROLLOUT_FIELDS(EVITE_FIELD_MEMBER)
+  sim::WorldOptions world;  ///< the world's noise, IR table and contact model
 };
+EVITE_FIELD_TABLE(RolloutDef, EVITE_ROLLOUT_FIELDS)
+
+/// Throws std::invalid_argument ("NAME must be RANGE, got VALUE") when a field of def or of its world is out of range.
+void check_rollout(const RolloutDef& def);
 
 /// Clearance from every wall that a jittered start position keeps beyond the body's radius, m.
 inline constexpr double kJitterClearance = 0.005;
@@ -63,19 +64,27 @@ enum class Phase1Entropy : uint8_t {
 inline constexpr int kPhase1EntropyCount = 3;
 
 /// "pairs", "sensor", "sum".
-constexpr const char* phase1_entropy_name(Phase1Entropy e) {
+constexpr const char* option_name(Phase1Entropy e) {
   return e == Phase1Entropy::Sensor ? "sensor" : (e == Phase1Entropy::Sum ? "sum" : "pairs");
 }
+constexpr int option_count(Phase1Entropy) { return kPhase1EntropyCount; }
 
-/// How trajectories are scored; checked by score_trajectories.
+/// How trajectories are scored, one line each: name, type, default, range, unit, meaning.
+#define EVITE_SCORE_FIELDS(F)                                                                                      \
+  F(sensor_space, robot::SensorSpace, robot::SensorSpace::Raw, fields::kOptions, "",                                \
+    "the space sensor vectors are clustered in: raw IR values, linear in distance (the IR table inverted), or log "  \
+    "of the raw value")                                                                                             \
+  F(ir_table, robot::IrTable, robot::IrTable::Webots2022, fields::kOptions, "",                                      \
+    "the IR table whose noise-free curve the distance space inverts (the rollouts' table)")                         \
+  F(entropy, Phase1Entropy, Phase1Entropy::Pairs, fields::kOptions, "",                                             \
+    "the fitness's entropy: of (sensor, motor) cluster pairs, of the sensor clusters alone, or the sum of both "     \
+    "spaces' entropies")
+
+/// How trajectories are scored (EVITE_SCORE_FIELDS); checked by score_trajectories.
 struct ScoreDef {
-  /// the space in which sensor vectors are ε-clustered (the ε-clusters' units)
-  robot::SensorSpace sensor_space = robot::SensorSpace::Raw;
-  /// the IR table whose noise-free curve the distance space inverts (the rollouts' table)
-  robot::IrTable ir_table = robot::IrTable::Webots2022;
-  /// what each epoch's entropy is taken over
-  Phase1Entropy entropy = Phase1Entropy::Pairs;
+  EVITE_SCORE_FIELDS(EVITE_FIELD_MEMBER)
 };
+EVITE_FIELD_TABLE(ScoreDef, EVITE_SCORE_FIELDS)
 
 /// Entropy, in nats, of the empirical distribution of the n pairs
 /// (sensor[t], motor[t]) of cluster labels (Eq. 2 with natural log).

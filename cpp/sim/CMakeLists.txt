@@ -11,7 +11,7 @@ add_library(evite_sim STATIC
 )
 target_include_directories(evite_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(Threads REQUIRED)
-target_link_libraries(evite_sim PUBLIC box2d::box2d evite_robot evite_random Threads::Threads)
+target_link_libraries(evite_sim PUBLIC box2d::box2d evite_robot evite_random evite_fields Threads::Threads)
 target_compile_options(evite_sim PRIVATE -Wall -Wextra)
 # Box2D's own profiling clock (gettimeofday several times a step) is replaced by
 # a null one unless this is ON (cpp/sim/box2d_clock.cpp)

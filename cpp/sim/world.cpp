@@ -1,5 +1,6 @@
 #include "sim/world.hpp"
 
+#include "evite/fields/text.hpp"
 #include "evite/random/splitmix64.hpp"
 #include "sim/box2d_clock.hpp"
 
@@ -50,13 +51,7 @@ class ClosestHit : public b2RayCastCallback {
 
 void check_def(const WorldDef& d) {
   if (!(d.time_step > 0) || !std::isfinite(d.time_step)) throw std::invalid_argument("WorldDef.time_step must be > 0 s");
-  if (!(d.motor_noise >= 0) || !std::isfinite(d.motor_noise)) throw std::invalid_argument("WorldDef.motor_noise must be >= 0");
-  if (!(d.ir_noise_scale >= 0) || !std::isfinite(d.ir_noise_scale))
-    throw std::invalid_argument("WorldDef.ir_noise_scale must be >= 0");
-  if (int(d.ir_table) >= robot::kIrTableCount) throw std::invalid_argument("WorldDef.ir_table out of range");
-  if (int(d.contact) >= kContactCount) throw std::invalid_argument("WorldDef.contact out of range");
-  if (!(d.wall_friction >= 0) || !std::isfinite(d.wall_friction))
-    throw std::invalid_argument("WorldDef.wall_friction must be >= 0");
+  fields::check_ranges(d.world);
   if (d.velocity_iterations < 1 || d.position_iterations < 1)
     throw std::invalid_argument("WorldDef.velocity_iterations and position_iterations must be >= 1");
 }
@@ -78,7 +73,7 @@ World::World(const Arena& arena, const WorldDef& def) : arena_(arena), def_(def)
     edge.SetTwoSided(b2Vec2(float(s.x1 * kScale), float(s.y1 * kScale)), b2Vec2(float(s.x2 * kScale), float(s.y2 * kScale)));
     b2FixtureDef fd;
     fd.shape = &edge;
-    fd.friction = def_.contact == Contact::Friction ? float(def_.wall_friction) : 0.0f;
+    fd.friction = def_.world.contact == Contact::Friction ? float(def_.world.wall_friction) : 0.0f;
     fd.userData.pointer = 0;
     walls->CreateFixture(&fd);
   }
@@ -104,7 +99,7 @@ int World::add_robot(const Pose& pose) {
   b2FixtureDef fd;
   fd.shape = &disk;
   fd.density = float(epuck::kMass / (M_PI * disk.m_radius * disk.m_radius));
-  fd.friction = def_.contact == Contact::Friction ? float(def_.wall_friction) : 0.0f;
+  fd.friction = def_.world.contact == Contact::Friction ? float(def_.world.wall_friction) : 0.0f;
   fd.restitution = 0.0f;
   fd.userData.pointer = uintptr_t(index + 1);
   body->CreateFixture(&fd);
@@ -198,11 +193,11 @@ std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
 void World::sense(int robot, float* out) {
   const std::array<double, epuck::kNumIR> d = ray_distances(robot);
   WorldRng& rng = robots_[robot].rng;
-  const robot::IrCurve& curve = robot::ir_curve(def_.ir_table);
+  const robot::IrCurve& curve = robot::ir_curve(def_.world.ir_table);
   for (int k = 0; k < epuck::kNumIR; ++k) {
     double value, frac;
     robot::ir_lookup(curve, d[k], &value, &frac);
-    if (def_.ir_noise_scale > 0) value += rng.normal() * frac * def_.ir_noise_scale * value;
+    if (def_.world.ir_noise_scale > 0) value += rng.normal() * frac * def_.world.ir_noise_scale * value;
     out[k] = float(value < 0 ? 0 : (value > epuck::kIRMaxValue ? epuck::kIRMaxValue : value));
   }
 }
@@ -243,16 +238,16 @@ void World::grip(int robot, double x0, double y0) {
 void World::step() {
   // where each body starts the step (for the grip model)
   std::vector<b2Vec2>& start = step_start_;
-  if (def_.contact == Contact::Grip) {
+  if (def_.world.contact == Contact::Grip) {
     start.resize(robots_.size());
     for (size_t k = 0; k < robots_.size(); ++k) start[k] = robots_[k].body->GetPosition();
   }
   // drive every body by the velocity its noisy wheel speeds give
   for (Robot& r : robots_) {
     double left = r.left, right = r.right;
-    if (def_.motor_noise > 0) {
-      left += r.rng.normal() * def_.motor_noise * std::fabs(left);
-      right += r.rng.normal() * def_.motor_noise * std::fabs(right);
+    if (def_.world.motor_noise > 0) {
+      left += r.rng.normal() * def_.world.motor_noise * std::fabs(left);
+      right += r.rng.normal() * def_.world.motor_noise * std::fabs(right);
     }
     double forward, omega;
     epuck::differential_drive(left, right, &forward, &omega);
@@ -274,7 +269,7 @@ void World::step() {
     r.collisions += touching ? 1 : 0;
   }
   // wheels that cannot slip: a body pushed by a contact keeps only its motion along its heading
-  if (def_.contact == Contact::Grip)
+  if (def_.world.contact == Contact::Grip)
     for (size_t k = 0; k < robots_.size(); ++k)
       if (robots_[k].in_contact) grip(int(k), start[k].x / kScale, start[k].y / kScale);
 }

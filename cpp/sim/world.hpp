@@ -10,6 +10,8 @@
 #include "sim/arena.hpp"
 #include "sim/epuck.hpp"
 #include "sim/rng.hpp"
+#include "evite/fields/field.hpp"
+#include "evite/robot/ir.hpp"
 
 class b2World;
 class b2Body;
@@ -26,25 +28,38 @@ enum class Contact : uint8_t {
 inline constexpr int kContactCount = 3;
 
 /// "slide", "grip", "friction".
-constexpr const char* contact_name(Contact c) {
+constexpr const char* option_name(Contact c) {
   return c == Contact::Grip ? "grip" : (c == Contact::Friction ? "friction" : "slide");
 }
+constexpr int option_count(Contact) { return kContactCount; }
+
+/// The options of a world that a run chooses, one line each: name, type,
+/// default, range, unit, meaning (evite/fields/field.hpp). A World and a
+/// phase-1 rollout (evolution::RolloutDef) both hold them; World checks them.
+#define EVITE_WORLD_OPTIONS(F)                                                                                     \
+  F(motor_noise, double, 0.05, fields::at_least(0), "fraction of the command", "std of each wheel speed's noise")  \
+  F(ir_noise_scale, double, 1.0, fields::at_least(0), "",                                                          \
+    "multiplies the IR lookup table's noise fractions (0: noise-free)")                                            \
+  F(ir_table, robot::IrTable, robot::IrTable::Webots2022, fields::kOptions, "",                                     \
+    "the IR lookup table: Webots R2022's with its noise, or Webots 6-7's noise-free one")                           \
+  F(contact, Contact, Contact::Slide, fields::kOptions, "",                                                          \
+    "how the disk meets a wall: it slides along it, its wheels grip (no sideways slip), or Coulomb friction")      \
+  F(wall_friction, double, 1.0, fields::at_least(0), "",                                                           \
+    "the friction coefficient of walls and bodies under contact = friction (Webots' coulombFriction default)")
+
+/// What a run chooses of a world (EVITE_WORLD_OPTIONS).
+struct WorldOptions {
+  EVITE_WORLD_OPTIONS(EVITE_FIELD_MEMBER)
+};
+EVITE_FIELD_TABLE(WorldOptions, EVITE_WORLD_OPTIONS)
 
 /// Creation parameters of a World; checked once when it is made.
 struct WorldDef {
   uint64_t seed = 0;                 ///< seeds every robot's generator (robot k: stream k)
   double time_step = epuck::kControlStep;  ///< s per control step
-  double motor_noise = 0.05;         ///< std of each wheel speed, fraction of the command
-  double ir_noise_scale = 1.0;       ///< multiplies the lookup table's noise fractions (0: noise-free)
   int velocity_iterations = 4;       ///< Box2D contact solver iterations (see docs/simulator.md)
   int position_iterations = 2;       ///< Box2D position correction iterations
-  /// the IR lookup table the sensors follow (robot::IrTable; Webots R2022 with its noise by default)
-  robot::IrTable ir_table = robot::IrTable::Webots2022;
-  /// the contact model
-  Contact contact = Contact::Slide;
-  /// friction coefficient of walls and bodies under Contact::Friction (unused otherwise), >= 0;
-  /// Webots' ContactProperties default coulombFriction
-  double wall_friction = 1.0;
+  WorldOptions world;                ///< noise, IR table and contact model
 };
 
 /// Raw IR values of one robot, ps0..ps7.

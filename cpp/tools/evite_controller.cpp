@@ -33,6 +33,7 @@
 
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_file.hpp"
+#include "evite/controller/table_fit.hpp"
 #include "pil.hpp"
 #include "sim/arena.hpp"
 #include "sim/coverage.hpp"
@@ -122,42 +123,23 @@ std::vector<char> read_file(const std::string& path, const char* what) {
   }
 }
 
-uint32_t header_u32(const std::vector<char>& b, uint32_t offset) {
-  uint32_t v = 0;
-  for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(b[offset + k]);
-  return v;
-}
-
-// which of the table's sizes is above this build's capacity, as Python's reader would say it
-std::string too_large(const std::vector<char>& b) {
-  namespace tf = evite::ctl::table;
-  if (b.size() < tf::kOffMu + 4) return "";
-  const struct {
-    const char* name;
-    uint32_t offset;
-    int cap;
-  } sizes[] = {{"n_s (sensor clusters)", tf::kOffNs, HostController::kMaxSensorClusters},
-               {"n_a (motor clusters)", tf::kOffNa, HostController::kMaxActionClusters},
-               {"lambda", tf::kOffLambda, HostController::kLambda},
-               {"mu", tf::kOffMu, HostController::kMu}};
-  std::string out;
-  for (const auto& s : sizes) {
-    const uint32_t v = header_u32(b, s.offset);
-    if (v > uint32_t(s.cap))
-      out += std::string(out.empty() ? "" : "; ") + s.name + " = " + std::to_string(v) + ", above this build's capacity of " +
-             std::to_string(s.cap);
-  }
-  return out;
-}
-
 // the table file, checked by the library's reader (it never trusts the bytes)
 std::unique_ptr<HostController> load(const std::string& path, uint64_t seed) {
   const std::vector<char> bytes = read_file(path, "table file");
   auto c = std::make_unique<HostController>(evite::ctl::controller_seed(seed));
-  const Status s = evite::ctl::load_table(c.get(), reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  if (s == Status::TableTooLarge) die(evite::sim::printable(path) + ": table refused: table_too_large: " + too_large(bytes));
-  if (s != Status::Ok) die(evite::sim::printable(path) + ": table refused: " + evite::ctl::status_name(s));
-  return c;
+  const uint8_t* data = reinterpret_cast<const uint8_t*>(bytes.data());
+  const evite::ctl::Outcome s = evite::ctl::load_table(c.get(), data, bytes.size());
+  if (s.ok()) return c;
+  std::string why = evite::ctl::status_name(s.status);
+  evite::ctl::TableSizes needs;
+  if (s == Status::TableTooLarge && evite::ctl::table_sizes(data, bytes.size(), &needs)) {
+    const evite::ctl::TableExcess x = evite::ctl::first_excess(needs, evite::ctl::compiled_sizes<HostController>());
+    why += std::string(": the table needs ") + x.name + " = " + std::to_string(x.needed) + " > " +
+           std::to_string(x.compiled) + ", this build's capacity";
+  } else if (s.field) {
+    why += std::string(": ") + s.field;
+  }
+  die(evite::sim::printable(path) + ": table refused: " + why);
 }
 
 bool is_file(const std::string& path) {

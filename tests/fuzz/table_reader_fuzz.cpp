@@ -16,8 +16,8 @@ std::uint8_t g_out[evite::ctl::table::layout(16, 8, 8, 2, 64, 16).file_bytes];
 // load, and when loaded check the round trip and a few steps
 static void exercise(const std::uint8_t* data, std::size_t size) {
   using evite::ctl::Status;
-  const Status s = evite::ctl::load_table(&g_ctl, data, size);
-  if (evite::ctl::validate_table<FuzzController>(data, size) != s) __builtin_trap();
+  const Status s = evite::ctl::load_table(&g_ctl, data, size).status;
+  if (evite::ctl::validate_table<FuzzController>(data, size).status != s) __builtin_trap();
   if (s != Status::Ok) return;
   std::size_t n = 0;
   if (evite::ctl::save_table(g_ctl, g_out, sizeof g_out, &n) != Status::Ok) __builtin_trap();

@@ -128,12 +128,12 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
     for (int d = 0; d < 8; ++d) sensor_centres[8 * i + d] = clusters.centre(i)[d];
 
   ControllerParams params;
-  params.lambda = 100;
+  params.lam = 100;
   params.mu = 20;
   params.babble_threshold = 40;
-  params.epsilon_sensor = kSensorEpsilon;
-  params.epsilon_motor = 300.0f;
-  Status st = learner.configure(params, clusters.size(), kActionClusters, sensor_centres, motor_centres, lo, hi);
+  params.eps_sensor = kSensorEpsilon;
+  params.eps_motor = 300.0f;
+  Status st = learner.configure(params, clusters.size(), kActionClusters, sensor_centres, motor_centres, lo, hi).status;
   if (st != Status::Ok) return static_cast<int>(st);
   {
     FakeRobot robot(seed);
@@ -152,7 +152,7 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
   std::size_t bytes = 0;
   st = save_table(learner, table, kTableCapacity, &bytes);
   if (st != Status::Ok) return static_cast<int>(st);
-  st = load_table(&runner, table, bytes);
+  st = load_table(&runner, table, bytes).status;
   if (st != Status::Ok) return static_cast<int>(st);
   runner.reseed(seed);
   p.str("table n_s=").dec(static_cast<std::uint32_t>(runner.n_sensor_clusters()))
@@ -190,7 +190,7 @@ int run_firmware(Out& out, FirmwareController& learner, FirmwareController& runn
       for (robot::SensorSpace space : spaces)
         for (robot::IrTable tab : tables) {
           robot::sensor_transform(space, tab, raw, v, 8);
-          p.str("space ").str(robot::sensor_space_name(space)).str(" ").str(robot::ir_table_name(tab));
+          p.str("space ").str(robot::option_name(space)).str(" ").str(robot::option_name(tab));
           for (int d = 0; d < 8; ++d) p.str(" ").bits(v[d]);
           p.endl();
         }

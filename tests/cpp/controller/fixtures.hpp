@@ -11,7 +11,7 @@ namespace evite_test {
 /// (-900 + 300 j, 100 j - 400) with a box of +-120 around it, so that every
 /// box point is nearest its own centre.
 template <class C>
-evite::ctl::Status configure_line(C* c, const evite::ctl::ControllerParams& p, int n_s, int n_a) {
+evite::ctl::Outcome configure_line(C* c, const evite::ctl::ControllerParams& p, int n_s, int n_a) {
   float s[C::kMaxSensorClusters * 8] = {};
   float m[C::kMaxActionClusters * 2] = {}, lo[C::kMaxActionClusters * 2] = {}, hi[C::kMaxActionClusters * 2] = {};
   // sizes above the capacity fill only what fits; configure refuses them
@@ -27,17 +27,17 @@ evite::ctl::Status configure_line(C* c, const evite::ctl::ControllerParams& p, i
   return c->configure(p, n_s, n_a, s, m, lo, hi);
 }
 
-/// Parameters with window lengths lambda and mu, the rest the defaults.
-inline evite::ctl::ControllerParams params(std::uint32_t lambda, std::uint32_t mu) {
+/// Parameters with window lengths lam and mu, the rest the defaults.
+inline evite::ctl::ControllerParams params(std::uint32_t lam, std::uint32_t mu) {
   evite::ctl::ControllerParams p;
-  p.lambda = lambda;
+  p.lam = lam;
   p.mu = mu;
   return p;
 }
 
 /// The same with a babbling threshold.
-inline evite::ctl::ControllerParams params(std::uint32_t lambda, std::uint32_t mu, std::uint32_t babble_threshold) {
-  evite::ctl::ControllerParams p = params(lambda, mu);
+inline evite::ctl::ControllerParams params(std::uint32_t lam, std::uint32_t mu, std::uint32_t babble_threshold) {
+  evite::ctl::ControllerParams p = params(lam, mu);
   p.babble_threshold = babble_threshold;
   return p;
 }

@@ -121,9 +121,9 @@ static void test_step_refuses_bad_input_and_unconfigured() {
   CHECK_EQ(c.steps(), 0u);
   // capacities
   CHECK(configure_line(&c, p, 6, 4) == Status::CapacityExceeded);
-  p.lambda = 17;
+  p.lam = 17;
   CHECK(configure_line(&c, p, 5, 4) == Status::CapacityExceeded);
-  p.lambda = 16;
+  p.lam = 16;
   p.alpha = 1.5f;
   CHECK(configure_line(&c, p, 5, 4) == Status::BadParameter);
 }

@@ -18,7 +18,7 @@ static Status configure_overlapping(C* c, std::uint32_t tries) {
   const float hi[4 * 2] = {200, 200, 1000, 200, 200, 1000, 1000, 1000};
   ControllerParams p = evite_test::params(8, 8);
   p.sample_tries = tries;
-  return c->configure(p, 2, 4, s, m, lo, hi);
+  return c->configure(p, 2, 4, s, m, lo, hi).status;
 }
 
 static void test_every_drawn_motor_vector_lies_in_its_cluster() {

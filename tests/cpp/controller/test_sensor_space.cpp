@@ -35,10 +35,10 @@ static Status configure(C* c, ControllerParams p, SensorSpace space, IrTable tab
     lo[k] = m[k] - 200.0f;
     hi[k] = m[k] + 200.0f;
   }
-  p.lambda = 16;
+  p.lam = 16;
   p.mu = 12;
   p.babble_threshold = 3;
-  return c->configure(p, 12, 4, s, m, lo, hi);
+  return c->configure(p, 12, 4, s, m, lo, hi).status;
 }
 
 static void test_transformed_controller_steps_as_raw_one_fed_transformed_readings() {

@@ -13,6 +13,25 @@ using namespace evite::ctl;
 using namespace evite::ctl::table;
 using evite_test::configure_line;
 
+// the header bytes of the parameters as docs/table-format.md gives them, written here again on purpose: the test
+// holds the field table (EVITE_CONTROLLER_PARAMS) to the documented format
+enum DocumentedByte : std::uint32_t {
+  kOffLam = 36,
+  kOffMu = 40,
+  kOffBabbleThreshold = 44,
+  kOffSampleTries = 48,
+  kOffAlpha = 52,
+  kOffCuriousProbability = 56,
+  kOffEpsSensor = 60,
+  kOffEpsMotor = 64,
+  kOffSensorSpace = 68,
+  kOffIrTable = 69,
+  kOffBabbleTest = 70,
+  kOffMotorVector = 71,
+  kOffReserved1 = 72,
+  kOffReserved2 = 76,
+};
+
 using C = Controller<6, 4, 10, 8>;
 static std::uint8_t g_file[16384];
 static std::size_t g_size = 0;
@@ -22,8 +41,8 @@ static void make_file(C* c) {
   ControllerParams p = evite_test::params(10, 8, 4);
   p.alpha = 0.25f;
   p.curious_probability = 0.9f;
-  p.epsilon_sensor = 450.0f;
-  p.epsilon_motor = 333.0f;
+  p.eps_sensor = 450.0f;
+  p.eps_motor = 333.0f;
   CHECK(configure_line(c, p, 5, 3) == Status::Ok);
   PortableRng r(3);
   float s[8], m[2] = {0.0f, 0.0f};
@@ -57,7 +76,7 @@ static void test_round_trip_is_exact() {
     }
   CHECK_EQ(b.params().alpha, 0.25f);
   CHECK_EQ(b.params().babble_threshold, 4u);
-  CHECK_EQ(b.params().epsilon_motor, 333.0f);
+  CHECK_EQ(b.params().eps_motor, 333.0f);
   // the file's layout: magic, aligned sections, CRC at the end
   CHECK(std::memcmp(g_file, "EVITETBL", 8) == 0);
   const Layout l = layout(5, 3, 8, 2, 10, 8);
@@ -82,7 +101,7 @@ static void expect_refused(const char* what, Status want, void (*corrupt)(std::u
   std::size_t nb = 0, na = 0;
   CHECK(load_table(&probe, g_file, g_size) == Status::Ok);
   CHECK(save_table(probe, before, sizeof before, &nb) == Status::Ok);
-  const Status got = load_table(&probe, f, n);
+  const Status got = load_table(&probe, f, n).status;
   if (got != want) std::fprintf(stderr, "%s: got %s, want %s\n", what, status_name(got), status_name(want));
   CHECK(got == want);
   CHECK(validate_table<C>(f, n) == want);
@@ -124,7 +143,7 @@ static void test_bad_files_are_refused_with_their_reason() {
   expect_refused("n_s above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNs, 7); });
   expect_refused("n_a above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNa, 5); });
   expect_refused("lambda above capacity", Status::TableTooLarge,
-                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffLambda, 11); });
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffLam, 11); });
   expect_refused("mu above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffMu, 9); });
   expect_refused("trailing byte", Status::TableSizeMismatch, [](std::uint8_t* f, std::size_t* n) { f[(*n)++] = 0; });
   expect_refused("crc", Status::TableBadCrc, [](std::uint8_t* f, std::size_t* n) { f[*n / 2] ^= 0x10; });
@@ -231,7 +250,7 @@ static void test_options_go_into_a_version_2_header() {
   CHECK(validate_table<C>(f, n) == Status::TableBadParameter);
   // one option alone makes version 2; none, version 1
   p = ControllerParams{};
-  p.lambda = 10;
+  p.lam = 10;
   p.mu = 8;
   for (int k = 0; k < 5; ++k) {
     ControllerParams q = p;
@@ -246,11 +265,45 @@ static void test_options_go_into_a_version_2_header() {
   }
 }
 
+static void test_each_parameter_lies_at_its_documented_byte() {
+  const struct {
+    const char* name;
+    std::uint32_t byte;
+  } documented[] = {{"lam", kOffLam},
+                    {"mu", kOffMu},
+                    {"babble_threshold", kOffBabbleThreshold},
+                    {"sample_tries", kOffSampleTries},
+                    {"alpha", kOffAlpha},
+                    {"curious_probability", kOffCuriousProbability},
+                    {"eps_sensor", kOffEpsSensor},
+                    {"eps_motor", kOffEpsMotor},
+                    {"sensor_space", kOffSensorSpace},
+                    {"ir_table", kOffIrTable},
+                    {"babble_test", kOffBabbleTest},
+                    {"motor_vector", kOffMotorVector}};
+  int n = 0;
+  for (const auto& d : documented) {
+    const evite::fields::Field* f = evite::fields::find<ControllerParams>(d.name);
+    CHECK(f != nullptr && f->header.byte == static_cast<int>(d.byte));
+    ++n;
+  }
+  CHECK_EQ(evite::fields::table_of<ControllerParams>().count, n);
+  for (std::uint32_t b = kOffReserved1; b < kHeaderBytes; ++b) CHECK(!is_param_byte(b));
+  // a refused parameter is named
+  static std::uint8_t f[16384];
+  std::memcpy(f, g_file, g_size);
+  store_f32(f + kOffAlpha, 1.5f);
+  refix_crc(f, g_size);
+  const Outcome o = validate_table<C>(f, g_size);
+  CHECK(o == Status::TableBadParameter && o.field && std::strcmp(o.field, "alpha") == 0);
+}
+
 int main() {
   static C c(1);
   make_file(&c);
   test_round_trip_is_exact();
   test_bad_files_are_refused_with_their_reason();
   test_options_go_into_a_version_2_header();
+  test_each_parameter_lies_at_its_documented_byte();
   return evite_test::report("test_table_file");
 }

@@ -32,7 +32,7 @@ static void test_header_sizes_are_read_back() {
   CHECK(table_sizes(g_file, n, &s));
   CHECK_EQ(s.n_s, 7u);
   CHECK_EQ(s.n_a, 5u);
-  CHECK_EQ(s.lambda, 11u);
+  CHECK_EQ(s.lam, 11u);
   CHECK_EQ(s.mu, 9u);
   CHECK(!table_sizes(g_file, table::kHeaderBytes - 1, &s));
   CHECK(!table_sizes(nullptr, n, &s));
@@ -40,7 +40,7 @@ static void test_header_sizes_are_read_back() {
 
 static void test_compiled_sizes_are_the_template_capacities() {
   constexpr TableSizes c = compiled_sizes<Small>();
-  static_assert(c.n_s == 5 && c.n_a == 4 && c.lambda == 10 && c.mu == 8, "capacities of Controller<5, 4, 10, 8>");
+  static_assert(c.n_s == 5 && c.n_a == 4 && c.lam == 10 && c.mu == 8, "capacities of Controller<5, 4, 10, 8>");
 }
 
 static void test_first_excess_names_the_first_size_over() {
@@ -51,7 +51,7 @@ static void test_first_excess_names_the_first_size_over() {
   // n_s is named before n_a, n_a before lambda, lambda before mu
   CHECK(std::strcmp(first_excess({40, 13, 600, 70}, cap).name, "n_s") == 0);
   CHECK(std::strcmp(first_excess({1, 13, 600, 70}, cap).name, "n_a") == 0);
-  CHECK(std::strcmp(first_excess({1, 1, 600, 70}, cap).name, "lambda") == 0);
+  CHECK(std::strcmp(first_excess({1, 1, 600, 70}, cap).name, "lam") == 0);
   const TableExcess m = first_excess({1, 1, 1, 61}, cap);
   CHECK(std::strcmp(m.name, "mu") == 0 && m.needed == 61 && m.compiled == 60);
 }
@@ -66,7 +66,7 @@ static void test_small_build_refuses_exactly_what_does_not_fit() {
     TableSizes need;
     CHECK(table_sizes(g_file, n, &need));
     const bool fits = first_excess(need, cap).name == nullptr;
-    const Status st = load_table(&s, g_file, n);
+    const Status st = load_table(&s, g_file, n).status;
     CHECK(fits ? st == Status::Ok : st == Status::TableTooLarge);
   }
 }

@@ -128,7 +128,7 @@ static void check_against_recount(std::uint64_t seed, int n_s, int n_a, int lamb
   using C = Controller<MaxS, MaxA, Lam, 4>;
   static C c(seed);
   ControllerParams p;
-  p.lambda = static_cast<std::uint32_t>(lambda);
+  p.lam = static_cast<std::uint32_t>(lambda);
   p.mu = 4;
   CHECK(configure_line(&c, p, n_s, n_a) == Status::Ok);
   static int stream[MaxS * MaxA][4096];

@@ -40,7 +40,7 @@ TEST_CASE("a_still_robot_scores_zero") {
   std::vector<float> g(neural::kGenomeSize, 0.0f);
   RolloutDef d;
   d.steps = 200;
-  d.ir_noise_scale = 0.0;
+  d.world.ir_noise_scale = 0.0;
   std::vector<float> s(200 * 8), m(200 * 2);
   rollout_genome(a, g.data(), 1, d, s.data(), m.data(), nullptr);
   GrowingEpsilonClusters sc(8, 450), mc(2, 500);

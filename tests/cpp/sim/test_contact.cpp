@@ -33,8 +33,8 @@ struct Drive {
 static Drive drive_into_wall(Contact model, int steps = 200) {
   const Arena a = open_box();
   WorldDef def;
-  def.motor_noise = 0.0;
-  def.contact = model;
+  def.world.motor_noise = 0.0;
+  def.world.contact = model;
   World w(a, def);
   w.add_robot(Pose{0.3, 0.037 + 0.06, -M_PI / 4});
   Drive out;
@@ -68,8 +68,8 @@ TEST_CASE("at 45 degrees into a wall, slide slides along it and grip does not") 
 TEST_CASE("grip keeps motion along the heading: backing away and driving along a wall") {
   const Arena a = open_box();
   WorldDef def;
-  def.motor_noise = 0.0;
-  def.contact = Contact::Grip;
+  def.world.motor_noise = 0.0;
+  def.world.contact = Contact::Grip;
   World w(a, def);
   w.add_robot(Pose{0.3, 0.037 + 0.01, -M_PI / 4});
   for (int t = 0; t < 40; ++t) {
@@ -110,7 +110,7 @@ TEST_CASE("no contact model lets the disk into a wall of easy") {
           if (distance_to_walls(a, px, py) < epuck::kBodyRadius + 0.002) continue;
           WorldDef def;
           def.seed = k;
-          def.contact = model;
+          def.world.contact = model;
           World w(a, def);
           w.add_robot(Pose{px, py, std::atan2(-side * ny, -side * nx) + skew});
           ++trials;
@@ -122,7 +122,7 @@ TEST_CASE("no contact model lets the disk into a wall of easy") {
             min_gap = std::fmin(min_gap, distance_to_walls(a, p.x, p.y));
           }
           if (!(min_gap > epuck::kBodyRadius - kOneStep))
-            std::printf("  %s wall %zu: closest approach %.4f m\n", contact_name(model), k, min_gap);
+            std::printf("  %s wall %zu: closest approach %.4f m\n", option_name(model), k, min_gap);
           CHECK(min_gap > epuck::kBodyRadius - kOneStep);
         }
     }
@@ -132,11 +132,11 @@ TEST_CASE("no contact model lets the disk into a wall of easy") {
 TEST_CASE("bad contact parameters are refused") {
   const Arena a = open_box();
   WorldDef def;
-  def.wall_friction = -0.1;
+  def.world.wall_friction = -0.1;
   CHECK_THROWS_WITH(World(a, def), "wall_friction must be >= 0");
   def = WorldDef{};
-  def.contact = static_cast<Contact>(3);
-  CHECK_THROWS_WITH(World(a, def), "contact out of range");
+  def.world.contact = static_cast<Contact>(3);
+  CHECK_THROWS_WITH(World(a, def), "contact must be one of slide, grip, friction, got 3");
 }
 
 TEST_MAIN()

@@ -22,7 +22,7 @@ static Arena box() {
 TEST_CASE("webots6 readings are its table's values, noise-free") {
   const Arena a = box();
   WorldDef d;
-  d.ir_table = evite::robot::IrTable::Webots6;
+  d.world.ir_table = evite::robot::IrTable::Webots6;
   World w(a, d);
   const int r = w.add_robot(Pose{0.3 - 0.037 - 0.02, 0.3, 0.0});  // the disk 2 cm from the wall
   const auto dist = w.ray_distances(r);

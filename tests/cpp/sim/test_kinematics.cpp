@@ -16,7 +16,7 @@ static Arena open_room() {
 
 TEST_CASE("both wheels at 1000 steps/s for 1 s move 0.129 m straight") {
   WorldDef def;
-  def.motor_noise = 0;
+  def.world.motor_noise = 0;
   def.time_step = 1.0 / 32;  // 32 steps make exactly 1 s
   World w(open_room(), def);
   w.add_robot(Pose{0, 0, 0.7});
@@ -33,7 +33,7 @@ TEST_CASE("both wheels at 1000 steps/s for 1 s move 0.129 m straight") {
 
 TEST_CASE("opposite wheel speeds turn in place at 2 v / axle") {
   WorldDef def;
-  def.motor_noise = 0;
+  def.world.motor_noise = 0;
   World w(open_room(), def);
   w.add_robot(Pose{0.1, -0.2, 0});
   const int steps = 10;
@@ -68,7 +68,7 @@ TEST_CASE("motor noise makes identical commands give different paths, same seed 
 
 TEST_CASE("wheel speeds are clamped to 1000 steps/s") {
   WorldDef def;
-  def.motor_noise = 0;
+  def.world.motor_noise = 0;
   World w(open_room(), def);
   w.add_robot(Pose{});
   w.set_wheels(0, 5000, 5000);

@@ -33,9 +33,9 @@ Status setup_benchmark(C* c, int n_s, int n_a, std::uint64_t seed) {
     }
   }
   ControllerParams p;
-  p.lambda = static_cast<std::uint32_t>(C::kLambda);
+  p.lam = static_cast<std::uint32_t>(C::kLambda);
   p.mu = static_cast<std::uint32_t>(C::kMu);
-  const Status st = c->configure(p, n_s, n_a, s, m, lo, hi);
+  const Status st = c->configure(p, n_s, n_a, s, m, lo, hi).status;
   if (st != Status::Ok) return st;
   for (int i = 0; i < n_s; ++i)
     for (int j = 0; j < n_a; ++j)

@@ -19,6 +19,7 @@
 #include "evite/controller/entropy.hpp"
 #include "evite/controller/rng.hpp"
 #include "evite/controller/status.hpp"
+#include "evite/fields/field.hpp"
 #include "evite/robot/ir.hpp"
 
 namespace evite::ctl {
@@ -52,40 +53,52 @@ enum class MotorVector : std::uint8_t {
 inline constexpr int kMotorVectorCount = 2;
 
 /// "all_below", "some_untried", "sum_below".
-constexpr const char* babble_test_name(BabbleTest t) {
+constexpr const char* option_name(BabbleTest t) {
   return t == BabbleTest::SomeUntried ? "some_untried" : (t == BabbleTest::SumBelow ? "sum_below" : "all_below");
 }
+constexpr int option_count(BabbleTest) { return kBabbleTestCount; }
 /// "redraw", "hold".
-constexpr const char* motor_vector_name(MotorVector m) { return m == MotorVector::Hold ? "hold" : "redraw"; }
+constexpr const char* option_name(MotorVector m) { return m == MotorVector::Hold ? "hold" : "redraw"; }
+constexpr int option_count(MotorVector) { return kMotorVectorCount; }
 
-/// Run-time parameters of a controller; checked by configure().
+/// The controller's run-time parameters, one line each: name, type, default,
+/// range, unit, meaning, and the table file's header byte that holds it
+/// (evite/fields/field.hpp). configure() and the table file's reader check
+/// them (check_params; the rules beyond a field's own range are written
+/// there), the table file stores each at its byte, and the Python binding
+/// takes and gives them by these names. docs/model.md, "Adding a parameter".
+#define EVITE_CONTROLLER_PARAMS(F)                                                                                   \
+  F(lam, std::uint32_t, 500, fields::within(1, 65535), "entries",                                                   \
+    "S(i, j) window length lambda: next states kept per (state, action) pair; at most the build's Lambda", 36)       \
+  F(mu, std::uint32_t, 60, fields::within(1, 65535), "visits",                                                      \
+    "mu-window length: visits of a state whose actions the exploratory mode counts; at most the build's Mu", 40)     \
+  F(alpha, float, 0.5f, fields::within(0, 1), "", "weight of the leaving term in the curious score", 52)            \
+  F(curious_probability, float, 0.95f, fields::within(0, 1), "", "probability of the curious mode once out of babbling", \
+    56)                                                                                                              \
+  F(babble_threshold, std::uint32_t, 0,                                                                             \
+    fields::at_least(0, "<= lam (babble_test sum_below: <= lam x n_a), and >= 1 in a table file"),                  \
+    "entries", "the babbling test's threshold T; 0 means lam", 44)                                                   \
+  F(sample_tries, std::uint32_t, 16, fields::within(0, 65535), "draws",                                             \
+    "motor draws inside the cluster's box before taking its centre", 48)                                             \
+  F(eps_sensor, float, 450.0f, fields::above(0), "sensor-space units",                                              \
+    "the sensor epsilon of the discretisation (recorded in the table file, not used by a step)", 60)                 \
+  F(eps_motor, float, 150.0f, fields::above(0), "steps/s",                                                          \
+    "the motor epsilon of the discretisation (recorded in the table file, not used by a step)", 64)                  \
+  F(sensor_space, SensorSpace, SensorSpace::Raw, fields::kOptions, "",                                               \
+    "the space of the sensor centres: raw IR values, linear in distance (the IR table inverted), or log", 68)        \
+  F(ir_table, IrTable, IrTable::Webots2022, fields::kOptions, "",                                                    \
+    "the IR table whose noise-free curve the distance space inverts", 69)                                            \
+  F(babble_test, BabbleTest, BabbleTest::AllBelow, fields::kOptions, "",                                             \
+    "when a state babbles: every |Z(i, j)| below the threshold, some action never tried, or the sum of |Z(i, j)| "  \
+    "below the threshold", 70)                                                                                       \
+  F(motor_vector, MotorVector, MotorVector::Redraw, fields::kOptions, "",                                            \
+    "a new decision and motor vector every step, or both held while the state stays", 71)
+
+/// Run-time parameters of a controller (EVITE_CONTROLLER_PARAMS); checked by configure().
 struct ControllerParams {
-  /// window length lambda: next states kept per (state, action) pair, in [1, compiled Lambda]
-  std::uint32_t lambda = 500;
-  /// visits of a state whose actions the exploratory mode remembers, in [1, compiled Mu]
-  std::uint32_t mu = 60;
-  /// the babbling threshold T of babble_test; 0 means "equal to lambda"; in [0, lambda]
-  /// (sum_below: in [0, lambda * n_a])
-  std::uint32_t babble_threshold = 0;
-  /// motor draws tried inside the box before falling back to the centre, in [0, 65535]
-  std::uint32_t sample_tries = 16;
-  /// weight of the leaving term in the curious score, in [0, 1]
-  float alpha = 0.5f;
-  /// probability of the curious mode once out of babbling, in [0, 1]
-  float curious_probability = 0.95f;
-  /// sensor epsilon of the discretisation, raw IR units (recorded in the table, not used by step)
-  float epsilon_sensor = 450.0f;
-  /// motor epsilon of the discretisation, steps/s (recorded in the table, not used by step)
-  float epsilon_motor = 500.0f;
-  /// the space of the sensor centres: each raw reading is transformed into it before the lookup
-  SensorSpace sensor_space = SensorSpace::Raw;
-  /// the IR table whose noise-free curve the distance space inverts
-  IrTable ir_table = IrTable::Webots2022;
-  /// when a state is in babbling mode
-  BabbleTest babble_test = BabbleTest::AllBelow;
-  /// whether the motor vector is redrawn every step or held while the state stays
-  MotorVector motor_vector = MotorVector::Redraw;
+  EVITE_CONTROLLER_PARAMS(EVITE_FIELD_MEMBER)
 };
+EVITE_FIELD_TABLE(ControllerParams, EVITE_CONTROLLER_PARAMS)
 
 /// What step() decided, for logging and tests.
 struct Decision {
@@ -148,13 +161,14 @@ class Controller {
   /// Centres and boxes are row-major: sensor_centres[i * SDim + d],
   /// motor_centres / box_lo / box_hi[j * MDim + d]. Boxes bound the
   /// members of each action cluster (lo <= hi).
-  Status configure(const ControllerParams& params, int n_s, int n_a, const float* sensor_centres,
-                   const float* motor_centres, const float* box_lo, const float* box_hi) {
+  /// The Outcome names a parameter the field table or check_params refused.
+  Outcome configure(const ControllerParams& params, int n_s, int n_a, const float* sensor_centres,
+                    const float* motor_centres, const float* box_lo, const float* box_hi) {
     if (n_s <= 0 || n_a <= 0) return Status::BadParameter;
     if (n_s > MaxS || n_a > MaxA) return Status::CapacityExceeded;
     ControllerParams p = params;
-    const Status ps = check_params(&p, static_cast<std::uint32_t>(n_a));
-    if (ps != Status::Ok) return ps;
+    const Outcome checked = check_params(&p, static_cast<std::uint32_t>(n_a));
+    if (!checked.ok()) return checked;
     if (!sensor_centres || !motor_centres || !box_lo || !box_hi) return Status::BadParameter;
     if (!all_finite(sensor_centres, n_s * SDim) || !all_finite(motor_centres, n_a * MDim) ||
         !all_finite(box_lo, n_a * MDim) || !all_finite(box_hi, n_a * MDim))
@@ -178,7 +192,7 @@ class Controller {
     const ControllerParams& p = t.params();
     const int n_s = t.n_s(), n_a = t.n_a();
     EVITE_CTL_ASSERT(n_s >= 1 && n_s <= MaxS && n_a >= 1 && n_a <= MaxA);
-    EVITE_CTL_ASSERT(p.lambda <= static_cast<std::uint32_t>(Lambda) && p.mu <= static_cast<std::uint32_t>(Mu));
+    EVITE_CTL_ASSERT(p.lam <= static_cast<std::uint32_t>(Lambda) && p.mu <= static_cast<std::uint32_t>(Mu));
     install(p, n_s, n_a, t.sensor_centres(), t.motor_centres(), t.box_lo(), t.box_hi());
     for (int i = 0; i < n_s; ++i)
       for (int j = 0; j < n_a; ++j) {
@@ -191,26 +205,17 @@ class Controller {
     }
   }
 
-  /// Check p against the ranges of configure() for n_a action clusters and
-  /// this build's capacities; babble_threshold 0 becomes lambda.
-  static Status check_params(ControllerParams* p, std::uint32_t n_a) {
-    if (p->lambda == 0 || p->mu == 0) return Status::BadParameter;
-    if (p->lambda > static_cast<std::uint32_t>(Lambda) || p->mu > static_cast<std::uint32_t>(Mu))
-      return Status::CapacityExceeded;
-    if (static_cast<int>(p->sensor_space) >= robot::kSensorSpaceCount ||
-        static_cast<int>(p->ir_table) >= robot::kIrTableCount ||
-        static_cast<int>(p->babble_test) >= kBabbleTestCount || static_cast<int>(p->motor_vector) >= kMotorVectorCount)
-      return Status::BadParameter;
-    if (p->babble_threshold == 0) p->babble_threshold = p->lambda;
-    const std::uint64_t most = p->babble_test == BabbleTest::SumBelow
-                                   ? std::uint64_t{p->lambda} * n_a
-                                   : std::uint64_t{p->lambda};
-    if (p->babble_threshold > most) return Status::BadParameter;
-    if (p->sample_tries > 65535u) return Status::BadParameter;
-    if (!(p->alpha >= 0.0f && p->alpha <= 1.0f)) return Status::BadParameter;
-    if (!(p->curious_probability >= 0.0f && p->curious_probability <= 1.0f)) return Status::BadParameter;
-    if (!all_finite(&p->epsilon_sensor, 1) || !all_finite(&p->epsilon_motor, 1)) return Status::BadParameter;
-    if (p->epsilon_sensor < 0.0f || p->epsilon_motor < 0.0f) return Status::BadParameter;
+  /// Check p against the ranges of its field table and the rules below, for
+  /// n_a action clusters and this build's capacities; babble_threshold 0
+  /// becomes lam. The Outcome names the first field refused.
+  static Outcome check_params(ControllerParams* p, std::uint32_t n_a) {
+    if (const char* bad = out_of_range(*p)) return {Status::BadParameter, bad};
+    if (p->lam > static_cast<std::uint32_t>(Lambda)) return {Status::CapacityExceeded, "lam"};
+    if (p->mu > static_cast<std::uint32_t>(Mu)) return {Status::CapacityExceeded, "mu"};
+    if (p->babble_threshold == 0) p->babble_threshold = p->lam;
+    const std::uint64_t most =
+        p->babble_test == BabbleTest::SumBelow ? std::uint64_t{p->lam} * n_a : std::uint64_t{p->lam};
+    if (p->babble_threshold > most) return {Status::BadParameter, "babble_threshold"};
     return Status::Ok;
   }
 
@@ -328,7 +333,7 @@ class Controller {
   int window_state(int i, int j, int age) const {
     const int p = pair(i, j);
     EVITE_CTL_ASSERT(age >= 0 && age < size_[p]);
-    return window_.row(p)[wrap(head_[p] + age, params_.lambda)];
+    return window_.row(p)[wrap(head_[p] + age, params_.lam)];
   }
   /// Fixed-point sum of c ln c over S(i, j) (units 2^-32), for exact checks.
   std::int64_t clogc_sum(int i, int j) const { return clogc_sum_[pair(i, j)]; }
@@ -472,7 +477,7 @@ class Controller {
   // and the c ln c sum follow in O(1)
   void record_transition(int i, int j, int k) {
     const int p = pair(i, j);
-    const std::uint32_t lam = params_.lambda;
+    const std::uint32_t lam = params_.lam;
     StateIndex* win = window_.row(p);
     WindowCount* cnt = next_count_ + static_cast<std::size_t>(p) * MaxS;
     std::int64_t sum = clogc_sum_[p];

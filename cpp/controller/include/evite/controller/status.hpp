@@ -10,8 +10,8 @@ namespace evite::ctl {
 /// that fails leaves the controller as it was before the call.
 enum class Status : std::uint8_t {
   Ok = 0,
-  BadParameter,          ///< a parameter is out of its documented range
-  CapacityExceeded,      ///< a size is above a compiled capacity
+  BadParameter,          ///< a parameter is out of its documented range (the Outcome names it)
+  CapacityExceeded,      ///< a size is above a compiled capacity (lam and mu: the Outcome names it)
   NonFinite,             ///< an input vector holds a NaN or an infinity
   NotConfigured,         ///< the controller has no clusters yet
   BufferTooSmall,        ///< the output buffer cannot hold the table file
@@ -25,12 +25,26 @@ enum class Status : std::uint8_t {
   TableTooLarge,         ///< n_s, n_a, lambda or mu is above the compiled capacity
   TableSizeMismatch,     ///< the buffer is longer than the file size the header declares
   TableBadCrc,           ///< the CRC-32 does not match the contents
-  TableBadParameter,     ///< alpha, curious probability, threshold, tries or an option out of range
+  TableBadParameter,     ///< a parameter in the header is out of its range (the Outcome names it)
   TableNonFiniteCentre,  ///< a sensor or motor centre holds a NaN or an infinity
   TableBadBox,           ///< a sampling box is non-finite or has lo > hi
   TableBadWindow,        ///< an S(i, j) window is longer than lambda, names an unknown state, or has non-zero padding
   TableBadMuWindow,      ///< a mu-window is longer than mu, names an unknown action, or has non-zero padding
 };
+
+/// A status and, when a parameter is at fault, the name of its field (the
+/// field table's name, as Python and the table file spell it): what the
+/// checks of parameters and of table files return, so that a caller can say
+/// which field was refused. A Status converts to an Outcome naming no field.
+struct Outcome {
+  Status status = Status::Ok;
+  const char* field = nullptr;  ///< the parameter at fault, or null
+  constexpr Outcome() = default;
+  constexpr Outcome(Status s, const char* f = nullptr) : status(s), field(f) {}  // implicit: a Status is an Outcome
+  constexpr bool ok() const { return status == Status::Ok; }
+};
+constexpr bool operator==(const Outcome& o, Status s) { return o.status == s; }
+constexpr bool operator!=(const Outcome& o, Status s) { return o.status != s; }
 
 /// A short stable name for a status ("ok", "table_bad_crc", ...).
 constexpr const char* status_name(Status s) {

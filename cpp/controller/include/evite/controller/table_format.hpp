@@ -1,7 +1,7 @@
 // The table file's constants, layout, byte order helpers and CRC-32 (the
 // reader and writer are table_file.hpp's). docs/table-format.md describes the
-// format; python/evite/tables.py is the Python side and must agree with every
-// number here.
+// format; python/evite/tables.py, its Python writer, takes every number here
+// from the binding (_core.TABLE_FORMAT, _core.table_layout).
 #pragma once
 
 #include <cstddef>
@@ -14,10 +14,10 @@ namespace evite::ctl::table {
 inline constexpr char kMagic[8] = {'E', 'V', 'I', 'T', 'E', 'T', 'B', 'L'};
 /// Format version 1: the options of the controller are the defaults (raw
 /// sensor space, Webots R2022 table, all_below babbling, redrawn motor
-/// vector) and bytes 68..79 are zero. A file whose options are all the
+/// vector) and their bytes are zero. A file whose options are all the
 /// defaults is always written as version 1, so that it has one encoding.
 inline constexpr std::uint32_t kVersion1 = 1;
-/// Format version 2: bytes 68..71 hold the four options (one u8 each) and
+/// Format version 2: the options' bytes hold their codes (one u8 each) and
 /// at least one of them is not the default.
 inline constexpr std::uint32_t kVersion2 = 2;
 /// The newest version this build reads and writes.
@@ -27,8 +27,11 @@ inline constexpr std::uint32_t kHeaderBytes = 80;
 /// Every payload section starts at a multiple of this many bytes.
 inline constexpr std::uint32_t kAlign = 8;
 
-/// Byte offsets of the header fields (little-endian, 4 bytes each but the
-/// four u8 options of version 2).
+/// Byte offsets of the header fields that describe the file itself
+/// (little-endian u32). The controller's parameters follow from
+/// kOffParams: each at the header byte its line of EVITE_CONTROLLER_PARAMS
+/// gives (controller.hpp), a u32 or an f32, or a u8 for an option (version
+/// 2; 0 in version 1); the bytes no parameter holds are reserved, zero.
 enum HeaderOffset : std::uint32_t {
   kOffMagic = 0,
   kOffVersion = 8,
@@ -38,20 +41,7 @@ enum HeaderOffset : std::uint32_t {
   kOffNa = 24,
   kOffSensorDim = 28,
   kOffMotorDim = 32,
-  kOffLambda = 36,
-  kOffMu = 40,
-  kOffBabbleThreshold = 44,
-  kOffSampleTries = 48,
-  kOffAlpha = 52,
-  kOffCuriousProbability = 56,
-  kOffEpsilonSensor = 60,
-  kOffEpsilonMotor = 64,
-  kOffSensorSpace = 68,  ///< u8, version 2 (0 in version 1)
-  kOffIrTable = 69,      ///< u8, version 2 (0 in version 1)
-  kOffBabbleTest = 70,   ///< u8, version 2 (0 in version 1)
-  kOffMotorVector = 71,  ///< u8, version 2 (0 in version 1)
-  kOffReserved1 = 72,
-  kOffReserved2 = 76,
+  kOffParams = 36,
 };
 
 constexpr std::uint64_t align_up(std::uint64_t x) { return (x + (kAlign - 1)) & ~static_cast<std::uint64_t>(kAlign - 1); }
@@ -63,7 +53,7 @@ struct Layout {
   std::uint64_t box_lo;          ///< f32 [n_a][motor_dim]
   std::uint64_t box_hi;          ///< f32 [n_a][motor_dim]
   std::uint64_t window_sizes;    ///< u32 [n_s][n_a]
-  std::uint64_t window_states;   ///< u16 [n_s][n_a][lambda], oldest first, zero padded
+  std::uint64_t window_states;   ///< u16 [n_s][n_a][lam], oldest first, zero padded
   std::uint64_t mu_sizes;        ///< u32 [n_s]
   std::uint64_t mu_actions;      ///< u16 [n_s][mu], oldest first, zero padded
   std::uint64_t crc;             ///< u32 CRC-32 of bytes [0, crc)
@@ -72,7 +62,7 @@ struct Layout {
 
 /// The layout for the given sizes (64-bit arithmetic, no overflow for 32-bit sizes).
 constexpr Layout layout(std::uint64_t n_s, std::uint64_t n_a, std::uint64_t sensor_dim, std::uint64_t motor_dim,
-                        std::uint64_t lambda, std::uint64_t mu) {
+                        std::uint64_t lam, std::uint64_t mu) {
   Layout l{};
   std::uint64_t off = kHeaderBytes;
   l.sensor_centres = off;
@@ -86,7 +76,7 @@ constexpr Layout layout(std::uint64_t n_s, std::uint64_t n_a, std::uint64_t sens
   l.window_sizes = off;
   off = align_up(off + 4 * n_s * n_a);
   l.window_states = off;
-  off = align_up(off + 2 * n_s * n_a * lambda);
+  off = align_up(off + 2 * n_s * n_a * lam);
   l.mu_sizes = off;
   off = align_up(off + 4 * n_s);
   l.mu_actions = off;

@@ -141,13 +141,15 @@ inline void sensor_transform(SensorSpace space, IrTable table, const float* in, 
   for (long k = 0; k < n; ++k) out[k] = sensor_transform(space, c, in[k]);
 }
 
-// ---- names, as configuration files and bindings spell them -------------
+// ---- names, as configuration files and bindings spell them (evite/fields/field.hpp: option_name, option_count)
 
 /// "raw", "distance", "log".
-constexpr const char* sensor_space_name(SensorSpace s) {
+constexpr const char* option_name(SensorSpace s) {
   return s == SensorSpace::Distance ? "distance" : (s == SensorSpace::Log ? "log" : "raw");
 }
+constexpr int option_count(SensorSpace) { return kSensorSpaceCount; }
 /// "webots2022", "webots6".
-constexpr const char* ir_table_name(IrTable t) { return t == IrTable::Webots6 ? "webots6" : "webots2022"; }
+constexpr const char* option_name(IrTable t) { return t == IrTable::Webots6 ? "webots6" : "webots2022"; }
+constexpr int option_count(IrTable) { return kIrTableCount; }
 
 }  // namespace evite::robot
