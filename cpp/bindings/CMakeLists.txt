@@ -1,7 +1,7 @@
 # pybind11: the extension evite._core
 find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
-set(EVITE_CORE_SOURCES module.cpp sim.cpp defaults.cpp)
+set(EVITE_CORE_SOURCES module.cpp sim.cpp defaults.cpp fields.cpp)
 foreach(extra controller.cpp evolution.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${extra})
     list(APPEND EVITE_CORE_SOURCES ${extra})

@@ -1,7 +1,5 @@
 // pybind11 bindings of the controller: type and shape checks, status to
 // ValueError, GIL released in batch calls. No controller logic lives here.
-#include "controller.hpp"
-
 #include <chrono>
 #include <cstdint>
 #include <algorithm>
@@ -12,11 +10,15 @@
 #include <pybind11/stl.h>
 
 #include "bindings/arrays.hpp"
+#include "bindings/controller.hpp"
+#include "bindings/fields.hpp"
 #include "bindings/options.hpp"
 #include "evite/controller/benchmark.hpp"
 #include "evite/controller/controller.hpp"
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_file.hpp"
+#include "evite/controller/table_fit.hpp"
+#include "evite/fields/text.hpp"
 
 namespace py = pybind11;
 namespace ctl = evite::ctl;
@@ -109,14 +111,25 @@ py::array_t<T> pair_matrix(const PyController& c) {
   return out;
 }
 
+}  // namespace
+
+std::optional<evite::bindings::Refusal> check_controller_params(ctl::ControllerParams p, std::uint32_t n_a) {
+  const ctl::Outcome o = PyController::check_params(&p, n_a);
+  if (o.ok()) return std::nullopt;
+  if (o == ctl::Status::CapacityExceeded) {
+    // lam or mu above the build's capacity (table_fit names the size and the limit)
+    const ctl::TableExcess x = ctl::first_excess({0, 0, p.lam, p.mu}, ctl::compiled_sizes<PyController>());
+    return evite::bindings::Refusal{o.field, "must be <= " + std::to_string(x.compiled) + " (this build's capacity)"};
+  }
+  const evite::fields::Field* f = evite::fields::find<ctl::ControllerParams>(o.field);
+  return evite::bindings::Refusal{o.field, "must be " + evite::fields::range_text(*f)};
+}
+
+namespace {
+
 std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, const py::object& motor_centres,
-                                              const py::object& box_lo, const py::object& box_hi, std::uint32_t lam,
-                                              std::uint32_t mu, std::uint32_t babble_threshold,
-                                              std::uint32_t sample_tries, float alpha, float curious_probability,
-                                              float epsilon_sensor, float epsilon_motor,
-                                              const std::string& sensor_space, const std::string& ir_table,
-                                              const std::string& babble_test, const std::string& motor_vector,
-                                              std::uint64_t seed) {
+                                              const py::object& box_lo, const py::object& box_hi, std::uint64_t seed,
+                                              const py::kwargs& params) {
   FArray s = matrix(sensor_centres, "sensor_centres", -1, kSD);
   const py::ssize_t n_s = s.shape(0);
   FArray m = matrix(motor_centres, "motor_centres", -1, kMD);
@@ -127,36 +140,40 @@ std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, 
     throw py::value_error("sensor_centres: n_s = " + std::to_string(n_s) + " not in [1, " + std::to_string(kMaxS) + "]");
   if (n_a < 1 || n_a > kMaxA)
     throw py::value_error("motor_centres: n_a = " + std::to_string(n_a) + " not in [1, " + std::to_string(kMaxA) + "]");
-  if (lam < 1 || lam > static_cast<std::uint32_t>(kLambda))
-    throw py::value_error("lam = " + std::to_string(lam) + " not in [1, " + std::to_string(kLambda) + "]");
-  if (mu < 1 || mu > static_cast<std::uint32_t>(kMu))
-    throw py::value_error("mu = " + std::to_string(mu) + " not in [1, " + std::to_string(kMu) + "]");
   ctl::ControllerParams p;
-  p.lambda = lam;
-  p.mu = mu;
-  p.babble_threshold = babble_threshold;
-  p.sample_tries = sample_tries;
-  p.alpha = alpha;
-  p.curious_probability = curious_probability;
-  p.epsilon_sensor = epsilon_sensor;
-  p.epsilon_motor = epsilon_motor;
-  p.sensor_space = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("sensor_space", sensor_space,
-                                                                              robot::sensor_space_name);
-  p.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
-  p.babble_test = parse_option<ctl::BabbleTest, ctl::kBabbleTestCount>("babble_test", babble_test, ctl::babble_test_name);
-  p.motor_vector =
-      parse_option<ctl::MotorVector, ctl::kMotorVectorCount>("motor_vector", motor_vector, ctl::motor_vector_name);
-  if (p.babble_test == ctl::BabbleTest::SumBelow
-          ? std::uint64_t{babble_threshold} > std::uint64_t{lam} * static_cast<std::uint64_t>(n_a)
-          : babble_threshold > lam)
-    throw py::value_error("babble_threshold = " + std::to_string(babble_threshold) + " not in [0, " +
-                          (p.babble_test == ctl::BabbleTest::SumBelow ? "lam * n_a = " + std::to_string(lam * n_a)
-                                                                      : std::string("lam")) +
-                          "] for babble_test '" + babble_test + "'");
+  evite::bindings::set_from_kwargs(params, {evite::bindings::target(&p)}, "Controller");
+  if (const auto r = check_controller_params(p, static_cast<std::uint32_t>(n_a))) {
+    const evite::fields::Field* f = evite::fields::find<ctl::ControllerParams>(r->field.c_str());
+    evite::bindings::raise_refusal(*r, "Controller", py::repr(evite::bindings::field_value(&p, *f)));
+  }
   auto c = std::make_unique<PyController>(seed);
-  check(c->configure(p, static_cast<int>(n_s), static_cast<int>(n_a), s.data(), m.data(), lo.data(), hi.data()),
+  check(c->configure(p, static_cast<int>(n_s), static_cast<int>(n_a), s.data(), m.data(), lo.data(), hi.data()).status,
         "Controller");
   return c;
+}
+
+// a refused table file's ValueError: "table: STATUS[: the parameter refused, or the size above the capacity]"
+[[noreturn]] void refuse_table(const ctl::Outcome& o, const std::uint8_t* bytes, std::size_t n) {
+  std::string why = std::string("table: ") + ctl::status_name(o.status);
+  ctl::TableSizes needs;
+  if (o == ctl::Status::TableTooLarge && ctl::table_sizes(bytes, n, &needs)) {
+    const ctl::TableExcess x = ctl::first_excess(needs, ctl::compiled_sizes<PyController>());
+    why += std::string(": the table needs ") + x.name + " = " + std::to_string(x.needed) + " > " +
+           std::to_string(x.compiled) + ", this build's capacity";
+  } else if (o.field) {
+    // the file's own value of the parameter refused (a refused file changes nothing of c)
+    const ctl::ControllerParams in_file = ctl::table::header_params(bytes);
+    why += ": " + evite::bindings::refusal_text(&in_file, *evite::fields::find<ctl::ControllerParams>(o.field));
+  }
+  throw py::value_error(why);
+}
+
+// a table file's bytes into c (unchanged when refused)
+void load_bytes(PyController* c, const py::bytes& data) {
+  const std::string buf = data;
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(buf.data());
+  const ctl::Outcome o = ctl::load_table(c, bytes, buf.size());
+  if (!o.ok()) refuse_table(o, bytes, buf.size());
 }
 
 py::dict mode_counts(const PyController& c) {
@@ -189,6 +206,69 @@ double bench_controller(int n_s, int n_a, long steps, std::uint64_t seed) {
   return ns;
 }
 
+// what the Python writer of table files takes from the C++ format (evite.tables.to_bytes): nothing of the format
+// is typed again in Python
+void bind_table_format(py::module_& m) {
+  namespace table = ctl::table;
+  py::dict header;
+  header["version"] = static_cast<int>(table::kOffVersion);
+  header["header_bytes"] = static_cast<int>(table::kOffHeaderBytes);
+  header["file_bytes"] = static_cast<int>(table::kOffFileBytes);
+  header["n_s"] = static_cast<int>(table::kOffNs);
+  header["n_a"] = static_cast<int>(table::kOffNa);
+  header["sensor_dim"] = static_cast<int>(table::kOffSensorDim);
+  header["motor_dim"] = static_cast<int>(table::kOffMotorDim);
+  // each section's little-endian type, in file order (docs/table-format.md)
+  py::list sections;
+  const std::pair<const char*, const char*> kinds[] = {
+      {"sensor_centres", "<f4"}, {"motor_centres", "<f4"}, {"box_lo", "<f4"},   {"box_hi", "<f4"},
+      {"window_sizes", "<u4"},   {"window_states", "<u2"}, {"mu_sizes", "<u4"}, {"mu_actions", "<u2"}};
+  for (const auto& k : kinds) sections.append(py::make_tuple(k.first, k.second));
+  py::dict f;
+  f["magic"] = py::bytes(table::kMagic, sizeof table::kMagic);
+  f["header_bytes"] = static_cast<int>(table::kHeaderBytes);
+  f["header"] = header;
+  f["sections"] = py::tuple(sections);
+  m.attr("TABLE_FORMAT") = f;
+  m.def(
+      "table_layout",
+      [](std::uint32_t n_s, std::uint32_t n_a, std::uint32_t lam, std::uint32_t mu) {
+        const table::Layout l = table::layout(n_s, n_a, kSD, kMD, lam, mu);
+        py::dict d;
+        d["sensor_centres"] = l.sensor_centres;
+        d["motor_centres"] = l.motor_centres;
+        d["box_lo"] = l.box_lo;
+        d["box_hi"] = l.box_hi;
+        d["window_sizes"] = l.window_sizes;
+        d["window_states"] = l.window_states;
+        d["mu_sizes"] = l.mu_sizes;
+        d["mu_actions"] = l.mu_actions;
+        d["crc"] = l.crc;
+        d["file_bytes"] = l.file_bytes;
+        return d;
+      },
+      py::arg("n_s"), py::arg("n_a"), py::arg("lam"), py::arg("mu"),
+      "Byte offsets of a table file's sections, its CRC and its size, for these sizes.");
+  m.def(
+      "table_version",
+      [](const py::kwargs& params) {
+        ctl::ControllerParams p;
+        evite::bindings::set_from_kwargs(params, {evite::bindings::target(&p)}, "table_version");
+        return table::version_of(p);
+      },
+      "The format version of a table file of these parameters (2 exactly when an option is not its default).");
+  m.def(
+      "check_table",
+      [](const py::bytes& data) {
+        const std::string buf = data;
+        const auto* bytes = reinterpret_cast<const std::uint8_t*>(buf.data());
+        const ctl::Outcome o = ctl::validate_table<PyController>(bytes, buf.size());
+        if (!o.ok()) refuse_table(o, bytes, buf.size());
+      },
+      py::arg("data"),
+      "Check table file bytes as the host build's reader does; ValueError 'table: STATUS[: what]' when refused.");
+}
+
 }  // namespace
 
 void bind_controller(py::module_& m) {
@@ -207,36 +287,23 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
   cls.attr("MOTOR_DIM") = kMD;
   const ctl::ControllerParams def;
   cls.def(py::init(&make_controller), py::arg("sensor_centres"), py::arg("motor_centres"), py::arg("box_lo"),
-          py::arg("box_hi"), py::kw_only(), py::arg("lam") = def.lambda, py::arg("mu") = def.mu,
-          py::arg("babble_threshold") = def.babble_threshold, py::arg("sample_tries") = def.sample_tries,
-          py::arg("alpha") = def.alpha, py::arg("curious_probability") = def.curious_probability,
-          py::arg("epsilon_sensor") = def.epsilon_sensor, py::arg("epsilon_motor") = def.epsilon_motor,
-          py::arg("sensor_space") = robot::sensor_space_name(def.sensor_space),
-          py::arg("ir_table") = robot::ir_table_name(def.ir_table),
-          py::arg("babble_test") = ctl::babble_test_name(def.babble_test),
-          py::arg("motor_vector") = ctl::motor_vector_name(def.motor_vector), py::arg("seed") = 0u,
-          "Configure from centres (n_s, 8), (n_a, 2) and sampling boxes (n_a, 2); empty tables. "
-          "babble_threshold 0 means lam. Sensor centres are in sensor_space ('raw', 'distance', 'log'; "
-          "ir_table 'webots2022' or 'webots6' for the distance space), and every raw reading given to step, "
-          "observe or learn_trajectory is transformed into it before the lookup. babble_test: 'all_below' "
-          "(babbling while every |Z(i, j)| < babble_threshold), 'some_untried' (while some |Z(i, j)| = 0), "
-          "'sum_below' (while the sum over j of |Z(i, j)| < babble_threshold). motor_vector: 'redraw' "
-          "(every step) or 'hold' (kept while the state stays).");
+          py::arg("box_hi"), py::kw_only(), py::arg("seed") = 0u,
+          ("Configure from centres (n_s, 8), (n_a, 2) and sampling boxes (n_a, 2); empty tables. The keyword "
+           "arguments are the controller's parameters (FIELDS['controller'], defaults()['controller']), each by its "
+           "name:\n" + evite::bindings::parameter_list(evite::fields::table_of<ctl::ControllerParams>()) +
+           "Sensor centres are in sensor_space, and every raw reading given to step, observe or learn_trajectory is "
+           "transformed into it before the lookup.").c_str());
   cls.def_static(
       "from_table_bytes",
       [](py::bytes data, std::uint64_t seed) {
         auto c = std::make_unique<PyController>(seed);
-        const std::string buf = data;
-        check(ctl::load_table(c.get(), reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
+        load_bytes(c.get(), data);
         return c;
       },
       py::arg("data"), py::kw_only(), py::arg("seed") = 0u, "A controller loaded from table file bytes.");
   cls.def(
       "load_table_bytes",
-      [](PyController& c, py::bytes data) {
-        const std::string buf = data;
-        check(ctl::load_table(&c, reinterpret_cast<const std::uint8_t*>(buf.data()), buf.size()), "table");
-      },
+      [](PyController& c, py::bytes data) { load_bytes(&c, data); },
       py::arg("data"), "Replace discretisation and tables by a table file's; unchanged on error.");
   cls.def(
       "to_table_bytes",
@@ -265,7 +332,7 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
           }
         // windows oldest first, zero after their size, as the table file holds them
         py::array_t<std::uint32_t> sizes({n_s, n_a}), mu_sizes(n_s);
-        py::array_t<std::uint16_t> states({n_s, n_a, static_cast<py::ssize_t>(p.lambda)}),
+        py::array_t<std::uint16_t> states({n_s, n_a, static_cast<py::ssize_t>(p.lam)}),
             mu_actions({n_s, static_cast<py::ssize_t>(p.mu)});
         std::fill_n(states.mutable_data(), states.size(), std::uint16_t{0});
         std::fill_n(mu_actions.mutable_data(), mu_actions.size(), std::uint16_t{0});
@@ -357,6 +424,8 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
   cls.def("begin_epoch", &PyController::begin_epoch, "Forget the previous (state, action).");
   cls.def("reseed", &PyController::reseed, py::arg("seed"));
   cls.def("q", checked<&PyController::q>, py::arg("state"), py::arg("action"), "Q(i, j), entropy of S(i, j) in nats.");
+  cls.def("score", checked<&PyController::score>, py::arg("state"), py::arg("action"),
+          "The curious score (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j)) of action j in state i.");
   cls.def("stay_probability", checked<&PyController::stay_probability>, py::arg("state"), py::arg("action"));
   cls.def("window_size", checked<&PyController::window_size>, py::arg("state"), py::arg("action"));
   cls.def(
@@ -384,31 +453,17 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
   cls.def_property_readonly("n_sensor_clusters", &PyController::n_sensor_clusters);
   cls.def_property_readonly("n_action_clusters", &PyController::n_action_clusters);
   cls.def_property_readonly("steps", &PyController::steps);
-  cls.def_property_readonly("params", [](const PyController& c) {
-    const ctl::ControllerParams& p = c.params();
-    py::dict d;
-    d["lam"] = p.lambda;
-    d["mu"] = p.mu;
-    d["babble_threshold"] = p.babble_threshold;
-    d["sample_tries"] = p.sample_tries;
-    d["alpha"] = p.alpha;
-    d["curious_probability"] = p.curious_probability;
-    d["epsilon_sensor"] = p.epsilon_sensor;
-    d["epsilon_motor"] = p.epsilon_motor;
-    d["sensor_space"] = robot::sensor_space_name(p.sensor_space);
-    d["ir_table"] = robot::ir_table_name(p.ir_table);
-    d["babble_test"] = ctl::babble_test_name(p.babble_test);
-    d["motor_vector"] = ctl::motor_vector_name(p.motor_vector);
-    return d;
-  });
+  cls.def_property_readonly(
+      "params", [](const PyController& c) { return evite::bindings::as_dict(c.params()); },
+      "The parameters, by the names of the keyword arguments (babble_threshold as configured: 0 became lam).");
 
   m.attr("CONTROLLER_MODES") = py::make_tuple("babbling", "curious", "exploratory");
   m.def(
       "sensor_transform",
       [](const py::object& raw, const std::string& space, const std::string& ir_table) {
         FArray a = matrix(raw, "raw", -1, robot::kNumIR);
-        const auto sp = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("space", space, robot::sensor_space_name);
-        const auto tb = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
+        const auto sp = parse_option<robot::SensorSpace>("space", space);
+        const auto tb = parse_option<robot::IrTable>("ir_table", ir_table);
         py::array_t<float> out({a.shape(0), static_cast<py::ssize_t>(robot::kNumIR)});
         const float* in = a.data();
         float* o = out.mutable_data();
@@ -419,10 +474,11 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
         }
         return out;
       },
-      py::arg("raw"), py::kw_only(), py::arg("space"), py::arg("ir_table") = robot::ir_table_name(def.ir_table),
+      py::arg("raw"), py::kw_only(), py::arg("space"), py::arg("ir_table") = robot::option_name(def.ir_table),
       "Raw IR readings (N, 8) in a sensor space, float32 (N, 8): 'raw' as they are, 'distance' "
       "4095 (1 - d / 0.07) with d the distance on ir_table's noise-free curve, 'log' 4095 ln(1 + raw) / ln(4096).");
   m.attr("TABLE_FORMAT_VERSION") = ctl::table::kVersion;
+  bind_table_format(m);
   m.def("bench_controller", &bench_controller, py::arg("n_s") = 30, py::arg("n_a") = 16, py::arg("steps") = 1000000L,
         py::arg("seed") = 0u, "Nanoseconds per controller step (decide + update), GIL released.");
 }

@@ -1,125 +1,107 @@
-// _core.defaults(): the default-constructed C++ parameter structs as a dict
-// of dicts, so that Python never retypes a default; and the accepted values
-// of every named option.
+// The C++ parameter structs as Python sees them, all from their field tables:
+// _core.FIELDS (the descriptors), _core.defaults() (the defaults, so that
+// Python never retypes one), _core.OPTIONS (every option's accepted values)
+// and _core.check_params (the C++ checks, so that Python restates no range).
 #include "bindings/defaults.hpp"
 
 #include <pybind11/stl.h>
 
-#include <cstdio>
-#include <cstdlib>
+#include <string>
 
+#include "bindings/controller.hpp"
+#include "bindings/fields.hpp"
 #include "evite/controller/controller.hpp"
-#include "evite/robot/ir.hpp"
+#include "evite/controller/host.hpp"
+#include "evite/controller/table_fit.hpp"
 #include "evolution/evaluation.hpp"
 #include "sim/world.hpp"
 
 namespace py = pybind11;
 namespace ctl = evite::ctl;
-namespace robot = evite::robot;
-using namespace evite::sim;
-using namespace evite::evolution;
+using evite::evolution::RolloutDef;
+using evite::evolution::ScoreDef;
+using evite::sim::WorldOptions;
 
 namespace evite::bindings {
 
 namespace {
 
-// a float parameter as the shortest decimal that reads back as the same float (0.95f: 0.95)
-double shortest(float v) {
-  char buf[32];
-  for (int digits = 6; digits <= 9; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, double(v));
-    if (std::strtof(buf, nullptr) == v) break;
+// the structs by the names Python gives them
+struct Named {
+  const char* name;
+  fields::List list;
+};
+const Named kStructs[] = {
+    {"world", fields::table_of<WorldOptions>()},
+    {"rollout", fields::table_of<RolloutDef>()},
+    {"score", fields::table_of<ScoreDef>()},
+    {"controller", fields::table_of<ctl::ControllerParams>()},
+};
+
+// the refusal of values for one struct: each field's own range, then the rules its check adds
+template <class S>
+std::optional<Refusal> refused(const py::dict& values, std::optional<Refusal> (*rules)(const S&)) {
+  S s;
+  const Target t = target(&s);
+  for (const auto& item : values) {
+    const std::string key = py::str(item.first);
+    const fields::Field* f = fields::find<S>(key.c_str());
+    if (!f) return Refusal{key, "is not a field of this struct", true};
+    if (auto r = assign(t, *f, item.second)) return r;
   }
-  return std::strtod(buf, nullptr);
+  return rules ? rules(s) : std::nullopt;
 }
 
-// the names of an option's values 0..N-1
-template <class E, int N>
-py::tuple names(const char* (*name)(E)) {
-  py::tuple t(N);
-  for (int k = 0; k < N; ++k) t[k] = name(static_cast<E>(k));
-  return t;
-}
-
-// the fields a world and a phase-1 rollout both have: its noise, IR table and contact model
-template <class Def>
-void world_fields(const Def& w, py::dict& d) {
-  d["motor_noise"] = w.motor_noise;
-  d["ir_noise_scale"] = w.ir_noise_scale;
-  d["ir_table"] = robot::ir_table_name(w.ir_table);
-  d["contact"] = contact_name(w.contact);
-  d["wall_friction"] = w.wall_friction;
-}
-
-py::dict world_defaults() {
-  const WorldDef w;
-  py::dict d;
-  d["time_step"] = w.time_step;
-  d["velocity_iterations"] = w.velocity_iterations;
-  d["position_iterations"] = w.position_iterations;
-  world_fields(w, d);
-  return d;
-}
-
-py::dict rollout_defaults() {
-  const RolloutDef r;
-  py::dict d;
-  d["epochs"] = r.epochs;
-  d["steps"] = r.steps;
-  d["start_jitter_m"] = r.start_jitter_m;
-  d["start_jitter_rad"] = r.start_jitter_rad;
-  world_fields(r, d);
-  return d;
-}
-
-py::dict score_defaults() {
-  const ScoreDef s;
-  py::dict d;
-  d["sensor_space"] = robot::sensor_space_name(s.sensor_space);
-  d["ir_table"] = robot::ir_table_name(s.ir_table);
-  d["entropy"] = phase1_entropy_name(s.entropy);
-  return d;
-}
-
-py::dict controller_defaults() {
-  const ctl::ControllerParams p;
-  py::dict d;
-  d["lam"] = p.lambda;
-  d["mu"] = p.mu;
-  d["babble_threshold"] = p.babble_threshold;
-  d["sample_tries"] = p.sample_tries;
-  d["alpha"] = shortest(p.alpha);
-  d["curious_probability"] = shortest(p.curious_probability);
-  d["epsilon_sensor"] = shortest(p.epsilon_sensor);
-  d["epsilon_motor"] = shortest(p.epsilon_motor);
-  d["sensor_space"] = robot::sensor_space_name(p.sensor_space);
-  d["ir_table"] = robot::ir_table_name(p.ir_table);
-  d["babble_test"] = ctl::babble_test_name(p.babble_test);
-  d["motor_vector"] = ctl::motor_vector_name(p.motor_vector);
-  return d;
+std::optional<Refusal> controller_rules(const ctl::ControllerParams& p) {
+  // the widest build of the host: as many action clusters as it holds
+  return check_controller_params(p, static_cast<std::uint32_t>(ctl::HostController::kMaxActionClusters));
 }
 
 }  // namespace
 
 void bind_defaults(py::module_& m) {
+  py::dict described;
+  for (const Named& s : kStructs) described[s.name] = describe(s.list);
+  // the window lengths' range is this build's: their capacities (the table file holds up to 65535)
+  const ctl::TableSizes cap = ctl::compiled_sizes<ctl::HostController>();
+  for (const py::handle d : py::tuple(described["controller"])) {
+    const std::string name = py::str(d["name"]);
+    if (name == "lam" || name == "mu")
+      d["range"] = ">= 1 and <= " + std::to_string(name == "lam" ? cap.lam : cap.mu) + " (this build's capacity)";
+  }
+  m.attr("FIELDS") = described;
   m.def("defaults", [] {
     py::dict d;
-    d["world"] = world_defaults();
-    d["rollout"] = rollout_defaults();
-    d["score"] = score_defaults();
-    d["controller"] = controller_defaults();
+    for (const Named& s : kStructs) d[s.name] = defaults_of(s.list);
     return d;
-  }, "The defaults of the C++ parameter structs, a fresh dict of dicts: world (WorldDef), rollout\n"
-     "(RolloutDef, phase-1 rollouts), score (ScoreDef, phase-1 scoring), controller (ControllerParams;\n"
-     "babble_threshold 0 means lam). Named options appear by name; OPTIONS lists their accepted values.");
+  }, "The defaults of the C++ parameter structs, a fresh dict of dicts: world (WorldOptions), rollout\n"
+     "(RolloutDef's own fields, phase-1 rollouts), score (ScoreDef, phase-1 scoring), controller (ControllerParams;\n"
+     "babble_threshold 0 means lam). Options appear by name; OPTIONS lists their accepted values, FIELDS all.");
   py::dict options;
-  options["sensor_space"] = names<robot::SensorSpace, robot::kSensorSpaceCount>(robot::sensor_space_name);
-  options["ir_table"] = names<robot::IrTable, robot::kIrTableCount>(robot::ir_table_name);
-  options["babble_test"] = names<ctl::BabbleTest, ctl::kBabbleTestCount>(ctl::babble_test_name);
-  options["contact"] = names<Contact, kContactCount>(contact_name);
-  options["entropy"] = names<Phase1Entropy, kPhase1EntropyCount>(phase1_entropy_name);
-  options["motor_vector"] = names<ctl::MotorVector, ctl::kMotorVectorCount>(ctl::motor_vector_name);
+  for (const Named& s : kStructs)
+    for (const fields::Field& f : s.list)
+      if (f.kind == fields::Kind::Option) {
+        py::tuple names(f.option_count);
+        for (int k = 0; k < f.option_count; ++k) names[k] = f.option_name(k);
+        options[f.name] = names;
+      }
   m.attr("OPTIONS") = options;
+  m.def(
+      "check_params",
+      [](const std::string& name, const py::dict& values) -> py::object {
+        std::optional<Refusal> r;
+        if (name == "world") r = refused<WorldOptions>(values, nullptr);
+        else if (name == "rollout") r = refused<RolloutDef>(values, nullptr);
+        else if (name == "score") r = refused<ScoreDef>(values, nullptr);
+        else if (name == "controller") r = refused<ctl::ControllerParams>(values, &controller_rules);
+        else throw py::value_error("check_params: unknown struct '" + name + "'; structs: world, rollout, score, controller");
+        if (!r) return py::none();
+        return py::make_tuple(r->field, r->problem);
+      },
+      py::arg("struct"), py::arg("values"),
+      "What the C++ checks of a struct (world, rollout, score, controller) refuse of some of its fields, the others\n"
+      "at their defaults: None, or (field, problem) with a problem such as 'must be >= 0 and <= 1'. The controller's\n"
+      "are checked for the host build with its most action clusters.");
 }
 
 }  // namespace evite::bindings

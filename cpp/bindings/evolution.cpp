@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bindings/arrays.hpp"
+#include "bindings/fields.hpp"
 #include "bindings/options.hpp"
 #include "sim/arena.hpp"
 #include "evolution/epsilon_clusters.hpp"
@@ -27,21 +28,11 @@ using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>
 using Int32Array = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
 using SeedArray = py::array_t<uint64_t, py::array::c_style | py::array::forcecast>;
 
-RolloutDef make_rollout(int epochs, int steps, double motor_noise, double ir_noise_scale, const std::string& ir_table,
-                        const std::string& contact, double wall_friction, double start_jitter_m,
-                        double start_jitter_rad) {
-  if (epochs < 1) throw py::value_error("epochs must be >= 1, got " + std::to_string(epochs));
-  if (steps < 1) throw py::value_error("steps must be >= 1, got " + std::to_string(steps));
+// a rollout's definition from the keyword arguments: its own fields and its world's, checked
+RolloutDef make_rollout(const py::kwargs& options) {
   RolloutDef d;
-  d.epochs = epochs;
-  d.steps = steps;
-  d.motor_noise = motor_noise;
-  d.ir_noise_scale = ir_noise_scale;
-  d.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
-  d.contact = parse_option<Contact, kContactCount>("contact", contact, contact_name);
-  d.wall_friction = non_negative("wall_friction", wall_friction);
-  d.start_jitter_m = non_negative("start_jitter_m", start_jitter_m);
-  d.start_jitter_rad = non_negative("start_jitter_rad", start_jitter_rad);
+  set_from_kwargs(options, {target(&d), target(&d.world)}, "");
+  check_rollout(d);
   return d;
 }
 
@@ -54,12 +45,10 @@ py::ssize_t check_genomes(const FloatArray& genomes, const SeedArray& seeds) {
 }
 
 // roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), p1/p2 unused
-py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds, int epochs, int steps,
-                         double motor_noise, double ir_noise_scale, const std::string& ir_table,
-                         const std::string& contact, double wall_friction, double start_jitter_m,
-                         double start_jitter_rad) {
-  const RolloutDef def = make_rollout(epochs, steps, motor_noise, ir_noise_scale, ir_table, contact, wall_friction,
-                                      start_jitter_m, start_jitter_rad);
+py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds,
+                         const py::kwargs& options) {
+  const RolloutDef def = make_rollout(options);
+  const int epochs = def.epochs, steps = def.steps;
   const py::ssize_t n = check_genomes(genomes, seeds);
   py::array_t<float> sensors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(epuck::kNumIR)});
   py::array_t<float> motors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(2)});
@@ -88,13 +77,9 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
 
 // fitness (N,) of trajectories (N, E, T, 8) and (N, E, T, 2); grows the clusters
 py::dict score(const FloatArray& sensors, const FloatArray& motors, GrowingEpsilonClusters& sc,
-               GrowingEpsilonClusters& mc, bool labels, int threads, const std::string& sensor_space, const std::string& ir_table,
-               const std::string& entropy) {
+               GrowingEpsilonClusters& mc, bool labels, int threads, const py::kwargs& options) {
   ScoreDef def;
-  def.sensor_space = parse_option<robot::SensorSpace, robot::kSensorSpaceCount>("sensor_space", sensor_space,
-                                                                                robot::sensor_space_name);
-  def.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
-  def.entropy = parse_option<Phase1Entropy, kPhase1EntropyCount>("entropy", entropy, phase1_entropy_name);
+  set_from_kwargs(options, {target(&def)}, "");
   check_shape(sensors, "sensors", {-1, -1, -1, epuck::kNumIR}, "(N, E, T, 8)");
   const py::ssize_t n = sensors.shape(0), e = sensors.shape(1), t = sensors.shape(2);
   check_shape(motors, "motors", {n, e, t, 2},
@@ -200,22 +185,17 @@ void bind_evolution(py::module_& m) {
         return c;
       }, py::arg("centres"), py::arg("epsilon"), "Restores clusters from saved (n, dim) centres.");
 
-  m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"), py::kw_only(),
-        py::arg("epochs") = 1, py::arg("steps") = 2000, py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
-        py::arg("ir_table") = robot::ir_table_name(RolloutDef{}.ir_table),
-        py::arg("contact") = contact_name(RolloutDef{}.contact), py::arg("wall_friction") = RolloutDef{}.wall_friction,
-        py::arg("start_jitter_m") = RolloutDef{}.start_jitter_m, py::arg("start_jitter_rad") = RolloutDef{}.start_jitter_rad,
-        "Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
-        "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
-        "collisions (N, E). ir_table, contact, wall_friction: the worlds' options (see World). start_jitter_m,\n"
-        "start_jitter_rad: stds of each epoch's start position (m, per axis) and heading (rad) offsets, drawn\n"
-        "from a stream of their own seeded by (seed, epoch); a position is redrawn until the disk lies 5 mm\n"
-        "clear of every wall (after 1000 misses, the start position). 0 and 0: the arena's start pose.");
+  m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"),
+        ("Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
+         "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
+         "collisions (N, E). The keyword arguments are a rollout's fields (FIELDS['rollout']) and its worlds'\n"
+         "options (FIELDS['world'], see World). A jittered start is drawn from a stream of its own seeded by\n"
+         "(seed, epoch); a position is redrawn until the disk lies 5 mm clear of every wall (after 1000 misses,\n"
+         "the start position).\n" +
+         parameter_list(fields::table_of<RolloutDef>()))
+            .c_str());
   m.def("score_trajectories", &score, py::arg("sensors"), py::arg("motors"), py::arg("sensor_clusters"),
         py::arg("motor_clusters"), py::kw_only(), py::arg("labels") = false, py::arg("threads") = 0,
-        py::arg("sensor_space") = robot::sensor_space_name(ScoreDef{}.sensor_space),
-        py::arg("ir_table") = robot::ir_table_name(ScoreDef{}.ir_table),
-        py::arg("entropy") = phase1_entropy_name(ScoreDef{}.entropy),
         "Fitness (N,) of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2): transforms the raw sensor\n"
         "vectors into sensor_space ('raw'; 'distance' on ir_table's curve; 'log'; see sensor_transform),\n"
         "then ε-assigns every vector in\n"
@@ -223,7 +203,7 @@ void bind_evolution(py::module_& m) {
         "the (sensor cluster, motor cluster) states (entropy='pairs'), of the sensor clusters alone ('sensor')\n"
         "or the sum of the sensor and motor clusters' entropies ('sum'). Returns a dict: fitness and, with labels=True,\n"
         "sensor_labels and motor_labels (N, E, T). The search runs on `threads` threads (0: all cores);\n"
-        "the result does not depend on it.");
+        "the result does not depend on it. The other keyword arguments are ScoreDef's fields (FIELDS['score']).");
   m.def("sensorimotor_entropy", [](const Int32Array& s, const Int32Array& a) {
     check_shape(s, "sensor_labels", {-1}, "(n,)");
     check_shape(a, "motor_labels", {s.shape(0)}, ("(" + std::to_string(s.shape(0)) + ",) to match sensor_labels").c_str());
@@ -232,7 +212,7 @@ void bind_evolution(py::module_& m) {
   m.def("phase1_entropy", [](const Int32Array& s, const Int32Array& a, const std::string& entropy) {
     check_shape(s, "sensor_labels", {-1}, "(n,)");
     check_shape(a, "motor_labels", {s.shape(0)}, ("(" + std::to_string(s.shape(0)) + ",) to match sensor_labels").c_str());
-    const auto kind = parse_option<Phase1Entropy, kPhase1EntropyCount>("entropy", entropy, phase1_entropy_name);
+    const auto kind = parse_option<Phase1Entropy>("entropy", entropy);
     return phase1_entropy(kind, s.data(), a.data(), s.shape(0));
   }, py::arg("sensor_labels"), py::arg("motor_labels"), py::kw_only(), py::arg("entropy"),
      "Phase 1's entropy in nats of one epoch's labels: 'pairs', 'sensor' or 'sum' (see score_trajectories).");

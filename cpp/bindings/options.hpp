@@ -1,33 +1,25 @@
-// Named options crossing into C++: a string from Python becomes an enum
-// value, and an unknown one is refused naming the parameter and the accepted
-// values.
+// Named options crossing into C++ outside a field table (sensor_transform's
+// space, ir_lookup's table, phase1_entropy's kind): a string from Python
+// becomes an enum value, and an unknown one is refused as a field table's
+// option is: "NAME must be one of a, b, c, got 'x'".
 #pragma once
 
 #include <pybind11/pybind11.h>
 
-#include <cmath>
 #include <string>
 
 namespace evite::bindings {
 
-/// The value of enum E (values 0..N-1, spelt by `name`) called `value`;
-/// ValueError "param: unknown value 'x'; accepted: a, b, c" otherwise.
-template <class E, int N>
-E parse_option(const char* param, const std::string& value, const char* (*name)(E)) {
+/// The value of option E (named by option_name, counted by option_count) called `value`, or that ValueError.
+template <class E>
+E parse_option(const char* param, const std::string& value) {
   std::string accepted;
-  for (int k = 0; k < N; ++k) {
-    const char* n = name(static_cast<E>(k));
+  for (int k = 0; k < option_count(E{}); ++k) {
+    const char* n = option_name(static_cast<E>(k));
     if (value == n) return static_cast<E>(k);
     accepted += (k ? ", " : "") + std::string(n);
   }
-  throw pybind11::value_error(std::string(param) + ": unknown value '" + value + "'; accepted: " + accepted);
-}
-
-/// A coefficient that must be a finite number >= 0; ValueError naming `param` otherwise.
-inline double non_negative(const char* param, double v) {
-  if (!(v >= 0) || !std::isfinite(v))
-    throw pybind11::value_error(std::string(param) + " must be a number >= 0, got " + std::to_string(v));
-  return v;
+  throw pybind11::value_error(std::string(param) + " must be one of " + accepted + ", got '" + value + "'");
 }
 
 }  // namespace evite::bindings

@@ -2,6 +2,7 @@
 #include "bindings/sim.hpp"
 
 #include "bindings/arrays.hpp"
+#include "bindings/fields.hpp"
 #include "bindings/options.hpp"
 
 #include <pybind11/numpy.h>
@@ -48,29 +49,23 @@ py::array_t<double> walls_array(const Arena& a) {
   return w;
 }
 
-WorldDef make_def(uint64_t seed, double motor_noise, double ir_noise_scale, double time_step,
-                  const std::string& ir_table, const std::string& contact, double wall_friction) {
+// a world's creation parameters: the seed, the control step and the options the keyword arguments name
+WorldDef make_def(uint64_t seed, double time_step, const py::kwargs& world) {
   WorldDef d;
   d.seed = seed;
-  d.motor_noise = motor_noise;
-  d.ir_noise_scale = ir_noise_scale;
   d.time_step = time_step;
-  d.ir_table = parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table, robot::ir_table_name);
-  d.contact = parse_option<Contact, kContactCount>("contact", contact, contact_name);
-  d.wall_friction = non_negative("wall_friction", wall_friction);
+  set_from_kwargs(world, {target(&d.world)}, "");
   return d;
 }
 
 // run E epochs of one robot with a C++ controller; the GIL is released for the loop, taken back only to call
 // on_epoch (when not None) after each epoch
-py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
-                  double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
-                  const std::string& ir_table, const std::string& contact, double wall_friction,
-                  const py::object& on_epoch) {
+py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed, bool record,
+                  int snapshot_epoch, const py::object& on_epoch, const py::kwargs& world_options) {
   if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
   if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
   if (snapshot_epoch < 0) throw py::value_error("snapshot_epoch must be >= 0, got " + std::to_string(snapshot_epoch));
-  World world(arena, make_def(seed, motor_noise, ir_noise_scale, epuck::kControlStep, ir_table, contact, wall_friction));
+  World world(arena, make_def(seed, epuck::kControlStep, world_options));
   const int robot = world.add_robot();
   Coverage coverage(arena);
   py::array_t<int32_t> p1(epochs), p2(epochs), p1c(epochs), p2c(epochs), p1r(epochs), p2r(epochs);
@@ -194,31 +189,23 @@ void bind_sim(py::module_& m) {
   m.attr("CONTROL_STEP") = epuck::kControlStep;
   m.attr("MAX_SPEED") = epuck::kMaxSpeed;
   m.attr("NUM_IR") = epuck::kNumIR;
-  const WorldDef defaults;
-  const char* default_table = robot::ir_table_name(defaults.ir_table);
-  const char* default_contact = contact_name(defaults.contact);
+  const WorldOptions defaults;
   m.def("ir_lookup", [](double d, const std::string& ir_table) {
     double v, f;
-    robot::ir_lookup(robot::ir_curve(parse_option<robot::IrTable, robot::kIrTableCount>("ir_table", ir_table,
-                                                                                         robot::ir_table_name)),
-                     d, &v, &f);
+    robot::ir_lookup(robot::ir_curve(parse_option<robot::IrTable>("ir_table", ir_table)), d, &v, &f);
     return py::make_tuple(v, f);
-  }, py::arg("distance"), py::kw_only(), py::arg("ir_table") = default_table,
+  }, py::arg("distance"), py::kw_only(), py::arg("ir_table") = robot::option_name(defaults.ir_table),
      "Noise-free IR value and noise fraction at a distance (m) along the ray, in table ir_table.");
 
   py::class_<World>(m, "World", "A Box2D world of an arena's walls and e-pucks (per-step API).")
-      .def(py::init([](const Arena& arena, uint64_t seed, double motor_noise, double ir_noise_scale, double time_step,
-                       const std::string& ir_table, const std::string& contact, double wall_friction) {
-             return std::make_unique<World>(
-                 arena, make_def(seed, motor_noise, ir_noise_scale, time_step, ir_table, contact, wall_friction));
+      .def(py::init([](const Arena& arena, uint64_t seed, double time_step, const py::kwargs& world) {
+             return std::make_unique<World>(arena, make_def(seed, time_step, world));
            }),
-           py::arg("arena"), py::kw_only(), py::arg("seed"), py::arg("motor_noise") = 0.05,
-           py::arg("ir_noise_scale") = 1.0, py::arg("time_step") = epuck::kControlStep,
-           py::arg("ir_table") = default_table, py::arg("contact") = default_contact,
-           py::arg("wall_friction") = defaults.wall_friction, py::keep_alive<1, 2>(),
-           "ir_table: the IR lookup table, 'webots2022' (with its noise) or 'webots6' (noise-free). contact:\n"
-           "'slide' (frictionless walls), 'grip' (wheels that cannot slip sideways) or 'friction' (friction\n"
-           "coefficient wall_friction between the disk and walls or robots).")
+           py::arg("arena"), py::kw_only(), py::arg("seed"), py::arg("time_step") = epuck::kControlStep,
+           py::keep_alive<1, 2>(),
+           ("The other keyword arguments are the world's options (FIELDS['world']), each by its name:\n" +
+            parameter_list(fields::table_of<WorldOptions>()))
+               .c_str())
       .def("add_robot", py::overload_cast<const Pose&>(&World::add_robot), py::arg("pose"))
       .def("add_robot", py::overload_cast<>(&World::add_robot))
       .def_property_readonly("num_robots", &World::num_robots)
@@ -267,9 +254,7 @@ void bind_sim(py::module_& m) {
       .def(py::init<uint64_t, int>(), py::kw_only(), py::arg("seed"), py::arg("hold") = 1);
 
   m.def("simulate", &simulate, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
-        py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
-        py::arg("record") = false, py::arg("snapshot_epoch") = 0, py::arg("ir_table") = default_table,
-        py::arg("contact") = default_contact, py::arg("wall_friction") = defaults.wall_friction,
+        py::arg("steps"), py::arg("seed"), py::arg("record") = false, py::arg("snapshot_epoch") = 0,
         py::arg("on_epoch") = py::none(),
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
         "Returns a dict: p1, p2 (squares whose centres the disk covered, once / twice in the epoch),\n"
@@ -279,23 +264,18 @@ void bind_sim(py::module_& m) {
         "curious, exploratory; zero for controllers without modes), cumulative (grid, grid) visits;\n"
         "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
         "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).\n"
-        "The world's options (ir_table, contact, wall_friction) are those of World. on_epoch, when given, is\n"
+        "The other keyword arguments are the world's options, as World takes them. on_epoch, when given, is\n"
         "called with no arguments after each epoch (a progress bar's update); it does not change the run.");
 
   m.def("simulate", [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
-                       double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
-                       const std::string& ir_table, const std::string& contact, double wall_friction,
-                       const py::object& on_epoch) {
+                       bool record, int snapshot_epoch, const py::object& on_epoch, const py::kwargs& world) {
     evite::driver::EviteDriver<ctl::HostController> driver(controller);
-    py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
-                            ir_table, contact, wall_friction, on_epoch);
+    py::dict out = simulate(arena, driver, epochs, steps, seed, record, snapshot_epoch, on_epoch, world);
     if (driver.status() != ctl::Status::Ok)
       throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
     return out;
   }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"), py::arg("seed"),
-     py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0, py::arg("record") = false, py::arg("snapshot_epoch") = 0,
-     py::arg("ir_table") = default_table, py::arg("contact") = default_contact,
-     py::arg("wall_friction") = defaults.wall_friction, py::arg("on_epoch") = py::none(),
+     py::arg("record") = false, py::arg("snapshot_epoch") = 0, py::arg("on_epoch") = py::none(),
      "The same, driven by an EvITE Controller, which goes on learning across epochs.");
   m.def("controller_seed", &ctl::controller_seed, py::arg("run_seed"),
         "The EvITE controller's seed for a run seed (the world takes the run seed itself).");

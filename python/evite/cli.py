@@ -71,10 +71,12 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_table_show(args) -> int:
+    import os
+
     from evite import tables
 
-    t = tables.read_tables(args.file)
-    d = tables.describe(t)
+    c = tables.read_controller(args.file, seed=0)  # the C++ reader, every byte checked; no draw is made
+    d = tables.describe(c, file_bytes=os.path.getsize(args.file))
     if args.json:
         print(json.dumps(d))
         return 0
@@ -85,7 +87,7 @@ def _cmd_table_show(args) -> int:
         ("sizes", f"n_s {d['n_s']} sensor clusters, n_a {d['n_a']} action clusters, lam {d['lam']}, mu {d['mu']}"),
         ("params", f"babble threshold {thr}, sample tries {d['sample_tries']}, alpha {d['alpha']:g}, "
                    f"curious probability {d['curious_probability']:g}"),
-        ("epsilons", f"sensor {d['epsilon_sensor']:g}, motor {d['epsilon_motor']:g} (as the discretisation recorded them)"),
+        ("epsilons", f"sensor {d['eps_sensor']:g}, motor {d['eps_motor']:g} (as the discretisation recorded them)"),
         ("options", f"sensor space {d['sensor_space']}, IR table {d['ir_table']}, motor vector {d['motor_vector']}"),
         ("windows", f"{d['pairs_nonempty']:,} of {d['n_s'] * d['n_a']:,} pairs (i, j) hold transitions, "
                     f"{d['pairs_full']:,} full; {d['transitions']:,} transitions"),
@@ -99,12 +101,13 @@ def _cmd_table_show(args) -> int:
         def numbers(a) -> str:
             return " ".join(f"{x:8.1f}" for x in a)
 
-        print(f"\nsensor centres ({t.sensor_space} units), one per row:")
-        for i, c in enumerate(t.sensor_centres):
-            print(f"{i:5d} {numbers(c)}")
+        a = c.tables()
+        print(f"\nsensor centres ({d['sensor_space']} units), one per row:")
+        for i, centre in enumerate(a["sensor_centres"]):
+            print(f"{i:5d} {numbers(centre)}")
         print("\naction clusters (steps/s): centre, box lo, box hi")
-        for j in range(t.n_a):
-            print(f"{j:5d} {numbers(t.motor_centres[j])}   {numbers(t.box_lo[j])}   {numbers(t.box_hi[j])}")
+        for j in range(d["n_a"]):
+            print(f"{j:5d} {numbers(a['motor_centres'][j])}   {numbers(a['box_lo'][j])}   {numbers(a['box_hi'][j])}")
     return 0
 
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from evite import _core, arenas
 from evite.outputs import save_png, write_text
-from evite.params import Config
+from evite.params import Config, cpp_values
 from evite.progress import bar
 
 
@@ -27,9 +27,8 @@ def run_demo(config: Config, out: str | os.PathLike, *, progress: bool = False) 
     epochs = config.experiment.epochs
     with bar(f"braitenberg in {a.name}", epochs, unit="epoch", enabled=progress) as b:
         result = _core.simulate(a, _core.BraitenbergController(), epochs=epochs, steps=config.sim.steps,
-                                seed=config.seed, motor_noise=config.sim.motor_noise,
-                                ir_noise_scale=config.sim.ir_noise_scale, record=True,
-                                on_epoch=b.update if progress else None)
+                                seed=config.seed, record=True, on_epoch=b.update if progress else None,
+                                **cpp_values(config.sim, "world"))
     out = Path(out)
     rows = ["epoch,p1,p2,collisions"] + [
         f"{e},{result['p1'][e]},{result['p2'][e]},{result['collisions'][e]}" for e in range(epochs)

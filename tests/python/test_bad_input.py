@@ -10,14 +10,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 #: each case runs a command in a subprocess: make test runs them, make check leaves them out
 pytestmark = pytest.mark.slow
 
+import table_oracle as oracle
 from evite import _core
-from evite import tables as T
 
 ARENA_HEAD = "evite-arena 1\nname t\nunits m\n"
 GOOD_REST = "bounds 0 0 1 1\nstart 0.5 0.5 90\nbox 0 0 1 1\n"
@@ -158,11 +157,7 @@ def test_a_refused_run_leaves_its_out_folder_as_it_was_or_makes_none(tmp_path, c
 
 
 def _too_large_table(path: Path) -> Path:
-    cap = _core.Controller.MAX_SENSOR_CLUSTERS
-    sc = np.zeros((cap + 1, 8), np.float32)
-    sc[:, 0] = np.arange(cap + 1)
-    mc = np.array([[-500.0, 500.0], [500.0, -500.0]], np.float32)
-    T.write_tables(path, T.empty_tables(sc, mc, mc - 100, mc + 100, lam=4, mu=4))
+    path.write_bytes(oracle.encode(oracle.blank(_core.Controller.MAX_SENSOR_CLUSTERS + 1, 2, 4, 4)))
     return path
 
 
@@ -183,7 +178,7 @@ TABLE_CASES = [
     ("directory", lambda d: d, "is a directory, not a table file"),
     ("missing", lambda d: d / "nowhere.evtab", "cannot read the table file: No such file or directory"),
     ("too_large", lambda d: _too_large_table(d / "big.evtab"),
-     "table_too_large: n_s (sensor clusters) = 1281, above this build's capacity of 1280"),
+     "table_too_large: the table needs n_s = 1281 > 1280, this build's capacity"),
 ]
 
 

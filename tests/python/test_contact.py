@@ -7,7 +7,6 @@ import pytest
 
 from evite import _core
 from evite.params import Config
-from evite.evolution.executors import RolloutSpec
 
 
 def _box():
@@ -35,15 +34,15 @@ def test_slide_slides_along_the_wall_and_grip_stops():
 
 
 def test_contact_options_are_checked():
-    with pytest.raises(ValueError, match="contact: unknown value 'stick'; accepted: slide, grip, friction"):
+    with pytest.raises(ValueError, match="contact must be one of slide, grip, friction, got 'stick'"):
         _core.World(_box(), seed=0, contact="stick")
-    with pytest.raises(ValueError, match="wall_friction must be a number >= 0"):
+    with pytest.raises(ValueError, match=r"wall_friction must be >= 0, got -1.0"):
         _core.simulate(_box(), _core.BraitenbergController(), epochs=1, steps=1, seed=0, wall_friction=-1.0)
     with pytest.raises(ValueError, match="'sim.contact' must be one of slide, grip, friction"):
         Config().with_values({"sim.contact": "stick"})
     d = _core.defaults()
-    assert d["world"]["contact"] == d["rollout"]["contact"] == RolloutSpec("", "").contact == "slide"
-    assert d["world"]["wall_friction"] == RolloutSpec("", "").wall_friction == Config().sim.wall_friction
+    assert d["world"]["contact"] == Config().sim.contact == "slide"
+    assert d["world"]["wall_friction"] == Config().sim.wall_friction
 
 
 def test_rollouts_take_the_contact_model():

@@ -77,10 +77,14 @@ def test_inputs_are_checked_with_clear_errors():
     cap = _core.Controller.MAX_SENSOR_CLUSTERS
     with pytest.raises(ValueError, match=rf"n_s = {cap + 1} not in \[1, {cap}\]"):
         _line(n_s=cap + 1)
-    with pytest.raises(ValueError, match=r"lam = 501"):
+    with pytest.raises(ValueError, match=r"Controller: lam must be <= 500 \(this build's capacity\), got 501"):
         _line(lam=501)
-    with pytest.raises(ValueError, match="bad_parameter"):
+    with pytest.raises(ValueError, match=r"Controller: alpha must be >= 0 and <= 1, got 2.0"):
         _line(lam=8, alpha=2.0)
+    with pytest.raises(TypeError, match="Controller: unknown keyword argument 'lambda_'; accepted: lam, mu, alpha"):
+        _line(lambda_=8)
+    with pytest.raises(TypeError, match="Controller: mu must be an integer, got 2.5"):
+        _line(mu=2.5)
     with pytest.raises(ValueError, match="action 4 not in"):
         c.q(0, 4)
     with pytest.raises(ValueError, match=r"motors: expected shape \(3, 2\)"):

@@ -41,11 +41,11 @@ def test_babbling_matches_the_window_sizes(test, threshold):
 
 
 def test_unknown_babble_test_and_motor_vector_are_refused():
-    with pytest.raises(ValueError, match="babble_test: unknown value 'none'; accepted: all_below, some_untried, sum_below"):
+    with pytest.raises(ValueError, match="babble_test must be one of all_below, some_untried, sum_below, got 'none'"):
         _controller(babble_test="none")
-    with pytest.raises(ValueError, match="motor_vector: unknown value 'keep'; accepted: redraw, hold"):
+    with pytest.raises(ValueError, match="motor_vector must be one of redraw, hold, got 'keep'"):
         _controller(motor_vector="keep")
-    with pytest.raises(ValueError, match="babble_threshold = 11 not in"):
+    with pytest.raises(ValueError, match=r"babble_threshold must be >= 0 and <= lam \(babble_test sum_below"):
         _controller(babble_threshold=11)
     _controller(babble_test="sum_below", babble_threshold=11)
     with pytest.raises(ValueError, match="phase2.motor_vector. must be one of redraw, hold"):

@@ -3,11 +3,10 @@
 import subprocess
 from pathlib import Path
 
-import numpy as np
 import pytest
 
+import table_oracle as oracle
 from evite import _core
-from evite import tables as T
 
 CORPUS = Path(__file__).resolve().parents[1] / "fuzz" / "corpus"
 TABLE = str(CORPUS / "trained_3x2.evtab")
@@ -95,12 +94,9 @@ def test_zero_epochs_or_steps_are_refused_with_the_range(controller_binary, flag
 
 def test_a_table_above_the_capacity_says_which_size_and_the_limit(controller_binary, tmp_path):
     cap = _core.Controller.MAX_SENSOR_CLUSTERS
-    sc = np.zeros((cap + 1, 8), np.float32)
-    sc[:, 0] = np.arange(cap + 1)
-    mc = np.array([[-500.0, 500.0], [500.0, -500.0]], np.float32)
     f = tmp_path / "big.evtab"
-    T.write_tables(f, T.empty_tables(sc, mc, mc - 100, mc + 100, lam=4, mu=4))
+    f.write_bytes(oracle.encode(oracle.blank(cap + 1, 2, 4, 4)))  # the format holds it; the build does not
     rc, _, err = _run(controller_binary, "loop", "--table", str(f), "--seed", "1")
     assert rc == 2
-    assert _one_line(err) == (f"evite-controller: {f}: table refused: table_too_large: n_s (sensor clusters) = {cap + 1}, "
-                              f"above this build's capacity of {cap}\n")
+    assert _one_line(err) == (f"evite-controller: {f}: table refused: table_too_large: the table needs n_s = {cap + 1} "
+                              f"> {cap}, this build's capacity\n")

@@ -52,7 +52,7 @@ def test_process_pool_trajectories_through_shared_memory_equal_in_process_ones()
     names = set()
     try:
         for n, epochs in calls:
-            spec = RolloutSpec(text, source, epochs=epochs, steps=120, motor_noise=0.05, ir_noise_scale=1.0)
+            spec = RolloutSpec(text, source, {"epochs": epochs, "steps": 120})
             genomes = rng.normal(0, 1, (n, _core.GENOME_SIZE)).astype(np.float32)
             seeds = np.arange(n, dtype=np.uint64) + 10
             want = LocalExecutor().rollout(spec, genomes, seeds)

@@ -107,7 +107,7 @@ def test_phase1_entropies_of_a_hand_made_trajectory():
     assert _core.phase1_entropy(s, a, entropy="pairs") == pytest.approx(np.log(4.0), abs=1e-12)
     assert _core.phase1_entropy(s, a, entropy="sensor") == pytest.approx(h_s, abs=1e-12)
     assert _core.phase1_entropy(s, a, entropy="sum") == pytest.approx(h_s + h_a, abs=1e-12)
-    with pytest.raises(ValueError, match="entropy: unknown value 'joint'; accepted: pairs, sensor, sum"):
+    with pytest.raises(ValueError, match="entropy must be one of pairs, sensor, sum, got 'joint'"):
         _core.phase1_entropy(s, a, entropy="joint")
 
 
@@ -124,5 +124,5 @@ def test_fitness_takes_the_configured_entropy():
     np.testing.assert_allclose(got["pairs"], [np.log(4), np.log(2)], atol=1e-12)
     np.testing.assert_allclose(got["sensor"], [np.log(2), 0.0], atol=1e-12)
     np.testing.assert_allclose(got["sum"], [2 * np.log(2), np.log(2)], atol=1e-12)
-    with pytest.raises(ValueError, match="entropy: unknown value"):
+    with pytest.raises(ValueError, match="entropy must be one of"):
         SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="joint")

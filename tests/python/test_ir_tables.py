@@ -5,7 +5,7 @@ import pytest
 
 from evite import _core, arenas
 from evite.params import Config
-from evite.evolution.executors import RolloutSpec
+from evite.evolution.run import rollout_spec
 
 WEBOTS6 = [(0, 4095), (0.005, 3474), (0.01, 2211), (0.02, 676), (0.03, 306), (0.04, 164), (0.05, 90), (0.06, 56),
            (0.07, 34)]
@@ -16,7 +16,7 @@ def test_webots6_lookup_is_its_table_noise_free():
         assert _core.ir_lookup(d, ir_table="webots6") == (pytest.approx(v), 0.0)
     assert _core.ir_lookup(0.015, ir_table="webots6")[0] == pytest.approx(0.5 * (2211 + 676))
     assert _core.ir_lookup(0.015) == pytest.approx((601.46, 0.0406))
-    with pytest.raises(ValueError, match="ir_table: unknown value 'webots8'; accepted: webots2022, webots6"):
+    with pytest.raises(ValueError, match="ir_table must be one of webots2022, webots6, got 'webots8'"):
         _core.ir_lookup(0.01, ir_table="webots8")
 
 
@@ -37,7 +37,9 @@ def test_worlds_and_rollouts_read_the_chosen_table():
 
 
 def test_phase1_config_carries_the_table_to_its_rollouts():
-    assert Config().sim.ir_table == "webots2022" == RolloutSpec("", "").ir_table
-    assert _core.defaults()["world"]["ir_table"] == _core.defaults()["rollout"]["ir_table"] == "webots2022"
+    assert Config().sim.ir_table == "webots2022" == _core.defaults()["world"]["ir_table"]
+    c = Config().with_values({"sim.ir_table": "webots6", "sim.steps": 50, "phase1.eval_epochs": 2})
+    spec = rollout_spec(c, "easy.arena", "")
+    assert (spec.options["ir_table"], spec.steps, spec.epochs) == ("webots6", 50, 2)
     with pytest.raises(ValueError, match="ir_table' must be one of webots2022, webots6"):
         Config().with_values({"sim.ir_table": "webots5"})

@@ -36,9 +36,9 @@ def test_log_space_is_the_closed_form_and_raw_is_the_identity():
 
 def test_unknown_space_and_table_are_refused_naming_the_values():
     raw = _readings(n=3)
-    with pytest.raises(ValueError, match=r"space: unknown value 'linear'; accepted: raw, distance, log"):
+    with pytest.raises(ValueError, match=r"space must be one of raw, distance, log, got 'linear'"):
         _core.sensor_transform(raw, space="linear")
-    with pytest.raises(ValueError, match=r"ir_table: unknown value 'webots7'; accepted: webots2022, webots6"):
+    with pytest.raises(ValueError, match=r"ir_table must be one of webots2022, webots6, got 'webots7'"):
         _core.sensor_transform(raw, space="distance", ir_table="webots7")
     with pytest.raises(ValueError, match=r"raw: expected shape \(n, 8\)"):
         _core.sensor_transform(raw[:, :7], space="log")
@@ -60,7 +60,7 @@ def test_controller_in_a_space_steps_as_a_raw_one_fed_transformed_readings(space
 
 def test_controller_refuses_an_unknown_option():
     mc = np.zeros((1, 2), np.float32)
-    with pytest.raises(ValueError, match="sensor_space: unknown value 'lin'"):
+    with pytest.raises(ValueError, match="sensor_space must be one of raw, distance, log, got 'lin'"):
         _core.Controller(np.zeros((1, 8), np.float32), mc, mc, mc, sensor_space="lin")
 
 

@@ -24,5 +24,5 @@ def test_jitter_changes_the_start_and_zero_keeps_it():
 def test_negative_jitter_is_refused():
     a = arenas.load("easy")
     g = np.zeros((1, _core.GENOME_SIZE), np.float32)
-    with pytest.raises(ValueError, match="start_jitter_rad must be a number >= 0"):
+    with pytest.raises(ValueError, match="start_jitter_rad must be >= 0"):
         _core.rollout_genomes(a, g, np.zeros(1, np.uint64), steps=5, start_jitter_rad=-0.1)

@@ -39,7 +39,7 @@ import numpy as np
 from evite import _core
 
 
-#: the C++ rollout's defaults (RolloutDef)
+#: the C++ rollout's defaults (RolloutDef's own fields)
 _ROLLOUT = _core.defaults()["rollout"]
 #: wheel speeds per motor command
 _MOTOR_DIM = _core.Controller.MOTOR_DIM
@@ -52,28 +52,27 @@ class RolloutSpec:
     Attributes:
         arena_text: the arena file's text (so remote workers need no files).
         arena_source: the file it came from, for error messages.
-        epochs: epochs per genome.
-        steps: steps per epoch.
-        motor_noise: std of each wheel speed, fraction of the command.
-        ir_noise_scale: multiplies the IR noise fractions.
-        ir_table: the worlds' IR lookup table (``webots2022`` or ``webots6``).
-        contact: the worlds' contact model (``slide``, ``grip``, ``friction``).
-        wall_friction: the friction coefficient under ``friction``.
-        start_jitter_m, start_jitter_rad: stds of each epoch's start position (m) and heading
-            (rad) offsets; 0 starts every epoch at the arena's start pose.
+        options: the keyword arguments of ``_core.rollout_genomes``: a rollout's fields and its worlds' options by
+            their C++ names (``_core.FIELDS["rollout"]`` and ``["world"]``); the C++ defaults for those it lacks.
     """
 
     arena_text: str
     arena_source: str
-    epochs: int = _ROLLOUT["epochs"]
-    steps: int = _ROLLOUT["steps"]
-    motor_noise: float = _ROLLOUT["motor_noise"]
-    ir_noise_scale: float = _ROLLOUT["ir_noise_scale"]
-    ir_table: str = _ROLLOUT["ir_table"]
-    contact: str = _ROLLOUT["contact"]
-    wall_friction: float = _ROLLOUT["wall_friction"]
-    start_jitter_m: float = _ROLLOUT["start_jitter_m"]
-    start_jitter_rad: float = _ROLLOUT["start_jitter_rad"]
+    options: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def epochs(self) -> int:
+        """Epochs per genome."""
+        return self.options.get("epochs", _ROLLOUT["epochs"])
+
+    @property
+    def steps(self) -> int:
+        """Steps per epoch."""
+        return self.options.get("steps", _ROLLOUT["steps"])
+
+    def with_options(self, **changes) -> "RolloutSpec":
+        """The same rollout with some options changed."""
+        return dataclasses.replace(self, options={**self.options, **changes})
 
 
 @dataclasses.dataclass
@@ -101,15 +100,7 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         _arena(spec.arena_text, spec.arena_source),
         np.ascontiguousarray(genomes, np.float32),
         np.ascontiguousarray(seeds, np.uint64),
-        epochs=spec.epochs,
-        steps=spec.steps,
-        motor_noise=spec.motor_noise,
-        ir_noise_scale=spec.ir_noise_scale,
-        ir_table=spec.ir_table,
-        contact=spec.contact,
-        wall_friction=spec.wall_friction,
-        start_jitter_m=spec.start_jitter_m,
-        start_jitter_rad=spec.start_jitter_rad,
+        **spec.options,
     )
     return r["sensors"], r["motors"], r["collisions"]
 

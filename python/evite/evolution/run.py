@@ -35,7 +35,7 @@ from evite.evolution.es import MuPlusLambdaES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
-from evite.params import Config, to_toml
+from evite.params import Config, cpp_values, to_toml
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -53,6 +53,12 @@ def world_seeds(run_seed: int, stream: int, generation: int, n: int) -> np.ndarr
         [np.random.SeedSequence([run_seed, stream, generation, k]).generate_state(1, np.uint64)[0] for k in range(n)],
         dtype=np.uint64,
     )
+
+
+def rollout_spec(config: Config, source: str, text: str) -> RolloutSpec:
+    """The rollouts of a run's evaluations in the arena file `source` of text `text`: every field the tree gives
+    a C++ rollout and its worlds."""
+    return RolloutSpec(text, source, {**cpp_values(config, "rollout"), **cpp_values(config, "world")})
 
 
 def make_strategy(config: Config):
@@ -209,11 +215,7 @@ def run_evolution(
         fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
                                       sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy,
                                       ir_table=config.sim.ir_table)
-    sim = config.sim
-    spec = RolloutSpec(text, source, epochs=p1.eval_epochs, steps=sim.steps, motor_noise=sim.motor_noise,
-                       ir_noise_scale=sim.ir_noise_scale, ir_table=sim.ir_table, contact=sim.contact,
-                       wall_friction=sim.wall_friction, start_jitter_m=p1.start_jitter_m,
-                       start_jitter_rad=p1.start_jitter_rad)
+    spec = rollout_spec(config, source, text)
     own = executor is None
     end = p1.generations if stop_after is None else min(p1.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
@@ -280,7 +282,7 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     # the archive K: the μ best re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
-    k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
+    k_spec = spec.with_options(epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
     with stage(f"archive: the {len(best_x)} best re-run for {k_spec.epochs} epochs each", enabled=progress):
         r = executor.rollout(k_spec, best_x, seeds)
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor

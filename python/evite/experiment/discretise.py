@@ -19,6 +19,7 @@ import numpy as np
 from evite import _core
 from evite.evolution.fitness import epsilon_count
 from evite.outputs import atomic_path
+from evite.tables import sampling_boxes
 
 _SCORE = _core.defaults()["score"]
 
@@ -140,11 +141,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                             progress=f"k-means sensors, k={n_s}" if progress else None)
     mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]),
                              progress=f"k-means motors, k={n_a}" if progress else None)
-    lo = np.empty((n_a, a.shape[1]), np.float32)
-    hi = np.empty((n_a, a.shape[1]), np.float32)
-    for j in range(n_a):
-        members = a[ml == j]
-        lo[j], hi[j] = members.min(axis=0), members.max(axis=0)
+    lo, hi = sampling_boxes(a, ml, mc)
     return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md,
                           sensor_space, ir_table)
 

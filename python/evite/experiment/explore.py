@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, tables
-from evite.params import Phase2Params
+from evite.params import DISCRETISATION_FIELDS, Phase2Params, cpp_values
 
 _CONTROLLER = _core.defaults()["controller"]
 
@@ -20,15 +20,10 @@ def make_controller(disc, params: Phase2Params, *, run_seed: int) -> _core.Contr
     Its generator is seeded with ``_core.controller_seed(run_seed)``, as the
     standalone binary does, the world taking ``run_seed`` itself.
     """
-    # a discretisation without a sensor space (made by hand) is in raw units
-    space = {k: getattr(disc, k, _CONTROLLER[k]) for k in ("sensor_space", "ir_table")}
-    return _core.Controller(
-        disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
-        lam=params.lam, mu=params.mu, babble_threshold=params.babble_threshold, sample_tries=params.sample_tries,
-        alpha=params.alpha, curious_probability=params.curious_probability, babble_test=params.babble_test,
-        motor_vector=params.motor_vector,
-        epsilon_sensor=disc.eps_sensor, epsilon_motor=disc.eps_motor, seed=_core.controller_seed(run_seed), **space,
-    )
+    # every parameter of phase 2, and what the discretisation gives (one made by hand without a sensor space: raw)
+    given = {k: getattr(disc, k, _CONTROLLER[k]) for k in DISCRETISATION_FIELDS}
+    return _core.Controller(disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
+                            seed=_core.controller_seed(run_seed), **cpp_values(params, "controller"), **given)
 
 
 def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors: np.ndarray) -> None:
@@ -72,9 +67,8 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
 
 
 def world_options(sim) -> dict:
-    """The keyword arguments of ``_core.simulate`` that the tree's ``sim`` section sets (its noise, IR table, contact)."""
-    return {"motor_noise": sim.motor_noise, "ir_noise_scale": sim.ir_noise_scale, "ir_table": sim.ir_table,
-            "contact": sim.contact, "wall_friction": sim.wall_friction}
+    """The keyword arguments of ``_core.simulate`` that the tree's ``sim`` section sets: the world's options."""
+    return cpp_values(sim, "world")
 
 
 def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None,
@@ -96,19 +90,13 @@ def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> P
 
 
 def load_table_file(path: str | os.PathLike, *, run_seed: int) -> _core.Controller:
-    """A controller from a table file, seeded as the standalone binary seeds it.
+    """A controller from a table file (the C++ reader), seeded as the standalone binary seeds it.
 
     Raises:
         FileNotFoundError: no such file.
         ValueError: the file is refused, naming it and the reason.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: no such table file")
-    try:
-        return _core.Controller.from_table_bytes(path.read_bytes(), seed=_core.controller_seed(run_seed))
-    except ValueError as e:
-        raise ValueError(f"{path}: {e}") from None
+    return tables.read_controller(path, seed=_core.controller_seed(run_seed))
 
 
 def run_table_file(table: str | os.PathLike, arena: _core.Arena, *, epochs: int, steps: int, seed: int) -> dict:

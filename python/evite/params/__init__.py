@@ -26,13 +26,14 @@ from evite.params.readings import (DEFAULT_READING, OPEN_CHOICES, PRESETS, READI
                                    with_reading)
 from evite.params.spec import Section, Spec, cpp_param, param
 from evite.params.tomlfile import FACTS_TABLE, TOML_FORMAT, from_toml_text, read_facts, read_toml, to_toml
-from evite.params.tree import (METHODS, SECTIONS, ClusterParams, Config, ExperimentParams, Phase1Params, Phase2Params,
-                               SimParams, field_kind, field_names, field_spec, parse_value, walk)
+from evite.params.tree import (DISCRETISATION_FIELDS, METHODS, SECTIONS, ClusterParams, Config, ExperimentParams,
+                               Phase1Params, Phase2Params, SimParams, cpp_values, field_kind, field_names, field_spec,
+                               parse_value, walk)
 
 __all__ = [
-    "ClusterParams", "Config", "DEFAULT_READING", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
+    "ClusterParams", "Config", "DEFAULT_READING", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
     "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
-    "add_config_flag", "add_flags", "base_of_args", "config_from_args", "cpp_param", "default_config", "field_kind",
+    "add_config_flag", "add_flags", "base_of_args", "config_from_args", "cpp_param", "cpp_values", "default_config", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",
     "read_facts", "read_toml", "section_fields", "to_toml", "walk", "with_reading",
 ]

@@ -1,8 +1,11 @@
 """What the configuration tree knows of each field besides its default, and the checks made from it.
 
 A section of the tree is a frozen dataclass whose fields are made by :func:`param` (a default, one line of meaning,
-a unit, a range) or by :func:`cpp_param` (a field whose default the C++ core declares); every value is checked
-when a section is made.
+a unit, a range) or by :func:`cpp_param` (a field of a C++ parameter struct: its default, unit, range, meaning and
+checks are the C++ field table's, ``_core.FIELDS``). :func:`cpp_section` makes a section of a whole C++ struct, so
+that a field added to the struct's table is a field of the tree, a key of config.toml and a flag with nothing
+written here. Every value is checked when a section is made: its type here, a C++ field's range by the C++ check
+(``_core.check_params``), which names the field it refuses.
 """
 
 from __future__ import annotations
@@ -14,7 +17,10 @@ import typing
 
 from evite import _core
 
-_CPP = _core.defaults()
+#: the C++ parameter structs' field descriptors, by struct and field name
+CPP_FIELDS = {struct: {d["name"]: d for d in described} for struct, described in _core.FIELDS.items()}
+#: the Python type of each kind of C++ field
+_KINDS = {"int": int, "float": float, "option": str}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -27,7 +33,8 @@ class Spec:
         lo, hi: the closed range of a number (None: unbounded on that side).
         above: the number must be strictly greater than ``lo``.
         choices: the accepted strings (for a str, or each item of a list).
-        source: where the default comes from: ``"cpp:SECTION.NAME"`` or ``""``.
+        source: the C++ field it is, ``"cpp:STRUCT.NAME"``, or ``""`` for a field of the tree alone.
+        cpp_range: a C++ field's range, as its check says it (the C++ check applies it, not this module).
     """
 
     doc: str
@@ -37,8 +44,11 @@ class Spec:
     above: bool = False
     choices: tuple[str, ...] | None = None
     source: str = ""
+    cpp_range: str = ""
 
     def range_text(self) -> str:
+        if self.cpp_range:
+            return self.cpp_range
         if self.choices is not None:
             return "one of " + ", ".join(self.choices)
         if self.lo is None and self.hi is None:
@@ -47,6 +57,10 @@ class Spec:
         hi = "" if self.hi is None else f"<= {_num(self.hi)}"
         return " and ".join(x for x in (lo, hi) if x)
 
+    def cpp_field(self) -> tuple[str, str] | None:
+        """(struct, name) of a C++ field, or None."""
+        return tuple(self.source[len("cpp:"):].split(".")) if self.source else None
+
 
 def _num(x) -> str:
     if isinstance(x, int):
@@ -54,31 +68,52 @@ def _num(x) -> str:
     return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(float(x))
 
 
-def param(default, doc: str, *, unit: str = "", lo=None, hi=None, above: bool = False, choices=None, source: str = ""):
+def param(default, doc: str, *, unit: str = "", lo=None, hi=None, above: bool = False, choices=None):
     """A field of a section: its default and its Spec."""
-    spec = Spec(doc=doc, unit=unit, lo=lo, hi=hi, above=above, choices=tuple(choices) if choices else None,
-                source=source)
+    spec = Spec(doc=doc, unit=unit, lo=lo, hi=hi, above=above, choices=tuple(choices) if choices else None)
     return dataclasses.field(default=default, metadata={"spec": spec})
 
 
-def cpp_param(key: str, doc: str, *, unit: str = "", lo=None, hi=None, above: bool = False, choices=None):
-    """A field whose default is the C++ core's (``_core.defaults()[SECTION][NAME]``, key ``SECTION.NAME``)."""
-    section, name = key.split(".")
+def _cpp_descriptor(key: str) -> dict:
+    struct, name = key.split(".")
     try:
-        default = _CPP[section][name]
+        return CPP_FIELDS[struct][name]
     except KeyError:
-        raise RuntimeError(f"the C++ core has no default '{key}'") from None
-    return param(default, doc, unit=unit, lo=lo, hi=hi, above=above, choices=choices, source=f"cpp:{key}")
+        raise RuntimeError(f"the C++ core has no field '{key}'") from None
+
+
+def cpp_param(key: str, doc: str | None = None):
+    """A field that is the C++ field ``STRUCT.NAME`` (``_core.FIELDS``): its default, unit, range and checks are the
+    C++ table's; ``doc`` replaces its meaning where the tree's field means more (the epochs of an evaluation)."""
+    d = _cpp_descriptor(key)
+    spec = Spec(doc=doc or d["doc"], unit=d["unit"], choices=d["choices"], source=f"cpp:{key}", cpp_range=d["range"])
+    return dataclasses.field(default=d["default"], metadata={"spec": spec})
+
+
+def cpp_fields(struct: str, *, exclude: tuple[str, ...] = ()) -> list[tuple[str, type, dataclasses.Field]]:
+    """Every field of a C++ struct but ``exclude``, in its table's order, as ``dataclasses.make_dataclass`` takes them."""
+    return [(name, _KINDS[d["kind"]], cpp_param(f"{struct}.{name}")) for name, d in CPP_FIELDS[struct].items()
+            if name not in exclude]
+
+
+def cpp_section(name: str, doc: str, fields: list, *, module: str, check=None) -> type:
+    """A section (a frozen dataclass) of the given fields, such as :func:`cpp_fields` makes, and the rules between
+    them in ``check``."""
+    namespace = {"__doc__": doc, "__module__": module}
+    if check is not None:
+        namespace["check"] = check
+    return dataclasses.make_dataclass(name, fields, bases=(Section,), frozen=True, namespace=namespace)
 
 
 class Section:
-    """A frozen dataclass of fields made by :func:`param`; checked when made."""
+    """A frozen dataclass of fields made by :func:`param` or :func:`cpp_param`; checked when made."""
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             if isinstance(getattr(self, f.name), Section):
                 continue
             _check_value(self, f)
+        _check_cpp_fields(self)
         self.check()
 
     def check(self) -> None:
@@ -86,6 +121,24 @@ class Section:
 
     def replace(self, **changes):
         return dataclasses.replace(self, **changes)
+
+
+def _check_cpp_fields(section) -> None:
+    """The C++ checks of the section's C++ fields, struct by struct (the other fields of a struct at their
+    defaults): the first field refused, named as the tree names it."""
+    by_struct: dict[str, dict] = {}
+    names: dict[tuple[str, str], str] = {}
+    for f in dataclasses.fields(section):
+        where = f.metadata["spec"].cpp_field() if "spec" in f.metadata else None
+        if where:
+            by_struct.setdefault(where[0], {})[where[1]] = getattr(section, f.name)
+            names[where] = f.name
+    for struct, values in by_struct.items():
+        refused = _core.check_params(struct, values)
+        if refused is not None:
+            field, problem = refused
+            name = names[(struct, field)]
+            raise ValueError(f"config field '{_section_name(type(section))}{name}' {problem}, got {values[field]!r}")
 
 
 @functools.lru_cache(maxsize=None)
@@ -121,7 +174,7 @@ def _check_value(section, f: dataclasses.Field) -> None:
     elif kind is str:
         if not isinstance(value, str) or not value:
             bad("must be a non-empty string")
-        if spec.choices is not None and value not in spec.choices:
+        if spec.choices is not None and not spec.source and value not in spec.choices:  # a C++ option: C++ checks it
             bad(f"must be one of {', '.join(spec.choices)}")
         return
     else:  # tuple[str, ...]

@@ -4,26 +4,13 @@ from __future__ import annotations
 
 import dataclasses
 
-from evite import _core
-from evite.params.spec import Section, Spec, _SECTION_NAMES, _kind, cpp_param, param
+from evite.params.spec import Section, Spec, _SECTION_NAMES, _kind, cpp_fields, cpp_param, cpp_section, param
 from evite.target import parse_target
 
 
-@dataclasses.dataclass(frozen=True)
-class SimParams(Section):
-    """The robot and its world (docs/simulator.md)."""
-
-    steps: int = cpp_param("rollout.steps", "control steps per epoch (32 ms each)", unit="steps", lo=1)
-    motor_noise: float = cpp_param("world.motor_noise", "std of each wheel speed's noise", unit="fraction of the command",
-                                   lo=0)
-    ir_noise_scale: float = cpp_param("world.ir_noise_scale", "multiplies the IR lookup table's noise fractions (0: noise-free)",
-                                      lo=0)
-    ir_table: str = cpp_param("world.ir_table", "the IR lookup table: Webots R2022's with its noise, or Webots 6-7's "
-                              "noise-free one", choices=_core.OPTIONS["ir_table"])
-    contact: str = cpp_param("world.contact", "how the disk meets a wall: it slides along it, its wheels grip (no "
-                             "sideways slip), or Coulomb friction", choices=_core.OPTIONS["contact"])
-    wall_friction: float = cpp_param("world.wall_friction", "the friction coefficient of walls and bodies under "
-                                     "contact = friction", lo=0)
+#: the robot and its world: an epoch's steps, then every option of the C++ world (WorldOptions)
+SimParams = cpp_section("SimParams", "The robot and its world (docs/simulator.md).",
+                        [("steps", int, cpp_param("rollout.steps")), *cpp_fields("world")], module=__name__)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -32,21 +19,19 @@ class Phase1Params(Section):
 
     arena: str = param("easy", "the arena phase 1 learns in: a name or an .arena file")
     generations: int = param(200, "populations evaluated, generation 0 included", lo=1)
-    algo: str = param("es", "the strategy: the (mu+lambda)-ES or CMA-ES", choices=("es", "cmaes"))
-    parents: int = param(5, "ES parents mu kept each generation, and the number of best genomes saved", lo=1)
-    offspring: int = param(20, "genomes evaluated each generation (the ES's lambda)", lo=2)
-    eval_epochs: int = cpp_param("rollout.epochs", "epochs per evaluation; the fitness is their mean entropy", lo=1)
+    algo: str = param("es", "the strategy: the plus-selection ES (parents + offspring) or CMA-ES",
+                      choices=("es", "cmaes"))
+    parents: int = param(5, "ES parents kept each generation, and the number of best genomes saved", lo=1)
+    offspring: int = param(20, "genomes evaluated each generation (the ES's offspring, CMA-ES's population)", lo=2)
+    eval_epochs: int = cpp_param("rollout.epochs", "epochs per evaluation; the fitness is their mean entropy")
     init_scale: float = param(1.0, "std of the weights of generation 0 (CMA-ES: its sigma0)", lo=0, above=True)
     sigma0: float = param(0.5, "the ES's initial mutation step size", lo=0, above=True)
     archive_epochs: int = param(10, "epochs each of the best genomes is re-run for the archive K", lo=1)
     reevaluate_parents: bool = param(False, "the ES rolls its parents out again each generation instead of keeping "
                                      "their first fitness")
-    start_jitter_m: float = cpp_param("rollout.start_jitter_m", "std of each evaluation epoch's start position offset",
-                                      unit="m", lo=0)
-    start_jitter_rad: float = cpp_param("rollout.start_jitter_rad", "std of each evaluation epoch's start heading offset",
-                                        unit="rad", lo=0)
-    entropy: str = cpp_param("score.entropy", "the fitness's entropy: of (sensor, motor) cluster pairs, of the sensor "
-                             "clusters alone, or the sum of both spaces' entropies", choices=_core.OPTIONS["entropy"])
+    start_jitter_m: float = cpp_param("rollout.start_jitter_m")
+    start_jitter_rad: float = cpp_param("rollout.start_jitter_rad")
+    entropy: str = cpp_param("score.entropy")
 
     def check(self) -> None:
         if self.reevaluate_parents and self.algo != "es":
@@ -60,12 +45,11 @@ class Phase1Params(Section):
 class ClusterParams(Section):
     """The epsilon-clustering of phase 1's fitness and the k-means of phase 2's discretisation."""
 
-    sensor_space: str = cpp_param("score.sensor_space", "the space sensor vectors are clustered in: raw IR values, "
-                                  "linear in distance (the IR table inverted), or log of the raw value",
-                                  choices=_core.OPTIONS["sensor_space"])
-    eps_sensor: float = param(450.0, "sensor epsilon (the paper's 450)", unit="units of the sensor space", lo=0,
-                              above=True)
-    eps_motor: float = param(150.0, "motor epsilon, Euclidean on (left, right)", unit="steps/s", lo=0, above=True)
+    sensor_space: str = cpp_param("score.sensor_space")
+    eps_sensor: float = cpp_param("controller.eps_sensor", "sensor epsilon of phase 1's clustering and of the k-means "
+                                  "count (the paper's 450)")
+    eps_motor: float = cpp_param("controller.eps_motor", "motor epsilon of phase 1's clustering and of the k-means "
+                                 "count, Euclidean on (left, right)")
     restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
     target: str = param("host", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
                         "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
@@ -77,33 +61,13 @@ class ClusterParams(Section):
             raise ValueError(f"config field 'clusters.target': {e}") from None
 
 
-@dataclasses.dataclass(frozen=True)
-class Phase2Params(Section):
-    """The EvITE controller (docs/controller.md)."""
+#: the controller's parameters that its discretisation gives (its epsilons and sensor space, the clusters' and the
+#: world's fields); every other parameter of the C++ controller is a field of phase2
+DISCRETISATION_FIELDS = ("eps_sensor", "eps_motor", "sensor_space", "ir_table")
 
-    lam: int = cpp_param("controller.lam", "window lambda: next states kept per (state, action) pair", lo=1,
-                         hi=_core.Controller.MAX_LAMBDA)
-    mu: int = cpp_param("controller.mu", "window mu: visits of a state whose actions the exploratory mode counts", lo=1,
-                        hi=_core.Controller.MAX_MU)
-    alpha: float = cpp_param("controller.alpha", "weight of the leaving term in the curious score", lo=0, hi=1)
-    curious_probability: float = cpp_param("controller.curious_probability",
-                                           "probability of the curious mode once out of babbling", lo=0, hi=1)
-    babble_threshold: int = cpp_param("controller.babble_threshold",
-                                      "babbling while every |Z(i, j)| is below it; 0 means lam", lo=0)
-    sample_tries: int = cpp_param("controller.sample_tries",
-                                  "motor draws inside the cluster's box before taking its centre", lo=0, hi=65535)
-    babble_test: str = cpp_param("controller.babble_test", "when a state babbles: every |Z(i, j)| below the threshold, "
-                                 "some action never tried, or the sum of |Z(i, j)| below the threshold",
-                                 choices=_core.OPTIONS["babble_test"])
-    motor_vector: str = cpp_param("controller.motor_vector", "a new decision and motor vector every step, or both held "
-                                  "while the state stays", choices=_core.OPTIONS["motor_vector"])
-
-    def check(self) -> None:
-        most = self.lam * _core.Controller.MAX_ACTION_CLUSTERS if self.babble_test == "sum_below" else self.lam
-        if self.babble_threshold > most:
-            what = "phase2.lam x the action clusters" if self.babble_test == "sum_below" else "phase2.lam"
-            raise ValueError(f"config field 'phase2.babble_threshold' must be <= {what} ({most}) with babble_test "
-                             f"{self.babble_test}, got {self.babble_threshold}")
+#: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give
+Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controller.md).",
+                           cpp_fields("controller", exclude=DISCRETISATION_FIELDS), module=__name__)
 
 
 #: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena; braitenberg and
@@ -219,6 +183,19 @@ def walk(config: Config | None = None):
                 yield f"{f.name}.{g.name}", g.metadata["spec"], getattr(section, g.name)
         else:
             yield f.name, f.metadata["spec"], getattr(config, f.name)
+
+
+def cpp_values(tree, struct: str) -> dict:
+    """What a tree (a Config or one of its sections) gives the fields of a C++ struct (``world``, ``rollout``,
+    ``score`` or ``controller``), by their C++ names: keyword arguments of the binding that takes that struct."""
+    out = {}
+    for f in dataclasses.fields(tree):
+        value = getattr(tree, f.name)
+        if isinstance(value, Section):
+            out.update(cpp_values(value, struct))
+        elif (where := f.metadata["spec"].cpp_field()) and where[0] == struct:
+            out[where[1]] = value
+    return out
 
 
 def field_names() -> list[str]:
