@@ -9,6 +9,7 @@ from pathlib import Path
 
 from evite import params, progress
 from evite.evolution.cli import add_evolve_parser
+from evite.evolution.executors import add_executor_flags
 from evite.experiment.cli import add_parsers as add_experiment_parsers
 from evite.demo import DEMO
 
@@ -124,14 +125,23 @@ def _cmd_bench(args) -> int:
         r = core_bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
         from evite.evolution.evolve_bench import bench_evolve
+        from evite.evolution.executors import check_executor_args
 
-        r = bench_evolve(config, workers=args.workers, executor=args.executor, progress=not args.no_progress)
-    if args.json:
-        print(json.dumps(r))
-    else:
-        for k, v in r.items():
-            print(f"{k:24} {v}")
+        check_executor_args(args)
+        r = bench_evolve(config, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
+                         progress=not args.no_progress)
+    print_bench(r, as_json=args.json)
     return 0
+
+
+def print_bench(result: dict, *, as_json: bool) -> None:
+    """A benchmark's figures: one JSON object, or one aligned line per figure."""
+    if as_json:
+        print(json.dumps(result))
+        return
+    width = max(map(len, result), default=0)
+    for k, v in result.items():
+        print(f"{k:{width}} {v}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -169,9 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--n-a", type=int, default=16, help="controller: action clusters (default: %(default)s)")
     b.add_argument("--robots", type=int, default=1, help="sim: robots in one world (default: %(default)s)")
     b.add_argument("--python-loop", action="store_true", help="sim: measure the per-step Python API")
-    b.add_argument("--workers", type=int, default=None, help="evolve: worker processes (default: all cores)")
-    b.add_argument("--executor", choices=("process", "dask", "local"), default="process",
-                   help="evolve: where rollouts run (default: %(default)s)")
+    add_executor_flags(b, work="evolve's rollouts")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     progress.add_flag(b)
     params.add_flags(b, BENCH_FIELDS, defaults=params.default_config(params.Config().with_values({"experiment.arenas": ("easy",)})))

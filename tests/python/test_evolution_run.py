@@ -5,7 +5,7 @@ import pytest
 
 from evite import _core
 from evite.evolution import load_archive, load_best, read_log, run_evolution
-from evite.evolution.cli import main
+from evite.cli import main
 from evite.evolution.config import resolve_arena
 from evite.evolution.executors import LocalExecutor
 from evite.evolution.fitness import SensorimotorFitness

@@ -1,7 +1,11 @@
-"""``python -m evite.evolution evolve ...``."""
+"""``python -m evite.evolution evolve ...``: the package CLI's ``evolve`` on its own."""
 
+import argparse
 import sys
 
-from evite.evolution.cli import main
+from evite.cli import run
+from evite.evolution.cli import add_evolve_parser
 
-sys.exit(main())
+parser = argparse.ArgumentParser(prog="python -m evite.evolution")
+add_evolve_parser(parser.add_subparsers(dest="command", required=True))
+sys.exit(run(parser.parse_args()))

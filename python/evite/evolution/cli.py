@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from evite import params, progress
+from evite.evolution.executors import add_executor_flags
 
 #: the fields of the tree that ``evolve`` takes as flags
 EVOLVE_FIELDS = params.section_fields("sim", "phase1", "clusters")
@@ -27,10 +28,7 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="run directory")
     params.add_config_flag(p)
     params.add_flags(p, EVOLVE_FIELDS, defaults=params.default_config())
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
-    p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
-                   help="where rollouts run (default: %(default)s)")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://HOST:8786 (with --executor dask)")
+    add_executor_flags(p, work="rollouts")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     progress.add_flag(p)
@@ -38,38 +36,20 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def config_from_args(args) -> params.Config:
-    """The tree of parsed ``evolve`` arguments (ValueError if bad)."""
-    return params.config_from_args(args, params.Config())
-
-
 def run_evolve_command(args) -> int:
     """Runs ``evolve`` (a user error raises: the package's CLI prints it in one line, exit status 2)."""
-    from evite.evolution.config import resolve_arena
-    from evite.evolution.executors import check_choice, make_executor
-    from evite.evolution.run import run_evolution
-
-    config = config_from_args(args)
-    resolve_arena(config.phase1.arena)
-    check_choice(args.executor, workers=args.workers, scheduler=args.scheduler)
     from evite import arenas
+    from evite.evolution.executors import check_executor_args, executor_of_args
+    from evite.evolution.run import run_evolution
     from evite.outputs import prepare_out
 
+    config = params.config_from_args(args, params.Config())
+    check_executor_args(args)
     arenas.load_closed(config.phase1.arena)  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, resume=args.resume, force=args.force)
-    with make_executor(args.executor, workers=args.workers, scheduler=args.scheduler) as executor:
+    with executor_of_args(args) as executor:
         result = run_evolution(config, args.out, executor=executor, resume=args.resume, progress=not args.no_progress)
     last = result.log[-1]
     print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} nats, "
           f"n_s {last['n_s']}, n_a {last['n_a']}; archive {result.archive_path}")
     return 0
-
-
-def main(argv=None) -> int:
-    """``python -m evite.evolution evolve ...`` (the package CLI's ``evolve``, standalone)."""
-    parser = argparse.ArgumentParser(prog="evite")
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_evolve_parser(sub)
-    from evite.cli import run
-
-    return run(parser.parse_args(argv))

@@ -1,10 +1,8 @@
-"""Benchmark of phase 1: a full run (default: the paper's 200 generations,
-λ = 20, 2,000-step evaluations = 8 M simulated steps) into a temporary
-directory, timed.
-
-    python -m evite.evolution.evolve_bench --json [--generations 200] [--workers N] [--executor process|dask|local]
-
-(the flags of the configuration tree that a phase-1 run reads: --arena, --generations, --offspring, --steps, ...)
+"""Benchmark of phase 1: a full run (default: the paper's 200 generations of
+20 offspring, 2,000-step evaluations = 8 M simulated steps) into a temporary
+directory, timed: ``evite bench evolve --json [--generations 200] [--workers N]
+[--executor process|dask|local]`` (the flags of the configuration tree that
+the benchmark reads: --arena, --generations, --offspring, --steps, --algo).
 
 Prints wall seconds, simulated steps per second, the workers, where the time
 went (rollout, ε-scoring, the rest, final outputs; per generation, the
@@ -16,8 +14,6 @@ give side by side (parallel_ceiling) and what the pool keeps of it
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import tempfile
 import time
@@ -27,7 +23,7 @@ from evite.evolution.executors import LocalExecutor, make_executor
 from evite.evolution.run import run_evolution
 
 
-def bench_evolve(config: Config, *, workers: int | None = None, executor: str = "process",
+def bench_evolve(config: Config, *, workers: int | None = None, executor: str = "process", scheduler: str | None = None,
                  sample_every: int = 10, progress: bool = False) -> dict:
     """Runs and times one evolution; returns the figures as a dict.
 
@@ -38,20 +34,20 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
     other figure. The ceiling is what the cores give when each rolls out on
     its own, with no pool traffic at all.
     """
-    arena, generations, lam = config.phase1.arena, config.phase1.generations, config.phase1.offspring
+    arena, generations, offspring = config.phase1.arena, config.phase1.generations, config.phase1.offspring
     steps, seed, algo = config.sim.steps, config.seed, config.phase1.algo
     with tempfile.TemporaryDirectory(prefix="evite-bench-") as out:
         t0 = time.perf_counter()
-        ex = make_executor(executor, workers=workers)
+        ex = make_executor(executor, workers=workers, scheduler=scheduler)
         start_seconds = time.perf_counter() - t0
-        rec = _Recording(ex, lam=lam, every=sample_every)
+        rec = _Recording(ex, offspring=offspring, every=sample_every)
         try:
             r = run_evolution(config, out, executor=rec, progress=progress)
             wall = time.perf_counter() - t0 - rec.reference_seconds - rec.copy_seconds
-            ceiling, random_one_core = parallel_ceiling(ex, arena, lam, steps, seed)
+            ceiling, random_one_core = parallel_ceiling(ex, arena, offspring, steps, seed)
         finally:
             ex.close()
-    per_generation = lam * steps * config.phase1.eval_epochs
+    per_generation = offspring * steps * config.phase1.eval_epochs
     evolution_steps = generations * per_generation
     sampled_steps = rec.sampled * per_generation
     rollout = r.seconds["rollout"] - rec.reference_seconds
@@ -62,7 +58,7 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
         "arena": arena,
         "algo": algo,
         "generations": generations,
-        "lam": lam,
+        "offspring": offspring,
         "steps_per_evaluation": steps,
         "simulated_steps": evolution_steps,
         "executor": executor,
@@ -98,14 +94,14 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
 
 
 class _Recording:
-    """An executor's stand-in: every ``every``-th generation's rollout call (λ
-    genomes) is timed, then run again in this process and timed; everything
+    """An executor's stand-in: every ``every``-th generation's rollout call (its
+    offspring) is timed, then run again in this process and timed; everything
     else goes straight through."""
 
-    def __init__(self, inner, *, lam: int, every: int):
+    def __init__(self, inner, *, offspring: int, every: int):
         if every < 1:
             raise ValueError(f"sample_every must be >= 1, got {every}")
-        self.inner, self.lam, self.every = inner, lam, every
+        self.inner, self.offspring, self.every = inner, offspring, every
         self.kind, self.workers = inner.kind, inner.workers
         self.generation_calls = 0
         self.sampled = 0
@@ -117,7 +113,7 @@ class _Recording:
         t = time.perf_counter()
         r = self.inner.rollout(spec, genomes, seeds)
         dt = time.perf_counter() - t
-        if len(genomes) == self.lam:  # a generation (the archive re-runs μ genomes)
+        if len(genomes) == self.offspring:  # a generation (the archive re-runs the parents)
             if self.generation_calls % self.every == 0:
                 t = time.perf_counter()
                 LocalExecutor().rollout(spec, genomes, seeds)
@@ -134,8 +130,8 @@ class _Recording:
         return self.inner.map_unordered(fn, items)
 
 
-def _timed_rollouts(arena: str, lam: int, steps: int, seed: int, repeats: int) -> float:
-    """Seconds to roll out `repeats` × λ random genomes in the calling process."""
+def _timed_rollouts(arena: str, offspring: int, steps: int, seed: int, repeats: int) -> float:
+    """Seconds to roll out `repeats` × `offspring` random genomes in the calling process."""
     import numpy as np
 
     from evite import _core
@@ -146,15 +142,15 @@ def _timed_rollouts(arena: str, lam: int, steps: int, seed: int, repeats: int) -
     rng = np.random.default_rng(seed)
     seconds = 0.0
     for k in range(repeats):
-        genomes = rng.normal(0.0, 1.0, (lam, _core.GENOME_SIZE)).astype(np.float32)
-        seeds = np.arange(k * lam, (k + 1) * lam, dtype=np.uint64)
+        genomes = rng.normal(0.0, 1.0, (offspring, _core.GENOME_SIZE)).astype(np.float32)
+        seeds = np.arange(k * offspring, (k + 1) * offspring, dtype=np.uint64)
         t0 = time.perf_counter()
         _core.rollout_genomes(a, genomes, seeds, epochs=1, steps=steps)
         seconds += time.perf_counter() - t0
     return seconds
 
 
-def parallel_ceiling(executor, arena: str, lam: int, steps: int, seed: int, repeats: int = 10,
+def parallel_ceiling(executor, arena: str, offspring: int, steps: int, seed: int, repeats: int = 10,
                      rounds: int = 3) -> tuple[float, float]:
     """The share of one core's speed that each core keeps when all work side by
     side: the same random rollouts timed inside a worker, one task alone, then
@@ -163,47 +159,15 @@ def parallel_ceiling(executor, arena: str, lam: int, steps: int, seed: int, repe
     the median steps/s of the lone task (random genomes on one core)."""
     import statistics
 
-    task = (arena, lam, steps, seed, repeats)
+    task = (arena, offspring, steps, seed, repeats)
     shares, alone_rates = [], []
     for _ in range(rounds):
         alone = next(iter(executor.map_unordered(_timed_rollouts_task, [task])))
         together = list(executor.map_unordered(_timed_rollouts_task, [task] * executor.workers))
         shares.append(alone / (sum(together) / len(together)))
-        alone_rates.append(repeats * lam * steps / alone)
+        alone_rates.append(repeats * offspring * steps / alone)
     return statistics.median(shares), statistics.median(alone_rates)
 
 
 def _timed_rollouts_task(args) -> float:
     return _timed_rollouts(*args)
-
-
-#: the fields of the tree the benchmark takes as flags
-BENCH_FIELDS = ["seed", "sim.steps", "phase1.arena", "phase1.generations", "phase1.offspring", "phase1.algo"]
-
-
-def main(argv=None) -> int:
-    from evite import params, progress
-
-    p = argparse.ArgumentParser(prog="python -m evite.evolution.evolve_bench", description=__doc__.split("\n\n")[0])
-    params.add_flags(p, BENCH_FIELDS, defaults=params.default_config())
-    p.add_argument("--workers", type=int, default=None)
-    p.add_argument("--executor", choices=("process", "dask", "local"), default="process")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    progress.add_flag(p)
-    a = p.parse_args(argv)
-    try:
-        res = bench_evolve(params.config_from_args(a, Config()), workers=a.workers, executor=a.executor,
-                           progress=not a.no_progress)
-    except (ValueError, FileNotFoundError) as e:
-        print(f"evite bench evolve: error: {e}", file=os.sys.stderr)
-        return 2
-    if a.json:
-        print(json.dumps(res))
-    else:
-        for k, v in res.items():
-            print(f"{k:>22}: {v}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

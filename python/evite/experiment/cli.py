@@ -1,4 +1,5 @@
-"""The ``explore``, ``reproduce`` and ``sweep`` commands.
+"""The ``explore``, ``reproduce``, ``sweep`` and ``screen`` commands: they parse their arguments into a tree and
+call the experiment (``explore.run_explore``, ``reproduce.reproduce``, ``reproduce.sweep``, ``screen.run_screen``).
 
 Their flags are fields of the configuration tree (``evite.params``): the same
 flag sets the same field in every command.
@@ -10,10 +11,9 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
 
 from evite import params, progress
-from evite.outputs import write_text
+from evite.evolution.executors import add_executor_flags, check_executor_args, executor_of_args
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
 EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",
@@ -68,10 +68,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
     p.add_argument("--out", required=True, help="the folder of the results")
     params.add_flags(p, REPRODUCE_FIELDS, defaults=params.default_config(params.preset(preset_default)))
     p.set_defaults(preset_default=preset_default)
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
-    p.add_argument("--executor", choices=("process", "dask", "local"), default="process",
-                   help="where runs execute (default: %(default)s)")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address (with --executor dask)")
+    add_executor_flags(p)
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     progress.add_flag(p)
@@ -85,28 +82,16 @@ def reproduce_config(args, **defaults) -> params.Config:
     return base.with_values({**defaults, **params.flag_values(args)})
 
 
-def _check_executor(args) -> None:
-    from evite.evolution.executors import check_choice
-
-    check_choice(args.executor, workers=args.workers, scheduler=args.scheduler)
-
-
-def _executor(args):
-    from evite.evolution.executors import make_executor
-
-    return make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
-
-
 def _cmd_reproduce(args) -> int:
     from evite.experiment.reproduce import check_config, reproduce
 
     config = reproduce_config(args)
     check_config(config)
-    _check_executor(args)
+    check_executor_args(args)
     from evite.outputs import prepare_out
 
     prepare_out(args.out, resume=args.resume, force=args.force)
-    with _executor(args) as ex:
+    with executor_of_args(args) as ex:
         r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress)
     print((Path(args.out) / "table1.md").read_text())
     print(f"wrote {', '.join(str(p) for p in r['paths'].values())}")
@@ -115,8 +100,7 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from evite.experiment import report
-    from evite.experiment.reproduce import check_config, reproduce
+    from evite.experiment.reproduce import check_config, sweep
 
     name = args.param
     params.field_kind(name)  # an unknown field is refused here, naming the fields
@@ -127,29 +111,12 @@ def _cmd_sweep(args) -> int:
     configs = [base.with_values({name: v}) for v in values]  # every value checked before any work
     for c in configs:
         check_config(c)
-    _check_executor(args)
+    check_executor_args(args)
     from evite.outputs import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
-    out = Path(args.out)
-    rows = []
-    label = name.rsplit(".", 1)[-1]
-    with _executor(args) as ex:
-        for v, config in zip(values, configs):
-            sub = out / f"{label}={v}"
-            # each value's reproduction resumes what a previous sweep into DIR left
-            r = reproduce(config, sub, executor=ex, resume=True, progress=not args.no_progress, phase1_root=out)
-            for row in report.table1_rows(r["results"]):
-                rows.append({name: v, **row})
-    cols = [name] + report.TABLE1_COLUMNS
-    csv = ",".join(cols) + "\n" + "".join(",".join(str(r[c]) for c in cols) + "\n" for r in rows)
-    write_text(out / "sweep.csv", csv)
-    md = [f"# Sweep of {name}", "", f"| {name} | arena | method | p1 median | p1 mean | p2 mean | collisions/epoch |",
-          "| ---: | --- | --- | ---: | ---: | ---: | ---: |"]
-    md += [f"| {r[name]} | {r['arena']} | {report.METHOD_LABELS[r['method']]} | {r['p1_median']:.0f} | {r['p1_mean']:.1f} | "
-           f"{r['p2_mean']:.1f} | {r['collisions_mean']:.1f} |" for r in rows]
-    write_text(out / "sweep.md", "\n".join(md) + "\n")
-    print("\n".join(md))
+    with executor_of_args(args) as ex:
+        print(sweep(name, values, configs, args.out, executor=ex, progress=not args.no_progress), end="")
     return 0
 
 
@@ -165,11 +132,11 @@ def _cmd_screen(args) -> int:
     # every reading checked before any work (same_trees plans them)
     for dropped, kept in same_trees(base, readings).items():
         print(f"evite screen: reading {dropped} is the same tree as {kept}: it runs once, as {kept}", file=sys.stderr)
-    _check_executor(args)
+    check_executor_args(args)
     from evite.outputs import prepare_out
 
     prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds
-    with _executor(args) as ex:
+    with executor_of_args(args) as ex:
         run_screen(base, readings, args.out, executor=ex, progress=not args.no_progress)
     print((Path(args.out) / "screen.md").read_text())
     return 0
@@ -214,48 +181,15 @@ def explore_config(args) -> tuple[params.Config, Path]:
 
 def _cmd_explore(args) -> int:
     from evite import arenas
-    from evite.experiment.discretise import ensure_discretisation
-    from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
+    from evite.experiment.explore import run_explore
 
     config, p1 = explore_config(args)
-    from evite.outputs import check_out, prepare_out
-
-    check_out(args.out, force=args.force)
-    method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
-    epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
-    out = Path(args.out)
-    arena = arenas.load(arena_name)
-    # the discretisation is cached beside the phase-1 run: what it refuses is refused before --out is touched
-    show = not args.no_progress
-    disc_path, disc = ensure_discretisation(p1, config, progress=show)
-    from evite.target import parse_target
-
-    parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
-    prepare_out(args.out, force=args.force)
-    write_text(out / "config.toml", params.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
-        "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
-    controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
-    learns = method in ("im", "evite")
-    if learns:
-        write_table_file(controller, out / "tables-initial.evtab")
-    with progress.bar(f"{method} in {arena.name}", epochs, unit="epoch", enabled=show) as b:
-        r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim),
-                           on_epoch=b.update if show else None)
-    lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
-    lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
-              for e in range(epochs)]
-    write_text(out / "epochs.csv", "\n".join(lines) + "\n")
-    if learns:
-        write_table_file(controller, out / "tables.evtab")
-    summary = {"method": method, "arena": arena.name, "seed": seed, "epochs": epochs, "steps": steps,
-               "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
-               "collisions_mean": float(np.mean(r["collisions"])), "target": config.clusters.target,
-               "n_s": disc.n_s, "n_a": disc.n_a,
-               "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
-    write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    summary = run_explore(config, p1, args.out, force=args.force, progress=not args.no_progress)
     print(json.dumps(summary))
-    if learns:
+    if summary["method"] in ("im", "evite"):
+        out, arena = Path(args.out), arenas.load(config.experiment.arenas[0])
         print(f"tables: {out / 'tables.evtab'} (learned), {out / 'tables-initial.evtab'} (as the run began: "
               f"evite-controller sim --table {out / 'tables-initial.evtab'} --arena {arena.source} "
-              f"--epochs {epochs} --steps {steps} --seed {seed} gives epochs.csv's p1, p2, collisions)")
+              f"--epochs {summary['epochs']} --steps {summary['steps']} --seed {summary['seed']} gives epochs.csv's p1, "
+              f"p2, collisions)")
     return 0

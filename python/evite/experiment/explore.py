@@ -3,6 +3,7 @@ exploring an arena; and the binary's counterpart, a table file run in the simula
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
@@ -102,3 +103,52 @@ def load_table_file(path: str | os.PathLike, *, run_seed: int) -> _core.Controll
 def run_table_file(table: str | os.PathLike, arena: _core.Arena, *, epochs: int, steps: int, seed: int) -> dict:
     """What ``evite-controller sim --table FILE --arena A --epochs E --steps T --seed S`` computes."""
     return run_controller(arena, load_table_file(table, run_seed=seed), epochs=epochs, steps=steps, seed=seed)
+
+
+def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, force: bool = False,
+                progress: bool = False) -> dict:
+    """One run of ``config.experiment.methods[0]`` in ``config.experiment.arenas[0]`` from a phase-1 run directory,
+    into ``out``: config.toml (which reruns it), epochs.csv, summary.json and, for IM and EvITE, the table files as
+    the run began and as it ended. ``out`` is checked before the discretisation (cached beside the phase-1 run) is
+    made, and written only once it is known to fit ``clusters.target``. Returns the summary.
+
+    Raises:
+        ValueError: ``out`` is refused (see ``evite.outputs.check_out``), or the tables do not fit the target.
+    """
+    from evite import arenas
+    from evite import params as tree
+    from evite.experiment.discretise import ensure_discretisation
+    from evite.outputs import check_out, prepare_out, write_text
+    from evite.progress import bar
+    from evite.target import parse_target
+
+    check_out(out, force=force)
+    p1, out = Path(phase1), Path(out)
+    method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
+    epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
+    arena = arenas.load(arena_name)
+    disc_path, disc = ensure_discretisation(p1, config, progress=progress)
+    parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
+    prepare_out(out, force=force)
+    write_text(out / "config.toml", tree.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
+        "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
+    controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
+    learns = method in ("im", "evite")
+    if learns:
+        write_table_file(controller, out / "tables-initial.evtab")
+    with bar(f"{method} in {arena.name}", epochs, unit="epoch", enabled=progress) as b:
+        r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim),
+                           on_epoch=b.update if progress else None)
+    lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
+    lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
+              for e in range(epochs)]
+    write_text(out / "epochs.csv", "\n".join(lines) + "\n")
+    if learns:
+        write_table_file(controller, out / "tables.evtab")
+    summary = {"method": method, "arena": arena.name, "seed": seed, "epochs": epochs, "steps": steps,
+               "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
+               "collisions_mean": float(np.mean(r["collisions"])), "target": config.clusters.target,
+               "n_s": disc.n_s, "n_a": disc.n_a,
+               "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
+    write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    return summary

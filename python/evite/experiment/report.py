@@ -282,3 +282,26 @@ def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int, aren
     paths["fig2.png"] = out_dir / "fig2.png"
     paths["fig3.png"] = out_dir / "fig3.png"
     return paths
+
+
+# ---------------------------------------------------------------- a sweep
+
+
+def sweep_rows(name: str, value, results: list[RunResult]) -> list[dict]:
+    """Table 1's rows of one value's reproduction, each with the swept field's value."""
+    return [{name: value, **row} for row in table1_rows(results)]
+
+
+def sweep_csv(name: str, rows: list[dict]) -> str:
+    """sweep.csv: the swept field, then Table 1's columns, one row per (value, arena, method)."""
+    cols = [name] + TABLE1_COLUMNS
+    return ",".join(cols) + "\n" + "".join(",".join(str(r[c]) for c in cols) + "\n" for r in rows)
+
+
+def sweep_markdown(name: str, rows: list[dict]) -> str:
+    """sweep.md: per value, arena and method, p1's median and mean, p2's mean and the collisions per epoch."""
+    md = [f"# Sweep of {name}", "", f"| {name} | arena | method | p1 median | p1 mean | p2 mean | collisions/epoch |",
+          "| ---: | --- | --- | ---: | ---: | ---: | ---: |"]
+    md += [f"| {r[name]} | {r['arena']} | {METHOD_LABELS[r['method']]} | {r['p1_median']:.0f} | {r['p1_mean']:.1f} | "
+           f"{r['p2_mean']:.1f} | {r['collisions_mean']:.1f} |" for r in rows]
+    return "\n".join(md) + "\n"

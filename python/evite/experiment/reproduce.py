@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import _core, arenas
+from evite import arenas
 from evite.evolution.config import phase1_key
 from evite.evolution.run import run_evolution
 from evite.experiment import report
@@ -234,3 +234,19 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
                                                 "workers": getattr(executor, "workers", 1)}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}
+
+
+def sweep(name: str, values: list, configs: list[Config], out, *, executor, progress: bool = True) -> str:
+    """A reproduction per value of the field `name` (configs[k] is the tree with values[k]) into ``out/LABEL=VALUE``,
+    each resuming what a previous sweep into ``out`` left and sharing the phase-1 runs of ``out``; writes sweep.csv
+    and sweep.md and returns the markdown."""
+    out = Path(out)
+    label = name.rsplit(".", 1)[-1]
+    rows = []
+    for v, config in zip(values, configs):
+        r = reproduce(config, out / f"{label}={v}", executor=executor, resume=True, progress=progress, phase1_root=out)
+        rows += report.sweep_rows(name, v, r["results"])
+    write_text(out / "sweep.csv", report.sweep_csv(name, rows))
+    md = report.sweep_markdown(name, rows)
+    write_text(out / "sweep.md", md)
+    return md
