@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from evite.evolution.cmaes import CMAES
-from evite.evolution.es import MuPlusLambdaES
+from evite.evolution.es import PlusSelectionES
 
 STRATEGIES = [
-    lambda seed=0: MuPlusLambdaES(dim=6, mu=2, lam=6, seed=seed, init_scale=1.0, sigma0=0.5),
-    lambda seed=0: CMAES(dim=6, lam=6, mu=2, seed=seed),
+    lambda seed=0: PlusSelectionES(dim=6, parents=2, offspring=6, seed=seed, init_scale=1.0, sigma0=0.5),
+    lambda seed=0: CMAES(dim=6, offspring=6, parents=2, seed=seed),
 ]
 
 
@@ -29,7 +29,7 @@ def test_tell_before_ask_and_wrong_count_are_refused(make):
 
 def test_constructors_are_keyword_only():
     with pytest.raises(TypeError):
-        MuPlusLambdaES(6, 2, 6, 0)
+        PlusSelectionES(6, 2, 6, 0)
     with pytest.raises(TypeError):
         CMAES(6, 6, 0)
 
@@ -47,8 +47,8 @@ def test_same_seed_same_genomes_other_seed_others(make):
         c.tell(-np.sum(xc**2, axis=1))
 
 
-def test_es_keeps_the_mu_best_of_parents_and_offspring():
-    es = MuPlusLambdaES(dim=3, mu=2, lam=4, seed=0, init_scale=1.0, sigma0=0.5)
+def test_es_keeps_the_best_of_parents_and_offspring():
+    es = PlusSelectionES(dim=3, parents=2, offspring=4, seed=0, init_scale=1.0, sigma0=0.5)
     x0 = es.ask()
     es.tell([1.0, 4.0, 3.0, 2.0])
     parents, fit = es.best()
@@ -92,7 +92,7 @@ def test_state_dict_round_trip_continues_identically(make):
 
 def test_cmaes_leaves_numpy_global_state_alone():
     before = np.random.get_state()[1].copy()
-    s = CMAES(dim=6, lam=6, seed=0)
+    s = CMAES(dim=6, offspring=6, parents=2, seed=0)
     x = s.ask()
     s.tell(-np.sum(x**2, 1))
     np.testing.assert_array_equal(np.random.get_state()[1], before)
@@ -103,8 +103,8 @@ def _sphere(x):
 
 
 def test_reevaluated_parents_are_asked_again_and_take_their_new_fitness():
-    es = MuPlusLambdaES(dim=4, mu=2, lam=5, seed=3, init_scale=1.0, sigma0=0.5, reevaluate_parents=True)
-    plain = MuPlusLambdaES(dim=4, mu=2, lam=5, seed=3, init_scale=1.0, sigma0=0.5)
+    es = PlusSelectionES(dim=4, parents=2, offspring=5, seed=3, init_scale=1.0, sigma0=0.5, reevaluate_parents=True)
+    plain = PlusSelectionES(dim=4, parents=2, offspring=5, seed=3, init_scale=1.0, sigma0=0.5)
     g0 = es.ask()
     assert g0.shape == (5, 4) and np.array_equal(g0, plain.ask())
     es.tell(_sphere(g0))
@@ -126,7 +126,7 @@ def test_reevaluated_parents_are_asked_again_and_take_their_new_fitness():
 def test_reevaluating_es_is_deterministic_for_a_seed():
     runs = []
     for _ in range(2):
-        es = MuPlusLambdaES(dim=3, mu=2, lam=4, seed=9, init_scale=1.0, sigma0=0.5, reevaluate_parents=True)
+        es = PlusSelectionES(dim=3, parents=2, offspring=4, seed=9, init_scale=1.0, sigma0=0.5, reevaluate_parents=True)
         rng = np.random.default_rng(0)  # a noisy fitness, the same noise in both runs
         out = []
         for _ in range(5):

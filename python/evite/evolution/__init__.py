@@ -8,13 +8,13 @@ outputs, and the ``evolve`` command.
 from evite.evolution.archive import Archive, load_archive
 from evite.evolution.cmaes import CMAES
 from evite.evolution.config import phase1_key, resolve_arena
-from evite.evolution.es import MuPlusLambdaES
+from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
 from evite.evolution.fitness import SensorimotorFitness, entropy, epsilon_count
 from evite.evolution.run import EvolutionResult, load_best, read_log, run_evolution, world_seeds
 
 __all__ = [
-    "Archive", "CMAES", "DaskExecutor", "EvolutionResult", "LocalExecutor", "MuPlusLambdaES", "ProcessExecutor",
+    "Archive", "CMAES", "DaskExecutor", "EvolutionResult", "LocalExecutor", "PlusSelectionES", "ProcessExecutor",
     "SensorimotorFitness", "entropy", "epsilon_count", "load_archive", "load_best", "make_executor", "phase1_key",
     "read_log", "resolve_arena", "run_evolution", "world_seeds",
 ]

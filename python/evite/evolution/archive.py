@@ -1,4 +1,4 @@
-"""The archive K (the paper's §3.1): trajectories of the μ best genomes of a run's last
+"""The archive K (the paper's §3.1): trajectories of the best genomes (the ES's parents) of a run's last
 generation, each re-run for several epochs, ready for phase 2. Stored as one
 ``.npz`` read without pickle."""
 

@@ -1,4 +1,4 @@
-"""CMA-ES from the ``cma`` package behind the same ask/tell as the (μ+λ)-ES.
+"""CMA-ES from the ``cma`` package behind the same ask/tell as the plus-selection ES.
 
 ``cma`` minimises, so fitness is negated. Its random draws come from a
 ``np.random.default_rng(seed)`` passed as its ``randn`` option, never from
@@ -19,29 +19,31 @@ class CMAES:
 
     Args:
         dim: genome length.
-        lam: population size.
+        offspring: population size.
         seed: seeds every draw.
         sigma0: initial step size (the std of generation 0 around x0).
         x0: initial mean; zeros if not given.
-        mu: how many best genomes best() returns.
+        parents: how many best genomes best() returns.
     """
 
-    def __init__(self, *, dim: int, lam: int = 20, seed: int, sigma0: float = 1.0, x0=None, mu: int = 5):
+    def __init__(self, *, dim: int, offspring: int, seed: int, sigma0: float = 1.0, x0=None, parents: int):
         import cma
 
         if dim < 2:
             raise ValueError(f"CMA-ES needs dim >= 2, got {dim}")
-        if lam < 2 or not 1 <= mu <= lam:
-            raise ValueError(f"need lam >= 2 and 1 <= mu <= lam, got lam={lam}, mu={mu}")
+        if offspring < 2 or not 1 <= parents <= offspring:
+            raise ValueError(f"need offspring >= 2 and 1 <= parents <= offspring, got offspring={offspring}, "
+                             f"parents={parents}")
         if not sigma0 > 0:
             raise ValueError(f"sigma0 must be > 0, got {sigma0}")
-        self.dim, self.lam, self.mu, self.seed, self.sigma0 = int(dim), int(lam), int(mu), int(seed), float(sigma0)
+        self.dim, self.n_offspring, self.n_parents = int(dim), int(offspring), int(parents)
+        self.seed, self.sigma0 = int(seed), float(sigma0)
         self._x0 = np.zeros(self.dim) if x0 is None else np.asarray(x0, float)
         if self._x0.shape != (self.dim,):
             raise ValueError(f"x0 must have shape ({self.dim},), got {self._x0.shape}")
         rng = np.random.default_rng(self.seed)
         opts = {
-            "popsize": self.lam,
+            "popsize": self.n_offspring,
             "seed": np.nan,  # no global seeding: draws come from randn below
             "randn": lambda *shape: rng.standard_normal(shape),
             "verbose": -9,
@@ -65,15 +67,15 @@ class CMAES:
         return len(self._history)
 
     def ask(self) -> np.ndarray:
-        """The λ genomes (λ, dim) float32 of the current generation."""
+        """The offspring (offspring, dim) float32 of the current generation."""
         if self._pending is not None:
             raise RuntimeError("ask() called twice: tell() the fitness of the last ask() first")
         self._pending = self._es.ask()
         return np.asarray(self._pending, dtype=np.float32)
 
     def tell(self, fitness) -> None:
-        """The fitness (λ,) of the genomes of the last ask(), higher is better."""
-        f = checked_fitness(fitness, lam=self.lam, pending=self._pending)
+        """The fitness (offspring,) of the genomes of the last ask(), higher is better."""
+        f = checked_fitness(fitness, asked=self.n_offspring, pending=self._pending)
         self._es.tell(self._pending, list(-f))
         self._last_x = np.asarray(self._pending, dtype=np.float32)
         self._last_f = f.copy()
@@ -81,8 +83,8 @@ class CMAES:
         self._pending = None
 
     def best(self) -> tuple[np.ndarray, np.ndarray]:
-        """The μ best genomes (μ, dim) of the last generation and their fitness, best first."""
-        order = np.argsort(-self._last_f, kind="stable")[: self.mu]
+        """The `parents` best genomes (parents, dim) of the last generation and their fitness, best first."""
+        order = np.argsort(-self._last_f, kind="stable")[: self.n_parents]
         return self._last_x[order].copy(), self._last_f[order].copy()
 
     @property
@@ -93,7 +95,7 @@ class CMAES:
     def state_dict(self) -> dict[str, np.ndarray]:
         if self._pending is not None:
             raise RuntimeError("state_dict() between ask() and tell(): tell() first")
-        h = np.array(self._history) if self._history else np.zeros((0, self.lam))
+        h = np.array(self._history) if self._history else np.zeros((0, self.n_offspring))
         return {"fitness_history": h}
 
     def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
@@ -101,8 +103,8 @@ class CMAES:
         if self._history or self._pending is not None:
             raise RuntimeError("load_state_dict() needs a fresh CMAES")
         h = np.asarray(state["fitness_history"], float)
-        if h.ndim != 2 or h.shape[1] != self.lam:
-            raise ValueError(f"CMA-ES state has a history of shape {h.shape}, expected (G, {self.lam})")
+        if h.ndim != 2 or h.shape[1] != self.n_offspring:
+            raise ValueError(f"CMA-ES state has a history of shape {h.shape}, expected (G, {self.n_offspring})")
         for f in h:
             self.ask()
             self.tell(f)

@@ -1,14 +1,16 @@
-"""A (μ+λ) evolution strategy with self-adaptive Gaussian mutation (docs/evolution.md).
+"""A plus-selection evolution strategy (parents + offspring) with self-adaptive Gaussian mutation (docs/evolution.md).
 
 Each individual carries one step size σ. An offspring copies a parent drawn
 uniformly, mutates σ log-normally (σ' = σ exp(τ N(0, 1)), τ = 1/√(2n)), then
-its genome (x' = x + σ' N(0, I)). The μ best of parents and offspring survive
-(ties: parents first, then offspring in order). Generation 0 is λ genomes
-drawn from N(0, init_scale²). Fitness is maximised.
+its genome (x' = x + σ' N(0, I)). The `parents` best of parents and offspring
+survive (ties: parents first, then offspring in order). Generation 0 is
+`offspring` genomes drawn from N(0, init_scale²). Fitness is maximised. The
+population sizes are never called μ and λ here: those are the paper's window
+lengths of phase 2 (docs/model.md's glossary).
 
-With ``reevaluate_parents``, each generation after the first asks for the μ
-parents (first) and the λ offspring together, and the parents' new fitness
-replaces their old one before the μ best are kept: under a noisy fitness a
+With ``reevaluate_parents``, each generation after the first asks for the
+parents (first) and the offspring together, and the parents' new fitness
+replaces their old one before the best are kept: under a noisy fitness a
 parent that was lucky once does not stay for good. The offspring are drawn
 exactly as without it.
 
@@ -24,25 +26,25 @@ SIGMA_MIN = 1e-4  #: step sizes are clipped to [SIGMA_MIN, SIGMA_MAX]
 SIGMA_MAX = 10.0
 
 
-def checked_fitness(fitness, *, lam: int, pending) -> np.ndarray:
-    """The fitness (λ,) that tell() received, as floats; refuses a tell() out of order or of the wrong size."""
+def checked_fitness(fitness, *, asked: int, pending) -> np.ndarray:
+    """The fitness (asked,) that tell() received, as floats; refuses a tell() out of order or of the wrong size."""
     if pending is None:
         raise RuntimeError("tell() before ask(): ask() for genomes first")
     f = np.asarray(fitness, dtype=float)
-    if f.shape != (lam,):
-        raise ValueError(f"tell() needs {lam} fitness values (one per asked genome), got shape {f.shape}")
+    if f.shape != (asked,):
+        raise ValueError(f"tell() needs {asked} fitness values (one per asked genome), got shape {f.shape}")
     if not np.all(np.isfinite(f)):
         raise ValueError("tell() got a fitness that is not finite")
     return f
 
 
-class MuPlusLambdaES:
-    """The (μ+λ)-ES behind ask/tell.
+class PlusSelectionES:
+    """The plus-selection ES behind ask/tell.
 
     Args:
         dim: genome length.
-        mu: parents kept.
-        lam: offspring per generation.
+        parents: parents kept.
+        offspring: offspring per generation.
         seed: seeds every draw.
         init_scale: std of generation 0's genomes.
         sigma0: the initial step size of every individual.
@@ -50,15 +52,15 @@ class MuPlusLambdaES:
             replaces the old).
     """
 
-    def __init__(self, *, dim: int, mu: int, lam: int, seed: int, init_scale: float, sigma0: float,
+    def __init__(self, *, dim: int, parents: int, offspring: int, seed: int, init_scale: float, sigma0: float,
                  reevaluate_parents: bool = False):
         if dim < 1:
             raise ValueError(f"dim must be >= 1, got {dim}")
-        if not 1 <= mu <= lam:
-            raise ValueError(f"need 1 <= mu <= lam, got mu={mu}, lam={lam}")
+        if not 1 <= parents <= offspring:
+            raise ValueError(f"need 1 <= parents <= offspring, got parents={parents}, offspring={offspring}")
         if not (init_scale > 0 and sigma0 > 0):
             raise ValueError(f"init_scale and sigma0 must be > 0, got {init_scale}, {sigma0}")
-        self.dim, self.mu, self.lam, self.seed = int(dim), int(mu), int(lam), int(seed)
+        self.dim, self.n_parents, self.n_offspring, self.seed = int(dim), int(parents), int(offspring), int(seed)
         self.init_scale, self.sigma0 = float(init_scale), float(sigma0)
         self.reevaluate_parents = bool(reevaluate_parents)
         self.tau = 1.0 / np.sqrt(2.0 * self.dim)
@@ -69,18 +71,18 @@ class MuPlusLambdaES:
         self._pending: tuple[np.ndarray, np.ndarray] | None = None
 
     def ask(self) -> np.ndarray:
-        """The genomes (n, dim) float32 of the current generation: the λ offspring, preceded by the
-        parents (n = μ + λ) with ``reevaluate_parents`` after generation 0."""
+        """The genomes (n, dim) float32 of the current generation: the offspring, preceded by the
+        parents (n = parents + offspring) with ``reevaluate_parents`` after generation 0."""
         if self._pending is not None:
             raise RuntimeError("ask() called twice: tell() the fitness of the last ask() first")
         rng = np.random.default_rng([self.seed, self.generation])
         if self.generation == 0:
-            x = rng.normal(0.0, self.init_scale, (self.lam, self.dim))
-            sigma = np.full(self.lam, self.sigma0)
+            x = rng.normal(0.0, self.init_scale, (self.n_offspring, self.dim))
+            sigma = np.full(self.n_offspring, self.sigma0)
         else:
-            pick = rng.integers(0, len(self.parents), self.lam)
-            sigma = np.clip(self.parent_sigma[pick] * np.exp(self.tau * rng.standard_normal(self.lam)), SIGMA_MIN, SIGMA_MAX)
-            x = self.parents[pick].astype(np.float64) + sigma[:, None] * rng.standard_normal((self.lam, self.dim))
+            pick = rng.integers(0, len(self.parents), self.n_offspring)
+            sigma = np.clip(self.parent_sigma[pick] * np.exp(self.tau * rng.standard_normal(self.n_offspring)), SIGMA_MIN, SIGMA_MAX)
+            x = self.parents[pick].astype(np.float64) + sigma[:, None] * rng.standard_normal((self.n_offspring, self.dim))
         x = x.astype(np.float32)
         self._pending = (x, sigma)
         if self.reevaluate_parents and len(self.parents):
@@ -90,19 +92,19 @@ class MuPlusLambdaES:
     def tell(self, fitness) -> None:
         """The fitness of the genomes of the last ask(), in its order, higher is better."""
         again = len(self.parents) if self.reevaluate_parents else 0
-        f = checked_fitness(fitness, lam=self.lam + again, pending=self._pending)
+        f = checked_fitness(fitness, asked=self.n_offspring + again, pending=self._pending)
         x, sigma = self._pending
         parent_f = f[:again] if again else self.parent_fitness
         pool_x = np.concatenate([self.parents, x])
         pool_s = np.concatenate([self.parent_sigma, sigma])
         pool_f = np.concatenate([parent_f, f[again:]])
-        keep = np.argsort(-pool_f, kind="stable")[: self.mu]
+        keep = np.argsort(-pool_f, kind="stable")[: self.n_parents]
         self.parents, self.parent_sigma, self.parent_fitness = pool_x[keep], pool_s[keep], pool_f[keep]
         self._pending = None
         self.generation += 1
 
     def best(self) -> tuple[np.ndarray, np.ndarray]:
-        """The μ parents (μ, dim) and their fitness (μ,), best first."""
+        """The parents (parents, dim) and their fitness (parents,), best first."""
         return self.parents.copy(), self.parent_fitness.copy()
 
     @property
@@ -123,8 +125,8 @@ class MuPlusLambdaES:
 
     def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
         parents = np.asarray(state["parents"], np.float32)
-        if parents.ndim != 2 or parents.shape[1] != self.dim or len(parents) > self.mu:
-            raise ValueError(f"ES state has parents of shape {parents.shape}, expected (<= {self.mu}, {self.dim})")
+        if parents.ndim != 2 or parents.shape[1] != self.dim or len(parents) > self.n_parents:
+            raise ValueError(f"ES state has parents of shape {parents.shape}, expected (<= {self.n_parents}, {self.dim})")
         self.generation = int(state["generation"])
         self.parents = parents
         self.parent_sigma = np.asarray(state["parent_sigma"], float)

@@ -5,11 +5,11 @@ One run directory holds:
 - ``config.toml``: the whole configuration tree (and facts of the run: arena file, n_s, n_a of K);
 - ``log.csv``: one row per generation (LOG_COLUMNS);
 - ``checkpoint.npz``: the state after the last finished generation;
-- ``best.npz``: the μ best genomes of the last generation and their fitness;
+- ``best.npz``: the best genomes (phase1.parents of them) of the last generation and their fitness;
 - ``archive.npz``: the archive K, their trajectories re-run (see archive.py);
 - ``fitness.png``: fitness, n_s and n_a per generation.
 
-Each generation: the strategy asks for λ genomes; genome k of generation g is
+Each generation: the strategy asks for its offspring; genome k of generation g is
 rolled out in a world seeded from (run seed, g, k) on whatever executor;
 the trajectories are scored in genome order against the run-long ε-clusters;
 the strategy is told; the log and checkpoint are written atomically. So a run
@@ -31,7 +31,7 @@ from evite import _core
 from evite.evolution.archive import Archive
 from evite.evolution.cmaes import CMAES
 from evite.evolution.config import arena_text, phase1_key
-from evite.evolution.es import MuPlusLambdaES
+from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
@@ -65,9 +65,9 @@ def make_strategy(config: Config):
     """The config's strategy, fresh."""
     p = config.phase1
     if p.algo == "es":
-        return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=p.parents, lam=p.offspring, seed=config.seed,
+        return PlusSelectionES(dim=_core.GENOME_SIZE, parents=p.parents, offspring=p.offspring, seed=config.seed,
                               init_scale=p.init_scale, sigma0=p.sigma0, reevaluate_parents=p.reevaluate_parents)
-    return CMAES(dim=_core.GENOME_SIZE, lam=p.offspring, mu=p.parents, seed=config.seed, sigma0=p.init_scale)
+    return CMAES(dim=_core.GENOME_SIZE, offspring=p.offspring, parents=p.parents, seed=config.seed, sigma0=p.init_scale)
 
 
 @dataclasses.dataclass
@@ -79,8 +79,8 @@ class EvolutionResult:
         generations_done: generations finished (and checkpointed).
         finished: all generations done and every output written.
         log: one dict per generation (LOG_COLUMNS).
-        best_genomes: (μ, 112) float32, best first.
-        best_fitness: (μ,) nats.
+        best_genomes: (parents, 112) float32, best first.
+        best_fitness: (parents,) nats.
         archive_path: archive.npz, when finished.
         n_s, n_a: clusters of the run so far.
         seconds: wall time of this call's parts: rollout, score (ε-clustering
@@ -279,7 +279,7 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT))
     write_bytes(out / "best.npz", buf.getvalue())
 
-    # the archive K: the μ best re-run for archive_epochs epochs each
+    # the archive K: the best genomes re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
     k_spec = spec.with_options(epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
@@ -310,7 +310,7 @@ GENOME_LAYOUT = (
 
 
 def load_best(path) -> tuple[np.ndarray, np.ndarray]:
-    """The μ best genomes (μ, 112) float32 and fitness (μ,) of a run's best.npz."""
+    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz."""
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such file")
