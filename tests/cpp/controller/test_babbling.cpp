@@ -63,7 +63,7 @@ static void check_stream(BabbleTest test, std::uint32_t threshold, std::uint64_t
   CHECK(changes >= 3);  // states did leave babbling during the stream
 }
 
-static void test_each_babbling_test_matches_brute_force_over_random_streams() {
+TEST_CASE("each_babbling_test_matches_brute_force_over_random_streams") {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     check_stream(BabbleTest::AllBelow, 0, seed);
     check_stream(BabbleTest::AllBelow, 4, seed);
@@ -73,7 +73,7 @@ static void test_each_babbling_test_matches_brute_force_over_random_streams() {
   }
 }
 
-static void test_the_three_tests_differ_on_one_state() {
+TEST_CASE("the_three_tests_differ_on_one_state") {
   static C c(1);
   ControllerParams p = evite_test::params(4, 8);
   // state 0: action 0 tried 4 times (its window full), the others never
@@ -87,7 +87,7 @@ static void test_the_three_tests_differ_on_one_state() {
   }
 }
 
-static void test_threshold_ranges_follow_the_test() {
+TEST_CASE("threshold_ranges_follow_the_test") {
   static C c(1);
   ControllerParams p = evite_test::params(12, 8);
   p.babble_test = BabbleTest::SumBelow;
@@ -100,9 +100,4 @@ static void test_threshold_ranges_follow_the_test() {
   CHECK(configure_line(&c, p, 6, 5) == Status::BadParameter);
 }
 
-int main() {
-  test_each_babbling_test_matches_brute_force_over_random_streams();
-  test_the_three_tests_differ_on_one_state();
-  test_threshold_ranges_follow_the_test();
-  return evite_test::report("controller.babbling");
-}
+TEST_MAIN()

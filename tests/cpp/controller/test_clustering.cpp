@@ -5,7 +5,7 @@
 
 using namespace evite::ctl;
 
-static void test_epsilon_clustering_opens_clusters_beyond_epsilon() {
+TEST_CASE("epsilon_clustering_opens_clusters_beyond_epsilon") {
   FixedEpsilonClusters<3, 2> e(10.0f);
   int idx = -1;
   const float a[2] = {0, 0}, b[2] = {6, 8}, c[2] = {6.1f, 8}, d[2] = {-20, 0}, f[2] = {100, 100};
@@ -25,7 +25,7 @@ static void test_epsilon_clustering_opens_clusters_beyond_epsilon() {
   CHECK(e.reset(5.0f) == Status::Ok && e.size() == 0 && e.nearest(a) == -1);
 }
 
-static void test_nearest_centre_ties_go_to_lowest_index() {
+TEST_CASE("nearest_centre_ties_go_to_lowest_index") {
   const float centres[3 * 2] = {1, 0, -1, 0, 0, 5};
   const float v[2] = {0, 0};
   CHECK_EQ(nearest_centre<2>(centres, 3, v), 0);
@@ -48,7 +48,7 @@ static int full_scan(const float* centres, int n, const float* v) {
   return best;
 }
 
-static void test_hinted_search_equals_a_full_scan() {
+TEST_CASE("hinted_search_equals_a_full_scan") {
   // random centres on a coarse lattice (many exact ties) and random queries, every hint
   evite::ctl::PortableRng rng(7);
   constexpr int kN = 40, kDim = 8;
@@ -73,7 +73,7 @@ static void test_hinted_search_equals_a_full_scan() {
   CHECK(ties > 0);  // the lattice does produce ties, so the tie rule was exercised
 }
 
-static void test_index_matches_a_full_scan_on_spread_centres() {
+TEST_CASE("index_matches_a_full_scan_on_spread_centres") {
   // 600 centres in clumps over the IR range (several blocks and a partial one), queries anywhere
   evite::ctl::PortableRng rng(11);
   constexpr int kN = 600, kDim = 8;
@@ -93,7 +93,7 @@ static void test_index_matches_a_full_scan_on_spread_centres() {
   CHECK_EQ(mismatches, 0);
 }
 
-static void test_every_kernel_gives_the_full_scan_answer() {
+TEST_CASE("every_kernel_gives_the_full_scan_answer") {
   // lattice centres (exact ties across lanes and blocks) and a partial last block;
   // the portable scan always, the x86 vector scans where this processor runs them
   evite::ctl::PortableRng rng(5);
@@ -124,11 +124,4 @@ static void test_every_kernel_gives_the_full_scan_answer() {
   CHECK(kernels_run >= 300);
 }
 
-int main() {
-  test_every_kernel_gives_the_full_scan_answer();
-  test_index_matches_a_full_scan_on_spread_centres();
-  test_epsilon_clustering_opens_clusters_beyond_epsilon();
-  test_nearest_centre_ties_go_to_lowest_index();
-  test_hinted_search_equals_a_full_scan();
-  return evite_test::report("test_clustering");
-}
+TEST_MAIN()

@@ -7,14 +7,14 @@
 
 using namespace evite::ctl;
 
-static void test_deterministic_ln_matches_libm() {
+TEST_CASE("deterministic_ln_matches_libm") {
   for (std::uint32_t c = 1; c <= 65535; ++c) {
     const double ref = std::log(static_cast<double>(c));
     CHECK_NEAR(deterministic_ln(c), ref, 4e-15 * (1.0 + ref));
   }
 }
 
-static void test_clogc_table_is_rounded_c_ln_c() {
+TEST_CASE("clogc_table_is_rounded_c_ln_c") {
   static constexpr ClogcTable<500> t{};
   CHECK_EQ(t[0], 0);
   CHECK_EQ(t[1], 0);
@@ -24,7 +24,7 @@ static void test_clogc_table_is_rounded_c_ln_c() {
   }
 }
 
-static void test_entropy_from_sum_matches_direct_formula() {
+TEST_CASE("entropy_from_sum_matches_direct_formula") {
   static constexpr ClogcTable<500> t{};
   // counts {3, 1, 4, 1, 5}: n = 14
   const int counts[5] = {3, 1, 4, 1, 5};
@@ -42,9 +42,4 @@ static void test_entropy_from_sum_matches_direct_formula() {
   CHECK_EQ(entropy_from_sum(t, 9, t[9]), 0.0f);
 }
 
-int main() {
-  test_deterministic_ln_matches_libm();
-  test_clogc_table_is_rounded_c_ln_c();
-  test_entropy_from_sum_matches_direct_formula();
-  return evite_test::report("test_entropy");
-}
+TEST_MAIN()

@@ -12,7 +12,7 @@ using evite_test::configure_line;
 
 using C = Controller<5, 4, 16, 12>;
 
-static void test_babbling_exactly_while_all_windows_below_threshold() {
+TEST_CASE("babbling_exactly_while_all_windows_below_threshold") {
   static C c(21);
   ControllerParams p = evite_test::params(16, 12, 6);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
@@ -35,7 +35,7 @@ static void test_babbling_exactly_while_all_windows_below_threshold() {
   CHECK_EQ(c.mode_count(Mode::Babbling), static_cast<std::uint32_t>(babbling));
 }
 
-static void test_default_threshold_is_lambda() {
+TEST_CASE("default_threshold_is_lambda") {
   static C c(3);
   ControllerParams p = evite_test::params(9, 12);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
@@ -48,7 +48,7 @@ static void test_default_threshold_is_lambda() {
   CHECK(configure_line(&c, p, 5, 4) == Status::BadParameter);
 }
 
-static void test_curious_and_exploratory_frequencies_and_rules() {
+TEST_CASE("curious_and_exploratory_frequencies_and_rules") {
   static C c(5);
   ControllerParams p = evite_test::params(16, 12, 1);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
@@ -89,7 +89,7 @@ static void test_curious_and_exploratory_frequencies_and_rules() {
   CHECK_EQ(c.mode_count(Mode::Exploratory), static_cast<std::uint32_t>(exploratory));
 }
 
-static void test_curious_ties_are_broken_at_random() {
+TEST_CASE("curious_ties_are_broken_at_random") {
   static C c(8);
   ControllerParams p = evite_test::params(16, 12, 1);
   p.curious_probability = 1.0f;
@@ -110,7 +110,7 @@ static void test_curious_ties_are_broken_at_random() {
   for (int j = 1; j < 4; ++j) CHECK(hist[j] > 850 && hist[j] < 1150);
 }
 
-static void test_step_refuses_bad_input_and_unconfigured() {
+TEST_CASE("step_refuses_bad_input_and_unconfigured") {
   static C c(1);
   float s[8] = {0}, m[2] = {0.0f, 0.0f};
   CHECK(c.step(s, m, nullptr) == Status::NotConfigured);
@@ -128,7 +128,7 @@ static void test_step_refuses_bad_input_and_unconfigured() {
   CHECK(configure_line(&c, p, 5, 4) == Status::BadParameter);
 }
 
-static void test_same_seed_same_decisions() {
+TEST_CASE("same_seed_same_decisions") {
   static C a(1234), b(1234);
   ControllerParams p = evite_test::params(16, 12, 3);
   CHECK(configure_line(&a, p, 5, 4) == Status::Ok);
@@ -144,12 +144,4 @@ static void test_same_seed_same_decisions() {
   }
 }
 
-int main() {
-  test_babbling_exactly_while_all_windows_below_threshold();
-  test_default_threshold_is_lambda();
-  test_curious_and_exploratory_frequencies_and_rules();
-  test_curious_ties_are_broken_at_random();
-  test_step_refuses_bad_input_and_unconfigured();
-  test_same_seed_same_decisions();
-  return evite_test::report("test_modes");
-}
+TEST_MAIN()

@@ -19,7 +19,7 @@ static bool same_rng(const PortableRng& a, const PortableRng& b) {
   return true;
 }
 
-static void test_hold_keeps_the_decision_while_the_state_stays() {
+TEST_CASE("hold_keeps_the_decision_while_the_state_stays") {
   static C c(8);
   ControllerParams p = evite_test::params(16, 12, 2);
   p.motor_vector = MotorVector::Hold;
@@ -70,7 +70,7 @@ static void test_hold_keeps_the_decision_while_the_state_stays() {
   CHECK(counts[static_cast<int>(Mode::Curious)] > 0);
 }
 
-static void test_held_steps_still_record_transitions_and_visits() {
+TEST_CASE("held_steps_still_record_transitions_and_visits") {
   static C c(8);
   ControllerParams p = evite_test::params(16, 12);
   p.motor_vector = MotorVector::Hold;
@@ -85,7 +85,7 @@ static void test_held_steps_still_record_transitions_and_visits() {
   CHECK_EQ(c.mu_action_count(3, d.action), 5);
 }
 
-static void test_redraw_draws_a_new_vector_every_step() {
+TEST_CASE("redraw_draws_a_new_vector_every_step") {
   static C c(8);
   ControllerParams p = evite_test::params(16, 12);
   CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
@@ -105,9 +105,4 @@ static void test_redraw_draws_a_new_vector_every_step() {
   CHECK(same == 0);
 }
 
-int main() {
-  test_hold_keeps_the_decision_while_the_state_stays();
-  test_held_steps_still_record_transitions_and_visits();
-  test_redraw_draws_a_new_vector_every_step();
-  return evite_test::report("controller.motor_vector");
-}
+TEST_MAIN()

@@ -1,4 +1,4 @@
-// RAM of the controller per configuration: the paper's lambda = 500 and
+// RAM of the controller per configuration: the paper's lam = 500 and
 // mu = 60 with n_s * n_a <= 288 must fit the e-puck2's 192 KB; the table
 // printed here is the one in docs/controller.md.
 #include <cstdio>
@@ -36,8 +36,8 @@ static void row() {
   CHECK(doc_has_line(EVITE_CONTROLLER_DOC, line));
 }
 
-int main() {
-  std::printf("| max n_s | max n_a | pairs | lambda | mu | bytes | KiB |\n|---|---|---|---|---|---|---|\n");
+TEST_CASE("each_size_is_the_row_docs_controller_md_prints") {
+  std::printf("| max n_s | max n_a | pairs | lam | mu | bytes | KiB |\n|---|---|---|---|---|---|---|\n");
   row<24, 12, 500, 60>();
   row<18, 16, 500, 60>();
   row<32, 9, 500, 60>();
@@ -45,5 +45,6 @@ int main() {
   row<32, 16, 500, 60>();
   row<12, 8, 100, 20>();
   row<64, 32, 500, 60>();
-  return evite_test::report("test_ram");
 }
+
+TEST_MAIN()

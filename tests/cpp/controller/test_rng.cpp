@@ -8,7 +8,7 @@ using evite::ctl::PortableRng;
 
 // xoshiro128** 1.1 seeded by two SplitMix64 outputs, computed by an
 // independent Python transcription of the reference C code
-static void test_reference_outputs_match_independent_transcription() {
+TEST_CASE("reference_outputs_match_independent_transcription") {
   const std::uint32_t seed0[6] = {0xDEC9045Du, 0x9A089D75u, 0xAB77D362u, 0xC3E16405u, 0x5C95A8DAu, 0x60DEA056u};
   const std::uint32_t seed42[6] = {0x69E85A2Au, 0xF843FAD0u, 0x0105185Fu, 0x8A1F1EA6u, 0xA66BE2A9u, 0x9844904Eu};
   PortableRng a(0), b(42);
@@ -18,7 +18,7 @@ static void test_reference_outputs_match_independent_transcription() {
   }
 }
 
-static void test_same_seed_same_stream_and_reseed_restarts() {
+TEST_CASE("same_seed_same_stream_and_reseed_restarts") {
   PortableRng a(7), b(7), c(8);
   bool differs = false;
   for (int k = 0; k < 1000; ++k) {
@@ -32,7 +32,7 @@ static void test_same_seed_same_stream_and_reseed_restarts() {
   for (int k = 0; k < 10; ++k) CHECK_EQ(a.next_u32(), d.next_u32());
 }
 
-static void test_below_is_in_range_and_uniform() {
+TEST_CASE("below_is_in_range_and_uniform") {
   PortableRng r(1);
   const std::uint32_t n = 7;
   long hist[7] = {0};
@@ -52,7 +52,7 @@ static void test_below_is_in_range_and_uniform() {
   CHECK_EQ(r.below(1), 0u);
 }
 
-static void test_uniform01_on_the_2_pow_minus_24_grid() {
+TEST_CASE("uniform01_on_the_2_pow_minus_24_grid") {
   PortableRng r(3);
   double mean = 0.0;
   for (int k = 0; k < 100000; ++k) {
@@ -66,10 +66,4 @@ static void test_uniform01_on_the_2_pow_minus_24_grid() {
   CHECK_NEAR(mean, 0.5, 0.005);
 }
 
-int main() {
-  test_reference_outputs_match_independent_transcription();
-  test_same_seed_same_stream_and_reseed_restarts();
-  test_below_is_in_range_and_uniform();
-  test_uniform01_on_the_2_pow_minus_24_grid();
-  return evite_test::report("test_rng");
-}
+TEST_MAIN()

@@ -21,7 +21,7 @@ static Status configure_overlapping(C* c, std::uint32_t tries) {
   return c->configure(p, 2, 4, s, m, lo, hi).status;
 }
 
-static void test_every_drawn_motor_vector_lies_in_its_cluster() {
+TEST_CASE("every_drawn_motor_vector_lies_in_its_cluster") {
   static C c(31);
   CHECK(configure_overlapping(&c, 16) == Status::Ok);
   const float s[8] = {10, 0, 0, 0, 0, 0, 0, 0};
@@ -41,7 +41,7 @@ static void test_every_drawn_motor_vector_lies_in_its_cluster() {
   for (int j = 0; j < 4; ++j) CHECK(per_action[j] > 4000);
 }
 
-static void test_zero_tries_gives_the_centre() {
+TEST_CASE("zero_tries_gives_the_centre") {
   static C c(32);
   CHECK(configure_overlapping(&c, 0) == Status::Ok);
   const float s[8] = {10, 0, 0, 0, 0, 0, 0, 0};
@@ -55,16 +55,11 @@ static void test_zero_tries_gives_the_centre() {
   }
 }
 
-static void test_box_with_lo_above_hi_is_refused() {
+TEST_CASE("box_with_lo_above_hi_is_refused") {
   static C c(33);
   const float s[8] = {0};
   const float m[2] = {0, 0}, lo[2] = {1, 0}, hi[2] = {0, 0};
   CHECK(c.configure(ControllerParams{8, 8}, 1, 1, s, m, lo, hi) == Status::BadParameter);
 }
 
-int main() {
-  test_every_drawn_motor_vector_lies_in_its_cluster();
-  test_zero_tries_gives_the_centre();
-  test_box_with_lo_above_hi_is_refused();
-  return evite_test::report("test_sampling");
-}
+TEST_MAIN()

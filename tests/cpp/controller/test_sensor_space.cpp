@@ -41,7 +41,7 @@ static Status configure(C* c, ControllerParams p, SensorSpace space, IrTable tab
   return c->configure(p, 12, 4, s, m, lo, hi).status;
 }
 
-static void test_transformed_controller_steps_as_raw_one_fed_transformed_readings() {
+TEST_CASE("transformed_controller_steps_as_raw_one_fed_transformed_readings") {
   const SensorSpace spaces[] = {SensorSpace::Distance, SensorSpace::Log};
   const IrTable tables[] = {IrTable::Webots2022, IrTable::Webots6};
   for (SensorSpace space : spaces)
@@ -75,7 +75,7 @@ static void test_transformed_controller_steps_as_raw_one_fed_transformed_reading
     }
 }
 
-static void test_transformed_controller_learns_as_raw_one_fed_transformed_readings() {
+TEST_CASE("transformed_controller_learns_as_raw_one_fed_transformed_readings") {
   static C a(1), b(1);
   ControllerParams pa;
   pa.sensor_space = SensorSpace::Distance;
@@ -109,7 +109,7 @@ static void test_transformed_controller_learns_as_raw_one_fed_transformed_readin
   CHECK(filled > 10);
 }
 
-static void test_a_raw_controller_differs_from_a_transformed_one() {
+TEST_CASE("a_raw_controller_differs_from_a_transformed_one") {
   // the oracle above would pass if the option were ignored: check it is not
   static C a(11), b(11);
   ControllerParams pa;
@@ -126,7 +126,7 @@ static void test_a_raw_controller_differs_from_a_transformed_one() {
   CHECK(differ > 50);
 }
 
-static void test_out_of_range_options_are_refused() {
+TEST_CASE("out_of_range_options_are_refused") {
   static C c(1);
   ControllerParams p;
   p.sensor_space = static_cast<SensorSpace>(3);
@@ -142,10 +142,4 @@ static void test_out_of_range_options_are_refused() {
   CHECK(configure(&c, p, SensorSpace::Raw, IrTable::Webots2022) == Status::BadParameter);
 }
 
-int main() {
-  test_transformed_controller_steps_as_raw_one_fed_transformed_readings();
-  test_transformed_controller_learns_as_raw_one_fed_transformed_readings();
-  test_a_raw_controller_differs_from_a_transformed_one();
-  test_out_of_range_options_are_refused();
-  return evite_test::report("controller.sensor_space");
-}
+TEST_MAIN()

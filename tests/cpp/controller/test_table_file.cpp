@@ -54,9 +54,21 @@ static void make_file(C* c) {
   CHECK_EQ(g_size, table_bytes(*c));
 }
 
+// the trained controller whose file g_file holds, made once
+static C& trained() {
+  static C c(1);
+  static bool made = false;
+  if (!made) {
+    make_file(&c);
+    made = true;
+  }
+  return c;
+}
+
 static void refix_crc(std::uint8_t* f, std::size_t n) { store_u32(f + n - 4, crc32(f, n - 4)); }
 
-static void test_round_trip_is_exact() {
+TEST_CASE("round_trip_is_exact") {
+  trained();
   static C a(1), b(2);
   make_file(&a);
   CHECK(load_table(&b, g_file, g_size) == Status::Ok);
@@ -109,7 +121,8 @@ static void expect_refused(const char* what, Status want, void (*corrupt)(std::u
   CHECK(na == nb && std::memcmp(before, after, nb) == 0);
 }
 
-static void test_bad_files_are_refused_with_their_reason() {
+TEST_CASE("bad_files_are_refused_with_their_reason") {
+  trained();
   expect_refused("empty", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 0; });
   expect_refused("header cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 40; });
   expect_refused("payload cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n -= 1; });
@@ -210,7 +223,8 @@ static void test_bad_files_are_refused_with_their_reason() {
 }
 
 // every option away from its default: version 2, the options at bytes 68..71
-static void test_options_go_into_a_version_2_header() {
+TEST_CASE("options_go_into_a_version_2_header") {
+  trained();
   static C a(1), b(2);
   ControllerParams p = evite_test::params(10, 8, 25);
   p.sensor_space = SensorSpace::Log;
@@ -265,7 +279,8 @@ static void test_options_go_into_a_version_2_header() {
   }
 }
 
-static void test_each_parameter_lies_at_its_documented_byte() {
+TEST_CASE("each_parameter_lies_at_its_documented_byte") {
+  trained();
   const struct {
     const char* name;
     std::uint32_t byte;
@@ -298,12 +313,4 @@ static void test_each_parameter_lies_at_its_documented_byte() {
   CHECK(o == Status::TableBadParameter && o.field && std::strcmp(o.field, "alpha") == 0);
 }
 
-int main() {
-  static C c(1);
-  make_file(&c);
-  test_round_trip_is_exact();
-  test_bad_files_are_refused_with_their_reason();
-  test_options_go_into_a_version_2_header();
-  test_each_parameter_lies_at_its_documented_byte();
-  return evite_test::report("test_table_file");
-}
+TEST_MAIN()

@@ -26,7 +26,7 @@ static std::size_t make_table(int n_s, int n_a, std::uint32_t lambda, std::uint3
   return n;
 }
 
-static void test_header_sizes_are_read_back() {
+TEST_CASE("header_sizes_are_read_back") {
   const std::size_t n = make_table(7, 5, 11, 9);
   TableSizes s;
   CHECK(table_sizes(g_file, n, &s));
@@ -38,12 +38,12 @@ static void test_header_sizes_are_read_back() {
   CHECK(!table_sizes(nullptr, n, &s));
 }
 
-static void test_compiled_sizes_are_the_template_capacities() {
+TEST_CASE("compiled_sizes_are_the_template_capacities") {
   constexpr TableSizes c = compiled_sizes<Small>();
   static_assert(c.n_s == 5 && c.n_a == 4 && c.lam == 10 && c.mu == 8, "capacities of Controller<5, 4, 10, 8>");
 }
 
-static void test_first_excess_names_the_first_size_over() {
+TEST_CASE("first_excess_names_the_first_size_over") {
   const TableSizes cap{24, 12, 500, 60};
   CHECK(first_excess({24, 12, 500, 60}, cap).name == nullptr);
   const TableExcess a = first_excess({40, 12, 500, 60}, cap);
@@ -57,7 +57,7 @@ static void test_first_excess_names_the_first_size_over() {
 }
 
 // the controller's own refusal (TableTooLarge) agrees with first_excess on every size
-static void test_small_build_refuses_exactly_what_does_not_fit() {
+TEST_CASE("small_build_refuses_exactly_what_does_not_fit") {
   static Small s;
   const TableSizes cap = compiled_sizes<Small>();
   const int sizes[][4] = {{5, 4, 10, 8}, {6, 4, 10, 8}, {5, 5, 10, 8}, {5, 4, 11, 8}, {5, 4, 10, 9}, {3, 2, 4, 3}, {8, 6, 12, 10}};
@@ -71,10 +71,4 @@ static void test_small_build_refuses_exactly_what_does_not_fit() {
   }
 }
 
-int main() {
-  test_header_sizes_are_read_back();
-  test_compiled_sizes_are_the_template_capacities();
-  test_first_excess_names_the_first_size_over();
-  test_small_build_refuses_exactly_what_does_not_fit();
-  return evite_test::report("test_table_fit");
-}
+TEST_MAIN()

@@ -33,7 +33,7 @@ struct TwoBlocks {
 using Inline = Controller<kS, kA, kLam, kMu>;
 using Split = Controller<kS, kA, kLam, kMu, 8, 2, TwoBlocks>;
 
-static void test_split_windows_give_the_same_steps_and_table() {
+TEST_CASE("split_windows_give_the_same_steps_and_table") {
   static Inline a(99);
   static Split b(99);
   ControllerParams p = evite_test::params(kLam, kMu, 5);
@@ -72,7 +72,7 @@ static void test_split_windows_give_the_same_steps_and_table() {
     }
 }
 
-static void test_inline_windows_keep_the_controller_size() {
+TEST_CASE("inline_windows_keep_the_controller_size") {
   // the default storage is the array it replaced: one state index per slot, inside the object
   static_assert(sizeof(InlineWindows<std::uint8_t, 288, 500>) == 288 * 500, "no overhead");
   // (up to one alignment's padding may go with the array that moved out)
@@ -81,8 +81,4 @@ static void test_inline_windows_keep_the_controller_size() {
   CHECK(sizeof(Inline) - sizeof(Split) >= kS * kA * kLam - 8);
 }
 
-int main() {
-  test_split_windows_give_the_same_steps_and_table();
-  test_inline_windows_keep_the_controller_size();
-  return evite_test::report("test_window_storage");
-}
+TEST_MAIN()

@@ -30,7 +30,7 @@ static void learn_fig1(Small* c) {
   CHECK(c->learn_trajectory(s, a, 8) == Status::Ok);
 }
 
-static void test_fig1_lists_and_entropies() {
+TEST_CASE("fig1_lists_and_entropies") {
   Small c(1);
   ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
@@ -71,7 +71,7 @@ static void test_fig1_lists_and_entropies() {
   CHECK_EQ(c.mu_action_count(0, 1), 4);
 }
 
-static void test_fig1_with_window_of_three_drops_oldest() {
+TEST_CASE("fig1_with_window_of_three_drops_oldest") {
   Small c(1);
   ControllerParams p = evite_test::params(3, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
@@ -86,7 +86,7 @@ static void test_fig1_with_window_of_three_drops_oldest() {
   CHECK_EQ(c.stay_probability(0, 1), 0.0f);
 }
 
-static void test_trajectory_boundary_creates_no_transition() {
+TEST_CASE("trajectory_boundary_creates_no_transition") {
   Small c(1);
   ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
@@ -107,7 +107,7 @@ static void test_trajectory_boundary_creates_no_transition() {
   CHECK_EQ(c.window_size(1, 0), 2);
 }
 
-static void test_nonfinite_trajectory_is_refused_whole() {
+TEST_CASE("nonfinite_trajectory_is_refused_whole") {
   Small c(1);
   ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
@@ -172,23 +172,14 @@ static void check_against_recount(std::uint64_t seed, int n_s, int n_a, int lamb
   if (transitions > 4 * n_s * n_a * lambda) CHECK(overflowing > 0);
 }
 
-static void test_incremental_equals_recount_window_partial() { check_against_recount<6, 4, 64>(11, 6, 4, 64, 300); }
-static void test_incremental_equals_recount_window_overflowing() {
+TEST_CASE("incremental_equals_recount_window_partial") { check_against_recount<6, 4, 64>(11, 6, 4, 64, 300); }
+TEST_CASE("incremental_equals_recount_window_overflowing") {
   check_against_recount<6, 4, 64>(12, 6, 4, 7, 5000);
   check_against_recount<6, 4, 64>(13, 5, 3, 64, 20000);
 }
-static void test_incremental_equals_recount_wide_counts() {
+TEST_CASE("incremental_equals_recount_wide_counts") {
   // lambda > 255 switches the count type to 16 bits
   check_against_recount<3, 2, 600>(14, 3, 2, 600, 20000);
 }
 
-int main() {
-  test_fig1_lists_and_entropies();
-  test_fig1_with_window_of_three_drops_oldest();
-  test_trajectory_boundary_creates_no_transition();
-  test_nonfinite_trajectory_is_refused_whole();
-  test_incremental_equals_recount_window_partial();
-  test_incremental_equals_recount_window_overflowing();
-  test_incremental_equals_recount_wide_counts();
-  return evite_test::report("test_windows");
-}
+TEST_MAIN()

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "../controller/check.hpp"
+#include "check.hpp"
 #include "wire.hpp"
 
 using namespace evite::wire;
@@ -24,7 +24,7 @@ static float float_of(std::uint32_t b) {
 }
 
 // every finite float class: zeros, subnormals, normals of every exponent, extremes
-static void test_format_then_strtof_and_parse_give_the_same_bits() {
+TEST_CASE("format_then_strtof_and_parse_give_the_same_bits") {
   std::uint64_t x = 0x9E3779B97F4A7C15ull;
   int bad_libc = 0, bad_own = 0, checked = 0;
   const std::uint32_t fixed[] = {0u, 0x80000000u, 1u, 0x807FFFFFu, 0x00800000u, 0x7F7FFFFFu, 0xFF7FFFFFu, 0x3F800000u,
@@ -55,7 +55,7 @@ static void test_format_then_strtof_and_parse_give_the_same_bits() {
   CHECK(checked > 190000);
 }
 
-static void test_parse_reads_printf_hex_and_integers() {
+TEST_CASE("parse_reads_printf_hex_and_integers") {
   const float values[] = {0.0f, -0.0f, 1.0f, -2.5f, 4095.0f, 1e-45f, 1.17549435e-38f, 3.4028235e38f, 67.19f, -999.937f};
   for (float f : values) {
     char s[64];
@@ -74,7 +74,7 @@ static void test_parse_reads_printf_hex_and_integers() {
   CHECK(parse_float("0x10", 4, &g) && g == 16.0f);
 }
 
-static void test_parse_refuses_what_is_not_an_exact_float() {
+TEST_CASE("parse_refuses_what_is_not_an_exact_float") {
   const char* bad[] = {"", "-", "0x", "0xp3", "0x1p", "1.5", "12a", "16777217", "0x1.0000001p0" /* 25 bits */,
                        "0x1p128", "0x1p-150", "nan", "inf", "0x1p+3 ", "+-1", "0x1.8p1x"};
   for (const char* s : bad) {
@@ -85,7 +85,7 @@ static void test_parse_refuses_what_is_not_an_exact_float() {
   }
 }
 
-static void test_split_words_counts_and_overflows() {
+TEST_CASE("split_words_counts_and_overflows") {
   const char* w[3];
   std::size_t l[3];
   const char* line = "  seed\t42 \r";
@@ -96,10 +96,4 @@ static void test_split_words_counts_and_overflows() {
   CHECK(!word_is("seeds", 5, "seed"));
 }
 
-int main() {
-  test_format_then_strtof_and_parse_give_the_same_bits();
-  test_parse_reads_printf_hex_and_integers();
-  test_parse_refuses_what_is_not_an_exact_float();
-  test_split_words_counts_and_overflows();
-  return evite_test::report("test_wire");
-}
+TEST_MAIN()

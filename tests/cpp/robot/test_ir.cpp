@@ -2,14 +2,14 @@
 // their midpoints, and the closed forms of each space.
 #include <cmath>
 
-#include "../controller/check.hpp"
+#include "check.hpp"
 #include "evite/robot/ir.hpp"
 
 using namespace evite::robot;
 
 static const IrTable kTables[] = {IrTable::Webots2022, IrTable::Webots6};
 
-static void test_inverse_gives_each_row_distance_at_its_value() {
+TEST_CASE("inverse_gives_each_row_distance_at_its_value") {
   for (IrTable t : kTables) {
     const IrCurve& c = ir_curve(t);
     for (int k = 0; k < c.rows; ++k)
@@ -17,7 +17,7 @@ static void test_inverse_gives_each_row_distance_at_its_value() {
   }
 }
 
-static void test_inverse_of_a_midpoint_value_is_the_midpoint_distance() {
+TEST_CASE("inverse_of_a_midpoint_value_is_the_midpoint_distance") {
   // the curve is linear between rows: half-way in value is half-way in distance
   for (IrTable t : kTables) {
     const IrCurve& c = ir_curve(t);
@@ -28,7 +28,7 @@ static void test_inverse_of_a_midpoint_value_is_the_midpoint_distance() {
   }
 }
 
-static void test_inverse_undoes_the_lookup_over_the_range() {
+TEST_CASE("inverse_undoes_the_lookup_over_the_range") {
   for (IrTable t : kTables) {
     const IrCurve& c = ir_curve(t);
     for (int n = 0; n <= 700; ++n) {
@@ -40,7 +40,7 @@ static void test_inverse_undoes_the_lookup_over_the_range() {
   }
 }
 
-static void test_inverse_clamps_outside_the_table() {
+TEST_CASE("inverse_clamps_outside_the_table") {
   for (IrTable t : kTables) {
     const IrCurve& c = ir_curve(t);
     CHECK_EQ(ir_distance(c, 4095.0f), 0.0f);
@@ -50,7 +50,7 @@ static void test_inverse_clamps_outside_the_table() {
   }
 }
 
-static void test_tables_decrease_strictly_and_webots6_is_noise_free() {
+TEST_CASE("tables_decrease_strictly_and_webots6_is_noise_free") {
   for (IrTable t : kTables) {
     const IrCurve& c = ir_curve(t);
     CHECK_EQ(c.distance[0], 0.0);
@@ -62,7 +62,7 @@ static void test_tables_decrease_strictly_and_webots6_is_noise_free() {
   CHECK_EQ(kWebots6Curve.value[3], 676.0);  // 0.02 m
 }
 
-static void test_every_space_is_monotone_in_the_raw_value() {
+TEST_CASE("every_space_is_monotone_in_the_raw_value") {
   // near stays large: a larger raw value never maps to a smaller one
   const SensorSpace spaces[] = {SensorSpace::Raw, SensorSpace::Distance, SensorSpace::Log};
   for (IrTable t : kTables)
@@ -77,7 +77,7 @@ static void test_every_space_is_monotone_in_the_raw_value() {
     }
 }
 
-static void test_distance_space_is_linear_in_distance() {
+TEST_CASE("distance_space_is_linear_in_distance") {
   for (IrTable t : kTables) {
     const IrCurve& c = ir_curve(t);
     for (int k = 0; k < c.rows; ++k)
@@ -86,7 +86,7 @@ static void test_distance_space_is_linear_in_distance() {
   }
 }
 
-static void test_log_space_matches_the_closed_form() {
+TEST_CASE("log_space_matches_the_closed_form") {
   for (int n = 0; n <= 4095; ++n) {
     const double raw = n;
     CHECK_NEAR(sensor_transform(SensorSpace::Log, kWebots2022Curve, static_cast<float>(raw)),
@@ -95,20 +95,9 @@ static void test_log_space_matches_the_closed_form() {
   CHECK_EQ(sensor_transform(SensorSpace::Log, kWebots2022Curve, -3.0f), 0.0f);  // negative readings as 0
 }
 
-static void test_portable_log_is_accurate() {
+TEST_CASE("portable_log_is_accurate") {
   for (double x = 1.0; x < 5000.0; x *= 1.01)
     CHECK_NEAR(portable_log(static_cast<float>(x)), std::log(static_cast<double>(static_cast<float>(x))), 1e-6 * std::log(x) + 1e-7);
 }
 
-int main() {
-  test_inverse_gives_each_row_distance_at_its_value();
-  test_inverse_of_a_midpoint_value_is_the_midpoint_distance();
-  test_inverse_undoes_the_lookup_over_the_range();
-  test_inverse_clamps_outside_the_table();
-  test_tables_decrease_strictly_and_webots6_is_noise_free();
-  test_every_space_is_monotone_in_the_raw_value();
-  test_distance_space_is_linear_in_distance();
-  test_log_space_matches_the_closed_form();
-  test_portable_log_is_accurate();
-  return evite_test::report("robot.ir");
-}
+TEST_MAIN()

@@ -16,6 +16,10 @@ namespace evite::fields {
 /// The shortest decimal that reads back as v (as a float for an F32 field: 0.95f is "0.95").
 inline std::string number_text(double v, Kind kind = Kind::F64) {
   char buf[40];
+  if (v == static_cast<double>(static_cast<long long>(v)) && v < 1e15 && v > -1e15) {  // a whole number as such
+    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
+    return buf;
+  }
   for (int digits = 1; digits <= 17; ++digits) {
     std::snprintf(buf, sizeof buf, "%.*g", digits, v);
     const double back = std::strtod(buf, nullptr);
