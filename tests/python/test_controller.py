@@ -1,5 +1,5 @@
-"""The C++ controller through evite._core: the paper's Fig. 1 lists, modes,
-sampling inside clusters, determinism, input checks, the benchmark."""
+"""The C++ controller through evite._core: the paper's Fig. 1 lists, the curious score and the action it chooses on
+tables computed here by hand, modes, sampling inside clusters, determinism, input checks, the benchmark."""
 
 import math
 
@@ -43,6 +43,47 @@ def test_fig1_trajectory_gives_the_lists_and_entropies():
     sizes = c.window_sizes()
     assert sizes.sum() == 7 and (sizes > 0).sum() == 3
     assert np.all(c.q_matrix()[sizes == 0] == 0.0)
+
+
+def _hand_made(alpha):
+    """Two states, three actions, windows of 4 filled by hand: from state 0, action 0 always leads to state 1,
+    action 1 to states 0, 1, 0, 1 and action 2 back to state 0; the curious mode alone once out of babbling."""
+    c = _line(n_s=2, n_a=3, lam=4, mu=4, alpha=alpha, curious_probability=1.0, seed=1)
+    for j, nexts in ((0, [1, 1, 1, 1]), (1, [0, 1, 0, 1]), (2, [0, 0, 0, 0])):
+        for k in nexts:
+            c.add_transition(0, j, k)
+    return c
+
+
+# the scores by hand: (1 - alpha) Q + alpha (1 - Pr(stay)); Q(0, 0) = Q(0, 2) = 0 (one next state), Q(0, 1) = ln 2
+# (two, half each); Pr(stay in 0) is 0, 1/2 and 1
+HAND_SCORES = {0.5: [0.5, 0.5 * math.log(2) + 0.25, 0.0], 1.0: [1.0, 0.5, 0.0], 0.0: [0.0, math.log(2), 0.0]}
+
+
+@pytest.mark.parametrize("alpha,best", [(0.5, 1), (1.0, 0), (0.0, 1)])
+def test_the_curious_score_and_choice_on_a_table_computed_by_hand(alpha, best):
+    c = _hand_made(alpha)
+    assert not c.babbling(0)  # every window of state 0 holds lam = 4 entries
+    for j, want in enumerate(HAND_SCORES[alpha]):
+        assert c.score(0, j) == pytest.approx(want, abs=1e-6)
+    assert [c.q(0, j) for j in range(3)] == pytest.approx([0.0, math.log(2), 0.0], abs=1e-6)
+    assert [c.stay_probability(0, j) for j in range(3)] == [0.0, 0.5, 1.0]
+    assert int(np.argmax(HAND_SCORES[alpha])) == best
+    motor, state, action, mode = c.step(_sensors([0])[0])
+    assert (state, action, mode) == (0, best, 1)  # curious, the best-scored action
+    assert c.classify_motor(motor) == best
+
+
+def test_a_tie_of_curious_scores_is_broken_among_the_tied_actions_only():
+    c = _line(n_s=2, n_a=3, lam=4, mu=4, alpha=0.0, curious_probability=1.0, seed=2)
+    for j, nexts in ((0, [0, 1, 0, 1]), (1, [1, 1, 1, 1]), (2, [1, 0, 1, 0])):
+        for k in nexts:
+            c.add_transition(0, j, k)
+    chosen = set()
+    for _ in range(200):
+        c.begin_epoch()
+        chosen.add(c.step(_sensors([0])[0])[2])
+    assert chosen == {0, 2}  # Q = ln 2 for both, 0 for action 1
 
 
 def test_modes_and_motor_vectors():
