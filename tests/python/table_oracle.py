@@ -1,26 +1,46 @@
 """An independent reading of the table file format, from docs/table-format.md alone: a decoder and an encoder with
-every offset, type and rule written out again here, on purpose. The package writes through the C++ format's
-descriptors and reads through the C++ reader; these tests hold both to the document with this oracle."""
+the file's own fields, the sections and every rule written out again here, on purpose, and the controller's
+parameters read from the document's header table (each row's byte, type and name; an option's codes from its
+meaning, "0 `raw`, 1 `distance`, ..."). The package writes through the C++ format's descriptors and reads through
+the C++ reader; these tests hold both to the document with this oracle."""
 
 from __future__ import annotations
 
+import re
 import zlib
+from pathlib import Path
 
 import numpy as np
 
 from evite.tables import ControllerTables
 
+DOCUMENT = Path(__file__).resolve().parents[2] / "docs" / "table-format.md"
 MAGIC = b"EVITETBL"
 HEADER_BYTES = 80
 ALIGN = 8
 SENSOR_DIM, MOTOR_DIM = 8, 2
-#: the document's header: (byte, type, field) of each parameter
-PARAMS = [(36, "u32", "lam"), (40, "u32", "mu"), (44, "u32", "babble_threshold"), (48, "u32", "sample_tries"),
-          (52, "f32", "alpha"), (56, "f32", "curious_probability"), (60, "f32", "eps_sensor"), (64, "f32", "eps_motor"),
-          (68, "u8", "sensor_space"), (69, "u8", "ir_table"), (70, "u8", "babble_test"), (71, "u8", "motor_vector")]
-#: the document's option codes, in order
-OPTIONS = {"sensor_space": ("raw", "distance", "log"), "ir_table": ("webots2022", "webots6"),
-           "babble_test": ("all_below", "some_untried", "sum_below"), "motor_vector": ("redraw", "hold")}
+#: the header's fields that describe the file itself, in the document's first rows (u32 each, from byte 8)
+OWN_FIELDS = ("version", "header_bytes", "file_bytes", "n_s", "n_a", "sensor_dim", "motor_dim")
+
+
+def _document_params() -> tuple[list[tuple[int, str, str]], dict[str, tuple[str, ...]]]:
+    """(byte, type, field) of each parameter row of the document's header table, and each option's codes."""
+    params, options = [], {}
+    for line in DOCUMENT.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 4 or not cells[0].isdigit() or cells[2] in OWN_FIELDS or cells[1] not in ("u32", "f32", "u8"):
+            continue
+        byte, kind, name = int(cells[0]), cells[1], cells[2]
+        params.append((byte, kind, name))
+        if kind == "u8":
+            codes = re.findall(r"(\d+) `(\w+)`", cells[3])
+            assert [int(c) for c, _ in codes] == list(range(len(codes))), line
+            options[name] = tuple(n for _, n in codes)
+    return params, options
+
+
+#: the document's header: (byte, type, field) of each parameter, and the option codes in order
+PARAMS, OPTIONS = _document_params()
 #: the payload sections in file order: (name, dtype)
 SECTIONS = [("sensor_centres", "<f4"), ("motor_centres", "<f4"), ("box_lo", "<f4"), ("box_hi", "<f4"),
             ("window_sizes", "<u4"), ("window_states", "<u2"), ("mu_sizes", "<u4"), ("mu_actions", "<u2")]
@@ -34,13 +54,14 @@ def _shapes(n_s: int, n_a: int, lam: int, mu: int) -> dict:
 
 def blank(n_s: int, n_a: int, lam: int, mu: int) -> ControllerTables:
     """Tables of any sizes the format holds, the host build's or not: sensor centre i at (i, 0, ..., 0), action
-    centres along a line with boxes of +-100, empty windows, the parameters' defaults (babble_threshold: lam)."""
+    centres along a line with boxes of +-100, empty windows, the C++ parameters' defaults (babble_threshold: lam)."""
     sc = np.zeros((n_s, SENSOR_DIM), np.float32)
     sc[:, 0] = np.arange(n_s)
     mc = np.stack([np.linspace(-500, 500, n_a), np.linspace(500, -500, n_a)], axis=1).astype(np.float32)
-    p = {"lam": lam, "mu": mu, "babble_threshold": lam, "sample_tries": 16, "alpha": 0.5,
-         "curious_probability": float(np.float32(0.95)), "eps_sensor": 450.0, "eps_motor": 150.0,
-         **{name: codes[0] for name, codes in OPTIONS.items()}}
+    from evite import _core
+
+    p = {**_core.defaults()["controller"], "lam": lam, "mu": mu, "babble_threshold": lam}
+    p = {k: float(np.float32(v)) if isinstance(v, float) else v for k, v in p.items()}
     z = lambda shape, dtype: np.zeros(shape, dtype)  # noqa: E731
     return ControllerTables(sc, mc, mc - 100, mc + 100, z((n_s, n_a), np.uint32), z((n_s, n_a, lam), np.uint16),
                             z((n_s,), np.uint32), z((n_s, mu), np.uint16), params=p)
@@ -65,7 +86,7 @@ def encode(t: ControllerTables) -> bytes:
     codes = [OPTIONS[name].index(p[name]) for name in OPTIONS]
     buf[0:8] = MAGIC
     head = [2 if any(codes) else 1, HEADER_BYTES, lay["file_bytes"], t.n_s, t.n_a, SENSOR_DIM, MOTOR_DIM]
-    buf[8:36] = np.asarray(head, "<u4").tobytes()
+    buf[8:8 + 4 * len(OWN_FIELDS)] = np.asarray(head, "<u4").tobytes()
     for byte, kind, name in PARAMS:
         if kind == "u8":
             buf[byte] = OPTIONS[name].index(p[name])
@@ -111,9 +132,10 @@ def decode(data: bytes) -> ControllerTables:
         raise ValueError("trailing bytes")
     if zlib.crc32(data[:lay["crc"]]) & 0xFFFFFFFF != int.from_bytes(data[lay["crc"]:lay["crc"] + 4], "little"):
         raise ValueError("CRC mismatch")
-    if any(data[72:80]):
+    held = {b for byte, kind, _ in PARAMS for b in range(byte, byte + (1 if kind == "u8" else 4))}
+    if any(data[b] for b in range(36, HEADER_BYTES) if b not in held):
         raise ValueError("reserved header bytes")
-    if (version == 2) != any(data[68:72]):
+    if (version == 2) != any(data[byte] for byte, kind, _ in PARAMS if kind == "u8"):
         raise ValueError("version 1 has options set" if version == 1 else "version 2 with every option at its default")
     shapes = _shapes(n_s, n_a, p["lam"], p["mu"])
     arrays = {}

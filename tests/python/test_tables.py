@@ -198,23 +198,14 @@ def test_sampling_boxes_bound_members():
         T.sampling_boxes(mv, lab[:3], mc)
 
 
-def test_the_documents_header_and_options_are_the_cpp_field_tables():
+def test_the_documents_header_rows_are_the_cpp_field_table():
+    # the oracle reads docs/table-format.md's header table: each parameter's byte, type and name, an option's codes
     fields = {d["name"]: d for d in _core.FIELDS["controller"]}
     assert {name: byte for byte, _, name in oracle.PARAMS} == {n: d["header"] for n, d in fields.items()}
     kinds = {"u32": "int", "f32": "float", "u8": "option"}
     assert all(fields[name]["kind"] == kinds[kind] for _, kind, name in oracle.PARAMS)
-    assert oracle.OPTIONS == {k: _core.OPTIONS[k] for k in oracle.OPTIONS}
-    assert {k: v[0] for k, v in oracle.OPTIONS.items()} == {k: _core.defaults()["controller"][k] for k in oracle.OPTIONS}
-    # the rows of docs/table-format.md's header table
-    import pathlib
-
-    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "table-format.md").read_text()
-    rows = {}
-    for line in doc.splitlines():
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        if len(cells) == 4 and cells[0].isdigit():
-            rows[cells[2]] = (int(cells[0]), cells[1])
-    assert {n: rows[n] for n in fields} == {name: (byte, kind) for byte, kind, name in oracle.PARAMS}
+    assert oracle.OPTIONS == {k: fields[k]["choices"] for k in oracle.OPTIONS}
+    assert {k: v[0] for k, v in oracle.OPTIONS.items()} == {k: fields[k]["default"] for k in oracle.OPTIONS}
 
 
 @pytest.mark.parametrize("options", [
