@@ -347,14 +347,10 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
             mu_actions.mutable_at(i, a) = static_cast<std::uint16_t>(c.mu_window_action(i, a));
         }
         py::dict d;
-        d["sensor_centres"] = sc;
-        d["motor_centres"] = mc;
-        d["box_lo"] = lo;
-        d["box_hi"] = hi;
-        d["window_sizes"] = sizes;
-        d["window_states"] = states;
-        d["mu_sizes"] = mu_sizes;
-        d["mu_actions"] = mu_actions;
+        const std::pair<const char*, py::object> arrays[] = {
+            {"sensor_centres", sc}, {"motor_centres", mc},   {"box_lo", lo},     {"box_hi", hi},
+            {"window_sizes", sizes}, {"window_states", states}, {"mu_sizes", mu_sizes}, {"mu_actions", mu_actions}};
+        for (const auto& [name, a] : arrays) d[name] = a;
         return d;
       },
       "The discretisation and the windows, as arrays (the params property holds the rest): sensor_centres "

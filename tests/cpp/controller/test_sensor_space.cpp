@@ -41,17 +41,22 @@ static Status configure(C* c, ControllerParams p, SensorSpace space, IrTable tab
   return c->configure(p, 12, 4, s, m, lo, hi).status;
 }
 
+// a in the sensor space, to be fed raw readings, and b raw over the same centres, to be fed them transformed
+static void configure_pair(C* a, C* b, SensorSpace space, IrTable table) {
+  ControllerParams pa;
+  pa.sensor_space = space;
+  pa.ir_table = table;
+  CHECK(configure(a, pa, space, table) == Status::Ok);
+  CHECK(configure(b, ControllerParams{}, space, table) == Status::Ok);
+}
+
 TEST_CASE("transformed_controller_steps_as_raw_one_fed_transformed_readings") {
   const SensorSpace spaces[] = {SensorSpace::Distance, SensorSpace::Log};
   const IrTable tables[] = {IrTable::Webots2022, IrTable::Webots6};
   for (SensorSpace space : spaces)
     for (IrTable table : tables) {
       static C a(11), b(11);
-      ControllerParams pa;
-      pa.sensor_space = space;
-      pa.ir_table = table;
-      CHECK(configure(&a, pa, space, table) == Status::Ok);
-      CHECK(configure(&b, ControllerParams{}, space, table) == Status::Ok);
+      configure_pair(&a, &b, space, table);
       PortableRng r(5);
       int distinct = 0, last = -1;
       for (int t = 0; t < 3000; ++t) {
@@ -77,10 +82,7 @@ TEST_CASE("transformed_controller_steps_as_raw_one_fed_transformed_readings") {
 
 TEST_CASE("transformed_controller_learns_as_raw_one_fed_transformed_readings") {
   static C a(1), b(1);
-  ControllerParams pa;
-  pa.sensor_space = SensorSpace::Distance;
-  CHECK(configure(&a, pa, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
-  CHECK(configure(&b, ControllerParams{}, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
+  configure_pair(&a, &b, SensorSpace::Distance, IrTable::Webots2022);
   PortableRng r(3);
   constexpr int kT = 400;
   static float raw[kT * 8], tr[kT * 8], mot[kT * 2];
@@ -112,10 +114,7 @@ TEST_CASE("transformed_controller_learns_as_raw_one_fed_transformed_readings") {
 TEST_CASE("a_raw_controller_differs_from_a_transformed_one") {
   // the oracle above would pass if the option were ignored: check it is not
   static C a(11), b(11);
-  ControllerParams pa;
-  pa.sensor_space = SensorSpace::Distance;
-  CHECK(configure(&a, pa, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
-  CHECK(configure(&b, ControllerParams{}, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
+  configure_pair(&a, &b, SensorSpace::Distance, IrTable::Webots2022);
   PortableRng r(5);
   int differ = 0;
   for (int t = 0; t < 500; ++t) {

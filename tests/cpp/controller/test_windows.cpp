@@ -21,7 +21,9 @@ using Small = Controller<4, 4, 8, 8>;
 static const int kFigStates[8] = {1, 1, 2, 1, 3, 1, 2, 4};
 static const int kFigActions[8] = {2, 2, 1, 2, 3, 2, 1, 4};
 
-static void learn_fig1(Small* c) {
+// c configured over 4 x 4 line clusters with windows of lam entries, then taught Fig. 1's trajectory
+static void learn_fig1(Small* c, std::uint32_t lam) {
+  CHECK(configure_line(c, evite_test::params(lam, 8), 4, 4) == Status::Ok);
   float s[8 * 8], a[8 * 2];
   for (int t = 0; t < 8; ++t) {
     evite_test::sensor_of(kFigStates[t] - 1, s + 8 * t);
@@ -32,9 +34,7 @@ static void learn_fig1(Small* c) {
 
 TEST_CASE("fig1_lists_and_entropies") {
   Small c(1);
-  ControllerParams p = evite_test::params(8, 8);
-  CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
-  learn_fig1(&c);
+  learn_fig1(&c, 8);
   // S(1,2) = {1,2,3,2} in time order (0-based states 0,1,2,1)
   CHECK_EQ(c.window_size(0, 1), 4);
   const int s12[4] = {0, 1, 2, 1};
@@ -73,9 +73,7 @@ TEST_CASE("fig1_lists_and_entropies") {
 
 TEST_CASE("fig1_with_window_of_three_drops_oldest") {
   Small c(1);
-  ControllerParams p = evite_test::params(3, 8);
-  CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
-  learn_fig1(&c);
+  learn_fig1(&c, 3);
   // S(1,2) keeps its last three entries {2,3,2}
   CHECK_EQ(c.window_size(0, 1), 3);
   CHECK_EQ(c.window_state(0, 1, 0), 1);
@@ -88,9 +86,7 @@ TEST_CASE("fig1_with_window_of_three_drops_oldest") {
 
 TEST_CASE("trajectory_boundary_creates_no_transition") {
   Small c(1);
-  ControllerParams p = evite_test::params(8, 8);
-  CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
-  learn_fig1(&c);
+  learn_fig1(&c, 8);
   // a second trajectory starting in state 1: no (4, 4) -> 1 transition
   float s[2 * 8], a[2 * 2];
   evite_test::sensor_of(0, s);

@@ -1,6 +1,7 @@
 // Batch evaluation: rollouts are reproducible and the fitness follows the clusters.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "check.hpp"
@@ -21,15 +22,22 @@ static std::vector<float> forward_genome() {
   return g;
 }
 
+// genome g rolled out in easy with the world seed `seed` for d's epochs and steps: (sensors, motors)
+static std::pair<std::vector<float>, std::vector<float>> rolled_out(const std::vector<float>& g, uint64_t seed,
+                                                                    const RolloutDef& d) {
+  const size_t n = size_t(d.epochs) * size_t(d.steps);
+  std::vector<float> s(n * 8), m(n * 2);
+  rollout_genome(easy(), g.data(), seed, d, s.data(), m.data(), nullptr);
+  return {s, m};
+}
+
 TEST_CASE("same_seed_same_trajectory_other_seed_other") {
-  const Arena a = easy();
   const auto g = forward_genome();
   RolloutDef d;
   d.steps = 300;
-  std::vector<float> s1(300 * 8), m1(300 * 2), s2(300 * 8), m2(300 * 2), s3(300 * 8), m3(300 * 2);
-  rollout_genome(a, g.data(), 7, d, s1.data(), m1.data(), nullptr);
-  rollout_genome(a, g.data(), 7, d, s2.data(), m2.data(), nullptr);
-  rollout_genome(a, g.data(), 8, d, s3.data(), m3.data(), nullptr);
+  const auto [s1, m1] = rolled_out(g, 7, d);
+  const auto [s2, m2] = rolled_out(g, 7, d);
+  const auto [s3, m3] = rolled_out(g, 8, d);
   CHECK(s1 == s2 && m1 == m2);
   CHECK(s1 != s3);
   CHECK_NEAR(m1[0], 1000.0 * std::tanh(1.0), 1e-2);
@@ -93,12 +101,9 @@ static std::vector<int32_t> brute_epsilon_labels(const std::vector<float>& v, in
 }
 
 TEST_CASE("scoring_clusters_the_sensor_vectors_in_the_chosen_space") {
-  const Arena a = easy();
-  const auto g = forward_genome();
   RolloutDef d;
   d.steps = 400;
-  std::vector<float> s(400 * 8), m(400 * 2);
-  rollout_genome(a, g.data(), 5, d, s.data(), m.data(), nullptr);
+  const auto [s, m] = rolled_out(forward_genome(), 5, d);
   const evite::robot::SensorSpace spaces[] = {evite::robot::SensorSpace::Raw, evite::robot::SensorSpace::Distance,
                                               evite::robot::SensorSpace::Log};
   std::vector<int> counts;

@@ -518,42 +518,35 @@ class Controller {
     ++cnt[j];
   }
 
-  // the j with the highest score, ties uniformly at random
-  int choose_curious(int i, float* best_score) {
+  // the action j whose key(j) ranks first (first(a, b): a ranks strictly before b), ties uniformly at random
+  // (one draw, and only when there is a tie); *best gets its key
+  template <class Key, class T, class First>
+  int first_action(Key key, First first, T* best) {
     ActionIndex ties[MaxA];
     int n_ties = 0;
-    float best = 0.0f;
     for (int j = 0; j < n_a_; ++j) {
-      const float s = score(i, j);
-      if (n_ties == 0 || s > best) {
-        best = s;
+      const T k = key(j);
+      if (n_ties == 0 || first(k, *best)) {
+        *best = k;
         ties[0] = static_cast<ActionIndex>(j);
         n_ties = 1;
-      } else if (s == best) {
+      } else if (k == *best) {
         ties[n_ties++] = static_cast<ActionIndex>(j);
       }
     }
-    *best_score = best;
     return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
+  }
+
+  // the j with the highest score, ties uniformly at random
+  int choose_curious(int i, float* best_score) {
+    return first_action([&](int j) { return score(i, j); }, [](float a, float b) { return a > b; }, best_score);
   }
 
   // the j least often in state i's mu-window, ties uniformly at random
   int choose_exploratory(int i) {
-    ActionIndex ties[MaxA];
-    int n_ties = 0;
-    int best = 0;
     const MuCount* cnt = mu_count_ + static_cast<std::size_t>(i) * MaxA;
-    for (int j = 0; j < n_a_; ++j) {
-      const int c = cnt[j];
-      if (n_ties == 0 || c < best) {
-        best = c;
-        ties[0] = static_cast<ActionIndex>(j);
-        n_ties = 1;
-      } else if (c == best) {
-        ties[n_ties++] = static_cast<ActionIndex>(j);
-      }
-    }
-    return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
+    int fewest = 0;
+    return first_action([&](int j) { return static_cast<int>(cnt[j]); }, [](int a, int b) { return a < b; }, &fewest);
   }
 
   // uniform in the box of cluster j, kept when its nearest centre is j;
