@@ -2,6 +2,7 @@
 an independent oracle of the document (table_oracle) agrees with both; every kind of bad file is refused with the
 file and the reason."""
 
+import functools
 import math
 import re
 import zlib
@@ -25,13 +26,20 @@ def _controller(t: T.ControllerTables, seed=0):
     return _core.Controller(t.sensor_centres, t.motor_centres, t.box_lo, t.box_hi, seed=seed, **t.params)
 
 
+@functools.lru_cache(maxsize=None)
 def _trained(seed=3, steps=600):
+    """A controller that stepped through a random walk of the line's states (made once: the tests only read it)."""
     c = _controller(_line_tables(babble_threshold=4, alpha=0.25, curious_probability=0.9, eps_motor=333.0), seed)
     rng = np.random.default_rng(seed)
     sensors = np.zeros((steps, 8), np.float32)
     sensors[:, 0] = 1000.0 * rng.integers(0, 5, steps) + 3.0
     c.step_many(sensors)
     return c
+
+
+@functools.lru_cache(maxsize=None)
+def _good_file() -> bytes:
+    return _trained().to_table_bytes()
 
 
 def _refix_crc(b: bytearray) -> bytes:
@@ -141,7 +149,7 @@ CORRUPTIONS = [
 
 @pytest.mark.parametrize("reason,status,corrupt", CORRUPTIONS, ids=[c[1].split(":")[0] + ":" + c[0] for c in CORRUPTIONS])
 def test_a_bad_file_is_refused_by_the_cpp_reader_naming_the_file_and_by_the_oracle(tmp_path, reason, status, corrupt):
-    bad = corrupt(bytearray(_trained().to_table_bytes()))
+    bad = corrupt(bytearray(_good_file()))
     path = tmp_path / "bad.evtab"
     path.write_bytes(bad)
     with pytest.raises(ValueError) as e:

@@ -28,7 +28,6 @@ enum DocumentedByte : std::uint32_t {
   kOffIrTable = 69,
   kOffBabbleTest = 70,
   kOffMotorVector = 71,
-  kOffReserved1 = 72,
 };
 
 using C = Controller<6, 4, 10, 8>;
@@ -160,7 +159,9 @@ TEST_CASE("bad_files_are_refused_with_their_reason") {
   expect_refused("trailing byte", Status::TableSizeMismatch, [](std::uint8_t* f, std::size_t* n) { f[(*n)++] = 0; });
   expect_refused("crc", Status::TableBadCrc, [](std::uint8_t* f, std::size_t* n) { f[*n / 2] ^= 0x10; });
   expect_refused("reserved", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
-    store_u32(f + kOffReserved1, 1);
+    std::uint32_t b = kHeaderBytes - 1;  // the last byte no parameter holds
+    while (is_param_byte(b)) --b;
+    f[b] = 1;
     refix_crc(f, *n);
   });
   expect_refused("padding", Status::TableBadPadding, [](std::uint8_t* f, std::size_t* n) {
@@ -245,7 +246,7 @@ TEST_CASE("options_go_into_a_version_2_header") {
   CHECK_EQ(f[kOffIrTable], 1);
   CHECK_EQ(f[kOffBabbleTest], 2);
   CHECK_EQ(f[kOffMotorVector], 1);
-  CHECK_EQ(load_u32(f + kOffReserved1), 0u);
+  for (std::uint32_t b = kOffParams; b < kHeaderBytes; ++b) CHECK(is_param_byte(b) || f[b] == 0);  // reserved: zero
   CHECK(load_table(&b, f, n) == Status::Ok);
   CHECK(b.params().sensor_space == SensorSpace::Log && b.params().ir_table == IrTable::Webots6);
   CHECK(b.params().babble_test == BabbleTest::SumBelow && b.params().motor_vector == MotorVector::Hold);

@@ -100,6 +100,30 @@ struct ControllerParams {
 };
 EVITE_FIELD_TABLE(ControllerParams, EVITE_CONTROLLER_PARAMS)
 
+/// The bytes a controller keeps its parameters in: as many as the table file's header gives them (bytes 36 to 79,
+/// table_format.hpp), so that a parameter the header has room for changes neither the file's layout nor the
+/// controller's size.
+inline constexpr std::size_t kParamsRoom = 44;
+static_assert(sizeof(ControllerParams) <= kParamsRoom, "the parameters outgrow the table file's header");
+
+namespace detail {
+template <std::size_t N>
+struct Spare {
+  unsigned char bytes[N] = {};
+};
+template <>
+struct Spare<0> {};
+}  // namespace detail
+
+/// ControllerParams in a block of kParamsRoom bytes, the rest zero.
+struct StoredParams : ControllerParams, detail::Spare<kParamsRoom - sizeof(ControllerParams)> {
+  StoredParams& operator=(const ControllerParams& p) {
+    static_cast<ControllerParams&>(*this) = p;
+    return *this;
+  }
+};
+static_assert(sizeof(StoredParams) == kParamsRoom, "the parameters' block is the header's room");
+
 /// What step() decided, for logging and tests.
 struct Decision {
   int state = -1;            ///< sensor cluster i of the current reading
@@ -577,7 +601,7 @@ class Controller {
   Eigen::Matrix<float, MDim, MaxA> motor_centres_;
   Eigen::Matrix<float, MDim, MaxA> box_lo_;
   Eigen::Matrix<float, MDim, MaxA> box_hi_;
-  ControllerParams params_;
+  StoredParams params_;
   std::uint32_t mode_count_[kModeCount] = {0, 0, 0};
   PortableRng rng_;
   float one_minus_alpha_ = 0.5f;

@@ -74,6 +74,7 @@ constexpr bool params_fit_the_header() {
   return true;
 }
 static_assert(params_fit_the_header(), "EVITE_CONTROLLER_PARAMS: a header byte is missing, shared or outside the header");
+static_assert(kHeaderBytes - kOffParams == kParamsRoom, "a controller keeps its parameters in the header's room");
 
 // one parameter in a header, in its own type: a u32, an f32, or an option's code in one byte
 inline void load_param(const std::uint8_t* at, std::uint32_t* v) { *v = load_u32(at); }
