@@ -17,12 +17,13 @@ run: venv
 test: venv cpp-test embedded fuzz pil-check py-test
 
 # the edit-compile-test loop on a built tree: the package rebuilt only when a source changed, the C++ tests
-# in parallel, the Python tests but the slow ones, stopping at the first failure (make test is the full gate)
+# in parallel, each side's tests but the slow ones (ctest's label and pytest's mark "slow"), stopping at the first
+# failure (make test is the full gate)
 check: venv
 	@[ -f build/cpp-asan/CMakeCache.txt ] || cmake -S . -B build/cpp-asan -DCMAKE_BUILD_TYPE=Debug -DEVITE_SANITIZE=ON \
 	  -DEVITE_BUILD_TESTS=ON -DEVITE_BUILD_PYTHON=OFF
 	cmake --build build/cpp-asan -j $(JOBS)
-	cd build/cpp-asan && ctest -j $(JOBS) --output-on-failure
+	cd build/cpp-asan && ctest -j $(JOBS) -LE slow --output-on-failure
 	$(VENV)/bin/pytest -x -q -m "not slow"
 
 # Debian packages, installed only when missing

@@ -106,7 +106,7 @@ def parse_target(text: str) -> Target:
         raise ValueError(f"target must be host, epuck2 or SxAxLxM capacities (e.g. 32x9x500x60), got {text!r}")
     s, a, lam, mu = (int(g) for g in m.groups())
     h = host()
-    for what, v, limit in (("n_s", s, h.max_sensor_clusters), ("n_a", a, h.max_action_clusters), ("lambda", lam, h.max_lam),
+    for what, v, limit in (("n_s", s, h.max_sensor_clusters), ("n_a", a, h.max_action_clusters), ("lam", lam, h.max_lam),
                            ("mu", mu, h.max_mu)):
         if not 1 <= v <= limit:
             raise ValueError(f"target {text}: the {what} capacity must be in [1, {limit}], got {v}")

@@ -58,6 +58,7 @@ def test_bad_action_and_options_are_refused():
         EPuckEnv(render_mode="human")
 
 
+@pytest.mark.slow
 def test_render_leaves_matplotlibs_backend_and_figures_alone():
     import subprocess
     import sys

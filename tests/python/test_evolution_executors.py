@@ -138,6 +138,7 @@ def _wait_gone(pids, paths=(), seconds: float = 30.0) -> tuple[set, list]:
     return alive, left
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", ["SIGKILL", "SIGTERM"])
 def test_workers_forkserver_and_tracker_die_with_a_killed_caller_and_the_block_is_unlinked(tmp_path, sig):
     import json
@@ -163,6 +164,7 @@ def test_workers_forkserver_and_tracker_die_with_a_killed_caller_and_the_block_i
         proc.wait()
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_an_evolution_prints_one_line_and_leaves_no_process(tmp_path):
     import signal
     import subprocess

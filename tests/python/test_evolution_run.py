@@ -46,6 +46,7 @@ def test_seeded_evolution_on_easy_beats_generation_zero(tmp_path):
     assert after > before
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["es", "cmaes"])
 def test_killed_and_resumed_run_equals_uninterrupted(tmp_path, algo):
     cfg = SMALL.with_values({"phase1.algo": algo})
@@ -129,6 +130,7 @@ def test_cli_runs_and_resumes(tmp_path, capsys):
     assert "another config" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_reevaluate_parents_and_start_jitter_runs_are_reproducible(tmp_path):
     small = SMALL.with_values({"phase1.generations": 3, "sim.steps": 150})
     cfg = small.with_values({"phase1.reevaluate_parents": True, "phase1.start_jitter_m": 0.01,

@@ -20,6 +20,7 @@ def _distortion(x, centres):
     return d.min(axis=1).sum()
 
 
+@pytest.mark.slow
 def test_k_is_the_epsilon_cluster_count_and_shapes_follow():
     s, m = _vectors()
     d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=3, seed=1)
@@ -124,6 +125,7 @@ print(h.hexdigest())
 """
 
 
+@pytest.mark.slow
 def test_discretisation_is_the_same_bytes_under_one_and_two_threads():
     # scikit-learn's k-means sums centres per thread chunk: without the
     # one-thread pin these vectors give other centres under 1 and 2 threads

@@ -36,6 +36,7 @@ def test_fig2_says_median_and_quartiles_and_keeps_its_legend_off_the_data():
     assert all(top <= ax.get_window_extent().y0 for ax in fig.axes)
 
 
+@pytest.mark.slow
 def test_fig3_has_a_log_colour_bar_walls_axes_in_metres_and_epoch_titles():
     results = _results()
     fig = report.fig3_figure(results, early_epoch=2)
@@ -59,6 +60,7 @@ def test_fig3_has_a_log_colour_bar_walls_axes_in_metres_and_epoch_titles():
     assert type(images[0].norm).__name__ == "LogNorm"
 
 
+@pytest.mark.slow
 def test_figures_leave_matplotlibs_global_state_alone(tmp_path):
     import matplotlib
     import matplotlib.pyplot as plt

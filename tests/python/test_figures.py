@@ -9,6 +9,7 @@ from pathlib import Path
 
 import matplotlib
 import numpy as np
+import pytest
 
 matplotlib.use("svg")  # the caller's own choice, which no evite figure may change
 out = Path(sys.argv[1])
@@ -29,6 +30,7 @@ print(matplotlib.get_backend(), plt.get_fignums())
 """
 
 
+@pytest.mark.slow
 def test_every_figure_leaves_the_backend_and_pyplot_as_they_were(tmp_path):
     r = subprocess.run([sys.executable, "-c", _DRAW_EVERY_FIGURE, str(tmp_path)], capture_output=True, text=True,
                        timeout=120)

@@ -68,6 +68,7 @@ def test_a_second_holder_is_refused_naming_the_first_and_a_kill_frees_the_lock(t
         assert lock.read_text() == f"evite evolve (pid {os.getpid()} on host {socket.gethostname()})\n"
 
 
+@pytest.mark.slow
 def test_a_second_reproduction_into_a_held_folder_exits_2_saying_who_holds_it(tmp_path):
     out = tmp_path / "out"
     holder, _ = _child(_HOLD_LOCK, str(out))

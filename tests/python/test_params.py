@@ -208,6 +208,7 @@ def test_sections_are_frozen_and_checked_when_made():
         Config().with_values({"phase1.parents": 30})
 
 
+@pytest.mark.slow
 def test_importing_evite_imports_neither_gymnasium_nor_matplotlib():
     import subprocess
     import sys

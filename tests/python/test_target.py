@@ -41,7 +41,7 @@ def test_parse_target_names_and_capacities():
     t = parse_target("32x9x500x60")
     assert (t.max_sensor_clusters, t.max_action_clusters, t.max_lam, t.max_mu, t.cap) == (32, 9, 500, 60, True)
     for bad, msg in (("robot", "host, epuck2 or SxAxLxM"), ("32x9", "SxAxLxM"), ("0x9x500x60", "n_s capacity"),
-                     ("32x9x501x60", r"lambda capacity must be in \[1, 500\]")):
+                     ("32x9x501x60", r"lam capacity must be in \[1, 500\]")):
         with pytest.raises(ValueError, match=msg):
             parse_target(bad)
 

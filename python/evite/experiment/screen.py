@@ -26,7 +26,7 @@ from evite import params
 from evite.evolution.config import phase1_key
 from evite.outputs import write_text
 
-#: the robot's budget of (state, action) pairs at lambda = 500, mu = 60 (docs/controller.md)
+#: the robot's budget of (state, action) pairs at lam = 500, mu = 60 (docs/controller.md)
 ROBOT_PAIRS = 288
 #: the paper's Curiosity p1 median on easy is 2,884; a reading whose evolved controllers explore reaches this
 EXPLORES_P1 = 2000
