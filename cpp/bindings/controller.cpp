@@ -28,8 +28,7 @@ namespace robot = evite::robot;
 
 namespace {
 
-// the instantiation Python uses: room for the paper's setting with margin
-// (n_s <= 64, n_a <= 32, lambda <= 500, mu <= 60)
+// the instantiation Python uses: the host build (host.hpp), the one evite-controller runs
 using PyController = ctl::HostController;
 constexpr int kMaxS = PyController::kMaxSensorClusters;
 constexpr int kMaxA = PyController::kMaxActionClusters;
