@@ -28,7 +28,8 @@ def _document_params() -> tuple[list[tuple[int, str, str]], dict[str, tuple[str,
     params, options = [], {}
     for line in DOCUMENT.read_text().splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) != 4 or not cells[0].isdigit() or cells[2] in OWN_FIELDS or cells[1] not in ("u32", "f32", "u8"):
+        if (len(cells) != 4 or not cells[0].isdigit() or cells[2] in (*OWN_FIELDS, "reserved")
+                or cells[1] not in ("u32", "f32", "u8")):
             continue
         byte, kind, name = int(cells[0]), cells[1], cells[2]
         params.append((byte, kind, name))
