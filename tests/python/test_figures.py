@@ -3,13 +3,14 @@
 import subprocess
 import sys
 
+import pytest
+
 _DRAW_EVERY_FIGURE = """
 import sys
 from pathlib import Path
 
 import matplotlib
 import numpy as np
-import pytest
 
 matplotlib.use("svg")  # the caller's own choice, which no evite figure may change
 out = Path(sys.argv[1])
