@@ -7,6 +7,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,51 +64,77 @@ WorldDef make_def(uint64_t seed, double motor_noise, double ir_noise_scale, doub
 
 // run E epochs of one robot with a C++ controller; the GIL is released for the loop, taken back only to call
 // on_epoch (when not None) after each epoch
+// with n_states, n_actions > 0, the controller's decisions are tallied per (state, action) over the whole run
 py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
                   double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
                   const std::string& ir_table, const std::string& contact, double wall_friction,
-                  const py::object& on_epoch) {
+                  const py::object& on_epoch, int n_states, int n_actions) {
   if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
   if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
   if (snapshot_epoch < 0) throw py::value_error("snapshot_epoch must be >= 0, got " + std::to_string(snapshot_epoch));
   World world(arena, make_def(seed, motor_noise, ir_noise_scale, epuck::kControlStep, ir_table, contact, wall_friction));
   const int robot = world.add_robot();
   Coverage coverage(arena);
-  py::array_t<int32_t> p1(epochs), p2(epochs), p1c(epochs), p2c(epochs), p1r(epochs), p2r(epochs);
-  py::array_t<int64_t> collisions(epochs);
+  // the coverage counts of every measure, one array each, named as the dict names them
+  constexpr int kCounts = 9;
+  static constexpr const char* count_names[kCounts] = {"p1", "p2", "p1_centre", "p2_centre", "p1_run", "p2_run",
+                                                       "p2_run_epochs", "p1_run_centre", "p2_run_centre"};
+  static constexpr int EpochStats::*count_members[kCounts] = {
+      &EpochStats::p1, &EpochStats::p2, &EpochStats::p1_centre, &EpochStats::p2_centre, &EpochStats::p1_run,
+      &EpochStats::p2_run, &EpochStats::p2_run_epochs, &EpochStats::p1_run_centre, &EpochStats::p2_run_centre};
+  std::vector<py::array_t<int32_t>> counts;
+  std::vector<int32_t*> count_data;
+  for (int k = 0; k < kCounts; ++k) {
+    counts.emplace_back(epochs);
+    count_data.push_back(counts.back().mutable_data());
+  }
+  py::array_t<int64_t> collisions(epochs), free_steps(epochs);
   py::array_t<int64_t> modes({epochs, kNumModes});
+  py::array_t<double> path(epochs), net(epochs);
   std::vector<uint32_t> snapshot;
-  py::array_t<float> sensors, motors, poses;
+  py::array_t<float> sensors, motors, poses, rays, scores;
+  py::array_t<int32_t> decisions;
+  py::array_t<int64_t> tally({std::max(n_states, 0), std::max(n_actions, 0)});
+  std::fill_n(tally.mutable_data(), size_t(tally.size()), int64_t(0));
   Recording rec;
+  if (n_states > 0 && n_actions > 0) rec.tally = DecisionTally{tally.mutable_data(), n_states, n_actions};
   if (record) {
     sensors = py::array_t<float>({epochs, steps, epuck::kNumIR});
     motors = py::array_t<float>({epochs, steps, 2});
     poses = py::array_t<float>({epochs, steps, 3});
+    rays = py::array_t<float>({epochs, steps, epuck::kNumIR});
+    decisions = py::array_t<int32_t>({epochs, steps, 3});
+    scores = py::array_t<float>({epochs, steps});
   }
   float* sp = record ? sensors.mutable_data() : nullptr;
   float* mp = record ? motors.mutable_data() : nullptr;
   float* pp = record ? poses.mutable_data() : nullptr;
-  int32_t* p1p = p1.mutable_data();
-  int32_t* p2p = p2.mutable_data();
-  int32_t* p1cp = p1c.mutable_data();
-  int32_t* p2cp = p2c.mutable_data();
-  int32_t* p1rp = p1r.mutable_data();
-  int32_t* p2rp = p2r.mutable_data();
+  float* rp = record ? rays.mutable_data() : nullptr;
+  int32_t* dp = record ? decisions.mutable_data() : nullptr;
+  float* scp = record ? scores.mutable_data() : nullptr;
+  double* pathp = path.mutable_data();
+  double* netp = net.mutable_data();
+  int64_t* freep = free_steps.mutable_data();
   int64_t* cp = collisions.mutable_data();
   int64_t* mop = modes.mutable_data();
   {
     py::gil_scoped_release release;
     for (int e = 0; e < epochs; ++e) {
       const size_t off = size_t(e) * steps;
-      if (record) rec = Recording{sp + off * epuck::kNumIR, mp + off * 2, pp + off * 3};
+      if (record) {
+        rec.sensors = sp + off * epuck::kNumIR;
+        rec.motors = mp + off * 2;
+        rec.poses = pp + off * 3;
+        rec.rays = rp + off * epuck::kNumIR;
+        rec.decisions = dp + off * 3;
+        rec.scores = scp + off;
+      }
       const EpochStats s = run_epoch(world, robot, controller, steps, &coverage, rec);
-      p1p[e] = s.p1;
-      p2p[e] = s.p2;
-      p1cp[e] = s.p1_centre;
-      p2cp[e] = s.p2_centre;
-      p1rp[e] = s.p1_run;
-      p2rp[e] = s.p2_run;
+      for (int k = 0; k < kCounts; ++k) count_data[k][e] = s.*count_members[k];
       cp[e] = s.collisions;
+      pathp[e] = s.path_m;
+      netp[e] = s.windows > 0 ? s.net_m / s.windows : 0.0;
+      freep[e] = s.free_steps;
       for (int k = 0; k < kNumModes; ++k) mop[e * kNumModes + k] = s.modes[k];
       if (e + 1 == snapshot_epoch) snapshot = coverage.cumulative_visits();
       if (!on_epoch.is_none()) {
@@ -117,14 +144,13 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
     }
   }
   py::dict out;
-  out["p1"] = p1;
-  out["p2"] = p2;
-  out["p1_centre"] = p1c;
-  out["p2_centre"] = p2c;
-  out["p1_run"] = p1r;
-  out["p2_run"] = p2r;
+  for (int k = 0; k < kCounts; ++k) out[count_names[k]] = counts[k];
   out["collisions"] = collisions;
   out["modes"] = modes;
+  out["path_m"] = path;
+  out["net_m"] = net;
+  out["free_steps"] = free_steps;
+  if (n_states > 0 && n_actions > 0) out["decisions"] = tally;
   out["cumulative"] = copy_grid(coverage.cumulative_visits(), coverage.grid());
   if (snapshot_epoch > 0)
     out["cumulative_snapshot"] = copy_grid(snapshot.empty() ? coverage.cumulative_visits() : snapshot, coverage.grid());
@@ -132,6 +158,9 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
     out["sensors"] = sensors;
     out["motors"] = motors;
     out["poses"] = poses;
+    out["rays"] = rays;
+    out["decision_steps"] = decisions;
+    out["scores"] = scores;
   }
   return out;
 }
@@ -194,6 +223,10 @@ void bind_sim(py::module_& m) {
   m.attr("CONTROL_STEP") = epuck::kControlStep;
   m.attr("MAX_SPEED") = epuck::kMaxSpeed;
   m.attr("NUM_IR") = epuck::kNumIR;
+  m.attr("AXLE_LENGTH") = epuck::kAxleLength;
+  m.attr("WHEEL_RADIUS") = epuck::kWheelRadius;
+  m.attr("IR_RANGE") = epuck::kIRRange;
+  m.attr("IR_MAX_VALUE") = epuck::kIRMaxValue;
   const WorldDef defaults;
   const char* default_table = robot::ir_table_name(defaults.ir_table);
   const char* default_contact = contact_name(defaults.contact);
@@ -246,6 +279,9 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("p2_centre", &Coverage::p2_centre)
       .def_property_readonly("p1_run", &Coverage::p1_run)
       .def_property_readonly("p2_run", &Coverage::p2_run)
+      .def_property_readonly("p2_run_epochs", &Coverage::p2_run_epochs)
+      .def_property_readonly("p1_run_centre", &Coverage::p1_run_centre)
+      .def_property_readonly("p2_run_centre", &Coverage::p2_run_centre)
       .def_property_readonly("grid", &Coverage::grid)
       .def_property_readonly("epoch_visits", [](const Coverage& c) { return copy_grid(c.epoch_visits(), c.grid()); })
       .def_property_readonly("cumulative_visits", [](const Coverage& c) { return copy_grid(c.cumulative_visits(), c.grid()); })
@@ -266,7 +302,13 @@ void bind_sim(py::module_& m) {
                                                 "draw every `hold` steps, from its own seeded generator.")
       .def(py::init<uint64_t, int>(), py::kw_only(), py::arg("seed"), py::arg("hold") = 1);
 
-  m.def("simulate", &simulate, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
+  m.def("simulate", [](const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
+                       double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
+                       const std::string& ir_table, const std::string& contact, double wall_friction,
+                       const py::object& on_epoch) {
+    return simulate(arena, controller, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
+                    ir_table, contact, wall_friction, on_epoch, 0, 0);
+  }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
         py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
         py::arg("record") = false, py::arg("snapshot_epoch") = 0, py::arg("ir_table") = default_table,
         py::arg("contact") = default_contact, py::arg("wall_friction") = defaults.wall_friction,
@@ -275,10 +317,16 @@ void bind_sim(py::module_& m) {
         "Returns a dict: p1, p2 (squares whose centres the disk covered, once / twice in the epoch),\n"
         "p1_centre, p2_centre (squares the robot's centre entered once / twice in the epoch), p1_run,\n"
         "p2_run (squares the disk visited once / twice since the run began, at each epoch's end),\n"
+        "p2_run_epochs (squares the disk visited in at least two epochs since the run began),\n"
+        "p1_run_centre, p2_run_centre (squares the centre entered once / twice since the run began),\n"
         "collisions (epochs,), modes (epochs, 3) steps per mode (babbling,\n"
         "curious, exploratory; zero for controllers without modes), cumulative (grid, grid) visits;\n"
+        "path_m (epochs,) the centre's path length, net_m (epochs,) its mean net displacement per\n"
+        "100-step window, free_steps (epochs,) steps whose rays met nothing within the IR range;\n"
         "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
-        "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3).\n"
+        "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3),\n"
+        "rays (epochs, steps, 8) the noise-free ray distances (m), decision_steps (epochs, steps, 3) the\n"
+        "controller's mode, state and action (-1 where it has none) and scores (epochs, steps) the curious score.\n"
         "The world's options (ir_table, contact, wall_friction) are those of World. on_epoch, when given, is\n"
         "called with no arguments after each epoch (a progress bar's update); it does not change the run.");
 
@@ -288,7 +336,8 @@ void bind_sim(py::module_& m) {
                        const py::object& on_epoch) {
     evite::driver::EviteDriver<ctl::HostController> driver(controller);
     py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
-                            ir_table, contact, wall_friction, on_epoch);
+                            ir_table, contact, wall_friction, on_epoch, controller.n_sensor_clusters(),
+                            controller.n_action_clusters());
     if (driver.status() != ctl::Status::Ok)
       throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
     return out;
@@ -296,7 +345,8 @@ void bind_sim(py::module_& m) {
      py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0, py::arg("record") = false, py::arg("snapshot_epoch") = 0,
      py::arg("ir_table") = default_table, py::arg("contact") = default_contact,
      py::arg("wall_friction") = defaults.wall_friction, py::arg("on_epoch") = py::none(),
-     "The same, driven by an EvITE Controller, which goes on learning across epochs.");
+     "The same, driven by an EvITE Controller, which goes on learning across epochs; the dict also holds\n"
+     "decisions (n_s, n_a): the steps at which the controller chose action j in state i, over the whole run.");
   m.def("controller_seed", &ctl::controller_seed, py::arg("run_seed"),
         "The EvITE controller's seed for a run seed (the world takes the run seed itself).");
 

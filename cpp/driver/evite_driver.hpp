@@ -26,19 +26,19 @@ class EviteDriver final : public sim::RobotController {
     if (s != ctl::Status::Ok) {
       status_ = s;
       wheels[0] = wheels[1] = 0.0f;
-      mode_ = -1;
+      last_ = {};
       return;
     }
-    mode_ = static_cast<int>(d.mode);
+    last_ = {static_cast<int>(d.mode), d.state, d.action, d.score};
   }
 
-  int last_mode() const override { return mode_; }
+  sim::StepDecision last_decision() const override { return last_; }
   ctl::Status status() const { return status_; }
 
  private:
   C& c_;
   ctl::Status status_ = ctl::Status::Ok;
-  int mode_ = -1;
+  sim::StepDecision last_;
 };
 
 }  // namespace evite::driver

@@ -13,6 +13,8 @@ Coverage::Coverage(const Arena& arena, double radius)
       cell_(arena.square_side() / arena.grid),
       radius_(radius),
       centre_epoch_(size_t(arena.grid) * arena.grid, 0),
+      centre_run_(size_t(arena.grid) * arena.grid, 0),
+      epochs_(size_t(arena.grid) * arena.grid, 0),
       epoch_(size_t(arena.grid) * arena.grid, 0),
       cumulative_(size_t(arena.grid) * arena.grid, 0),
       lo_(arena.grid, 0),
@@ -22,7 +24,11 @@ Coverage::Coverage(const Arena& arena, double radius)
 
 void Coverage::clear_cumulative() {
   std::fill(cumulative_.begin(), cumulative_.end(), 0u);
+  std::fill(centre_run_.begin(), centre_run_.end(), 0u);
+  std::fill(epochs_.begin(), epochs_.end(), 0u);
   p1r_ = p2r_ = 0;
+  p2e_ = 0;
+  p1rc_ = p2rc_ = 0;
 }
 
 int Coverage::square_of(double x, double y) const {
@@ -50,6 +56,7 @@ void Coverage::row_span(int row, double x, double y, int* lo, int* hi) const {
 void Coverage::visit(int row, int col) {
   const size_t k = size_t(row) * n_ + col;
   const uint16_t v = epoch_[k];
+  if (v == 0 && ++epochs_[k] == 2) ++p2e_;  // its first visit of this epoch
   if (v == 0) ++p1_;
   if (v == 1) ++p2_;
   if (v != UINT16_MAX) epoch_[k] = uint16_t(v + 1);
@@ -79,6 +86,9 @@ void Coverage::update(double x, double y) {
     if (v == 0) ++p1c_;
     if (v == 1) ++p2c_;
     if (v != UINT16_MAX) centre_epoch_[size_t(sq)] = uint16_t(v + 1);
+    const uint32_t r = centre_run_[size_t(sq)]++;
+    if (r == 0) ++p1rc_;
+    if (r == 1) ++p2rc_;
   }
   centre_square_ = sq;
   // rows the disk can reach now

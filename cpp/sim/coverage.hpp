@@ -10,7 +10,8 @@
 namespace evite::sim {
 
 /// Per-epoch visit counts (p1, p2) by the disk and by the centre, run-long
-/// counts, and a cumulative visit map for one robot.
+/// counts (by the disk's entries, by the epochs a square was visited in, by the
+/// centre's entries), and a cumulative visit map for one robot.
 class Coverage {
  public:
   /// radius: the disk whose covering counts, metres (the robot's body by default).
@@ -34,6 +35,12 @@ class Coverage {
   int p1_run() const { return p1r_; }
   /// squares visited (by the disk) at least twice since construction or clear_cumulative
   int p2_run() const { return p2r_; }
+  /// squares visited (by the disk) in at least two epochs since construction or clear_cumulative
+  int p2_run_epochs() const { return p2e_; }
+  /// squares the centre entered at least once since construction or clear_cumulative
+  int p1_run_centre() const { return p1rc_; }
+  /// squares the centre entered at least twice since construction or clear_cumulative
+  int p2_run_centre() const { return p2rc_; }
   int grid() const { return n_; }
   double cell() const { return cell_; }
   /// visits in this epoch, row-major: row = y index from the bottom, column = x index
@@ -54,8 +61,12 @@ class Coverage {
   int p1_ = 0, p2_ = 0;
   int p1c_ = 0, p2c_ = 0;
   int p1r_ = 0, p2r_ = 0;
+  int p2e_ = 0;
+  int p1rc_ = 0, p2rc_ = 0;
   int centre_square_ = -1;             // the square under the centre at the last update
   std::vector<uint16_t> centre_epoch_;  // centre entries per square in this epoch
+  std::vector<uint32_t> centre_run_;    // centre entries per square since the run began
+  std::vector<uint32_t> epochs_;        // epochs in which the disk visited each square
   std::vector<uint16_t> epoch_;
   std::vector<uint32_t> cumulative_;
   std::vector<int> lo_, hi_;  // the previous span per row

@@ -8,6 +8,16 @@
 
 namespace evite::sim {
 
+/// What a controller decided at its last act(), for the record: its mode and,
+/// for a controller over sensor and action clusters, the state it read, the
+/// action it chose and that action's score. -1 where it has none.
+struct StepDecision {
+  int mode = -1;       ///< 0 babbling, 1 curious, 2 exploratory; -1 for controllers without modes
+  int state = -1;      ///< the sensor cluster i of the reading; -1 for controllers without clusters
+  int action = -1;     ///< the action cluster j chosen; -1 for controllers without clusters
+  float score = 0.0f;  ///< the curious score of j (0 in the other modes and without clusters)
+};
+
 /// A controller for one robot. The batch runner calls begin_epoch() at each
 /// epoch start, then act() once per control step.
 class RobotController {
@@ -18,12 +28,11 @@ class RobotController {
   /// ir: 8 raw IR values in [0, 4095]; writes wheel speeds (left, right) in
   /// steps/s, each in [-1000, 1000].
   virtual void act(const float* ir, float* wheels) = 0;
-  /// The mode of the last act() (0 babbling, 1 curious, 2 exploratory), or -1
-  /// for controllers without modes.
-  virtual int last_mode() const { return -1; }
+  /// What the last act() decided (all -1 for a controller without modes or clusters).
+  virtual StepDecision last_decision() const { return {}; }
 };
 
-/// Modes a controller may report through last_mode().
+/// Modes a controller may report through last_decision().
 inline constexpr int kNumModes = 3;
 
 /// A Braitenberg obstacle avoider (the e-puck's classic demo): each wheel

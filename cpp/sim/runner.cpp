@@ -9,15 +9,31 @@ namespace evite::sim {
 
 namespace {
 
-// one robot's half of a control step: read the IR, let the controller decide
-// (counting its mode), set the wheels; the world steps afterwards
-inline void sense_and_act(World& world, int robot, RobotController& controller, float* ir, float* wheels,
-                          EpochStats* stats) {
-  world.sense(robot, ir);
+// one robot's half of a control step: read the IR (and the ray distances, to
+// count the steps that see no wall), let the controller decide (counting its
+// mode), set the wheels; the world steps afterwards
+inline StepDecision sense_and_act(World& world, int robot, RobotController& controller, float* ir, double* rays,
+                                  float* wheels, EpochStats* stats) {
+  world.sense(robot, ir, rays);
+  bool seen = false;
+  for (int k = 0; k < epuck::kNumIR; ++k) seen = seen || rays[k] < epuck::kIRRange;
+  if (!seen) ++stats->free_steps;
   controller.act(ir, wheels);
-  const int mode = controller.last_mode();
-  if (mode >= 0 && mode < kNumModes) ++stats->modes[mode];
+  const StepDecision d = controller.last_decision();
+  if (d.mode >= 0 && d.mode < kNumModes) ++stats->modes[d.mode];
   world.set_wheels(robot, wheels[0], wheels[1]);
+  return d;
+}
+
+// the movement figures of one step from `from` to `to`: the path, and at each
+// whole window's end the net displacement since the window began
+inline void track(const Pose& from, const Pose& to, int t, Pose* window_start, EpochStats* s) {
+  s->path_m += std::hypot(to.x - from.x, to.y - from.y);
+  if ((t + 1) % kDisplacementWindow == 0) {
+    s->net_m += std::hypot(to.x - window_start->x, to.y - window_start->y);
+    ++s->windows;
+    *window_start = to;
+  }
 }
 
 // the coverage figures at an epoch's end
@@ -28,6 +44,9 @@ inline void read_coverage(const Coverage& c, EpochStats* s) {
   s->p2_centre = c.p2_centre();
   s->p1_run = c.p1_run();
   s->p2_run = c.p2_run();
+  s->p2_run_epochs = c.p2_run_epochs();
+  s->p1_run_centre = c.p1_run_centre();
+  s->p2_run_centre = c.p2_run_centre();
 }
 
 }  // namespace
@@ -43,12 +62,27 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
 
   EpochStats s;
   float ir[epuck::kNumIR];
+  double rays[epuck::kNumIR];
   float wheels[2];
+  Pose last = world.pose(robot), window_start = last;
+  const DecisionTally& tally = rec.tally;
   for (int t = 0; t < steps; ++t) {
-    sense_and_act(world, robot, controller, ir, wheels, &s);
+    const StepDecision d = sense_and_act(world, robot, controller, ir, rays, wheels, &s);
     world.step();
     const Pose p = world.pose(robot);
     if (coverage) coverage->update(p.x, p.y);
+    track(last, p, t, &window_start, &s);
+    last = p;
+    if (tally.counts && d.state >= 0 && d.state < tally.n_states && d.action >= 0 && d.action < tally.n_actions)
+      ++tally.counts[size_t(d.state) * tally.n_actions + d.action];
+    if (rec.rays)
+      for (int k = 0; k < epuck::kNumIR; ++k) rec.rays[size_t(t) * epuck::kNumIR + k] = float(rays[k]);
+    if (rec.decisions) {
+      rec.decisions[size_t(t) * 3] = d.mode;
+      rec.decisions[size_t(t) * 3 + 1] = d.state;
+      rec.decisions[size_t(t) * 3 + 2] = d.action;
+    }
+    if (rec.scores) rec.scores[t] = d.score;
     if (rec.sensors)
       for (int k = 0; k < epuck::kNumIR; ++k) rec.sensors[size_t(t) * epuck::kNumIR + k] = ir[k];
     if (rec.motors) {
@@ -79,15 +113,19 @@ std::vector<EpochStats> run_together(World& world, RobotController* const* contr
     if (coverages[r]) coverages[r]->begin_epoch(p.x, p.y);
   }
   float ir[epuck::kNumIR];
+  double rays[epuck::kNumIR];
   float wheels[2];
+  std::vector<Pose> last(n), window_start(n);
+  for (int r = 0; r < n; ++r) last[r] = window_start[r] = world.pose(r);
   for (int t = 0; t < steps; ++t) {
-    for (int r = 0; r < n; ++r) sense_and_act(world, r, *controllers[r], ir, wheels, &stats[r]);
+    for (int r = 0; r < n; ++r) sense_and_act(world, r, *controllers[r], ir, rays, wheels, &stats[r]);
     world.step();
-    for (int r = 0; r < n; ++r)
-      if (coverages[r]) {
-        const Pose p = world.pose(r);
-        coverages[r]->update(p.x, p.y);
-      }
+    for (int r = 0; r < n; ++r) {
+      const Pose p = world.pose(r);
+      if (coverages[r]) coverages[r]->update(p.x, p.y);
+      track(last[r], p, t, &window_start[r], &stats[r]);
+      last[r] = p;
+    }
   }
   for (int r = 0; r < n; ++r) {
     if (coverages[r]) read_coverage(*coverages[r], &stats[r]);

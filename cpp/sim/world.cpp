@@ -195,8 +195,9 @@ std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
   return out;
 }
 
-void World::sense(int robot, float* out) {
+void World::sense(int robot, float* out, double* distances) {
   const std::array<double, epuck::kNumIR> d = ray_distances(robot);
+  if (distances) std::copy(d.begin(), d.end(), distances);
   WorldRng& rng = robots_[robot].rng;
   const robot::IrCurve& curve = robot::ir_curve(def_.ir_table);
   for (int k = 0; k < epuck::kNumIR; ++k) {

@@ -72,8 +72,10 @@ class World {
   /// Wheel speeds for the next step, steps/s, clamped to [-1000, 1000].
   void set_wheels(int robot, double left, double right);
 
-  /// Reads a robot's eight IR sensors at its current pose (with noise).
-  void sense(int robot, float* out);
+  /// Reads a robot's eight IR sensors at its current pose (with noise); when
+  /// `distances` is given, it receives the eight noise-free ray distances the
+  /// readings came from (metres, kIRRange where nothing is in range).
+  void sense(int robot, float* out, double* distances = nullptr);
   IRReading sense(int robot) {
     IRReading r;
     sense(robot, r.data());

@@ -158,6 +158,67 @@ def test_simulate_returns_centre_and_run_coverage():
         assert r["p1_centre"][e] == (counts >= 1).sum() and r["p2_centre"][e] == (counts >= 2).sum()
 
 
+def test_simulate_counts_the_run_by_epochs_and_by_the_centre():
+    from evite import arenas
+
+    arena = arenas.load("easy")
+    r = _core.simulate(arena, _core.BraitenbergController(), epochs=4, steps=250, seed=9, record=True)
+    # squares covered in two epochs or more: none after the first, never more than those covered twice
+    assert r["p2_run_epochs"][0] == 0 and (np.diff(r["p2_run_epochs"]) >= 0).all()
+    assert (r["p2_run_epochs"] <= r["p2_run"]).all() and r["p2_run_epochs"][-1] > 0
+    # the centre's run counts are the per-epoch centre squares pooled over the epochs
+    x0, y0, _, _ = arena.bounds
+    cell = arena.square_side / arena.grid
+    entries = []
+    for e in range(4):
+        xs = np.r_[arena.start.x, r["poses"][e, :, 0].astype(float)]
+        ys = np.r_[arena.start.y, r["poses"][e, :, 1].astype(float)]
+        sq = np.floor((ys - y0) / cell).astype(int) * arena.grid + np.floor((xs - x0) / cell).astype(int)
+        entries.append(sq[np.r_[True, sq[1:] != sq[:-1]]])
+        counts = np.bincount(np.concatenate(entries))
+        assert r["p1_run_centre"][e] == (counts >= 1).sum() and r["p2_run_centre"][e] == (counts >= 2).sum()
+
+
+def test_simulate_reports_how_the_robot_moved_from_its_recorded_poses():
+    from evite import arenas
+
+    arena = arenas.load("easy")
+    steps = 250
+    r = _core.simulate(arena, _core.BraitenbergController(), epochs=2, steps=steps, seed=2, record=True)
+    for e in range(2):
+        xy = np.r_[[[arena.start.x, arena.start.y]], r["poses"][e, :, :2].astype(float)]
+        path = np.linalg.norm(np.diff(xy, axis=0), axis=1).sum()
+        assert r["path_m"][e] == pytest.approx(path, rel=1e-4)
+        windows = xy[::100]  # the start, then every 100th step: two whole windows in 250 steps
+        net = np.linalg.norm(np.diff(windows, axis=0), axis=1).mean()
+        assert r["net_m"][e] == pytest.approx(net, rel=1e-4, abs=1e-6)
+        # a step sees no wall when every ray reaches the IR range
+        free = (r["rays"][e] >= np.float32(_core.IR_RANGE)).all(axis=1).sum()
+        assert r["free_steps"][e] == free
+    # a controller without clusters records no decisions
+    assert (r["decision_steps"] == -1).all() and "decisions" not in r
+
+
+def test_simulate_with_the_evite_controller_tallies_the_decisions_it_records():
+    from evite import arenas
+
+    rng = np.random.default_rng(0)
+    sensors = rng.uniform(0, 4095, (6, 8)).astype(np.float32)
+    motors = np.array([[500, 500], [-500, 500], [500, -500]], np.float32)
+    c = _core.Controller(sensors, motors, motors - 50, motors + 50, lam=5, mu=5, seed=3)
+    r = _core.simulate(arenas.load("easy"), c, epochs=3, steps=200, seed=1, record=True)
+    d = r["decision_steps"]
+    assert d.shape == (3, 200, 3) and (d[..., 1] >= 0).all() and (d[..., 2] >= 0).all()
+    tally = np.zeros((6, 3), np.int64)
+    np.add.at(tally, (d[..., 1].ravel(), d[..., 2].ravel()), 1)
+    assert (r["decisions"] == tally).all() and r["decisions"].sum() == 600
+    # the recorded modes are those counted per epoch
+    for m in range(3):
+        assert ((d[..., 0] == m).sum(axis=1) == r["modes"][:, m]).all()
+    # a score only where the mode was curious
+    assert (r["scores"][d[..., 0] != 1] == 0).all()
+
+
 # every World method that takes a robot index, with the other arguments it needs
 _ROBOT_ACCESSORS = {
     "reset_robot": lambda w, r: w.reset_robot(r, _core.Pose(0.3, 0.3, 0.0)),

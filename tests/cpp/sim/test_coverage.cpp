@@ -145,4 +145,51 @@ TEST_CASE("run counts span epochs and follow the cumulative map") {
   CHECK(cov.p1_run() == 0 && cov.p2_run() == 0);
 }
 
+TEST_CASE("epochs and the centre over a run: squares visited in two epochs, entered twice by the centre") {
+  WorldRng rng(11);
+  const double side = 0.6;
+  const int n = 100;
+  const Arena a = square(side, n);
+  Coverage cov(a);
+  const double cell = side / n;
+  std::vector<int> epochs_of(n * n, 0), centre_entries(n * n, 0);
+  for (int e = 0; e < 4; ++e) {
+    Brute epoch(n, side, 0.037);
+    double x = 0.3, y = 0.3, th = 6.28 * rng.uniform();
+    int last_square = -1;
+    auto centre_at = [&](double px, double py) {
+      const int col = int(std::floor(px / cell)), row = int(std::floor(py / cell));
+      const int sq = (col >= 0 && col < n && row >= 0 && row < n) ? row * n + col : -1;
+      if (sq != last_square && sq >= 0) ++centre_entries[sq];
+      last_square = sq;
+    };
+    cov.begin_epoch(x, y);
+    epoch.at(x, y);
+    centre_at(x, y);
+    for (int t = 0; t < 300; ++t) {
+      th += 0.8 * (rng.uniform() - 0.5);
+      x = std::fmin(side - 0.01, std::fmax(0.01, x + 0.005 * std::cos(th)));
+      y = std::fmin(side - 0.01, std::fmax(0.01, y + 0.005 * std::sin(th)));
+      cov.update(x, y);
+      epoch.at(x, y);
+      centre_at(x, y);
+    }
+    for (int k = 0; k < n * n; ++k) epochs_of[k] += epoch.visits[k] > 0;
+    int two_epochs = 0, centre1 = 0, centre2 = 0;
+    for (int k = 0; k < n * n; ++k) {
+      two_epochs += epochs_of[k] >= 2;
+      centre1 += centre_entries[k] >= 1;
+      centre2 += centre_entries[k] >= 2;
+    }
+    CHECK(cov.p2_run_epochs() == two_epochs);
+    CHECK(cov.p1_run_centre() == centre1);
+    CHECK(cov.p2_run_centre() == centre2);
+    CHECK(cov.p2_run_epochs() <= cov.p2_run());  // two epochs mean two entries at least
+    if (e == 0) CHECK(cov.p2_run_epochs() == 0);
+  }
+  CHECK(cov.p2_run_epochs() > 0);
+  cov.clear_cumulative();
+  CHECK(cov.p2_run_epochs() == 0 && cov.p1_run_centre() == 0 && cov.p2_run_centre() == 0);
+}
+
 TEST_MAIN()

@@ -1,0 +1,134 @@
+// The batch runner's movement figures (path, net displacement per window, steps that see no wall), its
+// decision tally and its per-step record of decisions and ray distances.
+#include <cmath>
+#include <vector>
+
+#include "check.hpp"
+#include "sim/runner.hpp"
+
+using namespace evite::sim;
+
+static Arena open_room() {
+  Arena a;
+  a.name = "open";
+  a.xmin = -2, a.ymin = -2, a.xmax = 2, a.ymax = 2;
+  a.walls = {{-2, -2, 2, -2}, {2, -2, 2, 2}, {2, 2, -2, 2}, {-2, 2, -2, -2}};
+  a.start = Pose{0, 0, 0};
+  return a;
+}
+
+// constant wheel speeds; reports a decision whose state and action follow the step count
+class Scripted final : public RobotController {
+ public:
+  Scripted(float left, float right) : left_(left), right_(right) {}
+  void begin_epoch() override { t_ = 0; }
+  void act(const float*, float* wheels) override {
+    wheels[0] = left_;
+    wheels[1] = right_;
+    d_ = StepDecision{t_ % 3 == 0 ? 1 : 2, t_ % 4, t_ % 2, float(t_)};
+    ++t_;
+  }
+  StepDecision last_decision() const override { return d_; }
+
+ private:
+  float left_, right_;
+  int t_ = 0;
+  StepDecision d_;
+};
+
+static WorldDef still() {
+  WorldDef def;
+  def.motor_noise = 0;
+  def.ir_noise_scale = 0;
+  return def;
+}
+
+TEST_CASE("driving straight in the open: the path is speed x time, each window's net displacement is its path") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  Scripted c(500, 500);
+  const int steps = 350;  // three whole windows and half of one
+  const EpochStats s = run_epoch(w, robot, c, steps, nullptr);
+  const double per_step = 0.5 * 2 * M_PI * 0.0205 * 0.032;  // half a revolution per second, 32 ms a step
+  CHECK_NEAR(s.path_m, steps * per_step, 1e-4);
+  CHECK(s.windows == steps / kDisplacementWindow);
+  CHECK_NEAR(s.net_m / s.windows, kDisplacementWindow * per_step, 1e-4);
+  CHECK(s.free_steps == steps);  // the walls are 2 m away, the IR range 7 cm
+  CHECK(s.modes[1] + s.modes[2] == steps);
+  CHECK(s.modes[1] == (steps + 2) / 3);
+}
+
+TEST_CASE("spinning on the spot: a path of zero length and no net displacement") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  Scripted c(-700, 700);
+  const EpochStats s = run_epoch(w, robot, c, 200, nullptr);
+  CHECK(s.path_m < 1e-4);
+  CHECK(s.windows == 2);
+  CHECK(s.net_m < 1e-4);
+}
+
+TEST_CASE("a robot facing a wall in range counts no free step; the rays record the wall's distance") {
+  Arena a = open_room();
+  a.start = Pose{1.93, 0, 0};  // the body's front at 3.3 cm from the wall x = 2 (radius 3.7 cm)
+  World w(a, still());
+  const int robot = w.add_robot();
+  Scripted c(0, 0);
+  const int steps = 5;
+  std::vector<float> rays(steps * 8);
+  std::vector<int32_t> decisions(steps * 3);
+  std::vector<float> scores(steps);
+  Recording rec;
+  rec.rays = rays.data();
+  rec.decisions = decisions.data();
+  rec.scores = scores.data();
+  const EpochStats s = run_epoch(w, robot, c, steps, nullptr, rec);
+  CHECK(s.free_steps == 0);
+  // ps0 and ps7 sit 3 cm ahead of the centre and look 17 degrees either side of ahead
+  const double expected = (2.0 - 1.93 - 0.030) / std::cos(17.0 * M_PI / 180.0);
+  CHECK_NEAR(rays[0], expected, 2e-3);
+  CHECK_NEAR(rays[7], expected, 2e-3);
+  CHECK(rays[3] >= 0.0699f);  // ps3 looks backwards: nothing in range
+  for (int t = 0; t < steps; ++t) {
+    CHECK(decisions[t * 3] == (t % 3 == 0 ? 1 : 2));
+    CHECK(decisions[t * 3 + 1] == t % 4);
+    CHECK(decisions[t * 3 + 2] == t % 2);
+    CHECK(scores[t] == float(t));
+  }
+}
+
+TEST_CASE("the decision tally counts each (state, action) of the run and adds across epochs") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  Scripted c(0, 0);
+  std::vector<int64_t> counts(4 * 2, 0);
+  Recording rec;
+  rec.tally = DecisionTally{counts.data(), 4, 2};
+  for (int e = 0; e < 2; ++e) run_epoch(w, robot, c, 8, nullptr, rec);
+  // steps 0..7: state t % 4, action t % 2, so (0,0) (1,1) (2,0) (3,1) twice per epoch
+  const int64_t expected[8] = {4, 0, 0, 4, 4, 0, 0, 4};
+  for (int k = 0; k < 8; ++k) CHECK(counts[k] == expected[k]);
+}
+
+TEST_CASE("decisions outside the tally's sizes are not counted") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  Scripted c(0, 0);
+  std::vector<int64_t> counts(2 * 1, 0);
+  Recording rec;
+  rec.tally = DecisionTally{counts.data(), 2, 1};  // states 2, 3 and action 1 fall outside
+  run_epoch(w, robot, c, 8, nullptr, rec);
+  CHECK(counts[0] == 2);  // t = 0, 4: state 0, action 0
+  CHECK(counts[1] == 0);  // state 1 only ever comes with action 1
+}
+
+TEST_CASE("a controller without decisions reports none") {
+  BraitenbergController b;
+  const float ir[8] = {67, 67, 67, 67, 67, 67, 67, 67};
+  float wheels[2];
+  b.act(ir, wheels);
+  const StepDecision d = b.last_decision();
+  CHECK(d.mode == -1 && d.state == -1 && d.action == -1);
+}
+
+TEST_MAIN()
