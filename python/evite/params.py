@@ -287,8 +287,9 @@ class ExperimentParams(Section):
     phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
                              choices=("shared", "per_run"))
     measure: str = param("footprint", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
-                         "enters in an epoch, or squares covered since the run began (read at each epoch's end)",
-                         choices=("footprint", "centre", "run"))
+                         "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
+                         "covered twice, run_epochs: p2 covered in two epochs), or squares the centre entered since "
+                         "the run began", choices=("footprint", "centre", "run", "run_epochs", "run_centre"))
 
     def check(self) -> None:
         if self.snapshot_epoch > self.epochs:

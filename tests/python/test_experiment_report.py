@@ -19,7 +19,7 @@ def _results(epochs=6, runs=3, grid=100):
                 out.append(report.RunResult(arena=arena, method=method, run=run,
                                             p1=rng.integers(200, 1200, epochs), p2=rng.integers(50, 400, epochs),
                                             collisions=np.zeros(epochs, int), visits_early=visits // 2,
-                                            visits_all=visits, n_s=10, n_a=4))
+                                            visits_all=visits, n_s=10, n_a=4, measure="footprint"))
     return out
 
 

@@ -75,6 +75,36 @@ def test_every_output_file_is_written_and_the_csv_parses(done):
     assert (done / "runs" / "maze" / "evite" / "run00.evtab").is_file()
 
 
+def test_report_rebuilds_the_folder_under_every_measure_without_rerunning_it(done, tmp_path, capsys):
+    out = tmp_path / "rep"
+    shutil.copytree(done, out)
+    before = {n: (out / n).read_bytes() for n in ("table1.csv", "stats.md", "measures.md")}
+    assert main(["report", str(out)]) == 0  # the config's measure: the folder's own report, the same bytes
+    assert {n: (out / n).read_bytes() for n in before} == before
+    assert main(["report", str(out), "--measure", "all"]) == 0
+    capsys.readouterr()
+    for m in report.MEASURE_ORDER:
+        if m == TINY.experiment.measure:
+            continue
+        dest = out / f"measure-{m}"
+        assert (dest / "table1.md").read_text().startswith(f"# Table 1 ({report.MEASURE_NAMES[m]})")
+        assert report.MEASURE_NAMES[m] in (dest / "stats.md").read_text().splitlines()[0]
+        rows = list(csv.DictReader((dest / "table1.csv").open()))
+        assert {r["measure"] for r in rows} == {m}
+    # the run measure's p1 median is the median of the run files' cumulative counts
+    run_rows = {(r["arena"], r["method"]): r for r in csv.DictReader((out / "measure-run" / "table1.csv").open())}
+    p1 = np.concatenate([np.load(f)["p1_run"] for f in sorted((out / "runs" / "easy" / "im").glob("run*.npz"))])
+    assert float(run_rows[("easy", "im")]["p1_median"]) == pytest.approx(np.median(p1), abs=1e-4)
+    # the mechanism table is in stats.md, with a row per (arena, method)
+    stats = (out / "stats.md").read_text()
+    assert "## What the robot does" in stats and "| maze | EvITE, phase 1 on this arena |" in stats
+    # a folder missing a run file is refused, naming the folder and how to finish it
+    (out / "runs" / "easy" / "im" / "run01.npz").unlink()
+    assert main(["report", str(out), "--measure", "run"]) == 2
+    err = capsys.readouterr().err
+    assert "1 of 22 run files are missing" in err and "--resume" in err
+
+
 def test_a_killed_reproduction_resumes_to_the_same_results(done, tmp_path):
     out = tmp_path / "b"
     with pytest.raises(Killed):  # dies inside phase 1 (after one generation)

@@ -47,6 +47,20 @@ def add_parsers(sub) -> None:
     s.add_argument("--values", required=True, help="comma-separated values, e.g. 0,0.25,0.5,0.75,1")
     s.set_defaults(func=_cmd_sweep, sweep_methods=("im", "evite"))
 
+    rp = sub.add_parser("report", help="Table 1, stats, Fig. 2 and Fig. 3 of a reproduction folder, under any "
+                        "coverage measure, without rerunning it",
+                        description="Rebuilds the report of a finished reproduction from its run files. Under the "
+                        "config's measure it rewrites the folder's own report; under another, or with --measure all, "
+                        "each measure's report goes to DIR/measure-NAME/ (docs/experiment.md).")
+    rp.add_argument("folder", metavar="DIR", help="a reproduction folder (evite reproduce --out)")
+    # the field's own flag, with one more value: every measure at once
+    rp.add_argument(params.flag("experiment.measure"), dest="field:experiment.measure", default=None,
+                    choices=(*params.field_spec("experiment.measure").choices, "all"),
+                    help="experiment.measure for this report: what p1 and p2 count, or all (default: the folder's "
+                    "config's)")
+    rp.add_argument("--out", default=None, help="where the report goes (one measure only; default: as above)")
+    rp.set_defaults(func=_cmd_report)
+
     c = sub.add_parser("screen", help="a screen of readings: one reproduction per set of changes to a base tree",
                        description="Runs the base tree and each reading (one-at-a-time values with --vary, sets of "
                        "changes with --change), resumes what a previous screen into --out left, and writes "
@@ -111,6 +125,15 @@ def _cmd_reproduce(args) -> int:
     print((Path(args.out) / "table1.md").read_text())
     print(f"wrote {', '.join(str(p) for p in r['paths'].values())}")
     print(f"wall time {r['wall_seconds']:.1f} s")
+    return 0
+
+
+def _cmd_report(args) -> int:
+    from evite.experiment.reproduce import report_folder
+
+    for dest in report_folder(args.folder, measure=getattr(args, "field:experiment.measure"), out=args.out):
+        print(f"wrote {dest / 'table1.md'}")
+        print((dest / "table1.md").read_text())
     return 0
 
 

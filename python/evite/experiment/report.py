@@ -20,6 +20,28 @@ METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_
 #: methods without the EvITE controller's modes
 NO_MODES = ("curiosity", "braitenberg", "random")
 
+#: what p1 and p2 count under each coverage measure (experiment.measure; docs/model.md, "Coverage"): a short name
+#: for titles, then what p1 and what p2 count
+MEASURE_NAMES = {"footprint": "disk footprint per epoch", "centre": "centre per epoch",
+                 "run": "cumulative per run", "run_epochs": "cumulative per run, p2 in two epochs",
+                 "run_centre": "centre, cumulative per run"}
+_RUN = ", read at each epoch's end"
+MEASURE_P1 = {"footprint": "squares the robot's disk covered in the epoch",
+              "centre": "squares the robot's centre entered in the epoch",
+              "run": "squares the robot's disk covered since the run began" + _RUN,
+              "run_epochs": "squares the robot's disk covered since the run began" + _RUN,
+              "run_centre": "squares the robot's centre entered since the run began" + _RUN}
+MEASURE_P2 = {"footprint": "those covered twice in the epoch", "centre": "those entered twice in the epoch",
+              "run": "those covered twice since the run began", "run_epochs": "those covered in two epochs or more",
+              "run_centre": "those entered twice since the run began"}
+#: a result file's measures, in the order reports list them
+MEASURE_ORDER = tuple(MEASURE_NAMES)
+
+
+def measure_text(measure: str) -> str:
+    """What p1 and p2 count under a measure, as one sentence's clause."""
+    return f"p1 counts the {MEASURE_P1[measure]}, p2 {MEASURE_P2[measure]}"
+
 
 @dataclass
 class RunResult:
@@ -35,11 +57,14 @@ class RunResult:
     visits_all: np.ndarray  #: (grid, grid) cumulative visits after all epochs
     n_s: int
     n_a: int
+    measure: str  #: what p1 and p2 count (experiment.measure)
     modes: np.ndarray | None = None  #: (E, 3) steps babbling, curious, exploratory per epoch (zeros for Curiosity)
+    p1_run: np.ndarray | None = None  #: (E,) squares covered since the run began, at each epoch's end
+    motion: object = None  #: an evite.experiment.mechanism.Motion: how the robot moved and what it chose (or None)
 
 
 TABLE1_COLUMNS = [
-    "arena", "method", "runs", "epochs",
+    "arena", "method", "measure", "runs", "epochs",
     "p1_median", "p1_mean", "p1_std", "p2_median", "p2_mean", "p2_std",
     "collisions_mean", "babbling_frac", "curious_frac", "exploratory_frac", "n_s", "n_a",
 ]
@@ -77,7 +102,8 @@ def table1_rows(results: list[RunResult]) -> list[dict]:
             modes = np.sum([r.modes.sum(axis=0) for r in runs if r.modes is not None], axis=0) if runs[0].modes is not None else np.zeros(3)
             frac = modes / modes.sum() if np.sum(modes) > 0 else np.zeros(3)
             rows.append({
-                "arena": arena, "method": method, "runs": len(runs), "epochs": int(runs[0].p1.size),
+                "arena": arena, "method": method, "measure": runs[0].measure, "runs": len(runs),
+                "epochs": int(runs[0].p1.size),
                 "p1_median": float(np.median(p1)), "p1_mean": float(p1.mean()), "p1_std": float(p1.std(ddof=1)) if p1.size > 1 else 0.0,
                 "p2_median": float(np.median(p2)), "p2_mean": float(p2.mean()), "p2_std": float(p2.std(ddof=1)) if p2.size > 1 else 0.0,
                 "collisions_mean": float(col.mean()),
@@ -115,10 +141,44 @@ def table1_markdown(rows: list[dict]) -> str:
                    for m in ["evite"] if (a, m) in by)
     runs = rows[0]["runs"] if rows else 0
     epochs = rows[0]["epochs"] if rows else 0
-    note = f"\nSquares visited at least once (p1) and twice (p2) per epoch, over {epochs} epochs x {runs} runs."
+    measure = rows[0]["measure"]
+    note = (f"\nMeasure: {MEASURE_NAMES[measure]}: {measure_text(measure)}. Median, average and std over every epoch "
+            f"of every run, {epochs} epochs x {runs} runs.")
     if ns:
         note += f" Discretisation: {ns}."
     return "\n".join(out) + "\n" + note + "\n"
+
+
+#: the paper's Table 1: (p1 median, p2 median, p1 average, p2 average) per arena and method
+PAPER_TABLE1 = {
+    ("easy", "im"): (3760, 1898, 3796.7, 1921.9), ("easy", "curiosity"): (2884, 2106, 2843.1, 2104.0),
+    ("easy", "evite"): (4105, 2514, 3999.1, 2501.3),
+    ("graph", "im"): (3693, 2123, 3974.8, 2136.4), ("graph", "curiosity"): (3232, 1960, 3510.1, 1942.1),
+    ("graph", "evite"): (3995, 1774, 4222.6, 1825.1),
+    ("maze", "im"): (3614, 1831, 3779.0, 1788.2), ("maze", "curiosity"): (2102, 1251, 2362.5, 1279.9),
+    ("maze", "evite"): (4553, 2050, 5005.5, 2082.4),
+}
+
+
+def measures_markdown(by_measure: dict[str, list[RunResult]]) -> str:
+    """p1 and p2 medians of every (arena, method) under each coverage measure, beside the paper's Table 1."""
+    measures = [m for m in MEASURE_ORDER if m in by_measure]
+    rows = {m: {(r["arena"], r["method"]): r for r in table1_rows(by_measure[m])} for m in measures}
+    keys = list(rows[measures[0]])
+    head = ("| arena | method | paper p1 | paper p2 | "
+            + " | ".join(f"{MEASURE_NAMES[m]} p1 | p2" for m in measures) + " |")
+    lines = ["# p1 and p2 under every coverage measure", "",
+             "Medians over every epoch of every run. " + " ".join(
+                 f"**{MEASURE_NAMES[m]}** (`{m}`): {measure_text(m)}." for m in measures), "",
+             head, "| --- | --- | ---: | ---: | " + " | ".join("---: | ---:" for _ in measures) + " |"]
+    for arena, method in keys:
+        paper = PAPER_TABLE1.get((arena, method))
+        cells = [f"{paper[0]}", f"{paper[1]}"] if paper else ["—", "—"]
+        for m in measures:
+            r = rows[m].get((arena, method))
+            cells += [f"{r['p1_median']:.0f}", f"{r['p2_median']:.0f}"] if r else ["", ""]
+        lines.append(f"| {arena} | {METHOD_LABELS[method]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def safety_markdown(rows: list[dict]) -> str:
@@ -132,10 +192,15 @@ def safety_markdown(rows: list[dict]) -> str:
     return "\n".join(out) + "\n\nA collision is a step that ends in contact with a wall; modes are those of the EvITE controller.\n"
 
 
-def stats_markdown(results: list[RunResult]) -> str:
-    """Mann–Whitney U between each pair of methods per arena, on each run's mean p1 (and p2)."""
+def stats_markdown(results: list[RunResult], *, steps: int | None = None) -> str:
+    """Mann–Whitney U between each pair of methods per arena, on each run's mean p1 (and p2); then, given the
+    steps per epoch, the mechanism table (:mod:`evite.experiment.mechanism`)."""
+    from evite.experiment import mechanism
+
     g = _group(results)
-    lines = ["# Significance between methods", "",
+    measure = results[0].measure
+    lines = [f"# Significance between methods ({MEASURE_NAMES[measure]})", "",
+             f"Measure: {measure_text(measure)}.",
              "Two-sided Mann–Whitney U over runs; each run is summarised by its mean p1 (or p2) over epochs.",
              "Effect sizes: the rank-biserial correlation r = 2U/(n_a n_b) - 1 and Pr(A > B).", "",
              "| arena | measure | A | B | median A | median B | U | p | r | Pr(A > B) |",
@@ -149,7 +214,9 @@ def stats_markdown(results: list[RunResult]) -> str:
                 c = mann_whitney(xa, xb, name_a=a, name_b=b)
                 lines.append(f"| {arena} | {measure} | {METHOD_LABELS[a]} | {METHOD_LABELS[b]} | {c.median_a:.1f} | {c.median_b:.1f} | "
                              f"{c.u:.1f} | {c.p_value:.3g} | {c.rank_biserial:+.2f} | {c.prob_superiority:.2f} |")
-    return "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n"
+    table = mechanism.markdown(mechanism.rows(results, steps), METHOD_LABELS) if steps else ""
+    return text + ("\n" + table if table else "")
 
 
 def fig2(results: list[RunResult], path: Path) -> None:
@@ -167,6 +234,7 @@ def fig2_figure(results: list[RunResult]):
     fig = Figure(figsize=(4.5 * len(arenas), 4.2), dpi=100)
     axes = fig.subplots(1, len(arenas), squeeze=False)
     handles = {}
+    measure = results[0].measure
     for ax, arena in zip(axes[0], arenas):
         for k, m in enumerate(METHODS):
             runs = g.get((arena, m))
@@ -180,10 +248,11 @@ def fig2_figure(results: list[RunResult]):
             handles[m] = line
         ax.set_title(arena)
         ax.set_xlabel("epoch")
-        ax.set_ylabel("p1 (squares visited at least once)")
+        ax.set_ylabel(f"p1 ({MEASURE_NAMES[measure]})")
     fig.legend([handles[m] for m in METHODS if m in handles], [METHOD_LABELS[m] for m in METHODS if m in handles],
                loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
-    fig.suptitle(f"line: median over {runs_n} runs; band: quartiles (25th to 75th percentile)", fontsize=9)
+    fig.suptitle(f"p1 ({MEASURE_NAMES[measure]}): {MEASURE_P1[measure]}\n"
+                 f"line: median over {runs_n} runs; band: quartiles (25th to 75th percentile)", fontsize=9)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     return fig
 
@@ -264,18 +333,21 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
     return fig
 
 
-def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int, arenas: dict | None = None) -> dict[str, Path]:
+def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int, arenas: dict | None = None,
+              steps: int | None = None) -> dict[str, Path]:
     """Writes table1.md, table1.csv, stats.md, fig2.png and fig3.png into out_dir; returns their paths.
 
-    ``arenas``: a result's arena name to its Arena, for fig3's walls (default: looked up by name).
+    ``arenas``: a result's arena name to its Arena, for fig3's walls (default: looked up by name); ``steps``: the
+    steps per epoch, for stats.md's mechanism table (none without it).
     """
     out_dir = Path(out_dir)
     rows = table1_rows(results)
+    measure = results[0].measure
     paths = {
-        "table1.md": write_text(out_dir / "table1.md", "# Table 1\n\n" + table1_markdown(rows)
+        "table1.md": write_text(out_dir / "table1.md", f"# Table 1 ({MEASURE_NAMES[measure]})\n\n" + table1_markdown(rows)
                                 + "\n## Collisions and modes\n\n" + safety_markdown(rows)),
         "table1.csv": write_text(out_dir / "table1.csv", table1_csv(rows)),
-        "stats.md": write_text(out_dir / "stats.md", stats_markdown(results)),
+        "stats.md": write_text(out_dir / "stats.md", stats_markdown(results, steps=steps)),
     }
     fig2(results, out_dir / "fig2.png")
     fig3(results, out_dir / "fig3.png", early_epoch=early_epoch, arenas=arenas)

@@ -111,31 +111,46 @@ def run_one(task: dict) -> str:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
         # (every run's would take several MB each at the paper's sensor epsilon)
         write_table_file(controller, path.with_suffix(".evtab"))
+    counts = {k: r[k] for k in COUNT_ARRAYS}
+    # what the robot did, for the mechanism table (evite.experiment.mechanism): how it moved, and for the EvITE
+    # controller which (state, action) it chose, with the centres that name them
+    motion = {k: r[k] for k in MOTION_ARRAYS}
+    if "decisions" in r:
+        motion.update(decisions=r["decisions"], sensor_centres=disc.sensor_centres, motor_centres=disc.motor_centres,
+                      sensor_space=np.array(disc.sensor_space), ir_table=np.array(disc.ir_table))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
             np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(_arena_name(arena_name)), method=np.array(method),
-                     run=np.array(run), seed=np.array(seed, dtype=np.uint64), p1=r["p1"], p2=r["p2"],
-                     p1_centre=r["p1_centre"], p2_centre=r["p2_centre"], p1_run=r["p1_run"], p2_run=r["p2_run"],
+                     run=np.array(run), seed=np.array(seed, dtype=np.uint64), **counts,
                      collisions=r["collisions"], modes=r["modes"], visits_early=r["cumulative_snapshot"],
-                     visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a))
+                     visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a), **motion)
     return str(path)
 
 
 #: the coverage measures (experiment.measure): the arrays of a result file that hold each one's p1 and p2
-MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run")}
+#: (docs/model.md, "Coverage")
+MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run"),
+            "run_epochs": ("p1_run", "p2_run_epochs"), "run_centre": ("p1_run_centre", "p2_run_centre")}
+#: every per-epoch coverage count a result file holds
+COUNT_ARRAYS = tuple(dict.fromkeys(k for pair in MEASURES.values() for k in pair))
+#: the per-epoch movement figures a result file holds
+MOTION_ARRAYS = ("path_m", "net_m", "free_steps")
 
 
 def load_result(path: Path, measure: str) -> report.RunResult:
     """A run's result, its p1 and p2 by the given coverage measure (experiment.measure)."""
+    from evite.experiment.mechanism import Motion
+
     with np.load(path, allow_pickle=False) as z:
         if str(z["format"]) != RESULT_FORMAT:
             raise ValueError(f"{path}: not a run result ({RESULT_FORMAT})")
         k1, k2 = MEASURES[measure]
-        if k1 not in z.files:
+        if k1 not in z.files or k2 not in z.files:
             raise ValueError(f"{path}: written before the {measure} measure was recorded: rerun it")
         return report.RunResult(arena=str(z["arena"]), method=str(z["method"]), run=int(z["run"]), p1=z[k1], p2=z[k2],
                                 collisions=z["collisions"], visits_early=z["visits_early"], visits_all=z["visits_all"],
-                                n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"])
+                                n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"], measure=measure,
+                                p1_run=z["p1_run"], motion=Motion.from_result_file(z))
 
 
 # ---------------------------------------------------------------- the whole reproduction
@@ -225,12 +240,70 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             b.update(1)
 
     with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
-        results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
-                   for t in all_tasks]
-        paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
-                                 arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+        paths, results = write_report(config, out)
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
                                                 "workers": getattr(executor, "workers", 1)}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}
+
+
+# ---------------------------------------------------------------- the report, under any measure
+
+
+def result_paths(config: Config, out: Path) -> list[Path]:
+    """The result file of every (arena, method, run) of a reproduction, in the report's order."""
+    return [result_path(out, a, m, r) for a in config.experiment.arenas for m in methods_in(config, a)
+            for r in range(config.experiment.runs)]
+
+
+def write_report(config: Config, out: Path, *, measure: str | None = None, dest: Path | None = None):
+    """Table 1, stats.md (with the mechanism table), Fig. 2 and Fig. 3 of a reproduction's run files, under a
+    coverage measure (default: the config's), into ``dest`` (default: ``out``); and measures.md beside them:
+    p1 and p2 under every measure. Returns (paths, the results under the measure).
+
+    Raises:
+        FileNotFoundError: a run file is missing (the reproduction is not finished).
+    """
+    out = Path(out)
+    dest = Path(dest) if dest is not None else out
+    measure = measure or config.experiment.measure
+    files = result_paths(config, out)
+    missing = [p for p in files if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"{out}: {len(missing)} of {len(files)} run files are missing (first: {missing[0]}); "
+                                f"finish the reproduction with evite reproduce --config {out / 'config.toml'} "
+                                f"--out {out} --resume")
+    by_measure = {m: [load_result(p, m) for p in files] for m in report.MEASURE_ORDER}
+    results = by_measure[measure]
+    paths = report.write_all(results, dest, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
+                             arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+    paths["measures.md"] = write_text(dest / "measures.md", report.measures_markdown(by_measure))
+    return paths, results
+
+
+def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]:
+    """What ``evite report`` does: the report of a finished reproduction folder under one measure (``None``: the
+    config's) or ``"all"``; returns the folders written. The config's measure rewrites the folder's own report,
+    another goes to ``FOLDER/measure-NAME/`` unless ``out`` is given.
+
+    Raises:
+        FileNotFoundError: no config.toml, or run files missing.
+        ValueError: ``out`` with ``"all"``.
+    """
+    folder = Path(folder)
+    config = read_toml(folder / "config.toml")
+    if measure == "all":
+        if out is not None:
+            raise ValueError("--out takes one measure: with --measure all each goes to DIR/measure-NAME/")
+        wanted = list(report.MEASURE_ORDER)
+    else:
+        wanted = [measure or config.experiment.measure]
+    written = []
+    with folder_lock(folder, "evite report"):
+        for m in wanted:
+            dest = Path(out) if out is not None else (folder if m == config.experiment.measure
+                                                       else folder / f"measure-{m}")
+            write_report(config, folder, measure=m, dest=dest)
+            written.append(dest)
+    return written

@@ -1,0 +1,80 @@
+"""The mechanism table: what the robot did, from hand-made run figures whose answers are known."""
+
+import numpy as np
+import pytest
+
+from evite import _core
+from evite.experiment import mechanism, report
+from evite.experiment.mechanism import Motion
+
+
+@pytest.mark.parametrize("space", ["raw", "distance", "log"])
+@pytest.mark.parametrize("wall", [0.004, 0.012, 0.035, 0.065])
+def test_nearest_wall_of_a_centre_is_the_distance_its_largest_reading_stands_for(space, wall):
+    raw = np.full(8, _core.ir_lookup(0.07)[0], np.float32)
+    raw[3] = _core.ir_lookup(wall)[0]
+    centre = _core.sensor_transform(raw[None, :], space=space, ir_table="webots2022")[0]
+    assert mechanism.nearest_wall_m(centre, space, "webots2022") == pytest.approx(wall, abs=2e-4)
+
+
+def test_a_centre_that_sees_nothing_is_at_the_ir_range():
+    raw = np.full(8, 60.0, np.float32)  # below the last row's value
+    assert mechanism.nearest_wall_m(raw, "raw", "webots2022") == pytest.approx(_core.IR_RANGE)
+
+
+def test_turning_radius_of_wheel_speeds():
+    half_axle = _core.AXLE_LENGTH / 2
+    assert mechanism.turning_radius_m(500, 500) == np.inf
+    assert mechanism.turning_radius_m(-700, 700) == 0.0
+    # one wheel still: the robot pivots on it, its centre half an axle away
+    assert mechanism.turning_radius_m(0, 800) == pytest.approx(half_axle)
+    # (965, 448): the right turn of about 7 cm radius
+    assert mechanism.turning_radius_m(965, 448) == pytest.approx(half_axle * 1413 / 517)
+
+
+def _motion(decisions=None, epochs=4):
+    sensors = np.array([[67.0] * 8, [67.0] * 7 + [_core.ir_lookup(0.01)[0]]], np.float32)
+    motors = np.array([[900.0, 300.0], [-500.0, 500.0], [600.0, 600.0]], np.float32)
+    return Motion(path_m=np.full(epochs, 4.0), net_m=np.full(epochs, 0.05), free_steps=np.full(epochs, 500),
+                  decisions=decisions, sensor_centres=sensors if decisions is not None else None,
+                  motor_centres=motors if decisions is not None else None, sensor_space="raw", ir_table="webots2022")
+
+
+def test_run_figures_of_a_hand_made_run():
+    # 2 states x 3 actions: state 0 holds 750 of 1000 steps, action 0 600 of them
+    d = np.array([[600, 100, 50], [10, 200, 40]], np.int64)
+    f = mechanism.run_figures(_motion(d), np.array([100, 300, 800, 900]), steps=1000)
+    assert f["top_state_share"] == pytest.approx(0.75)
+    assert f["top_state_wall_cm"] == pytest.approx(7.0)  # state 0 sees nothing
+    assert f["top_action_share"] == pytest.approx(0.8)
+    assert (f["top_left"], f["top_right"]) == (900.0, 300.0)
+    assert f["top_radius_cm"] == pytest.approx(100 * _core.AXLE_LENGTH / 2 * 1200 / 600)
+    assert f["net_cm_per_100"] == pytest.approx(5.0)
+    assert f["path_mm_per_step"] == pytest.approx(4.0)  # 4 m over 1000 steps per epoch
+    assert f["free_share"] == pytest.approx(0.5)
+    assert f["p1_run_1"] == 100 and f["p1_run_10"] != f["p1_run_10"]  # 4 epochs: nothing after 10
+
+
+def test_a_run_without_decisions_has_movement_figures_only():
+    f = mechanism.run_figures(_motion(None), np.array([5, 6, 7, 8]), steps=1000)
+    assert np.isnan(f["top_state_share"]) and np.isnan(f["top_radius_cm"])
+    assert f["net_cm_per_100"] == pytest.approx(5.0)
+
+
+def test_rows_take_the_median_over_runs_and_the_table_marks_what_a_method_lacks():
+    def result(method, run, d):
+        return report.RunResult(arena="easy", method=method, run=run, p1=np.ones(4), p2=np.ones(4),
+                                collisions=np.zeros(4), visits_early=np.zeros((2, 2)), visits_all=np.zeros((2, 2)),
+                                n_s=2, n_a=3, measure="run", p1_run=np.array([1, 2, 3, 4]) * (run + 1), motion=_motion(d))
+
+    runs = [result("im", k, np.array([[600 - 100 * k, 100, 50], [10, 200, 40]])) for k in range(3)]
+    runs.append(result("braitenberg", 0, None))
+    rows = mechanism.rows(runs, steps=1000)
+    im, br = rows
+    shares = sorted((600 - 100 * k + 150) / (1000 - 100 * k) for k in range(3))
+    assert im["runs"] == 3 and im["top_state_share"] == pytest.approx(shares[1])
+    assert im["p1_run_1"] == 2.0  # runs read 1, 2, 3 after one epoch
+    assert np.isnan(br["top_state_share"])
+    text = mechanism.markdown(rows, report.METHOD_LABELS)
+    line = next(l for l in text.splitlines() if l.startswith("| easy | Braitenberg |"))
+    assert line.count("—") == 6 and "5.0" in line
