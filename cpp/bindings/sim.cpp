@@ -64,14 +64,18 @@ WorldDef make_def(uint64_t seed, double motor_noise, double ir_noise_scale, doub
 
 // run E epochs of one robot with a C++ controller; the GIL is released for the loop, taken back only to call
 // on_epoch (when not None) after each epoch
-// with n_states, n_actions > 0, the controller's decisions are tallied per (state, action) over the whole run
+// with n_states, n_actions > 0, the controller's decisions are tallied per (state, action) over the whole run,
+// and a record keeps each step's Q and stay rows; a record keeps the epochs from record_from on
 py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
-                  double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
+                  double motor_noise, double ir_noise_scale, bool record, int record_from, int snapshot_epoch,
                   const std::string& ir_table, const std::string& contact, double wall_friction,
                   const py::object& on_epoch, int n_states, int n_actions) {
   if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
   if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
   if (snapshot_epoch < 0) throw py::value_error("snapshot_epoch must be >= 0, got " + std::to_string(snapshot_epoch));
+  if (record_from < 0 || record_from > epochs)
+    throw py::value_error("record_from must be in [0, epochs = " + std::to_string(epochs) + "], got " +
+                          std::to_string(record_from));
   World world(arena, make_def(seed, motor_noise, ir_noise_scale, epuck::kControlStep, ir_table, contact, wall_friction));
   const int robot = world.add_robot();
   Coverage coverage(arena);
@@ -92,19 +96,28 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   py::array_t<int64_t> modes({epochs, kNumModes});
   py::array_t<double> path(epochs), net(epochs);
   std::vector<uint32_t> snapshot;
-  py::array_t<float> sensors, motors, poses, rays, scores;
-  py::array_t<int32_t> decisions;
+  py::array_t<float> sensors, motors, poses, rays, scores, q_rows, stay_rows;
+  py::array_t<int32_t> decisions, so_far;
+  const bool rows = n_states > 0 && n_actions > 0;
   py::array_t<int64_t> tally({std::max(n_states, 0), std::max(n_actions, 0)});
   std::fill_n(tally.mutable_data(), size_t(tally.size()), int64_t(0));
   Recording rec;
   if (n_states > 0 && n_actions > 0) rec.tally = DecisionTally{tally.mutable_data(), n_states, n_actions};
+  const int kept = epochs - record_from;
   if (record) {
-    sensors = py::array_t<float>({epochs, steps, epuck::kNumIR});
-    motors = py::array_t<float>({epochs, steps, 2});
-    poses = py::array_t<float>({epochs, steps, 3});
-    rays = py::array_t<float>({epochs, steps, epuck::kNumIR});
-    decisions = py::array_t<int32_t>({epochs, steps, 3});
-    scores = py::array_t<float>({epochs, steps});
+    sensors = py::array_t<float>({kept, steps, epuck::kNumIR});
+    motors = py::array_t<float>({kept, steps, 2});
+    poses = py::array_t<float>({kept, steps, 3});
+    rays = py::array_t<float>({kept, steps, epuck::kNumIR});
+    decisions = py::array_t<int32_t>({kept, steps, 3});
+    scores = py::array_t<float>({kept, steps});
+    so_far = py::array_t<int32_t>({kept, steps, 3});
+    if (rows) {
+      q_rows = py::array_t<float>({kept, steps, n_actions});
+      stay_rows = py::array_t<float>({kept, steps, n_actions});
+      std::fill_n(q_rows.mutable_data(), size_t(q_rows.size()), 0.0f);
+      std::fill_n(stay_rows.mutable_data(), size_t(stay_rows.size()), 0.0f);
+    }
   }
   float* sp = record ? sensors.mutable_data() : nullptr;
   float* mp = record ? motors.mutable_data() : nullptr;
@@ -112,6 +125,9 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   float* rp = record ? rays.mutable_data() : nullptr;
   int32_t* dp = record ? decisions.mutable_data() : nullptr;
   float* scp = record ? scores.mutable_data() : nullptr;
+  int32_t* sfp = record ? so_far.mutable_data() : nullptr;
+  float* qp = record && rows ? q_rows.mutable_data() : nullptr;
+  float* stp = record && rows ? stay_rows.mutable_data() : nullptr;
   double* pathp = path.mutable_data();
   double* netp = net.mutable_data();
   int64_t* freep = free_steps.mutable_data();
@@ -120,14 +136,21 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   {
     py::gil_scoped_release release;
     for (int e = 0; e < epochs; ++e) {
-      const size_t off = size_t(e) * steps;
-      if (record) {
+      const size_t off = size_t(e - record_from) * steps;
+      const bool kept_epoch = record && e >= record_from;
+      if (kept_epoch) {
         rec.sensors = sp + off * epuck::kNumIR;
         rec.motors = mp + off * 2;
         rec.poses = pp + off * 3;
         rec.rays = rp + off * epuck::kNumIR;
         rec.decisions = dp + off * 3;
         rec.scores = scp + off;
+        rec.counts = sfp + off * 3;
+        if (rows) {
+          rec.q_rows = qp + off * n_actions;
+          rec.stay_rows = stp + off * n_actions;
+          rec.row_width = n_actions;
+        }
       }
       const EpochStats s = run_epoch(world, robot, controller, steps, &coverage, rec);
       for (int k = 0; k < kCounts; ++k) count_data[k][e] = s.*count_members[k];
@@ -161,6 +184,11 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
     out["rays"] = rays;
     out["decision_steps"] = decisions;
     out["scores"] = scores;
+    out["so_far"] = so_far;
+    if (rows) {
+      out["q_rows"] = q_rows;
+      out["stay_rows"] = stay_rows;
+    }
   }
   return out;
 }
@@ -227,6 +255,10 @@ void bind_sim(py::module_& m) {
   m.attr("WHEEL_RADIUS") = epuck::kWheelRadius;
   m.attr("IR_RANGE") = epuck::kIRRange;
   m.attr("IR_MAX_VALUE") = epuck::kIRMaxValue;
+  // each IR sensor's mounting in the robot frame: x, y (m, +x forward, +y left), ray angle (degrees from +x)
+  py::list mounts;
+  for (const epuck::IRMount& s : epuck::kIRMounts) mounts.append(py::make_tuple(s.x, s.y, s.angle));
+  m.attr("IR_MOUNTS") = py::tuple(mounts);
   const WorldDef defaults;
   const char* default_table = robot::ir_table_name(defaults.ir_table);
   const char* default_contact = contact_name(defaults.contact);
@@ -303,14 +335,15 @@ void bind_sim(py::module_& m) {
       .def(py::init<uint64_t, int>(), py::kw_only(), py::arg("seed"), py::arg("hold") = 1);
 
   m.def("simulate", [](const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
-                       double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
+                       double motor_noise, double ir_noise_scale, bool record, int record_from, int snapshot_epoch,
                        const std::string& ir_table, const std::string& contact, double wall_friction,
                        const py::object& on_epoch) {
-    return simulate(arena, controller, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
-                    ir_table, contact, wall_friction, on_epoch, 0, 0);
+    return simulate(arena, controller, epochs, steps, seed, motor_noise, ir_noise_scale, record, record_from,
+                    snapshot_epoch, ir_table, contact, wall_friction, on_epoch, 0, 0);
   }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"),
         py::arg("steps"), py::arg("seed"), py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0,
-        py::arg("record") = false, py::arg("snapshot_epoch") = 0, py::arg("ir_table") = default_table,
+        py::arg("record") = false, py::arg("record_from") = 0, py::arg("snapshot_epoch") = 0,
+        py::arg("ir_table") = default_table,
         py::arg("contact") = default_contact, py::arg("wall_friction") = defaults.wall_friction,
         py::arg("on_epoch") = py::none(),
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
@@ -326,27 +359,32 @@ void bind_sim(py::module_& m) {
         "with snapshot_epoch=K > 0, cumulative_snapshot: the visits after the first K epochs (all, if\n"
         "fewer ran); with record=True, sensors (epochs, steps, 8), motors (epochs, steps, 2), poses (epochs, steps, 3),\n"
         "rays (epochs, steps, 8) the noise-free ray distances (m), decision_steps (epochs, steps, 3) the\n"
-        "controller's mode, state and action (-1 where it has none) and scores (epochs, steps) the curious score.\n"
+        "controller's mode, state and action (-1 where it has none), scores (epochs, steps) the curious score\n"
+        "and so_far (epochs, steps, 3) the epoch's p1, p2 and collisions after each step; record_from=K keeps\n"
+        "those of the epochs from K on (epochs - K of them), the run unchanged.\n"
         "The world's options (ir_table, contact, wall_friction) are those of World. on_epoch, when given, is\n"
         "called with no arguments after each epoch (a progress bar's update); it does not change the run.");
 
   m.def("simulate", [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
-                       double motor_noise, double ir_noise_scale, bool record, int snapshot_epoch,
+                       double motor_noise, double ir_noise_scale, bool record, int record_from, int snapshot_epoch,
                        const std::string& ir_table, const std::string& contact, double wall_friction,
                        const py::object& on_epoch) {
     evite::driver::EviteDriver<ctl::HostController> driver(controller);
-    py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, snapshot_epoch,
-                            ir_table, contact, wall_friction, on_epoch, controller.n_sensor_clusters(),
+    py::dict out = simulate(arena, driver, epochs, steps, seed, motor_noise, ir_noise_scale, record, record_from,
+                            snapshot_epoch, ir_table, contact, wall_friction, on_epoch, controller.n_sensor_clusters(),
                             controller.n_action_clusters());
     if (driver.status() != ctl::Status::Ok)
       throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
     return out;
   }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"), py::arg("seed"),
-     py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0, py::arg("record") = false, py::arg("snapshot_epoch") = 0,
+     py::arg("motor_noise") = 0.05, py::arg("ir_noise_scale") = 1.0, py::arg("record") = false,
+     py::arg("record_from") = 0, py::arg("snapshot_epoch") = 0,
      py::arg("ir_table") = default_table, py::arg("contact") = default_contact,
      py::arg("wall_friction") = defaults.wall_friction, py::arg("on_epoch") = py::none(),
      "The same, driven by an EvITE Controller, which goes on learning across epochs; the dict also holds\n"
-     "decisions (n_s, n_a): the steps at which the controller chose action j in state i, over the whole run.");
+     "decisions (n_s, n_a): the steps at which the controller chose action j in state i, over the whole run;\n"
+     "with record=True, q_rows and stay_rows (epochs, steps, n_a): Q(i, j) and Pr(stay | i, j) of each step's\n"
+     "state i, as the controller read them when it chose.");
   m.def("controller_seed", &ctl::controller_seed, py::arg("run_seed"),
         "The EvITE controller's seed for a run seed (the world takes the run seed itself).");
 

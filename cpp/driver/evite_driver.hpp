@@ -33,6 +33,16 @@ class EviteDriver final : public sim::RobotController {
   }
 
   sim::StepDecision last_decision() const override { return last_; }
+
+  // step() records the transition into the previous (state, action) before it chooses, and nothing after the
+  // choice changes a window: read now, the rows are those the choice saw
+  void last_rows(float* q, float* stay, int n) const override {
+    if (last_.state < 0) return;
+    for (int j = 0; j < n && j < c_.n_action_clusters(); ++j) {
+      q[j] = c_.q(last_.state, j);
+      stay[j] = c_.stay_probability(last_.state, j);
+    }
+  }
   ctl::Status status() const { return status_; }
 
  private:

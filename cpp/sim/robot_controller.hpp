@@ -30,6 +30,13 @@ class RobotController {
   virtual void act(const float* ir, float* wheels) = 0;
   /// What the last act() decided (all -1 for a controller without modes or clusters).
   virtual StepDecision last_decision() const { return {}; }
+  /// The values behind the last act()'s choice, for the record: for j < n, Q(i, j) in nats and Pr(stay | i, j)
+  /// of the state i it read, as the choice saw them. A controller without clusters writes nothing.
+  virtual void last_rows(float* q, float* stay, int n) const {
+    (void)q;
+    (void)stay;
+    (void)n;
+  }
 };
 
 /// Modes a controller may report through last_decision().

@@ -83,6 +83,14 @@ EpochStats run_epoch(World& world, int robot, RobotController& controller, int s
       rec.decisions[size_t(t) * 3 + 2] = d.action;
     }
     if (rec.scores) rec.scores[t] = d.score;
+    if (rec.q_rows && rec.stay_rows)
+      controller.last_rows(rec.q_rows + size_t(t) * rec.row_width, rec.stay_rows + size_t(t) * rec.row_width,
+                           rec.row_width);
+    if (rec.counts && coverage) {
+      rec.counts[size_t(t) * 3] = coverage->p1();
+      rec.counts[size_t(t) * 3 + 1] = coverage->p2();
+      rec.counts[size_t(t) * 3 + 2] = int32_t(world.collisions(robot) - collisions0);
+    }
     if (rec.sensors)
       for (int k = 0; k < epuck::kNumIR; ++k) rec.sensors[size_t(t) * epuck::kNumIR + k] = ir[k];
     if (rec.motors) {

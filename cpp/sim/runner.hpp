@@ -51,6 +51,12 @@ struct Recording {
   float* rays = nullptr;         ///< steps × 8 noise-free ray distances the readings came from, metres
   int32_t* decisions = nullptr;  ///< steps × 3 mode, state, action of the controller's decision (-1: none)
   float* scores = nullptr;       ///< steps: the curious score of the chosen action
+  int32_t* counts = nullptr;     ///< steps × 3 the epoch's p1, p2 and collisions so far, after each step (needs coverage)
+  /// steps × row_width each: Q(i, ·) and Pr(stay | i, ·) of the decision's state i, as the controller chose
+  /// (RobotController::last_rows; left as they were for a controller without clusters)
+  float* q_rows = nullptr;
+  float* stay_rows = nullptr;
+  int row_width = 0;             ///< the rows' width: the controller's action clusters
   DecisionTally tally;           ///< counts of (state, action) decisions, added to (not cleared)
 };
 

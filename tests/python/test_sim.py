@@ -250,3 +250,56 @@ def test_every_robot_accessor_refuses_an_index_out_of_range(name, robots):
             _ROBOT_ACCESSORS[name](w, bad)
     for good in range(robots):
         _ROBOT_ACCESSORS[name](w, good)
+
+
+def test_record_from_keeps_the_last_epochs_of_the_same_run():
+    from evite import arenas
+
+    a = arenas.load("easy")
+    whole = _core.simulate(a, _core.BraitenbergController(), epochs=3, steps=150, seed=5, record=True)
+    tail = _core.simulate(a, _core.BraitenbergController(), epochs=3, steps=150, seed=5, record=True, record_from=2)
+    assert tail["poses"].shape == (1, 150, 3) and tail["so_far"].shape == (1, 150, 3)
+    for k in ("sensors", "motors", "poses", "rays", "decision_steps", "scores", "so_far"):
+        assert (tail[k][0] == whole[k][2]).all(), k
+    assert (tail["p1"] == whole["p1"]).all() and (tail["collisions"] == whole["collisions"]).all()
+    with pytest.raises(ValueError, match="record_from must be in"):
+        _core.simulate(a, _core.BraitenbergController(), epochs=3, steps=10, seed=5, record=True, record_from=4)
+
+
+def test_the_counts_so_far_end_at_each_epochs_p1_p2_and_collisions():
+    from evite import arenas
+
+    r = _core.simulate(arenas.load("maze"), _core.RandomController(seed=2, hold=20), epochs=3, steps=1000, seed=8,
+                       record=True)
+    last = r["so_far"][:, -1]
+    assert (last[:, 0] == r["p1"]).all() and (last[:, 1] == r["p2"]).all() and (last[:, 2] == r["collisions"]).all()
+    assert (np.diff(r["so_far"], axis=1) >= 0).all()
+    assert (r["collisions"] > 0).all()  # the checks above are not only of zeros
+
+
+def test_the_recorded_q_and_stay_rows_are_the_controllers_rows_of_the_state_it_chose_in():
+    from evite import arenas
+
+    a = arenas.load("easy")
+    # sensor centres from readings the robot meets near walls and away from them, so that its state changes
+    seen = _core.simulate(a, _core.BraitenbergController(), epochs=1, steps=600, seed=1, record=True)["sensors"][0]
+    sensors = seen[np.argsort(seen.max(axis=1))[::120]].copy()
+    motors = np.array([[600, 600], [-400, 400], [400, -400], [200, 700]], np.float32)
+
+    def controller():
+        return _core.Controller(sensors, motors, motors - 50, motors + 50, lam=6, mu=4, seed=7)
+
+    steps = 150
+    r = _core.simulate(a, controller(), epochs=1, steps=steps, seed=3, record=True)
+    q, stay, state = r["q_rows"][0], r["stay_rows"][0], r["decision_steps"][0, :, 1]
+    assert q.shape == (steps, 4) and stay.shape == (steps, 4)
+    assert q.max() > 0 and stay.max() > 0  # the windows fill
+    # the oracle: the same run stopped right after step t (the first t + 1 steps of an epoch do not depend on its
+    # length); its tables' row of step t's state is what the choice saw, as no window changes after a choice
+    for t in (0, 1, 17, 64, 111, steps - 1):
+        c = controller()
+        _core.simulate(a, c, epochs=1, steps=t + 1, seed=3)
+        assert (c.q_matrix()[state[t]] == q[t]).all(), t
+        assert (c.stay_matrix()[state[t]] == stay[t]).all(), t
+    # a controller without clusters records no rows
+    assert "q_rows" not in _core.simulate(a, _core.BraitenbergController(), epochs=1, steps=5, seed=3, record=True)

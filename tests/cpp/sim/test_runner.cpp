@@ -1,5 +1,5 @@
 // The batch runner's movement figures (path, net displacement per window, steps that see no wall), its
-// decision tally and its per-step record of decisions and ray distances.
+// decision tally and its per-step record of decisions, value rows, ray distances and counts so far.
 #include <cmath>
 #include <vector>
 
@@ -29,6 +29,13 @@ class Scripted final : public RobotController {
     ++t_;
   }
   StepDecision last_decision() const override { return d_; }
+  // rows that name the step and the column: q = 10 t + j, stay = -(10 t + j)
+  void last_rows(float* q, float* stay, int n) const override {
+    for (int j = 0; j < n; ++j) {
+      q[j] = float(10 * (t_ - 1) + j);
+      stay[j] = -q[j];
+    }
+  }
 
  private:
   float left_, right_;
@@ -122,6 +129,50 @@ TEST_CASE("decisions outside the tally's sizes are not counted") {
   CHECK(counts[1] == 0);  // state 1 only ever comes with action 1
 }
 
+TEST_CASE("the record keeps each step's value rows as the controller gave them") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  Scripted c(0, 0);
+  const int steps = 6, width = 3;
+  std::vector<float> q(steps * width, 99.0f), stay(steps * width, 99.0f);
+  Recording rec;
+  rec.q_rows = q.data();
+  rec.stay_rows = stay.data();
+  rec.row_width = width;
+  run_epoch(w, robot, c, steps, nullptr, rec);
+  for (int t = 0; t < steps; ++t)
+    for (int j = 0; j < width; ++j) {
+      CHECK(q[t * width + j] == float(10 * t + j));
+      CHECK(stay[t * width + j] == -float(10 * t + j));
+    }
+}
+
+TEST_CASE("the counts so far climb to the epoch's p1, p2 and collisions") {
+  Arena a = open_room();
+  a.start = Pose{1.8, 0, 0};  // heading for the wall x = 2, which it reaches and presses
+  World w(a, still());
+  const int robot = w.add_robot();
+  Scripted c(800, 800);
+  Coverage cov(a);
+  const int steps = 120;
+  std::vector<int32_t> counts(steps * 3, -1);
+  Recording rec;
+  rec.counts = counts.data();
+  const EpochStats s = run_epoch(w, robot, c, steps, &cov, rec);
+  CHECK(s.collisions > 0 && s.collisions < steps);
+  CHECK(counts[(steps - 1) * 3] == s.p1);
+  CHECK(counts[(steps - 1) * 3 + 1] == s.p2);
+  CHECK(counts[(steps - 1) * 3 + 2] == s.collisions);
+  CHECK(counts[2] == 0);  // the first step starts 13 cm from the wall
+  for (int t = 1; t < steps; ++t)
+    for (int k = 0; k < 3; ++k) CHECK(counts[t * 3 + k] >= counts[(t - 1) * 3 + k]);
+  // without a coverage nothing is counted
+  std::vector<int32_t> untouched(steps * 3, -1);
+  rec.counts = untouched.data();
+  run_epoch(w, robot, c, steps, nullptr, rec);
+  CHECK(untouched[(steps - 1) * 3] == -1);
+}
+
 TEST_CASE("a controller without decisions reports none") {
   BraitenbergController b;
   const float ir[8] = {67, 67, 67, 67, 67, 67, 67, 67};
@@ -129,6 +180,9 @@ TEST_CASE("a controller without decisions reports none") {
   b.act(ir, wheels);
   const StepDecision d = b.last_decision();
   CHECK(d.mode == -1 && d.state == -1 && d.action == -1);
+  float q[2] = {7, 7}, stay[2] = {7, 7};
+  b.last_rows(q, stay, 2);
+  CHECK(q[0] == 7 && q[1] == 7 && stay[0] == 7 && stay[1] == 7);
 }
 
 TEST_MAIN()
