@@ -15,3 +15,21 @@ def controller_binary() -> str:
     if found is None:
         pytest.fail("evite-controller is not installed beside the Python package")
     return found
+
+
+#: a small reproduction: one arena, the three methods of the paper, one run of 3 epochs
+SMALL = {"experiment.arenas": ("easy",), "experiment.methods": ("curiosity", "im", "evite"), "experiment.runs": 1,
+         "experiment.epochs": 3, "sim.steps": 200, "seed": 3, "phase1.generations": 2, "phase1.offspring": 4,
+         "phase1.parents": 2, "phase1.archive_epochs": 1, "clusters.restarts": 1, "phase2.lam": 40, "phase2.mu": 10}
+
+
+@pytest.fixture(scope="session")
+def small_reproduction(tmp_path_factory) -> Path:
+    """A finished small reproduction folder, with its replay page (replay-easy.html); tests copy it to change it."""
+    from evite.evolution.executors import LocalExecutor
+    from evite.experiment.reproduce import reproduce
+    from evite.params import Config
+
+    out = tmp_path_factory.mktemp("small") / "repro"
+    reproduce(Config().with_values(SMALL), out, executor=LocalExecutor(), progress=False, replay_pages=True)
+    return out

@@ -183,6 +183,8 @@ def test_a_reproduction_repeats_from_its_config_toml_alone(tmp_path):
     assert main(["reproduce", "--config", str(first / "config.toml"), "--out", str(again), *common]) == 0
     assert (again / "table1.csv").read_bytes() == (first / "table1.csv").read_bytes()
     assert (again / "config.toml").read_bytes() == (first / "config.toml").read_bytes()
+    # the command also replays the first run of each arena into its page (docs/replay.md)
+    assert (first / "replay-easy.html").stat().st_size > 0
     # a flag overrides the file's field, and the rerun says so in its own config.toml
     other = tmp_path / "other"
     assert main(["reproduce", "--config", str(first), "--seed", "6", "--out", str(other), *common]) == 0

@@ -22,6 +22,8 @@ EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "c
 REPRODUCE_FIELDS = params.field_names()
 #: what explore runs: one method of the experiment
 EXPLORE_METHODS = ("curiosity", "im", "evite", "braitenberg", "random")
+#: what replay shows of a reproduction: any of its methods
+REPLAY_METHODS = (*EXPLORE_METHODS, "evite_local")
 
 
 def add_parsers(sub) -> None:
@@ -60,6 +62,25 @@ def add_parsers(sub) -> None:
                     "config's)")
     rp.add_argument("--out", default=None, help="where the report goes (one measure only; default: as above)")
     rp.set_defaults(func=_cmd_report)
+
+    rl = sub.add_parser("replay", help="a web page that plays recorded epochs step by step (docs/replay.md)",
+                        description="Reruns a recorded run up to one epoch, checks that the epoch's p1, p2 and "
+                        "collisions equal the run's record, and writes one self-contained HTML page that plays it "
+                        "step by step; several methods of a reproduction play side by side.")
+    rl.add_argument("run", metavar="RUN", help="a reproduction folder, an explore folder, or a table file (.evtab) "
+                    "with --arena")
+    rl.add_argument("--epoch", type=int, default=None,
+                    help="the epoch shown, 0 the first (default: the run's last; a table file's 0)")
+    rl.add_argument("--method", nargs="+", action="extend", default=None, choices=REPLAY_METHODS, metavar="M",
+                    help="a reproduction's methods, side by side (default: every method of the arena): "
+                    + ", ".join(REPLAY_METHODS))
+    rl.add_argument("--arena", default=None, help="a reproduction's arena (default: its first); a table file's arena")
+    rl.add_argument("--run", dest="run_index", type=int, default=0, help="a reproduction's run index (default: 0)")
+    rl.add_argument("--seed", type=int, default=None, help="a table file's world seed (default: the tree's seed)")
+    rl.add_argument("--steps", type=int, default=None, help="a table file's steps per epoch (default: sim.steps)")
+    rl.add_argument("--out", required=True, help="the page's file, e.g. replay.html")
+    progress.add_flag(rl)
+    rl.set_defaults(func=_cmd_replay)
 
     c = sub.add_parser("screen", help="a screen of readings: one reproduction per set of changes to a base tree",
                        description="Runs the base tree and each reading (one-at-a-time values with --vary, sets of "
@@ -121,7 +142,8 @@ def _cmd_reproduce(args) -> int:
 
     prepare_out(args.out, resume=args.resume, force=args.force)
     with _executor(args) as ex:
-        r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress)
+        r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress,
+                      replay_pages=True)
     print((Path(args.out) / "table1.md").read_text())
     print(f"wrote {', '.join(str(p) for p in r['paths'].values())}")
     print(f"wall time {r['wall_seconds']:.1f} s")
@@ -173,6 +195,31 @@ def _cmd_sweep(args) -> int:
            f"{r['p2_mean']:.1f} | {r['collisions_mean']:.1f} |" for r in rows]
     write_text(out / "sweep.md", "\n".join(md) + "\n")
     print("\n".join(md))
+    return 0
+
+
+def _cmd_replay(args) -> int:
+    from evite.experiment.replay import replay, sources_of
+    from evite.viewer import write_page
+
+    if args.steps is not None and args.steps < 1:
+        raise ValueError(f"--steps must be >= 1, got {args.steps}")
+    sources = sources_of(args.run, arena=args.arena, methods=args.method, run=args.run_index, seed=args.seed,
+                         steps=args.steps)
+    if Path(args.out).is_dir():
+        raise ValueError(f"{args.out}: --out is a folder: give the page's file name, e.g. {Path(args.out) / 'replay.html'}")
+    epoch = args.epoch
+    if epoch is None:
+        epoch = sources[0].epochs - 1 if sources[0].epochs is not None else 0
+    show = not args.no_progress
+    replays = []
+    for s in sources:
+        with progress.bar(f"replay {s.label}", epoch + 1, unit="epoch", enabled=show) as b:
+            replays.append(replay(s, epoch, on_epoch=b.update if show else None))
+    path = write_page(replays, args.out, note=f"Replayed from {args.run}.")
+    for r in replays:
+        print(f"{r.source.label}: epoch {epoch}: p1 {r.p1}, p2 {r.p2}, collisions {r.collisions}; {r.checked}")
+    print(f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB)")
     return 0
 
 

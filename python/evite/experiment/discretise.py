@@ -184,16 +184,25 @@ def discretisation_key(archive_path, config) -> str:
     return h.hexdigest()[:16]
 
 
+def discretisation_path(phase1_dir, config) -> Path:
+    """Where the discretisation of a phase-1 run's archive under a config is cached: ``discretisation-KEY.npz``
+    in the phase-1 folder (FileNotFoundError: no archive there)."""
+    archive_path = Path(phase1_dir) / "archive.npz"
+    if not archive_path.is_file():
+        raise FileNotFoundError(f"{archive_path}: no such archive")
+    return Path(phase1_dir) / f"discretisation-{discretisation_key(archive_path, config)}.npz"
+
+
 def ensure_discretisation(phase1_dir, config, *, progress: bool = False) -> tuple[Path, Discretisation]:
     """The k-means discretisation of a phase-1 run's archive under a config: computed once and cached in the
-    phase-1 folder as ``discretisation-KEY.npz``, KEY hashing everything it depends on, so a change of
+    phase-1 folder (:func:`discretisation_path`), its name hashing everything it depends on, so a change of
     restarts, ε or seed never reuses a stale file. ``progress``: the restarts' bars on stderr."""
     from evite import _core
     from evite.evolution.archive import load_archive
     from evite.target import parse_target
 
     archive_path = Path(phase1_dir) / "archive.npz"
-    path = Path(phase1_dir) / f"discretisation-{discretisation_key(archive_path, config)}.npz"
+    path = discretisation_path(phase1_dir, config)
     if path.is_file():
         return path, load_discretisation(path)
     k = load_archive(archive_path)

@@ -192,11 +192,13 @@ def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
 
 
 def reproduce(config: Config, out, *, executor, resume: bool = False, progress: bool = True,
-              phase1_root=None) -> dict:
+              phase1_root=None, replay_pages: bool = False) -> dict:
     """Runs the whole reproduction into ``out``; returns the written report's paths and the wall time.
 
     ``phase1_root`` (default ``out``) is where the phase-1 runs live: a sweep of
-    phase-2 parameters shares them.
+    phase-2 parameters shares them. With ``replay_pages``, the report is followed by
+    ``replay-ARENA.html`` per arena: the first run of every method at the last
+    epoch, each replay checked against its run file (docs/replay.md).
 
     Raises:
         ValueError: ``out`` holds another reproduction's config (or any, without ``resume``).
@@ -220,10 +222,12 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
     with folder_lock(out, "evite reproduce"):
         if resume:
             clean_stale_temporaries(out)
-        return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0)
+        return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0,
+                                 replay_pages=replay_pages)
 
 
-def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float) -> dict:
+def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float,
+                      replay_pages: bool) -> dict:
     write_config(config, out / "config.toml")
 
     # every phase 1 the methods read, and its discretisation, each made (or found) once
@@ -241,6 +245,11 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
 
     with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
         paths, results = write_report(config, out)
+    if replay_pages:
+        from evite.experiment.replay import reproduction_pages
+
+        with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
+            paths.update(reproduction_pages(config, out, executor=executor, phase1_root=p1_root))
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
