@@ -8,7 +8,7 @@ JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: run test check deps venv cpp-test py-test bench clean
+.PHONY: run test check deps browser-deps venv cpp-test py-test bench clean
 
 run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
@@ -43,6 +43,12 @@ deps: .stamp-deps
 	fi
 	@touch $@
 
+# the headless browser that the replay page's tests drive (tests/python/browser.py), installed when missing;
+# checked at every make test, as what makes a skip of those tests impossible there
+BROWSER_PKGS := chromium chromium-driver
+browser-deps:
+	@$(call apt_missing,$(BROWSER_PKGS))
+
 # the virtual environment with the package installed (rebuilt when a source changes)
 venv: .stamp-venv
 .stamp-venv: .stamp-deps $(SOURCES)
@@ -58,8 +64,9 @@ cpp-test: .stamp-deps
 	cmake --build build/cpp-asan -j $(JOBS)
 	cd build/cpp-asan && ctest --output-on-failure
 
-py-test: venv
-	$(VENV)/bin/pytest -q
+# EVITE_REQUIRE_BROWSER=1: a missing browser fails the browser tests instead of skipping them
+py-test: venv browser-deps
+	EVITE_REQUIRE_BROWSER=1 $(VENV)/bin/pytest -q
 
 bench: venv
 	$(VENV)/bin/evite bench sim --arenas easy --total-steps 1000000 --robots 1 --json
