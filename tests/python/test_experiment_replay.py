@@ -109,7 +109,7 @@ def test_an_explore_folder_replays_against_its_epochs_csv(small_reproduction, tm
 def test_a_table_file_replays_as_the_standalone_binary_runs_it(small_reproduction, tmp_path, capsys, controller_binary):
     table = small_reproduction / "runs" / "easy" / "evite" / "run00.evtab"
     page = tmp_path / "t.html"
-    assert main(["replay", str(table), "--arena", "maze", "--seed", "5", "--steps", "120", "--epoch", "1", "--out",
+    assert main(["replay", str(table), "--arenas", "maze", "--seed", "5", "--steps", "120", "--epoch", "1", "--out",
                  str(page), "--no-progress"]) == 0
     said = capsys.readouterr().out
     got = subprocess.run([controller_binary, "sim", "--table", str(table), "--arena", str(arenas.arena_path("maze")),
@@ -123,7 +123,7 @@ def test_a_table_file_replays_as_the_standalone_binary_runs_it(small_reproductio
     (["--epoch", "3"], "--epoch 3: "),
     (["--epoch", "-1"], "--epoch -1: "),
     (["--method", "braitenberg"], "--method braitenberg: "),
-    (["--arena", "maze"], "--arena maze: "),
+    (["--arenas", "maze"], "--arenas maze: "),
     (["--run", "1"], "--run 1: "),
     (["--seed", "4"], "--seed and --steps are for a table file"),
 ])
@@ -137,8 +137,8 @@ def test_bad_paths_are_refused_in_one_line(small_reproduction, tmp_path, capsys)
     table = small_reproduction / "runs" / "easy" / "evite" / "run00.evtab"
     cases = [
         ([str(tmp_path / "nothing")], "no such run folder or table file"),
-        ([str(table)], "a table file runs in an arena: give --arena"),
-        ([str(small_reproduction / "config.toml"), "--arena", "easy"], "config.toml: "),
+        ([str(table)], "a table file runs in an arena: give --arenas"),
+        ([str(small_reproduction / "config.toml"), "--arenas", "easy"], "config.toml: "),
         ([str(tmp_path)], "neither a reproduction folder"),
         ([str(small_reproduction), "--out", str(tmp_path)], "--out is a folder"),
     ]
@@ -147,3 +147,11 @@ def test_bad_paths_are_refused_in_one_line(small_reproduction, tmp_path, capsys)
         assert main(["replay", *args, *out, "--no-progress"]) == 2, args
         err = capsys.readouterr().err
         assert len(err.strip().splitlines()) == 1 and says in err, (args, err)
+
+
+def test_replay_counts_each_methods_epochs_on_stderr_unless_no_progress(small_reproduction, tmp_path, capsys):
+    assert main(["replay", str(small_reproduction), "--method", "im", "evite", "--out", str(tmp_path / "a.html")]) == 0
+    err = capsys.readouterr().err
+    assert "replay IM" in err and "replay EvITE" in err and "3/3" in err
+    assert main(["replay", str(small_reproduction), "--out", str(tmp_path / "b.html"), "--no-progress"]) == 0
+    assert capsys.readouterr().err == ""

@@ -22,7 +22,7 @@ COMMANDS = {
     "evolve": (["evolve", *TINY[:-2], "--workers", "1"], ["evolve", "archive: the 2 best re-run for 1 epochs each"]),
     "explore": (["explore", "--phase1", "PHASE1", "--methods", "evite", "--epochs", "2", "--steps", "100",
                  "--restarts", "2"], ["k-means sensors, k=", "k-means motors, k=", "evite in easy"]),
-    "reproduce": (["reproduce", *REPRODUCE], REPRODUCTION_STAGES),
+    "reproduce": (["reproduce", *REPRODUCE], [*REPRODUCTION_STAGES, "replay pages"]),
     "sweep": (["sweep", *REPRODUCE, "--param", "phase2.alpha", "--values", "0.5"], REPRODUCTION_STAGES),
     "screen": (["screen", *REPRODUCE, "--methods", "im,evite"], REPRODUCTION_STAGES),
     "bench evolve": (["bench", "evolve", "--generations", "2", "--offspring", "5", "--steps", "100", "--executor", "local"],
@@ -74,7 +74,8 @@ def test_every_command_that_shows_progress_takes_the_same_no_progress_flag():
     sub = build_parser()._subparsers._group_actions[0].choices
     helps = {name: next((a.help for a in p._actions if "--no-progress" in a.option_strings), None)
              for name, p in sub.items()}
-    assert {n for n, h in helps.items() if h} == {"simulate", "explore", "reproduce", "sweep", "screen", "evolve", "bench"}
+    assert {n for n, h in helps.items() if h} == {"simulate", "explore", "reproduce", "sweep", "screen", "evolve", "bench",
+                                                  "replay"}
     assert {h for h in helps.values() if h} == {"no progress bars on stderr"}
 
 

@@ -68,17 +68,22 @@ def add_parsers(sub) -> None:
                         "collisions equal the run's record, and writes one self-contained HTML page that plays it "
                         "step by step; several methods of a reproduction play side by side.")
     rl.add_argument("run", metavar="RUN", help="a reproduction folder, an explore folder, or a table file (.evtab) "
-                    "with --arena")
-    rl.add_argument("--epoch", type=int, default=None,
+                    "with --arenas")
+    rl.add_argument("--epoch", type=int, default=None, metavar="E",
                     help="the epoch shown, 0 the first (default: the run's last; a table file's 0)")
     rl.add_argument("--method", nargs="+", action="extend", default=None, choices=REPLAY_METHODS, metavar="M",
                     help="a reproduction's methods, side by side (default: every method of the arena): "
                     + ", ".join(REPLAY_METHODS))
-    rl.add_argument("--arena", default=None, help="a reproduction's arena (default: its first); a table file's arena")
-    rl.add_argument("--run", dest="run_index", type=int, default=0, help="a reproduction's run index (default: 0)")
-    rl.add_argument("--seed", type=int, default=None, help="a table file's world seed (default: the tree's seed)")
-    rl.add_argument("--steps", type=int, default=None, help="a table file's steps per epoch (default: sim.steps)")
-    rl.add_argument("--out", required=True, help="the page's file, e.g. replay.html")
+    rl.add_argument("--run", dest="run_index", type=int, default=0, metavar="R", help="a reproduction's run index (default: 0)")
+    # the fields' own flags, each for what replay takes of it
+    d = params.Config()
+    rl.add_argument(params.flag("experiment.arenas"), dest="field:experiment.arenas", default=None, metavar="ARENA",
+                    help="the one arena shown: a reproduction's (default: its first), or the one a table file runs in")
+    rl.add_argument(params.flag("seed"), dest="field:seed", type=int, default=None, metavar="SEED",
+                    help=f"a table file's world seed (default: {d.seed})")
+    rl.add_argument(params.flag("sim.steps"), dest="field:sim.steps", type=int, default=None, metavar="STEPS",
+                    help=f"a table file's steps per epoch (default: {d.sim.steps})")
+    rl.add_argument("--out", required=True, metavar="PAGE", help="the page's file, e.g. replay.html")
     progress.add_flag(rl)
     rl.set_defaults(func=_cmd_replay)
 
@@ -202,10 +207,10 @@ def _cmd_replay(args) -> int:
     from evite.experiment.replay import replay, sources_of
     from evite.viewer import write_page
 
-    if args.steps is not None and args.steps < 1:
-        raise ValueError(f"--steps must be >= 1, got {args.steps}")
-    sources = sources_of(args.run, arena=args.arena, methods=args.method, run=args.run_index, seed=args.seed,
-                         steps=args.steps)
+    given = {k: v for k, v in params.flag_values(args).items() if v is not None}
+    params.Config().with_values({k: v for k, v in given.items() if k != "experiment.arenas"})  # their ranges
+    sources = sources_of(args.run, arena=given.get("experiment.arenas"), methods=args.method, run=args.run_index,
+                         seed=given.get("seed"), steps=given.get("sim.steps"))
     if Path(args.out).is_dir():
         raise ValueError(f"{args.out}: --out is a folder: give the page's file name, e.g. {Path(args.out) / 'replay.html'}")
     epoch = args.epoch

@@ -145,7 +145,7 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     if arena is None:
         arena = next(iter(names))
     if arena not in names:
-        raise ValueError(f"--arena {arena}: {folder} has arenas {', '.join(names)}")
+        raise ValueError(f"--arenas {arena}: {folder} has arenas {', '.join(names)}")
     arena_entry = names[arena]
     have = methods_in(config, arena_entry)
     methods = tuple(methods) if methods else have
@@ -256,7 +256,7 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
         if methods:
             raise ValueError(f"{path}: a table file is one controller: --method is for a reproduction folder")
         if arena is None:
-            raise ValueError(f"{path}: a table file runs in an arena: give --arena")
+            raise ValueError(f"{path}: a table file runs in an arena: give --arenas")
         d = Config()
         return [table_source(path, arena=arena, seed=d.seed if seed is None else seed,
                              steps=d.sim.steps if steps is None else steps)]
@@ -264,7 +264,7 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
         raise ValueError(f"{path}: --seed and --steps are for a table file: a run folder's config gives them")
     if (path / "epochs.csv").is_file() or (path / "summary.json").is_file():
         if methods or arena is not None or run:
-            raise ValueError(f"{path}: an explore folder is one run: --method, --arena and --run are for a "
+            raise ValueError(f"{path}: an explore folder is one run: --method, --arenas and --run are for a "
                              f"reproduction folder")
         return [explore_source(path)]
     if (path / "runs").is_dir():
@@ -366,5 +366,5 @@ def reproduction_pages(config: Config, out, *, executor, phase1_root=None, run: 
         name = f"replay-{a}.html"
         ordered = [panels[key] for key, _, _ in items if key[0] == a]
         written[name] = write_page(ordered, out / name, note=f"Run {run} of every method at the last epoch of {out}; "
-                                   f"evite replay {out} --arena {a} --epoch E --out PAGE shows any other epoch.")
+                                   f"evite replay {out} --arenas {a} --epoch E --out PAGE shows any other epoch.")
     return written

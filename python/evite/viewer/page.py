@@ -150,7 +150,4 @@ def write_page(replays, path: str | os.PathLike, *, title: str | None = None, no
         p = panels[0]
         run = f", run {p['run']}" if p["run"] is not None else ""
         title = f"evite replay: {p['arena']['name']}{run}, epoch {p['epoch']}"
-    path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"{path}: --out is a folder: give the page's file name, e.g. {path / 'replay.html'}")
     return write_text(path, page_html(panels, title=title, note=note))

@@ -81,6 +81,16 @@
     return { box: box, axis: axis, items: items };
   }
 
+  // a row of the step panel holding n small bars over their indices, and a line under them (the readings' values,
+  // or the chosen action's)
+  function barRow(table, label, field, n, cls) {
+    const cell = infoRow(table, label, field);
+    const b = bars(n, cls);
+    b.value = element("div", { class: cls === "ir" ? "axis ir" : "value" });
+    cell.append(b.box, b.axis, b.value);
+    return b;
+  }
+
   function infoRow(table, label, field) {
     const tr = element("tr");
     tr.appendChild(element("td", {}, label));
@@ -108,31 +118,16 @@
       pose: infoRow(table, "pose", "pose"),
       counts: infoRow(table, "so far", "counts"),
       wheels: infoRow(table, "wheels", "wheels"),
-      ir: infoRow(table, "IR readings", "ir"),
     };
-    const ir = bars(robot.ir_mounts.length, "ir");
-    const irValues = element("div", { class: "axis ir", "data-field": "ir-values" });
-    cells.ir.appendChild(ir.box);
-    cells.ir.appendChild(ir.axis);
-    cells.ir.appendChild(irValues);
+    const ir = barRow(table, "IR readings", "ir", robot.ir_mounts.length, "ir");
     let q = null, stay = null;
     if (p.learns) {
       cells.state = infoRow(table, "state i", "state");
       cells.mode = infoRow(table, "mode", "mode");
       cells.action = infoRow(table, "action j", "action");
       cells.score = infoRow(table, "score", "score");
-      cells.q = infoRow(table, "Q(i, ·)", "q");
-      q = bars(p.n_a);
-      cells.q.appendChild(q.box);
-      cells.q.appendChild(q.axis);
-      q.value = element("div", { class: "value" });
-      cells.q.appendChild(q.value);
-      cells.stay = infoRow(table, "Pr(stay | i, ·)", "stay");
-      stay = bars(p.n_a);
-      cells.stay.appendChild(stay.box);
-      cells.stay.appendChild(stay.axis);
-      stay.value = element("div", { class: "value" });
-      cells.stay.appendChild(stay.value);
+      q = barRow(table, "Q(i, ·)", "q", p.n_a);
+      stay = barRow(table, "Pr(stay | i, ·)", "stay", p.n_a);
     }
     sec.appendChild(table);
     sec.appendChild(element("p", { class: "check" },
@@ -141,7 +136,7 @@
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     return {
       data: p, section: sec, canvas: canvas, ctx: ctx, view: makeView(p.arena.bounds), cells: cells, irBars: ir,
-      irValues: irValues, qBars: q, stayBars: stay, qValue: q && q.value, stayValue: stay && stay.value, drawn: null,
+      irValues: ir.value, qBars: q, stayBars: stay, qValue: q && q.value, stayValue: stay && stay.value, drawn: null,
       visitImage: null, a: null,
     };
   }
@@ -173,42 +168,34 @@
     return img;
   }
 
+  // lines every 0.1 m (every metre on a large arena), darker at whole metres, labelled along two sides
   function drawGrid(ctx, view, bounds) {
     const [x0, y0, x1, y1] = bounds;
     const span = Math.max(x1 - x0, y1 - y0);
     const minor = span <= 3 ? 0.1 : 1;
-    const label = span <= 1.2 ? 0.1 : span <= 3 ? 0.5 : 1;
+    const every = span <= 1.2 ? 0.1 : span <= 3 ? 0.5 : 1;
+    const on = (v, step) => Math.abs(v / step - Math.round(v / step)) < 1e-6;
     ctx.font = "10px system-ui, sans-serif";
     ctx.fillStyle = "#777";
-    const lines = (lo, hi, at) => {
-      for (let k = Math.ceil(lo / minor - 1e-9); k * minor <= hi + 1e-9; ++k) at(k * minor, k);
+    ctx.lineWidth = 1;
+    // one axis's lines from lo to hi m: line(v) gives a line's ends, label(v) where its label goes, in px
+    const axis = (lo, hi, line, label, align) => {
+      ctx.textAlign = align;
+      for (let k = Math.ceil(lo / minor - 1e-9); k * minor <= hi + 1e-9; ++k) {
+        const v = k * minor;
+        const [a, b, c, d] = line(v);
+        ctx.strokeStyle = on(v, 1) ? "#a8a8a8" : "#e6e6e6";
+        ctx.beginPath();
+        ctx.moveTo(a, b);
+        ctx.lineTo(c, d);
+        ctx.stroke();
+        if (on(v, every)) ctx.fillText(v.toFixed(every < 1 ? 1 : 0), ...label(v));
+      }
     };
-    lines(x0, x1, (x, k) => {
-      const metre = Math.abs(x - Math.round(x)) < 1e-9;
-      ctx.strokeStyle = metre ? "#a8a8a8" : "#e6e6e6";
-      ctx.lineWidth = 1;
-      ctx.beginPath();
-      ctx.moveTo(view.px(x), view.py(y0));
-      ctx.lineTo(view.px(x), view.py(y1));
-      ctx.stroke();
-      if (Math.abs(x / label - Math.round(x / label)) < 1e-6) {
-        ctx.textAlign = "center";
-        ctx.fillText(x.toFixed(label < 1 ? 1 : 0), view.px(x), view.py(y0) + 14);
-      }
-    });
-    lines(y0, y1, (y) => {
-      const metre = Math.abs(y - Math.round(y)) < 1e-9;
-      ctx.strokeStyle = metre ? "#a8a8a8" : "#e6e6e6";
-      ctx.lineWidth = 1;
-      ctx.beginPath();
-      ctx.moveTo(view.px(x0), view.py(y));
-      ctx.lineTo(view.px(x1), view.py(y));
-      ctx.stroke();
-      if (Math.abs(y / label - Math.round(y / label)) < 1e-6) {
-        ctx.textAlign = "right";
-        ctx.fillText(y.toFixed(label < 1 ? 1 : 0), view.px(x0) - 5, view.py(y) + 3);
-      }
-    });
+    axis(x0, x1, (x) => [view.px(x), view.py(y0), view.px(x), view.py(y1)], (x) => [view.px(x), view.py(y0) + 14],
+      "center");
+    axis(y0, y1, (y) => [view.px(x0), view.py(y), view.px(x1), view.py(y)], (y) => [view.px(x0) - 5, view.py(y) + 3],
+      "right");
     ctx.textAlign = "left";
     ctx.fillText("m", view.px(x1) + 12, view.py(y0) + 14);
   }
