@@ -229,6 +229,10 @@ class ClusterParams(Section):
     eps_sensor: float = param(450.0, "sensor epsilon (the paper's 450)", unit="units of the sensor space", lo=0,
                               above=True)
     eps_motor: float = param(150.0, "motor epsilon, Euclidean on (left, right)", unit="steps/s", lo=0, above=True)
+    kmeans_input: str = param("vectors", "what the sensor k-means runs on: every sensor vector of the archive, the "
+                              "distinct ones (duplicates removed), or the archive's epsilon-cluster centres (so that "
+                              "each region of the sensor space weighs the same)",
+                              choices=("vectors", "unique", "eps_centres"))
     restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
     target: str = param("host", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
                         "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
@@ -454,7 +458,7 @@ def preset(name: str, base: Config | None = None) -> Config:
 
 #: the open modelling choices: the fields a reading of the paper sets (docs/fidelity.md)
 OPEN_CHOICES = ("sim.ir_table", "sim.contact", "sim.wall_friction", "clusters.sensor_space", "clusters.eps_sensor",
-                "clusters.eps_motor", "clusters.target", "phase1.entropy", "phase1.eval_epochs", "phase1.reevaluate_parents",
+                "clusters.eps_motor", "clusters.target", "clusters.kmeans_input", "phase1.entropy", "phase1.eval_epochs", "phase1.reevaluate_parents",
                 "phase1.start_jitter_m", "phase1.start_jitter_rad", "phase2.babble_test", "phase2.babble_threshold",
                 "phase2.motor_vector", "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs",
                 "experiment.measure")
@@ -467,7 +471,7 @@ DEFAULT_READING = "second"
 READINGS: dict[str, dict] = {
     "first": {"sim.ir_table": "webots2022", "sim.contact": "slide", "sim.wall_friction": 1.0,
               "clusters.sensor_space": "raw", "clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0,
-              "clusters.target": "host", "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase1.reevaluate_parents": False,
+              "clusters.target": "host", "clusters.kmeans_input": "vectors", "phase1.entropy": "pairs", "phase1.eval_epochs": 1, "phase1.reevaluate_parents": False,
               "phase1.start_jitter_m": 0.0, "phase1.start_jitter_rad": 0.0, "phase2.babble_test": "all_below",
               "phase2.babble_threshold": 0, "phase2.motor_vector": "redraw", "phase2.lam": 500, "phase2.mu": 60,
               "phase2.alpha": 0.5, "experiment.phase1_runs": "shared", "experiment.measure": "footprint"},

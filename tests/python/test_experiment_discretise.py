@@ -5,6 +5,7 @@ import pytest
 
 from evite import _core
 from evite.experiment.discretise import best_kmeans, discretise, epsilon_count
+from evite.target import parse_target
 
 
 def _vectors(seed=0, n=1500):
@@ -139,3 +140,34 @@ def test_discretisation_is_the_same_bytes_under_one_and_two_threads():
         digests[threads] = r.stdout.strip()
     assert len(digests["1"]) == 64
     assert digests["1"] == digests["2"]
+
+
+def test_kmeans_points_are_the_vectors_the_distinct_vectors_or_the_epsilon_centres():
+    from evite.experiment.discretise import kmeans_points
+
+    v = np.array([[0, 0], [1, 0], [0, 0], [5, 0], [5.5, 0], [1, 0]], np.float32)
+    clusters = _core.EpsilonClusters(2, 2.0)
+    clusters.assign(v)
+    assert kmeans_points(v, "vectors", clusters) is v
+    np.testing.assert_array_equal(kmeans_points(v, "unique", clusters), [[0, 0], [1, 0], [5, 0], [5.5, 0]])
+    np.testing.assert_array_equal(kmeans_points(v, "eps_centres", clusters), [[0, 0], [5, 0]])  # the founders
+    with pytest.raises(ValueError, match="kmeans_input must be"):
+        kmeans_points(v, "weighted", clusters)
+
+
+def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_dense_one():
+    # 1,000 vectors near one reading, 20 spread along a line far from it: over every vector k-means puts most
+    # centres in the dense clump; over the epsilon-centres each stretch of the line weighs as much as the clump
+    rng = np.random.default_rng(2)
+    dense = (2000 + rng.normal(0, 30, (1000, 8))).astype(np.float32)
+    line = np.zeros((20, 8), np.float32)
+    line[:, 0] = np.linspace(0, 1900, 20)
+    s = np.concatenate([dense, line])
+    m = rng.uniform(-1000, 1000, (s.shape[0], 2)).astype(np.float32)
+    far = {}
+    for how in ("vectors", "eps_centres"):
+        d = discretise(s, m, eps_sensor=200.0, eps_motor=500.0, restarts=2, seed=1, kmeans_input=how,
+                       target=parse_target("6x4x50x10"))
+        far[how] = int((np.abs(d.sensor_centres - 2000).max(axis=1) > 300).sum())
+        assert d.n_s == 6
+    assert far["eps_centres"] > far["vectors"]

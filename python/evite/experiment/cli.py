@@ -17,7 +17,7 @@ from evite.io import write_text
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
 EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",
-                  "experiment.arenas", "experiment.methods", "experiment.epochs"]
+                  "clusters.kmeans_input", "experiment.arenas", "experiment.methods", "experiment.epochs"]
 #: the fields ``reproduce`` and ``sweep`` take: the whole tree
 REPRODUCE_FIELDS = params.field_names()
 #: what explore runs: one method of the experiment

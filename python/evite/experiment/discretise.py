@@ -100,7 +100,8 @@ def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
 def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, eps_motor: float,
                restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
-               ir_table: str = _SCORE["ir_table"], target=None, progress: bool = False) -> Discretisation:
+               ir_table: str = _SCORE["ir_table"], target=None, kmeans_input: str | None = None,
+               progress: bool = False) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as the paper's §3.2 does.
 
     Args:
@@ -114,6 +115,8 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         ir_table: the IR table whose curve the ``distance`` space inverts.
         target: an :class:`evite.target.Target` whose rule sets k from the ε-cluster
             counts (capped for a firmware), before the two maxima are checked.
+        kmeans_input: what the sensor k-means runs on (``clusters.kmeans_input``): ``vectors`` (every sensor
+            vector; also None), ``unique`` (the distinct vectors) or ``eps_centres`` (the ε-cluster centres).
         progress: a bar on stderr per space, counting its restarts (``k-means sensors, k=24``).
 
     Raises:
@@ -127,7 +130,10 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         raise ValueError(f"eps_sensor and eps_motor must be > 0, got {eps_sensor} and {eps_motor}")
     if restarts < 1:
         raise ValueError(f"restarts must be >= 1, got {restarts}")
-    n_s, n_a = epsilon_count(s, eps_sensor), epsilon_count(a, eps_motor)
+    sensor_clusters = _core.EpsilonClusters(_core.NUM_IR, float(eps_sensor))
+    sensor_clusters.assign(s)
+    n_s, n_a = len(sensor_clusters), epsilon_count(a, eps_motor)
+    s_input = kmeans_points(s, kmeans_input, sensor_clusters)
     if target is not None:
         n_s, n_a = target.cluster_counts(n_s, n_a)
     for name, k, cap in (("sensor", n_s, max_sensor_clusters), ("motor", n_a, max_motor_clusters)):
@@ -136,7 +142,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                              f"(clusters.eps_{name}: --eps-{name} of evite evolve or evite reproduce) or cap k with "
                              f"--target epuck2")
     ss, sm = np.random.SeedSequence(seed).spawn(2)
-    sc, _, sd = best_kmeans(s, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]),
+    sc, _, sd = best_kmeans(s_input, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]),
                             progress=f"k-means sensors, k={n_s}" if progress else None)
     mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]),
                              progress=f"k-means motors, k={n_a}" if progress else None)
@@ -147,6 +153,19 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         lo[j], hi[j] = members.min(axis=0), members.max(axis=0)
     return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md,
                           sensor_space, ir_table)
+
+
+def kmeans_points(vectors: np.ndarray, kmeans_input: str | None, clusters) -> np.ndarray:
+    """The points the sensor k-means runs on (``clusters.kmeans_input``): the vectors themselves, the distinct
+    vectors in their first order, or the centres of their ε-clusters ``clusters``."""
+    if kmeans_input in (None, "vectors"):
+        return vectors
+    if kmeans_input == "unique":
+        _, first = np.unique(vectors, axis=0, return_index=True)
+        return np.ascontiguousarray(vectors[np.sort(first)])
+    if kmeans_input == "eps_centres":
+        return np.ascontiguousarray(clusters.centres, dtype=np.float32)
+    raise ValueError(f"kmeans_input must be vectors, unique or eps_centres, got {kmeans_input!r}")
 
 
 def save_discretisation(disc: Discretisation, path: str | os.PathLike) -> Path:
@@ -180,7 +199,10 @@ def discretisation_key(archive_path, config) -> str:
         for block in iter(lambda: f.read(1 << 20), b""):
             h.update(block)
     c = config.clusters
-    h.update(repr((c.sensor_space, c.eps_sensor, c.eps_motor, c.restarts, c.target, config.seed)).encode())
+    fields = (c.sensor_space, c.eps_sensor, c.eps_motor, c.restarts, c.target, config.seed)
+    if c.kmeans_input != "vectors":  # the key of the k-means over every vector stays what it was before the field
+        fields += (c.kmeans_input,)
+    h.update(repr(fields).encode())
     return h.hexdigest()[:16]
 
 
@@ -203,7 +225,8 @@ def ensure_discretisation(phase1_dir, config, *, progress: bool = False) -> tupl
                          f"the config's {c.sensor_space}, {config.sim.ir_table}")
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=c.eps_sensor, eps_motor=c.eps_motor,
                       sensor_space=c.sensor_space, ir_table=k.ir_table, restarts=c.restarts,
-                      target=parse_target(c.target), seed=config.seed, max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
+                      target=parse_target(c.target), seed=config.seed, kmeans_input=c.kmeans_input,
+                      max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
                       max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, progress=progress)
     save_discretisation(disc, path)
     return path, disc
