@@ -67,3 +67,42 @@ def test_a_reading_the_controller_cannot_hold_is_reported_and_the_screen_goes_on
     (out / "screen.csv").unlink()
     assert main(["screen", "--report-only", "--out", str(out)]) == 0
     assert (out / "screen.csv").read_bytes() == before
+
+
+def _row(name, *, explores=True, babbling=True, fits=True, departures=1, changes=1, im=1000.0, evite=1000.0):
+    return {"reading": name, "explores": explores, "leaves_babbling": babbling, "fits_robot": fits,
+            "departures": departures, "changes": changes, "im_p1_median": im, "evite_p1_median": evite, "error": ""}
+
+
+def test_the_rule_takes_the_readings_that_pass_then_the_fewest_departures_changes_and_the_most_coverage():
+    from evite.experiment.screen import choose
+
+    rows = [_row("fails 1", explores=False, departures=0), _row("two departures", departures=2),
+            _row("one, two changes", changes=2), _row("one, one change, less", im=900.0),
+            _row("one, one change"), {"reading": "broken", "error": "too many clusters"}]
+    chosen, candidates = choose(rows)
+    assert chosen == "one, one change"
+    assert [c["reading"] for c in candidates] == ["one, one change", "one, one change, less", "one, two changes",
+                                                   "two departures"]
+
+
+def test_when_none_passes_every_rule_the_rules_are_taken_in_their_order():
+    from evite.experiment.screen import choose
+
+    rows = [_row("only 2 and 3", explores=False, departures=0), _row("1 and 3", babbling=False, departures=3),
+            _row("1 and 2", fits=False, departures=2)]
+    assert choose(rows)[0] == "1 and 2"  # rule 1 first, then rule 2
+    assert choose([{"reading": "x", "error": "e"}]) == (None, [])
+
+
+def test_departures_count_the_fields_whose_values_the_text_does_not_state():
+    from evite.experiment.screen import LITERAL, departures
+
+    first = params.with_reading(params.Config(), "first")
+    assert "experiment.measure" in departures(first)  # the first reading counts per epoch
+    literal = first.with_values({k: v[0] for k, (v, _) in LITERAL.items() if k in params.field_names()})
+    assert departures(literal) == []
+    assert departures(literal.with_values({"clusters.kmeans_input": "unique"})) == []
+    assert departures(literal.with_values({"clusters.kmeans_input": "eps_centres",
+                                           "phase2.motor_vector": "hold"})) == ["clusters.kmeans_input",
+                                                                                 "phase2.motor_vector"]

@@ -10,8 +10,12 @@ Per reading the summary gives, for the arena the screen runs in: each
 method's p1 median and collisions per epoch, the discretisation's n_s and
 n_a, and for the EvITE controller (IM, EvITE) the share of babbling steps
 over the run and over its last tenth, and the epoch at which its windows
-first fill (the first epoch with a step out of babbling). The rule that
-chooses among readings (docs/fidelity.md) is evaluated on these figures.
+first fill (the first epoch with a step out of babbling); what the robot
+does (the share of steps in the EvITE controller's most visited state, the
+net displacement per 100 steps, the run's coverage after its first epochs:
+evite.experiment.mechanism); and how far the reading departs from the
+paper's text (:data:`LITERAL`). The rule that chooses among readings
+(docs/fidelity.md, :func:`choose`) is evaluated on these figures.
 """
 
 from __future__ import annotations
@@ -24,12 +28,37 @@ import numpy as np
 
 from evite import params
 from evite.evolution.config import phase1_key
+from evite.experiment.report import MEASURE_NAMES
 from evite.io import write_text
 
 #: the robot's budget of (state, action) pairs at lambda = 500, mu = 60 (docs/controller.md)
 ROBOT_PAIRS = 288
-#: the paper's Curiosity p1 median on easy is 2,884; a reading whose evolved controllers explore reaches this
+#: the paper's Curiosity p1 median on easy is 2,884; a reading whose evolved controllers explore reaches this, in the
+#: coverage measure the text gives (docs/fidelity.md): 69 % of the paper's own figure, as in the first round
 EXPLORES_P1 = 2000
+
+#: the open choices on which the paper's text states a value: the values that read it literally, and its words
+#: (docs/fidelity.md, "What counts as a departure"); a field the text is silent on is not here
+LITERAL: dict[str, tuple[tuple, str]] = {
+    "clusters.sensor_space": (("raw",), "§3.1: s_t the sensor value vector; §4: epsilon 450"),
+    "clusters.kmeans_input": (("vectors", "unique"), "§3.2: k-means \"launched on the set of sensor vectors\""),
+    "phase1.entropy": (("sensor",), "§3.1: p_c, the fraction of time s_t belongs to c"),
+    "phase2.babble_test": (("all_below",), "§3.3: |Z(i, j)| less than lambda for all actions j"),
+    "phase2.babble_threshold": ((0,), "§3.3: less than lambda"),
+    "phase2.motor_vector": (("redraw",), "§3.3: a_t selected uniformly in the j-th cluster at time t"),
+    "experiment.phase1_runs": (("per_run",), "§4: averaged out of 15 independent runs"),
+    "phase2.lam": ((500,), "§4: lambda = 500"),
+    "phase2.mu": ((60,), "§4: mu = 60"),
+    "experiment.measure": (("run", "run_epochs"), "§4: p_1 visited at least once per run"),
+    "sim.time_step": ((0.064,), "§4: 175 time steps to cross the arena at average speed"),
+}
+
+
+def departures(config: params.Config) -> list[str]:
+    """The fields of a tree whose values depart from the paper's text (:data:`LITERAL`), in its order; a field
+    the tree does not have (yet) counts as its default."""
+    names = set(params.field_names())
+    return [k for k, (values, _) in LITERAL.items() if k in names and config.get(k) not in values]
 #: "most visited states leave babbling": the babbling share of the last tenth of the epochs is below this
 BABBLING_LEFT = 0.5
 #: the methods a screen runs
@@ -178,10 +207,11 @@ def run_screen(base: params.Config, readings: list[dict], out, *, executor, prog
 def failed(name: str, config: params.Config, reason: str, *, base: params.Config) -> dict:
     """The row of a reading that could not run, with the reason."""
     row = {"reading": name, "changes": len(_diff(base, config)), "arena": Path(config.experiment.arenas[0]).stem,
-           "error": reason}
+           "measure": config.experiment.measure, "error": reason}
     for c in COLUMNS:
         row.setdefault(c, float("nan"))
-    row.update(n_s=0, n_a=0, pairs=0, explores=False, leaves_babbling=False, fits_robot=False)
+    row.update(n_s=0, n_a=0, pairs=0, explores=False, leaves_babbling=False, fits_robot=False,
+               departures=len(departures(config)), departed=" ".join(departures(config)))
     return row
 
 
@@ -196,7 +226,7 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config)
     for r in results:
         if r.arena == arena:
             by.setdefault(r.method, []).append(r)
-    row = {"reading": name, "changes": len(_diff(base, config)), "arena": arena}
+    row = {"reading": name, "changes": len(_diff(base, config)), "arena": arena, "measure": config.experiment.measure}
     for m in SCREEN_METHODS:
         runs = by.get(m, [])
         p1 = np.concatenate([r.p1 for r in runs]) if runs else np.array([])
@@ -215,6 +245,14 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config)
                 firsts.append(int(left[0]) if left.size else -1)
             filled = [f for f in firsts if f >= 0]
             row[f"{m}_windows_fill_epoch"] = float(np.median(filled)) if len(filled) == len(firsts) else -1.0
+    # what the robot does (evite.experiment.mechanism): medians over the runs
+    from evite.experiment import mechanism
+
+    for m in SCREEN_METHODS:
+        figs = [mechanism.run_figures(r.motion, r.p1_run, config.sim.steps) for r in by.get(m, []) if r.motion]
+        for key in MECHANISM_FIGURES:
+            values = np.array([f[key] for f in figs], dtype=float)
+            row[f"{m}_{key}"] = float(np.nanmedian(values)) if (~np.isnan(values)).any() else float("nan")
     ctl = by.get("evite") or by.get("im") or []
     row["n_s"] = int(ctl[0].n_s) if ctl else 0
     row["n_a"] = int(ctl[0].n_a) if ctl else 0
@@ -222,15 +260,42 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config)
     row["explores"] = bool(row["curiosity_p1_median"] >= EXPLORES_P1)
     row["leaves_babbling"] = bool(all(row.get(f"{m}_babbling_last", 1.0) < BABBLING_LEFT for m in CONTROLLER_METHODS))
     row["fits_robot"] = bool(0 < row["pairs"] <= ROBOT_PAIRS)
+    row["departures"] = len(departures(config))
+    row["departed"] = " ".join(departures(config))
     row["error"] = ""
     return row
+
+
+#: the mechanism figures a screen row keeps per method (evite.experiment.mechanism.run_figures)
+MECHANISM_FIGURES = ("top_state_share", "net_cm_per_100", "p1_run_10")
+
+
+def choose(rows: list[dict]) -> tuple[str | None, list[dict]]:
+    """The rule of docs/fidelity.md: the readings that pass rules 1 (Curiosity explores), 2 (phase 2 leaves
+    babbling) and 3 (the tables fit the robot) are the candidates; when none passes all three, those that pass
+    the most of them, taken in that order. Among the candidates: the fewest departures from the text, then the
+    fewest changed fields from the base, then the highest sum of IM's and EvITE's p1 medians.
+
+    Returns:
+        (the chosen reading's name or None, the candidates in the rule's order)
+    """
+    ran = [r for r in rows if not r.get("error")]
+    if not ran:
+        return None, []
+    passes = [(r["explores"], r["leaves_babbling"], r["fits_robot"]) for r in ran]
+    best = max(passes)  # (True, True, True) first, then the most rules passed in the order 1, 2, 3
+    candidates = [r for r, p in zip(ran, passes) if p == best]
+    candidates.sort(key=lambda r: (r["departures"], r["changes"], -(r["im_p1_median"] + r["evite_p1_median"])))
+    return candidates[0]["reading"], candidates
 
 
 COLUMNS = ["reading", "changes", "arena", "curiosity_p1_median", "curiosity_collisions", "im_p1_median", "im_collisions",
            "im_babbling", "im_babbling_last", "im_windows_fill_epoch", "evite_p1_median", "evite_collisions",
            "evite_babbling", "evite_babbling_last", "evite_windows_fill_epoch", "braitenberg_p1_median",
-           "braitenberg_collisions", "random_p1_median", "random_collisions", "n_s", "n_a", "pairs", "explores",
-           "leaves_babbling", "fits_robot", "error"]
+           "braitenberg_collisions", "random_p1_median", "random_collisions",
+           "measure", "im_top_state_share", "evite_top_state_share", "im_net_cm_per_100", "evite_net_cm_per_100",
+           "curiosity_net_cm_per_100", "braitenberg_net_cm_per_100", "im_p1_run_10", "evite_p1_run_10",
+           "n_s", "n_a", "pairs", "explores", "leaves_babbling", "fits_robot", "departures", "departed", "error"]
 
 
 def _cell(v) -> str:
@@ -239,6 +304,14 @@ def _cell(v) -> str:
     if isinstance(v, float):
         return "" if np.isnan(v) else (f"{v:.3f}" if abs(v) < 1 and v != 0 else f"{v:.0f}" if v.is_integer() else f"{v:.1f}")
     return str(v)
+
+
+def _percent(v) -> str:
+    return "" if isinstance(v, float) and np.isnan(v) else f"{100 * v:.0f} %"
+
+
+def _measure(row: dict) -> str:
+    return row.get("measure", "")
 
 
 def _csv(v) -> str:
@@ -251,7 +324,9 @@ def write_screen(rows: list[dict], out: Path) -> None:
     write_text(out / "screen.csv", csv)
     head = ["reading", "Curiosity p1", "Curiosity coll.", "IM p1", "IM coll.", "IM babbling (last 10 %)",
             "IM windows fill", "EvITE p1", "EvITE coll.", "EvITE babbling (last 10 %)", "EvITE windows fill",
-            "Braitenberg p1", "random p1", "n_s x n_a", "explores", "leaves babbling", "fits robot"]
+            "Braitenberg p1", "random p1", "IM / EvITE p1 after 10 epochs", "IM / EvITE top state",
+            "net cm / 100 steps: Curiosity, IM, EvITE, Braitenberg", "n_s x n_a", "explores", "leaves babbling",
+            "fits robot", "departures"]
     md = ["| " + " | ".join(head) + " |", "| --- | " + " | ".join("---:" for _ in head[1:]) + " |"]
     for r in rows:
         if r.get("error"):
@@ -267,13 +342,27 @@ def write_screen(rows: list[dict], out: Path) -> None:
             f"{100 * r['im_babbling']:.0f} % ({100 * r['im_babbling_last']:.0f} %)", fill("im"),
             _cell(r["evite_p1_median"]), _cell(r["evite_collisions"]),
             f"{100 * r['evite_babbling']:.0f} % ({100 * r['evite_babbling_last']:.0f} %)", fill("evite"),
-            _cell(r["braitenberg_p1_median"]), _cell(r["random_p1_median"]), f"{r['n_s']} x {r['n_a']} = {r['pairs']}",
-            _cell(r["explores"]), _cell(r["leaves_babbling"]), _cell(r["fits_robot"])]) + " |")
-    note = (f"\np1: median over every epoch of every run, in {rows[0]['arena'] if rows else ''}; coll.: collision steps "
-            f"per epoch; babbling: share of steps over the run (over its last tenth); windows fill: the median epoch "
-            f"(from 0) with a first step out of babbling. explores: Curiosity's p1 median >= {EXPLORES_P1}; leaves "
-            f"babbling: IM's and EvITE's last-tenth babbling share < {BABBLING_LEFT}; fits robot: "
-            f"n_s x n_a <= {ROBOT_PAIRS}.\n")
+            _cell(r["braitenberg_p1_median"]), _cell(r["random_p1_median"]),
+            f"{_cell(r['im_p1_run_10'])} / {_cell(r['evite_p1_run_10'])}",
+            f"{_percent(r['im_top_state_share'])} / {_percent(r['evite_top_state_share'])}",
+            ", ".join(_cell(r[f"{m}_net_cm_per_100"]) for m in ("curiosity", "im", "evite", "braitenberg")),
+            f"{r['n_s']} x {r['n_a']} = {r['pairs']}",
+            _cell(r["explores"]), _cell(r["leaves_babbling"]), _cell(r["fits_robot"]),
+            f"{r['departures']}" + (f" ({r['departed']})" if r["departed"] else "")]) + " |")
+    chosen, candidates = choose(rows)
+    measures = sorted({_measure(r) for r in rows} - {""})
+    note = (f"\np1: median over every epoch of every run, in {rows[0]['arena'] if rows else ''}, under the measure "
+            f"{', '.join(measures)}; coll.: collision steps per epoch; babbling: share of steps over the run (over its "
+            f"last tenth); windows fill: the median epoch (from 0) with a first step out of babbling; p1 after 10 "
+            f"epochs: squares covered since the run began; top state: the share of steps in the EvITE controller's "
+            f"most visited sensor state; net cm / 100 steps: the net displacement per 100-step window (medians over "
+            f"runs). explores: Curiosity's p1 median >= {EXPLORES_P1}; leaves babbling: IM's and EvITE's last-tenth "
+            f"babbling share < {BABBLING_LEFT}; fits robot: n_s x n_a <= {ROBOT_PAIRS}; departures: the fields whose "
+            f"values depart from the paper's text.\n")
+    if chosen is not None:
+        order = ", ".join(f"`{c['reading']}`" for c in candidates[:5])
+        note += (f"\nBy the rule (docs/fidelity.md): **`{chosen}`**. Candidates in the rule's order: {order}"
+                 f"{' ...' if len(candidates) > 5 else ''}.\n")
     write_text(out / "screen.md", "\n".join(md) + "\n" + note)
     _figure(rows, out / "screen.png")
 
@@ -300,7 +389,8 @@ def _figure(rows: list[dict], path: Path) -> None:
     ax.axvline(EXPLORES_P1, color="k", lw=0.8, ls="--")
     ax.set_yticks(y, names, fontsize=7)
     ax.invert_yaxis()
-    ax.set_xlabel("p1 median (squares visited per epoch)")
+    measures = sorted({_measure(r) for r in rows} - {""})
+    ax.set_xlabel(f"p1 median ({', '.join(MEASURE_NAMES[m] for m in measures)})")
     ax.legend(fontsize=7, loc="lower right")
     for k, (m, label) in enumerate((("im", "IM"), ("evite", "EvITE"))):
         bx.barh(y + (k - 0.5) * 0.35, [100 * r[f"{m}_babbling_last"] for r in rows], height=0.35, label=label,
