@@ -159,6 +159,11 @@ def test_sweep_of_alpha_writes_one_row_per_value_arena_and_method(done, tmp_path
     assert [(r["phase2.alpha"], r["arena"], r["method"]) for r in rows] == [
         (a, ar, m) for a in ("0.0", "1.0") for ar in ("easy", "maze") for m in ("im", "evite")]
     assert (out / "alpha=0.0" / "table1.csv").is_file() and (out / "phase1" / "easy" / "archive.npz").is_file()
+    # a value's reproduction replays from the phase 1 the sweep shares, above it
+    capsys.readouterr()
+    assert main(["replay", str(out / "alpha=1.0"), "--arenas", "maze", "--out", str(tmp_path / "p.html"),
+                 "--no-progress"]) == 0
+    assert capsys.readouterr().out.count("recorded") == 2
 
 
 def test_each_coverage_measure_reads_its_own_counts(done):
