@@ -55,9 +55,11 @@ PIL_DIR      ?= build/pil-check
 no_allocator = if arm-none-eabi-nm $(1) | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
 	  echo "embedded: an allocator is linked into $(1)" >&2; exit 1; fi
 
-# $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing
+# $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing (a package removed but not
+# purged keeps a status that dpkg -s accepts: only "install ok installed" counts as there)
 apt_missing = missing=""; \
-	for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	for p in $(1); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q '^install ok installed$$' \
+	  || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq $$missing; \
