@@ -26,19 +26,29 @@ class EviteDriver final : public sim::RobotController {
     if (s != ctl::Status::Ok) {
       status_ = s;
       wheels[0] = wheels[1] = 0.0f;
-      mode_ = -1;
+      last_ = {};
       return;
     }
-    mode_ = static_cast<int>(d.mode);
+    last_ = {static_cast<int>(d.mode), d.state, d.action, d.score};
   }
 
-  int last_mode() const override { return mode_; }
+  sim::StepDecision last_decision() const override { return last_; }
+
+  // step() records the transition into the previous (state, action) before it chooses, and nothing after the
+  // choice changes a window: read now, the rows are those the choice saw
+  void last_rows(float* q, float* stay, int n) const override {
+    if (last_.state < 0) return;
+    for (int j = 0; j < n && j < c_.n_action_clusters(); ++j) {
+      q[j] = c_.q(last_.state, j);
+      stay[j] = c_.stay_probability(last_.state, j);
+    }
+  }
   ctl::Status status() const { return status_; }
 
  private:
   C& c_;
   ctl::Status status_ = ctl::Status::Ok;
-  int mode_ = -1;
+  sim::StepDecision last_;
 };
 
 }  // namespace evite::driver

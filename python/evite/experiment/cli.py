@@ -17,11 +17,13 @@ from evite.evolution.executors import add_executor_flags, check_executor_args, e
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
 EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",
-                  "experiment.arenas", "experiment.methods", "experiment.epochs"]
+                  "clusters.kmeans_input", "experiment.arenas", "experiment.methods", "experiment.epochs"]
 #: the fields ``reproduce`` and ``sweep`` take: the whole tree
 REPRODUCE_FIELDS = params.field_names()
 #: what explore runs: one method of the experiment
 EXPLORE_METHODS = ("curiosity", "im", "evite", "braitenberg", "random")
+#: what replay shows of a reproduction: any of its methods
+REPLAY_METHODS = (*EXPLORE_METHODS, "evite_local")
 
 
 def add_parsers(sub) -> None:
@@ -46,6 +48,44 @@ def add_parsers(sub) -> None:
                    help="the dotted name of the field swept, e.g. phase2.alpha (evite params lists them)")
     s.add_argument("--values", required=True, help="comma-separated values, e.g. 0,0.25,0.5,0.75,1")
     s.set_defaults(func=_cmd_sweep, sweep_methods=("im", "evite"))
+
+    rp = sub.add_parser("report", help="Table 1, stats, Fig. 2 and Fig. 3 of a reproduction folder, under any "
+                        "coverage measure, without rerunning it",
+                        description="Rebuilds the report of a finished reproduction from its run files. Under the "
+                        "config's measure it rewrites the folder's own report; under another, or with --measure all, "
+                        "each measure's report goes to DIR/measure-NAME/ (docs/experiment.md).")
+    rp.add_argument("folder", metavar="DIR", help="a reproduction folder (evite reproduce --out)")
+    # the field's own flag, with one more value: every measure at once
+    rp.add_argument(params.flag("experiment.measure"), dest="field:experiment.measure", default=None,
+                    choices=(*params.field_spec("experiment.measure").choices, "all"),
+                    help="experiment.measure for this report: what p1 and p2 count, or all (default: the folder's "
+                    "config's)")
+    rp.add_argument("--out", default=None, help="where the report goes (one measure only; default: as above)")
+    rp.set_defaults(func=_cmd_report)
+
+    rl = sub.add_parser("replay", help="a web page that plays recorded epochs step by step (docs/replay.md)",
+                        description="Reruns a recorded run up to one epoch, checks that the epoch's p1, p2 and "
+                        "collisions equal the run's record, and writes one self-contained HTML page that plays it "
+                        "step by step; several methods of a reproduction play side by side.")
+    rl.add_argument("run", metavar="RUN", help="a reproduction folder, an explore folder, or a table file (.evtab) "
+                    "with --arenas")
+    rl.add_argument("--epoch", type=int, default=None, metavar="E",
+                    help="the epoch shown, 0 the first (default: the run's last; a table file's 0)")
+    rl.add_argument("--method", nargs="+", action="extend", default=None, choices=REPLAY_METHODS, metavar="M",
+                    help="a reproduction's methods, side by side (default: every method of the arena): "
+                    + ", ".join(REPLAY_METHODS))
+    rl.add_argument("--run", dest="run_index", type=int, default=0, metavar="R", help="a reproduction's run index (default: 0)")
+    # the fields' own flags, each for what replay takes of it
+    d = params.Config()
+    rl.add_argument(params.flag("experiment.arenas"), dest="field:experiment.arenas", default=None, metavar="ARENA",
+                    help="the one arena shown: a reproduction's (default: its first), or the one a table file runs in")
+    rl.add_argument(params.flag("seed"), dest="field:seed", type=int, default=None, metavar="SEED",
+                    help=f"a table file's world seed (default: {d.seed})")
+    rl.add_argument(params.flag("sim.steps"), dest="field:sim.steps", type=int, default=None, metavar="STEPS",
+                    help=f"a table file's steps per epoch (default: {d.sim.steps})")
+    rl.add_argument("--out", required=True, metavar="PAGE", help="the page's file, e.g. replay.html")
+    progress.add_flag(rl)
+    rl.set_defaults(func=_cmd_replay)
 
     c = sub.add_parser("screen", help="a screen of readings: one reproduction per set of changes to a base tree",
                        description="Runs the base tree and each reading (one-at-a-time values with --vary, sets of "
@@ -92,10 +132,20 @@ def _cmd_reproduce(args) -> int:
 
     prepare_out(args.out, resume=args.resume, force=args.force)
     with executor_of_args(args) as ex:
-        r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress)
+        r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress,
+                      replay_pages=True)
     print((Path(args.out) / "table1.md").read_text())
     print(f"wrote {', '.join(str(p) for p in r['paths'].values())}")
     print(f"wall time {r['wall_seconds']:.1f} s")
+    return 0
+
+
+def _cmd_report(args) -> int:
+    from evite.experiment.reproduce import report_folder
+
+    for dest in report_folder(args.folder, measure=getattr(args, "field:experiment.measure"), out=args.out):
+        print(f"wrote {dest / 'table1.md'}")
+        print((dest / "table1.md").read_text())
     return 0
 
 
@@ -117,6 +167,31 @@ def _cmd_sweep(args) -> int:
     prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
     with executor_of_args(args) as ex:
         print(sweep(name, values, configs, args.out, executor=ex, progress=not args.no_progress), end="")
+    return 0
+
+
+def _cmd_replay(args) -> int:
+    from evite.experiment.replay import replay, sources_of
+    from evite.viewer import write_page
+
+    given = {k: v for k, v in params.flag_values(args).items() if v is not None}
+    params.Config().with_values({k: v for k, v in given.items() if k != "experiment.arenas"})  # their ranges
+    sources = sources_of(args.run, arena=given.get("experiment.arenas"), methods=args.method, run=args.run_index,
+                         seed=given.get("seed"), steps=given.get("sim.steps"))
+    if Path(args.out).is_dir():
+        raise ValueError(f"{args.out}: --out is a folder: give the page's file name, e.g. {Path(args.out) / 'replay.html'}")
+    epoch = args.epoch
+    if epoch is None:
+        epoch = sources[0].epochs - 1 if sources[0].epochs is not None else 0
+    show = not args.no_progress
+    replays = []
+    for s in sources:
+        with progress.bar(f"replay {s.label}", epoch + 1, unit="epoch", enabled=show) as b:
+            replays.append(replay(s, epoch, on_epoch=b.update if show else None))
+    path = write_page(replays, args.out, note=f"Replayed from {args.run}.")
+    for r in replays:
+        print(f"{r.source.label}: epoch {epoch}: p1 {r.p1}, p2 {r.p2}, collisions {r.collisions}; {r.checked}")
+    print(f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB)")
     return 0
 
 

@@ -18,13 +18,12 @@ from evite import arenas
 from evite.evolution.config import phase1_key
 from evite.evolution.run import run_evolution
 from evite.experiment import report
+from evite.experiment.layout import RESULT_FORMAT, arena_name, methods_in, phase1_runs, result_path, run_seed
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, read_toml, to_toml
 from evite.progress import bar, stage
-
-RESULT_FORMAT = "evite-run-1"
 
 
 def check_config(config: Config) -> None:
@@ -33,31 +32,11 @@ def check_config(config: Config) -> None:
         arenas.load_closed(a)
 
 
-def methods_in(config: Config, arena: str) -> tuple:
-    """The methods run in an arena: evite_local is EvITE itself where phase 1 ran."""
-    same = _arena_name(arena) == _arena_name(config.phase1.arena)
-    return tuple(m for m in config.experiment.methods if not (m == "evite_local" and same))
-
-
 def write_config(config: Config, path: Path) -> None:
     write_text(path, to_toml(config, title="reproduction"))
 
 
-def run_seed(config: Config, arena: str, method: str, run: int) -> int:
-    """The world seed of one run: from the config's seed, the arena, the method and the run index."""
-    key = [config.seed, *(ord(c) for c in arena), 0, *(ord(c) for c in method), 0, run]
-    return int(np.random.SeedSequence(key).generate_state(1, dtype=np.uint64)[0] >> 1)
-
-
-def _arena_name(a: str) -> str:
-    return Path(a).stem if a.endswith(".arena") else a
-
-
 # ---------------------------------------------------------------- phase 1 and the discretisation
-
-
-def phase1_dir(out: Path, arena: str) -> Path:
-    return Path(out) / "phase1" / _arena_name(arena)
 
 
 def finished_phase1(config: Config, d: Path) -> bool:
@@ -89,75 +68,67 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
 # ---------------------------------------------------------------- one run
 
 
-def result_path(out: Path, arena: str, method: str, run: int) -> Path:
-    return Path(out) / "runs" / _arena_name(arena) / method / f"run{run:02d}.npz"
-
-
 def run_one(task: dict) -> str:
     """One (arena, method, run), written atomically to its result file (and its learned tables)."""
     out = Path(task["out"])
     config = Config().with_values(task["config"])
-    arena_name, method, run = task["arena"], task["method"], task["run"]
-    arena = arenas.load(arena_name)
-    seed = run_seed(config, _arena_name(arena_name), method, run)
+    entry, method, run = task["arena"], task["method"], task["run"]
+    arena = arenas.load(entry)
+    seed = run_seed(config, arena_name(entry), method, run)
     p1 = Path(task["phase1"])
     disc = load_discretisation(Path(task["discretisation"]))
     controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
                                    run_seed=seed)
     r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
                        snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim))
-    path = result_path(out, arena_name, method, run)
+    path = result_path(out, entry, method, run)
     if method in ("im", "evite", "evite_local") and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
         # (every run's would take several MB each at the paper's sensor epsilon)
         write_table_file(controller, path.with_suffix(".evtab"))
+    counts = {k: r[k] for k in COUNT_ARRAYS}
+    # what the robot did, for the mechanism table (evite.experiment.mechanism): how it moved, and for the EvITE
+    # controller which (state, action) it chose, with the centres that name them
+    motion = {k: r[k] for k in MOTION_ARRAYS}
+    if "decisions" in r:
+        motion.update(decisions=r["decisions"], sensor_centres=disc.sensor_centres, motor_centres=disc.motor_centres,
+                      sensor_space=np.array(disc.sensor_space), ir_table=np.array(disc.ir_table))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
-            np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(_arena_name(arena_name)), method=np.array(method),
-                     run=np.array(run), seed=np.array(seed, dtype=np.uint64), p1=r["p1"], p2=r["p2"],
-                     p1_centre=r["p1_centre"], p2_centre=r["p2_centre"], p1_run=r["p1_run"], p2_run=r["p2_run"],
+            np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(arena_name(entry)), method=np.array(method),
+                     run=np.array(run), seed=np.array(seed, dtype=np.uint64), **counts,
                      collisions=r["collisions"], modes=r["modes"], visits_early=r["cumulative_snapshot"],
-                     visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a))
+                     visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a), **motion)
     return str(path)
 
 
 #: the coverage measures (experiment.measure): the arrays of a result file that hold each one's p1 and p2
-MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run")}
+#: (docs/model.md, "Coverage")
+MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run"),
+            "run_epochs": ("p1_run", "p2_run_epochs"), "run_centre": ("p1_run_centre", "p2_run_centre")}
+#: every per-epoch coverage count a result file holds
+COUNT_ARRAYS = tuple(dict.fromkeys(k for pair in MEASURES.values() for k in pair))
+#: the per-epoch movement figures a result file holds
+MOTION_ARRAYS = ("path_m", "net_m", "free_steps")
 
 
 def load_result(path: Path, measure: str) -> report.RunResult:
     """A run's result, its p1 and p2 by the given coverage measure (experiment.measure)."""
+    from evite.experiment.mechanism import Motion
+
     with np.load(path, allow_pickle=False) as z:
         if str(z["format"]) != RESULT_FORMAT:
             raise ValueError(f"{path}: not a run result ({RESULT_FORMAT})")
         k1, k2 = MEASURES[measure]
-        if k1 not in z.files:
+        if k1 not in z.files or k2 not in z.files:
             raise ValueError(f"{path}: written before the {measure} measure was recorded: rerun it")
         return report.RunResult(arena=str(z["arena"]), method=str(z["method"]), run=int(z["run"]), p1=z[k1], p2=z[k2],
                                 collisions=z["collisions"], visits_early=z["visits_early"], visits_all=z["visits_all"],
-                                n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"])
+                                n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"], measure=measure,
+                                p1_run=z["p1_run"], motion=Motion.from_result_file(z))
 
 
 # ---------------------------------------------------------------- the whole reproduction
-
-
-def phase1_runs(config: Config, root: Path) -> dict:
-    """Every phase-1 run the reproduction needs, {(arena, run): (directory, config)}: on the phase-1 arena, and on
-    each target arena for evite_local; run is None when every run shares one phase 1
-    (``experiment.phase1_runs = "shared"``), otherwise each run has its own, seeded from the run."""
-    arenas_needed = [config.phase1.arena]
-    if "evite_local" in config.experiment.methods:
-        arenas_needed += [a for a in config.experiment.arenas if _arena_name(a) != _arena_name(config.phase1.arena)]
-    out = {}
-    for a in arenas_needed:
-        c = config.with_values({"phase1.arena": a})
-        if config.experiment.phase1_runs == "shared":
-            out[(_arena_name(a), None)] = (phase1_dir(root, a), c)
-            continue
-        for r in range(config.experiment.runs):
-            seed = run_seed(config, _arena_name(a), "phase1", r)
-            out[(_arena_name(a), r)] = (phase1_dir(root, a) / f"run{r:02d}", c.with_values({"seed": seed}))
-    return out
 
 
 def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
@@ -169,7 +140,7 @@ def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
     for a in config.experiment.arenas:
         for m in methods_in(config, a):
             for r in range(config.experiment.runs):
-                source = _arena_name(a) if m == "evite_local" else _arena_name(config.phase1.arena)
+                source = arena_name(a) if m == "evite_local" else arena_name(config.phase1.arena)
                 key = (source, None if shared else r)
                 items.append({"out": str(out), "phase1": str(p1[key][0]), "config": tree, "arena": a,
                               "method": m, "run": r, "discretisation": str(disc[key])})
@@ -177,11 +148,13 @@ def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
 
 
 def reproduce(config: Config, out, *, executor, resume: bool = False, progress: bool = True,
-              phase1_root=None) -> dict:
+              phase1_root=None, replay_pages: bool = False) -> dict:
     """Runs the whole reproduction into ``out``; returns the written report's paths and the wall time.
 
     ``phase1_root`` (default ``out``) is where the phase-1 runs live: a sweep of
-    phase-2 parameters shares them.
+    phase-2 parameters shares them. With ``replay_pages``, the report is followed by
+    ``replay-ARENA.html`` per arena: the first run of every method at the last
+    epoch, each replay checked against its run file (docs/replay.md).
 
     Raises:
         ValueError: ``out`` holds another reproduction's config (or any, without ``resume``).
@@ -205,10 +178,12 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
     with folder_lock(out, "evite reproduce"):
         if resume:
             clean_stale_temporaries(out)
-        return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0)
+        return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0,
+                                 replay_pages=replay_pages)
 
 
-def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float) -> dict:
+def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float,
+                      replay_pages: bool) -> dict:
     write_config(config, out / "config.toml")
 
     # every phase 1 the methods read, and its discretisation, each made (or found) once
@@ -225,15 +200,78 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             b.update(1)
 
     with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
-        results = [load_result(result_path(out, t["arena"], t["method"], t["run"]), config.experiment.measure)
-                   for t in all_tasks]
-        paths = report.write_all(results, out, early_epoch=config.experiment.snapshot(),
-                                 arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+        paths, results = write_report(config, out)
+    if replay_pages:
+        from evite.experiment.replay import reproduction_pages
+
+        with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
+            paths.update(reproduction_pages(config, out, executor=executor, phase1_root=p1_root))
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
                                                 "workers": getattr(executor, "workers", 1)}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}
+
+
+# ---------------------------------------------------------------- the report, under any measure
+
+
+def result_paths(config: Config, out: Path) -> list[Path]:
+    """The result file of every (arena, method, run) of a reproduction, in the report's order."""
+    return [result_path(out, a, m, r) for a in config.experiment.arenas for m in methods_in(config, a)
+            for r in range(config.experiment.runs)]
+
+
+def write_report(config: Config, out: Path, *, measure: str | None = None, dest: Path | None = None):
+    """Table 1, stats.md (with the mechanism table), Fig. 2 and Fig. 3 of a reproduction's run files, under a
+    coverage measure (default: the config's), into ``dest`` (default: ``out``); and measures.md beside them:
+    p1 and p2 under every measure. Returns (paths, the results under the measure).
+
+    Raises:
+        FileNotFoundError: a run file is missing (the reproduction is not finished).
+    """
+    out = Path(out)
+    dest = Path(dest) if dest is not None else out
+    measure = measure or config.experiment.measure
+    files = result_paths(config, out)
+    missing = [p for p in files if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"{out}: {len(missing)} of {len(files)} run files are missing (first: {missing[0]}); "
+                                f"finish the reproduction with evite reproduce --config {out / 'config.toml'} "
+                                f"--out {out} --resume")
+    by_measure = {m: [load_result(p, m) for p in files] for m in report.MEASURE_ORDER}
+    results = by_measure[measure]
+    paths = report.write_all(results, dest, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
+                             arenas={arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+    paths["measures.md"] = write_text(dest / "measures.md", report.measures_markdown(by_measure))
+    return paths, results
+
+
+def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]:
+    """What ``evite report`` does: the report of a finished reproduction folder under one measure (``None``: the
+    config's) or ``"all"``; returns the folders written. The config's measure rewrites the folder's own report,
+    another goes to ``FOLDER/measure-NAME/`` unless ``out`` is given.
+
+    Raises:
+        FileNotFoundError: no config.toml, or run files missing.
+        ValueError: ``out`` with ``"all"``.
+    """
+    folder = Path(folder)
+    config = read_toml(folder / "config.toml")
+    if measure == "all":
+        if out is not None:
+            raise ValueError("--out takes one measure: with --measure all each goes to DIR/measure-NAME/")
+        wanted = list(report.MEASURE_ORDER)
+    else:
+        wanted = [measure or config.experiment.measure]
+    written = []
+    with folder_lock(folder, "evite report"):
+        for m in wanted:
+            dest = Path(out) if out is not None else (folder if m == config.experiment.measure
+                                                       else folder / f"measure-{m}")
+            write_report(config, folder, measure=m, dest=dest)
+            written.append(dest)
+    return written
 
 
 def sweep(name: str, values: list, configs: list[Config], out, *, executor, progress: bool = True) -> str:

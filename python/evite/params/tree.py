@@ -50,6 +50,10 @@ class ClusterParams(Section):
                                   "count (the paper's 450)")
     eps_motor: float = cpp_param("controller.eps_motor", "motor epsilon of phase 1's clustering and of the k-means "
                                  "count, Euclidean on (left, right)")
+    kmeans_input: str = param("vectors", "what the sensor k-means runs on: every sensor vector of the archive, the "
+                              "distinct ones (duplicates removed), or the archive's epsilon-cluster centres (so that "
+                              "each region of the sensor space weighs the same)",
+                              choices=("vectors", "unique", "eps_centres"))
     restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
     target: str = param("host", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
                         "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
@@ -88,8 +92,9 @@ class ExperimentParams(Section):
     phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
                              choices=("shared", "per_run"))
     measure: str = param("footprint", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
-                         "enters in an epoch, or squares covered since the run began (read at each epoch's end)",
-                         choices=("footprint", "centre", "run"))
+                         "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
+                         "covered twice, run_epochs: p2 covered in two epochs), or squares the centre entered since "
+                         "the run began", choices=("footprint", "centre", "run", "run_epochs", "run_centre"))
 
     def check(self) -> None:
         if self.snapshot_epoch > self.epochs:
