@@ -13,22 +13,24 @@ using namespace evite::ctl;
 using namespace evite::ctl::table;
 using evite_test::configure_line;
 
-// the header bytes of the parameters as docs/table-format.md gives them, written here again on purpose: the test
-// holds the field table (EVITE_CONTROLLER_PARAMS) to the documented format
-enum DocumentedByte : std::uint32_t {
-  kOffLam = 36,
-  kOffMu = 40,
-  kOffBabbleThreshold = 44,
-  kOffSampleTries = 48,
-  kOffAlpha = 52,
-  kOffCuriousProbability = 56,
-  kOffEpsSensor = 60,
-  kOffEpsMotor = 64,
-  kOffSensorSpace = 68,
-  kOffIrTable = 69,
-  kOffBabbleTest = 70,
-  kOffMotorVector = 71,
+// the header byte of each parameter as docs/table-format.md gives it, written here again on purpose: the test holds
+// the field table (EVITE_CONTROLLER_PARAMS) to the documented format, and corrupts files at these bytes
+struct Documented {
+  const char* name;
+  std::uint32_t byte;
 };
+constexpr Documented kDocumented[] = {
+    {"lam", 36},    {"mu", 40},         {"babble_threshold", 44}, {"sample_tries", 48},
+    {"alpha", 52},  {"curious_probability", 56}, {"eps_sensor", 60}, {"eps_motor", 64},
+    {"sensor_space", 68}, {"ir_table", 69}, {"babble_test", 70},   {"motor_vector", 71}};
+
+// the documented byte of a parameter
+static std::uint32_t at(const char* name) {
+  for (const Documented& d : kDocumented)
+    if (std::strcmp(d.name, name) == 0) return d.byte;
+  CHECK(!"a parameter the document names");
+  return 0;
+}
 
 using C = Controller<6, 4, 10, 8>;
 static std::uint8_t g_file[16384];
@@ -127,7 +129,7 @@ TEST_CASE("bad_files_are_refused_with_their_reason") {
   expect_refused("magic", Status::TableBadMagic, [](std::uint8_t* f, std::size_t*) { f[3] = 'X'; });
   expect_refused("version", Status::TableBadVersion, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffVersion, 3); });
   expect_refused("option in version 1", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
-    f[kOffMotorVector] = 1;
+    f[at("motor_vector")] = 1;
     refix_crc(f, *n);
   });
   expect_refused("version 2 with default options", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
@@ -136,12 +138,12 @@ TEST_CASE("bad_files_are_refused_with_their_reason") {
   });
   expect_refused("sensor space out of range", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
     store_u32(f + kOffVersion, 2);
-    f[kOffSensorSpace] = 3;
+    f[at("sensor_space")] = 3;
     refix_crc(f, *n);
   });
   expect_refused("babble test out of range", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
     store_u32(f + kOffVersion, 2);
-    f[kOffBabbleTest] = 3;
+    f[at("babble_test")] = 3;
     refix_crc(f, *n);
   });
   expect_refused("header size", Status::TableBadHeader,
@@ -154,8 +156,8 @@ TEST_CASE("bad_files_are_refused_with_their_reason") {
   expect_refused("n_s above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNs, 7); });
   expect_refused("n_a above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNa, 5); });
   expect_refused("lambda above capacity", Status::TableTooLarge,
-                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffLam, 11); });
-  expect_refused("mu above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffMu, 9); });
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + at("lam"), 11); });
+  expect_refused("mu above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + at("mu"), 9); });
   expect_refused("trailing byte", Status::TableSizeMismatch, [](std::uint8_t* f, std::size_t* n) { f[(*n)++] = 0; });
   expect_refused("crc", Status::TableBadCrc, [](std::uint8_t* f, std::size_t* n) { f[*n / 2] ^= 0x10; });
   expect_refused("reserved", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
@@ -170,15 +172,15 @@ TEST_CASE("bad_files_are_refused_with_their_reason") {
     refix_crc(f, *n);
   });
   expect_refused("alpha", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
-    store_f32(f + kOffAlpha, 1.5f);
+    store_f32(f + at("alpha"), 1.5f);
     refix_crc(f, *n);
   });
   expect_refused("threshold above lambda", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
-    store_u32(f + kOffBabbleThreshold, 11);
+    store_u32(f + at("babble_threshold"), 11);
     refix_crc(f, *n);
   });
   expect_refused("threshold zero", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
-    store_u32(f + kOffBabbleThreshold, 0);
+    store_u32(f + at("babble_threshold"), 0);
     refix_crc(f, *n);
   });
   expect_refused("NaN sensor centre", Status::TableNonFiniteCentre, [](std::uint8_t* f, std::size_t* n) {
@@ -242,10 +244,10 @@ TEST_CASE("options_go_into_a_version_2_header") {
   std::size_t n = 0, n2 = 0;
   CHECK(save_table(a, f, sizeof f, &n) == Status::Ok);
   CHECK_EQ(load_u32(f + kOffVersion), 2u);
-  CHECK_EQ(f[kOffSensorSpace], 2);
-  CHECK_EQ(f[kOffIrTable], 1);
-  CHECK_EQ(f[kOffBabbleTest], 2);
-  CHECK_EQ(f[kOffMotorVector], 1);
+  CHECK_EQ(f[at("sensor_space")], 2);
+  CHECK_EQ(f[at("ir_table")], 1);
+  CHECK_EQ(f[at("babble_test")], 2);
+  CHECK_EQ(f[at("motor_vector")], 1);
   for (std::uint32_t b = kOffParams; b < kHeaderBytes; ++b) CHECK(is_param_byte(b) || f[b] == 0);  // reserved: zero
   CHECK(load_table(&b, f, n) == Status::Ok);
   CHECK(b.params().sensor_space == SensorSpace::Log && b.params().ir_table == IrTable::Webots6);
@@ -259,7 +261,7 @@ TEST_CASE("options_go_into_a_version_2_header") {
   }
   CHECK(babbling < 5);
   // a sum_below threshold above lambda * n_a is refused
-  store_u32(f + kOffBabbleThreshold, 10 * 3 + 1);
+  store_u32(f + at("babble_threshold"), 10 * 3 + 1);
   refix_crc(f, n);
   CHECK(validate_table<C>(f, n) == Status::TableBadParameter);
   // one option alone makes version 2; none, version 1
@@ -281,22 +283,7 @@ TEST_CASE("options_go_into_a_version_2_header") {
 
 TEST_CASE("each_parameter_lies_at_its_documented_byte") {
   trained();
-  const struct {
-    const char* name;
-    std::uint32_t byte;
-  } documented[] = {{"lam", kOffLam},
-                    {"mu", kOffMu},
-                    {"babble_threshold", kOffBabbleThreshold},
-                    {"sample_tries", kOffSampleTries},
-                    {"alpha", kOffAlpha},
-                    {"curious_probability", kOffCuriousProbability},
-                    {"eps_sensor", kOffEpsSensor},
-                    {"eps_motor", kOffEpsMotor},
-                    {"sensor_space", kOffSensorSpace},
-                    {"ir_table", kOffIrTable},
-                    {"babble_test", kOffBabbleTest},
-                    {"motor_vector", kOffMotorVector}};
-  for (const auto& d : documented) {
+  for (const Documented& d : kDocumented) {
     const evite::fields::Field* f = evite::fields::find<ControllerParams>(d.name);
     CHECK(f != nullptr && f->header.byte == static_cast<int>(d.byte));
     for (std::uint32_t b = d.byte; b < d.byte + (f && f->kind == evite::fields::Kind::Option ? 1u : 4u); ++b)
@@ -305,7 +292,7 @@ TEST_CASE("each_parameter_lies_at_its_documented_byte") {
   // a refused parameter is named
   static std::uint8_t f[16384];
   std::memcpy(f, g_file, g_size);
-  store_f32(f + kOffAlpha, 1.5f);
+  store_f32(f + at("alpha"), 1.5f);
   refix_crc(f, g_size);
   const Outcome o = validate_table<C>(f, g_size);
   CHECK(o == Status::TableBadParameter && o.field && std::strcmp(o.field, "alpha") == 0);
