@@ -190,6 +190,14 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   return out;
 }
 
+// simulate's overload f, with the arguments every overload takes (the world's options come as keyword arguments)
+template <class F>
+void def_simulate(py::module_& m, F f, const char* doc) {
+  m.def("simulate", f, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"),
+        py::arg("seed"), py::arg("record") = false, py::arg("record_from") = 0, py::arg("snapshot_epoch") = 0,
+        py::arg("on_epoch") = py::none(), doc);
+}
+
 py::dict bench_dict(const BenchResult& r) {
   py::dict d;
   d["robot_steps"] = r.robot_steps;
@@ -323,13 +331,11 @@ void bind_sim(py::module_& m) {
                                                 "draw every `hold` steps, from its own seeded generator.")
       .def(py::init<uint64_t, int>(), py::kw_only(), py::arg("seed"), py::arg("hold") = 1);
 
-  m.def("simulate", [](const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
-                       bool record, int record_from, int snapshot_epoch, const py::object& on_epoch,
-                       const py::kwargs& world) {
+  def_simulate(m, [](const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
+                     bool record, int record_from, int snapshot_epoch, const py::object& on_epoch,
+                     const py::kwargs& world) {
     return simulate(arena, controller, epochs, steps, seed, record, record_from, snapshot_epoch, on_epoch, 0, 0, world);
-  }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"), py::arg("seed"),
-        py::arg("record") = false, py::arg("record_from") = 0, py::arg("snapshot_epoch") = 0,
-        py::arg("on_epoch") = py::none(),
+  },
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
         "Returns a dict: p1, p2 (squares whose centres the disk covered, once / twice in the epoch),\n"
         "p1_centre, p2_centre (squares the robot's centre entered once / twice in the epoch), p1_run,\n"
@@ -349,18 +355,16 @@ void bind_sim(py::module_& m) {
         "The other keyword arguments are the world's options, as World takes them. on_epoch, when given, is\n"
         "called with no arguments after each epoch (a progress bar's update); it does not change the run.");
 
-  m.def("simulate", [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
-                       bool record, int record_from, int snapshot_epoch, const py::object& on_epoch,
-                       const py::kwargs& world) {
+  def_simulate(m, [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
+                     bool record, int record_from, int snapshot_epoch, const py::object& on_epoch,
+                     const py::kwargs& world) {
     evite::driver::EviteDriver<ctl::HostController> driver(controller);
     py::dict out = simulate(arena, driver, epochs, steps, seed, record, record_from, snapshot_epoch, on_epoch,
                             controller.n_sensor_clusters(), controller.n_action_clusters(), world);
     if (driver.status() != ctl::Status::Ok)
       throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
     return out;
-  }, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"), py::arg("seed"),
-     py::arg("record") = false, py::arg("record_from") = 0, py::arg("snapshot_epoch") = 0,
-     py::arg("on_epoch") = py::none(),
+  },
      "The same, driven by an EvITE Controller, which goes on learning across epochs; the dict also holds\n"
      "decisions (n_s, n_a): the steps at which the controller chose action j in state i, over the whole run;\n"
      "with record=True, q_rows and stay_rows (epochs, steps, n_a): Q(i, j) and Pr(stay | i, j) of each step's\n"

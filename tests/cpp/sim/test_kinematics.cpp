@@ -2,17 +2,11 @@
 #include <cmath>
 
 #include "check.hpp"
+#include "rooms.hpp"
 #include "sim/world.hpp"
 
 using namespace evite::sim;
-
-static Arena open_room() {
-  Arena a;
-  a.name = "open";
-  a.xmin = -2, a.ymin = -2, a.xmax = 2, a.ymax = 2;
-  a.walls = {{-2, -2, 2, -2}, {2, -2, 2, 2}, {2, 2, -2, 2}, {-2, 2, -2, -2}};
-  return a;
-}
+using evite_test::open_room;
 
 TEST_CASE("both wheels at 1000 steps/s for 1 s move 0.129 m straight") {
   WorldDef def;

@@ -4,18 +4,11 @@
 #include <vector>
 
 #include "check.hpp"
+#include "rooms.hpp"
 #include "sim/runner.hpp"
 
 using namespace evite::sim;
-
-static Arena open_room() {
-  Arena a;
-  a.name = "open";
-  a.xmin = -2, a.ymin = -2, a.xmax = 2, a.ymax = 2;
-  a.walls = {{-2, -2, 2, -2}, {2, -2, 2, 2}, {2, 2, -2, 2}, {-2, 2, -2, -2}};
-  a.start = Pose{0, 0, 0};
-  return a;
-}
+using evite_test::open_room;
 
 // constant wheel speeds; reports a decision whose state and action follow the step count
 class Scripted final : public RobotController {
@@ -104,27 +97,27 @@ TEST_CASE("a robot facing a wall in range counts no free step; the rays record t
   }
 }
 
-TEST_CASE("the decision tally counts each (state, action) of the run and adds across epochs") {
+// the tally of n_states x n_actions a scripted controller's `epochs` epochs of 8 steps leave
+static std::vector<int64_t> tally_of(int n_states, int n_actions, int epochs) {
   World w(open_room(), still());
   const int robot = w.add_robot();
   Scripted c(0, 0);
-  std::vector<int64_t> counts(4 * 2, 0);
+  std::vector<int64_t> counts(size_t(n_states) * size_t(n_actions), 0);
   Recording rec;
-  rec.tally = DecisionTally{counts.data(), 4, 2};
-  for (int e = 0; e < 2; ++e) run_epoch(w, robot, c, 8, nullptr, rec);
+  rec.tally = DecisionTally{counts.data(), n_states, n_actions};
+  for (int e = 0; e < epochs; ++e) run_epoch(w, robot, c, 8, nullptr, rec);
+  return counts;
+}
+
+TEST_CASE("the decision tally counts each (state, action) of the run and adds across epochs") {
+  const std::vector<int64_t> counts = tally_of(4, 2, 2);
   // steps 0..7: state t % 4, action t % 2, so (0,0) (1,1) (2,0) (3,1) twice per epoch
   const int64_t expected[8] = {4, 0, 0, 4, 4, 0, 0, 4};
   for (int k = 0; k < 8; ++k) CHECK(counts[k] == expected[k]);
 }
 
 TEST_CASE("decisions outside the tally's sizes are not counted") {
-  World w(open_room(), still());
-  const int robot = w.add_robot();
-  Scripted c(0, 0);
-  std::vector<int64_t> counts(2 * 1, 0);
-  Recording rec;
-  rec.tally = DecisionTally{counts.data(), 2, 1};  // states 2, 3 and action 1 fall outside
-  run_epoch(w, robot, c, 8, nullptr, rec);
+  const std::vector<int64_t> counts = tally_of(2, 1, 1);  // states 2, 3 and action 1 fall outside
   CHECK(counts[0] == 2);  // t = 0, 4: state 0, action 0
   CHECK(counts[1] == 0);  // state 1 only ever comes with action 1
 }
