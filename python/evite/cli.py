@@ -9,8 +9,9 @@ from pathlib import Path
 
 from evite import params, progress
 from evite.evolution.cli import add_evolve_parser
+from evite.evolution.executors import add_executor_flags
 from evite.experiment.cli import add_parsers as add_experiment_parsers
-from evite.simulate import DEMO
+from evite.demo import DEMO
 
 #: the fields ``bench`` takes: sim runs in the first of --arenas, evolve is a phase-1 run
 BENCH_FIELDS = ["seed", "experiment.arenas", "sim.steps", "phase1.arena", "phase1.generations", "phase1.offspring",
@@ -52,13 +53,13 @@ def _cmd_arenas(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
-    from evite.simulate import DEMO, run_demo
+    from evite.demo import DEMO, run_demo
 
     config = params.config_from_args(args, params.Config().with_values(DEMO))
     if len(config.experiment.arenas) != 1:
         raise ValueError(f"simulate runs in one arena: give --arenas with one arena, got {', '.join(config.experiment.arenas)}")
     from evite import arenas
-    from evite.io import prepare_out
+    from evite.outputs import prepare_out
 
     arenas.load_closed(config.experiment.arenas[0])  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, force=args.force)
@@ -71,10 +72,12 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_table_show(args) -> int:
+    import os
+
     from evite import tables
 
-    t = tables.read_tables(args.file)
-    d = tables.describe(t)
+    c = tables.read_controller(args.file, seed=0)  # the C++ reader, every byte checked; no draw is made
+    d = tables.describe(c, file_bytes=os.path.getsize(args.file))
     if args.json:
         print(json.dumps(d))
         return 0
@@ -85,7 +88,7 @@ def _cmd_table_show(args) -> int:
         ("sizes", f"n_s {d['n_s']} sensor clusters, n_a {d['n_a']} action clusters, lam {d['lam']}, mu {d['mu']}"),
         ("params", f"babble threshold {thr}, sample tries {d['sample_tries']}, alpha {d['alpha']:g}, "
                    f"curious probability {d['curious_probability']:g}"),
-        ("epsilons", f"sensor {d['epsilon_sensor']:g}, motor {d['epsilon_motor']:g} (as the discretisation recorded them)"),
+        ("epsilons", f"sensor {d['eps_sensor']:g}, motor {d['eps_motor']:g} (as the discretisation recorded them)"),
         ("options", f"sensor space {d['sensor_space']}, IR table {d['ir_table']}, motor vector {d['motor_vector']}"),
         ("windows", f"{d['pairs_nonempty']:,} of {d['n_s'] * d['n_a']:,} pairs (i, j) hold transitions, "
                     f"{d['pairs_full']:,} full; {d['transitions']:,} transitions"),
@@ -99,36 +102,46 @@ def _cmd_table_show(args) -> int:
         def numbers(a) -> str:
             return " ".join(f"{x:8.1f}" for x in a)
 
-        print(f"\nsensor centres ({t.sensor_space} units), one per row:")
-        for i, c in enumerate(t.sensor_centres):
-            print(f"{i:5d} {numbers(c)}")
+        a = c.tables()
+        print(f"\nsensor centres ({d['sensor_space']} units), one per row:")
+        for i, centre in enumerate(a["sensor_centres"]):
+            print(f"{i:5d} {numbers(centre)}")
         print("\naction clusters (steps/s): centre, box lo, box hi")
-        for j in range(t.n_a):
-            print(f"{j:5d} {numbers(t.motor_centres[j])}   {numbers(t.box_lo[j])}   {numbers(t.box_hi[j])}")
+        for j in range(d["n_a"]):
+            print(f"{j:5d} {numbers(a['motor_centres'][j])}   {numbers(a['box_lo'][j])}   {numbers(a['box_hi'][j])}")
     return 0
 
 
 def _cmd_bench(args) -> int:
-    from evite import bench
+    from evite import core_bench
 
     config = params.config_from_args(args, params.Config().with_values({"experiment.arenas": ("easy",)}))
     if args.what in ("sim", "controller") and args.total_steps < 1:
         raise ValueError(f"--total-steps must be >= 1, got {args.total_steps}")
     if args.what == "sim":
-        r = bench.bench_sim(arena=config.experiment.arenas[0], steps=args.total_steps, robots=args.robots,
+        r = core_bench.bench_sim(arena=config.experiment.arenas[0], steps=args.total_steps, robots=args.robots,
                             seed=config.seed, python_loop=args.python_loop)
     elif args.what == "controller":
-        r = bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
+        r = core_bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
-        from evite.evolution.bench import bench_evolve
+        from evite.evolution.evolve_bench import bench_evolve
+        from evite.evolution.executors import check_executor_args
 
-        r = bench_evolve(config, workers=args.workers, executor=args.executor, progress=not args.no_progress)
-    if args.json:
-        print(json.dumps(r))
-    else:
-        for k, v in r.items():
-            print(f"{k:24} {v}")
+        check_executor_args(args)
+        r = bench_evolve(config, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
+                         progress=not args.no_progress)
+    print_bench(r, as_json=args.json)
     return 0
+
+
+def print_bench(result: dict, *, as_json: bool) -> None:
+    """A benchmark's figures: one JSON object, or one aligned line per figure."""
+    if as_json:
+        print(json.dumps(result))
+        return
+    width = max(map(len, result), default=0)
+    for k, v in result.items():
+        print(f"{k:{width}} {v}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -166,9 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--n-a", type=int, default=16, help="controller: action clusters (default: %(default)s)")
     b.add_argument("--robots", type=int, default=1, help="sim: robots in one world (default: %(default)s)")
     b.add_argument("--python-loop", action="store_true", help="sim: measure the per-step Python API")
-    b.add_argument("--workers", type=int, default=None, help="evolve: worker processes (default: all cores)")
-    b.add_argument("--executor", choices=("process", "dask", "local"), default="process",
-                   help="evolve: where rollouts run (default: %(default)s)")
+    add_executor_flags(b, work="evolve's rollouts")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     progress.add_flag(b)
     params.add_flags(b, BENCH_FIELDS, defaults=params.default_config(params.Config().with_values({"experiment.arenas": ("easy",)})))
@@ -202,7 +213,7 @@ def main(argv: list[str] | None = None) -> int:
 def run(args) -> int:
     """Runs a parsed command and returns its exit status. A run that fails leaves no folder of its ``--out`` that it
     made, unless it wrote something there: a refused run leaves the file system as it was."""
-    from evite.io import missing_root, remove_unwritten
+    from evite.outputs import missing_root, remove_unwritten
 
     made = missing_root(args.out) if getattr(args, "out", None) else None
     status = _status(args)

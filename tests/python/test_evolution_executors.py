@@ -52,7 +52,7 @@ def test_process_pool_trajectories_through_shared_memory_equal_in_process_ones()
     names = set()
     try:
         for n, epochs in calls:
-            spec = RolloutSpec(text, source, epochs=epochs, steps=120, motor_noise=0.05, ir_noise_scale=1.0)
+            spec = RolloutSpec(text, source, {"epochs": epochs, "steps": 120})
             genomes = rng.normal(0, 1, (n, _core.GENOME_SIZE)).astype(np.float32)
             seeds = np.arange(n, dtype=np.uint64) + 10
             want = LocalExecutor().rollout(spec, genomes, seeds)
@@ -138,6 +138,7 @@ def _wait_gone(pids, paths=(), seconds: float = 30.0) -> tuple[set, list]:
     return alive, left
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", ["SIGKILL", "SIGTERM"])
 def test_workers_forkserver_and_tracker_die_with_a_killed_caller_and_the_block_is_unlinked(tmp_path, sig):
     import json
@@ -163,6 +164,7 @@ def test_workers_forkserver_and_tracker_die_with_a_killed_caller_and_the_block_i
         proc.wait()
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_an_evolution_prints_one_line_and_leaves_no_process(tmp_path):
     import signal
     import subprocess

@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+import pytest
+
 _DRAW_EVERY_FIGURE = """
 import sys
 from pathlib import Path
@@ -15,7 +17,7 @@ out = Path(sys.argv[1])
 
 from evite import arenas
 from evite.evolution.plots import plot_fitness
-from evite.simulate import plot_paths
+from evite.demo import plot_paths
 
 arenas.render("easy", out / "arena.png")
 arena = arenas.load("easy")
@@ -29,6 +31,7 @@ print(matplotlib.get_backend(), plt.get_fignums())
 """
 
 
+@pytest.mark.slow
 def test_every_figure_leaves_the_backend_and_pyplot_as_they_were(tmp_path):
     r = subprocess.run([sys.executable, "-c", _DRAW_EVERY_FIGURE, str(tmp_path)], capture_output=True, text=True,
                        timeout=120)

@@ -1,4 +1,4 @@
-"""The archive K (the paper's §3.1): trajectories of the μ best genomes of a run's last
+"""The archive K (the paper's §3.1): trajectories of the best genomes (the ES's parents) of a run's last
 generation, each re-run for several epochs, ready for phase 2. Stored as one
 ``.npz`` read without pickle."""
 
@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
-from evite.io import atomic_path
+from evite.outputs import atomic_path
 
 ARCHIVE_FORMAT = "evite-archive-1"
 

@@ -5,11 +5,11 @@ One run directory holds:
 - ``config.toml``: the whole configuration tree (and facts of the run: arena file, n_s, n_a of K);
 - ``log.csv``: one row per generation (LOG_COLUMNS);
 - ``checkpoint.npz``: the state after the last finished generation;
-- ``best.npz``: the μ best genomes of the last generation and their fitness;
+- ``best.npz``: the best genomes (phase1.parents of them) of the last generation and their fitness;
 - ``archive.npz``: the archive K, their trajectories re-run (see archive.py);
 - ``fitness.png``: fitness, n_s and n_a per generation.
 
-Each generation: the strategy asks for λ genomes; genome k of generation g is
+Each generation: the strategy asks for its offspring; genome k of generation g is
 rolled out in a world seeded from (run seed, g, k) on whatever executor;
 the trajectories are scored in genome order against the run-long ε-clusters;
 the strategy is told; the log and checkpoint are written atomically. So a run
@@ -31,11 +31,11 @@ from evite import _core
 from evite.evolution.archive import Archive
 from evite.evolution.cmaes import CMAES
 from evite.evolution.config import arena_text, phase1_key
-from evite.evolution.es import MuPlusLambdaES
+from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
-from evite.io import clean_stale_temporaries, folder_lock, write_bytes, write_text
-from evite.params import Config, to_toml
+from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
+from evite.params import Config, cpp_values, to_toml
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -55,13 +55,19 @@ def world_seeds(run_seed: int, stream: int, generation: int, n: int) -> np.ndarr
     )
 
 
+def rollout_spec(config: Config, source: str, text: str) -> RolloutSpec:
+    """The rollouts of a run's evaluations in the arena file `source` of text `text`: every field the tree gives
+    a C++ rollout and its worlds."""
+    return RolloutSpec(text, source, {**cpp_values(config, "rollout"), **cpp_values(config, "world")})
+
+
 def make_strategy(config: Config):
     """The config's strategy, fresh."""
     p = config.phase1
     if p.algo == "es":
-        return MuPlusLambdaES(dim=_core.GENOME_SIZE, mu=p.parents, lam=p.offspring, seed=config.seed,
+        return PlusSelectionES(dim=_core.GENOME_SIZE, parents=p.parents, offspring=p.offspring, seed=config.seed,
                               init_scale=p.init_scale, sigma0=p.sigma0, reevaluate_parents=p.reevaluate_parents)
-    return CMAES(dim=_core.GENOME_SIZE, lam=p.offspring, mu=p.parents, seed=config.seed, sigma0=p.init_scale)
+    return CMAES(dim=_core.GENOME_SIZE, offspring=p.offspring, parents=p.parents, seed=config.seed, sigma0=p.init_scale)
 
 
 @dataclasses.dataclass
@@ -73,8 +79,8 @@ class EvolutionResult:
         generations_done: generations finished (and checkpointed).
         finished: all generations done and every output written.
         log: one dict per generation (LOG_COLUMNS).
-        best_genomes: (μ, 112) float32, best first.
-        best_fitness: (μ,) nats.
+        best_genomes: (parents, 112) float32, best first.
+        best_fitness: (parents,) nats.
         archive_path: archive.npz, when finished.
         n_s, n_a: clusters of the run so far.
         seconds: wall time of this call's parts: rollout, score (ε-clustering
@@ -209,11 +215,7 @@ def run_evolution(
         fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
                                       sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy,
                                       ir_table=config.sim.ir_table)
-    sim = config.sim
-    spec = RolloutSpec(text, source, epochs=p1.eval_epochs, steps=sim.steps, motor_noise=sim.motor_noise,
-                       ir_noise_scale=sim.ir_noise_scale, ir_table=sim.ir_table, contact=sim.contact,
-                       wall_friction=sim.wall_friction, start_jitter_m=p1.start_jitter_m,
-                       start_jitter_rad=p1.start_jitter_rad)
+    spec = rollout_spec(config, source, text)
     own = executor is None
     end = p1.generations if stop_after is None else min(p1.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
@@ -277,10 +279,10 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT))
     write_bytes(out / "best.npz", buf.getvalue())
 
-    # the archive K: the μ best re-run for archive_epochs epochs each
+    # the archive K: the best genomes re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
-    k_spec = dataclasses.replace(spec, epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
+    k_spec = spec.with_options(epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
     with stage(f"archive: the {len(best_x)} best re-run for {k_spec.epochs} epochs each", enabled=progress):
         r = executor.rollout(k_spec, best_x, seeds)
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
@@ -308,7 +310,7 @@ GENOME_LAYOUT = (
 
 
 def load_best(path) -> tuple[np.ndarray, np.ndarray]:
-    """The μ best genomes (μ, 112) float32 and fitness (μ,) of a run's best.npz."""
+    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz."""
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such file")

@@ -3,13 +3,14 @@ exploring an arena; and the binary's counterpart, a table file run in the simula
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
 import numpy as np
 
 from evite import _core, tables
-from evite.params import Phase2Params
+from evite.params import DISCRETISATION_FIELDS, Phase2Params, cpp_values
 
 _CONTROLLER = _core.defaults()["controller"]
 
@@ -20,15 +21,10 @@ def make_controller(disc, params: Phase2Params, *, run_seed: int) -> _core.Contr
     Its generator is seeded with ``_core.controller_seed(run_seed)``, as the
     standalone binary does, the world taking ``run_seed`` itself.
     """
-    # a discretisation without a sensor space (made by hand) is in raw units
-    space = {k: getattr(disc, k, _CONTROLLER[k]) for k in ("sensor_space", "ir_table")}
-    return _core.Controller(
-        disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
-        lam=params.lam, mu=params.mu, babble_threshold=params.babble_threshold, sample_tries=params.sample_tries,
-        alpha=params.alpha, curious_probability=params.curious_probability, babble_test=params.babble_test,
-        motor_vector=params.motor_vector,
-        epsilon_sensor=disc.eps_sensor, epsilon_motor=disc.eps_motor, seed=_core.controller_seed(run_seed), **space,
-    )
+    # every parameter of phase 2, and what the discretisation gives (one made by hand without a sensor space: raw)
+    given = {k: getattr(disc, k, _CONTROLLER[k]) for k in DISCRETISATION_FIELDS}
+    return _core.Controller(disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
+                            seed=_core.controller_seed(run_seed), **cpp_values(params, "controller"), **given)
 
 
 def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors: np.ndarray) -> None:
@@ -72,9 +68,8 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
 
 
 def world_options(sim) -> dict:
-    """The keyword arguments of ``_core.simulate`` that the tree's ``sim`` section sets (its noise, IR table, contact)."""
-    return {"motor_noise": sim.motor_noise, "ir_noise_scale": sim.ir_noise_scale, "ir_table": sim.ir_table,
-            "contact": sim.contact, "wall_friction": sim.wall_friction}
+    """The keyword arguments of ``_core.simulate`` that the tree's ``sim`` section sets: the world's options."""
+    return cpp_values(sim, "world")
 
 
 def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None,
@@ -96,21 +91,64 @@ def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> P
 
 
 def load_table_file(path: str | os.PathLike, *, run_seed: int) -> _core.Controller:
-    """A controller from a table file, seeded as the standalone binary seeds it.
+    """A controller from a table file (the C++ reader), seeded as the standalone binary seeds it.
 
     Raises:
         FileNotFoundError: no such file.
         ValueError: the file is refused, naming it and the reason.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: no such table file")
-    try:
-        return _core.Controller.from_table_bytes(path.read_bytes(), seed=_core.controller_seed(run_seed))
-    except ValueError as e:
-        raise ValueError(f"{path}: {e}") from None
+    return tables.read_controller(path, seed=_core.controller_seed(run_seed))
 
 
 def run_table_file(table: str | os.PathLike, arena: _core.Arena, *, epochs: int, steps: int, seed: int) -> dict:
     """What ``evite-controller sim --table FILE --arena A --epochs E --steps T --seed S`` computes."""
     return run_controller(arena, load_table_file(table, run_seed=seed), epochs=epochs, steps=steps, seed=seed)
+
+
+def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, force: bool = False,
+                progress: bool = False) -> dict:
+    """One run of ``config.experiment.methods[0]`` in ``config.experiment.arenas[0]`` from a phase-1 run directory,
+    into ``out``: config.toml (which reruns it), epochs.csv, summary.json and, for IM and EvITE, the table files as
+    the run began and as it ended. ``out`` is checked before the discretisation (cached beside the phase-1 run) is
+    made, and written only once it is known to fit ``clusters.target``. Returns the summary.
+
+    Raises:
+        ValueError: ``out`` is refused (see ``evite.outputs.check_out``), or the tables do not fit the target.
+    """
+    from evite import arenas
+    from evite import params as tree
+    from evite.experiment.discretise import ensure_discretisation
+    from evite.outputs import check_out, prepare_out, write_text
+    from evite.progress import bar
+    from evite.target import parse_target
+
+    check_out(out, force=force)
+    p1, out = Path(phase1), Path(out)
+    method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
+    epochs, steps, seed = config.experiment.epochs, config.sim.steps, config.seed
+    arena = arenas.load(arena_name)
+    disc_path, disc = ensure_discretisation(p1, config, progress=progress)
+    parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
+    prepare_out(out, force=force)
+    write_text(out / "config.toml", tree.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
+        "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
+    controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
+    learns = method in ("im", "evite")
+    if learns:
+        write_table_file(controller, out / "tables-initial.evtab")
+    with bar(f"{method} in {arena.name}", epochs, unit="epoch", enabled=progress) as b:
+        r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim),
+                           on_epoch=b.update if progress else None)
+    lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
+    lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
+              for e in range(epochs)]
+    write_text(out / "epochs.csv", "\n".join(lines) + "\n")
+    if learns:
+        write_table_file(controller, out / "tables.evtab")
+    summary = {"method": method, "arena": arena.name, "seed": seed, "epochs": epochs, "steps": steps,
+               "p1_mean": float(np.mean(r["p1"])), "p1_median": float(np.median(r["p1"])), "p2_mean": float(np.mean(r["p2"])),
+               "collisions_mean": float(np.mean(r["collisions"])), "target": config.clusters.target,
+               "n_s": disc.n_s, "n_a": disc.n_a,
+               "eps_sensor": disc.eps_sensor, "eps_motor": disc.eps_motor}
+    write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    return summary

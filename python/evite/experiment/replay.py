@@ -138,10 +138,10 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     """
     from evite.experiment.discretise import discretisation_path
     from evite.experiment.explore import world_options
-    from evite.experiment.reproduce import _arena_name, methods_in, phase1_runs, result_path, run_seed
+    from evite.experiment.layout import arena_name, methods_in, phase1_runs, result_path, run_seed
 
     folder = Path(folder)
-    names = {_arena_name(a): a for a in config.experiment.arenas}
+    names = {arena_name(a): a for a in config.experiment.arenas}
     if arena is None:
         arena = next(iter(names))
     if arena not in names:
@@ -161,7 +161,7 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     for m in methods:
         path = result_path(folder, arena_entry, m, run)
         recorded = _read_run_file(path)
-        source_arena = arena if m == "evite_local" else _arena_name(config.phase1.arena)
+        source_arena = arena if m == "evite_local" else arena_name(config.phase1.arena)
         p1_dir, p1_config = p1_runs[(source_arena, None if shared else run)]
         disc = None
         if m in LEARNING_METHODS:
@@ -178,7 +178,7 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
 
 def _read_run_file(path: Path) -> tuple:
     """The recorded (p1, p2, collisions) of each epoch of a reproduction's run file."""
-    from evite.experiment.reproduce import RESULT_FORMAT
+    from evite.experiment.layout import RESULT_FORMAT
 
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such run file: the reproduction is not finished")
@@ -350,16 +350,16 @@ def reproduction_pages(config: Config, out, *, executor, phase1_root=None, run: 
     Raises:
         ValueError: a run whose replay differs from its run file.
     """
-    from evite.experiment.reproduce import _arena_name
+    from evite.experiment.layout import arena_name
     from evite.viewer import write_page
 
     out = Path(out)
     epoch = config.experiment.epochs - 1
     items = []
     for a in config.experiment.arenas:
-        for k, source in enumerate(reproduction_sources(config, out, arena=_arena_name(a), run=run,
+        for k, source in enumerate(reproduction_sources(config, out, arena=arena_name(a), run=run,
                                                         phase1_root=phase1_root)):
-            items.append(((_arena_name(a), k), source, epoch))
+            items.append(((arena_name(a), k), source, epoch))
     panels = dict(executor.map_unordered(replay_panel, items))
     written = {}
     for a in dict.fromkeys(key[0] for key, _, _ in items):

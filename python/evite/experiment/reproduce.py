@@ -14,17 +14,16 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import _core, arenas
+from evite import arenas
 from evite.evolution.config import phase1_key
 from evite.evolution.run import run_evolution
 from evite.experiment import report
+from evite.experiment.layout import RESULT_FORMAT, arena_name, methods_in, phase1_runs, result_path, run_seed
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
-from evite.io import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
+from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, read_toml, to_toml
 from evite.progress import bar, stage
-
-RESULT_FORMAT = "evite-run-1"
 
 
 def check_config(config: Config) -> None:
@@ -33,31 +32,11 @@ def check_config(config: Config) -> None:
         arenas.load_closed(a)
 
 
-def methods_in(config: Config, arena: str) -> tuple:
-    """The methods run in an arena: evite_local is EvITE itself where phase 1 ran."""
-    same = _arena_name(arena) == _arena_name(config.phase1.arena)
-    return tuple(m for m in config.experiment.methods if not (m == "evite_local" and same))
-
-
 def write_config(config: Config, path: Path) -> None:
     write_text(path, to_toml(config, title="reproduction"))
 
 
-def run_seed(config: Config, arena: str, method: str, run: int) -> int:
-    """The world seed of one run: from the config's seed, the arena, the method and the run index."""
-    key = [config.seed, *(ord(c) for c in arena), 0, *(ord(c) for c in method), 0, run]
-    return int(np.random.SeedSequence(key).generate_state(1, dtype=np.uint64)[0] >> 1)
-
-
-def _arena_name(a: str) -> str:
-    return Path(a).stem if a.endswith(".arena") else a
-
-
 # ---------------------------------------------------------------- phase 1 and the discretisation
-
-
-def phase1_dir(out: Path, arena: str) -> Path:
-    return Path(out) / "phase1" / _arena_name(arena)
 
 
 def finished_phase1(config: Config, d: Path) -> bool:
@@ -89,24 +68,20 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
 # ---------------------------------------------------------------- one run
 
 
-def result_path(out: Path, arena: str, method: str, run: int) -> Path:
-    return Path(out) / "runs" / _arena_name(arena) / method / f"run{run:02d}.npz"
-
-
 def run_one(task: dict) -> str:
     """One (arena, method, run), written atomically to its result file (and its learned tables)."""
     out = Path(task["out"])
     config = Config().with_values(task["config"])
-    arena_name, method, run = task["arena"], task["method"], task["run"]
-    arena = arenas.load(arena_name)
-    seed = run_seed(config, _arena_name(arena_name), method, run)
+    entry, method, run = task["arena"], task["method"], task["run"]
+    arena = arenas.load(entry)
+    seed = run_seed(config, arena_name(entry), method, run)
     p1 = Path(task["phase1"])
     disc = load_discretisation(Path(task["discretisation"]))
     controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
                                    run_seed=seed)
     r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
                        snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim))
-    path = result_path(out, arena_name, method, run)
+    path = result_path(out, entry, method, run)
     if method in ("im", "evite", "evite_local") and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
         # (every run's would take several MB each at the paper's sensor epsilon)
@@ -120,7 +95,7 @@ def run_one(task: dict) -> str:
                       sensor_space=np.array(disc.sensor_space), ir_table=np.array(disc.ir_table))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
-            np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(_arena_name(arena_name)), method=np.array(method),
+            np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(arena_name(entry)), method=np.array(method),
                      run=np.array(run), seed=np.array(seed, dtype=np.uint64), **counts,
                      collisions=r["collisions"], modes=r["modes"], visits_early=r["cumulative_snapshot"],
                      visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a), **motion)
@@ -156,25 +131,6 @@ def load_result(path: Path, measure: str) -> report.RunResult:
 # ---------------------------------------------------------------- the whole reproduction
 
 
-def phase1_runs(config: Config, root: Path) -> dict:
-    """Every phase-1 run the reproduction needs, {(arena, run): (directory, config)}: on the phase-1 arena, and on
-    each target arena for evite_local; run is None when every run shares one phase 1
-    (``experiment.phase1_runs = "shared"``), otherwise each run has its own, seeded from the run."""
-    arenas_needed = [config.phase1.arena]
-    if "evite_local" in config.experiment.methods:
-        arenas_needed += [a for a in config.experiment.arenas if _arena_name(a) != _arena_name(config.phase1.arena)]
-    out = {}
-    for a in arenas_needed:
-        c = config.with_values({"phase1.arena": a})
-        if config.experiment.phase1_runs == "shared":
-            out[(_arena_name(a), None)] = (phase1_dir(root, a), c)
-            continue
-        for r in range(config.experiment.runs):
-            seed = run_seed(config, _arena_name(a), "phase1", r)
-            out[(_arena_name(a), r)] = (phase1_dir(root, a) / f"run{r:02d}", c.with_values({"seed": seed}))
-    return out
-
-
 def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
     """One task per (arena, method, run), with the phase-1 folder and discretisation file it reads:
     ``p1`` is :func:`phase1_runs`'s map, ``disc`` the discretisation file of each of its keys."""
@@ -184,7 +140,7 @@ def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
     for a in config.experiment.arenas:
         for m in methods_in(config, a):
             for r in range(config.experiment.runs):
-                source = _arena_name(a) if m == "evite_local" else _arena_name(config.phase1.arena)
+                source = arena_name(a) if m == "evite_local" else arena_name(config.phase1.arena)
                 key = (source, None if shared else r)
                 items.append({"out": str(out), "phase1": str(p1[key][0]), "config": tree, "arena": a,
                               "method": m, "run": r, "discretisation": str(disc[key])})
@@ -286,7 +242,7 @@ def write_report(config: Config, out: Path, *, measure: str | None = None, dest:
     by_measure = {m: [load_result(p, m) for p in files] for m in report.MEASURE_ORDER}
     results = by_measure[measure]
     paths = report.write_all(results, dest, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
-                             arenas={_arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+                             arenas={arena_name(a): arenas.load(a) for a in config.experiment.arenas})
     paths["measures.md"] = write_text(dest / "measures.md", report.measures_markdown(by_measure))
     return paths, results
 
@@ -316,3 +272,19 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
             write_report(config, folder, measure=m, dest=dest)
             written.append(dest)
     return written
+
+
+def sweep(name: str, values: list, configs: list[Config], out, *, executor, progress: bool = True) -> str:
+    """A reproduction per value of the field `name` (configs[k] is the tree with values[k]) into ``out/LABEL=VALUE``,
+    each resuming what a previous sweep into ``out`` left and sharing the phase-1 runs of ``out``; writes sweep.csv
+    and sweep.md and returns the markdown."""
+    out = Path(out)
+    label = name.rsplit(".", 1)[-1]
+    rows = []
+    for v, config in zip(values, configs):
+        r = reproduce(config, out / f"{label}={v}", executor=executor, resume=True, progress=progress, phase1_root=out)
+        rows += report.sweep_rows(name, v, r["results"])
+    write_text(out / "sweep.csv", report.sweep_csv(name, rows))
+    md = report.sweep_markdown(name, rows)
+    write_text(out / "sweep.md", md)
+    return md

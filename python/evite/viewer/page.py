@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
-from evite.io import write_text
+from evite.outputs import write_text
 
 #: the page's data format, written into it
 PAGE_FORMAT = "evite-replay-1"

@@ -35,23 +35,28 @@ static Status configure(C* c, ControllerParams p, SensorSpace space, IrTable tab
     lo[k] = m[k] - 200.0f;
     hi[k] = m[k] + 200.0f;
   }
-  p.lambda = 16;
+  p.lam = 16;
   p.mu = 12;
   p.babble_threshold = 3;
-  return c->configure(p, 12, 4, s, m, lo, hi);
+  return c->configure(p, 12, 4, s, m, lo, hi).status;
 }
 
-static void test_transformed_controller_steps_as_raw_one_fed_transformed_readings() {
+// a in the sensor space, to be fed raw readings, and b raw over the same centres, to be fed them transformed
+static void configure_pair(C* a, C* b, SensorSpace space, IrTable table) {
+  ControllerParams pa;
+  pa.sensor_space = space;
+  pa.ir_table = table;
+  CHECK(configure(a, pa, space, table) == Status::Ok);
+  CHECK(configure(b, ControllerParams{}, space, table) == Status::Ok);
+}
+
+TEST_CASE("transformed_controller_steps_as_raw_one_fed_transformed_readings") {
   const SensorSpace spaces[] = {SensorSpace::Distance, SensorSpace::Log};
   const IrTable tables[] = {IrTable::Webots2022, IrTable::Webots6};
   for (SensorSpace space : spaces)
     for (IrTable table : tables) {
       static C a(11), b(11);
-      ControllerParams pa;
-      pa.sensor_space = space;
-      pa.ir_table = table;
-      CHECK(configure(&a, pa, space, table) == Status::Ok);
-      CHECK(configure(&b, ControllerParams{}, space, table) == Status::Ok);
+      configure_pair(&a, &b, space, table);
       PortableRng r(5);
       int distinct = 0, last = -1;
       for (int t = 0; t < 3000; ++t) {
@@ -75,12 +80,9 @@ static void test_transformed_controller_steps_as_raw_one_fed_transformed_reading
     }
 }
 
-static void test_transformed_controller_learns_as_raw_one_fed_transformed_readings() {
+TEST_CASE("transformed_controller_learns_as_raw_one_fed_transformed_readings") {
   static C a(1), b(1);
-  ControllerParams pa;
-  pa.sensor_space = SensorSpace::Distance;
-  CHECK(configure(&a, pa, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
-  CHECK(configure(&b, ControllerParams{}, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
+  configure_pair(&a, &b, SensorSpace::Distance, IrTable::Webots2022);
   PortableRng r(3);
   constexpr int kT = 400;
   static float raw[kT * 8], tr[kT * 8], mot[kT * 2];
@@ -109,13 +111,10 @@ static void test_transformed_controller_learns_as_raw_one_fed_transformed_readin
   CHECK(filled > 10);
 }
 
-static void test_a_raw_controller_differs_from_a_transformed_one() {
+TEST_CASE("a_raw_controller_differs_from_a_transformed_one") {
   // the oracle above would pass if the option were ignored: check it is not
   static C a(11), b(11);
-  ControllerParams pa;
-  pa.sensor_space = SensorSpace::Distance;
-  CHECK(configure(&a, pa, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
-  CHECK(configure(&b, ControllerParams{}, SensorSpace::Distance, IrTable::Webots2022) == Status::Ok);
+  configure_pair(&a, &b, SensorSpace::Distance, IrTable::Webots2022);
   PortableRng r(5);
   int differ = 0;
   for (int t = 0; t < 500; ++t) {
@@ -126,7 +125,7 @@ static void test_a_raw_controller_differs_from_a_transformed_one() {
   CHECK(differ > 50);
 }
 
-static void test_out_of_range_options_are_refused() {
+TEST_CASE("out_of_range_options_are_refused") {
   static C c(1);
   ControllerParams p;
   p.sensor_space = static_cast<SensorSpace>(3);
@@ -142,10 +141,4 @@ static void test_out_of_range_options_are_refused() {
   CHECK(configure(&c, p, SensorSpace::Raw, IrTable::Webots2022) == Status::BadParameter);
 }
 
-int main() {
-  test_transformed_controller_steps_as_raw_one_fed_transformed_readings();
-  test_transformed_controller_learns_as_raw_one_fed_transformed_readings();
-  test_a_raw_controller_differs_from_a_transformed_one();
-  test_out_of_range_options_are_refused();
-  return evite_test::report("controller.sensor_space");
-}
+TEST_MAIN()

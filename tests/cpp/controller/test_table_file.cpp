@@ -13,6 +13,25 @@ using namespace evite::ctl;
 using namespace evite::ctl::table;
 using evite_test::configure_line;
 
+// the header byte of each parameter as docs/table-format.md gives it, written here again on purpose: the test holds
+// the field table (EVITE_CONTROLLER_PARAMS) to the documented format, and corrupts files at these bytes
+struct Documented {
+  const char* name;
+  std::uint32_t byte;
+};
+constexpr Documented kDocumented[] = {
+    {"lam", 36},    {"mu", 40},         {"babble_threshold", 44}, {"sample_tries", 48},
+    {"alpha", 52},  {"curious_probability", 56}, {"eps_sensor", 60}, {"eps_motor", 64},
+    {"sensor_space", 68}, {"ir_table", 69}, {"babble_test", 70},   {"motor_vector", 71}};
+
+// the documented byte of a parameter
+static std::uint32_t at(const char* name) {
+  for (const Documented& d : kDocumented)
+    if (std::strcmp(d.name, name) == 0) return d.byte;
+  CHECK(!"a parameter the document names");
+  return 0;
+}
+
 using C = Controller<6, 4, 10, 8>;
 static std::uint8_t g_file[16384];
 static std::size_t g_size = 0;
@@ -22,8 +41,8 @@ static void make_file(C* c) {
   ControllerParams p = evite_test::params(10, 8, 4);
   p.alpha = 0.25f;
   p.curious_probability = 0.9f;
-  p.epsilon_sensor = 450.0f;
-  p.epsilon_motor = 333.0f;
+  p.eps_sensor = 450.0f;
+  p.eps_motor = 333.0f;
   CHECK(configure_line(c, p, 5, 3) == Status::Ok);
   PortableRng r(3);
   float s[8], m[2] = {0.0f, 0.0f};
@@ -35,9 +54,21 @@ static void make_file(C* c) {
   CHECK_EQ(g_size, table_bytes(*c));
 }
 
+// the trained controller whose file g_file holds, made once
+static C& trained() {
+  static C c(1);
+  static bool made = false;
+  if (!made) {
+    make_file(&c);
+    made = true;
+  }
+  return c;
+}
+
 static void refix_crc(std::uint8_t* f, std::size_t n) { store_u32(f + n - 4, crc32(f, n - 4)); }
 
-static void test_round_trip_is_exact() {
+TEST_CASE("round_trip_is_exact") {
+  trained();
   static C a(1), b(2);
   make_file(&a);
   CHECK(load_table(&b, g_file, g_size) == Status::Ok);
@@ -57,7 +88,7 @@ static void test_round_trip_is_exact() {
     }
   CHECK_EQ(b.params().alpha, 0.25f);
   CHECK_EQ(b.params().babble_threshold, 4u);
-  CHECK_EQ(b.params().epsilon_motor, 333.0f);
+  CHECK_EQ(b.params().eps_motor, 333.0f);
   // the file's layout: magic, aligned sections, CRC at the end
   CHECK(std::memcmp(g_file, "EVITETBL", 8) == 0);
   const Layout l = layout(5, 3, 8, 2, 10, 8);
@@ -82,7 +113,7 @@ static void expect_refused(const char* what, Status want, void (*corrupt)(std::u
   std::size_t nb = 0, na = 0;
   CHECK(load_table(&probe, g_file, g_size) == Status::Ok);
   CHECK(save_table(probe, before, sizeof before, &nb) == Status::Ok);
-  const Status got = load_table(&probe, f, n);
+  const Status got = load_table(&probe, f, n).status;
   if (got != want) std::fprintf(stderr, "%s: got %s, want %s\n", what, status_name(got), status_name(want));
   CHECK(got == want);
   CHECK(validate_table<C>(f, n) == want);
@@ -90,14 +121,15 @@ static void expect_refused(const char* what, Status want, void (*corrupt)(std::u
   CHECK(na == nb && std::memcmp(before, after, nb) == 0);
 }
 
-static void test_bad_files_are_refused_with_their_reason() {
+TEST_CASE("bad_files_are_refused_with_their_reason") {
+  trained();
   expect_refused("empty", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 0; });
   expect_refused("header cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n = 40; });
   expect_refused("payload cut", Status::TableTruncated, [](std::uint8_t*, std::size_t* n) { *n -= 1; });
   expect_refused("magic", Status::TableBadMagic, [](std::uint8_t* f, std::size_t*) { f[3] = 'X'; });
   expect_refused("version", Status::TableBadVersion, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffVersion, 3); });
   expect_refused("option in version 1", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
-    f[kOffMotorVector] = 1;
+    f[at("motor_vector")] = 1;
     refix_crc(f, *n);
   });
   expect_refused("version 2 with default options", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
@@ -106,12 +138,12 @@ static void test_bad_files_are_refused_with_their_reason() {
   });
   expect_refused("sensor space out of range", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
     store_u32(f + kOffVersion, 2);
-    f[kOffSensorSpace] = 3;
+    f[at("sensor_space")] = 3;
     refix_crc(f, *n);
   });
   expect_refused("babble test out of range", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
     store_u32(f + kOffVersion, 2);
-    f[kOffBabbleTest] = 3;
+    f[at("babble_test")] = 3;
     refix_crc(f, *n);
   });
   expect_refused("header size", Status::TableBadHeader,
@@ -124,12 +156,14 @@ static void test_bad_files_are_refused_with_their_reason() {
   expect_refused("n_s above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNs, 7); });
   expect_refused("n_a above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffNa, 5); });
   expect_refused("lambda above capacity", Status::TableTooLarge,
-                 [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffLambda, 11); });
-  expect_refused("mu above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + kOffMu, 9); });
+                 [](std::uint8_t* f, std::size_t*) { store_u32(f + at("lam"), 11); });
+  expect_refused("mu above capacity", Status::TableTooLarge, [](std::uint8_t* f, std::size_t*) { store_u32(f + at("mu"), 9); });
   expect_refused("trailing byte", Status::TableSizeMismatch, [](std::uint8_t* f, std::size_t* n) { f[(*n)++] = 0; });
   expect_refused("crc", Status::TableBadCrc, [](std::uint8_t* f, std::size_t* n) { f[*n / 2] ^= 0x10; });
   expect_refused("reserved", Status::TableBadHeader, [](std::uint8_t* f, std::size_t* n) {
-    store_u32(f + kOffReserved1, 1);
+    std::uint32_t b = kHeaderBytes - 1;  // the last byte no parameter holds
+    while (is_param_byte(b)) --b;
+    f[b] = 1;
     refix_crc(f, *n);
   });
   expect_refused("padding", Status::TableBadPadding, [](std::uint8_t* f, std::size_t* n) {
@@ -138,15 +172,15 @@ static void test_bad_files_are_refused_with_their_reason() {
     refix_crc(f, *n);
   });
   expect_refused("alpha", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
-    store_f32(f + kOffAlpha, 1.5f);
+    store_f32(f + at("alpha"), 1.5f);
     refix_crc(f, *n);
   });
   expect_refused("threshold above lambda", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
-    store_u32(f + kOffBabbleThreshold, 11);
+    store_u32(f + at("babble_threshold"), 11);
     refix_crc(f, *n);
   });
   expect_refused("threshold zero", Status::TableBadParameter, [](std::uint8_t* f, std::size_t* n) {
-    store_u32(f + kOffBabbleThreshold, 0);
+    store_u32(f + at("babble_threshold"), 0);
     refix_crc(f, *n);
   });
   expect_refused("NaN sensor centre", Status::TableNonFiniteCentre, [](std::uint8_t* f, std::size_t* n) {
@@ -191,7 +225,8 @@ static void test_bad_files_are_refused_with_their_reason() {
 }
 
 // every option away from its default: version 2, the options at bytes 68..71
-static void test_options_go_into_a_version_2_header() {
+TEST_CASE("options_go_into_a_version_2_header") {
+  trained();
   static C a(1), b(2);
   ControllerParams p = evite_test::params(10, 8, 25);
   p.sensor_space = SensorSpace::Log;
@@ -209,11 +244,11 @@ static void test_options_go_into_a_version_2_header() {
   std::size_t n = 0, n2 = 0;
   CHECK(save_table(a, f, sizeof f, &n) == Status::Ok);
   CHECK_EQ(load_u32(f + kOffVersion), 2u);
-  CHECK_EQ(f[kOffSensorSpace], 2);
-  CHECK_EQ(f[kOffIrTable], 1);
-  CHECK_EQ(f[kOffBabbleTest], 2);
-  CHECK_EQ(f[kOffMotorVector], 1);
-  CHECK_EQ(load_u32(f + kOffReserved1), 0u);
+  CHECK_EQ(f[at("sensor_space")], 2);
+  CHECK_EQ(f[at("ir_table")], 1);
+  CHECK_EQ(f[at("babble_test")], 2);
+  CHECK_EQ(f[at("motor_vector")], 1);
+  for (std::uint32_t b = kOffParams; b < kHeaderBytes; ++b) CHECK(is_param_byte(b) || f[b] == 0);  // reserved: zero
   CHECK(load_table(&b, f, n) == Status::Ok);
   CHECK(b.params().sensor_space == SensorSpace::Log && b.params().ir_table == IrTable::Webots6);
   CHECK(b.params().babble_test == BabbleTest::SumBelow && b.params().motor_vector == MotorVector::Hold);
@@ -226,12 +261,12 @@ static void test_options_go_into_a_version_2_header() {
   }
   CHECK(babbling < 5);
   // a sum_below threshold above lambda * n_a is refused
-  store_u32(f + kOffBabbleThreshold, 10 * 3 + 1);
+  store_u32(f + at("babble_threshold"), 10 * 3 + 1);
   refix_crc(f, n);
   CHECK(validate_table<C>(f, n) == Status::TableBadParameter);
   // one option alone makes version 2; none, version 1
   p = ControllerParams{};
-  p.lambda = 10;
+  p.lam = 10;
   p.mu = 8;
   for (int k = 0; k < 5; ++k) {
     ControllerParams q = p;
@@ -246,11 +281,21 @@ static void test_options_go_into_a_version_2_header() {
   }
 }
 
-int main() {
-  static C c(1);
-  make_file(&c);
-  test_round_trip_is_exact();
-  test_bad_files_are_refused_with_their_reason();
-  test_options_go_into_a_version_2_header();
-  return evite_test::report("test_table_file");
+TEST_CASE("each_parameter_lies_at_its_documented_byte") {
+  trained();
+  for (const Documented& d : kDocumented) {
+    const evite::fields::Field* f = evite::fields::find<ControllerParams>(d.name);
+    CHECK(f != nullptr && f->header.byte == static_cast<int>(d.byte));
+    for (std::uint32_t b = d.byte; b < d.byte + (f && f->kind == evite::fields::Kind::Option ? 1u : 4u); ++b)
+      CHECK(is_param_byte(b));
+  }
+  // a refused parameter is named
+  static std::uint8_t f[16384];
+  std::memcpy(f, g_file, g_size);
+  store_f32(f + at("alpha"), 1.5f);
+  refix_crc(f, g_size);
+  const Outcome o = validate_table<C>(f, g_size);
+  CHECK(o == Status::TableBadParameter && o.field && std::strcmp(o.field, "alpha") == 0);
 }
+
+TEST_MAIN()

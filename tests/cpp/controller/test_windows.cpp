@@ -21,7 +21,9 @@ using Small = Controller<4, 4, 8, 8>;
 static const int kFigStates[8] = {1, 1, 2, 1, 3, 1, 2, 4};
 static const int kFigActions[8] = {2, 2, 1, 2, 3, 2, 1, 4};
 
-static void learn_fig1(Small* c) {
+// c configured over 4 x 4 line clusters with windows of lam entries, then taught Fig. 1's trajectory
+static void learn_fig1(Small* c, std::uint32_t lam) {
+  CHECK(configure_line(c, evite_test::params(lam, 8), 4, 4) == Status::Ok);
   float s[8 * 8], a[8 * 2];
   for (int t = 0; t < 8; ++t) {
     evite_test::sensor_of(kFigStates[t] - 1, s + 8 * t);
@@ -30,11 +32,9 @@ static void learn_fig1(Small* c) {
   CHECK(c->learn_trajectory(s, a, 8) == Status::Ok);
 }
 
-static void test_fig1_lists_and_entropies() {
+TEST_CASE("fig1_lists_and_entropies") {
   Small c(1);
-  ControllerParams p = evite_test::params(8, 8);
-  CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
-  learn_fig1(&c);
+  learn_fig1(&c, 8);
   // S(1,2) = {1,2,3,2} in time order (0-based states 0,1,2,1)
   CHECK_EQ(c.window_size(0, 1), 4);
   const int s12[4] = {0, 1, 2, 1};
@@ -71,11 +71,9 @@ static void test_fig1_lists_and_entropies() {
   CHECK_EQ(c.mu_action_count(0, 1), 4);
 }
 
-static void test_fig1_with_window_of_three_drops_oldest() {
+TEST_CASE("fig1_with_window_of_three_drops_oldest") {
   Small c(1);
-  ControllerParams p = evite_test::params(3, 8);
-  CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
-  learn_fig1(&c);
+  learn_fig1(&c, 3);
   // S(1,2) keeps its last three entries {2,3,2}
   CHECK_EQ(c.window_size(0, 1), 3);
   CHECK_EQ(c.window_state(0, 1, 0), 1);
@@ -86,11 +84,9 @@ static void test_fig1_with_window_of_three_drops_oldest() {
   CHECK_EQ(c.stay_probability(0, 1), 0.0f);
 }
 
-static void test_trajectory_boundary_creates_no_transition() {
+TEST_CASE("trajectory_boundary_creates_no_transition") {
   Small c(1);
-  ControllerParams p = evite_test::params(8, 8);
-  CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
-  learn_fig1(&c);
+  learn_fig1(&c, 8);
   // a second trajectory starting in state 1: no (4, 4) -> 1 transition
   float s[2 * 8], a[2 * 2];
   evite_test::sensor_of(0, s);
@@ -107,7 +103,7 @@ static void test_trajectory_boundary_creates_no_transition() {
   CHECK_EQ(c.window_size(1, 0), 2);
 }
 
-static void test_nonfinite_trajectory_is_refused_whole() {
+TEST_CASE("nonfinite_trajectory_is_refused_whole") {
   Small c(1);
   ControllerParams p = evite_test::params(8, 8);
   CHECK(configure_line(&c, p, 4, 4) == Status::Ok);
@@ -128,7 +124,7 @@ static void check_against_recount(std::uint64_t seed, int n_s, int n_a, int lamb
   using C = Controller<MaxS, MaxA, Lam, 4>;
   static C c(seed);
   ControllerParams p;
-  p.lambda = static_cast<std::uint32_t>(lambda);
+  p.lam = static_cast<std::uint32_t>(lambda);
   p.mu = 4;
   CHECK(configure_line(&c, p, n_s, n_a) == Status::Ok);
   static int stream[MaxS * MaxA][4096];
@@ -172,23 +168,14 @@ static void check_against_recount(std::uint64_t seed, int n_s, int n_a, int lamb
   if (transitions > 4 * n_s * n_a * lambda) CHECK(overflowing > 0);
 }
 
-static void test_incremental_equals_recount_window_partial() { check_against_recount<6, 4, 64>(11, 6, 4, 64, 300); }
-static void test_incremental_equals_recount_window_overflowing() {
+TEST_CASE("incremental_equals_recount_window_partial") { check_against_recount<6, 4, 64>(11, 6, 4, 64, 300); }
+TEST_CASE("incremental_equals_recount_window_overflowing") {
   check_against_recount<6, 4, 64>(12, 6, 4, 7, 5000);
   check_against_recount<6, 4, 64>(13, 5, 3, 64, 20000);
 }
-static void test_incremental_equals_recount_wide_counts() {
+TEST_CASE("incremental_equals_recount_wide_counts") {
   // lambda > 255 switches the count type to 16 bits
   check_against_recount<3, 2, 600>(14, 3, 2, 600, 20000);
 }
 
-int main() {
-  test_fig1_lists_and_entropies();
-  test_fig1_with_window_of_three_drops_oldest();
-  test_trajectory_boundary_creates_no_transition();
-  test_nonfinite_trajectory_is_refused_whole();
-  test_incremental_equals_recount_window_partial();
-  test_incremental_equals_recount_window_overflowing();
-  test_incremental_equals_recount_wide_counts();
-  return evite_test::report("test_windows");
-}
+TEST_MAIN()

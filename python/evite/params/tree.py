@@ -1,0 +1,244 @@
+"""The configuration tree: its sections, the whole tree (:class:`Config`) and the fields by dotted name."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from evite.params.spec import Section, Spec, _SECTION_NAMES, _kind, cpp_fields, cpp_param, cpp_section, param
+from evite.target import parse_target
+
+
+#: the robot and its world: an epoch's steps, then every option of the C++ world (WorldOptions)
+SimParams = cpp_section("SimParams", "The robot and its world (docs/simulator.md).",
+                        [("steps", int, cpp_param("rollout.steps")), *cpp_fields("world")], module=__name__)
+
+
+@dataclasses.dataclass(frozen=True)
+class Phase1Params(Section):
+    """The curiosity-driven evolution (docs/evolution.md)."""
+
+    arena: str = param("easy", "the arena phase 1 learns in: a name or an .arena file")
+    generations: int = param(200, "populations evaluated, generation 0 included", lo=1)
+    algo: str = param("es", "the strategy: the plus-selection ES (parents + offspring) or CMA-ES",
+                      choices=("es", "cmaes"))
+    parents: int = param(5, "ES parents kept each generation, and the number of best genomes saved", lo=1)
+    offspring: int = param(20, "genomes evaluated each generation (the ES's offspring, CMA-ES's population)", lo=2)
+    eval_epochs: int = cpp_param("rollout.epochs", "epochs per evaluation; the fitness is their mean entropy")
+    init_scale: float = param(1.0, "std of the weights of generation 0 (CMA-ES: its sigma0)", lo=0, above=True)
+    sigma0: float = param(0.5, "the ES's initial mutation step size", lo=0, above=True)
+    archive_epochs: int = param(10, "epochs each of the best genomes is re-run for the archive K", lo=1)
+    reevaluate_parents: bool = param(False, "the ES rolls its parents out again each generation instead of keeping "
+                                     "their first fitness")
+    start_jitter_m: float = cpp_param("rollout.start_jitter_m")
+    start_jitter_rad: float = cpp_param("rollout.start_jitter_rad")
+    entropy: str = cpp_param("score.entropy")
+
+    def check(self) -> None:
+        if self.reevaluate_parents and self.algo != "es":
+            raise ValueError("config field 'phase1.reevaluate_parents' needs phase1.algo = es (CMA-ES keeps no parents)")
+        if self.parents > self.offspring:
+            raise ValueError(f"config field 'phase1.parents' must be <= phase1.offspring ({self.offspring}), "
+                             f"got {self.parents}")
+
+
+@dataclasses.dataclass(frozen=True)
+class ClusterParams(Section):
+    """The epsilon-clustering of phase 1's fitness and the k-means of phase 2's discretisation."""
+
+    sensor_space: str = cpp_param("score.sensor_space")
+    eps_sensor: float = cpp_param("controller.eps_sensor", "sensor epsilon of phase 1's clustering and of the k-means "
+                                  "count (the paper's 450)")
+    eps_motor: float = cpp_param("controller.eps_motor", "motor epsilon of phase 1's clustering and of the k-means "
+                                 "count, Euclidean on (left, right)")
+    kmeans_input: str = param("vectors", "what the sensor k-means runs on: every sensor vector of the archive, the "
+                              "distinct ones (duplicates removed), or the archive's epsilon-cluster centres (so that "
+                              "each region of the sensor space weighs the same)",
+                              choices=("vectors", "unique", "eps_centres"))
+    restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
+    target: str = param("host", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
+                        "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
+
+    def check(self) -> None:
+        try:
+            parse_target(self.target)
+        except ValueError as e:
+            raise ValueError(f"config field 'clusters.target': {e}") from None
+
+
+#: the controller's parameters that its discretisation gives (its epsilons and sensor space, the clusters' and the
+#: world's fields); every other parameter of the C++ controller is a field of phase2
+DISCRETISATION_FIELDS = ("eps_sensor", "eps_motor", "sensor_space", "ir_table")
+
+#: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give
+Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controller.md).",
+                           cpp_fields("controller", exclude=DISCRETISATION_FIELDS), module=__name__)
+
+
+#: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena; braitenberg and
+#: random are references that learn nothing: the e-puck's classic obstacle avoider, and random wheel speeds
+METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg", "random")
+
+
+@dataclasses.dataclass(frozen=True)
+class ExperimentParams(Section):
+    """The paper's experiment (docs/experiment.md)."""
+
+    arenas: tuple[str, ...] = param(("easy", "graph", "maze"), "target arenas: names or .arena files")
+    methods: tuple[str, ...] = param(METHODS, "methods run in every arena", choices=METHODS)
+    runs: int = param(15, "independent runs per (arena, method)", lo=1)
+    epochs: int = param(2000, "epochs per run; the robot restarts at the start pose each epoch", lo=1)
+    snapshot_epoch: int = param(0, "the early visit map of Fig. 3 is taken after this many epochs; "
+                                "0 means a quarter of the epochs (the paper's 500 of 2,000)", lo=0)
+    phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
+                             choices=("shared", "per_run"))
+    measure: str = param("footprint", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
+                         "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
+                         "covered twice, run_epochs: p2 covered in two epochs), or squares the centre entered since "
+                         "the run began", choices=("footprint", "centre", "run", "run_epochs", "run_centre"))
+
+    def check(self) -> None:
+        if self.snapshot_epoch > self.epochs:
+            raise ValueError(f"config field 'experiment.snapshot_epoch' must be <= experiment.epochs ({self.epochs}), "
+                             f"got {self.snapshot_epoch}")
+
+    def snapshot(self) -> int:
+        """The epoch count after which the early visit map is taken."""
+        return self.snapshot_epoch or max(1, self.epochs // 4)
+
+
+SECTIONS = {"sim": SimParams, "phase1": Phase1Params, "clusters": ClusterParams, "phase2": Phase2Params,
+            "experiment": ExperimentParams}
+_SECTION_NAMES.update({cls: name for name, cls in SECTIONS.items()})
+
+
+@dataclasses.dataclass(frozen=True)
+class Config(Section):
+    """The whole tree: everything that decides a run's results."""
+
+    seed: int = param(0, "every random draw of a run derives from it", lo=0, hi=2**63 - 1)
+    sim: SimParams = dataclasses.field(default_factory=SimParams)
+    phase1: Phase1Params = dataclasses.field(default_factory=Phase1Params)
+    clusters: ClusterParams = dataclasses.field(default_factory=ClusterParams)
+    phase2: Phase2Params = dataclasses.field(default_factory=Phase2Params)
+    experiment: ExperimentParams = dataclasses.field(default_factory=ExperimentParams)
+
+    # ---- dotted names
+
+    def check(self) -> None:
+        try:
+            parse_target(self.clusters.target).check_windows(self.phase2.lam, self.phase2.mu)
+        except ValueError as e:
+            raise ValueError(f"config fields 'phase2.lam', 'phase2.mu': {e}") from None
+
+    def get(self, name: str):
+        """The value of a field by its dotted name (``phase2.alpha``, ``seed``)."""
+        section, field = _split(name)
+        return getattr(getattr(self, section), field) if section else getattr(self, field)
+
+    def with_values(self, values: dict) -> "Config":
+        """A copy with fields set by dotted name; ValueError on an unknown name or a bad value."""
+        top: dict = {}
+        per: dict[str, dict] = {}
+        for name, value in values.items():
+            section, field = _split(name)
+            if section:
+                per.setdefault(section, {})[field] = value
+            else:
+                top[field] = value
+        changes = dict(top)
+        for section, fields in per.items():
+            changes[section] = dataclasses.replace(getattr(self, section), **fields)
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """Every field by dotted name, in declaration order (lists for tuples)."""
+        return {name: (list(v) if isinstance(v, tuple) else v) for name, _, v in walk(self)}
+
+    def diff(self, other: "Config") -> list[str]:
+        """Dotted names of the fields whose values differ."""
+        a, b = self.to_dict(), other.to_dict()
+        return [k for k in a if a[k] != b[k]]
+
+
+def _split(name: str) -> tuple[str, str]:
+    if not isinstance(name, str):
+        raise ValueError(f"a config field name must be a string, got {name!r}")
+    parts = name.split(".")
+    if len(parts) == 1 and parts[0] in _TOP_FIELDS:
+        return "", parts[0]
+    if len(parts) == 2 and parts[0] in SECTIONS and parts[1] in _field_names(SECTIONS[parts[0]]):
+        return parts[0], parts[1]
+    raise ValueError(f"unknown config field '{name}' (fields: {', '.join(field_names())})")
+
+
+def _field_names(cls) -> list[str]:
+    return [f.name for f in dataclasses.fields(cls)]
+
+
+_TOP_FIELDS = [f.name for f in dataclasses.fields(Config) if f.name not in SECTIONS]
+
+
+def walk(config: Config | None = None):
+    """Yields (dotted name, Spec, value) of every field, in declaration order (defaults when config is None)."""
+    config = config if config is not None else Config()
+    for f in dataclasses.fields(Config):
+        if f.name in SECTIONS:
+            section = getattr(config, f.name)
+            for g in dataclasses.fields(section):
+                yield f"{f.name}.{g.name}", g.metadata["spec"], getattr(section, g.name)
+        else:
+            yield f.name, f.metadata["spec"], getattr(config, f.name)
+
+
+def cpp_values(tree, struct: str) -> dict:
+    """What a tree (a Config or one of its sections) gives the fields of a C++ struct (``world``, ``rollout``,
+    ``score`` or ``controller``), by their C++ names: keyword arguments of the binding that takes that struct."""
+    out = {}
+    for f in dataclasses.fields(tree):
+        value = getattr(tree, f.name)
+        if isinstance(value, Section):
+            out.update(cpp_values(value, struct))
+        elif (where := f.metadata["spec"].cpp_field()) and where[0] == struct:
+            out[where[1]] = value
+    return out
+
+
+def field_names() -> list[str]:
+    """Every dotted field name."""
+    return [name for name, _, _ in walk()]
+
+
+def field_kind(name: str):
+    """The Python type of a field: int, float, str, bool or tuple[str, ...]."""
+    section, field = _split(name)
+    return _kind(SECTIONS[section] if section else Config, field)
+
+
+def field_spec(name: str) -> Spec:
+    section, field = _split(name)
+    cls = SECTIONS[section] if section else Config
+    return next(f.metadata["spec"] for f in dataclasses.fields(cls) if f.name == field)
+
+
+def parse_value(name: str, text: str):
+    """A field's value from its text on the command line (lists comma-separated); ValueError naming the field."""
+    kind = field_kind(name)
+    text = text.strip()
+    try:
+        if kind is bool:
+            if text.lower() in ("true", "1", "yes", "on"):
+                return True
+            if text.lower() in ("false", "0", "no", "off"):
+                return False
+            raise ValueError
+        if kind is int:
+            return int(text)
+        if kind is float:
+            return float(text)
+        if kind is str:
+            return text
+        return tuple(x.strip() for x in text.split(",") if x.strip())
+    except ValueError:
+        what = {bool: "true or false", int: "an integer", float: "a number"}.get(kind, "a value")
+        raise ValueError(f"config field '{name}' must be {what}, got {text!r}") from None
+
