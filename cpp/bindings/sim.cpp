@@ -50,11 +50,10 @@ py::array_t<double> walls_array(const Arena& a) {
   return w;
 }
 
-// a world's creation parameters: the seed, the control step and the options the keyword arguments name
-WorldDef make_def(uint64_t seed, double time_step, const py::kwargs& world) {
+// a world's creation parameters: the seed and the options (the control step among them) the keyword arguments name
+WorldDef make_def(uint64_t seed, const py::kwargs& world) {
   WorldDef d;
   d.seed = seed;
-  d.time_step = time_step;
   set_from_kwargs(world, {target(&d.world)}, "");
   return d;
 }
@@ -73,7 +72,7 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   if (record_from < 0 || record_from > epochs)
     throw py::value_error("record_from must be in [0, epochs = " + std::to_string(epochs) + "], got " +
                           std::to_string(record_from));
-  World world(arena, make_def(seed, epuck::kControlStep, world_options));
+  World world(arena, make_def(seed, world_options));
   const int robot = world.add_robot();
   Coverage coverage(arena);
   // the coverage counts of every measure, one array each, named as the dict names them
@@ -273,11 +272,10 @@ void bind_sim(py::module_& m) {
      "Noise-free IR value and noise fraction at a distance (m) along the ray, in table ir_table.");
 
   py::class_<World>(m, "World", "A Box2D world of an arena's walls and e-pucks (per-step API).")
-      .def(py::init([](const Arena& arena, uint64_t seed, double time_step, const py::kwargs& world) {
-             return std::make_unique<World>(arena, make_def(seed, time_step, world));
+      .def(py::init([](const Arena& arena, uint64_t seed, const py::kwargs& world) {
+             return std::make_unique<World>(arena, make_def(seed, world));
            }),
-           py::arg("arena"), py::kw_only(), py::arg("seed"), py::arg("time_step") = epuck::kControlStep,
-           py::keep_alive<1, 2>(),
+           py::arg("arena"), py::kw_only(), py::arg("seed"), py::keep_alive<1, 2>(),
            ("The other keyword arguments are the world's options (FIELDS['world']), each by its name:\n" +
             parameter_list(fields::table_of<WorldOptions>()))
                .c_str())

@@ -50,7 +50,6 @@ class ClosestHit : public b2RayCastCallback {
 };
 
 void check_def(const WorldDef& d) {
-  if (!(d.time_step > 0) || !std::isfinite(d.time_step)) throw std::invalid_argument("WorldDef.time_step must be > 0 s");
   fields::check_ranges(d.world);
   if (d.velocity_iterations < 1 || d.position_iterations < 1)
     throw std::invalid_argument("WorldDef.velocity_iterations and position_iterations must be >= 1");
@@ -62,7 +61,7 @@ World::World(const Arena& arena, const WorldDef& def) : arena_(arena), def_(def)
   check_def(def_);
   static_cast<void>(box2d_clock_is_off());  // links box2d_clock.cpp, Box2D's profiling clock
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
-  // 4 mm per step against a 37 mm disk: no tunnelling, so no time-of-impact pass
+  // at most 3.2 cm per step against a 3.7 cm radius (kMaxTimeStep): no tunnelling, so no time-of-impact pass
   world_->SetContinuousPhysics(false);
   world_->SetAllowSleeping(false);
 
@@ -256,7 +255,7 @@ void World::step() {
     r.body->SetLinearVelocity(b2Vec2(float(forward * q.c * kScale), float(forward * q.s * kScale)));
     r.body->SetAngularVelocity(float(omega));
   }
-  world_->Step(float(def_.time_step), def_.velocity_iterations, def_.position_iterations);
+  world_->Step(float(def_.world.time_step), def_.velocity_iterations, def_.position_iterations);
   ++steps_;
   // contact after the step counts as a collision
   for (Robot& r : robots_) {

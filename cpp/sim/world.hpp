@@ -33,10 +33,16 @@ constexpr const char* option_name(Contact c) {
 }
 constexpr int option_count(Contact) { return kContactCount; }
 
+/// The longest control step, s: at top speed (0.129 m/s) the disk moves 3.2 cm
+/// in it, less than its radius, so one step cannot carry it through a wall.
+inline constexpr double kMaxTimeStep = 0.25;
+
 /// The options of a world that a run chooses, one line each: name, type,
 /// default, range, unit, meaning (evite/fields/field.hpp). A World and a
 /// phase-1 rollout (evolution::RolloutDef) both hold them; World checks them.
 #define EVITE_WORLD_OPTIONS(F)                                                                                     \
+  F(time_step, double, epuck::kControlStep, (fields::Range{0, kMaxTimeStep, true, nullptr}), "s",                  \
+    "duration of a control step: one IR reading, one wheel command, one world step")                               \
   F(motor_noise, double, 0.05, fields::at_least(0), "fraction of the command", "std of each wheel speed's noise")  \
   F(ir_noise_scale, double, 1.0, fields::at_least(0), "",                                                          \
     "multiplies the IR lookup table's noise fractions (0: noise-free)")                                            \
@@ -56,10 +62,9 @@ EVITE_FIELD_TABLE(WorldOptions, EVITE_WORLD_OPTIONS)
 /// Creation parameters of a World; checked once when it is made.
 struct WorldDef {
   uint64_t seed = 0;                 ///< seeds every robot's generator (robot k: stream k)
-  double time_step = epuck::kControlStep;  ///< s per control step
   int velocity_iterations = 4;       ///< Box2D contact solver iterations (see docs/simulator.md)
   int position_iterations = 2;       ///< Box2D position correction iterations
-  WorldOptions world;                ///< noise, IR table and contact model
+  WorldOptions world;                ///< control step, noise, IR table and contact model
 };
 
 /// Raw IR values of one robot, ps0..ps7.

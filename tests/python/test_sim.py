@@ -303,3 +303,36 @@ def test_the_recorded_q_and_stay_rows_are_the_controllers_rows_of_the_state_it_c
         assert (c.stay_matrix()[state[t]] == stay[t]).all(), t
     # a controller without clusters records no rows
     assert "q_rows" not in _core.simulate(a, _core.BraitenbergController(), epochs=1, steps=5, seed=3, record=True)
+
+
+def test_the_control_step_is_a_world_option_that_scales_each_step_s_motion():
+    from evite import arenas
+
+    arena = arenas.load("field")
+    moved = {}
+    for dt in (0.032, 0.064):
+        w = _core.World(arena, seed=1, motor_noise=0.0, time_step=dt)
+        w.add_robot(_core.Pose(1.0, 1.2, 0.0))
+        for _ in range(10):
+            w.set_wheels(0, 800, 800)
+            w.step()
+        moved[dt] = w.pose(0).x - 1.0
+    assert moved[0.032] == pytest.approx(10 * 0.8 * 2 * np.pi * 0.0205 * 0.032, rel=1e-4)
+    assert moved[0.064] == pytest.approx(2 * moved[0.032], rel=1e-4)
+    # the batch runner and phase 1's rollouts take it as the other world options
+    r = _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3, time_step=0.064)
+    q = _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3)
+    assert r["path_m"][0] == pytest.approx(2 * q["path_m"][0], rel=0.05)
+    with pytest.raises(ValueError, match="time_step"):
+        _core.World(arena, seed=1, time_step=0.3)
+
+
+def test_phase1_rollouts_take_the_control_step():
+    from evite import arenas
+
+    genome = np.random.default_rng(0).normal(0, 1, _core.GENOME_SIZE).astype(np.float32)[None, :]
+    seeds = np.array([5], np.uint64)
+    out = {dt: _core.rollout_genomes(arenas.load("easy"), genome, seeds, epochs=1, steps=50, time_step=dt)
+           for dt in (0.032, 0.064)}
+    a, b = (np.asarray(out[dt]["sensors"]) for dt in (0.032, 0.064))
+    assert a.shape == b.shape and not np.array_equal(a, b)

@@ -29,7 +29,7 @@ def test_an_exact_array_comes_back_as_it_was_and_one_that_does_not_fit_is_refuse
         exact(np.array([40000]), "int16")
 
 
-def _panel(steps: int, n_a: int, seed: int, label: str = "EvITE") -> dict:
+def _panel(steps: int, n_a: int, seed: int, label: str = "EvITE", dt: float = 0.032) -> dict:
     """A panel of random data: what no compression helps, so its size is the page's most."""
     rng = np.random.default_rng(seed)
     u = lambda *shape: quantised(rng.uniform(0, 1, shape))  # noqa: E731
@@ -39,7 +39,7 @@ def _panel(steps: int, n_a: int, seed: int, label: str = "EvITE") -> dict:
               "counts": exact(rng.integers(0, 10**4, (steps + 1, 3))), "visits": exact(rng.integers(0, 10**5, (100, 100)))}
     return {"label": label, "method": "evite", "arena": {"name": "easy", "walls": [[0, 0, 1, 0]], "bounds": [0, 0, 1, 1],
                                                         "grid": 100, "square": 1.0},
-            "run": 0, "epoch": 0, "epochs": 1, "seed": "1", "steps": steps, "p1": 1, "p2": 1, "collisions": 0,
+            "run": 0, "epoch": 0, "epochs": 1, "seed": "1", "steps": steps, "dt": dt, "p1": 1, "p2": 1, "collisions": 0,
             "checked": "", "learns": True, "n_a": n_a, "q_max": math.log(24), "arrays": arrays}
 
 
@@ -62,6 +62,13 @@ def test_the_page_loads_nothing_from_outside_and_its_data_reads_back():
     # a label cannot close the data's element early
     assert text.count("</script>") == 2
     assert page_data(text)["panels"][0]["label"] == "</script><b>x"
+
+
+def test_panels_of_different_control_steps_are_refused_and_the_page_names_its_step():
+    with pytest.raises(ValueError, match="control steps must be equal"):
+        page_html([_panel(50, 4, 1), _panel(50, 4, 2, dt=0.064)], title="t")
+    text = page_html([_panel(50, 4, 1, dt=0.064), _panel(50, 4, 2, dt=0.064)], title="t")
+    assert "one control step of 64 ms" in text and page_data(text)["robot"]["dt"] == 0.064
 
 
 def test_panels_of_different_lengths_are_refused():

@@ -94,6 +94,7 @@ def panel_data(r) -> dict:
             "name": arena.name, "walls": arena.walls.tolist(), "bounds": [x0, y0, x1, y1], "grid": arena.grid,
             "square": arena.square_side},
         "run": s.run, "epoch": r.epoch, "epochs": s.epochs, "seed": str(s.seed), "steps": int(r.poses.shape[0]),
+        "dt": float(s.world.get("time_step", _core.CONTROL_STEP)),
         "p1": r.p1, "p2": r.p2, "collisions": r.collisions, "checked": r.checked,
         "learns": learns, "n_a": int(r.q_rows.shape[1]) if learns else None,
         # Q(i, j) is the entropy of a window of at most lambda next states among n_s: at most ln min(lambda, n_s)
@@ -106,7 +107,7 @@ def robot_data() -> dict:
     """The e-puck as the page draws it: body radius, IR mounts and range, the readings' span (m, degrees)."""
     return {"radius": _core.BODY_RADIUS, "ir_mounts": [list(m) for m in _core.IR_MOUNTS], "ir_range": _core.IR_RANGE,
             "ir_far": _core.ir_lookup(_core.IR_RANGE)[0], "ir_max": _core.IR_MAX_VALUE, "max_speed": _core.MAX_SPEED,
-            "dt": _core.CONTROL_STEP, "modes": list(MODES)}
+            "modes": list(MODES)}
 
 
 def page_html(panels: list[dict], *, title: str, note: str = "") -> str:
@@ -120,12 +121,17 @@ def page_html(panels: list[dict], *, title: str, note: str = "") -> str:
     steps = {p["steps"] for p in panels}
     if len(steps) != 1:
         raise ValueError(f"the panels of one page play in step: their epochs must have as many steps, got {sorted(steps)}")
-    data = {"format": PAGE_FORMAT, "title": title, "note": note, "steps": steps.pop(), "robot": robot_data(),
+    dts = {p["dt"] for p in panels}
+    if len(dts) != 1:
+        raise ValueError(f"the panels of one page play in step: their control steps must be equal, got {sorted(dts)} s")
+    robot = {**robot_data(), "dt": dts.pop()}
+    data = {"format": PAGE_FORMAT, "title": title, "note": note, "steps": steps.pop(), "robot": robot,
             "panels": panels}
     # inside <script>, "</" could close the element: JSON allows "<\/" for it
     blob = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     template = (_HERE / "replay.html").read_text(encoding="utf-8")
     return (template.replace("{{title}}", html.escape(title))
+            .replace("{{step_ms}}", f"{1000 * robot['dt']:g}")
             .replace("/*{{style}}*/", (_HERE / "replay.css").read_text(encoding="utf-8"))
             .replace("/*{{script}}*/", (_HERE / "replay.js").read_text(encoding="utf-8"))
             .replace("{{data}}", blob))

@@ -11,7 +11,7 @@ using evite_test::open_room;
 TEST_CASE("both wheels at 1000 steps/s for 1 s move 0.129 m straight") {
   WorldDef def;
   def.world.motor_noise = 0;
-  def.time_step = 1.0 / 32;  // 32 steps make exactly 1 s
+  def.world.time_step = 1.0 / 32;  // 32 steps make exactly 1 s
   World w(open_room(), def);
   w.add_robot(Pose{0, 0, 0.7});
   for (int t = 0; t < 32; ++t) {
