@@ -159,6 +159,11 @@ std::unique_ptr<PyController> make_controller(const py::object& sensor_centres, 
     const ctl::TableExcess x = ctl::first_excess(needs, ctl::compiled_sizes<PyController>());
     why += std::string(": the table needs ") + x.name + " = " + std::to_string(x.needed) + " > " +
            std::to_string(x.compiled) + ", this build's capacity";
+  } else if (o == ctl::Status::TableBadVersion) {
+    const std::uint32_t v = ctl::table::file_version(bytes, n);
+    why += ": the file is format version " + std::to_string(v) + (v > ctl::table::kVersion ? ", newer than" : ", not one") +
+           " this build reads (versions " + std::to_string(ctl::table::kVersion1) + " to " +
+           std::to_string(ctl::table::kVersion) + ")";
   } else if (o.field) {
     // the file's own value of the parameter refused (a refused file changes nothing of c)
     const ctl::ControllerParams in_file = ctl::table::header_params(bytes);

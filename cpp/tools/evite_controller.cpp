@@ -136,6 +136,11 @@ std::unique_ptr<HostController> load(const std::string& path, uint64_t seed) {
     const evite::ctl::TableExcess x = evite::ctl::first_excess(needs, evite::ctl::compiled_sizes<HostController>());
     why += std::string(": the table needs ") + x.name + " = " + std::to_string(x.needed) + " > " +
            std::to_string(x.compiled) + ", this build's capacity";
+  } else if (s == Status::TableBadVersion) {
+    const uint32_t v = evite::ctl::table::file_version(data, bytes.size());
+    why += ": the file is format version " + std::to_string(v) + (v > evite::ctl::table::kVersion ? ", newer than" : ", not one") +
+           " this build reads (versions " + std::to_string(evite::ctl::table::kVersion1) + " to " +
+           std::to_string(evite::ctl::table::kVersion) + ")";
   } else if (s.field) {
     why += std::string(": ") + s.field;
   }

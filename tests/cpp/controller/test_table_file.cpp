@@ -225,6 +225,17 @@ TEST_CASE("bad_files_are_refused_with_their_reason") {
 }
 
 // every option away from its default: version 2, the options at bytes 68..71
+TEST_CASE("a_refusal_of_the_version_reads_the_files_own") {
+  trained();
+  static std::uint8_t f[16384 + 8];
+  std::memcpy(f, g_file, g_size);
+  CHECK(file_version(f, g_size) == kVersion1);
+  store_u32(f + kOffVersion, 7);
+  CHECK(file_version(f, g_size) == 7);
+  CHECK(file_version(f, kOffVersion + 3) == 0);  // too short to hold one
+  CHECK(file_version(nullptr, 0) == 0);
+}
+
 TEST_CASE("options_go_into_a_version_2_header") {
   trained();
   static C a(1), b(2);

@@ -121,6 +121,12 @@ inline void store_f32(std::uint8_t* p, float f) {
   store_u32(p, bits);
 }
 
+/// The format version a file's header gives, or 0 when its n bytes are too few to hold one (what a refusal of
+/// Status::TableBadVersion names beside the versions this build reads, kVersion1 to kVersion).
+inline std::uint32_t file_version(const std::uint8_t* data, std::size_t n) {
+  return data && n >= kOffVersion + 4 ? load_u32(data + kOffVersion) : 0;
+}
+
 /// CRC-32 as in IEEE 802.3 / zlib (reflected polynomial 0xEDB88320,
 /// initial value and final xor 0xFFFFFFFF), four bits per table lookup.
 inline std::uint32_t crc32(const std::uint8_t* data, std::size_t n) {
