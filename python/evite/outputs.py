@@ -57,6 +57,8 @@ _TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.(?P<uuid>[0-9a-f]{32})\
 
 #: the lock file of an output folder
 LOCK_NAME = ".evite.lock"
+#: what a lock file records of its holder
+_HOLDER = re.compile(r"evite [a-z]+ \(pid \d+ on host [^\s()]+\)")
 
 
 def check_out(out: str | os.PathLike, *, resume: bool = False, force: bool = False) -> list[Path]:
@@ -168,18 +170,34 @@ def folder_lock(folder: str | os.PathLike, command: str):
     import fcntl
     import socket
 
+    from evite.readback import BadFile
+
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
     path = folder / LOCK_NAME
+    if path.is_symlink() or (path.exists() and not path.is_file()):
+        what = "a link" if path.is_symlink() else "a folder" if path.is_dir() else "not a regular file"
+        raise BadFile(path, f"{what}, not a lock file", "remove it")
+    folder.mkdir(parents=True, exist_ok=True)
     fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            holder = os.pread(fd, 512, 0).decode("utf-8", "replace").strip() or "another process"
-            raise ValueError(f"{folder}: in use by {holder}; wait for it to end or choose another folder") from None
+            raise ValueError(f"{folder}: in use by {_holder(os.pread(fd, 512, 0))}; wait for it to end or choose "
+                             f"another folder") from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{command} (pid {os.getpid()} on host {socket.gethostname()})\n".encode(), 0)
         yield path
     finally:
         os.close(fd)
+
+
+def _holder(record: bytes) -> str:
+    """Who holds a lock, as its file records it: the command, pid and host, or, for a record no evite wrote (the
+    file is a record, not data: a lock nobody holds is taken over and rewritten), what it holds, escaped."""
+    from evite.readback import quoted
+
+    text = record.decode("utf-8", "replace").strip()
+    if _HOLDER.fullmatch(text):
+        return text
+    return f"another process (its lock file records {quoted(text)})" if text else "another process"

@@ -77,7 +77,9 @@ def test_a_config_changed_after_the_run_is_refused(small_reproduction, tmp_path,
     assert "motor_noise = 0.05" in text
     cfg.write_text(text.replace("motor_noise = 0.05", "motor_noise = 0.07"))
     assert main(["replay", str(folder), "--method", "curiosity", "--out", str(tmp_path / "p.html"), "--no-progress"]) == 2
-    assert "but the run recorded p1" in capsys.readouterr().err
+    # the run file records the tree that made it: refused before any epoch is rerun, naming the run file
+    err = capsys.readouterr().err
+    assert "runs/easy/curiosity/run00.npz: a run of another config than the folder's config.toml" in err
 
 
 def test_a_phase1_archive_changed_after_the_run_is_refused(small_reproduction, tmp_path, capsys):

@@ -11,6 +11,7 @@ import numpy as np
 
 from evite import _core
 from evite.outputs import atomic_path
+from evite.readback import Array, BadFile, read_npz
 
 ARCHIVE_FORMAT = "evite-archive-1"
 
@@ -79,41 +80,54 @@ class Archive:
             )
 
 
-def load_archive(path) -> Archive:
-    """Reads an archive K written by the evolution run.
+#: what each key of an archive holds: M genomes, E epochs of T steps
+ARCHIVE_KEYS = {
+    "sensors": Array("float32", ("M", "E", "T", _core.NUM_IR)),
+    "motors": Array("float32", ("M", "E", "T", _core.Controller.MOTOR_DIM)),
+    "collisions": Array("int", ("M", "E")),
+    "genomes": Array("float32", ("M", _core.GENOME_SIZE)),
+    "fitness": Array("float", ("M",)),
+    "seeds": Array("uint64", ("M",)),
+    "eps": Array("float", (2,)),
+    "n_clusters": Array("int", (2,)),
+    "arena": Array("text"),
+    "sensor_space": Array("text"),
+    "ir_table": Array("text"),
+}
+#: what to do about a bad archive or best.npz: phase 1 writes both again from its checkpoint
+REWRITE = "remove it and resume (--resume re-runs the archive from checkpoint.npz), or start over with --force"
+
+
+def load_archive(path, *, config=None) -> Archive:
+    """Reads an archive K written by the evolution run, every key checked (evite.readback); with ``config``, also
+    that the archive is of that config's phase 1: its sizes (phase1.parents, phase1.archive_epochs), ε, arena,
+    sensor space and IR table (its steps per epoch are phase 1's, which phase 2 may change).
 
     Raises:
         FileNotFoundError: no such file.
-        ValueError: not an archive, a missing key or inconsistent shapes (named).
+        evite.readback.BadFile: not an archive, a newer format, a missing key, a bad dtype or shape, or the
+            archive of another config (each named).
     """
     path = Path(path)
-    if not path.is_file():
+    if not path.is_file() and not path.is_dir():
         raise FileNotFoundError(f"{path}: no such archive")
-    try:
-        z = np.load(path, allow_pickle=False)
-    except (ValueError, OSError) as e:
-        raise ValueError(f"{path}: not an .npz archive: {e}") from None
-    with z:
-        need = ("format", "sensors", "motors", "collisions", "genomes", "fitness", "seeds", "eps", "n_clusters", "arena")
-        missing = [k for k in need if k not in z.files]
-        if missing:
-            raise ValueError(f"{path}: not an evite archive, missing key(s) {', '.join(missing)}")
-        if str(z["format"]) != ARCHIVE_FORMAT:
-            raise ValueError(f"{path}: archive format '{z['format']}', expected '{ARCHIVE_FORMAT}'")
-        s, m = z["sensors"], z["motors"]
-        if s.ndim != 4 or s.shape[3] != _core.NUM_IR:
-            raise ValueError(f"{path}: key 'sensors' must have shape (M, E, T, {_core.NUM_IR}), got {s.shape}")
-        if m.shape != s.shape[:3] + (_core.Controller.MOTOR_DIM,):
-            raise ValueError(f"{path}: key 'motors' must have shape {s.shape[:3] + (_core.Controller.MOTOR_DIM,)}, "
-                             f"got {m.shape}")
-        g = z["genomes"]
-        if g.shape[0] != s.shape[0] or z["fitness"].shape != (s.shape[0],) or z["seeds"].shape != (s.shape[0],):
-            raise ValueError(f"{path}: keys 'genomes', 'fitness', 'seeds' must have {s.shape[0]} rows")
-        eps, n = z["eps"], z["n_clusters"]
-        return Archive(
-            sensors=s, motors=m, collisions=z["collisions"], genomes=g, fitness=z["fitness"], seeds=z["seeds"],
-            eps_sensor=float(eps[0]), eps_motor=float(eps[1]), n_s=int(n[0]), n_a=int(n[1]), arena=str(z["arena"]),
-            # archives written before the sensor spaces clustered raw values
-            sensor_space=str(z["sensor_space"]) if "sensor_space" in z.files else "raw",
-            ir_table=str(z["ir_table"]) if "ir_table" in z.files else "webots2022",
-        )
+    sizes = {} if config is None else {"M": config.phase1.parents, "E": config.phase1.archive_epochs}
+    # archives written before the sensor spaces clustered raw values
+    z = read_npz(path, ARCHIVE_KEYS, kind="an evite archive", todo=REWRITE, fmt=ARCHIVE_FORMAT, sizes=sizes,
+                 optional=("sensor_space", "ir_table"))
+    eps, n = z["eps"], z["n_clusters"]
+    archive = Archive(
+        sensors=z["sensors"], motors=z["motors"], collisions=z["collisions"], genomes=z["genomes"],
+        fitness=z["fitness"], seeds=z["seeds"], eps_sensor=float(eps[0]), eps_motor=float(eps[1]), n_s=int(n[0]),
+        n_a=int(n[1]), arena=str(z["arena"]), sensor_space=str(z.get("sensor_space", "raw")),
+        ir_table=str(z.get("ir_table", "webots2022")),
+    )
+    if config is not None:
+        recorded = {"phase1.arena": archive.arena, "clusters.eps_sensor": archive.eps_sensor,
+                    "clusters.eps_motor": archive.eps_motor, "clusters.sensor_space": archive.sensor_space,
+                    "sim.ir_table": archive.ir_table}
+        for k, v in recorded.items():
+            if v != config.get(k):
+                raise BadFile(path, f"the archive of another phase 1: it records {k} = {v!r}, the config has "
+                                    f"{config.get(k)!r}", REWRITE)
+    return archive

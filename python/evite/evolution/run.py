@@ -36,6 +36,7 @@ from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
 from evite.params import Config, cpp_values, to_toml
+from evite.readback import Array, BadFile, read_npz
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -138,30 +139,62 @@ def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitnes
     write_bytes(path, buf.getvalue())
 
 
+#: what to do about a bad checkpoint: without it, phase 1 starts again
+RESTART = "remove it (evite reproduce --resume then starts its phase 1 again), or start over with --force"
+#: what to do about a checkpoint of other options
+OTHER_CONFIG = "resume with the options it was made with, or remove it and resume (phase 1 starts again)"
+#: the keys of a checkpoint that say what made it
+_CHECKPOINT_KEYS = {"config": Array("text"), "arena_sha256": Array("text"), "generations_done": Array("int"),
+                    "log": Array("float", ("G", len(LOG_COLUMNS)))}
+#: the fitness's ε-clusters (SensorimotorFitness.state), and the strategy's state (state_dict) of each algo
+_FITNESS_KEYS = {"fitness_sensor_centres": Array("float32", (None, _core.NUM_IR)),
+                 "fitness_motor_centres": Array("float32", (None, _core.Controller.MOTOR_DIM)),
+                 "fitness_eps": Array("float", (2,)), "fitness_sensor_space": Array("text"),
+                 "fitness_ir_table": Array("text"), "fitness_entropy": Array("text")}
+_STRATEGY_KEYS = {
+    "es": {"strategy_generation": Array("int"), "strategy_parents": Array("float32", ("P", _core.GENOME_SIZE)),
+           "strategy_parent_sigma": Array("float", ("P",)), "strategy_parent_fitness": Array("float", ("P",))},
+    "cmaes": {"strategy_fitness_history": Array("float", ("G", "offspring"))},
+}
+
+
 def _load_checkpoint(path: Path, config: Config, arena_sha: str):
+    """A checkpoint's generations done, strategy, fitness and log, every key checked (evite.readback), and that it
+    was made by this config (phase 1's fields, generations aside) on this arena file.
+
+    Raises:
+        evite.readback.BadFile: unreadable, another format, a missing key, a bad dtype or shape, or another config.
+    """
+    kind = "an evite evolution checkpoint"
+    z = read_npz(path, _CHECKPOINT_KEYS, kind=kind, todo=RESTART, fmt=CHECKPOINT_FORMAT)
     try:
-        z = np.load(path, allow_pickle=False)
-    except (ValueError, OSError) as e:
-        raise ValueError(f"{path}: not a readable checkpoint: {e}") from None
-    with z:
-        if "format" not in z.files or str(z["format"]) != CHECKPOINT_FORMAT:
-            raise ValueError(f"{path}: not an evite evolution checkpoint")
         saved = json.loads(str(z["config"]))
-        now = json.loads(_config_key(config))
-        diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
-        if diff:
-            detail = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, now {now.get(k)!r}" for k in diff)
-            raise ValueError(f"{path}: checkpoint is from another config ({detail})")
-        if str(z["arena_sha256"]) != arena_sha:
-            raise ValueError(f"{path}: checkpoint was made on another version of arena '{config.phase1.arena}'")
-        done = int(z["generations_done"])
-        if done > config.phase1.generations:
-            raise ValueError(f"{path}: checkpoint has {done} generations done, more than "
-                             f"phase1.generations={config.phase1.generations}")
-        strategy = make_strategy(config)
-        strategy.load_state_dict({k[len("strategy_"):]: z[k] for k in z.files if k.startswith("strategy_")})
-        fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: z[k] for k in z.files if k.startswith("fitness_")})
-        log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
+    except ValueError:
+        raise BadFile(path, "its config key is not the JSON of a config", RESTART) from None
+    now = json.loads(_config_key(config))
+    diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
+    if diff:
+        detail = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, now {now.get(k)!r}" for k in diff)
+        raise BadFile(path, f"checkpoint is from another config ({detail})", OTHER_CONFIG)
+    if str(z["arena_sha256"]) != arena_sha:
+        raise BadFile(path, f"checkpoint was made on another version of arena '{config.phase1.arena}'", OTHER_CONFIG)
+    done = int(z["generations_done"])
+    if done > config.phase1.generations:
+        raise ValueError(f"{path}: checkpoint has {done} generations done, more than "
+                         f"phase1.generations={config.phase1.generations}")
+    if len(z["log"]) != done:
+        raise BadFile(path, f"records {done} generations done but its log has {len(z['log'])} rows", RESTART)
+    state = read_npz(path, {**_FITNESS_KEYS, **_STRATEGY_KEYS[config.phase1.algo]}, kind=kind, todo=RESTART,
+                     sizes={"G": done, "offspring": config.phase1.offspring},
+                     optional=("fitness_sensor_space", "fitness_ir_table", "fitness_entropy"))
+    strategy = make_strategy(config)
+    try:
+        strategy.load_state_dict({k[len("strategy_"):]: v for k, v in state.items() if k.startswith("strategy_")})
+        fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: v for k, v in state.items()
+                                                  if k.startswith("fitness_")})
+    except ValueError as e:
+        raise BadFile(path, f"its state does not load: {e}", RESTART) from None
+    log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
     return done, strategy, fitness, log
 
 
@@ -309,15 +342,24 @@ GENOME_LAYOUT = (
 )
 
 
-def load_best(path) -> tuple[np.ndarray, np.ndarray]:
-    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz."""
+def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz, every key checked
+    (evite.readback); with ``config``, also that it holds that config's phase1.parents genomes.
+
+    Raises:
+        FileNotFoundError: no such file.
+        evite.readback.BadFile: not a best-genomes file, or one of another config.
+    """
+    from evite.evolution.archive import REWRITE
+
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise FileNotFoundError(f"{path}: no such file")
-    with np.load(path, allow_pickle=False) as z:
-        if "genomes" not in z.files or "fitness" not in z.files:
-            raise ValueError(f"{path}: not a best-genomes file (keys genomes, fitness)")
-        g = z["genomes"]
-        if g.ndim != 2 or g.shape[1] != _core.GENOME_SIZE:
-            raise ValueError(f"{path}: key 'genomes' must have shape (M, {_core.GENOME_SIZE}), got {g.shape}")
-        return g, z["fitness"]
+    sizes = {"M": config.phase1.parents} if config is not None else {}
+    z = read_npz(path, BEST_KEYS, kind="a best-genomes file", todo=REWRITE, sizes=sizes, optional=("layout",))
+    return z["genomes"], z["fitness"]
+
+
+#: what each key of best.npz holds
+BEST_KEYS = {"genomes": Array("float32", ("M", _core.GENOME_SIZE)), "fitness": Array("float", ("M",)),
+             "layout": Array("text")}

@@ -233,7 +233,9 @@ def explore_config(args) -> tuple[params.Config, Path]:
         base = p1 / "config.toml"
         if not base.is_file():
             raise FileNotFoundError(f"{base}: not a finished phase-1 run directory (evite evolve --out {p1})")
-        config = params.read_toml(base)
+        from evite.evolution.archive import REWRITE
+
+        config = params.read_folder_config(base, todo=REWRITE)
         given = params.flag_values(args)
         if "experiment.arenas" not in given:
             config = config.with_values({"experiment.arenas": (config.phase1.arena,)})

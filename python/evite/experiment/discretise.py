@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import numpy as np
 from evite import _core
 from evite.evolution.fitness import epsilon_count
 from evite.outputs import atomic_path
+from evite.readback import Array, BadFile, read_npz
 from evite.tables import sampling_boxes
 
 _SCORE = _core.defaults()["score"]
@@ -173,18 +175,51 @@ def save_discretisation(disc: Discretisation, path: str | os.PathLike) -> Path:
     return Path(path)
 
 
-def load_discretisation(path: str | os.PathLike) -> Discretisation:
-    """Reads what :func:`save_discretisation` wrote (ValueError naming the file and a missing key)."""
-    with np.load(path, allow_pickle=False) as z:
-        kw = {}
-        for f in dataclasses.fields(Discretisation):
-            if f.name not in z.files and f.default is not dataclasses.MISSING:
-                continue  # written before the field existed: its default
-            if f.name not in z.files:
-                raise ValueError(f"{path}: not a discretisation file (no key '{f.name}')")
-            v = z[f.name]
-            kw[f.name] = v if v.ndim else v.item()
-    return Discretisation(**kw)
+#: what each key of a discretisation file holds (the fields of Discretisation)
+DISCRETISATION_KEYS = {
+    "sensor_centres": Array("float32", ("n_s", _core.NUM_IR)),
+    "motor_centres": Array("float32", ("n_a", _core.Controller.MOTOR_DIM)),
+    "box_lo": Array("float32", ("n_a", _core.Controller.MOTOR_DIM)),
+    "box_hi": Array("float32", ("n_a", _core.Controller.MOTOR_DIM)),
+    "n_s": Array("int"), "n_a": Array("int"), "eps_sensor": Array("float"), "eps_motor": Array("float"),
+    "sensor_distortion": Array("float"), "motor_distortion": Array("float"),
+    "sensor_restart_distortions": Array("float", ("P",)), "motor_restart_distortions": Array("float", ("P",)),
+    "sensor_space": Array("text"), "ir_table": Array("text"),
+}
+#: what to do about a bad discretisation where it is not recomputed at once
+RECOMPUTE = "remove it and resume (it is a cache: the resume computes it again)"
+
+
+def load_discretisation(path: str | os.PathLike, *, config=None) -> Discretisation:
+    """Reads what :func:`save_discretisation` wrote, every key checked (evite.readback): the centres finite, each
+    box's corners ordered, the counts those of the centres; with ``config``, also that it was made under that
+    config (ε, restarts, sensor space and IR table).
+
+    Raises:
+        evite.readback.BadFile: unreadable, a missing key, a bad dtype, shape or value, or another config.
+    """
+    kind = "a discretisation file"
+    optional = [f.name for f in dataclasses.fields(Discretisation) if f.default is not dataclasses.MISSING]
+    sizes = {"P": config.clusters.restarts} if config is not None else {}
+    z = read_npz(path, DISCRETISATION_KEYS, kind=kind, todo=RECOMPUTE, optional=optional, sizes=sizes)
+    # written before a field existed: its default
+    kw = {k: (v if v.ndim else v.item()) for k, v in z.items()}
+    disc = Discretisation(**kw)
+    if (disc.n_s, disc.n_a) != (len(disc.sensor_centres), len(disc.motor_centres)):
+        raise BadFile(path, f"records n_s {disc.n_s}, n_a {disc.n_a} for {len(disc.sensor_centres)} sensor and "
+                            f"{len(disc.motor_centres)} motor centres", RECOMPUTE)
+    if not all(np.isfinite(a).all() for a in (disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi)):
+        raise BadFile(path, "holds a centre or box that is not finite", RECOMPUTE)
+    if not (disc.box_lo <= disc.box_hi).all():
+        raise BadFile(path, "holds a sampling box whose lower corner is above its upper one", RECOMPUTE)
+    if config is not None:
+        made = {"clusters.eps_sensor": disc.eps_sensor, "clusters.eps_motor": disc.eps_motor,
+                "clusters.sensor_space": disc.sensor_space, "sim.ir_table": disc.ir_table}
+        for k, v in made.items():
+            if v != config.get(k):
+                raise BadFile(path, f"made under another config: it records {k} = {v!r}, the config has "
+                                    f"{config.get(k)!r}", RECOMPUTE)
+    return disc
 
 
 def discretisation_key(archive_path, config) -> str:
@@ -222,13 +257,13 @@ def ensure_discretisation(phase1_dir, config, *, progress: bool = False) -> tupl
 
     archive_path = Path(phase1_dir) / "archive.npz"
     path = discretisation_path(phase1_dir, config)
-    if path.is_file():
-        return path, load_discretisation(path)
-    k = load_archive(archive_path)
+    if path.exists():
+        try:
+            return path, load_discretisation(path, config=config)
+        except BadFile as e:  # a cache: made again, and said so
+            print(f"evite: {e.path}: {e.what}; it is a cache: computing it again", file=sys.stderr)
+    k = load_archive(archive_path, config=config)
     c = config.clusters
-    if (k.sensor_space, k.ir_table) != (c.sensor_space, config.sim.ir_table):
-        raise ValueError(f"{archive_path}: the archive's sensor space and IR table are {k.sensor_space}, {k.ir_table}; "
-                         f"the config's {c.sensor_space}, {config.sim.ir_table}")
     disc = discretise(k.sensor_vectors, k.motor_vectors, eps_sensor=c.eps_sensor, eps_motor=c.eps_motor,
                       sensor_space=c.sensor_space, ir_table=k.ir_table, restarts=c.restarts,
                       target=parse_target(c.target), seed=config.seed, kmeans_input=c.kmeans_input,

@@ -4,15 +4,77 @@ their format, the methods an arena runs. The reproduction writes them (``reprodu
 
 from __future__ import annotations
 
+import hashlib
+import json
 from pathlib import Path
 
 import numpy as np
 
 from evite.params import Config
+from evite.readback import RERUN, Array, Arrays, BadFile, read_npz
 
 
 #: the format a run file (runs/ARENA/METHOD/runNN.npz) names itself by
 RESULT_FORMAT = "evite-run-1"
+
+
+#: what to do about a reproduction's bad config.toml: every other file is checked against the options given
+CONFIG_TODO = ("remove it and resume with the run's own options (every file is checked against them), or start over "
+               "with --force")
+#: what a run file names itself by: its (arena, method, run) and the tree that made it
+RUN_IDENTITY = {"arena": Array("text"), "method": Array("text"), "run": Array("int"), "seed": Array("uint64"),
+                "config_sha256": Array("text")}
+
+
+#: what the rest of a run file holds, beside its per-epoch coverage counts (reproduce.COUNT_ARRAYS): E epochs on a
+#: visit grid of X x Y squares; what the robot did (for the mechanism table), the EvITE controller's choices among
+#: its S states and A actions with their centres
+RUN_KEYS = {
+    "collisions": Array("int", ("E",)), "modes": Array("int", ("E", 3)), "visits_early": Array("int", ("X", "Y")),
+    "visits_all": Array("int", ("X", "Y")), "n_s": Array("int"), "n_a": Array("int"), "path_m": Array("float", ("E",)),
+    "net_m": Array("float", ("E",)), "free_steps": Array("int", ("E",)), "decisions": Array("int", ("S", "A")),
+    "sensor_centres": Array("float32", ("S", 8)), "motor_centres": Array("float32", ("A", 2)),
+    "sensor_space": Array("text"), "ir_table": Array("text"),
+}
+#: the keys of RUN_KEYS that a run file may lack: the EvITE controller's alone, and those of files written before
+#: the mechanism table
+RUN_OPTIONAL = ("path_m", "net_m", "free_steps", "decisions", "sensor_centres", "motor_centres", "sensor_space",
+                "ir_table")
+
+
+def config_sha256(config: Config) -> str:
+    """The SHA-256 of a tree's fields and values: what a run file records of the config that made it."""
+    return hashlib.sha256(json.dumps(config.to_dict(), sort_keys=True).encode()).hexdigest()
+
+
+def read_run_file(path: Path, keys: dict[str, Array], *, config: Config | None = None, optional=()) -> Arrays:
+    """The ``keys`` of a run file (runs/ARENA/METHOD/runNN.npz), every key checked (evite.readback), and that it is
+    the run its path names; with ``config``, also that the config made it: its seed, the epochs of every per-epoch
+    array and the config's hash (files written before the hash was recorded are checked without it).
+
+    Raises:
+        FileNotFoundError: no such file.
+        evite.readback.BadFile: unreadable, another format, a missing key, a bad dtype or shape, another run's
+            file, or a run of another config.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no such run file")
+    sizes = {"E": config.experiment.epochs} if config is not None else {}
+    z = read_npz(path, {**RUN_IDENTITY, **keys}, kind="a run file", todo=RERUN, fmt=RESULT_FORMAT, sizes=sizes,
+                 optional=("config_sha256", *optional))
+    where = (path.parent.parent.name, path.parent.name, path.stem)
+    have = (str(z["arena"]), str(z["method"]), f"run{int(z['run']):02d}")
+    if have != where:
+        raise BadFile(path, f"the run file of {'/'.join(have)}, not of {'/'.join(where)}", RERUN)
+    if config is not None:
+        other = f"a run of another config than the folder's config.toml (or the options given): {{}}"
+        todo = f"restore the config.toml it was run with, or {RERUN}"
+        if int(z["seed"]) != run_seed(config, have[0], have[1], int(z["run"])):
+            raise BadFile(path, other.format(f"its world seed {int(z['seed'])} is not this config's"), todo)
+        if "config_sha256" in z and str(z["config_sha256"]) != config_sha256(config):
+            raise BadFile(path, other.format("the tree it records differs"), todo)
+    return z
 
 
 def arena_name(a: str) -> str:

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
-from evite.params import Config, read_facts, read_toml
+from evite.params import Config, read_facts, read_folder_config
+from evite.readback import BadFile
 
 #: the methods whose controller is the EvITE controller, with a state, a mode and Q rows
 LEARNING_METHODS = ("im", "evite", "evite_local")
@@ -160,7 +161,7 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     out = []
     for m in methods:
         path = result_path(folder, arena_entry, m, run)
-        recorded = _read_run_file(path)
+        recorded = _read_run_file(path, config)
         source_arena = arena if m == "evite_local" else arena_name(config.phase1.arena)
         p1_dir, p1_config = p1_runs[(source_arena, None if shared else run)]
         disc = None
@@ -176,19 +177,21 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     return out
 
 
-def _read_run_file(path: Path) -> tuple:
-    """The recorded (p1, p2, collisions) of each epoch of a reproduction's run file."""
-    from evite.experiment.layout import RESULT_FORMAT
+def _read_run_file(path: Path, config: Config) -> tuple:
+    """The recorded (p1, p2, collisions) of each epoch of a reproduction's run file, checked to be a run of the
+    reproduction's config (``layout.read_run_file``)."""
+    from evite.experiment.layout import read_run_file
+    from evite.readback import Array
 
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such run file: the reproduction is not finished")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            if "format" not in z.files or str(z["format"]) != RESULT_FORMAT:
-                raise ValueError(f"{path}: not a run result ({RESULT_FORMAT})")
-            return tuple(zip(z["p1"].tolist(), z["p2"].tolist(), z["collisions"].tolist()))
-    except (OSError, KeyError) as e:
-        raise ValueError(f"{path}: not a readable run file ({e})") from None
+    z = read_run_file(path, {k: Array("int", ("E",)) for k in ("p1", "p2", "collisions")}, config=config)
+    return tuple(zip(z["p1"].tolist(), z["p2"].tolist(), z["collisions"].tolist()))
+
+
+def explore_again(folder: Path) -> str:
+    """What to do about a bad file of an explore folder: run it again, from its own config."""
+    return f"run the explore again (evite explore --config {folder / 'config.toml'} --out {folder} --force)"
 
 
 def explore_source(folder) -> RunSource:
@@ -201,23 +204,30 @@ def explore_source(folder) -> RunSource:
     from evite.experiment.explore import world_options
 
     folder = Path(folder)
-    config = read_toml(folder / "config.toml")
+    config = read_folder_config(folder / "config.toml", todo=explore_again(folder))
     facts = read_facts(folder / "config.toml")
     method, arena = config.experiment.methods[0], config.experiment.arenas[0]
     table = folder / "tables-initial.evtab"
     phase1 = facts.get("phase1_dir")
     if method in ("im", "evite") and not table.is_file():
         raise FileNotFoundError(f"{table}: no such table file: the explore run is not finished")
+    if method in ("im", "evite"):
+        from evite.tables import read_tables
+
+        try:
+            read_tables(table)  # the C++ reader checks every byte
+        except ValueError as e:
+            raise BadFile(table, str(e).removeprefix(f"{table}: "), explore_again(folder)) from None
     if method == "curiosity" and not (phase1 and (Path(phase1) / "best.npz").is_file()):
         raise FileNotFoundError(f"{folder / 'config.toml'}: its phase-1 folder {phase1} has no best.npz")
     record = folder / "epochs.csv"
     return RunSource(label=_label(method), method=method, arena=arena, seed=config.seed, steps=config.sim.steps,
                      epochs=config.experiment.epochs, world=world_options(config.sim), config=config.to_dict(),
                      phase1=phase1, table=str(table) if method in ("im", "evite") else None, record=str(record),
-                     recorded=_read_epochs_csv(record))
+                     recorded=_read_epochs_csv(record, explore_again(folder)))
 
 
-def _read_epochs_csv(path: Path) -> tuple:
+def _read_epochs_csv(path: Path, todo: str) -> tuple:
     """The (p1, p2, collisions) of each epoch of an explore folder's epochs.csv."""
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such file: the explore run is not finished")
@@ -225,8 +235,8 @@ def _read_epochs_csv(path: Path) -> tuple:
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
         return tuple((int(r["p1"]), int(r["p2"]), int(r["collisions"])) for r in rows)
-    except (KeyError, TypeError, ValueError):
-        raise ValueError(f"{path}: not an explore run's epochs.csv (columns epoch, p1, p2, collisions, ...)") from None
+    except (KeyError, TypeError, ValueError, UnicodeDecodeError):
+        raise BadFile(path, "not an explore run's epochs.csv (columns epoch, p1, p2, collisions, ...)", todo) from None
 
 
 def table_source(table, *, arena: str, seed: int, steps: int) -> RunSource:
@@ -268,7 +278,9 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
                              f"reproduction folder")
         return [explore_source(path)]
     if (path / "runs").is_dir():
-        config = read_toml(path / "config.toml")
+        from evite.experiment.layout import CONFIG_TODO
+
+        config = read_folder_config(path / "config.toml", todo=CONFIG_TODO)
         # a sweep's reproductions share the phase-1 runs of the folder above them
         root = path if (path / "phase1").is_dir() or not (path.parent / "phase1").is_dir() else path.parent
         return reproduction_sources(config, path, arena=arena, methods=methods, run=run, phase1_root=root)

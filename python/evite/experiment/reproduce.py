@@ -15,15 +15,17 @@ from pathlib import Path
 import numpy as np
 
 from evite import arenas
-from evite.evolution.config import phase1_key
+from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.run import run_evolution
 from evite.experiment import report
-from evite.experiment.layout import RESULT_FORMAT, arena_name, methods_in, phase1_runs, result_path, run_seed
+from evite.experiment.layout import (CONFIG_TODO, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
+                                     methods_in, phase1_runs, read_run_file, result_path, run_seed)
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
-from evite.params import Config, read_toml, to_toml
+from evite.params import Config, check_listed, read_facts, read_folder_config, to_toml
 from evite.progress import bar, stage
+from evite.readback import Array, BadFile
 
 
 def check_config(config: Config) -> None:
@@ -45,13 +47,33 @@ def finished_phase1(config: Config, d: Path) -> bool:
     Raises:
         ValueError: d holds a finished phase 1 of another config.
     """
-    if not ((d / "archive.npz").is_file() and (d / "best.npz").is_file()):
-        return False
-    have = phase1_key(read_toml(d / "config.toml"))
+    from evite.evolution.archive import REWRITE, load_archive
+    from evite.evolution.run import load_best
+
+    if not all((d / f).exists() for f in ("archive.npz", "best.npz", "config.toml")):
+        return False  # unfinished, or an output removed: the run resumes from its checkpoint and writes it again
+    have = phase1_key(read_folder_config(d / "config.toml", todo=REWRITE))
+    # the facts of the run close its config.toml: a file cut short lacks them
+    sha = read_facts(d / "config.toml").get("arena_sha256")
+    if sha is None:
+        raise BadFile(d / "config.toml", "lists no arena_sha256 in its [run] facts: cut short, or not a phase-1 "
+                                         "run's", REWRITE)
+    if sha != arena_text(config.phase1.arena)[2]:
+        raise BadFile(d / "config.toml", f"phase 1 ran on another version of arena '{config.phase1.arena}'",
+                      "restore the arena file it ran on, or start over with --force")
     want = phase1_key(config)
     if have != want:
-        diff = ", ".join(k for k in want if have.get(k) != want[k])
-        raise ValueError(f"{d}: holds a phase 1 of another config (fields {diff})")
+        diff = [k for k in want if have.get(k) != want[k]]
+        check_listed(d / "config.toml", diff, todo=REWRITE)
+        raise ValueError(f"{d}: holds a phase 1 of another config (fields {', '.join(diff)})")
+    # the outputs are those of this config, and of one run: best.npz holds the genomes the archive re-ran
+    archive = load_archive(d / "archive.npz", config=config)
+    if archive.sensors.shape[2] != config.sim.steps:
+        raise BadFile(d / "archive.npz", f"the archive of another phase 1: its epochs are {archive.sensors.shape[2]} "
+                                         f"steps, the config's sim.steps {config.sim.steps}", REWRITE)
+    genomes, _ = load_best(d / "best.npz", config=config)
+    if genomes.tobytes() != archive.genomes.tobytes():
+        raise BadFile(d / "best.npz", f"its genomes are not those {d / 'archive.npz'} re-ran", REWRITE)
     return True
 
 
@@ -96,7 +118,8 @@ def run_one(task: dict) -> str:
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
             np.savez(f, format=np.array(RESULT_FORMAT), arena=np.array(arena_name(entry)), method=np.array(method),
-                     run=np.array(run), seed=np.array(seed, dtype=np.uint64), **counts,
+                     run=np.array(run), seed=np.array(seed, dtype=np.uint64),
+                     config_sha256=np.array(config_sha256(config)), **counts,
                      collisions=r["collisions"], modes=r["modes"], visits_early=r["cumulative_snapshot"],
                      visits_all=r["cumulative"], n_s=np.array(disc.n_s), n_a=np.array(disc.n_a), **motion)
     return str(path)
@@ -112,20 +135,27 @@ COUNT_ARRAYS = tuple(dict.fromkeys(k for pair in MEASURES.values() for k in pair
 MOTION_ARRAYS = ("path_m", "net_m", "free_steps")
 
 
-def load_result(path: Path, measure: str) -> report.RunResult:
-    """A run's result, its p1 and p2 by the given coverage measure (experiment.measure)."""
+def read_result(path: Path, config: Config | None = None):
+    """Every array of a run file, each checked, and with ``config`` that the config made it
+    (``layout.read_run_file``); a measure's counts may be missing (a file written before the measure)."""
+    counts = {k: Array("int", ("E",)) for k in COUNT_ARRAYS}
+    return read_run_file(path, {**counts, **RUN_KEYS}, config=config,
+                         optional=(*(k for k in COUNT_ARRAYS if k != "p1_run"), *RUN_OPTIONAL))
+
+
+def load_result(path: Path, measure: str, *, config: Config | None = None) -> report.RunResult:
+    """A run's result, its p1 and p2 by the given coverage measure (experiment.measure); with ``config``, checked
+    to be a run of that config (evite.readback.BadFile otherwise)."""
     from evite.experiment.mechanism import Motion
 
-    with np.load(path, allow_pickle=False) as z:
-        if str(z["format"]) != RESULT_FORMAT:
-            raise ValueError(f"{path}: not a run result ({RESULT_FORMAT})")
-        k1, k2 = MEASURES[measure]
-        if k1 not in z.files or k2 not in z.files:
-            raise ValueError(f"{path}: written before the {measure} measure was recorded: rerun it")
-        return report.RunResult(arena=str(z["arena"]), method=str(z["method"]), run=int(z["run"]), p1=z[k1], p2=z[k2],
-                                collisions=z["collisions"], visits_early=z["visits_early"], visits_all=z["visits_all"],
-                                n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"], measure=measure,
-                                p1_run=z["p1_run"], motion=Motion.from_result_file(z))
+    z = read_result(path, config)
+    k1, k2 = MEASURES[measure]
+    if k1 not in z.files or k2 not in z.files:
+        raise ValueError(f"{path}: written before the {measure} measure was recorded: rerun it")
+    return report.RunResult(arena=str(z["arena"]), method=str(z["method"]), run=int(z["run"]), p1=z[k1], p2=z[k2],
+                            collisions=z["collisions"], visits_early=z["visits_early"], visits_all=z["visits_all"],
+                            n_s=int(z["n_s"]), n_a=int(z["n_a"]), modes=z["modes"], measure=measure,
+                            p1_run=z["p1_run"], motion=Motion.from_result_file(z))
 
 
 # ---------------------------------------------------------------- the whole reproduction
@@ -163,15 +193,18 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
     out = Path(out)
     check_config(config)
     cfg_path = out / "config.toml"
-    if cfg_path.is_file():
-        old = read_toml(cfg_path)
+    if cfg_path.exists():
         if not resume:
             raise ValueError(f"{out} already holds a reproduction: add --resume to continue it, or choose another --out")
+        old = read_folder_config(cfg_path, todo=CONFIG_TODO)
         if old != config:
+            check_listed(cfg_path, old.diff(config), todo=CONFIG_TODO)
             raise ValueError(f"{cfg_path}: the reproduction there has another config (fields {', '.join(old.diff(config))}); "
                              f"resume it with the same options, or with --config {cfg_path}")
     elif resume and out.exists() and any(p.name != LOCK_NAME for p in out.iterdir()):
-        raise ValueError(f"{out}: --resume but no config.toml there")
+        # a reproduction's folders without their config.toml resume: every file in them is checked against the config
+        if not ((out / "runs").is_dir() or (out / "phase1").is_dir()):
+            raise ValueError(f"{out}: --resume but no config.toml there, nor a reproduction's runs/ or phase1/")
     for d, c in phase1_runs(config, Path(phase1_root) if phase1_root is not None else out).values():
         finished_phase1(c, d)  # a phase 1 of another config is refused before anything is written
     # one writer per output folder; a resumed run first drops a killed writer's temporaries
@@ -194,7 +227,10 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             for key, (d, c) in p1.items()}
 
     all_tasks = tasks(config, out, p1, disc)
-    todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).is_file()]
+    todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).exists()]
+    for p in result_paths(config, out):
+        if p.exists():
+            read_result(p, config)  # a run file found is this config's, whole, before any run is made
     with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
         for _ in executor.map_unordered(run_one, todo):
             b.update(1)
@@ -239,7 +275,7 @@ def write_report(config: Config, out: Path, *, measure: str | None = None, dest:
         raise FileNotFoundError(f"{out}: {len(missing)} of {len(files)} run files are missing (first: {missing[0]}); "
                                 f"finish the reproduction with evite reproduce --config {out / 'config.toml'} "
                                 f"--out {out} --resume")
-    by_measure = {m: [load_result(p, m) for p in files] for m in report.MEASURE_ORDER}
+    by_measure = {m: [load_result(p, m, config=config) for p in files] for m in report.MEASURE_ORDER}
     results = by_measure[measure]
     paths = report.write_all(results, dest, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
                              arenas={arena_name(a): arenas.load(a) for a in config.experiment.arenas})
@@ -257,7 +293,7 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
         ValueError: ``out`` with ``"all"``.
     """
     folder = Path(folder)
-    config = read_toml(folder / "config.toml")
+    config = read_folder_config(folder / "config.toml", todo=CONFIG_TODO)
     if measure == "all":
         if out is not None:
             raise ValueError("--out takes one measure: with --measure all each goes to DIR/measure-NAME/")

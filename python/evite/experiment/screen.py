@@ -28,8 +28,10 @@ import numpy as np
 
 from evite import params
 from evite.evolution.config import phase1_key
+from evite.experiment.layout import CONFIG_TODO
 from evite.experiment.report import MEASURE_NAMES
 from evite.outputs import write_text
+from evite.readback import BadFile
 
 #: the robot's budget of (state, action) pairs at lam = 500, mu = 60 (docs/controller.md)
 ROBOT_PAIRS = 288
@@ -158,19 +160,20 @@ def report_screen(out) -> dict:
     from evite.experiment.reproduce import load_result
 
     out = Path(out)
-    base = params.read_toml(out / "config.toml")
+    base = params.read_folder_config(out / "config.toml", todo=CONFIG_TODO)
     entries = json.loads((out / "readings.json").read_text())
     rows = []
     for e in entries:
         folder = out / e["folder"]
         files = sorted(folder.glob("runs/*/*/run*.npz")) if folder.is_dir() else []
-        config = params.read_toml(folder / "config.toml") if (folder / "config.toml").is_file() else None
+        config = (params.read_folder_config(folder / "config.toml", todo=CONFIG_TODO)
+                  if (folder / "config.toml").is_file() else None)
         if config is None or not files:
             c = base.with_values({k: params.parse_value(k, v) for k, v in e["changes"].items()})
             why = (folder / NOT_RUN).read_text().strip() if (folder / NOT_RUN).is_file() else "not run yet"
             rows.append(failed(e["name"], c, why, base=base))
             continue
-        results = [load_result(f, config.experiment.measure) for f in files]
+        results = [load_result(f, config.experiment.measure, config=config) for f in files]
         rows.append(summarise(e["name"], config, results, base=base))
     write_screen(rows, out)
     return {"rows": rows}
@@ -192,6 +195,8 @@ def run_screen(base: params.Config, readings: list[dict], out, *, executor, prog
         p1_root = out / "phase1" / _key_hash(config)
         try:
             r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root)
+        except BadFile:
+            raise  # a damaged file of the screen's folder stops the screen, naming it
         except ValueError as e:
             # a reading the controller cannot run (e.g. more clusters than it holds) is a finding, not a stop
             write_text(sub / NOT_RUN, str(e) + "\n")

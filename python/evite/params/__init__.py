@@ -25,7 +25,8 @@ from evite.params.flags import (add_config_flag, add_flags, base_of_args, config
 from evite.params.readings import (DEFAULT_READING, OPEN_CHOICES, PRESETS, READINGS, default_config, preset,
                                    with_reading)
 from evite.params.spec import Section, Spec, cpp_param, param
-from evite.params.tomlfile import FACTS_TABLE, TOML_FORMAT, from_toml_text, read_facts, read_toml, to_toml
+from evite.params.tomlfile import (FACTS_TABLE, TOML_FORMAT, check_listed, from_toml_text, read_facts, read_folder_config,
+                                   read_toml, to_toml)
 from evite.params.tree import (DISCRETISATION_FIELDS, METHODS, SECTIONS, ClusterParams, Config, ExperimentParams,
                                Phase1Params, Phase2Params, SimParams, cpp_values, field_kind, field_names, field_spec,
                                parse_value, walk)
@@ -33,7 +34,7 @@ from evite.params.tree import (DISCRETISATION_FIELDS, METHODS, SECTIONS, Cluster
 __all__ = [
     "ClusterParams", "Config", "DEFAULT_READING", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
     "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
-    "add_config_flag", "add_flags", "base_of_args", "config_from_args", "cpp_param", "cpp_values", "default_config", "field_kind",
+    "add_config_flag", "add_flags", "base_of_args", "check_listed", "config_from_args", "cpp_param", "cpp_values", "default_config", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",
-    "read_facts", "read_toml", "section_fields", "to_toml", "walk", "with_reading",
+    "read_facts", "read_folder_config", "read_toml", "section_fields", "to_toml", "walk", "with_reading",
 ]

@@ -90,6 +90,64 @@ def read_toml(path) -> Config:
     return from_toml_text(text, source=str(path))
 
 
+def read_folder_config(path, *, todo: str) -> Config:
+    """The config.toml that a tool wrote into its folder, checked to be one: it begins with the format line
+    ``# evite-config-1`` (a newer version is refused, naming both) and parses as the tree; ``todo`` says what to do
+    about a bad one. A field the file does not list takes its default (a file written before the field existed).
+
+    Raises:
+        FileNotFoundError: no such file.
+        evite.readback.BadFile: empty, not text, not a config evite wrote, of a newer format, or not a valid tree.
+    """
+    from evite.readback import BadFile, check_format, quoted
+
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{path}: no such config file") from None
+    except IsADirectoryError:
+        raise BadFile(path, "a folder, not a config file", todo) from None
+    except OSError as e:
+        raise BadFile(path, f"cannot be read: {e.strerror}", todo) from None
+    if not data.strip():
+        raise BadFile(path, "an empty file, not a config", todo)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise BadFile(path, f"not a config: byte 0x{data[e.start]:02x} at offset {e.start} is not UTF-8 text", todo) from None
+    first = text.split("\n", 1)[0]
+    if not first.startswith("# evite-config-"):
+        raise BadFile(path, f"not a config evite wrote: its first line is {quoted(first)}, not '# {TOML_FORMAT}: ...'",
+                      todo)
+    check_format(path, first[2:].split(":", 1)[0].strip(), TOML_FORMAT, kind="a config", todo=todo)
+    try:
+        return from_toml_text(text, source=str(path))
+    except ValueError as e:
+        raise BadFile(path, str(e).removeprefix(f"{path}: "), todo) from None
+
+
+def check_listed(path, names, *, todo: str) -> None:
+    """Refuses a config.toml (read by :func:`read_folder_config`) that does not list every field of ``names``:
+    where a folder's config differs from the one asked for only in fields its file omits, the file is not another
+    config but one cut short, or one written before those fields existed.
+
+    Raises:
+        evite.readback.BadFile: naming the fields the file lacks.
+    """
+    from evite.readback import BadFile
+
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    listed = set()
+    for k, v in data.items():
+        if k != FACTS_TABLE:
+            listed |= {f"{k}.{f}" for f in v} if isinstance(v, dict) else {k}
+    absent = [k for k in names if k not in listed]
+    if absent:
+        raise BadFile(path, f"lists no {', '.join(absent)}: cut short, or written by an older evite", todo)
+
+
 def read_facts(path) -> dict:
     """The ``[run]`` facts table of a config.toml ({} if none)."""
     with open(path, "rb") as f:
