@@ -222,6 +222,20 @@ def run(args) -> int:
     return status
 
 
+def _os_error(e: OSError) -> str:
+    """An OSError in one line: a result that could not be written says so itself (evite.outputs.WriteFailed); any
+    other names its file, the reason and the errno's name."""
+    import errno
+
+    from evite.outputs import WriteFailed
+
+    if isinstance(e, WriteFailed):
+        return str(e)
+    where = f"{e.filename}: " if e.filename else ""
+    name = f" ({errno.errorcode[e.errno]})" if e.errno in errno.errorcode else ""
+    return f"{where}{e.strerror or e}{name}"
+
+
 def _status(args) -> int:
     """The exit status of a command: a user error is one line and 2, an interrupt 130, a bug a traceback and 3."""
     try:
@@ -229,9 +243,8 @@ def _status(args) -> int:
     except (ValueError, FileNotFoundError, RuntimeError) as e:
         print(f"evite {args.command}: error: {e}", file=sys.stderr)
         return 2
-    except OSError as e:  # a folder that cannot be written, a full disk: the path and the reason, no traceback
-        where = f"{e.filename}: " if e.filename else ""
-        print(f"evite {args.command}: error: {where}{e.strerror or e}", file=sys.stderr)
+    except OSError as e:  # a folder that cannot be written, a full disk: the path, the reason and the errno
+        print(f"evite {args.command}: error: {_os_error(e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"evite {args.command}: interrupted", file=sys.stderr)

@@ -3,30 +3,74 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import uuid
 from pathlib import Path
 
 
+class WriteFailed(OSError):
+    """A file that could not be written (a full disk, a read-only folder): ``str()`` is one line naming the file,
+    not its temporary, and the errno. Nothing of the new content is left: the file keeps what it held before.
+
+    Constructed as an OSError, ``WriteFailed(errno, strerror, filename)``, so that it crosses from a worker process.
+    """
+
+    def __str__(self) -> str:
+        name = errno.errorcode.get(self.errno, str(self.errno))
+        return (f"{self.filename}: cannot write it: {self.strerror} ({name}); the file is as it was before: free space "
+                f"or make its folder writable, then run again (with --resume to continue)")
+
+
+#: the errors of a write that say the disk, not the data, is at fault
+_WRITE_ERRORS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EFBIG, errno.EIO, errno.EACCES, errno.EPERM}
+
+
+def _write_failed(path: Path, e: OSError, tmp: str | None = None) -> OSError:
+    """``e`` as a WriteFailed naming ``path``, when it is a failure to write ``path`` (its temporary, or its folder);
+    any other error as it is."""
+    if isinstance(e, WriteFailed) or e.errno not in _WRITE_ERRORS:
+        return e
+    if e.filename not in (None, tmp, str(path)) and not str(path).startswith(str(e.filename)):
+        return e
+    return WriteFailed(e.errno, e.strerror or os.strerror(e.errno), str(path))
+
+
+def _commit(tmp: str, path: Path) -> None:
+    """The bytes of ``tmp`` reach the disk, then ``path`` names them, in one rename."""
+    with open(tmp, "rb+") as f:
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike):
-    """Yields a temporary path beside ``path``; on success it replaces ``path`` in one rename."""
+    """Yields a temporary path beside ``path``; on success it replaces ``path`` in one rename.
+
+    This is the one function through which every result is written. A write that fails (an exception in the
+    block, or in the fsync and rename after it) removes the temporary and leaves ``path`` as it was; a failure
+    of the disk (ENOSPC, EROFS, EDQUOT, ...) is raised as :class:`WriteFailed`, naming ``path``.
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     # a fresh name beside the target, created with the usual permissions (umask), unlike mkstemp's 0600
     tmp = str(path.parent / f".{path.name}.{os.getpid()}.{uuid.uuid4().hex}.tmp")
-    with open(tmp, "xb"):
-        pass
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(tmp, "xb"):
+            pass
+    except OSError as e:
+        raise _write_failed(path, e, tmp) from None
     try:
         yield tmp
-        # the bytes reach the disk before the name points at them
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
+        _commit(tmp, path)
+    except BaseException as e:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(e, OSError):
+            failed = _write_failed(path, e, tmp)
+            if failed is not e:
+                raise failed from None
         raise
 
 
@@ -177,16 +221,22 @@ def folder_lock(folder: str | os.PathLike, command: str):
     if path.is_symlink() or (path.exists() and not path.is_file()):
         what = "a link" if path.is_symlink() else "a folder" if path.is_dir() else "not a regular file"
         raise BadFile(path, f"{what}, not a lock file", "remove it")
-    folder.mkdir(parents=True, exist_ok=True)
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as e:
+        raise _write_failed(path, e) from None
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             raise ValueError(f"{folder}: in use by {_holder(os.pread(fd, 512, 0))}; wait for it to end or choose "
                              f"another folder") from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{command} (pid {os.getpid()} on host {socket.gethostname()})\n".encode(), 0)
+        try:
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, f"{command} (pid {os.getpid()} on host {socket.gethostname()})\n".encode(), 0)
+        except OSError as e:
+            raise _write_failed(path, e) from None
         yield path
     finally:
         os.close(fd)
