@@ -325,13 +325,15 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena,
                       sensor_space=config.clusters.sensor_space, ir_table=config.sim.ir_table)
-    archive.save(out / "archive.npz")
     write_run_config(config, out / "config.toml", {
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,
         "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"],
     })
     plot_fitness(log, out / "fitness.png",
                  title=f"phase 1 on {config.phase1.arena}: {config.phase1.algo}, seed {config.seed}")
+    # the archive last: a finished phase 1 is one whose archive is there, so a run killed before it has every
+    # other output written again when it resumes
+    archive.save(out / "archive.npz")
     return out / "archive.npz"
 
 
