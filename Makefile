@@ -8,7 +8,7 @@ JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES  := $(shell find cpp python arenas CMakeLists.txt pyproject.toml -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: run test check deps browser-deps venv cpp-test py-test bench clean
+.PHONY: run test check deps browser-deps venv cpp-test py-test soak bench clean
 
 run: venv
 	$(VENV)/bin/evite reproduce --preset quick --out out/quick --resume
@@ -68,6 +68,10 @@ cpp-test: .stamp-deps
 # EVITE_REQUIRE_BROWSER=1: a missing browser fails the browser tests instead of skipping them
 py-test: venv browser-deps
 	EVITE_REQUIRE_BROWSER=1 $(VENV)/bin/pytest -q
+
+# the kill soak: a reproduction killed 20 times over every stage, resumed after each (make test kills it 5 times)
+soak: venv
+	EVITE_SOAK_KILLS=20 $(VENV)/bin/pytest -q -s tests/python/test_experiment_reproduce_soak.py
 
 bench: venv
 	$(VENV)/bin/evite bench sim --arenas easy --total-steps 1000000 --robots 1 --json
