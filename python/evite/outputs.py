@@ -232,6 +232,7 @@ def folder_lock(folder: str | os.PathLike, command: str):
         except BlockingIOError:
             raise ValueError(f"{folder}: in use by {_holder(os.pread(fd, 512, 0))}; wait for it to end or choose "
                              f"another folder") from None
+        _take_over(path, os.pread(fd, 512, 0))
         try:
             os.ftruncate(fd, 0)
             os.pwrite(fd, f"{command} (pid {os.getpid()} on host {socket.gethostname()})\n".encode(), 0)
@@ -240,6 +241,19 @@ def folder_lock(folder: str | os.PathLike, command: str):
         yield path
     finally:
         os.close(fd)
+
+
+def _take_over(path: Path, record: bytes) -> None:
+    """Says so, in one line on stderr, when a lock taken over records a holder no evite wrote: the file is a record,
+    not data, and is rewritten (an empty one is a holder killed before it wrote its record)."""
+    import sys
+
+    from evite.readback import quoted
+
+    text = record.decode("utf-8", "replace").strip()
+    if text and not _HOLDER.fullmatch(text):
+        print(f"evite: {path}: records no holder evite wrote ({quoted(text)}); nobody holds it: taking it over",
+              file=sys.stderr)
 
 
 def _holder(record: bytes) -> str:

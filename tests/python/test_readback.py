@@ -66,12 +66,33 @@ def test_read_npz_checks_each_key_dtype_and_shape_and_names_the_sizes_shared_by_
     assert read_npz(f, keys, kind="a test file", todo="remove it", optional=("b", "s")).files == ["a"]
 
 
+def test_the_package_loads_npz_files_in_one_place_and_never_with_pickle():
+    import ast
+
+    import evite
+
+    calls = []
+    for f in sorted(Path(evite.__file__).parent.rglob("*.py")):
+        for node in ast.walk(ast.parse(f.read_text())):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "load"
+                    and isinstance(node.func.value, ast.Name) and node.func.value.id in ("np", "numpy")):
+                pickle = [k.value for k in node.keywords if k.arg == "allow_pickle"]
+                calls.append((f.name, [isinstance(v, ast.Constant) and v.value is False for v in pickle]))
+    assert calls == [("readback.py", [True])]
+
+
 # ---------------------------------------------------------------- the folders' files, damaged
 
 
 def _cut(path: Path) -> None:
     data = path.read_bytes()
     path.write_bytes(data[: len(data) // 2])
+
+
+def _cut_lines(path: Path) -> None:
+    """The first half of the lines: a text file cut short that still parses."""
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(lines[: len(lines) // 2]))
 
 
 def _garbage(path: Path) -> None:
@@ -295,6 +316,9 @@ EXPLORE_CASES = [
                                                           "newer than this build reads (versions 1 to 2)"),
     ("epochs_garbage", "epochs.csv", _garbage, "not an explore run's epochs.csv"),
     ("explore_config_empty", "config.toml", _empty, "an empty file, not a config; run the explore again"),
+    ("explore_config_garbage", "config.toml", _garbage, "not a config: byte 0x"),
+    ("explore_config_cut", "config.toml", _cut_lines, "lists no phase1_dir in its [run] facts: cut short"),
+    ("epochs_cut", "epochs.csv", _cut_lines, "records 0 epochs of the run's 2: cut short"),
 ]
 
 
@@ -353,11 +377,18 @@ def test_a_held_lock_whose_record_is_garbage_is_named_with_its_bytes_escaped(fol
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("damage", [_cut, _garbage, _empty], ids=["cut", "garbage", "empty"])
-def test_a_lock_nobody_holds_is_taken_over_whatever_it_records(small_reproduction, folder, capsys, damage):
+@pytest.mark.parametrize("damage, said", [(_cut, True), (_garbage, True), (_empty, False)],
+                         ids=["cut", "garbage", "empty"])
+def test_a_lock_nobody_holds_is_taken_over_whatever_it_records_saying_so(small_reproduction, folder, capsys, damage,
+                                                                          said):
     lock = folder / ".evite.lock"
     damage(lock)
     status, err = _resume(folder, capsys)
     assert status == 0, err
+    if said:
+        assert err.count("\n") == 1 and err.startswith(f"evite: {lock}: records no holder evite wrote ('"), err
+        assert err.endswith("'); nobody holds it: taking it over\n"), err
+    else:  # an empty lock is a holder killed before it wrote its record: nothing to say
+        assert err == ""
     assert lock.read_text() == f"evite reproduce (pid {os.getpid()} on host {socket.gethostname()})\n"
     assert _results(folder) == _results(small_reproduction)

@@ -59,7 +59,8 @@ class Motion:
 
     @staticmethod
     def from_result_file(z) -> "Motion | None":
-        """The figures of an open result file (``np.load``), or None when it was written without them."""
+        """The figures of a result file's arrays (by key, as evite.readback reads them), or None when it was written
+        without them."""
         if "path_m" not in z.files:
             return None
         extra = {}

@@ -206,6 +206,9 @@ def explore_source(folder) -> RunSource:
     folder = Path(folder)
     config = read_folder_config(folder / "config.toml", todo=explore_again(folder))
     facts = read_facts(folder / "config.toml")
+    if "phase1_dir" not in facts:  # the facts close the file: one cut short lacks them
+        raise BadFile(folder / "config.toml", "lists no phase1_dir in its [run] facts: cut short, or not an explore "
+                                              "run's", explore_again(folder))
     method, arena = config.experiment.methods[0], config.experiment.arenas[0]
     table = folder / "tables-initial.evtab"
     phase1 = facts.get("phase1_dir")
@@ -224,19 +227,22 @@ def explore_source(folder) -> RunSource:
     return RunSource(label=_label(method), method=method, arena=arena, seed=config.seed, steps=config.sim.steps,
                      epochs=config.experiment.epochs, world=world_options(config.sim), config=config.to_dict(),
                      phase1=phase1, table=str(table) if method in ("im", "evite") else None, record=str(record),
-                     recorded=_read_epochs_csv(record, explore_again(folder)))
+                     recorded=_read_epochs_csv(record, config.experiment.epochs, explore_again(folder)))
 
 
-def _read_epochs_csv(path: Path, todo: str) -> tuple:
-    """The (p1, p2, collisions) of each epoch of an explore folder's epochs.csv."""
+def _read_epochs_csv(path: Path, epochs: int, todo: str) -> tuple:
+    """The (p1, p2, collisions) of each of the ``epochs`` epochs of an explore folder's epochs.csv."""
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such file: the explore run is not finished")
     try:
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
-        return tuple((int(r["p1"]), int(r["p2"]), int(r["collisions"])) for r in rows)
+        recorded = tuple((int(r["p1"]), int(r["p2"]), int(r["collisions"])) for r in rows)
     except (KeyError, TypeError, ValueError, UnicodeDecodeError):
         raise BadFile(path, "not an explore run's epochs.csv (columns epoch, p1, p2, collisions, ...)", todo) from None
+    if len(recorded) != epochs:
+        raise BadFile(path, f"records {len(recorded)} epochs of the run's {epochs}: cut short, or another run's", todo)
+    return recorded
 
 
 def table_source(table, *, arena: str, seed: int, steps: int) -> RunSource:
