@@ -265,7 +265,10 @@ def test_removing_the_named_file_and_resuming_gives_the_undamaged_results(small_
                                     _npz(sensor_centres=lambda a: a[:, :3])],
                          ids=["cut", "garbage", "crc", "counts", "other_config", "shape"])
 def test_a_damaged_discretisation_is_computed_again_saying_so(small_reproduction, folder, capsys, damage):
-    (path,) = (folder / P1).glob("discretisation-*.npz")
+    from evite.experiment.discretise import discretisation_path
+    from evite.params import read_toml
+
+    path = discretisation_path(folder / P1, read_toml(folder / "config.toml"))  # the one the reproduction reads
     damage(path)
     status, err = _resume(folder, capsys)
     assert status == 0, err
@@ -301,10 +304,12 @@ def _newer_table(path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def explore_folder(small_reproduction, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("explore") / "ex"
-    assert main(["explore", "--methods", "im", "--arenas", "easy", "--phase1", str(small_reproduction / P1),
-                 "--epochs", "2", "--steps", "100", "--restarts", "1", "--lam", "40", "--mu", "10", "--out", str(out),
-                 "--no-progress"]) == 0
+    # from a copy of the phase 1: explore caches its discretisation beside it
+    where = tmp_path_factory.mktemp("explore")
+    phase1 = shutil.copytree(small_reproduction / P1, where / "phase1")
+    out = where / "ex"
+    assert main(["explore", "--methods", "im", "--arenas", "easy", "--phase1", str(phase1), "--epochs", "2", "--steps",
+                 "100", "--restarts", "1", "--lam", "40", "--mu", "10", "--out", str(out), "--no-progress"]) == 0
     return out
 
 

@@ -35,7 +35,7 @@ from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
-from evite.params import Config, cpp_values, to_toml
+from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml
 from evite.readback import Array, BadFile, read_npz
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
@@ -196,6 +196,44 @@ def _load_checkpoint(path: Path, config: Config, arena_sha: str):
         raise BadFile(path, f"its state does not load: {e}", RESTART) from None
     log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
     return done, strategy, fitness, log
+
+
+def finished_run(config: Config, out_dir) -> bool:
+    """Whether a run directory holds a finished run of a config: its archive, best genomes and config.toml are
+    there (the archive is written last), each checked (evite.readback): the config.toml is one, closed by its
+    ``[run]`` facts, of this config's phase-1 fields and arena file; the archive and best.npz are whole, of this
+    config, and of one run (best.npz holds the genomes the archive re-ran).
+
+    Raises:
+        ValueError: a finished run of another config (naming the fields), or a damaged output (BadFile).
+    """
+    from evite.evolution.archive import REWRITE, load_archive
+
+    d = Path(out_dir)
+    if not all((d / f).exists() for f in ("archive.npz", "best.npz", "config.toml")):
+        return False  # unfinished, or an output removed: the run resumes from its checkpoint and writes it again
+    have = phase1_key(read_folder_config(d / "config.toml", todo=REWRITE))
+    # the facts of the run close its config.toml: a file cut short lacks them
+    sha = read_facts(d / "config.toml").get("arena_sha256")
+    if sha is None:
+        raise BadFile(d / "config.toml", "lists no arena_sha256 in its [run] facts: cut short, or not a phase-1 "
+                                         "run's", REWRITE)
+    if sha != arena_text(config.phase1.arena)[2]:
+        raise BadFile(d / "config.toml", f"phase 1 ran on another version of arena '{config.phase1.arena}'",
+                      "restore the arena file it ran on, or start over with --force")
+    want = phase1_key(config)
+    if have != want:
+        diff = [k for k in want if have.get(k) != want[k]]
+        check_listed(d / "config.toml", diff, todo=REWRITE)
+        raise ValueError(f"{d}: holds a phase 1 of another config (fields {', '.join(diff)})")
+    archive = load_archive(d / "archive.npz", config=config)
+    if archive.sensors.shape[2] != config.sim.steps:
+        raise BadFile(d / "archive.npz", f"the archive of another phase 1: its epochs are {archive.sensors.shape[2]} "
+                                         f"steps, the config's sim.steps {config.sim.steps}", REWRITE)
+    genomes, _ = load_best(d / "best.npz", config=config)
+    if genomes.tobytes() != archive.genomes.tobytes():
+        raise BadFile(d / "best.npz", f"its genomes are not those {d / 'archive.npz'} re-ran", REWRITE)
+    return True
 
 
 def run_evolution(

@@ -15,15 +15,14 @@ from pathlib import Path
 import numpy as np
 
 from evite import arenas
-from evite.evolution.config import arena_text, phase1_key
-from evite.evolution.run import run_evolution
+from evite.evolution.run import finished_run, run_evolution
 from evite.experiment import report
 from evite.experiment.layout import (CONFIG_TODO, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      methods_in, phase1_runs, read_run_file, result_path, run_seed)
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
-from evite.params import Config, check_listed, read_facts, read_folder_config, to_toml
+from evite.params import Config, check_listed, read_folder_config, to_toml
 from evite.progress import bar, stage
 from evite.readback import Array, BadFile
 
@@ -42,39 +41,13 @@ def write_config(config: Config, path: Path) -> None:
 
 
 def finished_phase1(config: Config, d: Path) -> bool:
-    """Whether directory d holds a finished phase 1 of a config.
+    """Whether directory d holds a finished phase 1 of a config, its every output checked
+    (``evolution.run.finished_run``).
 
     Raises:
-        ValueError: d holds a finished phase 1 of another config.
+        ValueError: d holds a finished phase 1 of another config, or a damaged output (evite.readback.BadFile).
     """
-    from evite.evolution.archive import REWRITE, load_archive
-    from evite.evolution.run import load_best
-
-    if not all((d / f).exists() for f in ("archive.npz", "best.npz", "config.toml")):
-        return False  # unfinished, or an output removed: the run resumes from its checkpoint and writes it again
-    have = phase1_key(read_folder_config(d / "config.toml", todo=REWRITE))
-    # the facts of the run close its config.toml: a file cut short lacks them
-    sha = read_facts(d / "config.toml").get("arena_sha256")
-    if sha is None:
-        raise BadFile(d / "config.toml", "lists no arena_sha256 in its [run] facts: cut short, or not a phase-1 "
-                                         "run's", REWRITE)
-    if sha != arena_text(config.phase1.arena)[2]:
-        raise BadFile(d / "config.toml", f"phase 1 ran on another version of arena '{config.phase1.arena}'",
-                      "restore the arena file it ran on, or start over with --force")
-    want = phase1_key(config)
-    if have != want:
-        diff = [k for k in want if have.get(k) != want[k]]
-        check_listed(d / "config.toml", diff, todo=REWRITE)
-        raise ValueError(f"{d}: holds a phase 1 of another config (fields {', '.join(diff)})")
-    # the outputs are those of this config, and of one run: best.npz holds the genomes the archive re-ran
-    archive = load_archive(d / "archive.npz", config=config)
-    if archive.sensors.shape[2] != config.sim.steps:
-        raise BadFile(d / "archive.npz", f"the archive of another phase 1: its epochs are {archive.sensors.shape[2]} "
-                                         f"steps, the config's sim.steps {config.sim.steps}", REWRITE)
-    genomes, _ = load_best(d / "best.npz", config=config)
-    if genomes.tobytes() != archive.genomes.tobytes():
-        raise BadFile(d / "best.npz", f"its genomes are not those {d / 'archive.npz'} re-ran", REWRITE)
-    return True
+    return finished_run(config, d)
 
 
 def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
