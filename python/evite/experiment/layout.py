@@ -68,7 +68,7 @@ def read_run_file(path: Path, keys: dict[str, Array], *, config: Config | None =
     if have != where:
         raise BadFile(path, f"the run file of {'/'.join(have)}, not of {'/'.join(where)}", RERUN)
     if config is not None:
-        other = f"a run of another config than the folder's config.toml (or the options given): {{}}"
+        other = "a run of another config than the folder's config.toml (or the options given): {}"
         todo = f"restore the config.toml it was run with, or {RERUN}"
         if int(z["seed"]) != run_seed(config, have[0], have[1], int(z["run"])):
             raise BadFile(path, other.format(f"its world seed {int(z['seed'])} is not this config's"), todo)

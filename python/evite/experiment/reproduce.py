@@ -24,7 +24,7 @@ from evite.experiment.explore import method_controller, run_controller, world_op
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, check_listed, read_folder_config, to_toml
 from evite.progress import bar, stage
-from evite.readback import Array, BadFile
+from evite.readback import Array
 
 
 def check_config(config: Config) -> None:
