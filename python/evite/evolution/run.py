@@ -35,7 +35,8 @@ from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
-from evite.params import Config, cpp_values, to_toml
+from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml
+from evite.readback import Array, BadFile, read_npz
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
 LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
@@ -138,31 +139,101 @@ def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitnes
     write_bytes(path, buf.getvalue())
 
 
+#: what to do about a bad checkpoint: without it, phase 1 starts again
+RESTART = "remove it (evite reproduce --resume then starts its phase 1 again), or start over with --force"
+#: what to do about a checkpoint of other options
+OTHER_CONFIG = "resume with the options it was made with, or remove it and resume (phase 1 starts again)"
+#: the keys of a checkpoint that say what made it
+_CHECKPOINT_KEYS = {"config": Array("text"), "arena_sha256": Array("text"), "generations_done": Array("int"),
+                    "log": Array("float", ("G", len(LOG_COLUMNS)))}
+#: the fitness's ε-clusters (SensorimotorFitness.state), and the strategy's state (state_dict) of each algo
+_FITNESS_KEYS = {"fitness_sensor_centres": Array("float32", (None, _core.NUM_IR)),
+                 "fitness_motor_centres": Array("float32", (None, _core.Controller.MOTOR_DIM)),
+                 "fitness_eps": Array("float", (2,)), "fitness_sensor_space": Array("text"),
+                 "fitness_ir_table": Array("text"), "fitness_entropy": Array("text")}
+_STRATEGY_KEYS = {
+    "es": {"strategy_generation": Array("int"), "strategy_parents": Array("float32", ("P", _core.GENOME_SIZE)),
+           "strategy_parent_sigma": Array("float", ("P",)), "strategy_parent_fitness": Array("float", ("P",))},
+    "cmaes": {"strategy_fitness_history": Array("float", ("G", "offspring"))},
+}
+
+
 def _load_checkpoint(path: Path, config: Config, arena_sha: str):
+    """A checkpoint's generations done, strategy, fitness and log, every key checked (evite.readback), and that it
+    was made by this config (phase 1's fields, generations aside) on this arena file.
+
+    Raises:
+        evite.readback.BadFile: unreadable, another format, a missing key, a bad dtype or shape, or another config.
+    """
+    kind = "an evite evolution checkpoint"
+    z = read_npz(path, _CHECKPOINT_KEYS, kind=kind, todo=RESTART, fmt=CHECKPOINT_FORMAT)
     try:
-        z = np.load(path, allow_pickle=False)
-    except (ValueError, OSError) as e:
-        raise ValueError(f"{path}: not a readable checkpoint: {e}") from None
-    with z:
-        if "format" not in z.files or str(z["format"]) != CHECKPOINT_FORMAT:
-            raise ValueError(f"{path}: not an evite evolution checkpoint")
         saved = json.loads(str(z["config"]))
-        now = json.loads(_config_key(config))
-        diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
-        if diff:
-            detail = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, now {now.get(k)!r}" for k in diff)
-            raise ValueError(f"{path}: checkpoint is from another config ({detail})")
-        if str(z["arena_sha256"]) != arena_sha:
-            raise ValueError(f"{path}: checkpoint was made on another version of arena '{config.phase1.arena}'")
-        done = int(z["generations_done"])
-        if done > config.phase1.generations:
-            raise ValueError(f"{path}: checkpoint has {done} generations done, more than "
-                             f"phase1.generations={config.phase1.generations}")
-        strategy = make_strategy(config)
-        strategy.load_state_dict({k[len("strategy_"):]: z[k] for k in z.files if k.startswith("strategy_")})
-        fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: z[k] for k in z.files if k.startswith("fitness_")})
-        log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
+    except ValueError:
+        raise BadFile(path, "its config key is not the JSON of a config", RESTART) from None
+    now = json.loads(_config_key(config))
+    diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
+    if diff:
+        detail = "; ".join(f"{k}: checkpoint {saved.get(k)!r}, now {now.get(k)!r}" for k in diff)
+        raise BadFile(path, f"checkpoint is from another config ({detail})", OTHER_CONFIG)
+    if str(z["arena_sha256"]) != arena_sha:
+        raise BadFile(path, f"checkpoint was made on another version of arena '{config.phase1.arena}'", OTHER_CONFIG)
+    done = int(z["generations_done"])
+    if done > config.phase1.generations:
+        raise ValueError(f"{path}: checkpoint has {done} generations done, more than "
+                         f"phase1.generations={config.phase1.generations}")
+    if len(z["log"]) != done:
+        raise BadFile(path, f"records {done} generations done but its log has {len(z['log'])} rows", RESTART)
+    state = read_npz(path, {**_FITNESS_KEYS, **_STRATEGY_KEYS[config.phase1.algo]}, kind=kind, todo=RESTART,
+                     sizes={"G": done, "offspring": config.phase1.offspring},
+                     optional=("fitness_sensor_space", "fitness_ir_table", "fitness_entropy"))
+    strategy = make_strategy(config)
+    try:
+        strategy.load_state_dict({k[len("strategy_"):]: v for k, v in state.items() if k.startswith("strategy_")})
+        fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: v for k, v in state.items()
+                                                  if k.startswith("fitness_")})
+    except ValueError as e:
+        raise BadFile(path, f"its state does not load: {e}", RESTART) from None
+    log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
     return done, strategy, fitness, log
+
+
+def finished_run(config: Config, out_dir) -> bool:
+    """Whether a run directory holds a finished run of a config: its archive, best genomes and config.toml are
+    there (the archive is written last), each checked (evite.readback): the config.toml is one, closed by its
+    ``[run]`` facts, of this config's phase-1 fields and arena file; the archive and best.npz are whole, of this
+    config, and of one run (best.npz holds the genomes the archive re-ran).
+
+    Raises:
+        ValueError: a finished run of another config (naming the fields), or a damaged output (BadFile).
+    """
+    from evite.evolution.archive import REWRITE, load_archive
+
+    d = Path(out_dir)
+    if not all((d / f).exists() for f in ("archive.npz", "best.npz", "config.toml")):
+        return False  # unfinished, or an output removed: the run resumes from its checkpoint and writes it again
+    have = phase1_key(read_folder_config(d / "config.toml", todo=REWRITE))
+    # the facts of the run close its config.toml: a file cut short lacks them
+    sha = read_facts(d / "config.toml").get("arena_sha256")
+    if sha is None:
+        raise BadFile(d / "config.toml", "lists no arena_sha256 in its [run] facts: cut short, or not a phase-1 "
+                                         "run's", REWRITE)
+    if sha != arena_text(config.phase1.arena)[2]:
+        raise BadFile(d / "config.toml", f"phase 1 ran on another version of arena '{config.phase1.arena}'",
+                      "restore the arena file it ran on, or start over with --force")
+    want = phase1_key(config)
+    if have != want:
+        diff = [k for k in want if have.get(k) != want[k]]
+        check_listed(d / "config.toml", diff, todo=REWRITE)
+        raise ValueError(f"{d}: holds a phase 1 of another config (fields {', '.join(diff)})")
+    archive = load_archive(d / "archive.npz", config=config)
+    if archive.sensors.shape[2] != config.sim.steps:
+        raise BadFile(d / "archive.npz", f"the archive of another phase 1: its epochs are {archive.sensors.shape[2]} "
+                                         f"steps, the config's sim.steps {config.sim.steps}", REWRITE)
+    genomes, _ = load_best(d / "best.npz", config=config)
+    if genomes.tobytes() != archive.genomes.tobytes():
+        raise BadFile(d / "best.npz", f"its genomes are not those {d / 'archive.npz'} re-ran", REWRITE)
+    return True
 
 
 def run_evolution(
@@ -292,13 +363,15 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena,
                       sensor_space=config.clusters.sensor_space, ir_table=config.sim.ir_table)
-    archive.save(out / "archive.npz")
     write_run_config(config, out / "config.toml", {
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,
         "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"],
     })
     plot_fitness(log, out / "fitness.png",
                  title=f"phase 1 on {config.phase1.arena}: {config.phase1.algo}, seed {config.seed}")
+    # the archive last: a finished phase 1 is one whose archive is there, so a run killed before it has every
+    # other output written again when it resumes
+    archive.save(out / "archive.npz")
     return out / "archive.npz"
 
 
@@ -309,15 +382,24 @@ GENOME_LAYOUT = (
 )
 
 
-def load_best(path) -> tuple[np.ndarray, np.ndarray]:
-    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz."""
+def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz, every key checked
+    (evite.readback); with ``config``, also that it holds that config's phase1.parents genomes.
+
+    Raises:
+        FileNotFoundError: no such file.
+        evite.readback.BadFile: not a best-genomes file, or one of another config.
+    """
+    from evite.evolution.archive import REWRITE
+
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise FileNotFoundError(f"{path}: no such file")
-    with np.load(path, allow_pickle=False) as z:
-        if "genomes" not in z.files or "fitness" not in z.files:
-            raise ValueError(f"{path}: not a best-genomes file (keys genomes, fitness)")
-        g = z["genomes"]
-        if g.ndim != 2 or g.shape[1] != _core.GENOME_SIZE:
-            raise ValueError(f"{path}: key 'genomes' must have shape (M, {_core.GENOME_SIZE}), got {g.shape}")
-        return g, z["fitness"]
+    sizes = {"M": config.phase1.parents} if config is not None else {}
+    z = read_npz(path, BEST_KEYS, kind="a best-genomes file", todo=REWRITE, sizes=sizes, optional=("layout",))
+    return z["genomes"], z["fitness"]
+
+
+#: what each key of best.npz holds
+BEST_KEYS = {"genomes": Array("float32", ("M", _core.GENOME_SIZE)), "fitness": Array("float", ("M",)),
+             "layout": Array("text")}
