@@ -22,7 +22,7 @@ public names are all here.
 
 from evite.params.flags import (add_config_flag, add_flags, base_of_args, config_from_args, flag, flag_values, help_text,
                                 section_fields)
-from evite.params.readings import (DEFAULT_READING, OPEN_CHOICES, PRESETS, READINGS, default_config, preset,
+from evite.params.readings import (DEFAULT_READING, DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READINGS, default_config, preset,
                                    with_reading)
 from evite.params.spec import Section, Spec, cpp_param, param
 from evite.params.tomlfile import FACTS_TABLE, TOML_FORMAT, from_toml_text, read_facts, read_toml, to_toml
@@ -31,7 +31,7 @@ from evite.params.tree import (DISCRETISATION_FIELDS, METHODS, SECTIONS, Cluster
                                parse_value, walk)
 
 __all__ = [
-    "ClusterParams", "Config", "DEFAULT_READING", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
+    "ClusterParams", "Config", "DEFAULT_READING", "DEFAULT_RECORD", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
     "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
     "add_config_flag", "add_flags", "base_of_args", "config_from_args", "cpp_param", "cpp_values", "default_config", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",

@@ -39,6 +39,10 @@ OPEN_CHOICES = ("sim.ir_table", "sim.contact", "sim.wall_friction", "clusters.se
 
 #: the reading every command runs unless ``--reading`` or ``--config`` says otherwise
 DEFAULT_READING = "second"
+#: the recorded run of the default reading at the full preset, the one docs/results.md reports: its config file under
+#: docs/results/. The tests hold the default tree to it, and this name, DEFAULT_READING and the reading's values to
+#: the block that ends docs/fidelity.md: a new default changes them, that block and the record in one commit
+DEFAULT_RECORD = "second-full-config.toml"
 
 #: named readings of the paper: a value for every open choice. ``first`` is the project's first reading, under
 #: which the results before the fidelity screen were made; it reruns them byte for byte.
