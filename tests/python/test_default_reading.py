@@ -70,3 +70,15 @@ def test_the_first_reading_is_its_recorded_runs_open_choices():
     assert {k: record.get(k) for k in params.OPEN_CHOICES} == params.READINGS["first"]
     assert _differences(record, tree) == [
         f"experiment.methods: recorded {record.experiment.methods!r}, default {tree.experiment.methods!r}"]
+
+
+def test_the_quick_preset_runs_the_recorded_make_run():
+    # the README's Table 1 is docs/results/quick-table1.md, make run's table1.md recorded beside its config (make
+    # record-quick records both): a new default reading records them again
+    record = params.read_toml(DOCS / "results" / "quick-config.toml")
+    assert _differences(record, _tree_of(["--preset", "quick"])) == []
+
+
+def test_the_screen_preset_runs_the_recorded_screens_base_under_the_first_reading():
+    record = params.read_toml(DOCS / "results" / "screen-config.toml")
+    assert _differences(record, _tree_of(["--preset", "screen", "--reading", "first"])) == []
