@@ -350,3 +350,30 @@ def test_measures_md_gives_every_measures_medians_beside_the_papers(runs, report
             for k, m in enumerate(MEASURE_ARRAYS):
                 w = want[m][(arena, method)]
                 assert close(row[4 + 2 * k], w["p1_median"], 0) and close(row[5 + 2 * k], w["p2_median"], 0), (m, row)
+
+
+def test_the_papers_table1_is_the_one_docs_record():
+    paper = {(r["arena"], r["method"]): tuple(float(r[k]) for k in ("p1_median", "p2_median", "p1_mean", "p2_mean"))
+             for r in csv.DictReader((DOCS / "results" / "paper-table1.csv").open())}
+    assert report.PAPER_TABLE1 == paper
+
+
+def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
+    from evite.experiment.reproduce import load_result, result_paths
+
+    results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports["footprint"])]
+    want = expected_table1(runs, "footprint")
+    rows = report.sweep_rows("phase2.alpha", 0.25, results) + report.sweep_rows("phase2.alpha", 1.0, results)
+    got = list(csv.DictReader(report.sweep_csv("phase2.alpha", rows).splitlines()))
+    assert [(r["phase2.alpha"], r["arena"], r["method"]) for r in got] == [(v, *k) for v in ("0.25", "1.0") for k in want]
+    for r in got:
+        w = want[(r["arena"], r["method"])]
+        assert all(close(r[k], w[k], 9) for k in ("p1_median", "p1_mean", "p1_std", "p2_mean", "collisions_mean"))
+        assert int(r["runs"]) == RUNS and r["measure"] == "footprint"
+    (table,) = md_tables(report.sweep_markdown("phase2.alpha", rows))
+    assert table[0] == ["phase2.alpha", "arena", "method", "p1 median", "p1 mean", "p2 mean", "collisions/epoch"]
+    assert [tuple(r[:3]) for r in table[1:]] == [(v, a, LABELS[m]) for v in ("0.25", "1.0") for a, m in want]
+    for r in table[1:]:
+        w = want[next(k for k in want if k[0] == r[1] and LABELS[k[1]] == r[2])]
+        assert close(r[3], w["p1_median"], 0) and close(r[4], w["p1_mean"], 1) and close(r[5], w["p2_mean"], 1)
+        assert close(r[6], w["collisions_mean"], 1)

@@ -126,3 +126,8 @@ def test_fitness_takes_the_configured_entropy():
     np.testing.assert_allclose(got["sum"], [2 * np.log(2), np.log(2)], atol=1e-12)
     with pytest.raises(ValueError, match="entropy must be one of"):
         SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="joint")
+
+
+def test_the_fitness_takes_its_parameters_by_keyword_only():
+    with pytest.raises(TypeError, match="positional"):
+        SensorimotorFitness(450, 400)
