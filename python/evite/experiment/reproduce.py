@@ -222,10 +222,27 @@ def result_paths(config: Config, out: Path) -> list[Path]:
             for r in range(config.experiment.runs)]
 
 
-def write_report(config: Config, out: Path, *, measure: str | None = None, dest: Path | None = None):
+def load_measures(config: Config, out: Path) -> dict[str, list[report.RunResult]]:
+    """Every run file of a reproduction under every coverage measure: {measure: its results, in the report's order}.
+
+    Raises:
+        FileNotFoundError: a run file is missing (the reproduction is not finished).
+    """
+    files = result_paths(config, out)
+    missing = [p for p in files if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"{out}: {len(missing)} of {len(files)} run files are missing (first: {missing[0]}); "
+                                f"finish the reproduction with evite reproduce --config {out / 'config.toml'} "
+                                f"--out {out} --resume")
+    return {m: [load_result(p, m) for p in files] for m in report.MEASURE_ORDER}
+
+
+def write_report(config: Config, out: Path, *, measure: str | None = None, dest: Path | None = None,
+                 by_measure: dict | None = None):
     """Table 1, stats.md (with the mechanism table), Fig. 2 and Fig. 3 of a reproduction's run files, under a
     coverage measure (default: the config's), into ``dest`` (default: ``out``); and measures.md beside them:
-    p1 and p2 under every measure. Returns (paths, the results under the measure).
+    p1 and p2 under every measure. ``by_measure`` is :func:`load_measures` of ``out`` when the caller has read it.
+    Returns (paths, the results under the measure).
 
     Raises:
         FileNotFoundError: a run file is missing (the reproduction is not finished).
@@ -233,13 +250,7 @@ def write_report(config: Config, out: Path, *, measure: str | None = None, dest:
     out = Path(out)
     dest = Path(dest) if dest is not None else out
     measure = measure or config.experiment.measure
-    files = result_paths(config, out)
-    missing = [p for p in files if not p.is_file()]
-    if missing:
-        raise FileNotFoundError(f"{out}: {len(missing)} of {len(files)} run files are missing (first: {missing[0]}); "
-                                f"finish the reproduction with evite reproduce --config {out / 'config.toml'} "
-                                f"--out {out} --resume")
-    by_measure = {m: [load_result(p, m) for p in files] for m in report.MEASURE_ORDER}
+    by_measure = by_measure or load_measures(config, out)
     results = by_measure[measure]
     paths = report.write_all(results, dest, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
                              arenas={arena_name(a): arenas.load(a) for a in config.experiment.arenas})
@@ -266,10 +277,11 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
         wanted = [measure or config.experiment.measure]
     written = []
     with folder_lock(folder, "evite report"):
+        by_measure = load_measures(config, folder)  # read once, whatever the measures written
         for m in wanted:
             dest = Path(out) if out is not None else (folder if m == config.experiment.measure
                                                        else folder / f"measure-{m}")
-            write_report(config, folder, measure=m, dest=dest)
+            write_report(config, folder, measure=m, dest=dest, by_measure=by_measure)
             written.append(dest)
     return written
 
