@@ -129,6 +129,12 @@ def reports(runs, tmp_path_factory):
     return {m: out if m == CONFIG.experiment.measure else out / f"measure-{m}" for m in MEASURE_ARRAYS}
 
 
+def test_the_papers_table1_is_the_one_docs_record():
+    paper = {(r["arena"], r["method"]): tuple(float(r[k]) for k in ("p1_median", "p2_median", "p1_mean", "p2_mean"))
+             for r in csv.DictReader((DOCS / "results" / "paper-table1.csv").open())}
+    assert report.PAPER_TABLE1 == paper
+
+
 # ---------------------------------------------------------------- the recomputation
 
 
@@ -352,12 +358,6 @@ def test_measures_md_gives_every_measures_medians_beside_the_papers(runs, report
                 assert close(row[4 + 2 * k], w["p1_median"], 0) and close(row[5 + 2 * k], w["p2_median"], 0), (m, row)
 
 
-def test_the_papers_table1_is_the_one_docs_record():
-    paper = {(r["arena"], r["method"]): tuple(float(r[k]) for k in ("p1_median", "p2_median", "p1_mean", "p2_mean"))
-             for r in csv.DictReader((DOCS / "results" / "paper-table1.csv").open())}
-    assert report.PAPER_TABLE1 == paper
-
-
 def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
     from evite.experiment.reproduce import load_result, result_paths
 
@@ -377,3 +377,22 @@ def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
         w = want[next(k for k in want if k[0] == r[1] and LABELS[k[1]] == r[2])]
         assert close(r[3], w["p1_median"], 0) and close(r[4], w["p1_mean"], 1) and close(r[5], w["p2_mean"], 1)
         assert close(r[6], w["collisions_mean"], 1)
+
+
+def test_table1_md_has_a_column_pair_for_each_method_it_holds_only(runs, reports):
+    from evite.experiment.reproduce import load_result, result_paths
+
+    results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports["footprint"])]
+    for kept in (("im", "evite"), ("curiosity", "evite_local", "random")):
+        text = report.table1_markdown(report.table1_rows([r for r in results if r.method in kept]))
+        assert md_tables(text)[0][0] == ["arena", ""] + [f"{LABELS[m]} {n}" for m in PAPER_ORDER if m in kept
+                                                         for n in ("1 visit", "2 visits")]
+
+
+def test_one_epoch_of_one_run_has_no_spread():
+    one = report.RunResult(arena="easy", method="im", run=0, p1=np.array([7]), p2=np.array([3]),
+                           collisions=np.array([2]), visits_early=np.zeros((2, 2)), visits_all=np.zeros((2, 2)), n_s=2,
+                           n_a=2, measure="footprint", modes=np.array([[1, 2, 1]]))
+    (row,) = report.table1_rows([one])
+    assert (row["p1_median"], row["p1_mean"], row["p1_std"], row["p2_std"]) == (7.0, 7.0, 0.0, 0.0)
+    assert (row["babbling_frac"], row["curious_frac"], row["exploratory_frac"]) == (0.25, 0.5, 0.25)

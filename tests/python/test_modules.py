@@ -75,3 +75,28 @@ def test_no_two_modules_share_a_name_and_none_is_named_as_the_standard_library()
     assert len(stems) == len(set(stems)), sorted(s for s in stems if stems.count(s) > 1)
     clashing = sorted(set(stems) & set(sys.stdlib_module_names))
     assert not clashing, clashing
+
+
+#: the functions that compute reported numbers, and the options each takes by keyword only (a call cannot pass an
+#: option where a sample or an array belongs)
+KEYWORD_ONLY = {
+    "evite.experiment.report.stats_markdown": ("steps",),
+    "evite.experiment.report.write_all": ("early_epoch", "arenas", "steps"),
+    "evite.experiment.stats.mann_whitney": ("name_a", "name_b"),
+    "evite.experiment.discretise.best_kmeans": ("restarts", "seed", "progress"),
+    "evite.experiment.discretise.discretise": ("eps_sensor", "eps_motor", "restarts", "seed", "max_sensor_clusters",
+                                               "max_motor_clusters", "sensor_space", "ir_table", "target",
+                                               "kmeans_input", "progress"),
+    "evite.experiment.discretise.ensure_discretisation": ("progress",),
+    "evite.evolution.fitness.SensorimotorFitness": ("eps_sensor", "eps_motor", "sensor_space", "ir_table", "entropy"),
+}
+
+
+def test_the_options_of_what_computes_reported_numbers_are_keyword_only():
+    import importlib
+    import inspect
+
+    for name, options in KEYWORD_ONLY.items():
+        module, attr = name.rsplit(".", 1)
+        params = inspect.signature(getattr(importlib.import_module(module), attr)).parameters.values()
+        assert tuple(p.name for p in params if p.kind is p.KEYWORD_ONLY) == options, name
