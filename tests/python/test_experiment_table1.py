@@ -389,10 +389,25 @@ def test_table1_md_has_a_column_pair_for_each_method_it_holds_only(runs, reports
                                                          for n in ("1 visit", "2 visits")]
 
 
+def _result(p1, p2, modes, *, run=0, n_s=2, n_a=2):
+    return report.RunResult(arena="easy", method="im", run=run, p1=np.array(p1), p2=np.array(p2),
+                            collisions=np.zeros(len(p1), int), visits_early=np.zeros((2, 2)), visits_all=np.zeros((2, 2)),
+                            n_s=n_s, n_a=n_a, measure="centre", modes=np.array(modes))
+
+
 def test_one_epoch_of_one_run_has_no_spread():
-    one = report.RunResult(arena="easy", method="im", run=0, p1=np.array([7]), p2=np.array([3]),
-                           collisions=np.array([2]), visits_early=np.zeros((2, 2)), visits_all=np.zeros((2, 2)), n_s=2,
-                           n_a=2, measure="footprint", modes=np.array([[1, 2, 1]]))
-    (row,) = report.table1_rows([one])
+    (row,) = report.table1_rows([_result([7], [3], [[1, 2, 1]])])
     assert (row["p1_median"], row["p1_mean"], row["p1_std"], row["p2_std"]) == (7.0, 7.0, 0.0, 0.0)
     assert (row["babbling_frac"], row["curious_frac"], row["exploratory_frac"]) == (0.25, 0.5, 0.25)
+    assert (row["measure"], row["epochs"], row["runs"]) == ("centre", 1, 1)
+    assert "1 epochs x 1 runs" in report.table1_markdown([row])
+    # one step in all, and two epochs
+    (row,) = report.table1_rows([_result([7, 9], [3, 4], [[0, 1, 0], [0, 0, 0]])])
+    assert (row["babbling_frac"], row["curious_frac"], row["exploratory_frac"]) == (0.0, 1.0, 0.0)
+    assert row["p1_std"] == pytest.approx(2 ** 0.5) and row["p2_std"] == pytest.approx(0.5 ** 0.5)
+
+
+def test_with_a_phase_1_per_run_table1_names_the_discretisation_of_run_0():
+    runs = [_result([7], [3], [[1, 2, 1]], run=r, n_s=10 + r, n_a=3 + r) for r in (2, 0, 1)]
+    (row,) = report.table1_rows(runs)
+    assert (row["n_s"], row["n_a"]) == (10, 3)
