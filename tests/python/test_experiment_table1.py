@@ -411,3 +411,14 @@ def test_with_a_phase_1_per_run_table1_names_the_discretisation_of_run_0():
     runs = [_result([7], [3], [[1, 2, 1]], run=r, n_s=10 + r, n_a=3 + r) for r in (2, 0, 1)]
     (row,) = report.table1_rows(runs)
     assert (row["n_s"], row["n_a"]) == (10, 3)
+
+
+def test_a_report_of_one_run_under_one_measure(tmp_path, monkeypatch):
+    one = [_result([7], [3], [[1, 2, 1]])]
+    assert report.stats_markdown(one).splitlines()[0] == "# Significance between methods (centre per epoch)"
+    (table,) = md_tables(report.measures_markdown({"centre": one}))
+    assert table[1] == ["easy", "IM", "3760", "1898", "7", "3"]
+    monkeypatch.setattr(report, "fig2", lambda results, path: None)
+    monkeypatch.setattr(report, "fig3", lambda results, path, **kw: None)
+    report.write_all(one, tmp_path, early_epoch=1)
+    assert (tmp_path / "table1.md").read_text().startswith("# Table 1 (centre per epoch)\n")
