@@ -47,3 +47,16 @@ def test_bad_samples_are_refused():
         mann_whitney([], [1.0], name_a="evite")
     with pytest.raises(ValueError, match="non-finite"):
         mann_whitney([1.0, np.nan], [1.0])
+
+
+def test_samples_a_unit_apart_are_compared_not_taken_for_equal():
+    c = mann_whitney([1, 1, 1], [0, 0, 0])
+    assert c.u == 9 and c.rank_biserial == 1.0 and c.prob_superiority == 1.0 and c.p_value < 1.0
+
+
+def test_a_comparison_cannot_be_changed_once_made():
+    import dataclasses
+
+    c = mann_whitney([1, 2], [3, 4])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        c.p_value = 0.0
