@@ -218,7 +218,7 @@ def render_table(sources: dict[str, Path], options: dict, columns: list) -> str:
         cells = []
         for _, template in columns:
             try:
-                cells.append(fmt.format(template, **fields))
+                cells.append(fmt.format(template, **fields).replace("|", "\\|"))  # a | of a value is no column
             except LookupError:
                 cells.append(MISSING)
         out.append(cells)
@@ -263,10 +263,17 @@ def parse_spec(spec: str, folder: Path):
     return sources, RENDERERS[words[0]], options, columns
 
 
+#: a fenced code block, where a region is an example, not a region
+FENCE = re.compile(r"^```.*?^```", re.M | re.S)
+
+
 def regenerate(text: str, folder: Path, where: str) -> str:
-    """The document's text with every region rendered from its sources."""
+    """The document's text with every region rendered from its sources (but those shown in code blocks)."""
+    fences = [f.span() for f in FENCE.finditer(text)]
 
     def one(m: re.Match) -> str:
+        if any(a <= m.start() < b for a, b in fences):
+            return m.group(0)
         try:
             sources, render, options, columns = parse_spec(" ".join(m["spec"].split()), folder)
             body = render(sources, options, columns)

@@ -78,3 +78,8 @@ def test_a_bad_region_is_refused_naming_the_document_and_its_line(docs, tmp_path
     (tmp_path / "t.md").write_text("# T\n")
     with pytest.raises(docs.RegionError, match=re.escape(message)):
         docs.regenerate(_region(spec), tmp_path, "d")
+
+
+def test_a_region_in_a_code_block_is_an_example_left_as_it_is(docs, tmp_path):
+    text = "```\n" + _region("nowhere.csv: table") + "```\n"
+    assert docs.regenerate(text, tmp_path, "d") == text
