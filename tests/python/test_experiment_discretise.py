@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from evite import _core
-from evite.experiment.discretise import best_kmeans, discretise, epsilon_count
+from evite.experiment.discretise import best_kmeans, discretisation_key, discretise, epsilon_count
 from evite.target import parse_target
 
 
@@ -75,6 +75,8 @@ def test_every_motor_cluster_box_holds_its_members():
     "kwargs, message",
     [
         ({"sensors": np.zeros((10, 7))}, r"sensors must have shape \(n, 8\)"),
+        ({"sensors": np.zeros((10, 9))}, r"sensors must have shape \(n, 8\)"),
+        ({"sensors": np.zeros((10, 8, 1))}, r"sensors must have shape \(n, 8\)"),
         ({"motors": np.zeros((9, 2))}, "as many rows"),
         ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
         ({"eps_motor": 0.0}, "must be > 0"),
@@ -153,8 +155,12 @@ def test_kmeans_points_are_the_vectors_the_distinct_vectors_or_the_epsilon_centr
     assert kmeans_points(v, "vectors", clusters) is v
     np.testing.assert_array_equal(kmeans_points(v, "unique", clusters), [[0, 0], [1, 0], [5, 0], [5.5, 0]])
     np.testing.assert_array_equal(kmeans_points(v, "eps_centres", clusters), [[0, 0], [5, 0]])  # the founders
-    with pytest.raises(ValueError, match="kmeans_input must be"):
-        kmeans_points(v, "weighted", clusters)
+    for wrong in ("weighted", "centres"):  # a wrong name before the right ones in order, and after
+        with pytest.raises(ValueError, match="kmeans_input must be"):
+            kmeans_points(v, wrong, clusters)
+    # a name read from a file is not the literal's object
+    np.testing.assert_array_equal(kmeans_points(v, "".join(["uni", "que"]), clusters), kmeans_points(v, "unique", clusters))
+    np.testing.assert_array_equal(kmeans_points(v, "".join(["eps_", "centres"]), clusters), [[0, 0], [5, 0]])
 
 
 def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_dense_one():
@@ -173,3 +179,21 @@ def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_den
         far[how] = int((np.abs(d.sensor_centres - 2000).max(axis=1) > 300).sum())
         assert d.n_s == 6
     assert far["eps_centres"] > far["vectors"]
+
+
+def test_a_discretisations_key_hashes_the_archive_and_what_k_means_reads(tmp_path):
+    import hashlib
+
+    from evite.params import Config
+
+    archive = tmp_path / "archive.npz"
+    archive.write_bytes(bytes(range(256)) * 5000)  # more than one read of the file
+    config = Config()
+    c = config.clusters
+    fields = (c.sensor_space, c.eps_sensor, c.eps_motor, c.restarts, c.target, config.seed)
+    # over every vector, the key is the one it was before kmeans_input existed; the others name their input
+    want = hashlib.sha256(archive.read_bytes() + repr(fields).encode()).hexdigest()[:16]
+    assert discretisation_key(archive, config) == want
+    for how in ("unique", "eps_centres"):
+        other = hashlib.sha256(archive.read_bytes() + repr(fields + (how,)).encode()).hexdigest()[:16]
+        assert discretisation_key(archive, config.with_values({"clusters.kmeans_input": how})) == other
