@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from evite import _core
-from evite.experiment.discretise import best_kmeans, discretisation_key, discretise, epsilon_count
+from evite.experiment.discretise import best_kmeans, discretisation_key, discretise, ensure_discretisation, epsilon_count
 from evite.target import parse_target
 
 
@@ -77,6 +77,8 @@ def test_every_motor_cluster_box_holds_its_members():
         ({"sensors": np.zeros((10, 7))}, r"sensors must have shape \(n, 8\)"),
         ({"sensors": np.zeros((10, 9))}, r"sensors must have shape \(n, 8\)"),
         ({"sensors": np.zeros((10, 8, 1))}, r"sensors must have shape \(n, 8\)"),
+        ({"sensors": np.zeros(80)}, r"sensors must have shape \(n, 8\)"),
+        ({"motors": np.zeros((11, 2))}, "as many rows"),
         ({"motors": np.zeros((9, 2))}, "as many rows"),
         ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
         ({"eps_motor": 0.0}, "must be > 0"),
@@ -184,7 +186,7 @@ def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_den
 def test_a_discretisations_key_hashes_the_archive_and_what_k_means_reads(tmp_path):
     import hashlib
 
-    from evite.params import Config
+    from evite.params import Config, from_toml_text, to_toml
 
     archive = tmp_path / "archive.npz"
     archive.write_bytes(bytes(range(256)) * 5000)  # more than one read of the file
@@ -197,3 +199,21 @@ def test_a_discretisations_key_hashes_the_archive_and_what_k_means_reads(tmp_pat
     for how in ("unique", "eps_centres"):
         other = hashlib.sha256(archive.read_bytes() + repr(fields + (how,)).encode()).hexdigest()[:16]
         assert discretisation_key(archive, config.with_values({"clusters.kmeans_input": how})) == other
+    # and read from a config file, whose names are not the literals' objects
+    assert discretisation_key(archive, from_toml_text(to_toml(config))) == want
+
+
+@pytest.mark.parametrize("change", [{"clusters.sensor_space": "log"}, {"clusters.sensor_space": "distance"},
+                                    {"sim.ir_table": "webots6"}])
+def test_an_archive_is_not_discretised_in_another_space_or_table_than_it_was_made_in(tmp_path, change):
+    from evite.evolution.archive import Archive
+    from evite.params import Config
+
+    s, m = _vectors(n=20)
+    Archive(sensors=s.reshape(1, 1, 20, 8), motors=m.reshape(1, 1, 20, 2), collisions=np.zeros((1, 1)),
+            genomes=np.zeros((1, 112)), fitness=np.zeros(1), seeds=np.zeros(1, np.uint64), eps_sensor=450.0,
+            eps_motor=150.0, n_s=1, n_a=1, arena="easy", sensor_space="raw", ir_table="webots2022").save(
+        tmp_path / "archive.npz")
+    with pytest.raises(ValueError, match="the archive's sensor space and IR table are raw, webots2022"):
+        ensure_discretisation(tmp_path, Config().with_values({**change, "clusters.restarts": 1}))
+    assert [p.name for p in tmp_path.iterdir()] == ["archive.npz"]
