@@ -81,7 +81,10 @@ def test_every_motor_cluster_box_holds_its_members():
         ({"motors": np.zeros((11, 2))}, "as many rows"),
         ({"motors": np.zeros((9, 2))}, "as many rows"),
         ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
-        ({"eps_motor": 0.0}, "must be > 0"),
+        ({"eps_motor": 0.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and 0.0"),
+        ({"eps_motor": -1.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and -1.0"),
+        ({"eps_sensor": 0.0}, "eps_sensor and eps_motor must be > 0, got 0.0 and 150.0"),
+        ({"eps_sensor": -1.0}, "eps_sensor and eps_motor must be > 0, got -1.0 and 150.0"),
         ({"restarts": 0}, "restarts must be >= 1"),
         ({"max_sensor_clusters": 1}, "exceed the controller's capacity of 1"),
         ({"sensors": np.zeros((0, 8)), "motors": np.zeros((0, 2))}, "sensors is empty"),
@@ -113,6 +116,36 @@ def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(
     np.savez(tmp_path / "other.npz", x=np.zeros(3))
     with pytest.raises(ValueError, match="other.npz: not a discretisation file"):
         load_discretisation(tmp_path / "other.npz")
+    # a file written before a field with a default existed reads it at its default; one missing any other is refused
+    with np.load(tmp_path / "d.npz") as z:
+        fields = {k: z[k] for k in z.files}
+    np.savez(tmp_path / "old.npz", **{k: v for k, v in fields.items() if k not in ("sensor_space", "ir_table")})
+    old = load_discretisation(tmp_path / "old.npz")
+    assert (old.sensor_space, old.ir_table) == ("raw", "webots2022") and old.n_s == d.n_s
+    np.savez(tmp_path / "short.npz", **{k: v for k, v in fields.items() if k != "n_s"})
+    with pytest.raises(ValueError, match="short.npz: not a discretisation file .no key 'n_s'."):
+        load_discretisation(tmp_path / "short.npz")
+
+
+def test_k_at_the_controllers_capacity_fits_and_nothing_is_printed_unless_asked(capfd):
+    s, m = _vectors(n=200)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=0)
+    again = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=0, max_sensor_clusters=d.n_s,
+                       max_motor_clusters=d.n_a)
+    assert (again.n_s, again.n_a) == (d.n_s, d.n_a)
+    assert capfd.readouterr().err == ""
+
+
+def test_on_equal_distortions_the_first_restart_is_kept():
+    from sklearn.cluster import KMeans
+
+    v = np.array([[0, 0], [10, 0], [0, 10], [10, 10]], np.float32)  # k = 4 points: every restart has distortion 0
+    seeds = np.random.SeedSequence(5).generate_state(4)
+    each = [KMeans(n_clusters=4, n_init=1, init="k-means++", random_state=int(x)).fit(v).cluster_centers_ for x in seeds]
+    assert any(not np.array_equal(each[0], e) for e in each[1:])  # the restarts order the centres differently
+    centres, _, distortions = best_kmeans(v, 4, restarts=4, seed=5)
+    assert (distortions == 0).all()
+    np.testing.assert_array_equal(centres, each[0].astype(np.float32))
 
 
 _DISCRETISE_AND_PRINT_BYTES = """
