@@ -19,8 +19,10 @@ TEST_CASE("clogc_table_is_rounded_c_ln_c") {
   CHECK_EQ(t[0], 0);
   CHECK_EQ(t[1], 0);
   for (int c = 2; c <= 500; ++c) {
+    // rounded to the nearest unit of 2^-32, not truncated: within half a unit, and the 0.06 units by which
+    // libm's logarithm and the table's series may differ at c ln c <= 3,108 (4e-15 relative)
     const double ref = c * std::log(static_cast<double>(c)) * kClogcScale;
-    CHECK_NEAR(static_cast<double>(t[c]), ref, 1.0);
+    CHECK_NEAR(static_cast<double>(t[c]), ref, 0.56);
   }
 }
 
