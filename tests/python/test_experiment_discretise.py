@@ -250,3 +250,21 @@ def test_an_archive_is_not_discretised_in_another_space_or_table_than_it_was_mad
     with pytest.raises(ValueError, match="the archive's sensor space and IR table are raw, webots2022"):
         ensure_discretisation(tmp_path, Config().with_values({**change, "clusters.restarts": 1}))
     assert [p.name for p in tmp_path.iterdir()] == ["archive.npz"]
+
+
+def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path):
+    import dataclasses
+
+    from evite.experiment.discretise import load_discretisation, save_discretisation
+
+    s, m = _vectors(n=50)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        d.n_s = 3
+    assert "restart_distortions" not in repr(d) and "n_s=" in repr(d)
+    save_discretisation(d, tmp_path / "d.npz")
+    with np.load(tmp_path / "d.npz") as z:
+        fields = {k: z[k] for k in z.files}
+    np.savez(tmp_path / "pickled.npz", **{**fields, "sensor_space": np.array(["raw"], dtype=object)})
+    with pytest.raises(ValueError, match="allow_pickle"):
+        load_discretisation(tmp_path / "pickled.npz")
