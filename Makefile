@@ -91,5 +91,6 @@ bench: venv
 clean:
 	rm -rf build $(VENV) .stamp-* out
 
-# make embedded, make fuzz (after the rules above, so that `make` alone means `make run`)
+# make embedded, make fuzz, make mutate (after the rules above, so that `make` alone means `make run`)
 include mk/embedded.mk
+include mk/mutate.mk

@@ -1,0 +1,254 @@
+"""Mutation testing of the Python modules that compute reported numbers, with cosmic-ray, against the fast suite.
+
+Run by ``make mutate`` with the Python of a virtual environment that has cosmic-ray;
+the tests run with the project's .venv. What it does:
+
+1. copies the package as installed in .venv (with its compiled core) to
+   build/mutate/site/, which the tests import first (PYTHONPATH), so that a
+   mutant never touches the source tree or the installed package;
+2. per module, has cosmic-ray list every mutant of the operators below
+   (``cosmic-ray init``, a session in build/mutate/), and runs the module's own
+   fast tests on each (``-x``: the first failure kills it), each mutant in a
+   fork of one process that imported the libraries once (fork_runner.py);
+3. runs every mutant that survived them, but those equivalent.toml lists as
+   equivalent, against the whole fast suite (``pytest -m "not slow"``, as
+   ``make check`` does);
+4. writes build/mutate/python.md: each module's score (killed of the mutants
+   tested, those equivalent.toml lists as equivalent left out) and every other
+   survivor with its diff; exits 1 when a module scores below 90 %.
+
+The operators are cosmic-ray's core set, with a binary operator replaced by
++, -, * and / only (selective mutation: the bitwise, shift, floor-division,
+modulo and power replacements of an arithmetic operator fail at once on the
+floats these modules compute, or repeat the four). Left out: the functions
+that draw figures (layout constants, colours, sizes: no reported number), and
+annotations, which these modules never evaluate (``from __future__ import
+annotations``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import cosmic_ray.plugins
+from cosmic_ray.mutating import _make_diff, mutate_code
+from cosmic_ray.work_db import WorkDB, use_db
+from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
+
+ROOT = Path(__file__).resolve().parents[2]
+OUT = ROOT / "build" / "mutate"
+SITE = OUT / "site"
+VENV_PYTHON = ROOT / ".venv" / "bin" / "python"
+PYTEST = ["-q", "-p", "no:cacheprovider", "-m", "not slow", "-o", "addopts=", "-x"]
+
+#: the modules mutated (as paths in the package), and the fast tests each is tried against first
+MODULES = {
+    "experiment/report.py": ["test_experiment_table1.py", "test_modules.py"],
+    "experiment/stats.py": ["test_experiment_stats.py", "test_experiment_table1.py", "test_modules.py"],
+    "experiment/discretise.py": ["test_experiment_discretise.py", "test_sensor_space.py", "test_target.py",
+                                 "test_modules.py"],
+    "target.py": ["test_target.py", "test_experiment_discretise.py", "test_tables.py", "test_params.py"],
+    "evolution/fitness.py": ["test_fitness.py", "test_evolution_strategies.py", "test_sensor_space.py", "test_modules.py"],
+    "params/readings.py": ["test_default_reading.py", "test_params.py"],
+}
+#: functions that compute no reported number: they draw the figures
+NOT_MUTATED = {"experiment/report.py": {"fig2", "fig2_figure", "fig3", "fig3_figure", "_arena_of"}}
+#: the operators tried: cosmic-ray's core set, a binary operator replaced by + - * / only
+OPERATORS = re.compile(r"core/(?!ReplaceBinaryOperator)|core/ReplaceBinaryOperator_\w+_(Add|Sub|Mul|Div)$")
+#: the survivors shown to be equivalent to the original (each with its reason)
+EQUIVALENT = Path(__file__).with_name("equivalent.toml")
+#: the lowest score a module may have, killed of the mutants tested that are not equivalent
+THRESHOLD = 0.90
+#: seconds one test run may take before its mutant counts as killed (a mutant that loops)
+TIMEOUT = 300.0
+
+
+def copy_package() -> None:
+    """The installed package, compiled core included, to build/mutate/site/evite, compiled to bytecode checked by
+    the source's hash (not its time: a mutant written within the second of its .pyc would be read from the cache)."""
+    where = subprocess.run([str(VENV_PYTHON), "-c", "import evite, os; print(os.path.dirname(evite.__file__))"],
+                           capture_output=True, text=True, check=True, cwd="/").stdout.strip()
+    shutil.rmtree(SITE, ignore_errors=True)
+    shutil.copytree(where, SITE / "evite", ignore=shutil.ignore_patterns("__pycache__"))
+    subprocess.run([str(VENV_PYTHON), "-m", "compileall", "-q", "--invalidation-mode", "checked-hash", str(SITE)],
+                   check=True)
+
+
+class Runner:
+    """fork_runner.py with the project's Python, running pytest with the given arguments on one mutant a call."""
+
+    def __init__(self, tests: list[str]):
+        env = {**os.environ, "PYTHONPATH": str(SITE), "PYTHONDONTWRITEBYTECODE": "1"}
+        self.proc = subprocess.Popen([str(VENV_PYTHON), str(Path(__file__).with_name("fork_runner.py")), *PYTEST,
+                                      *tests], cwd=ROOT, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     text=True)
+
+    def failed(self, path: Path, source: str, timeout: float = TIMEOUT) -> bool:
+        self.proc.stdin.write(json.dumps({"path": str(path), "source": source, "timeout": timeout}) + "\n")
+        self.proc.stdin.flush()
+        return json.loads(self.proc.stdout.readline())["failed"]
+
+    def close(self) -> None:
+        self.proc.stdin.close()
+        self.proc.wait()
+
+
+def annotation_spans(path: Path) -> set[tuple[int, int, int]]:
+    """(line, first column, last column) of the annotations of a module that postpones them (``from __future__
+    import annotations``): never evaluated, so that a mutant there is equivalent."""
+    tree = ast.parse(path.read_text())
+    if not any(isinstance(n, ast.ImportFrom) and n.module == "__future__" and any(a.name == "annotations" for a in n.names)
+               for n in tree.body):
+        return set()
+    spans = set()
+    for node in ast.walk(tree):
+        found = []
+        if isinstance(node, ast.arg) and node.annotation is not None:
+            found.append(node.annotation)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.returns is not None:
+            found.append(node.returns)
+        elif isinstance(node, ast.AnnAssign):
+            found.append(node.annotation)
+        for a in found:
+            for line in range(a.lineno, a.end_lineno + 1):
+                spans.add((line, a.col_offset if line == a.lineno else 0,
+                           a.end_col_offset if line == a.end_lineno else 10 ** 6))
+    return spans
+
+
+def init_session(module: str, session: Path) -> None:
+    """A new cosmic-ray session of the module's mutants, those left out marked as skipped."""
+    session.unlink(missing_ok=True)
+    cfg = session.with_suffix(".toml")
+    cfg.write_text(f'[cosmic-ray]\nmodule-path = "{SITE / "evite" / module}"\ntimeout = {TIMEOUT}\n'
+                   'excluded-modules = []\ntest-command = "unused: fork_runner.py runs the tests"\n'
+                   '[cosmic-ray.distributor]\nname = "local"\n')
+    subprocess.run([str(Path(sys.executable).parent / "cosmic-ray"), "init", str(cfg), str(session)], check=True)
+    left_out = NOT_MUTATED.get(module, set())
+    annotations = annotation_spans(SITE / "evite" / module)
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        for item in list(db.pending_work_items):
+            (m,) = item.mutations
+            line, col = m.start_pos
+            if (not OPERATORS.match(m.operator_name) or m.definition_name in left_out
+                    or any(line == a and first <= col < last for a, first, last in annotations)):
+                db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.SKIPPED, output="left out"))
+
+
+def mutant_source(m) -> str | None:
+    operator = cosmic_ray.plugins.get_operator(m.operator_name)(**(m.operator_args or {}))
+    return mutate_code(Path(m.module_path).read_text(), operator, m.occurrence)
+
+
+def run_session(session: Path, runner: Runner, *, again: bool) -> None:
+    """Runs the session's pending mutants (with ``again``, also those that survived before)."""
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        done = dict(db.results)
+        todo = [item for item in db.work_items
+                if item.job_id not in done or (again and done[item.job_id].test_outcome == TestOutcome.SURVIVED)]
+        for item in todo:
+            (m,) = item.mutations
+            original = Path(m.module_path).read_text()
+            source = mutant_source(m)
+            if source is None:
+                db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NO_TEST))
+                continue
+            outcome = TestOutcome.KILLED if runner.failed(Path(m.module_path), source) else TestOutcome.SURVIVED
+            diff = "\n".join(_make_diff(original, source, m.module_path))
+            db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NORMAL, test_outcome=outcome, diff=diff))
+
+
+def results(session: Path) -> list[tuple]:
+    """(mutation, result) of every mutant tested."""
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        done = dict(db.results)
+        return [(item.mutations[0], done[item.job_id]) for item in db.work_items
+                if item.job_id in done and done[item.job_id].worker_outcome == WorkerOutcome.NORMAL]
+
+
+def changed_lines(diff: str) -> tuple[str, str]:
+    """The lines a mutant replaces and the lines it puts there, stripped (how equivalent.toml names a mutant)."""
+    lines = diff.splitlines()
+    before = [x[1:].strip() for x in lines if x.startswith("-") and not x.startswith("---")]
+    after = [x[1:].strip() for x in lines if x.startswith("+") and not x.startswith("+++")]
+    return "\n".join(before), "\n".join(after)
+
+
+def equivalents() -> dict:
+    """{(module, before, after): reason} of equivalent.toml."""
+    entries = tomllib.loads(EQUIVALENT.read_text())["equivalent"] if EQUIVALENT.is_file() else []
+    return {(e["module"], e["before"].strip(), e["after"].strip()): e["reason"] for e in entries}
+
+
+def session_of(module: str) -> Path:
+    return OUT / (module.replace("/", ".").removesuffix(".py") + ".sqlite")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--modules", nargs="+", choices=list(MODULES), default=list(MODULES), metavar="MODULE",
+                    help="the modules to mutate (default: all): " + ", ".join(MODULES))
+    ap.add_argument("--resume", action="store_true", help="keep the last run's sessions and run what they have not")
+    ap.add_argument("--again", action="store_true",
+                    help="keep the last run's sessions and try again the mutants that survived too (after new tests)")
+    args = ap.parse_args(argv)
+    OUT.mkdir(parents=True, exist_ok=True)
+    copy_package()
+    minutes = {}
+    # each module's mutants against its own tests, the unmutated module first
+    for module in args.modules:
+        t0 = time.time()
+        session = session_of(module)
+        if not ((args.again or args.resume) and session.is_file()):
+            init_session(module, session)
+        runner = Runner([f"tests/python/{t}" for t in MODULES[module]])
+        path = SITE / "evite" / module
+        if runner.failed(path, path.read_text()):
+            raise SystemExit(f"{module}: its tests fail on the unmutated package")
+        run_session(session, runner, again=args.again)
+        runner.close()
+        minutes[module] = (time.time() - t0) / 60
+        print(f"{module}: {minutes[module]:.0f} min", flush=True)
+    # what survived them, against the whole fast suite
+    lines = ["# Mutation testing: the Python modules", "",
+             "| module | mutants tested | killed | equivalent | survived | score | minutes |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    known = equivalents()
+    suite = Runner([])
+    survivors_md, failed = [], False
+    for module in args.modules:
+        t0 = time.time()
+        tested = results(session_of(module))
+        survived = [(m, r) for m, r in tested if r.test_outcome == TestOutcome.SURVIVED]
+        same = [(m, r) for m, r in survived if (module, *changed_lines(r.diff or "")) in known]
+        unexplained = [(m, r) for m, r in survived if (m, r) not in same
+                       and not suite.failed(Path(m.module_path), mutant_source(m), TIMEOUT * 4)]
+        survived = same + unexplained
+        counted = len(tested) - len(same)
+        score = 1 - len(unexplained) / counted if counted else 1.0
+        failed |= score < THRESHOLD
+        lines.append(f"| {module} | {len(tested)} | {len(tested) - len(survived)} | {len(same)} | {len(unexplained)} "
+                     f"| {100 * score:.1f} % | {minutes[module] + (time.time() - t0) / 60:.0f} |")
+        for m, r in unexplained:
+            survivors_md += [f"### {module}:{m.start_pos[0]} ({m.definition_name}), {m.operator_name} #{m.occurrence}",
+                             "", "```diff", (r.diff or "").strip(), "```", ""]
+        print(lines[-1], flush=True)
+    suite.close()
+    text = "\n".join(lines + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])) + "\n"
+    (OUT / "python.md").write_text(text)
+    print(text)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
