@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from evite import _core
-from evite.experiment.discretise import best_kmeans, discretise, epsilon_count
+from evite.experiment.discretise import best_kmeans, discretisation_key, discretise, ensure_discretisation, epsilon_count
 from evite.target import parse_target
 
 
@@ -75,9 +75,16 @@ def test_every_motor_cluster_box_holds_its_members():
     "kwargs, message",
     [
         ({"sensors": np.zeros((10, 7))}, r"sensors must have shape \(n, 8\)"),
+        ({"sensors": np.zeros((10, 9))}, r"sensors must have shape \(n, 8\)"),
+        ({"sensors": np.zeros((10, 8, 1))}, r"sensors must have shape \(n, 8\)"),
+        ({"sensors": np.zeros(80)}, r"sensors must have shape \(n, 8\)"),
+        ({"motors": np.zeros((11, 2))}, "as many rows"),
         ({"motors": np.zeros((9, 2))}, "as many rows"),
         ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
-        ({"eps_motor": 0.0}, "must be > 0"),
+        ({"eps_motor": 0.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and 0.0"),
+        ({"eps_motor": -1.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and -1.0"),
+        ({"eps_sensor": 0.0}, "eps_sensor and eps_motor must be > 0, got 0.0 and 150.0"),
+        ({"eps_sensor": -1.0}, "eps_sensor and eps_motor must be > 0, got -1.0 and 150.0"),
         ({"restarts": 0}, "restarts must be >= 1"),
         ({"max_sensor_clusters": 1}, "exceed the controller's capacity of 1"),
         ({"sensors": np.zeros((0, 8)), "motors": np.zeros((0, 2))}, "sensors is empty"),
@@ -109,6 +116,36 @@ def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(
     np.savez(tmp_path / "other.npz", x=np.zeros(3))
     with pytest.raises(ValueError, match="other.npz: not a discretisation file"):
         load_discretisation(tmp_path / "other.npz")
+    # a file written before a field with a default existed reads it at its default; one missing any other is refused
+    with np.load(tmp_path / "d.npz") as z:
+        fields = {k: z[k] for k in z.files}
+    np.savez(tmp_path / "old.npz", **{k: v for k, v in fields.items() if k not in ("sensor_space", "ir_table")})
+    old = load_discretisation(tmp_path / "old.npz")
+    assert (old.sensor_space, old.ir_table) == ("raw", "webots2022") and old.n_s == d.n_s
+    np.savez(tmp_path / "short.npz", **{k: v for k, v in fields.items() if k != "n_s"})
+    with pytest.raises(ValueError, match="short.npz: not a discretisation file .no key 'n_s'."):
+        load_discretisation(tmp_path / "short.npz")
+
+
+def test_k_at_the_controllers_capacity_fits_and_nothing_is_printed_unless_asked(capfd):
+    s, m = _vectors(n=200)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=0)
+    again = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=0, max_sensor_clusters=d.n_s,
+                       max_motor_clusters=d.n_a)
+    assert (again.n_s, again.n_a) == (d.n_s, d.n_a)
+    assert capfd.readouterr().err == ""
+
+
+def test_on_equal_distortions_the_first_restart_is_kept():
+    from sklearn.cluster import KMeans
+
+    v = np.array([[0, 0], [10, 0], [0, 10], [10, 10]], np.float32)  # k = 4 points: every restart has distortion 0
+    seeds = np.random.SeedSequence(5).generate_state(4)
+    each = [KMeans(n_clusters=4, n_init=1, init="k-means++", random_state=int(x)).fit(v).cluster_centers_ for x in seeds]
+    assert any(not np.array_equal(each[0], e) for e in each[1:])  # the restarts order the centres differently
+    centres, _, distortions = best_kmeans(v, 4, restarts=4, seed=5)
+    assert (distortions == 0).all()
+    np.testing.assert_array_equal(centres, each[0].astype(np.float32))
 
 
 _DISCRETISE_AND_PRINT_BYTES = """
@@ -153,8 +190,12 @@ def test_kmeans_points_are_the_vectors_the_distinct_vectors_or_the_epsilon_centr
     assert kmeans_points(v, "vectors", clusters) is v
     np.testing.assert_array_equal(kmeans_points(v, "unique", clusters), [[0, 0], [1, 0], [5, 0], [5.5, 0]])
     np.testing.assert_array_equal(kmeans_points(v, "eps_centres", clusters), [[0, 0], [5, 0]])  # the founders
-    with pytest.raises(ValueError, match="kmeans_input must be"):
-        kmeans_points(v, "weighted", clusters)
+    for wrong in ("weighted", "centres"):  # a wrong name before the right ones in order, and after
+        with pytest.raises(ValueError, match="kmeans_input must be"):
+            kmeans_points(v, wrong, clusters)
+    # a name read from a file is not the literal's object
+    np.testing.assert_array_equal(kmeans_points(v, "".join(["uni", "que"]), clusters), kmeans_points(v, "unique", clusters))
+    np.testing.assert_array_equal(kmeans_points(v, "".join(["eps_", "centres"]), clusters), [[0, 0], [5, 0]])
 
 
 def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_dense_one():
@@ -173,3 +214,57 @@ def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_den
         far[how] = int((np.abs(d.sensor_centres - 2000).max(axis=1) > 300).sum())
         assert d.n_s == 6
     assert far["eps_centres"] > far["vectors"]
+
+
+def test_a_discretisations_key_hashes_the_archive_and_what_k_means_reads(tmp_path):
+    import hashlib
+
+    from evite.params import Config, from_toml_text, to_toml
+
+    archive = tmp_path / "archive.npz"
+    archive.write_bytes(bytes(range(256)) * 5000)  # more than one read of the file
+    config = Config()
+    c = config.clusters
+    fields = (c.sensor_space, c.eps_sensor, c.eps_motor, c.restarts, c.target, config.seed)
+    # over every vector, the key is the one it was before kmeans_input existed; the others name their input
+    want = hashlib.sha256(archive.read_bytes() + repr(fields).encode()).hexdigest()[:16]
+    assert discretisation_key(archive, config) == want
+    for how in ("unique", "eps_centres"):
+        other = hashlib.sha256(archive.read_bytes() + repr(fields + (how,)).encode()).hexdigest()[:16]
+        assert discretisation_key(archive, config.with_values({"clusters.kmeans_input": how})) == other
+    # and read from a config file, whose names are not the literals' objects
+    assert discretisation_key(archive, from_toml_text(to_toml(config))) == want
+
+
+@pytest.mark.parametrize("change", [{"clusters.sensor_space": "log"}, {"clusters.sensor_space": "distance"},
+                                    {"sim.ir_table": "webots6"}])
+def test_an_archive_is_not_discretised_in_another_space_or_table_than_it_was_made_in(tmp_path, change):
+    from evite.evolution.archive import Archive
+    from evite.params import Config
+
+    s, m = _vectors(n=20)
+    Archive(sensors=s.reshape(1, 1, 20, 8), motors=m.reshape(1, 1, 20, 2), collisions=np.zeros((1, 1)),
+            genomes=np.zeros((1, 112)), fitness=np.zeros(1), seeds=np.zeros(1, np.uint64), eps_sensor=450.0,
+            eps_motor=150.0, n_s=1, n_a=1, arena="easy", sensor_space="raw", ir_table="webots2022").save(
+        tmp_path / "archive.npz")
+    with pytest.raises(ValueError, match="the archive's sensor space and IR table are raw, webots2022"):
+        ensure_discretisation(tmp_path, Config().with_values({**change, "clusters.restarts": 1}))
+    assert [p.name for p in tmp_path.iterdir()] == ["archive.npz"]
+
+
+def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path):
+    import dataclasses
+
+    from evite.experiment.discretise import load_discretisation, save_discretisation
+
+    s, m = _vectors(n=50)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        d.n_s = 3
+    assert "restart_distortions" not in repr(d) and "n_s=" in repr(d)
+    save_discretisation(d, tmp_path / "d.npz")
+    with np.load(tmp_path / "d.npz") as z:
+        fields = {k: z[k] for k in z.files}
+    np.savez(tmp_path / "pickled.npz", **{**fields, "sensor_space": np.array(["raw"], dtype=object)})
+    with pytest.raises(ValueError, match="allow_pickle"):
+        load_discretisation(tmp_path / "pickled.npz")
