@@ -4,6 +4,8 @@
 #   make mutate-python   cosmic-ray's mutants of the Python modules listed in tests/mutation/python_mutants.py,
 #                        against the fast suite (MUTATE_ARGS=--again tries only the last run's survivors again)
 #   make mutate-cpp      the fixed set of C++ operator mutants of tests/mutation/cpp_mutants.py, against ctest
+#                        (MUTATE_ARGS=--resume keeps the verdicts of mutants whose file has not changed, --again
+#                        runs their survivors again)
 #   make record-mutate   the two reports recorded under docs/results/, then the docs rebuilt
 #
 # Not part of make test: docs/testing.md says how long it takes.
@@ -26,7 +28,7 @@ mutate-python: venv $(MUTATE_VENV)/.stamp
 	$(MUTATE_VENV)/bin/python tests/mutation/python_mutants.py $(MUTATE_ARGS)
 
 mutate-cpp: .stamp-deps
-	$(VPY) tests/mutation/cpp_mutants.py
+	$(VPY) tests/mutation/cpp_mutants.py $(MUTATE_ARGS)
 
 record-mutate:
 	cp build/mutate/python.md docs/results/mutate-python.md
