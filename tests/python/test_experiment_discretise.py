@@ -123,7 +123,7 @@ def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(
     old = load_discretisation(tmp_path / "old.npz")
     assert (old.sensor_space, old.ir_table) == ("raw", "webots2022") and old.n_s == d.n_s
     np.savez(tmp_path / "short.npz", **{k: v for k, v in fields.items() if k != "n_s"})
-    with pytest.raises(ValueError, match="short.npz: not a discretisation file .no key 'n_s'."):
+    with pytest.raises(ValueError, match=r"short.npz: not a discretisation file: key\(s\) n_s missing"):
         load_discretisation(tmp_path / "short.npz")
 
 
@@ -247,8 +247,11 @@ def test_an_archive_is_not_discretised_in_another_space_or_table_than_it_was_mad
             genomes=np.zeros((1, 112)), fitness=np.zeros(1), seeds=np.zeros(1, np.uint64), eps_sensor=450.0,
             eps_motor=150.0, n_s=1, n_a=1, arena="easy", sensor_space="raw", ir_table="webots2022").save(
         tmp_path / "archive.npz")
-    with pytest.raises(ValueError, match="the archive's sensor space and IR table are raw, webots2022"):
-        ensure_discretisation(tmp_path, Config().with_values({**change, "clusters.restarts": 1}))
+    (field, value), = change.items()
+    with pytest.raises(ValueError, match=f"archive.npz: the archive of another phase 1: it records {field} = '.*', "
+                                         f"the config has '{value}'"):
+        ensure_discretisation(tmp_path, Config().with_values({**change, "clusters.restarts": 1, "phase1.parents": 1,
+                                                             "phase1.archive_epochs": 1}))
     assert [p.name for p in tmp_path.iterdir()] == ["archive.npz"]
 
 
@@ -266,5 +269,5 @@ def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path)
     with np.load(tmp_path / "d.npz") as z:
         fields = {k: z[k] for k in z.files}
     np.savez(tmp_path / "pickled.npz", **{**fields, "sensor_space": np.array(["raw"], dtype=object)})
-    with pytest.raises(ValueError, match="allow_pickle"):
+    with pytest.raises(ValueError, match="pickled.npz: key 'sensor_space' holds pickled objects, which evite never reads"):
         load_discretisation(tmp_path / "pickled.npz")
