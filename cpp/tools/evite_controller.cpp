@@ -1,6 +1,6 @@
 // evite-controller: runs a learned EvITE table file without Python.
 //
-//   evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT]
+//   evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT] [WORLD]
 //   evite-controller loop --table FILE --seed S
 //   evite-controller pil  --table FILE --arena ARENA_FILE --epochs E --seed S ... (pil.cpp)
 //
@@ -9,7 +9,10 @@
 //
 // `sim` runs the controller in the simulator (tables keep learning across
 // epochs) and prints `epoch,p1,p2,collisions` per epoch: for the same table,
-// arena and seed, the numbers of evite's Python API. `loop` is a firmware-like
+// arena, seed and world options, the numbers of evite's Python API. WORLD is
+// any of the world's options (sim/world.hpp, EVITE_WORLD_OPTIONS) as flags:
+// --time-step S, --motor-noise F, --ir-noise-scale F, --ir-table NAME,
+// --contact NAME, --wall-friction F; one not given is the world's default. `loop` is a firmware-like
 // loop: each stdin line holds 8 raw IR values in [0, 4095], each stdout line the
 // two wheel speeds (steps/s) the controller chose; blank lines are skipped.
 // A user error prints one line and exits 2; a controller failure exits 1.
@@ -34,6 +37,7 @@
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_file.hpp"
 #include "evite/controller/table_fit.hpp"
+#include "evite/fields/text.hpp"
 #include "pil.hpp"
 #include "sim/arena.hpp"
 #include "sim/coverage.hpp"
@@ -48,6 +52,8 @@ using evite::ctl::Status;
 
 constexpr const char* kUsage =
     "usage: evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT]\n"
+    "                             [--time-step S] [--motor-noise F] [--ir-noise-scale F] [--ir-table NAME]\n"
+    "                             [--contact NAME] [--wall-friction F]\n"
     "       evite-controller loop --table FILE --seed S\n"
     "       evite-controller pil  --table FILE --arena ARENA --epochs E --seed S [--steps T] [--firmware ELF] ...\n"
     "ARENA: an .arena file, or a name looked up in $EVITE_ARENAS, then the shipped arenas\n"
@@ -147,6 +153,47 @@ std::unique_ptr<HostController> load(const std::string& path, uint64_t seed) {
   die(evite::sim::printable(path) + ": table refused: " + why);
 }
 
+// the flag of a world option: --time-step for time_step
+std::string flag_of(const evite::fields::Field& f) {
+  std::string flag = std::string("--") + f.name;
+  for (char& c : flag)
+    if (c == '_') c = '-';
+  return flag;
+}
+
+// every world option's flag
+std::vector<std::string> world_flags() {
+  std::vector<std::string> out;
+  for (const evite::fields::Field& f : evite::fields::table_of<evite::sim::WorldOptions>()) out.push_back(flag_of(f));
+  return out;
+}
+
+// the world options the flags give, each one not given at its default; a bad value names its flag
+evite::sim::WorldOptions world_options(const std::map<std::string, std::string>& flags) {
+  namespace fields = evite::fields;
+  evite::sim::WorldOptions w;
+  for (const fields::Field& f : fields::table_of<evite::sim::WorldOptions>()) {
+    const std::string flag = flag_of(f);
+    auto it = flags.find(flag);
+    if (it == flags.end()) continue;
+    const std::string& v = it->second;
+    double x = 0;
+    if (f.kind == fields::Kind::Option) {
+      x = fields::option_code(f, v.c_str());
+      if (x < 0) die("argument " + flag + " must be " + fields::range_text(f) + ", got " + quoted(v));
+    } else {
+      errno = 0;
+      char* end = nullptr;
+      x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+        die("argument " + flag + " must be a number " + fields::range_text(f) + ", got " + quoted(v));
+    }
+    fields::set(&w, f, x);
+    if (fields::first_out_of_range(w)) die("argument " + flag + " must be " + fields::range_text(f) + ", got " + quoted(v));
+  }
+  return w;
+}
+
 bool is_file(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0;
@@ -176,8 +223,11 @@ std::string arena_path(const std::string& arg) {
 }
 
 int run_sim(int argc, char** argv) {
-  const auto f = parse_flags(argc, argv, 2, {"--table", "--arena", "--epochs", "--steps", "--seed", "--save-table"});
+  std::vector<std::string> allowed = {"--table", "--arena", "--epochs", "--steps", "--seed", "--save-table"};
+  for (const std::string& flag : world_flags()) allowed.push_back(flag);
+  const auto f = parse_flags(argc, argv, 2, allowed);
   const uint64_t seed = seed_of(need(f, "--seed"));
+  const evite::sim::WorldOptions options = world_options(f);
   const int epochs = integer("--epochs", need(f, "--epochs"), 1);
   const int steps = integer("--steps", need(f, "--steps"), 1);
   auto controller = load(need(f, "--table"), seed);
@@ -189,6 +239,7 @@ int run_sim(int argc, char** argv) {
   }
   evite::sim::WorldDef def;
   def.seed = seed;
+  def.world = options;
   evite::sim::World world(arena, def);
   const int robot = world.add_robot();
   evite::sim::Coverage coverage(arena);

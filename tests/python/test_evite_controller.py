@@ -100,3 +100,18 @@ def test_a_table_above_the_capacity_says_which_size_and_the_limit(controller_bin
     assert rc == 2
     assert _one_line(err) == (f"evite-controller: {f}: table refused: table_too_large: the table needs n_s = {cap + 1} "
                               f"> {cap}, this build's capacity\n")
+
+
+@pytest.mark.parametrize("flag, value, fragment", [
+    ("--time-step", "0.3", "argument --time-step must be > 0 and <= 0.25, got '0.3'"),
+    ("--time-step", "0", "argument --time-step must be > 0 and <= 0.25, got '0'"),
+    ("--time-step", "fast", "argument --time-step must be a number > 0 and <= 0.25, got 'fast'"),
+    ("--motor-noise", "-1", "argument --motor-noise must be >= 0, got '-1'"),
+    ("--contact", "glue", "argument --contact must be one of slide, grip, friction, got 'glue'"),
+    ("--ir-table", "webots9", "argument --ir-table must be one of webots2022, webots6, got 'webots9'"),
+])
+def test_sim_refuses_a_bad_world_option_naming_its_flag_and_range(controller_binary, flag, value, fragment):
+    rc, out, err = _run(controller_binary, "sim", "--table", TABLE, "--arena", "easy", "--epochs", "1", "--steps", "5",
+                        "--seed", "1", flag, value)
+    assert rc == 2 and out == ""
+    assert _one_line(err) == f"evite-controller: {fragment}\n"

@@ -81,6 +81,31 @@ def test_binary_sim_gives_the_python_numbers(setup, tmp_path, controller_binary)
     assert rows == [(e, py["p1"][e], py["p2"][e], py["collisions"][e]) for e in range(3)]
 
 
+def test_binary_sim_takes_every_world_option_as_python_does(setup, tmp_path, controller_binary):
+    # the world options of a run (sim.time_step, ...) as the binary's flags give the Python numbers of that world,
+    # and not those of the default world
+    a, traj, disc = setup
+    c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=0)
+    fill_from_archive(c, traj["sensors"][None], traj["motors"][None])
+    table = write_table_file(c, tmp_path / "t.evtab")
+    world = {"time_step": 0.064, "motor_noise": 0.1, "ir_noise_scale": 0.5, "ir_table": "webots6",
+             "contact": "friction", "wall_friction": 0.4}
+    flags = [x for k, v in world.items() for x in ("--" + k.replace("_", "-"), str(v))]
+
+    def binary(*extra):
+        out = subprocess.run([controller_binary, "sim", "--table", str(table), "--arena", a.source, "--epochs", "3",
+                              "--steps", "400", "--seed", "17", *extra], capture_output=True, text=True, check=True)
+        return [tuple(int(v) for v in line.split(",")) for line in out.stdout.splitlines()[1:]]
+
+    def python(world):
+        py = run_table_file(table, a, epochs=3, steps=400, seed=17, world=world)
+        return [(e, py["p1"][e], py["p2"][e], py["collisions"][e]) for e in range(3)]
+
+    assert binary(*flags) == python(world)
+    assert binary(*flags) != python(None)
+    assert binary("--time-step", "0.064") == python({"time_step": 0.064}) != python(None)
+
+
 def test_binary_loop_answers_each_line_and_refuses_bad_lines(setup, tmp_path, controller_binary):
     _, traj, disc = setup
     c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=0)

@@ -100,9 +100,12 @@ def load_table_file(path: str | os.PathLike, *, run_seed: int) -> _core.Controll
     return tables.read_controller(path, seed=_core.controller_seed(run_seed))
 
 
-def run_table_file(table: str | os.PathLike, arena: _core.Arena, *, epochs: int, steps: int, seed: int) -> dict:
-    """What ``evite-controller sim --table FILE --arena A --epochs E --steps T --seed S`` computes."""
-    return run_controller(arena, load_table_file(table, run_seed=seed), epochs=epochs, steps=steps, seed=seed)
+def run_table_file(table: str | os.PathLike, arena: _core.Arena, *, epochs: int, steps: int, seed: int,
+                   world: dict | None = None) -> dict:
+    """What ``evite-controller sim --table FILE --arena A --epochs E --steps T --seed S`` computes; ``world``, the
+    world options (``sim.time_step`` etc.) the binary takes as flags (``--time-step``)."""
+    return run_controller(arena, load_table_file(table, run_seed=seed), epochs=epochs, steps=steps, seed=seed,
+                          world=world)
 
 
 def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, force: bool = False,
