@@ -35,14 +35,14 @@ OPEN_CHOICES = ("sim.ir_table", "sim.contact", "sim.wall_friction", "clusters.se
                 "phase1.reevaluate_parents",
                 "phase1.start_jitter_m", "phase1.start_jitter_rad", "phase2.babble_test", "phase2.babble_threshold",
                 "phase2.motor_vector", "phase2.lam", "phase2.mu", "phase2.alpha", "experiment.phase1_runs",
-                "experiment.measure")
+                "experiment.measure", "sim.time_step")
 
 #: the reading every command runs unless ``--reading`` or ``--config`` says otherwise
-DEFAULT_READING = "second"
+DEFAULT_READING = "third"
 #: the recorded run of the default reading at the full preset, the one docs/results.md reports: its config file under
 #: docs/results/. The tests hold the default tree to it, and this name, DEFAULT_READING and the reading's values to
 #: the block that ends docs/fidelity.md: a new default changes them, that block and the record in one commit
-DEFAULT_RECORD = "second-full-config.toml"
+DEFAULT_RECORD = "third-full-config.toml"
 
 #: named readings of the paper: a value for every open choice. ``first`` is the project's first reading, under
 #: which the results before the fidelity screen were made; it reruns them byte for byte.
@@ -53,11 +53,17 @@ READINGS: dict[str, dict] = {
               "phase1.eval_epochs": 1, "phase1.reevaluate_parents": False,
               "phase1.start_jitter_m": 0.0, "phase1.start_jitter_rad": 0.0, "phase2.babble_test": "all_below",
               "phase2.babble_threshold": 0, "phase2.motor_vector": "redraw", "phase2.lam": 500, "phase2.mu": 60,
-              "phase2.alpha": 0.5, "experiment.phase1_runs": "shared", "experiment.measure": "footprint"},
+              "phase2.alpha": 0.5, "experiment.phase1_runs": "shared", "experiment.measure": "footprint",
+              "sim.time_step": 0.032},
 }
 #: ``second``: the reading the fidelity screen chose by its rule (docs/fidelity.md): the first reading with the sensor
 #: epsilon doubled to 900 raw units and the discretisation capped at the e-puck2's 24 x 12 clusters
 READINGS["second"] = {**READINGS["first"], "clusters.eps_sensor": 900.0, "clusters.target": "epuck2"}
+#: ``third``: the reading the second round chose by its rule (docs/fidelity.md, "The second round"): the first reading
+#: with p1 and p2 counted over the run, the 64 ms control step that crosses the arena in the text's 175 steps, phase
+#: 1's entropy over the sensor clusters alone, and the discretisation capped at the e-puck2's 24 x 12 clusters
+READINGS["third"] = {**READINGS["first"], "experiment.measure": "run", "sim.time_step": 0.064,
+                     "phase1.entropy": "sensor", "clusters.target": "epuck2"}
 
 
 def default_config(base: Config | None = None) -> Config:
