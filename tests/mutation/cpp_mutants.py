@@ -11,7 +11,10 @@ mutant one file of the copy is changed, the tests rebuilt, and ctest run
 (stopping at the first failure: the tests but the slow ones, then, if they
 all pass, every test); then the file is put back.
 
-A mutant whose tests all pass survived. One that is equivalent to the original
+A mutant whose tests all pass survived. One whose test ran past ctest's
+timeout has no verdict (on a loaded machine a timeout says nothing of the
+mutant): it is not recorded, so that ``--resume`` runs it again, and the
+script exits 1. One that is equivalent to the original
 (no test can tell them apart) says why in its entry and is left out of the
 score; build/mutate/cpp.md gives the score and every other survivor, and the
 script exits 1 when the score is below 90 % or a survivor is not explained.
@@ -129,10 +132,21 @@ def copy_sources() -> None:
                 shutil.copyfile(ROOT / f, dest)  # a changed file gets a new time, an unchanged one keeps its own
 
 
+class TimedOut(Exception):
+    """A test ran past ctest's timeout: on a loaded machine that says nothing of the mutant, so it has no verdict."""
+
+
 def build_and_test() -> bool:
-    """Rebuilds the copy and runs ctest on it, the tests but the slow ones first: whether every test passed."""
+    """Rebuilds the copy and runs ctest on it, the tests but the slow ones first: whether every test passed. Raises
+    TimedOut when a test failed by running past the timeout."""
     ctest = ["ctest", "--test-dir", str(BUILD), "-j", JOBS, "--stop-on-failure", "--timeout", "600"]
-    return run(["cmake", "--build", str(BUILD), "-j", JOBS]) and run([*ctest, "-LE", "slow"]) and run(ctest)
+    start = (OUT / "cpp.log").stat().st_size
+    passed = run(["cmake", "--build", str(BUILD), "-j", JOBS]) and run([*ctest, "-LE", "slow"]) and run(ctest)
+    with open(OUT / "cpp.log", "rb") as log:
+        log.seek(start)
+        if not passed and b"***Timeout" in log.read():
+            raise TimedOut
+    return passed
 
 
 def main(argv=None) -> int:
@@ -149,10 +163,15 @@ def main(argv=None) -> int:
         known = {key: verdict for key, verdict in known.items() if verdict[0]}  # the killed ones only
     t0 = time.time()
     copy_sources()
-    if not (run(["cmake", "-S", str(SRC), "-B", str(BUILD), "-DCMAKE_BUILD_TYPE=Debug", "-DEVITE_SANITIZE=ON",
-                 "-DEVITE_BUILD_TESTS=ON", "-DEVITE_BUILD_PYTHON=OFF"]) and build_and_test()):
+    try:
+        ready = run(["cmake", "-S", str(SRC), "-B", str(BUILD), "-DCMAKE_BUILD_TYPE=Debug", "-DEVITE_SANITIZE=ON",
+                     "-DEVITE_BUILD_TESTS=ON", "-DEVITE_BUILD_PYTHON=OFF"]) and build_and_test()
+    except TimedOut:
+        raise SystemExit("a test of the unmutated tree ran past its timeout (is the machine loaded?): see "
+                         "build/mutate/cpp.log") from None
+    if not ready:
         raise SystemExit("the unmutated tree does not build or pass ctest: see build/mutate/cpp.log")
-    rows, survivors = [], []
+    rows, survivors, timed_out = [], [], []
     chosen = [k for k in range(1, len(MUTANTS) + 1) if not args.only or k in args.only]
     for k in chosen:
         area, file, before, after, equivalent = MUTANTS[k - 1]
@@ -169,23 +188,31 @@ def main(argv=None) -> int:
             try:
                 path.write_text(original.replace(before, after))
                 killed = not build_and_test()
+            except TimedOut:
+                killed = None  # no verdict: not recorded, so that --resume runs it again
             finally:
                 path.write_text(original)
             seconds = time.time() - t
-            known[key] = (killed, seconds)
-            RESULTS.write_text(json.dumps(known))
-        verdict = "killed" if killed else ("equivalent" if equivalent else "survived")
+            if killed is not None:
+                known[key] = (killed, seconds)
+                RESULTS.write_text(json.dumps(known))
+        if killed is None:
+            verdict = "timed out"
+            timed_out.append(k)
+        else:
+            verdict = "killed" if killed else ("equivalent" if equivalent else "survived")
         rows.append((k, area, file, before, after, verdict, seconds, equivalent or ""))
         if verdict == "survived":
             survivors.append(k)
         print(f"{k:2d} {area}: {verdict} ({seconds:.0f} s)", flush=True)
     run(["cmake", "--build", str(BUILD), "-j", JOBS])  # the copy as it is, built again
-    counted = [r for r in rows if r[5] != "equivalent"]
+    counted = [r for r in rows if r[5] in ("killed", "survived")]
     score = sum(r[5] == "killed" for r in counted) / len(counted) if counted else 1.0
     lines = ["# Mutation testing: the C++ mutant set", "",
              f"{sum(r[5] == 'killed' for r in rows)} killed, {sum(r[5] == 'equivalent' for r in rows)} equivalent, "
              f"{len(survivors)} survived of {len(rows)}: score {100 * score:.1f} % "
-             f"({(time.time() - t0) / 60:.0f} minutes)", "",
+             f"({(time.time() - t0) / 60:.0f} minutes)"
+             + (f"; {len(timed_out)} timed out, without a verdict (--resume runs them again)" if timed_out else ""), "",
              "| # | area | file | mutant | verdict | why it is equivalent | seconds |",
              "| ---: | --- | --- | --- | --- | --- | ---: |"]
     for k, area, file, before, after, verdict, secs, why in rows:
@@ -194,7 +221,7 @@ def main(argv=None) -> int:
     text = "\n".join(lines) + "\n"
     (OUT / "cpp.md").write_text(text)
     print(text)
-    return 1 if score < THRESHOLD or survivors else 0
+    return 1 if score < THRESHOLD or survivors or timed_out else 0
 
 
 if __name__ == "__main__":

@@ -17,6 +17,10 @@ the tests run with the project's .venv. What it does:
    tested, those equivalent.toml lists as equivalent left out) and every other
    survivor with its diff; exits 1 when a module scores below 90 %.
 
+A mutant whose tests run past the timeout has no verdict (on a loaded machine
+a timeout says nothing of the mutant): it is left pending, ``--resume`` runs
+it again, and the script exits 1.
+
 The operators are cosmic-ray's core set, with a binary operator replaced by
 +, -, * and / only (selective mutation: the bitwise, shift, floor-division,
 modulo and power replacements of an arithmetic operator fail at once on the
@@ -93,10 +97,13 @@ class Runner:
                                       *tests], cwd=ROOT, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                      text=True)
 
-    def failed(self, path: Path, source: str, timeout: float = TIMEOUT) -> bool:
+    def failed(self, path: Path, source: str, timeout: float = TIMEOUT) -> bool | None:
+        """Whether the tests failed on the source; None when they ran past the timeout (no verdict: on a loaded
+        machine a timeout says nothing of the mutant)."""
         self.proc.stdin.write(json.dumps({"path": str(path), "source": source, "timeout": timeout}) + "\n")
         self.proc.stdin.flush()
-        return json.loads(self.proc.stdout.readline())["failed"]
+        answer = json.loads(self.proc.stdout.readline())
+        return None if answer["timeout"] else answer["failed"]
 
     def close(self) -> None:
         self.proc.stdin.close()
@@ -150,8 +157,10 @@ def mutant_source(m) -> str | None:
     return mutate_code(Path(m.module_path).read_text(), operator, m.occurrence)
 
 
-def run_session(session: Path, runner: Runner, *, again: bool) -> None:
-    """Runs the session's pending mutants (with ``again``, also those that survived before)."""
+def run_session(session: Path, runner: Runner, *, again: bool) -> int:
+    """Runs the session's pending mutants (with ``again``, also those that survived before); a mutant whose tests
+    ran past the timeout is left pending, for ``--resume`` to run again. Returns how many were."""
+    timed_out = 0
     with use_db(str(session), WorkDB.Mode.open) as db:
         done = dict(db.results)
         todo = [item for item in db.work_items
@@ -163,9 +172,14 @@ def run_session(session: Path, runner: Runner, *, again: bool) -> None:
             if source is None:
                 db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NO_TEST))
                 continue
-            outcome = TestOutcome.KILLED if runner.failed(Path(m.module_path), source) else TestOutcome.SURVIVED
+            failed = runner.failed(Path(m.module_path), source)
+            if failed is None:
+                timed_out += 1
+                continue
+            outcome = TestOutcome.KILLED if failed else TestOutcome.SURVIVED
             diff = "\n".join(_make_diff(original, source, m.module_path))
             db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NORMAL, test_outcome=outcome, diff=diff))
+    return timed_out
 
 
 def results(session: Path) -> list[tuple]:
@@ -204,7 +218,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     copy_package()
-    minutes = {}
+    minutes, timed_out = {}, {}
     # each module's mutants against its own tests, the unmutated module first
     for module in args.modules:
         t0 = time.time()
@@ -213,12 +227,13 @@ def main(argv=None) -> int:
             init_session(module, session)
         runner = Runner([f"tests/python/{t}" for t in MODULES[module]])
         path = SITE / "evite" / module
-        if runner.failed(path, path.read_text()):
-            raise SystemExit(f"{module}: its tests fail on the unmutated package")
-        run_session(session, runner, again=args.again)
+        if runner.failed(path, path.read_text()) is not False:
+            raise SystemExit(f"{module}: its tests fail (or run past the timeout) on the unmutated package")
+        timed_out[module] = run_session(session, runner, again=args.again)
         runner.close()
         minutes[module] = (time.time() - t0) / 60
-        print(f"{module}: {minutes[module]:.0f} min", flush=True)
+        print(f"{module}: {minutes[module]:.0f} min" + (f", {timed_out[module]} timed out" if timed_out[module] else ""),
+              flush=True)
     # what survived them, against the whole fast suite
     lines = ["# Mutation testing: the Python modules", "",
              "| module | mutants tested | killed | equivalent | survived | score | minutes |",
@@ -231,12 +246,15 @@ def main(argv=None) -> int:
         tested = results(session_of(module))
         survived = [(m, r) for m, r in tested if r.test_outcome == TestOutcome.SURVIVED]
         same = [(m, r) for m, r in survived if (module, *changed_lines(r.diff or "")) in known]
-        unexplained = [(m, r) for m, r in survived if (m, r) not in same
-                       and not suite.failed(Path(m.module_path), mutant_source(m), TIMEOUT * 4)]
+        verdicts = {id(m): suite.failed(Path(m.module_path), mutant_source(m), TIMEOUT * 4)
+                    for m, r in survived if (m, r) not in same}
+        unexplained = [(m, r) for m, r in survived if verdicts.get(id(m)) is False]
+        timed_out[module] += sum(v is None for v in verdicts.values())
+        tested = [(m, r) for m, r in tested if verdicts.get(id(m), True) is not None]
         survived = same + unexplained
         counted = len(tested) - len(same)
         score = 1 - len(unexplained) / counted if counted else 1.0
-        failed |= score < THRESHOLD
+        failed |= score < THRESHOLD or timed_out[module] > 0
         lines.append(f"| {module} | {len(tested)} | {len(tested) - len(survived)} | {len(same)} | {len(unexplained)} "
                      f"| {100 * score:.1f} % | {minutes[module] + (time.time() - t0) / 60:.0f} |")
         for m, r in unexplained:
@@ -244,6 +262,9 @@ def main(argv=None) -> int:
                              "", "```diff", (r.diff or "").strip(), "```", ""]
         print(lines[-1], flush=True)
     suite.close()
+    if any(timed_out.values()):
+        lines += ["", "Without a verdict, their tests having run past the timeout (``--resume`` runs them again): "
+                  + ", ".join(f"{module} {n}" for module, n in timed_out.items() if n) + "."]
     text = "\n".join(lines + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])) + "\n"
     (OUT / "python.md").write_text(text)
     print(text)
