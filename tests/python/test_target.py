@@ -44,10 +44,18 @@ def test_parse_target_names_and_capacities():
                      ("32x9x501x60", r"lam capacity must be in \[1, 500\]")):
         with pytest.raises(ValueError, match=msg):
             parse_target(bad)
+    # a capacity of 1 is the lowest accepted, each capacity at once
+    one = parse_target("1x1x1x1")
+    assert (one.max_sensor_clusters, one.max_action_clusters, one.max_lam, one.max_mu) == (1, 1, 1, 1)
 
 
 def test_a_target_refuses_windows_and_tables_it_cannot_hold():
     EPUCK2.check_windows(500, 60)
+    # windows shorter than the capacities fit too
+    EPUCK2.check_windows(499, 59)
+    EPUCK2.check_windows(1, 1)
+    with pytest.raises(ValueError, match="lam = 501 > 500, the most target epuck2 holds"):
+        EPUCK2.check_windows(501, 60)
     with pytest.raises(ValueError, match="mu = 61 > 60"):
         EPUCK2.check_windows(500, 61)
     with pytest.raises(ValueError, match="the table needs n_s = 25 > 24"):
