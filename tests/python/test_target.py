@@ -32,6 +32,9 @@ def test_host_keeps_the_epsilon_count_and_refuses_more_than_it_holds():
     h = host()
     assert h.name == "host" and h.max_sensor_clusters == _core.Controller.MAX_SENSOR_CLUSTERS
     assert h.cluster_counts(700, 20) == (700, 20)
+    # as many ε-clusters as it holds, and no more, fit
+    full = (_core.Controller.MAX_SENSOR_CLUSTERS, _core.Controller.MAX_ACTION_CLUSTERS)
+    assert h.cluster_counts(*full) == full
     with pytest.raises(ValueError, match="2000 sensor ε-clusters exceed the host controller's capacity of 1280"):
         h.cluster_counts(2000, 20)
 
@@ -60,6 +63,9 @@ def test_a_target_refuses_windows_and_tables_it_cannot_hold():
         EPUCK2.check_windows(500, 61)
     with pytest.raises(ValueError, match="the table needs n_s = 25 > 24"):
         EPUCK2.check_table(25, 12, 500, 60)
+    # a table the size of the target's capacities fits, and one smaller in every size
+    EPUCK2.check_table(24, 12, 500, 60)
+    EPUCK2.check_table(10, 5, 100, 20)
 
 
 def test_discretise_for_the_robot_runs_k_means_with_the_capped_k():
