@@ -1,5 +1,6 @@
 """Targets: the capacities a table must fit, the capped-k rule, and --target in explore and reproduce."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -50,6 +51,13 @@ def test_parse_target_names_and_capacities():
     # a capacity of 1 is the lowest accepted, each capacity at once
     one = parse_target("1x1x1x1")
     assert (one.max_sensor_clusters, one.max_action_clusters, one.max_lam, one.max_mu) == (1, 1, 1, 1)
+
+
+def test_a_target_is_frozen():
+    # EPUCK2 is one object every caller shares: a capacity changed through one would change it for all
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        EPUCK2.max_lam = 1000
+    assert EPUCK2.max_lam == 500 and hash(EPUCK2) == hash(parse_target("epuck2"))
 
 
 def test_a_target_refuses_windows_and_tables_it_cannot_hold():
