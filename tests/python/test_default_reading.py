@@ -72,6 +72,12 @@ def test_the_first_reading_is_its_recorded_runs_open_choices():
         f"experiment.methods: recorded {record.experiment.methods!r}, default {tree.experiment.methods!r}"]
 
 
+def test_the_second_reading_is_its_recorded_runs_open_choices():
+    # the full run docs/results.md reports beside the default's, under the reading the first round chose
+    record = params.read_toml(DOCS / "results" / "second-full-config.toml")
+    assert {k: record.get(k) for k in params.OPEN_CHOICES} == params.READINGS["second"]
+
+
 def test_the_quick_preset_runs_the_recorded_make_run():
     # the README's Table 1 is docs/results/quick-table1.md, make run's table1.md recorded beside its config (make
     # record-quick records both): a new default reading records them again
