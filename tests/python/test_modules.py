@@ -88,6 +88,7 @@ KEYWORD_ONLY = {
                                                "max_motor_clusters", "sensor_space", "ir_table", "target",
                                                "kmeans_input", "progress"),
     "evite.experiment.discretise.ensure_discretisation": ("progress",),
+    "evite.experiment.discretise.load_discretisation": ("config",),
     "evite.evolution.fitness.SensorimotorFitness": ("eps_sensor", "eps_motor", "sensor_space", "ir_table", "entropy"),
 }
 
