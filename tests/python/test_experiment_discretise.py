@@ -271,3 +271,34 @@ def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path)
     np.savez(tmp_path / "pickled.npz", **{**fields, "sensor_space": np.array(["raw"], dtype=object)})
     with pytest.raises(ValueError, match="pickled.npz: key 'sensor_space' holds pickled objects, which evite never reads"):
         load_discretisation(tmp_path / "pickled.npz")
+
+
+def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_another_or_miscounted(tmp_path):
+    import re
+
+    from evite.experiment.discretise import load_discretisation, save_discretisation
+    from evite.params import Config
+
+    s, m = _vectors(n=200)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
+    save_discretisation(d, tmp_path / "d.npz")
+    config = Config().with_values({"clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0, "clusters.restarts": 2,
+                                   "clusters.sensor_space": "raw", "sim.ir_table": "webots2022"})
+    back = load_discretisation(tmp_path / "d.npz", config=config)
+    np.testing.assert_array_equal(back.sensor_centres, d.sensor_centres)
+    # a value above the file's or below it: each refused, naming the field, the file's value and the config's
+    for k, v, recorded in (("clusters.eps_sensor", 900.0, 450.0), ("clusters.eps_sensor", 300.0, 450.0),
+                           ("clusters.eps_motor", 75.0, 150.0), ("clusters.eps_motor", 300.0, 150.0),
+                           ("clusters.sensor_space", "distance", "raw"), ("sim.ir_table", "webots6", "webots2022")):
+        other = config.with_values({k: v})
+        with pytest.raises(ValueError, match=re.escape(f"made under another config: it records {k} = {recorded!r}, "
+                                                       f"the config has {v!r}")):
+            load_discretisation(tmp_path / "d.npz", config=other)
+    # counts that are not those of the centres, one above in either
+    with np.load(tmp_path / "d.npz") as z:
+        fields = {k: z[k] for k in z.files}
+    for key in ("n_s", "n_a"):
+        np.savez(tmp_path / f"{key}.npz", **{**fields, key: np.array(int(fields[key]) + 1)})
+        with pytest.raises(ValueError, match=f"{key}.npz: records n_s {d.n_s + (key == 'n_s')}, "
+                                             f"n_a {d.n_a + (key == 'n_a')} for {d.n_s} sensor and {d.n_a} motor"):
+            load_discretisation(tmp_path / f"{key}.npz")
