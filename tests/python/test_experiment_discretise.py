@@ -294,11 +294,15 @@ def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_a
         with pytest.raises(ValueError, match=re.escape(f"made under another config: it records {k} = {recorded!r}, "
                                                        f"the config has {v!r}")):
             load_discretisation(tmp_path / "d.npz", config=other)
-    # counts that are not those of the centres, one above in either
+    # counts that are not those of the centres, one above or one below in either
     with np.load(tmp_path / "d.npz") as z:
         fields = {k: z[k] for k in z.files}
+    assert d.n_s > 2 and d.n_a > 2
     for key in ("n_s", "n_a"):
-        np.savez(tmp_path / f"{key}.npz", **{**fields, key: np.array(int(fields[key]) + 1)})
-        with pytest.raises(ValueError, match=f"{key}.npz: records n_s {d.n_s + (key == 'n_s')}, "
-                                             f"n_a {d.n_a + (key == 'n_a')} for {d.n_s} sensor and {d.n_a} motor"):
-            load_discretisation(tmp_path / f"{key}.npz")
+        for delta in (1, -1):
+            name = f"{key}{delta:+d}.npz"
+            np.savez(tmp_path / name, **{**fields, key: np.array(int(fields[key]) + delta)})
+            n_s, n_a = d.n_s + delta * (key == "n_s"), d.n_a + delta * (key == "n_a")
+            with pytest.raises(ValueError, match=re.escape(f"{name}: records n_s {n_s}, n_a {n_a} for {d.n_s} sensor "
+                                                           f"and {d.n_a} motor centres")):
+                load_discretisation(tmp_path / name)
