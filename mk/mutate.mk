@@ -2,7 +2,8 @@
 #
 #   make mutate          both sets below; build/mutate/python.md and cpp.md give the scores and the survivors
 #   make mutate-python   cosmic-ray's mutants of the Python modules listed in tests/mutation/python_mutants.py,
-#                        against the fast suite (MUTATE_ARGS=--again tries only the last run's survivors again)
+#                        against the fast suite (MUTATE_ARGS=--again tries only the last run's survivors again,
+#                        --resume runs what the last run had not, --no-run writes the report of what it had)
 #   make mutate-cpp      the fixed set of C++ operator mutants of tests/mutation/cpp_mutants.py, against ctest
 #                        (MUTATE_ARGS=--resume keeps the verdicts of mutants whose file has not changed, --again
 #                        runs their survivors again)

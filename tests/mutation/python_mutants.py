@@ -14,8 +14,10 @@ the tests run with the project's .venv. What it does:
    equivalent, against the whole fast suite (``pytest -m "not slow"``, as
    ``make check`` does);
 4. writes build/mutate/python.md: each module's score (killed of the mutants
-   tested, those equivalent.toml lists as equivalent left out) and every other
-   survivor with its diff; exits 1 when a module scores below 90 %.
+   tested, those equivalent.toml lists as equivalent left out), how many of
+   its mutants have not run yet, and every other survivor with its diff; exits
+   1 when a module scores below 90 % or has mutants not yet run.
+   ``--no-run`` writes it from the sessions as they are, running no mutant.
 
 A mutant whose tests run past the timeout has no verdict (on a loaded machine
 a timeout says nothing of the mutant): it is left pending, ``--resume`` runs
@@ -190,6 +192,13 @@ def results(session: Path) -> list[tuple]:
                 if item.job_id in done and done[item.job_id].worker_outcome == WorkerOutcome.NORMAL]
 
 
+def pending(session: Path) -> int:
+    """How many of the session's mutants have no verdict yet (not run, or timed out)."""
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        done = dict(db.results)
+        return sum(item.job_id not in done for item in db.work_items)
+
+
 def changed_lines(diff: str) -> tuple[str, str]:
     """The lines a mutant replaces and the lines it puts there, stripped (how equivalent.toml names a mutant)."""
     lines = diff.splitlines()
@@ -215,6 +224,9 @@ def main(argv=None) -> int:
     ap.add_argument("--resume", action="store_true", help="keep the last run's sessions and run what they have not")
     ap.add_argument("--again", action="store_true",
                     help="keep the last run's sessions and try again the mutants that survived too (after new tests)")
+    ap.add_argument("--no-run", action="store_true",
+                    help="keep the last run's sessions and run none of their mutants: the report of the verdicts they "
+                         "hold (a module with mutants not yet run is marked so, and the script exits 1)")
     args = ap.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     copy_package()
@@ -223,6 +235,11 @@ def main(argv=None) -> int:
     for module in args.modules:
         t0 = time.time()
         session = session_of(module)
+        if args.no_run:
+            if not session.is_file():
+                raise SystemExit(f"{module}: no session to report (run make mutate-python first)")
+            timed_out[module] = 0
+            continue
         if not ((args.again or args.resume) and session.is_file()):
             init_session(module, session)
         runner = Runner([f"tests/python/{t}" for t in MODULES[module]])
@@ -236,14 +253,14 @@ def main(argv=None) -> int:
               flush=True)
     # what survived them, against the whole fast suite
     lines = ["# Mutation testing: the Python modules", "",
-             "| module | mutants tested | killed | equivalent | survived | score | minutes |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             "| module | mutants | not yet run | tested | killed | equivalent | survived | score |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     known = equivalents()
     suite = Runner([])
     survivors_md, failed = [], False
     for module in args.modules:
-        t0 = time.time()
         tested = results(session_of(module))
+        waiting = pending(session_of(module))
         survived = [(m, r) for m, r in tested if r.test_outcome == TestOutcome.SURVIVED]
         same = [(m, r) for m, r in survived if (module, *changed_lines(r.diff or "")) in known]
         verdicts = {id(m): suite.failed(Path(m.module_path), mutant_source(m), TIMEOUT * 4)
@@ -254,9 +271,9 @@ def main(argv=None) -> int:
         survived = same + unexplained
         counted = len(tested) - len(same)
         score = 1 - len(unexplained) / counted if counted else 1.0
-        failed |= score < THRESHOLD or timed_out[module] > 0
-        lines.append(f"| {module} | {len(tested)} | {len(tested) - len(survived)} | {len(same)} | {len(unexplained)} "
-                     f"| {100 * score:.1f} % | {minutes[module] + (time.time() - t0) / 60:.0f} |")
+        failed |= score < THRESHOLD or timed_out[module] > 0 or waiting > 0
+        lines.append(f"| {module} | {len(tested) + waiting} | {waiting} | {len(tested)} | {len(tested) - len(survived)} "
+                     f"| {len(same)} | {len(unexplained)} | {100 * score:.1f} % |")
         for m, r in unexplained:
             survivors_md += [f"### {module}:{m.start_pos[0]} ({m.definition_name}), {m.operator_name} #{m.occurrence}",
                              "", "```diff", (r.diff or "").strip(), "```", ""]
