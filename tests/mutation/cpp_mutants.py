@@ -211,7 +211,8 @@ def main(argv=None) -> int:
     lines = ["# Mutation testing: the C++ mutant set", "",
              f"{sum(r[5] == 'killed' for r in rows)} killed, {sum(r[5] == 'equivalent' for r in rows)} equivalent, "
              f"{len(survivors)} survived of {len(rows)}: score {100 * score:.1f} % "
-             f"({(time.time() - t0) / 60:.0f} minutes)"
+             f"(each mutant's build and ctest, in the seconds column, add up to {sum(r[6] for r in rows) / 60:.0f} "
+             f"minutes; this run took {(time.time() - t0) / 60:.0f})"
              + (f"; {len(timed_out)} timed out, without a verdict (--resume runs them again)" if timed_out else ""), "",
              "| # | area | file | mutant | verdict | why it is equivalent | seconds |",
              "| ---: | --- | --- | --- | --- | --- | ---: |"]
