@@ -134,6 +134,10 @@ def test_k_at_the_controllers_capacity_fits_and_nothing_is_printed_unless_asked(
                        max_motor_clusters=d.n_a)
     assert (again.n_s, again.n_a) == (d.n_s, d.n_a)
     assert capfd.readouterr().err == ""
+    # asked, a bar per space names it and its k, and counts its restarts
+    discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=0, progress=True)
+    err = capfd.readouterr().err
+    assert f"k-means sensors, k={d.n_s}" in err and f"k-means motors, k={d.n_a}" in err and "2/2" in err
 
 
 def test_on_equal_distortions_the_first_restart_is_kept():
@@ -306,3 +310,44 @@ def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_a
             with pytest.raises(ValueError, match=re.escape(f"{name}: records n_s {n_s}, n_a {n_a} for {d.n_s} sensor "
                                                            f"and {d.n_a} motor centres")):
                 load_discretisation(tmp_path / name)
+    # a sampling box may be flat in a dimension (its corners equal), not upside down
+    flat_hi = fields["box_hi"].copy()
+    flat_hi[0, 0] = fields["box_lo"][0, 0]
+    np.savez(tmp_path / "flat.npz", **{**fields, "box_hi": flat_hi})
+    np.testing.assert_array_equal(load_discretisation(tmp_path / "flat.npz").box_hi, flat_hi)
+    upside_down = fields["box_lo"].copy()
+    upside_down[0, 0] = fields["box_hi"][0, 0] + 1.0
+    np.savez(tmp_path / "upside.npz", **{**fields, "box_lo": upside_down})
+    with pytest.raises(ValueError, match="upside.npz: holds a sampling box whose lower corner is above its upper one"):
+        load_discretisation(tmp_path / "upside.npz")
+
+
+def test_a_discretisation_is_cached_beside_its_archive_read_back_silently_and_computed_again_when_damaged(tmp_path,
+                                                                                                       capfd):
+    from evite.evolution.archive import Archive
+    from evite.experiment.discretise import discretisation_path
+    from evite.params import Config
+
+    s, m = _vectors(n=200)
+    Archive(sensors=s.reshape(1, 1, 200, 8), motors=m.reshape(1, 1, 200, 2), collisions=np.zeros((1, 1)),
+            genomes=np.zeros((1, 112)), fitness=np.zeros(1), seeds=np.zeros(1, np.uint64), eps_sensor=450.0,
+            eps_motor=150.0, n_s=1, n_a=1, arena="easy", sensor_space="raw", ir_table="webots2022").save(
+        tmp_path / "archive.npz")
+    config = Config().with_values({"clusters.restarts": 1, "phase1.parents": 1, "phase1.archive_epochs": 1,
+                                   "clusters.sensor_space": "raw", "sim.ir_table": "webots2022"})
+    path, d = ensure_discretisation(tmp_path, config)
+    assert path == discretisation_path(tmp_path, config) and path.is_file()
+    assert capfd.readouterr().err == ""  # no bar unless asked, and nothing said of a cache that was not there
+    # the second call reads the cache: the file is not written again
+    stamp = (path.stat().st_ino, path.stat().st_mtime_ns)
+    again_path, again = ensure_discretisation(tmp_path, config)
+    assert again_path == path and (path.stat().st_ino, path.stat().st_mtime_ns) == stamp
+    np.testing.assert_array_equal(again.sensor_centres, d.sensor_centres)
+    assert capfd.readouterr().err == ""
+    # a damaged cache is computed again, and said so in one line naming it
+    path.write_bytes(b"not an npz")
+    _, fresh = ensure_discretisation(tmp_path, config)
+    err = capfd.readouterr().err
+    assert err.startswith(f"evite: {path}: ") and err.endswith("; it is a cache: computing it again\n")
+    assert err.count("\n") == 1
+    np.testing.assert_array_equal(fresh.sensor_centres, d.sensor_centres)
