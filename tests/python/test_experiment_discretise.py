@@ -351,3 +351,27 @@ def test_a_discretisation_is_cached_beside_its_archive_read_back_silently_and_co
     assert err.startswith(f"evite: {path}: ") and err.endswith("; it is a cache: computing it again\n")
     assert err.count("\n") == 1
     np.testing.assert_array_equal(fresh.sensor_centres, d.sensor_centres)
+
+
+def test_each_restart_is_one_k_means_plus_plus_run_on_one_thread_whatever_the_callers_threads():
+    # scikit-learn's Lloyd iterations sum the centres per thread chunk: on these vectors one thread and two give other
+    # distortions, and best_kmeans pins one inside whatever limit its caller set
+    from sklearn.cluster import KMeans
+    from threadpoolctl import threadpool_limits
+
+    rng = np.random.default_rng(0)
+    v = (rng.choice([70.0, 400.0, 1500.0, 3000.0], size=(2000, 8)) + rng.normal(0, 300, size=(2000, 8))).astype(np.float32)
+    seeds = np.random.SeedSequence(1).generate_state(3)
+
+    def each(threads):
+        with threadpool_limits(limits=threads):
+            return [KMeans(n_clusters=24, n_init=1, init="k-means++", random_state=int(x)).fit(v) for x in seeds]
+
+    one, two = each(1), each(2)
+    assert [r.inertia_ for r in one] != [r.inertia_ for r in two]
+    with threadpool_limits(limits=2):
+        centres, labels, distortions = best_kmeans(v, 24, restarts=3, seed=1)
+    assert distortions.tolist() == [r.inertia_ for r in one]
+    best = one[int(np.argmin(distortions))]
+    np.testing.assert_array_equal(centres, best.cluster_centers_.astype(np.float32))
+    np.testing.assert_array_equal(labels, best.labels_)
