@@ -78,8 +78,8 @@ def test_every_motor_cluster_box_holds_its_members():
         ({"sensors": np.zeros((10, 9))}, r"sensors must have shape \(n, 8\)"),
         ({"sensors": np.zeros((10, 8, 1))}, r"sensors must have shape \(n, 8\)"),
         ({"sensors": np.zeros(80)}, r"sensors must have shape \(n, 8\)"),
-        ({"motors": np.zeros((11, 2))}, "as many rows"),
-        ({"motors": np.zeros((9, 2))}, "as many rows"),
+        ({"motors": np.zeros((11, 2))}, "as many rows, got 10 and 11"),
+        ({"motors": np.zeros((9, 2))}, "as many rows, got 10 and 9"),
         ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
         ({"eps_motor": 0.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and 0.0"),
         ({"eps_motor": -1.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and -1.0"),
@@ -96,6 +96,13 @@ def test_bad_input_is_refused(kwargs, message):
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         discretise(**args)
+
+
+def test_an_epsilon_below_one_is_an_epsilon():
+    # any epsilon above 0 is accepted (the log and distance spaces' units are small): 10 distinct vectors, 10 clusters
+    s, m = _vectors(n=10)
+    d = discretise(s, m, eps_sensor=0.5, eps_motor=0.5, restarts=1, seed=0)
+    assert (d.n_s, d.n_a) == (10, 10)
 
 
 def test_host_capacities_cover_the_cluster_counts_measured_on_full_archives():
