@@ -98,6 +98,13 @@ def run_one(task: dict) -> str:
     return str(path)
 
 
+def timed_run(task: dict) -> tuple[str, float]:
+    """:func:`run_one`, and the seconds it took in its worker: (the task's method, seconds)."""
+    t = time.perf_counter()
+    run_one(task)
+    return task["method"], time.perf_counter() - t
+
+
 #: the coverage measures (experiment.measure): the arrays of a result file that hold each one's p1 and p2
 #: (docs/model.md, "Coverage")
 MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run"),
@@ -195,30 +202,46 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     # every phase 1 the methods read, and its discretisation, each made (or found) once
     p1_root = Path(phase1_root) if phase1_root is not None else out
     p1 = phase1_runs(config, p1_root)
-    disc = {key: ensure_discretisation(ensure_phase1(c, d, executor=executor, progress=progress), c,
-                                       progress=progress)[0]
-            for key, (d, c) in p1.items()}
+    # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
+    stages = dict.fromkeys(("phase1", "kmeans", "phase2", "report", "replay_pages"), 0.0)
+    disc = {}
+    for key, (d, c) in p1.items():
+        t = time.perf_counter()
+        folder = ensure_phase1(c, d, executor=executor, progress=progress)
+        stages["phase1"] += time.perf_counter() - t
+        t = time.perf_counter()
+        disc[key] = ensure_discretisation(folder, c, progress=progress)[0]
+        stages["kmeans"] += time.perf_counter() - t
 
     all_tasks = tasks(config, out, p1, disc)
     todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).exists()]
     for p in result_paths(config, out):
         if p.exists():
             read_result(p, config)  # a run file found is this config's, whole, before any run is made
+    per_method = dict.fromkeys(config.experiment.methods, 0.0)
+    t = time.perf_counter()
     with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
-        for _ in executor.map_unordered(run_one, todo):
+        for method, seconds in executor.map_unordered(timed_run, todo):
+            per_method[method] += seconds
             b.update(1)
+    stages["phase2"] = time.perf_counter() - t
 
+    t = time.perf_counter()
     with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
         paths, results = write_report(config, out)
+    stages["report"] = time.perf_counter() - t
     if replay_pages:
         from evite.experiment.replay import reproduction_pages
 
+        t = time.perf_counter()
         with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
             paths.update(reproduction_pages(config, out, executor=executor, phase1_root=p1_root))
+        stages["replay_pages"] = time.perf_counter() - t
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
-    write_text(out / "timing.json", json.dumps({"wall_seconds": wall, "phase2_robot_steps": steps,
-                                                "workers": getattr(executor, "workers", 1)}) + "\n")
+    write_text(out / "timing.json", json.dumps({
+        "wall_seconds": wall, "phase2_robot_steps": steps, "workers": getattr(executor, "workers", 1),
+        "stage_seconds": stages, "phase2_worker_seconds": per_method}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}
 
 
