@@ -140,6 +140,18 @@ def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, t
                           "--steps", "200", "--seed", "12"], capture_output=True, text=True, check=True).stdout.splitlines()
     assert got[1:] == [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in rows]
     assert (out / "tables.evtab").stat().st_size > 0
+    # at the default reading's 64 ms step, the binary gives the run's numbers with the run's --time-step
+    out64 = tmp_path / "ex64"
+    assert main(["explore", "--methods", "evite", "--arenas", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
+                 "--seed", "12", "--lam", "40", "--mu", "10", "--restarts", "1", "--time-step", "0.064",
+                 "--out", str(out64)]) == 0
+    assert read_toml(out64 / "config.toml").sim.time_step == 0.064
+    rows64 = [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in csv.DictReader((out64 / "epochs.csv").open())]
+    binary = [controller_binary, "sim", "--table", str(out64 / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
+              "--steps", "200", "--seed", "12"]
+    assert subprocess.run([*binary, "--time-step", "0.064"], capture_output=True, text=True,
+                          check=True).stdout.splitlines()[1:] == rows64
+    assert subprocess.run(binary, capture_output=True, text=True, check=True).stdout.splitlines()[1:] != rows64
 
 
 def test_explore_refuses_a_directory_that_is_not_a_phase1_run(tmp_path, capsys):
