@@ -50,14 +50,30 @@ namespace {
 using evite::ctl::HostController;
 using evite::ctl::Status;
 
-constexpr const char* kUsage =
-    "usage: evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT]\n"
-    "                             [--time-step S] [--motor-noise F] [--ir-noise-scale F] [--ir-table NAME]\n"
-    "                             [--contact NAME] [--wall-friction F]\n"
-    "       evite-controller loop --table FILE --seed S\n"
-    "       evite-controller pil  --table FILE --arena ARENA --epochs E --seed S [--steps T] [--firmware ELF] ...\n"
-    "ARENA: an .arena file, or a name looked up in $EVITE_ARENAS, then the shipped arenas\n"
-    "loop: each stdin line holds 8 raw IR values in [0, 4095]; each output line the two wheel speeds (steps/s)\n";
+// the flag of a world option: --time-step for time_step
+std::string flag_of(const evite::fields::Field& f) {
+  std::string flag = std::string("--") + f.name;
+  for (char& c : flag)
+    if (c == '_') c = '-';
+  return flag;
+}
+
+// the usage, its WORLD flags from the world's field table
+std::string usage() {
+  std::string world;
+  for (const evite::fields::Field& f : evite::fields::table_of<evite::sim::WorldOptions>())
+    world += " " + flag_of(f) + (f.kind == evite::fields::Kind::Option ? " NAME" : " X");
+  return std::string(
+             "usage: evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT] "
+             "[WORLD]\n"
+             "       evite-controller loop --table FILE --seed S\n"
+             "       evite-controller pil  --table FILE --arena ARENA --epochs E --seed S [--steps T] [--firmware ELF] ...\n"
+             "ARENA: an .arena file, or a name looked up in $EVITE_ARENAS, then the shipped arenas\n"
+             "WORLD: any of") +
+         world +
+         "\n       the run's world options (its sim.* fields); one not given is the world's default\n"
+         "loop: each stdin line holds 8 raw IR values in [0, 4095]; each output line the two wheel speeds (steps/s)\n";
+}
 
 // at most this many characters of bad input are quoted in a message
 constexpr size_t kQuoteChars = 40;
@@ -75,14 +91,14 @@ std::map<std::string, std::string> parse_flags(int argc, char** argv, int first,
   std::map<std::string, std::string> out;
   for (int k = first; k < argc; ++k)
     if (std::strcmp(argv[k], "--help") == 0 || std::strcmp(argv[k], "-h") == 0) {
-      std::fputs(kUsage, stdout);
+      std::fputs(usage().c_str(), stdout);
       std::exit(0);
     }
   for (int k = first; k < argc; ++k) {
     const std::string key = argv[k];
     bool ok = false;
     for (const auto& a : allowed) ok = ok || key == a;
-    if (!ok) die("unknown argument " + quoted(key) + "\n" + kUsage);
+    if (!ok) die("unknown argument " + quoted(key) + "\n" + usage());
     if (k + 1 >= argc) die("argument " + key + " needs a value");
     out[key] = argv[++k];
   }
@@ -91,7 +107,7 @@ std::map<std::string, std::string> parse_flags(int argc, char** argv, int first,
 
 const std::string& need(const std::map<std::string, std::string>& f, const std::string& key) {
   auto it = f.find(key);
-  if (it == f.end()) die("missing argument " + key + "\n" + kUsage);
+  if (it == f.end()) die("missing argument " + key + "\n" + usage());
   return it->second;
 }
 
@@ -151,14 +167,6 @@ std::unique_ptr<HostController> load(const std::string& path, uint64_t seed) {
     why += std::string(": ") + s.field;
   }
   die(evite::sim::printable(path) + ": table refused: " + why);
-}
-
-// the flag of a world option: --time-step for time_step
-std::string flag_of(const evite::fields::Field& f) {
-  std::string flag = std::string("--") + f.name;
-  for (char& c : flag)
-    if (c == '_') c = '-';
-  return flag;
 }
 
 // every world option's flag
@@ -301,14 +309,14 @@ int run_loop(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) die(std::string("missing command\n") + kUsage);
+  if (argc < 2) die("missing command\n" + usage());
   const std::string cmd = argv[1];
   if (cmd == "sim") return run_sim(argc, argv);
   if (cmd == "loop") return run_loop(argc, argv);
   if (cmd == "pil") return evite::tools::run_pil(argc, argv);
   if (cmd == "--help" || cmd == "-h") {
-    std::fputs(kUsage, stdout);
+    std::fputs(usage().c_str(), stdout);
     return 0;
   }
-  die("unknown command " + quoted(cmd) + "\n" + kUsage);
+  die("unknown command " + quoted(cmd) + "\n" + usage());
 }
