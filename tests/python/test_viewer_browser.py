@@ -131,6 +131,10 @@ def test_the_arrow_keys_step_exactly_once_and_space_plays_and_pauses(driver, pag
     assert _field(driver, 0, "step") == str(N + 1) and _field(driver, EVITE, "step") == str(N + 1)
     ActionChains(driver).send_keys(Keys.ARROW_LEFT).send_keys(Keys.ARROW_LEFT).perform()
     assert driver.execute_script("return window.eviteReplay.frame") == N - 1
+    # from the first frame at 1x the epoch plays for seconds: the second press finds it playing however slow the
+    # browser is (at 10x from step N - 1 it could reach the end and stop between the presses)
+    _frame(driver, 0)
+    driver.execute_script("window.eviteReplay.speed = 1")
     ActionChains(driver).send_keys(Keys.SPACE).perform()
     assert driver.execute_script("return window.eviteReplay.playing") is True
     ActionChains(driver).send_keys(Keys.SPACE).perform()
