@@ -140,6 +140,18 @@ def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, t
                           "--steps", "200", "--seed", "12"], capture_output=True, text=True, check=True).stdout.splitlines()
     assert got[1:] == [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in rows]
     assert (out / "tables.evtab").stat().st_size > 0
+    # at the default reading's 64 ms step, the binary gives the run's numbers with the run's --time-step
+    out64 = tmp_path / "ex64"
+    assert main(["explore", "--methods", "evite", "--arenas", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
+                 "--seed", "12", "--lam", "40", "--mu", "10", "--restarts", "1", "--time-step", "0.064",
+                 "--out", str(out64)]) == 0
+    assert read_toml(out64 / "config.toml").sim.time_step == 0.064
+    rows64 = [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in csv.DictReader((out64 / "epochs.csv").open())]
+    binary = [controller_binary, "sim", "--table", str(out64 / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
+              "--steps", "200", "--seed", "12"]
+    assert subprocess.run([*binary, "--time-step", "0.064"], capture_output=True, text=True,
+                          check=True).stdout.splitlines()[1:] == rows64
+    assert subprocess.run(binary, capture_output=True, text=True, check=True).stdout.splitlines()[1:] != rows64
 
 
 def test_explore_refuses_a_directory_that_is_not_a_phase1_run(tmp_path, capsys):
@@ -174,3 +186,21 @@ def test_each_coverage_measure_reads_its_own_counts(done):
         # the run's count only grows and bounds every epoch's; the centre enters fewer squares than the disk covers
         assert (np.diff(run.p1) >= 0).all() and (run.p1 >= foot.p1).all() and (run.p2 <= run.p1).all()
         assert (centre.p1 <= foot.p1).all() and (centre.p1 > 0).all()
+
+
+def test_timing_json_gives_each_stage_and_each_methods_phase2_seconds(done, tmp_path):
+    t = json.loads((done / "timing.json").read_text())
+    stages, per_method = t["stage_seconds"], t["phase2_worker_seconds"]
+    assert list(stages) == ["phase1", "kmeans", "phase2", "report", "replay_pages"]
+    assert all(stages[k] > 0 for k in ("phase1", "kmeans", "phase2", "report")) and stages["replay_pages"] == 0
+    assert sum(stages.values()) <= t["wall_seconds"]
+    assert list(per_method) == list(TINY.experiment.methods) and all(v > 0 for v in per_method.values())
+    # one worker in this process: the runs' own seconds fit in the stage that ran them
+    assert sum(per_method.values()) <= stages["phase2"]
+    # a resumed call on a finished folder runs nothing again, and says so
+    again = tmp_path / "again"
+    shutil.copytree(done, again)
+    reproduce(TINY, again, executor=LocalExecutor(), resume=True, progress=False)
+    t2 = json.loads((again / "timing.json").read_text())
+    assert all(v == 0 for v in t2["phase2_worker_seconds"].values())
+    assert t2["stage_seconds"]["phase2"] < stages["phase2"]
