@@ -78,8 +78,8 @@ def test_every_motor_cluster_box_holds_its_members():
         ({"sensors": np.zeros((10, 9))}, r"sensors must have shape \(n, 8\)"),
         ({"sensors": np.zeros((10, 8, 1))}, r"sensors must have shape \(n, 8\)"),
         ({"sensors": np.zeros(80)}, r"sensors must have shape \(n, 8\)"),
-        ({"motors": np.zeros((11, 2))}, "as many rows"),
-        ({"motors": np.zeros((9, 2))}, "as many rows"),
+        ({"motors": np.zeros((11, 2))}, "as many rows, got 10 and 11"),
+        ({"motors": np.zeros((9, 2))}, "as many rows, got 10 and 9"),
         ({"sensors": np.full((10, 8), np.nan)}, "sensors has non-finite"),
         ({"eps_motor": 0.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and 0.0"),
         ({"eps_motor": -1.0}, "eps_sensor and eps_motor must be > 0, got 10.0 and -1.0"),
@@ -96,6 +96,13 @@ def test_bad_input_is_refused(kwargs, message):
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         discretise(**args)
+
+
+def test_an_epsilon_below_one_is_an_epsilon():
+    # any epsilon above 0 is accepted (the log and distance spaces' units are small): 10 distinct vectors, 10 clusters
+    s, m = _vectors(n=10)
+    d = discretise(s, m, eps_sensor=0.5, eps_motor=0.5, restarts=1, seed=0)
+    assert (d.n_s, d.n_a) == (10, 10)
 
 
 def test_host_capacities_cover_the_cluster_counts_measured_on_full_archives():
@@ -134,6 +141,10 @@ def test_k_at_the_controllers_capacity_fits_and_nothing_is_printed_unless_asked(
                        max_motor_clusters=d.n_a)
     assert (again.n_s, again.n_a) == (d.n_s, d.n_a)
     assert capfd.readouterr().err == ""
+    # asked, a bar per space names it and its k, and counts its restarts
+    discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=0, progress=True)
+    err = capfd.readouterr().err
+    assert f"k-means sensors, k={d.n_s}" in err and f"k-means motors, k={d.n_a}" in err and "2/2" in err
 
 
 def test_on_equal_distortions_the_first_restart_is_kept():
@@ -271,3 +282,103 @@ def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path)
     np.savez(tmp_path / "pickled.npz", **{**fields, "sensor_space": np.array(["raw"], dtype=object)})
     with pytest.raises(ValueError, match="pickled.npz: key 'sensor_space' holds pickled objects, which evite never reads"):
         load_discretisation(tmp_path / "pickled.npz")
+
+
+def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_another_or_miscounted(tmp_path):
+    import re
+
+    from evite.experiment.discretise import load_discretisation, save_discretisation
+    from evite.params import Config
+
+    s, m = _vectors(n=200)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
+    save_discretisation(d, tmp_path / "d.npz")
+    config = Config().with_values({"clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0, "clusters.restarts": 2,
+                                   "clusters.sensor_space": "raw", "sim.ir_table": "webots2022"})
+    back = load_discretisation(tmp_path / "d.npz", config=config)
+    np.testing.assert_array_equal(back.sensor_centres, d.sensor_centres)
+    # a value above the file's or below it: each refused, naming the field, the file's value and the config's
+    for k, v, recorded in (("clusters.eps_sensor", 900.0, 450.0), ("clusters.eps_sensor", 300.0, 450.0),
+                           ("clusters.eps_motor", 75.0, 150.0), ("clusters.eps_motor", 300.0, 150.0),
+                           ("clusters.sensor_space", "distance", "raw"), ("sim.ir_table", "webots6", "webots2022")):
+        other = config.with_values({k: v})
+        with pytest.raises(ValueError, match=re.escape(f"made under another config: it records {k} = {recorded!r}, "
+                                                       f"the config has {v!r}")):
+            load_discretisation(tmp_path / "d.npz", config=other)
+    # counts that are not those of the centres, one above or one below in either
+    with np.load(tmp_path / "d.npz") as z:
+        fields = {k: z[k] for k in z.files}
+    assert d.n_s > 2 and d.n_a > 2
+    for key in ("n_s", "n_a"):
+        for delta in (1, -1):
+            name = f"{key}{delta:+d}.npz"
+            np.savez(tmp_path / name, **{**fields, key: np.array(int(fields[key]) + delta)})
+            n_s, n_a = d.n_s + delta * (key == "n_s"), d.n_a + delta * (key == "n_a")
+            with pytest.raises(ValueError, match=re.escape(f"{name}: records n_s {n_s}, n_a {n_a} for {d.n_s} sensor "
+                                                           f"and {d.n_a} motor centres")):
+                load_discretisation(tmp_path / name)
+    # a sampling box may be flat in a dimension (its corners equal), not upside down
+    flat_hi = fields["box_hi"].copy()
+    flat_hi[0, 0] = fields["box_lo"][0, 0]
+    np.savez(tmp_path / "flat.npz", **{**fields, "box_hi": flat_hi})
+    np.testing.assert_array_equal(load_discretisation(tmp_path / "flat.npz").box_hi, flat_hi)
+    upside_down = fields["box_lo"].copy()
+    upside_down[0, 0] = fields["box_hi"][0, 0] + 1.0
+    np.savez(tmp_path / "upside.npz", **{**fields, "box_lo": upside_down})
+    with pytest.raises(ValueError, match="upside.npz: holds a sampling box whose lower corner is above its upper one"):
+        load_discretisation(tmp_path / "upside.npz")
+
+
+def test_a_discretisation_is_cached_beside_its_archive_read_back_silently_and_computed_again_when_damaged(tmp_path,
+                                                                                                       capfd):
+    from evite.evolution.archive import Archive
+    from evite.experiment.discretise import discretisation_path
+    from evite.params import Config
+
+    s, m = _vectors(n=200)
+    Archive(sensors=s.reshape(1, 1, 200, 8), motors=m.reshape(1, 1, 200, 2), collisions=np.zeros((1, 1)),
+            genomes=np.zeros((1, 112)), fitness=np.zeros(1), seeds=np.zeros(1, np.uint64), eps_sensor=450.0,
+            eps_motor=150.0, n_s=1, n_a=1, arena="easy", sensor_space="raw", ir_table="webots2022").save(
+        tmp_path / "archive.npz")
+    config = Config().with_values({"clusters.restarts": 1, "phase1.parents": 1, "phase1.archive_epochs": 1,
+                                   "clusters.sensor_space": "raw", "sim.ir_table": "webots2022"})
+    path, d = ensure_discretisation(tmp_path, config)
+    assert path == discretisation_path(tmp_path, config) and path.is_file()
+    assert capfd.readouterr().err == ""  # no bar unless asked, and nothing said of a cache that was not there
+    # the second call reads the cache: the file is not written again
+    stamp = (path.stat().st_ino, path.stat().st_mtime_ns)
+    again_path, again = ensure_discretisation(tmp_path, config)
+    assert again_path == path and (path.stat().st_ino, path.stat().st_mtime_ns) == stamp
+    np.testing.assert_array_equal(again.sensor_centres, d.sensor_centres)
+    assert capfd.readouterr().err == ""
+    # a damaged cache is computed again, and said so in one line naming it
+    path.write_bytes(b"not an npz")
+    _, fresh = ensure_discretisation(tmp_path, config)
+    err = capfd.readouterr().err
+    assert err.startswith(f"evite: {path}: ") and err.endswith("; it is a cache: computing it again\n")
+    assert err.count("\n") == 1
+    np.testing.assert_array_equal(fresh.sensor_centres, d.sensor_centres)
+
+
+def test_each_restart_is_one_k_means_plus_plus_run_on_one_thread_whatever_the_callers_threads():
+    # scikit-learn's Lloyd iterations sum the centres per thread chunk: on these vectors one thread and two give other
+    # distortions, and best_kmeans pins one inside whatever limit its caller set
+    from sklearn.cluster import KMeans
+    from threadpoolctl import threadpool_limits
+
+    rng = np.random.default_rng(0)
+    v = (rng.choice([70.0, 400.0, 1500.0, 3000.0], size=(2000, 8)) + rng.normal(0, 300, size=(2000, 8))).astype(np.float32)
+    seeds = np.random.SeedSequence(1).generate_state(3)
+
+    def each(threads):
+        with threadpool_limits(limits=threads):
+            return [KMeans(n_clusters=24, n_init=1, init="k-means++", random_state=int(x)).fit(v) for x in seeds]
+
+    one, two = each(1), each(2)
+    assert [r.inertia_ for r in one] != [r.inertia_ for r in two]
+    with threadpool_limits(limits=2):
+        centres, labels, distortions = best_kmeans(v, 24, restarts=3, seed=1)
+    assert distortions.tolist() == [r.inertia_ for r in one]
+    best = one[int(np.argmin(distortions))]
+    np.testing.assert_array_equal(centres, best.cluster_centers_.astype(np.float32))
+    np.testing.assert_array_equal(labels, best.labels_)

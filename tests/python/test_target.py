@@ -1,5 +1,6 @@
 """Targets: the capacities a table must fit, the capped-k rule, and --target in explore and reproduce."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -32,6 +33,9 @@ def test_host_keeps_the_epsilon_count_and_refuses_more_than_it_holds():
     h = host()
     assert h.name == "host" and h.max_sensor_clusters == _core.Controller.MAX_SENSOR_CLUSTERS
     assert h.cluster_counts(700, 20) == (700, 20)
+    # as many ε-clusters as it holds, and no more, fit
+    full = (_core.Controller.MAX_SENSOR_CLUSTERS, _core.Controller.MAX_ACTION_CLUSTERS)
+    assert h.cluster_counts(*full) == full
     with pytest.raises(ValueError, match="2000 sensor ε-clusters exceed the host controller's capacity of 1280"):
         h.cluster_counts(2000, 20)
 
@@ -44,14 +48,32 @@ def test_parse_target_names_and_capacities():
                      ("32x9x501x60", r"lam capacity must be in \[1, 500\]")):
         with pytest.raises(ValueError, match=msg):
             parse_target(bad)
+    # a capacity of 1 is the lowest accepted, each capacity at once
+    one = parse_target("1x1x1x1")
+    assert (one.max_sensor_clusters, one.max_action_clusters, one.max_lam, one.max_mu) == (1, 1, 1, 1)
+
+
+def test_a_target_is_frozen():
+    # EPUCK2 is one object every caller shares: a capacity changed through one would change it for all
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        EPUCK2.max_lam = 1000
+    assert EPUCK2.max_lam == 500 and hash(EPUCK2) == hash(parse_target("epuck2"))
 
 
 def test_a_target_refuses_windows_and_tables_it_cannot_hold():
     EPUCK2.check_windows(500, 60)
+    # windows shorter than the capacities fit too
+    EPUCK2.check_windows(499, 59)
+    EPUCK2.check_windows(1, 1)
+    with pytest.raises(ValueError, match="lam = 501 > 500, the most target epuck2 holds"):
+        EPUCK2.check_windows(501, 60)
     with pytest.raises(ValueError, match="mu = 61 > 60"):
         EPUCK2.check_windows(500, 61)
     with pytest.raises(ValueError, match="the table needs n_s = 25 > 24"):
         EPUCK2.check_table(25, 12, 500, 60)
+    # a table the size of the target's capacities fits, and one smaller in every size
+    EPUCK2.check_table(24, 12, 500, 60)
+    EPUCK2.check_table(10, 5, 100, 20)
 
 
 def test_discretise_for_the_robot_runs_k_means_with_the_capped_k():
