@@ -19,7 +19,7 @@ RESULT_FORMAT = "evite-run-1"
 
 
 #: what to do about a reproduction's bad config.toml: every other file is checked against the options given
-CONFIG_TODO = ("remove it and resume with the run's own options (every file is checked against them), or start over "
+CONFIG_REMEDY = ("remove it and resume with the run's own options (every file is checked against them), or start over "
                "with --force")
 #: what a run file names itself by: its (arena, method, run) and the tree that made it
 RUN_IDENTITY = {"arena": Array("text"), "method": Array("text"), "run": Array("int"), "seed": Array("uint64"),

@@ -284,9 +284,9 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
                              f"reproduction folder")
         return [explore_source(path)]
     if (path / "runs").is_dir():
-        from evite.experiment.layout import CONFIG_TODO
+        from evite.experiment.layout import CONFIG_REMEDY
 
-        config = read_folder_config(path / "config.toml", todo=CONFIG_TODO)
+        config = read_folder_config(path / "config.toml", todo=CONFIG_REMEDY)
         # a sweep's reproductions share the phase-1 runs of the folder above them
         root = path if (path / "phase1").is_dir() or not (path.parent / "phase1").is_dir() else path.parent
         return reproduction_sources(config, path, arena=arena, methods=methods, run=run, phase1_root=root)

@@ -17,7 +17,7 @@ import numpy as np
 from evite import arenas
 from evite.evolution.run import finished_run, run_evolution
 from evite.experiment import report
-from evite.experiment.layout import (CONFIG_TODO, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
+from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      methods_in, phase1_runs, read_run_file, result_path, run_seed)
 from evite.experiment.discretise import ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
@@ -176,9 +176,9 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
     if cfg_path.exists():
         if not resume:
             raise ValueError(f"{out} already holds a reproduction: add --resume to continue it, or choose another --out")
-        old = read_folder_config(cfg_path, todo=CONFIG_TODO)
+        old = read_folder_config(cfg_path, todo=CONFIG_REMEDY)
         if old != config:
-            check_listed(cfg_path, old.diff(config), todo=CONFIG_TODO)
+            check_listed(cfg_path, old.diff(config), todo=CONFIG_REMEDY)
             raise ValueError(f"{cfg_path}: the reproduction there has another config (fields {', '.join(old.diff(config))}); "
                              f"resume it with the same options, or with --config {cfg_path}")
     elif resume and out.exists() and any(p.name != LOCK_NAME for p in out.iterdir()):
@@ -300,7 +300,7 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
         ValueError: ``out`` with ``"all"``.
     """
     folder = Path(folder)
-    config = read_folder_config(folder / "config.toml", todo=CONFIG_TODO)
+    config = read_folder_config(folder / "config.toml", todo=CONFIG_REMEDY)
     if measure == "all":
         if out is not None:
             raise ValueError("--out takes one measure: with --measure all each goes to DIR/measure-NAME/")

@@ -28,7 +28,7 @@ import numpy as np
 
 from evite import params
 from evite.evolution.config import phase1_key
-from evite.experiment.layout import CONFIG_TODO
+from evite.experiment.layout import CONFIG_REMEDY
 from evite.experiment.report import MEASURE_NAMES
 from evite.outputs import write_text
 from evite.readback import BadFile
@@ -160,13 +160,13 @@ def report_screen(out) -> dict:
     from evite.experiment.reproduce import load_result
 
     out = Path(out)
-    base = params.read_folder_config(out / "config.toml", todo=CONFIG_TODO)
+    base = params.read_folder_config(out / "config.toml", todo=CONFIG_REMEDY)
     entries = json.loads((out / "readings.json").read_text())
     rows = []
     for e in entries:
         folder = out / e["folder"]
         files = sorted(folder.glob("runs/*/*/run*.npz")) if folder.is_dir() else []
-        config = (params.read_folder_config(folder / "config.toml", todo=CONFIG_TODO)
+        config = (params.read_folder_config(folder / "config.toml", todo=CONFIG_REMEDY)
                   if (folder / "config.toml").is_file() else None)
         if config is None or not files:
             c = base.with_values({k: params.parse_value(k, v) for k, v in e["changes"].items()})
