@@ -1,5 +1,7 @@
 """The mechanism table: what the robot did, from hand-made run figures whose answers are known."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -78,3 +80,40 @@ def test_rows_take_the_median_over_runs_and_the_table_marks_what_a_method_lacks(
     text = mechanism.markdown(rows, report.METHOD_LABELS)
     line = next(l for l in text.splitlines() if l.startswith("| easy | Braitenberg |"))
     assert line.count("—") == 6 and "5.0" in line
+
+
+# ---------------------------------------------------------------- one replayed epoch, step by step
+
+
+def _epoch(states):
+    """Steps along x, 1 cm each, from the origin; the state sequence given, action 2 in state 5, else 0."""
+    n = len(states)
+    states = np.array(states)
+    decisions = np.stack([np.ones(n, int), states, np.where(states == 5, 2, 0)], axis=1)
+    poses = np.stack([0.01 * np.arange(1, n + 1), np.zeros(n), np.zeros(n)], axis=1)
+    rays = np.full((n, 8), 0.07)
+    rays[states != 5, 3] = 0.005  # touching the wall in every state but 5
+    collisions = np.cumsum(states != 5)  # each step outside state 5 ends in a collision
+    so_far = np.stack([np.arange(n), np.zeros(n), collisions], axis=1)
+    motors = np.where((states == 5)[:, None], [[900.0, 1000.0]], [[-900.0, 1000.0]])
+    return SimpleNamespace(start=np.zeros(3), poses=poses, rays=rays, decisions=decisions, so_far=so_far,
+                           motors=motors, p1=42, collisions=int(collisions[-1]))
+
+
+def test_the_top_state_its_stays_and_what_the_robot_did_there():
+    # state 5 three times: stays of 3, 1 and 2 steps (the last at the epoch's end); 4 steps elsewhere
+    r = mechanism.epoch_loop(_epoch([5, 5, 5, 1, 5, 2, 1, 5, 5, 3]))
+    assert (r["top_state"], r["stays"], r["median_stay"]) == (5, 3, 2.0)
+    assert r["top_share"] == pytest.approx(0.6) and r["touching"] == pytest.approx(0.4)
+    assert (r["top_action"], r["top_action_share"]) == (2, 1.0)
+    assert r["wheels_there"] == [900.0, 1000.0]
+    assert (r["collided_there"], r["collided_elsewhere"]) == (0.0, 1.0)
+    assert r["path_m"] == pytest.approx(0.10) and r["farthest_m"] == pytest.approx(0.10)
+    assert (r["p1"], r["collisions"]) == (42, 4)
+    assert (r["babbling"], r["curious"], r["exploratory"]) == (0.0, 1.0, 0.0)
+
+
+def test_a_controller_without_states_gets_the_motion_figures_alone():
+    e = _epoch([5, 1, 1])
+    e.decisions[:] = -1
+    assert sorted(mechanism.epoch_loop(e)) == ["collisions", "farthest_m", "p1", "path_m", "touching"]

@@ -177,3 +177,42 @@ def markdown(rows_: list[dict], labels: dict[str, str]) -> str:
             lines.append(f"| {r['arena']} | {labels.get(r['method'], r['method'])} | "
                          + " | ".join(_cell(r[f"p1_run_{e}"], "{:.0f}") for e in early) + " |")
     return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------- one epoch, step by step
+
+#: a ray closer than this (m) counts as touching the wall
+TOUCH_M = 0.01
+
+
+def epoch_loop(replay) -> dict:
+    """One replayed epoch (:class:`evite.experiment.replay.Replay`) step by step: how far and how fast the robot
+    went, how often it touched a wall and, for the EvITE controller, how it used its most visited state: the share
+    of steps there, how many times it entered it and for how long (the median stay), the action it chose there
+    and the mean wheel speeds it set there, the share of steps ending in a collision there and elsewhere, and the
+    share of steps in each mode."""
+    poses, rays = replay.poses, replay.rays
+    path = np.concatenate([[replay.start[:2]], poses[:, :2]])
+    collided = np.diff(np.concatenate([[0], replay.so_far[:, 2]])) > 0
+    out = {"p1": replay.p1, "collisions": replay.collisions,
+           "path_m": float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()),
+           "touching": float(np.mean(rays.min(axis=1) < TOUCH_M)),
+           "farthest_m": float(np.linalg.norm(poses[:, :2] - replay.start[:2], axis=1).max())}
+    state, action = replay.decisions[:, 1], replay.decisions[:, 2]
+    if state[0] < 0:
+        return out  # no EvITE controller
+    top = int(np.bincount(state).argmax())
+    there = state == top
+    # the stays in the top state: runs of consecutive steps in it
+    edges = np.diff(np.concatenate([[0], there.astype(np.int8), [0]]))
+    stays = np.flatnonzero(edges == -1) - np.flatnonzero(edges == 1)
+    counts = np.bincount(action[there])
+    modes = np.bincount(replay.decisions[:, 0], minlength=3) / len(state)
+    out.update(babbling=float(modes[0]), curious=float(modes[1]), exploratory=float(modes[2]))
+    out.update(top_state=top, top_share=float(there.mean()), stays=int(stays.size),
+               median_stay=float(np.median(stays)), top_action=int(counts.argmax()),
+               top_action_share=float(counts.max() / there.sum()),
+               wheels_there=[float(v) for v in replay.motors[there].mean(axis=0)],
+               collided_there=float(collided[there].mean()),
+               collided_elsewhere=float(collided[~there].mean()) if (~there).any() else 0.0)
+    return out
