@@ -387,6 +387,15 @@ void bind_sim(py::module_& m) {
     }
     return bench_dict(r);
   }, py::arg("arena"), py::arg("steps"));
+  m.def("bench_floor", [](const Arena& a, int64_t steps) {
+    BenchResult r;
+    {
+      py::gil_scoped_release release;
+      r = bench_floor(a, steps);
+    }
+    return bench_dict(r);
+  }, py::arg("arena"), py::arg("steps"),
+     "The cost floor: one disk's rays, kinematics and wall push-out in plain float code, no Box2D.");
   m.def("box2d_clock_is_off", &box2d_clock_is_off,
         "True when this build replaces Box2D's profiling clock by one that reads 0 ms (the default).");
   m.def("box2d_profile_probe_ms", &box2d_profile_probe_ms,

@@ -21,4 +21,11 @@ BenchResult bench_sim(const Arena& arena, int64_t steps, int robots, uint64_t se
 /// 8 ray casts and one Step of 32 ms per step, nothing else.
 BenchResult bench_raw_box2d(const Arena& arena, int64_t steps);
 
+/// The cost floor of the same work in plain float code, no Box2D: one disk in
+/// the arena, each step eight rays of kIRRange against every wall, a
+/// Braitenberg turn from the rays, the differential drive's kinematics over one
+/// control step and the disk pushed out of the walls it overlaps. No noise, no
+/// IR table, no coverage, no allocation in the loop.
+BenchResult bench_floor(const Arena& arena, int64_t steps);
+
 }  // namespace evite::sim

@@ -20,7 +20,13 @@ def bench_sim(*, arena: str, steps: int, robots: int, seed: int, python_loop: bo
     The C++ loop (IR and motors with noise, coverage, Braitenberg controller)
     or, with ``python_loop``, the per-step Python API doing the same work with
     the controller's decision taken in C++ through its ``act`` binding.
-    Also measures raw Box2D doing one body's physics and 8 ray casts a step.
+    With one robot, also measures in the same process, one after the other:
+    raw Box2D doing one body's physics and 8 ray casts a step, and the cost
+    floor of the same work in plain float code (``_core.bench_floor``: the
+    rays against every wall, the disk pushed out of the walls, the differential
+    drive; no Box2D, no noise, no coverage). With several robots, also one
+    robot alone in the same arena for as many robot-steps, and the per-robot
+    cost of the many against it.
     """
     if steps < 1 or robots < 1:
         raise ValueError("steps and robots must be >= 1")
@@ -50,7 +56,13 @@ def bench_sim(*, arena: str, steps: int, robots: int, seed: int, python_loop: bo
         out.update(seconds=r["seconds"], steps_per_s=r["steps_per_s"])
         if robots == 1:
             raw = _core.bench_raw_box2d(a, steps)
-            out.update(raw_box2d_steps_per_s=raw["steps_per_s"], ratio_to_raw_box2d=r["steps_per_s"] / raw["steps_per_s"])
+            floor = _core.bench_floor(a, steps)
+            out.update(raw_box2d_steps_per_s=raw["steps_per_s"], ratio_to_raw_box2d=r["steps_per_s"] / raw["steps_per_s"],
+                       floor_steps_per_s=floor["steps_per_s"], ratio_to_floor=r["steps_per_s"] / floor["steps_per_s"])
+        else:
+            one = _core.bench_sim(a, steps * robots, 1, seed)
+            out.update(one_robot_steps_per_s=one["steps_per_s"],
+                       per_robot_cost_vs_one=one["steps_per_s"] / r["steps_per_s"])
     out.update(machine())
     return out
 

@@ -26,6 +26,18 @@ def test_bench_sim_prints_json(capsys):
     assert main(["bench", "sim", "--total-steps", "2000", "--json"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert r["robots"] == 1 and r["steps"] == 2000 and r["steps_per_s"] > 0
+    # the references measured beside it, and the ratios are the loop's speed over theirs
+    assert r["floor_steps_per_s"] > 0 and r["raw_box2d_steps_per_s"] > 0
+    assert r["ratio_to_floor"] == r["steps_per_s"] / r["floor_steps_per_s"]
+    assert r["ratio_to_raw_box2d"] == r["steps_per_s"] / r["raw_box2d_steps_per_s"]
+
+
+def test_bench_sim_of_many_robots_prints_their_cost_against_one(capsys):
+    assert main(["bench", "sim", "--arenas", "field", "--robots", "4", "--total-steps", "500", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["robots"] == 4 and r["one_robot_steps_per_s"] > 0
+    assert r["per_robot_cost_vs_one"] == r["one_robot_steps_per_s"] / r["steps_per_s"]
+    assert "floor_steps_per_s" not in r
 
 
 def test_unknown_arena_is_one_line_and_exit_2(capsys):
