@@ -33,22 +33,6 @@ const std::array<MountTrig, epuck::kNumIR>& mounts() {
   return m;
 }
 
-// nearest hit along a ray, skipping the casting robot's own fixture
-class ClosestHit : public b2RayCastCallback {
- public:
-  explicit ClosestHit(uintptr_t self) : self_(self) {}
-  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
-    if (fixture->GetUserData().pointer == self_) return -1.0f;  // ignore, continue
-    fraction_ = fraction;
-    return fraction;  // clip the ray here
-  }
-  float fraction_ = 1.0f;
-  bool hit() const { return fraction_ < 1.0f; }
-
- private:
-  uintptr_t self_;
-};
-
 void check_def(const WorldDef& d) {
   fields::check_ranges(d.world);
   if (d.velocity_iterations < 1 || d.position_iterations < 1)
@@ -57,7 +41,11 @@ void check_def(const WorldDef& d) {
 
 }  // namespace
 
-World::World(const Arena& arena, const WorldDef& def) : arena_(arena), def_(def) {
+// metres from a robot's centre within which its IR rays lie: the sensors sit inside the disk
+constexpr double kRayReach = epuck::kBodyRadius + epuck::kIRRange;
+
+World::World(const Arena& arena, const WorldDef& def)
+    : arena_(arena), def_(def), wall_rays_(arena_, kScale, kRayReach) {
   check_def(def_);
   static_cast<void>(box2d_clock_is_off());  // links box2d_clock.cpp, Box2D's profiling clock
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
@@ -131,61 +119,33 @@ void World::set_wheels(int robot, double left, double right) {
   robots_[robot].right = clamp(right);
 }
 
-double World::cast(int robot, double x0, double y0, double dx, double dy) const {
-  ClosestHit cb(uintptr_t(robot + 1));
-  const b2Vec2 p1(float(x0 * kScale), float(y0 * kScale));
-  const b2Vec2 p2(float((x0 + dx * epuck::kIRRange) * kScale), float((y0 + dy * epuck::kIRRange) * kScale));
-  world_->RayCast(&cb, p1, p2);
-  return cb.hit() ? double(cb.fraction_) * epuck::kIRRange : epuck::kIRRange;
-}
-
 std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
   check_robot(robot);
   const b2Transform& xf = robots_[robot].body->GetTransform();
   const double c = xf.q.c, s = xf.q.s, px = xf.p.x / kScale, py = xf.p.y / kScale;
 
-  // one broadphase query for the disk every ray lies in, then each ray against those fixtures
-  struct Nearby : b2QueryCallback {
-    uintptr_t self;
-    int n = 0;
-    b2Fixture* found[kMaxNearby];
-    bool ReportFixture(b2Fixture* f) override {
-      if (f->GetUserData().pointer == self) return true;
-      if (n == kMaxNearby) {
-        overflow = true;
-        return false;
-      }
-      found[n++] = f;
-      return true;
-    }
-    bool overflow = false;
-  } nearby;
-  nearby.self = uintptr_t(robot + 1);
-  const float reach = float((epuck::kBodyRadius + epuck::kIRRange) * kScale);
-  b2AABB box;
-  box.lowerBound = b2Vec2(float(px * kScale) - reach, float(py * kScale) - reach);
-  box.upperBound = b2Vec2(float(px * kScale) + reach, float(py * kScale) + reach);
-  world_->QueryAABB(&nearby, box);
-
-  std::array<double, epuck::kNumIR> out{};
+  // each ray's end points in Box2D's units, as Box2D's ray cast would take them
+  Ray rays[epuck::kNumIR];
   const auto& m = mounts();
   for (int k = 0; k < epuck::kNumIR; ++k) {
     const double sx = px + c * m[k].x - s * m[k].y, sy = py + s * m[k].x + c * m[k].y;
     const double dx = c * m[k].c - s * m[k].s, dy = s * m[k].c + c * m[k].s;
-    if (nearby.overflow) {
-      out[k] = cast(robot, sx, sy, dx, dy);
-      continue;
-    }
-    b2RayCastInput in;
-    in.p1.Set(float(sx * kScale), float(sy * kScale));
-    in.p2.Set(float((sx + dx * epuck::kIRRange) * kScale), float((sy + dy * epuck::kIRRange) * kScale));
-    in.maxFraction = 1.0f;
-    for (int f = 0; f < nearby.n; ++f) {
-      b2RayCastOutput hit;
-      if (nearby.found[f]->RayCast(&hit, in, 0) && hit.fraction < in.maxFraction) in.maxFraction = hit.fraction;
-    }
-    out[k] = double(in.maxFraction) * epuck::kIRRange;
+    rays[k] = Ray{float(sx * kScale), float(sy * kScale), float((sx + dx * epuck::kIRRange) * kScale),
+                  float((sy + dy * epuck::kIRRange) * kScale)};
   }
+  // the walls within reach (a grid built once), then the other robots' disks within reach
+  wall_rays_.cast(px, py, rays, epuck::kNumIR);
+  const float radius = float(epuck::kBodyRadius * kScale);
+  const double near = (kRayReach + epuck::kBodyRadius + 1e-3) * kScale, near2 = near * near;
+  for (int other = 0; other < num_robots(); ++other) {
+    if (other == robot) continue;
+    const b2Vec2 q = robots_[other].body->GetTransform().p;
+    const double ox = q.x - xf.p.x, oy = q.y - xf.p.y;
+    if (ox * ox + oy * oy > near2) continue;
+    for (Ray& ray : rays) cast_circle(q.x, q.y, radius, &ray);
+  }
+  std::array<double, epuck::kNumIR> out{};
+  for (int k = 0; k < epuck::kNumIR; ++k) out[k] = double(rays[k].max_fraction) * epuck::kIRRange;
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "sim/arena.hpp"
 #include "sim/epuck.hpp"
+#include "sim/rays.hpp"
 #include "sim/rng.hpp"
 #include "evite/fields/field.hpp"
 #include "evite/robot/ir.hpp"
@@ -137,18 +138,15 @@ class World {
   void grip(int robot, double x0, double y0);
   // metres from the disk of robot at (x, y) to the nearest wall or other robot (negative: overlapping)
   double clearance(int robot, double x, double y) const;
-  double cast(int robot, double x0, double y0, double dx, double dy) const;
 
   Arena arena_;
   WorldDef def_;
+  WallRays wall_rays_;  // the walls for the IR rays, which Box2D's broadphase does not see
   std::unique_ptr<b2World> world_;
   std::vector<Robot> robots_;
   std::vector<b2Vec2> step_start_;  // scratch of step(): the bodies' positions before it
   int64_t steps_ = 0;
 };
-
-/// Fixtures near one robot that its rays test directly; beyond this, world ray casts take over.
-inline constexpr int kMaxNearby = 64;
 
 /// Box2D works in centimetres here: at metre scale its 5 mm contact slop and
 /// 1 cm polygon skin would be a quarter of the robot's radius.

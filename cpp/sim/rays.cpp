@@ -1,0 +1,113 @@
+#include "sim/rays.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+namespace evite::sim {
+
+namespace {
+// the grid's square side, metres: a ray's reach (0.107 m for an e-puck) spans a few of them
+constexpr double kCell = 0.02;
+// slack on every reach test, metres: far above float rounding at Box2D's scale, far below a wall's length
+constexpr double kSlack = 1e-3;
+}  // namespace
+
+WallRays::WallRays(const Arena& arena, double scale, double reach) {
+  for (const Segment& s : arena.walls) {
+    // as b2EdgeShape::SetTwoSided stores the vertices, and RayCast derives the rest from them
+    const float v1x = float(s.x1 * scale), v1y = float(s.y1 * scale);
+    const float v2x = float(s.x2 * scale), v2y = float(s.y2 * scale);
+    Edge e{};
+    e.v1x = v1x;
+    e.v1y = v1y;
+    e.rx = v2x - v1x;
+    e.ry = v2y - v1y;
+    e.nx = e.ry;
+    e.ny = -e.rx;
+    const float length = std::sqrt(e.nx * e.nx + e.ny * e.ny);  // b2Vec2::Normalize
+    if (!(length < FLT_EPSILON)) {
+      const float inv = 1.0f / length;
+      e.nx *= inv;
+      e.ny *= inv;
+    }
+    e.rr = e.rx * e.rx + e.ry * e.ry;
+    walls_.push_back(e);
+    all_.push_back(int(all_.size()));
+  }
+  x0_ = arena.xmin;
+  y0_ = arena.ymin;
+  cell_ = kCell;
+  nx_ = std::max(1, int(std::ceil((arena.xmax - arena.xmin) / kCell)));
+  ny_ = std::max(1, int(std::ceil((arena.ymax - arena.ymin) / kCell)));
+  first_.assign(size_t(nx_) * ny_ + 1, 0);
+  const double r = reach + kSlack;
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      const double qx0 = x0_ + i * cell_, qx1 = qx0 + cell_, qy0 = y0_ + j * cell_, qy1 = qy0 + cell_;
+      for (size_t w = 0; w < arena.walls.size(); ++w) {
+        const Segment& s = arena.walls[w];
+        // the wall's box grown by the reach overlaps the square
+        if (std::min(s.x1, s.x2) - r <= qx1 && std::max(s.x1, s.x2) + r >= qx0 && std::min(s.y1, s.y2) - r <= qy1 &&
+            std::max(s.y1, s.y2) + r >= qy0)
+          index_.push_back(int(w));
+      }
+      first_[size_t(j) * nx_ + i + 1] = int(index_.size());
+    }
+}
+
+int WallRays::candidates(double x, double y, const int** first) const {
+  const double fi = std::floor((x - x0_) / cell_), fj = std::floor((y - y0_) / cell_);
+  if (!(fi >= 0 && fi < nx_ && fj >= 0 && fj < ny_)) {
+    *first = all_.data();
+    return int(all_.size());
+  }
+  const size_t k = size_t(fj) * nx_ + size_t(fi);
+  *first = index_.data() + first_[k];
+  return first_[k + 1] - first_[k];
+}
+
+void WallRays::cast_edges(const int* walls, int n, Ray* ray) const {
+  // b2EdgeShape::RayCast in the frame of the walls' body, which is the world's (identity transform)
+  const float p1x = ray->p1x, p1y = ray->p1y;
+  const float dx = ray->p2x - p1x, dy = ray->p2y - p1y;
+  for (int k = 0; k < n; ++k) {
+    const Edge& e = walls_[size_t(walls[k])];
+    const float numerator = e.nx * (e.v1x - p1x) + e.ny * (e.v1y - p1y);
+    const float denominator = e.nx * dx + e.ny * dy;
+    if (denominator == 0.0f) continue;
+    const float t = numerator / denominator;
+    if (t < 0.0f || ray->max_fraction < t) continue;
+    const float qx = p1x + t * dx, qy = p1y + t * dy;
+    if (e.rr == 0.0f) continue;
+    const float s = ((qx - e.v1x) * e.rx + (qy - e.v1y) * e.ry) / e.rr;
+    if (s < 0.0f || 1.0f < s) continue;
+    if (t < ray->max_fraction) ray->max_fraction = t;
+  }
+}
+
+void WallRays::cast(double x, double y, Ray* ray) const { cast(x, y, ray, 1); }
+
+void WallRays::cast(double x, double y, Ray* rays, int n) const {
+  const int* walls = nullptr;
+  const int m = candidates(x, y, &walls);
+  for (int k = 0; k < n; ++k) cast_edges(walls, m, rays + k);
+}
+
+void cast_circle(float cx, float cy, float radius, Ray* ray) {
+  // b2CircleShape::RayCast with the disk at the body's origin
+  const float sx = ray->p1x - cx, sy = ray->p1y - cy;
+  const float b = (sx * sx + sy * sy) - radius * radius;
+  const float rx = ray->p2x - ray->p1x, ry = ray->p2y - ray->p1y;
+  const float c = sx * rx + sy * ry;
+  const float rr = rx * rx + ry * ry;
+  const float sigma = c * c - rr * b;
+  if (sigma < 0.0f || rr < FLT_EPSILON) return;
+  float a = -(c + std::sqrt(sigma));
+  if (0.0f <= a && a <= ray->max_fraction * rr) {
+    a /= rr;
+    if (a < ray->max_fraction) ray->max_fraction = a;
+  }
+}
+
+}  // namespace evite::sim

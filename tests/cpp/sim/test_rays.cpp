@@ -1,0 +1,133 @@
+// Rays: the grid of walls and the ray casts give Box2D's own fractions, bit for bit, on rays from anywhere in
+// every shipped arena (aimed at random, at the walls' end points and along the walls), and on disks.
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "check.hpp"
+#include "sim/rays.hpp"
+#include "sim/rng.hpp"
+#include "sim/world.hpp"
+
+using namespace evite::sim;
+
+static constexpr double kScale = kBox2DUnitsPerMetre;
+static constexpr double kReach = epuck::kBodyRadius + epuck::kIRRange;
+
+static bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Box2D's answer: every wall as a two-sided edge fixture of one static body, each tested, the nearest hit kept
+struct Box2DWalls {
+  b2World world{b2Vec2(0, 0)};
+  std::vector<b2Fixture*> edges;
+  explicit Box2DWalls(const Arena& a) {
+    b2BodyDef bd;
+    b2Body* body = world.CreateBody(&bd);
+    for (const Segment& s : a.walls) {
+      b2EdgeShape e;
+      e.SetTwoSided(b2Vec2(float(s.x1 * kScale), float(s.y1 * kScale)), b2Vec2(float(s.x2 * kScale), float(s.y2 * kScale)));
+      edges.push_back(body->CreateFixture(&e, 0.0f));
+    }
+  }
+  float cast(const Ray& r) const {
+    b2RayCastInput in;
+    in.p1.Set(r.p1x, r.p1y);
+    in.p2.Set(r.p2x, r.p2y);
+    in.maxFraction = 1.0f;
+    for (b2Fixture* f : edges) {
+      b2RayCastOutput hit;
+      if (f->RayCast(&hit, in, 0) && hit.fraction < in.maxFraction) in.maxFraction = hit.fraction;
+    }
+    return in.maxFraction;
+  }
+};
+
+// a ray of the IR range from (x, y) metres towards angle a
+static Ray ray_from(double x, double y, double a) {
+  return Ray{float(x * kScale), float(y * kScale), float((x + std::cos(a) * epuck::kIRRange) * kScale),
+             float((y + std::sin(a) * epuck::kIRRange) * kScale)};
+}
+
+TEST_CASE("wall rays give Box2D's fraction, bit for bit, in every shipped arena") {
+  int hits = 0, tested = 0;
+  for (const char* name : {"easy", "graph", "maze", "field"}) {
+    const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/" + name + ".arena");
+    const WallRays rays(a, kScale, kReach);
+    const Box2DWalls box2d(a);
+    CHECK_EQ(rays.num_walls(), int(a.walls.size()));
+    WorldRng rng(7);
+    for (int k = 0; k < 60000; ++k) {
+      // a robot's centre anywhere in the bounds, a sensor within the disk, and the ray from it
+      const double cx = a.xmin + (a.xmax - a.xmin) * rng.uniform(), cy = a.ymin + (a.ymax - a.ymin) * rng.uniform();
+      const double r = epuck::kBodyRadius * rng.uniform(), b = 2 * M_PI * rng.uniform();
+      const double sx = cx + r * std::cos(b), sy = cy + r * std::sin(b);
+      double angle = 2 * M_PI * rng.uniform();
+      const int kind = k % 3;
+      if (kind > 0 && !a.walls.empty()) {
+        // aimed exactly at a wall's end point, or along the wall
+        const Segment& w = a.walls[size_t(rng.uniform() * double(a.walls.size())) % a.walls.size()];
+        angle = kind == 1 ? std::atan2(w.y1 - sy, w.x1 - sx) : std::atan2(w.y2 - w.y1, w.x2 - w.x1);
+      }
+      Ray ray = ray_from(sx, sy, angle);
+      const float expect = box2d.cast(ray);
+      rays.cast(cx, cy, &ray);
+      ++tested;
+      hits += expect < 1.0f;
+      if (!same_bits(ray.max_fraction, expect)) {
+        std::printf("  %s: ray from (%.9g, %.9g) at %.9g rad: %.9g, Box2D %.9g\n", name, sx, sy, angle,
+                    double(ray.max_fraction), double(expect));
+        CHECK(same_bits(ray.max_fraction, expect));
+        return;
+      }
+    }
+  }
+  std::printf("  %d rays, %d of them meeting a wall\n", tested, hits);
+  CHECK(hits > tested / 8);  // the rays do meet walls (a fifth of them here)
+}
+
+TEST_CASE("disk rays give b2CircleShape::RayCast's fraction, bit for bit, as the nearest-hit loop keeps it") {
+  b2CircleShape disk;
+  disk.m_radius = float(epuck::kBodyRadius * kScale);
+  WorldRng rng(11);
+  int hits = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const double x = 0.3 * rng.uniform(), y = 0.3 * rng.uniform(), a = 2 * M_PI * rng.uniform();
+    // a disk near the ray's start, sometimes touching or around it
+    const double d = 0.15 * rng.uniform(), b = 2 * M_PI * rng.uniform();
+    b2Transform xf;
+    xf.Set(b2Vec2(float((x + d * std::cos(b)) * kScale), float((y + d * std::sin(b)) * kScale)), float(rng.uniform()));
+    Ray ray = ray_from(x, y, a);
+    ray.max_fraction = k % 2 ? 1.0f : float(rng.uniform());  // a nearer hit already found, or none
+    b2RayCastInput in;
+    in.p1.Set(ray.p1x, ray.p1y);
+    in.p2.Set(ray.p2x, ray.p2y);
+    in.maxFraction = ray.max_fraction;
+    b2RayCastOutput out;
+    float expect = ray.max_fraction;
+    if (disk.RayCast(&out, in, xf, 0) && out.fraction < expect) expect = out.fraction;
+    cast_circle(xf.p.x, xf.p.y, disk.m_radius, &ray);
+    hits += expect < in.maxFraction;
+    if (!same_bits(ray.max_fraction, expect)) {
+      CHECK(same_bits(ray.max_fraction, expect));
+      return;
+    }
+  }
+  std::printf("  %d of 100000 disk rays shortened\n", hits);
+  CHECK(hits > 5000);
+}
+
+TEST_CASE("a point outside the grid tests every wall") {
+  const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/maze.arena");
+  const WallRays rays(a, kScale, kReach);
+  const int* first = nullptr;
+  CHECK_EQ(rays.candidates(a.xmax + 1.0, a.ymin, &first), int(a.walls.size()));
+  CHECK_EQ(rays.candidates(a.xmin - 1e-9, a.ymin, &first), int(a.walls.size()));
+  // inside, the square near the middle of the maze sees some walls, not all
+  const int inside = rays.candidates(0.5 * (a.xmin + a.xmax), 0.5 * (a.ymin + a.ymax), &first);
+  CHECK(inside > 0 && inside < int(a.walls.size()));
+}
+
+TEST_MAIN()
