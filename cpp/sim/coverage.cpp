@@ -4,6 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define EVITE_COVERAGE_AVX2 1
+#endif
+
 namespace evite::sim {
 
 Coverage::Coverage(const Arena& arena, double radius)
@@ -18,7 +23,9 @@ Coverage::Coverage(const Arena& arena, double radius)
       epoch_(size_t(arena.grid) * arena.grid, 0),
       cumulative_(size_t(arena.grid) * arena.grid, 0),
       lo_(arena.grid, 0),
-      hi_(arena.grid, -1) {
+      hi_(arena.grid, -1),
+      span_lo_(arena.grid, 0),
+      span_hi_(arena.grid, -1) {
   if (!(radius > 0) || !std::isfinite(radius)) throw std::invalid_argument("Coverage radius must be > 0 m");
 }
 
@@ -51,6 +58,57 @@ void Coverage::row_span(int row, double x, double y, int* lo, int* hi) const {
   int b = int(std::floor((x + h - x0_) / cell_ - 0.5));
   *lo = std::max(a, 0);
   *hi = std::min(b, n_ - 1);
+}
+
+namespace {
+
+#ifdef EVITE_COVERAGE_AVX2
+bool has_avx2() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return yes;
+}
+
+// Coverage::row_span for rows r .. r + 3, operation for operation: the same products, sums, square root,
+// quotients and roundings of doubles, four lanes at a time (no fused multiply-add: the target adds AVX2 alone)
+__attribute__((target("avx2"))) void spans4(int r, double x, double y, double x0, double y0, double cell,
+                                             double radius, int n, int* lo, int* hi) {
+  const __m256d rows = _mm256_set_pd(r + 3.5, r + 2.5, r + 1.5, r + 0.5);
+  const __m256d vcell = _mm256_set1_pd(cell), half = _mm256_set1_pd(0.5);
+  const __m256d dy = _mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(y0), _mm256_mul_pd(rows, vcell)), _mm256_set1_pd(y));
+  const __m256d h2 = _mm256_sub_pd(_mm256_set1_pd(radius * radius), _mm256_mul_pd(dy, dy));
+  const __m256d empty = _mm256_cmp_pd(h2, _mm256_setzero_pd(), _CMP_LT_OQ);
+  const __m256d h = _mm256_sqrt_pd(_mm256_max_pd(h2, _mm256_setzero_pd()));
+  const __m256d vx = _mm256_set1_pd(x), vx0 = _mm256_set1_pd(x0);
+  const __m256d a = _mm256_round_pd(
+      _mm256_sub_pd(_mm256_div_pd(_mm256_sub_pd(_mm256_sub_pd(vx, h), vx0), vcell), half), _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
+  const __m256d b = _mm256_round_pd(
+      _mm256_sub_pd(_mm256_div_pd(_mm256_sub_pd(_mm256_add_pd(vx, h), vx0), vcell), half), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  alignas(32) double av[4], bv[4];
+  _mm256_store_pd(av, a);
+  _mm256_store_pd(bv, b);
+  const int none = _mm256_movemask_pd(empty);  // bit k: h2 < 0 on row r + k
+  for (int k = 0; k < 4; ++k) {
+    lo[k] = (none >> k) & 1 ? 0 : std::max(int(av[k]), 0);
+    hi[k] = (none >> k) & 1 ? -1 : std::min(int(bv[k]), n - 1);
+  }
+}
+#endif
+
+}  // namespace
+
+void Coverage::row_spans(int r0, int r1, double x, double y) {
+  int row = r0;
+#ifdef EVITE_COVERAGE_AVX2
+  if (!scalar_spans_ && has_avx2()) {
+    for (; row + 3 <= r1; row += 4) {
+      spans4(row, x, y, x0_, y0_, cell_, radius_, n_, &span_lo_[size_t(row)], &span_hi_[size_t(row)]);
+    }
+  }
+#endif
+  for (; row <= r1; ++row) row_span(row, x, y, &span_lo_[size_t(row)], &span_hi_[size_t(row)]);
 }
 
 void Coverage::visit(int row, int col) {
@@ -96,9 +154,13 @@ void Coverage::update(double x, double y) {
   int r1 = std::min(n_ - 1, int(std::ceil((y + radius_ - y0_) / cell_ - 0.5)));
   const int first = std::min(r0, row_lo_), last = std::max(r1, row_hi_);
   int new_lo = n_, new_hi = -1;
+  row_spans(r0, r1, x, y);
   for (int row = first; row <= last; ++row) {
     int lo = 0, hi = -1;
-    if (row >= r0 && row <= r1) row_span(row, x, y, &lo, &hi);
+    if (row >= r0 && row <= r1) {
+      lo = span_lo_[size_t(row)];
+      hi = span_hi_[size_t(row)];
+    }
     // columns in the new span but not in the old one have just been entered
     const int olo = lo_[row], ohi = hi_[row];
     if (olo > ohi) {

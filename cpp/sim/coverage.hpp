@@ -48,6 +48,8 @@ class Coverage {
   /// visits over all epochs since construction (or clear_cumulative)
   const std::vector<uint32_t>& cumulative_visits() const { return cumulative_; }
   void clear_cumulative();
+  /// Computes the disk's spans one row at a time even where AVX2 would do four at once (the tests compare both).
+  void use_scalar_spans(bool scalar) { scalar_spans_ = scalar; }
 
  private:
   void visit(int row, int col);
@@ -55,6 +57,9 @@ class Coverage {
   int square_of(double x, double y) const;
   // columns whose centres lie in the disk on a given row; empty when lo > hi
   void row_span(int row, double x, double y, int* lo, int* hi) const;
+  // row_span of rows r0..r1 into span_lo_[row], span_hi_[row]: four rows at a time where the processor has AVX2,
+  // which computes the same IEEE operations and so the same spans
+  void row_spans(int r0, int r1, double x, double y);
 
   int n_;
   double x0_, y0_, cell_, radius_;
@@ -70,6 +75,8 @@ class Coverage {
   std::vector<uint16_t> epoch_;
   std::vector<uint32_t> cumulative_;
   std::vector<int> lo_, hi_;  // the previous span per row
+  std::vector<int> span_lo_, span_hi_;  // scratch of update(): the new span per row
+  bool scalar_spans_ = false;
   int row_lo_ = 1 << 30, row_hi_ = -1;  // rows with a non-empty previous span
 };
 

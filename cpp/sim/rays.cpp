@@ -9,7 +9,7 @@ namespace evite::sim {
 namespace {
 // the grid's square side, metres: a ray's reach (0.107 m for an e-puck) spans a few of them
 constexpr double kCell = 0.02;
-// slack on every reach test, metres: far above float rounding at Box2D's scale, far below a wall's length
+// slack on every reach and box test, metres: far above float rounding at Box2D's scale, far below a wall's length
 constexpr double kSlack = 1e-3;
 }  // namespace
 
@@ -32,6 +32,11 @@ WallRays::WallRays(const Arena& arena, double scale, double reach) {
       e.ny *= inv;
     }
     e.rr = e.rx * e.rx + e.ry * e.ry;
+    const float slack = float(kSlack * scale);
+    e.lox = std::min(v1x, v2x) - slack;
+    e.hix = std::max(v1x, v2x) + slack;
+    e.loy = std::min(v1y, v2y) - slack;
+    e.hiy = std::max(v1y, v2y) + slack;
     walls_.push_back(e);
     all_.push_back(int(all_.size()));
   }
@@ -71,8 +76,13 @@ void WallRays::cast_edges(const int* walls, int n, Ray* ray) const {
   // b2EdgeShape::RayCast in the frame of the walls' body, which is the world's (identity transform)
   const float p1x = ray->p1x, p1y = ray->p1y;
   const float dx = ray->p2x - p1x, dy = ray->p2y - p1y;
+  const float lox = std::min(p1x, ray->p2x), hix = std::max(p1x, ray->p2x);
+  const float loy = std::min(p1y, ray->p2y), hiy = std::max(p1y, ray->p2y);
   for (int k = 0; k < n; ++k) {
     const Edge& e = walls_[size_t(walls[k])];
+    // a hit Box2D accepts lies on both the ray and the edge to within float rounding (1e-5 units), far inside
+    // the slack: so an edge whose grown box misses the ray's box is one Box2D would not report
+    if (e.lox > hix || e.hix < lox || e.loy > hiy || e.hiy < loy) continue;
     const float numerator = e.nx * (e.v1x - p1x) + e.ny * (e.v1y - p1y);
     const float denominator = e.nx * dx + e.ny * dy;
     if (denominator == 0.0f) continue;

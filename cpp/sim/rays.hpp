@@ -42,6 +42,7 @@ class WallRays {
     float rx, ry;    // m_vertex2 - m_vertex1
     float nx, ny;    // the normal (r.y, -r.x), normalised as b2Vec2::Normalize does
     float rr;        // dot(r, r)
+    float lox, loy, hix, hiy;  // the edge's box grown by kSlack: a ray whose box misses it cannot meet the edge
   };
   void cast_edges(const int* walls, int n, Ray* ray) const;
 

@@ -65,6 +65,34 @@ TEST_CASE("random walks: p1, p2 and the epoch map equal a brute-force count") {
   }
 }
 
+TEST_CASE("the disk's spans four rows at a time (AVX2) count what one row at a time counts, exactly") {
+  // long walks over grids and radii of several sizes, some leaving the grid: every count and map the same
+  WorldRng rng(9);
+  for (int trial = 0; trial < 24; ++trial) {
+    const int grid = trial % 4 == 0 ? 37 : (trial % 4 == 1 ? 100 : (trial % 4 == 2 ? 250 : 3));
+    const double side = 0.3 + 0.5 * rng.uniform(), radius = trial % 3 == 0 ? 0.2 * rng.uniform() + 1e-4 : 0.037;
+    const Arena a = square(side, grid);
+    Coverage four(a, radius), one(a, radius);
+    one.use_scalar_spans(true);
+    for (int e = 0; e < 3; ++e) {
+      double x = side * rng.uniform(), y = side * rng.uniform(), th = 6.28 * rng.uniform();
+      four.begin_epoch(x, y);
+      one.begin_epoch(x, y);
+      for (int t = 0; t < 2000; ++t) {
+        th += 0.6 * (rng.uniform() - 0.5);
+        x = std::fmin(side + 0.05, std::fmax(-0.05, x + 0.006 * rng.uniform() * std::cos(th)));
+        y = std::fmin(side + 0.05, std::fmax(-0.05, y + 0.006 * rng.uniform() * std::sin(th)));
+        four.update(x, y);
+        one.update(x, y);
+      }
+      CHECK(four.p1() == one.p1() && four.p2() == one.p2() && four.p1_run() == one.p1_run());
+      CHECK(four.p2_run() == one.p2_run() && four.p2_run_epochs() == one.p2_run_epochs());
+      CHECK(four.epoch_visits() == one.epoch_visits());
+      CHECK(four.cumulative_visits() == one.cumulative_visits());
+    }
+  }
+}
+
 TEST_CASE("a robot at rest visits the squares under its disk once") {
   const Arena a = square(0.6, 100);
   Coverage cov(a);

@@ -63,6 +63,11 @@ inline void ir_lookup(const IrCurve& c, double distance, double* value, double* 
     *noise_fraction = c.noise[0];
     return;
   }
+  if (!(distance < c.distance[c.rows - 1])) {  // beyond the last row (what a ray that meets nothing reads)
+    *value = c.value[c.rows - 1];
+    *noise_fraction = c.noise[c.rows - 1];
+    return;
+  }
   for (int k = 1; k < c.rows; ++k) {
     if (distance < c.distance[k]) {
       const double t = (distance - c.distance[k - 1]) / (c.distance[k] - c.distance[k - 1]);
