@@ -204,3 +204,58 @@ def test_timing_json_gives_each_stage_and_each_methods_phase2_seconds(done, tmp_
     t2 = json.loads((again / "timing.json").read_text())
     assert all(v == 0 for v in t2["phase2_worker_seconds"].values())
     assert t2["stage_seconds"]["phase2"] < stages["phase2"]
+
+
+def test_readings_that_share_the_world_share_their_reference_runs(done, tmp_path, monkeypatch):
+    import importlib
+
+    rep = importlib.import_module("evite.experiment.reproduce")
+    shared = tmp_path / "references"
+    ran = []
+    real = rep.run_controller
+
+    def counting(arena, controller, **kw):
+        ran.append(type(controller).__name__)
+        return real(arena, controller, **kw)
+
+    monkeypatch.setattr(rep, "run_controller", counting)
+    # the first reading runs its references and leaves them in the shared folder
+    reproduce(TINY, tmp_path / "a", executor=LocalExecutor(), progress=False, phase1_root=done,
+              references_root=shared)
+    first = len(ran)
+    assert ran.count("BraitenbergController") == 4 and ran.count("RandomController") == 4
+    assert len(list(shared.glob("*/*/run*.npz"))) == 8
+    # a reading that changes phase 2 alone runs its learning methods and reads every reference run
+    other = TINY.with_values({"phase2.alpha": 0.25})
+    reproduce(other, tmp_path / "b", executor=LocalExecutor(), progress=False, phase1_root=done,
+              references_root=shared)
+    assert "BraitenbergController" not in ran[first:] and "RandomController" not in ran[first:]
+    assert len(ran) - first == first - 8
+    # what it read is what the reproduction without sharing ran, array for array, under its own config's hash
+    for arena in TINY.experiment.arenas:
+        for method in ("braitenberg", "random"):
+            for run in (0, 1):
+                mine = np.load(tmp_path / "b" / "runs" / arena / method / f"run{run:02d}.npz")
+                alone = np.load(done / "runs" / arena / method / f"run{run:02d}.npz")
+                for k in alone.files:
+                    if k != "config_sha256":
+                        assert np.array_equal(mine[k], alone[k]), (arena, method, run, k)
+                assert str(mine["config_sha256"]) != str(alone["config_sha256"])
+    # a reading of another world shares nothing with them
+    moved = TINY.with_values({"sim.motor_noise": 0.1})
+    reproduce(moved, tmp_path / "c", executor=LocalExecutor(), progress=False, phase1_root=tmp_path / "p1c",
+              references_root=shared)
+    assert len(list(shared.glob("*/*/run*.npz"))) == 16
+
+
+def test_a_damaged_shared_reference_run_is_named(done, tmp_path):
+    from evite.experiment.reproduce import reference_path
+    from evite.readback import BadFile
+
+    shared = tmp_path / "references"
+    reproduce(TINY, tmp_path / "a", executor=LocalExecutor(), progress=False, phase1_root=done, references_root=shared)
+    victim = reference_path(shared, TINY, "maze", "random", 1)
+    victim.write_bytes(b"not a zip")
+    with pytest.raises(BadFile, match="shared reference run"):
+        reproduce(TINY, tmp_path / "b", executor=LocalExecutor(), progress=False, phase1_root=done,
+                  references_root=shared)

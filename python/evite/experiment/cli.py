@@ -40,6 +40,9 @@ def add_parsers(sub) -> None:
 
     r = sub.add_parser("reproduce", help="the paper's experiment: Table 1, Fig. 2, Fig. 3 and significance tests")
     _reproduce_args(r)
+    r.add_argument("--references", default=None, metavar="DIR",
+                   help="share the reference runs (Braitenberg, random actions) through DIR: a run another "
+                        "reproduction left there for the same world, arena, seed and epochs is read, not run again")
     r.set_defaults(func=_cmd_reproduce)
 
     s = sub.add_parser("sweep", help="a reproduction per value of one field of the tree (e.g. phase2.alpha)")
@@ -133,7 +136,7 @@ def _cmd_reproduce(args) -> int:
     prepare_out(args.out, resume=args.resume, force=args.force)
     with executor_of_args(args) as ex:
         r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress,
-                      replay_pages=True)
+                      references_root=args.references, replay_pages=True)
     print((Path(args.out) / "table1.md").read_text())
     print(f"wrote {', '.join(str(p) for p in r['paths'].values())}")
     print(f"wall time {r['wall_seconds']:.1f} s")

@@ -8,6 +8,8 @@ uninterrupted one.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import time
 from pathlib import Path
@@ -24,7 +26,7 @@ from evite.experiment.explore import method_controller, run_controller, world_op
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, check_listed, read_folder_config, to_toml
 from evite.progress import bar, stage
-from evite.readback import Array
+from evite.readback import Array, read_npz
 
 
 def check_config(config: Config) -> None:
@@ -63,6 +65,69 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
 # ---------------------------------------------------------------- one run
 
 
+#: the methods that learn nothing and read nothing of phase 1, the discretisation or phase 2's parameters: their
+#: runs depend only on REFERENCE_FIELDS, the arena and the run, so readings that agree on those share them
+REFERENCES = ("braitenberg", "random")
+#: the fields a reference run reads (besides the arena and the run index)
+REFERENCE_FIELDS = ("seed", "sim.*", "experiment.epochs", "experiment.snapshot_epoch")
+#: the format of a shared reference run (references/ARENA/METHOD/runNN-KEY.npz)
+REFERENCE_FORMAT = "evite-reference-1"
+
+
+@functools.cache
+def _simulator_build() -> str:
+    """The SHA-256 of the compiled module that simulates (evite._core): a rebuilt simulator shares no run."""
+    from evite import _core
+
+    return hashlib.sha256(Path(_core.__file__).read_bytes()).hexdigest()
+
+
+def reference_key(config: Config, entry: str, method: str, run: int) -> str:
+    """What a reference run is a function of, hashed: the arena file's bytes, the method, its world seed, the
+    epochs, steps and snapshot epoch, every world option, and the simulator's build."""
+    what = {"format": REFERENCE_FORMAT, "build": _simulator_build(),
+            "arena": hashlib.sha256(arenas.arena_path(entry).read_bytes()).hexdigest(),
+            "method": method, "seed": run_seed(config, arena_name(entry), method, run),
+            "epochs": config.experiment.epochs, "steps": config.sim.steps, "snapshot": config.experiment.snapshot(),
+            "world": world_options(config.sim)}
+    return hashlib.sha256(json.dumps(what, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def reference_path(root: Path, config: Config, entry: str, method: str, run: int) -> Path:
+    """Where a reference run is shared under ``root``."""
+    key = reference_key(config, entry, method, run)
+    return Path(root) / arena_name(entry) / method / f"run{run:02d}-{key[:16]}.npz"
+
+
+#: what a run gives that its run file keeps (besides the counts of COUNT_ARRAYS and the motion of MOTION_ARRAYS)
+_RUN_ARRAYS = {"collisions": Array("int", ("E",)), "modes": Array("int", ("E", 3)),
+               "cumulative_snapshot": Array("int", ("X", "Y")), "cumulative": Array("int", ("X", "Y"))}
+
+
+def _simulate(task: dict, config: Config, arena, method: str, seed: int, p1: Path, disc) -> dict:
+    """The run of a task: made here, or for a reference with ``task["references"]``, read from the shared folder
+    where an earlier run of the same reference left it (and left there for the next)."""
+    shared = task.get("references") if method in REFERENCES else None
+    path = reference_path(Path(shared), config, task["arena"], method, task["run"]) if shared else None
+    keys = {**{k: Array("int", ("E",)) for k in COUNT_ARRAYS}, **{k: RUN_KEYS[k] for k in MOTION_ARRAYS}, **_RUN_ARRAYS}
+    if path is not None and path.exists():
+        z = read_npz(path, keys, kind="a shared reference run", fmt=REFERENCE_FORMAT,
+                     todo="delete it: the next reproduction that needs it runs it again",
+                     sizes={"E": config.experiment.epochs})
+        return {k: z[k] for k in keys}
+    controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
+                                   run_seed=seed)
+    r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
+                       snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim))
+    r["controller"] = controller
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as f:
+                np.savez(f, format=np.array(REFERENCE_FORMAT), **{k: r[k] for k in keys})
+    return r
+
+
 def run_one(task: dict) -> str:
     """One (arena, method, run), written atomically to its result file (and its learned tables)."""
     out = Path(task["out"])
@@ -72,10 +137,8 @@ def run_one(task: dict) -> str:
     seed = run_seed(config, arena_name(entry), method, run)
     p1 = Path(task["phase1"])
     disc = load_discretisation(Path(task["discretisation"]))
-    controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
-                                   run_seed=seed)
-    r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
-                       snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim))
+    r = _simulate(task, config, arena, method, seed, p1, disc)
+    controller = r.get("controller")
     path = result_path(out, entry, method, run)
     if method in ("im", "evite", "evite_local") and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
@@ -141,9 +204,10 @@ def load_result(path: Path, measure: str, *, config: Config | None = None) -> re
 # ---------------------------------------------------------------- the whole reproduction
 
 
-def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
+def tasks(config: Config, out: Path, p1: dict, disc: dict, references=None) -> list[dict]:
     """One task per (arena, method, run), with the phase-1 folder and discretisation file it reads:
-    ``p1`` is :func:`phase1_runs`'s map, ``disc`` the discretisation file of each of its keys."""
+    ``p1`` is :func:`phase1_runs`'s map, ``disc`` the discretisation file of each of its keys; ``references``,
+    the folder the reference runs are shared in (or None)."""
     items = []
     shared = config.experiment.phase1_runs == "shared"
     tree = config.to_dict()
@@ -153,16 +217,19 @@ def tasks(config: Config, out: Path, p1: dict, disc: dict) -> list[dict]:
                 source = arena_name(a) if m == "evite_local" else arena_name(config.phase1.arena)
                 key = (source, None if shared else r)
                 items.append({"out": str(out), "phase1": str(p1[key][0]), "config": tree, "arena": a,
-                              "method": m, "run": r, "discretisation": str(disc[key])})
+                              "method": m, "run": r, "discretisation": str(disc[key]),
+                              "references": str(references) if references is not None else None})
     return items
 
 
 def reproduce(config: Config, out, *, executor, resume: bool = False, progress: bool = True,
-              phase1_root=None, replay_pages: bool = False) -> dict:
+              phase1_root=None, references_root=None, replay_pages: bool = False) -> dict:
     """Runs the whole reproduction into ``out``; returns the written report's paths and the wall time.
 
     ``phase1_root`` (default ``out``) is where the phase-1 runs live: a sweep of
-    phase-2 parameters shares them. With ``replay_pages``, the report is followed by
+    phase-2 parameters shares them. ``references_root`` (default: none) is where
+    the reference runs (:data:`REFERENCES`) are shared: a screen or a sweep runs
+    each once for all its readings (:func:`reference_key`). With ``replay_pages``, the report is followed by
     ``replay-ARENA.html`` per arena: the first run of every method at the last
     epoch, each replay checked against its run file (docs/replay.md).
 
@@ -192,11 +259,11 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
         if resume:
             clean_stale_temporaries(out)
         return _reproduce_locked(config, out, executor=executor, progress=progress, phase1_root=phase1_root, t0=t0,
-                                 replay_pages=replay_pages)
+                                 references_root=references_root, replay_pages=replay_pages)
 
 
 def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, phase1_root, t0: float,
-                      replay_pages: bool) -> dict:
+                      references_root, replay_pages: bool) -> dict:
     write_config(config, out / "config.toml")
 
     # every phase 1 the methods read, and its discretisation, each made (or found) once
@@ -213,7 +280,7 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
         disc[key] = ensure_discretisation(folder, c, progress=progress)[0]
         stages["kmeans"] += time.perf_counter() - t
 
-    all_tasks = tasks(config, out, p1, disc)
+    all_tasks = tasks(config, out, p1, disc, references_root)
     todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).exists()]
     for p in result_paths(config, out):
         if p.exists():
@@ -320,13 +387,15 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
 
 def sweep(name: str, values: list, configs: list[Config], out, *, executor, progress: bool = True) -> str:
     """A reproduction per value of the field `name` (configs[k] is the tree with values[k]) into ``out/LABEL=VALUE``,
-    each resuming what a previous sweep into ``out`` left and sharing the phase-1 runs of ``out``; writes sweep.csv
+    each resuming what a previous sweep into ``out`` left and sharing the phase-1 runs and the reference runs of
+    ``out`` (out/phase1, out/references); writes sweep.csv
     and sweep.md and returns the markdown."""
     out = Path(out)
     label = name.rsplit(".", 1)[-1]
     rows = []
     for v, config in zip(values, configs):
-        r = reproduce(config, out / f"{label}={v}", executor=executor, resume=True, progress=progress, phase1_root=out)
+        r = reproduce(config, out / f"{label}={v}", executor=executor, resume=True, progress=progress, phase1_root=out,
+                      references_root=out / "references")
         rows += report.sweep_rows(name, v, r["results"])
     write_text(out / "sweep.csv", report.sweep_csv(name, rows))
     md = report.sweep_markdown(name, rows)

@@ -3,7 +3,9 @@
 A reading is a set of field changes from the base (``{}`` is the base
 itself). Each reading runs as a reproduction in a folder of its own, whose
 ``config.toml`` reruns it; readings that share every field phase 1 reads
-share one phase 1. Everything resumes: a killed screen rerun into the same
+share one phase 1, and the reference runs (Braitenberg, random actions),
+which depend on the world and the run alone, run once for every reading
+that agrees on them (out/references). Everything resumes: a killed screen rerun into the same
 folder finishes what is missing.
 
 Per reading the summary gives, for the arena the screen runs in: each
@@ -194,7 +196,8 @@ def run_screen(base: params.Config, readings: list[dict], out, *, executor, prog
         sub = out / "readings" / _folder(name)
         p1_root = out / "phase1" / _key_hash(config)
         try:
-            r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root)
+            r = reproduce(config, sub, executor=executor, resume=True, progress=progress, phase1_root=p1_root,
+                          references_root=out / "references")
         except BadFile:
             raise  # a damaged file of the screen's folder stops the screen, naming it
         except ValueError as e:
