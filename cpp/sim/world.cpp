@@ -44,8 +44,19 @@ void check_def(const WorldDef& d) {
 // metres from a robot's centre within which its IR rays lie: the sensors sit inside the disk
 constexpr double kRayReach = epuck::kBodyRadius + epuck::kIRRange;
 
+// metres within which another robot's disk can meet a robot's ray (centre to centre), with a millimetre to spare
+constexpr double kRobotReach = kRayReach + epuck::kBodyRadius + 1e-3;
+// the robot grid's square: wider than kRobotReach, so that robots within it lie in adjacent squares
+constexpr double kRobotSquare = kRobotReach + 1e-3;
+// up to this many robots, each robot's rays test every other robot; beyond, those of the squares around it
+constexpr int kGridRobots = 8;
+
 World::World(const Arena& arena, const WorldDef& def)
     : arena_(arena), def_(def), wall_rays_(arena_, kScale, kRayReach) {
+  grid_nx_ = std::max(1, int(std::ceil((arena_.xmax - arena_.xmin) / kRobotSquare)));
+  grid_ny_ = std::max(1, int(std::ceil((arena_.ymax - arena_.ymin) / kRobotSquare)));
+  grid_first_.assign(size_t(grid_nx_) * grid_ny_ + 1, 0);
+  grid_next_.assign(size_t(grid_nx_) * grid_ny_, 0);
   check_def(def_);
   static_cast<void>(box2d_clock_is_off());  // links box2d_clock.cpp, Box2D's profiling clock
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
@@ -98,7 +109,50 @@ int World::add_robot(const Pose& pose) {
   for (int k = 0; k < index; ++k) stream = random::splitmix64(sm);
   r.rng.reseed(stream);
   robots_.push_back(r);
+  others_scratch_.resize(robots_.size());
+  robot_grid_ok_ = false;
   return index;
+}
+
+void World::index_robots() const {
+  // a stable counting sort of the robots by square: each square's robots in index order
+  const int n = num_robots();
+  grid_square_.resize(size_t(n));
+  grid_robots_.resize(size_t(n));
+  std::fill(grid_first_.begin(), grid_first_.end(), 0);
+  for (int r = 0; r < n; ++r) {
+    const b2Vec2 p = robots_[size_t(r)].body->GetPosition();
+    // clamped to the grid: a robot outside the bounds sits in the edge square, still next to its neighbours'
+    const int ix = std::clamp(int(std::floor((p.x / kScale - arena_.xmin) / kRobotSquare)), 0, grid_nx_ - 1);
+    const int iy = std::clamp(int(std::floor((p.y / kScale - arena_.ymin) / kRobotSquare)), 0, grid_ny_ - 1);
+    grid_square_[size_t(r)] = iy * grid_nx_ + ix;
+    ++grid_first_[size_t(iy * grid_nx_ + ix) + 1];
+  }
+  for (size_t k = 1; k < grid_first_.size(); ++k) grid_first_[k] += grid_first_[k - 1];
+  std::vector<int>& next = grid_next_;  // where each square's next robot goes
+  std::copy(grid_first_.begin(), grid_first_.end() - 1, next.begin());
+  for (int r = 0; r < n; ++r) grid_robots_[size_t(next[size_t(grid_square_[size_t(r)])]++)] = r;
+  robot_grid_ok_ = true;
+}
+
+int World::robots_near(int robot, int* out) const {
+  const int n = num_robots();
+  int m = 0;
+  if (n <= kGridRobots || !robot_grid_) {
+    for (int other = 0; other < n; ++other)
+      if (other != robot) out[m++] = other;
+    return m;
+  }
+  if (!robot_grid_ok_) index_robots();
+  const int sq = grid_square_[size_t(robot)], ix = sq % grid_nx_, iy = sq / grid_nx_;
+  for (int y = std::max(0, iy - 1); y <= std::min(grid_ny_ - 1, iy + 1); ++y)
+    for (int x = std::max(0, ix - 1); x <= std::min(grid_nx_ - 1, ix + 1); ++x) {
+      const int k = y * grid_nx_ + x;
+      for (int g = grid_first_[size_t(k)]; g < grid_first_[size_t(k) + 1]; ++g)
+        if (grid_robots_[size_t(g)] != robot) out[m++] = grid_robots_[size_t(g)];
+    }
+  std::sort(out, out + m);  // the order in which a test of every robot meets them
+  return m;
 }
 
 void World::reset_robot(int robot, const Pose& pose) {
@@ -109,6 +163,7 @@ void World::reset_robot(int robot, const Pose& pose) {
   r.body->SetAngularVelocity(0);
   r.left = r.right = 0;
   r.in_contact = false;
+  robot_grid_ok_ = false;
 }
 
 void World::set_wheels(int robot, double left, double right) {
@@ -136,9 +191,12 @@ std::array<double, epuck::kNumIR> World::ray_distances(int robot) const {
   // the walls within reach (a grid built once), then the other robots' disks within reach
   wall_rays_.cast(px, py, rays, epuck::kNumIR);
   const float radius = float(epuck::kBodyRadius * kScale);
-  const double near = (kRayReach + epuck::kBodyRadius + 1e-3) * kScale, near2 = near * near;
-  for (int other = 0; other < num_robots(); ++other) {
-    if (other == robot) continue;
+  const double near = kRobotReach * kScale, near2 = near * near;
+  // every other robot, or with many robots those of the squares around this one; in index order either way
+  int* nearby = others_scratch_.data();
+  const int n_near = robots_near(robot, nearby);
+  for (int k = 0; k < n_near; ++k) {
+    const int other = nearby[k];
     const b2Vec2 q = robots_[other].body->GetTransform().p;
     const double ox = q.x - xf.p.x, oy = q.y - xf.p.y;
     if (ox * ox + oy * oy > near2) continue;
@@ -217,6 +275,7 @@ void World::step() {
   }
   world_->Step(float(def_.world.time_step), def_.velocity_iterations, def_.position_iterations);
   ++steps_;
+  robot_grid_ok_ = false;
   // contact after the step counts as a collision
   for (Robot& r : robots_) {
     bool touching = false;

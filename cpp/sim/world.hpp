@@ -125,6 +125,10 @@ class World {
   const Arena& arena() const { return arena_; }
   const WorldDef& def() const { return def_; }
 
+  /// With many robots, each robot's rays look for the other robots in a grid around it (the default); false: they
+  /// test every robot, as with few. Both give the same readings (the tests compare them).
+  void use_robot_grid(bool on) { robot_grid_ = on; }
+
  private:
   struct Robot {
     b2Body* body = nullptr;
@@ -146,6 +150,14 @@ class World {
   std::vector<Robot> robots_;
   std::vector<b2Vec2> step_start_;  // scratch of step(): the bodies' positions before it
   int64_t steps_ = 0;
+  // the robots by square of a grid as wide as a ray's reach plus a disk, for the rays of many robots: rebuilt
+  // when a robot has moved since (robot_grid_ok_ false); a robot's rays test the disks of the 3 x 3 squares around it
+  void index_robots() const;
+  int robots_near(int robot, int* out) const;  // the other robots in those squares, by index
+  bool robot_grid_ = true;
+  mutable bool robot_grid_ok_ = false;
+  mutable std::vector<int> grid_first_, grid_next_, grid_robots_, grid_square_, others_scratch_;
+  int grid_nx_ = 1, grid_ny_ = 1;
 };
 
 /// Box2D works in centimetres here: at metre scale its 5 mm contact slop and

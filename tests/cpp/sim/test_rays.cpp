@@ -9,6 +9,7 @@
 
 #include "check.hpp"
 #include "sim/rays.hpp"
+#include "sim/runner.hpp"
 #include "sim/rng.hpp"
 #include "sim/world.hpp"
 
@@ -117,6 +118,44 @@ TEST_CASE("disk rays give b2CircleShape::RayCast's fraction, bit for bit, as the
   }
   std::printf("  %d of 100000 disk rays shortened\n", hits);
   CHECK(hits > 5000);
+}
+
+TEST_CASE("many robots: the robot grid gives the readings and paths that testing every robot gives, bit for bit") {
+  const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/field.arena");
+  // crowded: 60 robots in the 2 m field, so that rays meet disks often and the grid's squares hold several robots
+  const std::vector<Pose> poses = scatter_poses(a, 60, 3);
+  WorldDef def;
+  def.seed = 5;
+  World grid(a, def), every(a, def);
+  every.use_robot_grid(false);
+  for (const Pose& p : poses) {
+    grid.add_robot(p);
+    every.add_robot(p);
+  }
+  std::vector<BraitenbergController> c1(poses.size()), c2(poses.size());
+  int short_rays = 0;  // rays that met a wall or a robot
+  for (int t = 0; t < 400; ++t) {
+    for (int r = 0; r < grid.num_robots(); ++r) {
+      float a1[epuck::kNumIR], a2[epuck::kNumIR], w1[2], w2[2];
+      double d1[epuck::kNumIR], d2[epuck::kNumIR];
+      grid.sense(r, a1, d1);
+      every.sense(r, a2, d2);
+      CHECK(std::memcmp(a1, a2, sizeof a1) == 0 && std::memcmp(d1, d2, sizeof d1) == 0);
+      for (double d : d1) short_rays += d < epuck::kIRRange;
+      c1[size_t(r)].act(a1, w1);
+      c2[size_t(r)].act(a2, w2);
+      grid.set_wheels(r, w1[0], w1[1]);
+      every.set_wheels(r, w2[0], w2[1]);
+    }
+    grid.step();
+    every.step();
+  }
+  for (int r = 0; r < grid.num_robots(); ++r) {
+    const Pose p = grid.pose(r), q = every.pose(r);
+    CHECK(p.x == q.x && p.y == q.y && p.theta == q.theta);
+  }
+  std::printf("  %d of %d rays met a wall or a robot\n", short_rays, 400 * 60 * 8);
+  CHECK(short_rays > 400 * 60 * 8 / 20);
 }
 
 TEST_CASE("a point outside the grid tests every wall") {
