@@ -197,6 +197,11 @@ def test_timing_json_gives_each_stage_and_each_methods_phase2_seconds(done, tmp_
     assert list(per_method) == list(TINY.experiment.methods) and all(v > 0 for v in per_method.values())
     # one worker in this process: the runs' own seconds fit in the stage that ran them
     assert sum(per_method.values()) <= stages["phase2"]
+    # the peak memory of the largest process, in MiB: more than a Python with numpy takes, at most the largest
+    # peak this test process or its ended children have reached by now (peaks only grow)
+    import resource
+    now = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+    assert 30 < t["peak_rss_mib"] <= now / 1024
     # a resumed call on a finished folder runs nothing again, and says so
     again = tmp_path / "again"
     shutil.copytree(done, again)

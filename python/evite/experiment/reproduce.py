@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import resource
 import time
 from pathlib import Path
 
@@ -27,6 +28,25 @@ from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folde
 from evite.params import Config, check_listed, read_folder_config, to_toml
 from evite.progress import bar, stage
 from evite.readback import Array, read_npz
+
+
+def peak_rss_mib() -> float:
+    """The largest peak resident memory of one process of this job so far, MiB: this process, its live children
+    (the pool's workers: their VmHWM under /proc) and its children already ended (getrusage)."""
+    kib = [resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss]
+    pids = []
+    for children in Path("/proc/self/task").glob("*/children"):
+        try:
+            pids += children.read_text().split()
+        except OSError:
+            continue
+    for pid in pids:
+        try:
+            status = Path(f"/proc/{pid}/status").read_text()
+        except OSError:
+            continue  # ended meanwhile
+        kib += [int(line.split()[1]) for line in status.splitlines() if line.startswith("VmHWM:")]
+    return max(kib) / 1024.0
 
 
 def check_config(config: Config) -> None:
@@ -308,7 +328,7 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({
         "wall_seconds": wall, "phase2_robot_steps": steps, "workers": getattr(executor, "workers", 1),
-        "stage_seconds": stages, "phase2_worker_seconds": per_method}) + "\n")
+        "stage_seconds": stages, "phase2_worker_seconds": per_method, "peak_rss_mib": peak_rss_mib()}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}
 
 
