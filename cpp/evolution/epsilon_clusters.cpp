@@ -118,28 +118,43 @@ int GrowingEpsilonClusters::assign(const float* x, int hint) {
   return size() - 1;
 }
 
-int GrowingEpsilonClusters::search_tree(const float* x, float* out_d, std::vector<int32_t>& stack) const {
+float GrowingEpsilonClusters::box_gap(const float* x, int32_t n, float bound) const {
+  const float* lo = boxes_.data() + size_t(n) * 2 * size_t(dim_);
+  const float* hi = lo + dim_;
+  float gap = 0.0f;
+  for (int k = 0; k < dim_ && gap <= bound; ++k) {
+    const float u = x[k] < lo[k] ? lo[k] - x[k] : (x[k] > hi[k] ? x[k] - hi[k] : 0.0f);
+    gap += u * u;
+  }
+  return gap;
+}
+
+int GrowingEpsilonClusters::search_tree(const float* x, float* out_d, std::vector<Visit>& stack) const {
   int best = -1;
   float best_d = 0.0f;
-  // skip a node whose box lies farther than ε (a hair more, against rounding)
+  // skip a node whose box lies farther than ε (a hair more, against rounding), and once a centre within ε is
+  // found, one whose box lies farther than it: every centre in a box is at least the box's gap away (each term of
+  // the gap is at most the centre's, summed in the same order, so in float too), so it cannot be nearer, nor tie
   const float reach2 = eps2_ * (1.0f + 1e-4f);
+  float bound = reach2;
   stack.clear();
-  if (!nodes_.empty()) stack.push_back(0);
+  if (!nodes_.empty()) {
+    const float g = box_gap(x, 0, bound);
+    if (g <= bound) stack.push_back(Visit{0, g});
+  }
   while (!stack.empty()) {
-    const int32_t n = stack.back();
+    const Visit v = stack.back();
     stack.pop_back();
-    const Node& node = nodes_[size_t(n)];
-    const float* lo = boxes_.data() + size_t(n) * 2 * size_t(dim_);
-    const float* hi = lo + dim_;
-    float gap = 0.0f;
-    for (int k = 0; k < dim_ && gap <= reach2; ++k) {
-      const float u = x[k] < lo[k] ? lo[k] - x[k] : (x[k] > hi[k] ? x[k] - hi[k] : 0.0f);
-      gap += u * u;
-    }
-    if (gap > reach2) continue;
+    if (v.gap > bound) continue;
+    const Node& node = nodes_[size_t(v.node)];
     if (node.left >= 0) {
-      stack.push_back(node.right);
-      stack.push_back(node.left);
+      // the nearer child last, so that it is searched first and its centres tighten the bound
+      const float gl = box_gap(x, node.left, bound), gr = box_gap(x, node.right, bound);
+      const bool left_first = gl <= gr;
+      const Visit near{left_first ? node.left : node.right, left_first ? gl : gr};
+      const Visit far{left_first ? node.right : node.left, left_first ? gr : gl};
+      if (far.gap <= bound) stack.push_back(far);
+      if (near.gap <= bound) stack.push_back(near);
       continue;
     }
     // a leaf: keep a centre within ε nearer (ties: older) than the best so far
@@ -154,6 +169,7 @@ int GrowingEpsilonClusters::search_tree(const float* x, float* out_d, std::vecto
       if (d <= eps2_ && (best < 0 || d < best_d || (d == best_d && c < best))) {
         best = c;
         best_d = d;
+        bound = std::min(bound, best_d);
       }
     }
   }
@@ -170,7 +186,7 @@ void GrowingEpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* l
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
   threads = int(std::min<int64_t>(threads, (n + 1023) / 1024));
   const auto search = [&](int64_t begin, int64_t end) {
-    std::vector<int32_t> stack;
+    std::vector<Visit> stack;
     for (int64_t i = begin; i < end; ++i)
       labels[i] = n0 ? search_tree(xs + size_t(i) * size_t(dim_), &d0[size_t(i)], stack) : -1;
   };

@@ -52,10 +52,17 @@ class GrowingEpsilonClusters {
   void add_centre(const float* x);
 
  private:
+  // a node waiting on search_tree's stack, with its box's squared distance from the vector
+  struct Visit {
+    int32_t node;
+    float gap;
+  };
   float dist2(const float* x, int c) const;
   void index_centre(int c);
   // the nearest tree centre within ε (or -1), its squared distance in *d
-  int search_tree(const float* x, float* d, std::vector<int32_t>& stack) const;
+  int search_tree(const float* x, float* d, std::vector<Visit>& stack) const;
+  // the squared distance from x to node n's box, summed until it exceeds `bound`
+  float box_gap(const float* x, int32_t n, float bound) const;
   void rebuild();
   int build(int begin, int end);
 
@@ -75,7 +82,7 @@ class GrowingEpsilonClusters {
   std::vector<float> boxes_;
   std::vector<int32_t> ids_;
   int tree_size_ = 0;
-  std::vector<int32_t> stack_;  // scratch for assign()
+  std::vector<Visit> stack_;  // scratch for assign()
 };
 
 }  // namespace evite::evolution

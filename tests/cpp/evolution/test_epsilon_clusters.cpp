@@ -131,6 +131,35 @@ TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
   CHECK(one.size() > 200);
 }
 
+TEST_CASE("batches_of_trajectories_give_the_labels_of_a_full_scan") {
+  // random walks in 8-d, as a robot's readings drift from step to step: most vectors lie within ε/2 of the
+  // previous one's centre (the batch's shortcut), the others cross to a neighbour or found a centre
+  for (const double eps : {450.0, 150.0}) {
+    GrowingEpsilonClusters fast(8, eps);
+    BruteForce slow{8, eps, {}};
+    evite::sim::WorldRng rng(23);
+    float x[8];
+    for (float& v : x) v = float(4095 * rng.uniform());
+    for (int part = 0; part < 6; ++part) {
+      std::vector<float> batch(5000 * 8);
+      for (int t = 0; t < 5000; ++t)
+        for (int k = 0; k < 8; ++k) {
+          x[k] = float(std::fmin(4095.0, std::fmax(0.0, x[k] + (rng.uniform() < 0.02 ? 600.0 : 25.0) * rng.normal())));
+          batch[size_t(t) * 8 + size_t(k)] = x[k];
+        }
+      std::vector<int32_t> got(5000);
+      fast.assign_batch(batch.data(), 5000, got.data(), part % 2 ? 2 : 1);
+      for (int t = 0; t < 5000; ++t) {
+        const int want = slow.assign(&batch[size_t(t) * 8]);
+        CHECK(got[size_t(t)] == want);
+        if (got[size_t(t)] != want) return;
+      }
+    }
+    CHECK(fast.centres() == slow.centres);
+    CHECK(fast.size() > 100);
+  }
+}
+
 TEST_CASE("centres_lie_more_than_epsilon_apart") {
   GrowingEpsilonClusters c(2, 0.5);
   for (int t = 0; t < 500; ++t) {
