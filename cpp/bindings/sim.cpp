@@ -379,15 +379,14 @@ void bind_sim(py::module_& m) {
     }
     return bench_dict(r);
   }, py::arg("arena"), py::arg("steps"), py::arg("robots"), py::arg("seed"));
-  m.def("bench_raw_box2d", [](const Arena& a, int64_t steps, bool rays) {
+  m.def("bench_raw_box2d", [](const Arena& a, int64_t steps) {
     BenchResult r;
     {
       py::gil_scoped_release release;
-      r = bench_raw_box2d(a, steps, rays);
+      r = bench_raw_box2d(a, steps);
     }
     return bench_dict(r);
-  }, py::arg("arena"), py::arg("steps"), py::arg("rays") = true,
-     "Raw Box2D: one body's Step and 8 world ray casts per step; rays=False, the Step alone.");
+  }, py::arg("arena"), py::arg("steps"));
   m.def("bench_floor", [](const Arena& a, int64_t steps) {
     BenchResult r;
     {

@@ -59,7 +59,7 @@ BenchResult bench_sim(const Arena& arena, int64_t steps, int robots, uint64_t se
   return out;
 }
 
-BenchResult bench_raw_box2d(const Arena& arena, int64_t steps, bool rays) {
+BenchResult bench_raw_box2d(const Arena& arena, int64_t steps) {
   constexpr float s = float(kBox2DUnitsPerMetre);
   const WorldDef same;  // the simulator's own solver settings
   b2World world(b2Vec2(0, 0));
@@ -85,7 +85,7 @@ BenchResult bench_raw_box2d(const Arena& arena, int64_t steps, bool rays) {
   for (int64_t t = 0; t < steps; ++t) {
     const b2Vec2 p = body->GetPosition();
     const float a = body->GetAngle();
-    for (int k = 0; k < (rays ? epuck::kNumIR : 0); ++k) {
+    for (int k = 0; k < epuck::kNumIR; ++k) {
       const float ang = a + float(epuck::kIRMounts[k].angle * M_PI / 180.0);
       Nearest cb;
       world.RayCast(&cb, p, p + float(epuck::kIRRange + epuck::kBodyRadius) * s * b2Vec2(std::cos(ang), std::sin(ang)));
@@ -93,7 +93,7 @@ BenchResult bench_raw_box2d(const Arena& arena, int64_t steps, bool rays) {
     }
     // drive in a slow circle so that the body meets walls as in the real loop
     body->SetLinearVelocity(0.1f * s * b2Vec2(std::cos(a), std::sin(a)));
-    body->SetAngularVelocity((!rays || sink > 0) && (t / 200) % 2 ? 1.5f : -1.0f);
+    body->SetAngularVelocity(sink > 0 && (t / 200) % 2 ? 1.5f : -1.0f);
     world.Step(float(epuck::kControlStep), same.velocity_iterations, same.position_iterations);
   }
   out.seconds = now_s() - t0;

@@ -18,9 +18,8 @@ struct BenchResult {
 BenchResult bench_sim(const Arena& arena, int64_t steps, int robots, uint64_t seed);
 
 /// The reference: raw Box2D with one circle body among the arena's walls,
-/// 8 ray casts (none when `rays` is false: Box2D's Step alone) and one Step of
-/// 32 ms per step, nothing else.
-BenchResult bench_raw_box2d(const Arena& arena, int64_t steps, bool rays = true);
+/// 8 ray casts and one Step of 32 ms per step, nothing else.
+BenchResult bench_raw_box2d(const Arena& arena, int64_t steps);
 
 /// The cost floor of the same work in plain float code, no Box2D: one disk in
 /// the arena, each step eight rays of kIRRange against every wall, a

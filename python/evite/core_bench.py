@@ -21,8 +21,7 @@ def bench_sim(*, arena: str, steps: int, robots: int, seed: int, python_loop: bo
     or, with ``python_loop``, the per-step Python API doing the same work with
     the controller's decision taken in C++ through its ``act`` binding.
     With one robot, also measures in the same process, one after the other:
-    raw Box2D doing one body's physics and 8 ray casts a step, the same Box2D
-    Step without the rays (what the dynamics alone cost), and the cost
+    raw Box2D doing one body's physics and 8 ray casts a step, and the cost
     floor of the same work in plain float code (``_core.bench_floor``: the
     rays against every wall, the disk pushed out of the walls, the differential
     drive; no Box2D, no noise, no coverage). With several robots, also one
@@ -57,10 +56,8 @@ def bench_sim(*, arena: str, steps: int, robots: int, seed: int, python_loop: bo
         out.update(seconds=r["seconds"], steps_per_s=r["steps_per_s"])
         if robots == 1:
             raw = _core.bench_raw_box2d(a, steps)
-            step = _core.bench_raw_box2d(a, steps, rays=False)
             floor = _core.bench_floor(a, steps)
             out.update(raw_box2d_steps_per_s=raw["steps_per_s"], ratio_to_raw_box2d=r["steps_per_s"] / raw["steps_per_s"],
-                       box2d_step_alone_steps_per_s=step["steps_per_s"],
                        floor_steps_per_s=floor["steps_per_s"], ratio_to_floor=r["steps_per_s"] / floor["steps_per_s"])
         else:
             one = _core.bench_sim(a, steps * robots, 1, seed)

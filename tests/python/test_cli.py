@@ -27,7 +27,7 @@ def test_bench_sim_prints_json(capsys):
     r = json.loads(capsys.readouterr().out)
     assert r["robots"] == 1 and r["steps"] == 2000 and r["steps_per_s"] > 0
     # the references measured beside it, and the ratios are the loop's speed over theirs
-    assert r["floor_steps_per_s"] > 0 and r["raw_box2d_steps_per_s"] > 0 and r["box2d_step_alone_steps_per_s"] > 0
+    assert r["floor_steps_per_s"] > 0 and r["raw_box2d_steps_per_s"] > 0
     assert r["ratio_to_floor"] == r["steps_per_s"] / r["floor_steps_per_s"]
     assert r["ratio_to_raw_box2d"] == r["steps_per_s"] / r["raw_box2d_steps_per_s"]
 
