@@ -209,9 +209,13 @@ def read_result(path: Path, config: Config | None = None):
 def load_result(path: Path, measure: str, *, config: Config | None = None) -> report.RunResult:
     """A run's result, its p1 and p2 by the given coverage measure (experiment.measure); with ``config``, checked
     to be a run of that config (evite.readback.BadFile otherwise)."""
+    return _result_under(read_result(path, config), path, measure)
+
+
+def _result_under(z, path: Path, measure: str) -> report.RunResult:
+    """A run file's arrays (read_result) as its result under a measure."""
     from evite.experiment.mechanism import Motion
 
-    z = read_result(path, config)
     k1, k2 = MEASURES[measure]
     if k1 not in z.files or k2 not in z.files:
         raise ValueError(f"{path}: written before the {measure} measure was recorded: rerun it")
@@ -353,7 +357,8 @@ def load_measures(config: Config, out: Path) -> dict[str, list[report.RunResult]
         raise FileNotFoundError(f"{out}: {len(missing)} of {len(files)} run files are missing (first: {missing[0]}); "
                                 f"finish the reproduction with evite reproduce --config {out / 'config.toml'} "
                                 f"--out {out} --resume")
-    return {m: [load_result(p, m, config=config) for p in files] for m in report.MEASURE_ORDER}
+    read = [(read_result(p, config), p) for p in files]  # each file read and checked once
+    return {m: [_result_under(z, p, m) for z, p in read] for m in report.MEASURE_ORDER}
 
 
 def write_report(config: Config, out: Path, *, measure: str | None = None, dest: Path | None = None,
