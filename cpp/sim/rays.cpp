@@ -9,6 +9,8 @@ namespace evite::sim {
 namespace {
 // the grid's square side, metres: a ray's reach (0.107 m for an e-puck) spans a few of them
 constexpr double kCell = 0.02;
+// at most this many squares along a side: a larger arena gets larger squares
+constexpr double kMaxSquares = 256;
 // slack on every reach and box test, metres: far above float rounding at Box2D's scale, far below a wall's length
 constexpr double kSlack = 1e-3;
 }  // namespace
@@ -42,23 +44,34 @@ WallRays::WallRays(const Arena& arena, double scale, double reach) {
   }
   x0_ = arena.xmin;
   y0_ = arena.ymin;
-  cell_ = kCell;
-  nx_ = std::max(1, int(std::ceil((arena.xmax - arena.xmin) / kCell)));
-  ny_ = std::max(1, int(std::ceil((arena.ymax - arena.ymin) / kCell)));
-  first_.assign(size_t(nx_) * ny_ + 1, 0);
+  // 2 cm squares, or coarser in an arena wider than kMaxSquares of them
+  cell_ = std::max(kCell, std::max(arena.xmax - arena.xmin, arena.ymax - arena.ymin) / kMaxSquares);
+  nx_ = std::max(1, int(std::ceil((arena.xmax - arena.xmin) / cell_)));
+  ny_ = std::max(1, int(std::ceil((arena.ymax - arena.ymin) / cell_)));
+  // each wall goes to the squares its box, grown by the reach, overlaps: counted, then placed (walls in order)
   const double r = reach + kSlack;
-  for (int j = 0; j < ny_; ++j)
-    for (int i = 0; i < nx_; ++i) {
-      const double qx0 = x0_ + i * cell_, qx1 = qx0 + cell_, qy0 = y0_ + j * cell_, qy1 = qy0 + cell_;
-      for (size_t w = 0; w < arena.walls.size(); ++w) {
-        const Segment& s = arena.walls[w];
-        // the wall's box grown by the reach overlaps the square
-        if (std::min(s.x1, s.x2) - r <= qx1 && std::max(s.x1, s.x2) + r >= qx0 && std::min(s.y1, s.y2) - r <= qy1 &&
-            std::max(s.y1, s.y2) + r >= qy0)
-          index_.push_back(int(w));
-      }
-      first_[size_t(j) * nx_ + i + 1] = int(index_.size());
-    }
+  auto squares = [&](const Segment& s, int* i0, int* i1, int* j0, int* j1) {
+    *i0 = std::max(0, int(std::floor((std::min(s.x1, s.x2) - r - x0_) / cell_)));
+    *i1 = std::min(nx_ - 1, int(std::floor((std::max(s.x1, s.x2) + r - x0_) / cell_)));
+    *j0 = std::max(0, int(std::floor((std::min(s.y1, s.y2) - r - y0_) / cell_)));
+    *j1 = std::min(ny_ - 1, int(std::floor((std::max(s.y1, s.y2) + r - y0_) / cell_)));
+  };
+  first_.assign(size_t(nx_) * ny_ + 1, 0);
+  for (const Segment& s : arena.walls) {
+    int i0, i1, j0, j1;
+    squares(s, &i0, &i1, &j0, &j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) ++first_[size_t(j) * nx_ + i + 1];
+  }
+  for (size_t k = 1; k < first_.size(); ++k) first_[k] += first_[k - 1];
+  index_.assign(size_t(first_.back()), 0);
+  std::vector<int> next(first_.begin(), first_.end() - 1);
+  for (size_t w = 0; w < arena.walls.size(); ++w) {
+    int i0, i1, j0, j1;
+    squares(arena.walls[w], &i0, &i1, &j0, &j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) index_[size_t(next[size_t(j) * nx_ + i]++)] = int(w);
+  }
 }
 
 int WallRays::candidates(double x, double y, const int** first) const {

@@ -73,6 +73,7 @@ using IRReading = std::array<float, epuck::kNumIR>;
 
 /// A Box2D world holding an arena's walls and any number of e-pucks.
 /// Each control step: sense() each robot, set_wheels() each robot, then step().
+/// One thread at a time: even the const ray_distances() uses scratch space.
 class World {
  public:
   /// Builds the walls; throws std::invalid_argument on a bad WorldDef.

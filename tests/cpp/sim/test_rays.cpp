@@ -89,6 +89,35 @@ TEST_CASE("wall rays give Box2D's fraction, bit for bit, in every shipped arena"
   CHECK(hits > tested / 8);  // the rays do meet walls (a fifth of them here)
 }
 
+TEST_CASE("in an arena of 40 m the grid's squares grow, and rays still give Box2D's fraction") {
+  // 2 cm squares would be 2,000 a side: the grid caps them at 256 and each square lists more walls
+  Arena a;
+  a.xmin = a.ymin = 0;
+  a.xmax = a.ymax = 40;
+  a.walls = {{0, 0, 40, 0}, {40, 0, 40, 40}, {40, 40, 0, 40}, {0, 40, 0, 0}};
+  WorldRng rng(3);
+  for (int k = 0; k < 60; ++k) {  // short walls scattered over it, some crossing
+    const double x = 40 * rng.uniform(), y = 40 * rng.uniform(), b = 2 * M_PI * rng.uniform();
+    a.walls.push_back({x, y, x + 0.3 * std::cos(b), y + 0.3 * std::sin(b)});
+  }
+  const WallRays rays(a, kScale, kReach);
+  const Box2DWalls box2d(a);
+  int hits = 0;
+  for (int k = 0; k < 40000; ++k) {
+    // rays from near a wall's end points, aimed anywhere
+    const Segment& w = a.walls[size_t(rng.uniform() * double(a.walls.size())) % a.walls.size()];
+    const double cx = w.x1 + 0.2 * (rng.uniform() - 0.5), cy = w.y1 + 0.2 * (rng.uniform() - 0.5);
+    const double r = epuck::kBodyRadius * rng.uniform(), b = 2 * M_PI * rng.uniform();
+    Ray ray = ray_from(cx + r * std::cos(b), cy + r * std::sin(b), 2 * M_PI * rng.uniform());
+    const float expect = box2d.cast(ray);
+    rays.cast(cx, cy, &ray);
+    hits += expect < 1.0f;
+    CHECK(same_bits(ray.max_fraction, expect));
+    if (!same_bits(ray.max_fraction, expect)) return;
+  }
+  CHECK(hits > 2000);
+}
+
 TEST_CASE("disk rays give b2CircleShape::RayCast's fraction, bit for bit, as the nearest-hit loop keeps it") {
   b2CircleShape disk;
   disk.m_radius = float(epuck::kBodyRadius * kScale);
