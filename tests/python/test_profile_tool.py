@@ -1,0 +1,56 @@
+"""mk/profile.py: perf's call stacks sorted into the parts of a step, on hand-made `perf script` output."""
+
+import collections
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+# three samples as `perf script -F ip,sym` prints them: a header line, then one frame per line, leaf first
+SCRIPT = """python 101
+\t    1a b2DynamicTree::Query (inlined)
+\t    1b evite::sim::World::ray_distances
+\t    1c evite::sim::World::sense
+\t    1d evite::sim::run_epoch
+\t    1e simulate<evite::driver::EviteDriver<evite::ctl::Controller<24, 12> > >
+
+python 101
+\t    2a b2DynamicTree::InsertLeaf
+\t    2b b2BroadPhase::MoveProxy
+\t    2c b2World::Step
+\t    2d evite::sim::World::step
+\t    2e evite::sim::run_together
+
+python 101
+\t    3a PyImport_ImportModule
+\t    3b _start
+
+python 101
+\t    4a evite::driver::EviteDriver<evite::ctl::Controller<24, 12> >::act
+\t    4b evite::sim::run_epoch
+\t    4c simulate<evite::driver::EviteDriver<evite::ctl::Controller<24, 12> > >
+"""
+
+
+@pytest.fixture(scope="module")
+def profile():
+    spec = importlib.util.spec_from_file_location("profile_tool", ROOT / "mk" / "profile.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_each_sample_goes_to_the_part_its_frames_below_the_loop_name(profile):
+    stacks = list(profile.samples(SCRIPT))
+    assert [len(s) for s in stacks] == [5, 5, 2, 3]
+    # a tree query under the rays is the rays', not the broadphase's; one under World::step is Box2D's broadphase;
+    # a sample outside the loop has no part; the loop's caller (simulate<EviteDriver...>) names no part
+    assert [profile.part_of(s) for s in stacks] == ["rays", "box2d: broadphase", None, "controller"]
+
+
+def test_the_table_gives_shares_of_the_loops_samples_and_the_outside(profile):
+    text = profile.table(collections.Counter({"rays": 3, "coverage": 1}), outside=4)
+    assert "| rays | 75.0 % |" in text and "| coverage | 25.0 % |" in text and "| noise | 0.0 % |" in text
+    assert "4 / 4 (50.0 % outside)" in text
