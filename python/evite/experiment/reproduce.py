@@ -86,10 +86,8 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
 
 
 #: the methods that learn nothing and read nothing of phase 1, the discretisation or phase 2's parameters: their
-#: runs depend only on REFERENCE_FIELDS, the arena and the run, so readings that agree on those share them
+#: runs depend only on what reference_key hashes, so readings that agree on it share them
 REFERENCES = ("braitenberg", "random")
-#: the fields a reference run reads (besides the arena and the run index)
-REFERENCE_FIELDS = ("seed", "sim.*", "experiment.epochs", "experiment.snapshot_epoch")
 #: the format of a shared reference run (references/ARENA/METHOD/runNN-KEY.npz)
 REFERENCE_FORMAT = "evite-reference-1"
 
