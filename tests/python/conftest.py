@@ -1,10 +1,23 @@
 """Shared fixtures of the Python tests."""
 
+import importlib.util
 import shutil
 import sys
 from pathlib import Path
 
 import pytest
+
+
+#: the repository's root
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def load_mk(name: str, module: str):
+    """A script of mk/ (mk/NAME.py), imported as a module named ``module``."""
+    spec = importlib.util.spec_from_file_location(module, ROOT / "mk" / f"{name}.py")
+    loaded = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(loaded)
+    return loaded
 
 
 @pytest.fixture(scope="session")

@@ -1,21 +1,15 @@
 """The generated regions of the docs (mk/docs.py, make docs): each renderer on hand-made sources, and every region of
 README.md and docs/*.md equal to what its recorded files give."""
 
-import importlib.util
 import re
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[2]
+from conftest import load_mk
 
 
 @pytest.fixture(scope="module")
 def docs():
-    spec = importlib.util.spec_from_file_location("docs_regions", ROOT / "mk" / "docs.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_mk("docs", "docs_regions")
 
 
 def _region(spec: str, body: str = "old") -> str:

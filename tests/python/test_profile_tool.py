@@ -1,12 +1,9 @@
 """mk/profile.py: perf's call stacks sorted into the parts of a step, on hand-made `perf script` output."""
 
 import collections
-import importlib.util
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[2]
+from conftest import load_mk
 
 # three samples as `perf script -F ip,sym` prints them: a header line, then one frame per line, leaf first
 SCRIPT = """python 101
@@ -36,10 +33,7 @@ python 101
 
 @pytest.fixture(scope="module")
 def profile():
-    spec = importlib.util.spec_from_file_location("profile_tool", ROOT / "mk" / "profile.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_mk("profile", "profile_tool")
 
 
 def test_each_sample_goes_to_the_part_its_frames_below_the_loop_name(profile):
