@@ -48,3 +48,18 @@ def test_the_table_gives_shares_of_the_loops_samples_and_the_outside(profile):
     text = profile.table(collections.Counter({"rays": 3, "coverage": 1}), outside=4)
     assert "| rays | 75.0 % |" in text and "| coverage | 25.0 % |" in text and "| noise | 0.0 % |" in text
     assert "4 / 4 (50.0 % outside)" in text
+
+
+@pytest.mark.slow
+def test_the_workloads_run_a_reproductions_tables_and_tasks(small_reproduction, tmp_path, capsys):
+    workloads = load_mk("step_workloads", "step_workloads")
+    folder = str(small_reproduction)
+    # the learned tables of run 0 drive one robot: the last epoch's p1 is printed
+    workloads.main(["table", folder, "--arena", "easy", "--method", "evite", "--epochs", "2", "--seed", "5"])
+    assert int(capsys.readouterr().out.strip()) > 0
+    # run 0 of a method as a worker runs it: the parts' seconds and the steps per second
+    workloads.main(["task", folder, "--arena", "easy", "--method", "evite", "--out", str(tmp_path)])
+    line = capsys.readouterr().out
+    assert line.startswith("evite easy: imports ") and "steps/s" in line and (tmp_path / "task.evtab").is_file()
+    workloads.main(["crowd", "--arena", "field", "--robots", "3", "--steps", "50"])
+    assert "'robot_steps': 150" in capsys.readouterr().out
