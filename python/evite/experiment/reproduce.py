@@ -117,9 +117,10 @@ def reference_path(root: Path, config: Config, entry: str, method: str, run: int
     return Path(root) / arena_name(entry) / method / f"run{run:02d}-{key[:16]}.npz"
 
 
-#: what a run gives that its run file keeps (besides the counts of COUNT_ARRAYS and the motion of MOTION_ARRAYS)
-_RUN_ARRAYS = {"collisions": Array("int", ("E",)), "modes": Array("int", ("E", 3)),
-               "cumulative_snapshot": Array("int", ("X", "Y")), "cumulative": Array("int", ("X", "Y"))}
+#: what a run gives that its run file keeps (besides the counts of COUNT_ARRAYS and the motion of MOTION_ARRAYS),
+#: each as the run file holds it (the visit maps under the run file's names)
+_RUN_ARRAYS = {"collisions": RUN_KEYS["collisions"], "modes": RUN_KEYS["modes"],
+               "cumulative_snapshot": RUN_KEYS["visits_early"], "cumulative": RUN_KEYS["visits_all"]}
 
 
 def _simulate(task: dict, config: Config, arena, method: str, seed: int, p1: Path, disc) -> dict:
