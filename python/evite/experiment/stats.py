@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats as _st
 
 
 @dataclass(frozen=True)
@@ -41,6 +40,8 @@ def mann_whitney(a, b, *, name_a: str = "a", name_b: str = "b") -> Comparison:
         # every value equal: no evidence either way
         u, p = x.size * y.size / 2.0, 1.0
     else:
+        from scipy import stats as _st  # imported here: scipy.stats costs most of a second, and most commands never test
+
         res = _st.mannwhitneyu(x, y, alternative="two-sided", method="auto")
         u, p = float(res.statistic), float(res.pvalue)
     nn = x.size * y.size
