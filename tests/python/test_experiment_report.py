@@ -50,7 +50,10 @@ def test_fig3_has_a_log_colour_bar_walls_axes_in_metres_and_epoch_titles():
     walls = {"easy": len(arenas.load("easy").walls), "maze": len(arenas.load("maze").walls)}
     for ax, title in zip(panels, titles):
         name = title.split(",")[-1].split(":")[0].strip()
-        assert len(ax.get_lines()) == walls[name]  # every wall drawn over the map
+        # every wall drawn over the map, as one collection of segments
+        (drawn,) = [c for c in ax.collections if hasattr(c, "get_segments")]
+        np.testing.assert_array_equal(np.asarray(drawn.get_segments()).reshape(-1, 4), np.asarray(arenas.load(name).walls))
+        assert len(drawn.get_segments()) == walls[name]
         side = arenas.load(name).square_side
         assert ax.get_xlim() == pytest.approx((0.0, side)) and ax.get_ylim() == pytest.approx((0.0, side))
     assert panels[-1].get_xlabel() == "x (m)" and panels[0].get_ylabel() == "y (m)"

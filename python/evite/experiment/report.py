@@ -282,8 +282,10 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
     are drawn over the map, axes in metres. ``arenas`` maps a result's arena
     name to its Arena (default: looked up by name).
     """
+    from matplotlib.collections import LineCollection
     from matplotlib.colors import LogNorm
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
 
     g = _group(results)
     names = _arenas_in_order(results)
@@ -295,13 +297,21 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
             for a in names for m in methods if (a, m) in g for when in ("early", "all")}
     top = max([float(v.max()) for v in maps.values()] + [1.0])
     norm = LogNorm(vmin=1.0, vmax=max(top, 10.0))
-    fig = Figure(figsize=(2.5 * len(cols) + 1.2, 2.5 * len(methods) + 0.4), dpi=100)
-    axes = fig.subplots(len(methods), len(cols), squeeze=False)
+    # a fixed layout, in inches, instead of tight_layout: measuring 36 panels' text costs more than drawing them
+    panel, gap_w, gap_h, left, right, bottom, top = 2.1, 0.4, 0.55, 0.45, 1.2, 0.4, 0.45
+    width = left + len(cols) * panel + (len(cols) - 1) * gap_w + right
+    height = bottom + len(methods) * panel + (len(methods) - 1) * gap_h + top
+    fig = Figure(figsize=(width, height), dpi=100)
+    axes = fig.subplots(len(methods), len(cols), squeeze=False,
+                        gridspec_kw={"left": left / width, "right": 1 - right / width, "bottom": bottom / height,
+                                     "top": 1 - top / height, "wspace": gap_w / panel, "hspace": gap_h / panel})
+    walls = {a: (lambda arena: None if arena is None else (arena, np.asarray(arena.walls, float).reshape(-1, 2, 2)))(
+        _arena_of(a, arenas)) for a in names}
     image = None
     for i, m in enumerate(methods):
         for j, (a, when) in enumerate(cols):
             ax = axes[i, j]
-            arena = _arena_of(a, arenas)
+            arena, segments = walls[a] or (None, None)
             if arena is not None:
                 x0, y0 = arena.bounds[0], arena.bounds[1]
                 extent = (x0, x0 + arena.square_side, y0, y0 + arena.square_side)
@@ -313,11 +323,12 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
             else:
                 ax.text(0.5, 0.5, "not run here", ha="center", va="center", fontsize=7, transform=ax.transAxes)
             if arena is not None:
-                for xa, ya, xb, yb in arena.walls:
-                    ax.plot([xa, xb], [ya, yb], color="0.55", lw=1.0)
+                ax.add_collection(LineCollection(segments, colors="0.55", linewidths=1.0))
                 ax.set_xlim(extent[0], extent[1])
                 ax.set_ylim(extent[2], extent[3])
             ax.set_aspect("equal")
+            ax.xaxis.set_major_locator(MaxNLocator(4, steps=[1, 2, 5, 10]))
+            ax.yaxis.set_major_locator(MaxNLocator(4, steps=[1, 2, 5, 10]))
             ax.tick_params(labelsize=6)
             if i == len(methods) - 1:
                 ax.set_xlabel("x (m)", fontsize=7)
@@ -325,9 +336,9 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
                 ax.set_ylabel("y (m)", fontsize=7)
             after = early_epoch if when == "early" else epochs
             ax.set_title(f"{METHOD_LABELS[m]}, {a}:\nafter {after} epochs", fontsize=7)
-    fig.tight_layout(rect=(0, 0, 0.9, 1))
     if image is not None:
-        bar = fig.colorbar(image, ax=axes.ravel().tolist(), fraction=0.03, pad=0.02)
+        bar = fig.colorbar(image, cax=fig.add_axes((1 - (right - 0.25) / width, bottom / height, 0.18 / width,
+                                                    1 - (bottom + top) / height)))
         bar.set_label(f"visits per square, summed over {runs_n} runs (log scale; blank: never)", fontsize=7)
         bar.ax.tick_params(labelsize=6)
     return fig
