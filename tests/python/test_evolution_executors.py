@@ -222,3 +222,13 @@ def test_dask_workers_die_with_a_killed_reproduction(tmp_path, sig):
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
+
+
+@pytest.mark.slow
+def test_an_executor_says_whether_its_tasks_run_in_processes_of_their_own():
+    # what a caller may hand to the workers from a thread of its own while it works on (evite reproduce's overlap)
+    assert not LocalExecutor().apart
+    with ProcessExecutor(workers=1) as one, ProcessExecutor(workers=2) as two:
+        assert not one.apart and two.apart
+    with DaskExecutor(workers=1, processes=False) as threads, DaskExecutor(workers=1, processes=True) as procs:
+        assert not threads.apart and procs.apart

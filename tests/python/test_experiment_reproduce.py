@@ -264,3 +264,59 @@ def test_a_damaged_shared_reference_run_is_named(done, tmp_path):
     with pytest.raises(BadFile, match="shared reference run"):
         reproduce(TINY, tmp_path / "b", executor=LocalExecutor(), progress=False, phase1_root=done,
                   references_root=shared)
+
+
+def _outputs(folder):
+    """Every file of a reproduction folder but its wall times, by name relative to it (the folder's own path,
+    which a replay page names, replaced)."""
+    return {p.relative_to(folder).as_posix(): p.read_bytes().replace(str(folder).encode(), b"OUT")
+            for p in sorted(folder.rglob("*")) if p.is_file() and p.name != "timing.json"}
+
+
+def test_a_pool_that_overlaps_the_stages_writes_the_bytes_of_one_process(tmp_path):
+    # with worker processes, each phase 1's k-means runs in a worker during the next phase 1, and the replay
+    # pages' runs during the report: the same files, byte for byte, as one process doing each stage in turn
+    from evite.evolution.executors import ProcessExecutor
+
+    reproduce(TINY, tmp_path / "one", executor=LocalExecutor(), progress=False, replay_pages=True)
+    with ProcessExecutor(workers=2) as pool:
+        assert pool.apart
+        reproduce(TINY, tmp_path / "pool", executor=pool, progress=False, replay_pages=True)
+    one, pool = _outputs(tmp_path / "one"), _outputs(tmp_path / "pool")
+    assert sorted(one) == sorted(pool) and any(k.startswith("replay-") for k in one)
+    assert any("discretisation-" in k for k in one)
+    differ = [k for k in one if one[k] != pool[k]]
+    assert differ == []
+    # the stages that overlapped each count their own time: together more than the call's wall time is possible
+    t = json.loads((tmp_path / "pool" / "timing.json").read_text())
+    assert all(t["stage_seconds"][k] > 0 for k in ("phase1", "kmeans", "phase2", "report", "replay_pages"))
+
+
+class Apart(LocalExecutor):
+    """An in-process executor that says its tasks run apart: what this process hands to its background thread
+    then runs on that thread."""
+
+    apart = True
+
+
+def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, monkeypatch):
+    import sys
+
+    R = sys.modules["evite.experiment.reproduce"]  # the module (the package's name "reproduce" is its function)
+
+    def broken(phase1_dir, config, **kw):
+        raise ValueError(f"{phase1_dir}: no archive to cluster")
+
+    monkeypatch.setattr(R, "ensure_discretisation", broken)
+    with pytest.raises(ValueError, match="no archive to cluster"):
+        reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
+    assert not list((tmp_path / "a").glob("runs/*/*/*.npz"))  # no phase-2 run began without its discretisation
+    monkeypatch.undo()
+
+    def no_pages(*a, **kw):
+        raise RuntimeError("a replay differs from its run file")
+
+    monkeypatch.setattr("evite.experiment.replay.reproduction_pages", no_pages)
+    with pytest.raises(RuntimeError, match="differs from its run file"):
+        reproduce(TINY, tmp_path / "b", executor=Apart(), progress=False, replay_pages=True)
+    assert (tmp_path / "b" / "table1.csv").is_file()  # the report was written meanwhile

@@ -211,6 +211,9 @@ class Executor(abc.ABC):
 
     kind = "abstract"
     workers = 1
+    #: whether tasks run in processes of their own: then this process may hand some to the workers from a thread
+    #: and go on with other work, sharing no process-wide state (thread limits, imports) with them
+    apart = False
 
     @abc.abstractmethod
     def rollout(self, spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> Rollouts:
@@ -258,6 +261,7 @@ class ProcessExecutor(Executor):
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
+        self.apart = workers > 1
         self._pool = None
         self._shm = None
         if workers > 1:
@@ -366,6 +370,7 @@ class DaskExecutor(Executor):
                                          dashboard_address=None)
             self._client = Client(self._cluster)
             self.workers = n
+        self.apart = bool(scheduler) or processes
 
     def rollout(self, spec, genomes, seeds):
         genomes, seeds = _check(genomes, seeds)

@@ -180,6 +180,53 @@ def run_one(task: dict) -> str:
     return str(path)
 
 
+def discretisation_task(task: dict) -> tuple[str, float]:
+    """:func:`ensure_discretisation` of a phase-1 folder under a config (a task: ``phase1``, ``config`` as a
+    dict); returns (its file, the seconds it took in its worker)."""
+    t = time.perf_counter()
+    path, _ = ensure_discretisation(Path(task["phase1"]), Config().with_values(task["config"]))
+    return str(path), time.perf_counter() - t
+
+
+class _Background:
+    """Work this process hands to one thread of its own and goes on meanwhile, one piece at a time and in order:
+    ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With an executor whose tasks
+    run in this process (``apart`` false), both do the work at once. Leaving the ``with`` waits for what was
+    handed out (on an error, only for what is running)."""
+
+    def __init__(self, executor):
+        self._executor = executor
+
+    def __enter__(self):
+        from concurrent.futures import ThreadPoolExecutor
+
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="evite-background")
+        return self
+
+    def run(self, fn, *args):
+        if self._executor.apart:
+            return self._pool.submit(fn, *args)
+        from concurrent.futures import Future
+
+        done = Future()
+        done.set_result(fn(*args))
+        return done
+
+    def task(self, fn, item):
+        return self.run(lambda: next(iter(self._executor.map_unordered(fn, [item]))))
+
+    def __exit__(self, kind, *exc):
+        self._pool.shutdown(wait=True, cancel_futures=kind is not None)
+
+
+def _timed_pages(config: Config, out: Path, executor, phase1_root: Path) -> tuple[dict, float]:
+    """:func:`evite.experiment.replay.reproduction_pages`, and its wall time."""
+    from evite.experiment.replay import reproduction_pages
+
+    t = time.perf_counter()
+    return reproduction_pages(config, out, executor=executor, phase1_root=phase1_root), time.perf_counter() - t
+
+
 def timed_run(task: dict) -> tuple[str, float]:
     """:func:`run_one`, and the seconds it took in its worker: (the task's method, seconds)."""
     t = time.perf_counter()
@@ -294,14 +341,19 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     p1 = phase1_runs(config, p1_root)
     # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
     stages = dict.fromkeys(("phase1", "kmeans", "phase2", "report", "replay_pages"), 0.0)
-    disc = {}
-    for key, (d, c) in p1.items():
-        t = time.perf_counter()
-        folder = ensure_phase1(c, d, executor=executor, progress=progress)
-        stages["phase1"] += time.perf_counter() - t
-        t = time.perf_counter()
-        disc[key] = ensure_discretisation(folder, c, progress=progress)[0]
-        stages["kmeans"] += time.perf_counter() - t
+    # each phase 1's k-means runs in a worker while the next phase 1 runs (its rollouts take the other workers)
+    made = {}
+    with _Background(executor) as background:
+        for key, (d, c) in p1.items():
+            t = time.perf_counter()
+            folder = ensure_phase1(c, d, executor=executor, progress=progress)
+            stages["phase1"] += time.perf_counter() - t
+            made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict()})
+        with stage("k-means: the discretisation of every phase 1", enabled=progress and bool(made)):
+            disc = {}
+            for key, future in made.items():
+                disc[key], seconds = future.result()
+                stages["kmeans"] += seconds
 
     all_tasks = tasks(config, out, p1, disc, references_root)
     todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).exists()]
@@ -316,17 +368,18 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             b.update(1)
     stages["phase2"] = time.perf_counter() - t
 
-    t = time.perf_counter()
-    with stage("report: Table 1, stats, Fig. 2 and Fig. 3", enabled=progress):
-        paths, results = write_report(config, out)
-    stages["report"] = time.perf_counter() - t
-    if replay_pages:
-        from evite.experiment.replay import reproduction_pages
-
+    # the replay pages' runs go to the workers while this process writes the report: both read only the run files
+    with _Background(executor) as background:
+        pages = background.run(_timed_pages, config, out, executor, p1_root) if replay_pages else None
         t = time.perf_counter()
-        with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
-            paths.update(reproduction_pages(config, out, executor=executor, phase1_root=p1_root))
-        stages["replay_pages"] = time.perf_counter() - t
+        desc = "report: Table 1, stats, Fig. 2 and Fig. 3" + (" (the replay pages' runs meanwhile)" if pages else "")
+        with stage(desc, enabled=progress):
+            paths, results = write_report(config, out)
+        stages["report"] = time.perf_counter() - t
+        if pages is not None:
+            with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
+                written, stages["replay_pages"] = pages.result()
+            paths.update(written)
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({
