@@ -1,7 +1,9 @@
 #include "evolution/epsilon_clusters.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <stdexcept>
 #include <string>
@@ -19,7 +21,73 @@ GrowingEpsilonClusters::GrowingEpsilonClusters(int dim, double epsilon) : dim_(d
 namespace {
 constexpr int kLeafSize = 16;         // centres per k-d leaf
 constexpr int kRebuildAfter = 64;    // centres added outside the tree before it is rebuilt
+constexpr int kLanes = 8;            // centres per block of a leaf's lanes
+
+typedef float F8 __attribute__((vector_size(32)));
+typedef int32_t I8 __attribute__((vector_size(32)));
+
+// the squared distances from x to the centres of `blocks` blocks of lanes, block b's into d[b]: lane by lane,
+// dimension 0 first, d = d + u * u as the scalar loop does (no contraction: neither SSE2 nor AVX2 fuses)
+template <bool kAvx2>
+inline void block_distances(const float* x, const float* lanes, int dim, int blocks, F8* d) {
+  for (int b = 0; b < blocks; ++b) {
+    const float* m = lanes + size_t(b) * size_t(dim) * kLanes;
+    F8 acc = {};
+    for (int k = 0; k < dim; ++k) {
+      F8 c;
+      __builtin_memcpy(&c, m + size_t(k) * kLanes, sizeof c);
+      const F8 u = x[k] - c;
+      acc = acc + u * u;
+    }
+    d[b] = acc;
+  }
+}
+
+void distances_sse2(const float* x, const float* lanes, int dim, int blocks, F8* d) {
+  block_distances<false>(x, lanes, dim, blocks, d);
+}
+
+__attribute__((target("avx2"))) void distances_avx2(const float* x, const float* lanes, int dim, int blocks, F8* d) {
+  block_distances<true>(x, lanes, dim, blocks, d);
+}
+
+// the squared distance from an 8-d x to a box (lo, hi): per dimension max(lo - x, 0) + max(x - hi, 0), which is
+// the scalar code's lo - x, x - hi or 0 exactly, squared, then summed dimension 0 first: its value to the bit
+template <bool kAvx2>
+inline float box_gap8(const float* x, const float* lo, const float* hi) {
+  F8 vx, vl, vh;
+  __builtin_memcpy(&vx, x, sizeof vx);
+  __builtin_memcpy(&vl, lo, sizeof vl);
+  __builtin_memcpy(&vh, hi, sizeof vh);
+  const F8 zero = {};
+  F8 below = vl - vx, above = vx - vh;
+  below = below > zero ? below : zero;
+  above = above > zero ? above : zero;
+  const F8 t = below + above;
+  const F8 q = t * t;
+  float gap = q[0];
+  for (int k = 1; k < kLanes; ++k) gap += q[k];
+  return gap;
+}
+
+float box_gap8_sse2(const float* x, const float* lo, const float* hi) { return box_gap8<false>(x, lo, hi); }
+
+__attribute__((target("avx2"))) float box_gap8_avx2(const float* x, const float* lo, const float* hi) {
+  return box_gap8<true>(x, lo, hi);
+}
+
+std::atomic<bool> avx2_allowed{true};
+
+bool cpu_has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has && avx2_allowed.load(std::memory_order_relaxed);
+}
 }  // namespace
+
+void GrowingEpsilonClusters::allow_avx2(bool allow) { avx2_allowed.store(allow, std::memory_order_relaxed); }
 
 void GrowingEpsilonClusters::index_centre(int) {
   if (size() - tree_size_ >= kRebuildAfter) rebuild();
@@ -32,6 +100,21 @@ void GrowingEpsilonClusters::rebuild() {
   nodes_.clear();
   boxes_.clear();
   build(0, tree_size_);
+  // every leaf's centres in lanes
+  lanes_.clear();
+  const size_t d = size_t(dim_);
+  for (Node& node : nodes_) {
+    if (node.left >= 0) continue;
+    node.lanes = int32_t(lanes_.size());
+    const int n = node.end - node.begin;
+    for (int b = 0; b < (n + kLanes - 1) / kLanes; ++b)
+      for (size_t k = 0; k < d; ++k)
+        for (int l = 0; l < kLanes; ++l) {
+          const int i = b * kLanes + l;
+          lanes_.push_back(i < n ? centres_[size_t(ids_[size_t(node.begin + i)]) * d + k]
+                                 : std::numeric_limits<float>::infinity());
+        }
+  }
 }
 
 int GrowingEpsilonClusters::build(int begin, int end) {
@@ -121,6 +204,8 @@ int GrowingEpsilonClusters::assign(const float* x, int hint) {
 float GrowingEpsilonClusters::box_gap(const float* x, int32_t n, float bound) const {
   const float* lo = boxes_.data() + size_t(n) * 2 * size_t(dim_);
   const float* hi = lo + dim_;
+  // 8-d (the sensor vectors): every dimension at once, without the early exit (a gap past the bound stays past it)
+  if (dim_ == kLanes) return cpu_has_avx2() ? box_gap8_avx2(x, lo, hi) : box_gap8_sse2(x, lo, hi);
   float gap = 0.0f;
   for (int k = 0; k < dim_ && gap <= bound; ++k) {
     const float u = x[k] < lo[k] ? lo[k] - x[k] : (x[k] > hi[k] ? x[k] - hi[k] : 0.0f);
@@ -157,24 +242,36 @@ int GrowingEpsilonClusters::search_tree(const float* x, float* out_d, std::vecto
       if (near.gap <= bound) stack.push_back(near);
       continue;
     }
-    // a leaf: keep a centre within ε nearer (ties: older) than the best so far
-    for (int i = node.begin; i < node.end; ++i) {
-      const int32_t c = ids_[size_t(i)];
-      const float* m = centres_.data() + size_t(c) * size_t(dim_);
-      float d = 0.0f;
-      for (int k = 0; k < dim_ && d <= eps2_; ++k) {
-        const float u = x[k] - m[k];
-        d += u * u;
-      }
-      if (d <= eps2_ && (best < 0 || d < best_d || (d == best_d && c < best))) {
-        best = c;
-        best_d = d;
-        bound = std::min(bound, best_d);
-      }
-    }
+    scan_leaf(x, node, &best, &best_d, &bound);
   }
   *out_d = best_d;
   return best;
+}
+
+void GrowingEpsilonClusters::scan_leaf(const float* x, const Node& node, int* best, float* best_d, float* bound) const {
+  // a leaf: keep a centre within ε nearer (ties: older) than the best so far, in the leaf's order
+  const int n = node.end - node.begin;
+  const int blocks = (n + kLanes - 1) / kLanes;
+  F8 d[(kLeafSize + kLanes - 1) / kLanes];
+  if (cpu_has_avx2())
+    distances_avx2(x, lanes_.data() + node.lanes, dim_, blocks, d);
+  else
+    distances_sse2(x, lanes_.data() + node.lanes, dim_, blocks, d);
+  for (int b = 0; b < blocks; ++b) {
+    const I8 within = d[b] <= eps2_;
+    int32_t any = 0;
+    for (int l = 0; l < kLanes; ++l) any |= within[l];
+    if (!any) continue;
+    for (int l = 0; l < kLanes && b * kLanes + l < n; ++l) {
+      const float dl = d[b][l];
+      const int32_t c = ids_[size_t(node.begin + b * kLanes + l)];
+      if (dl <= eps2_ && (*best < 0 || dl < *best_d || (dl == *best_d && c < *best))) {
+        *best = c;
+        *best_d = dl;
+        *bound = std::min(*bound, dl);
+      }
+    }
+  }
 }
 
 void GrowingEpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* labels, int threads) {

@@ -7,7 +7,10 @@
 // centres (bounding box per node, a subtree skipped when its box lies farther
 // than ε), plus a short list of the centres added since the tree was last
 // rebuilt. Skipping only what cannot be within ε, it gives the labels of a
-// full scan (a test checks it against one).
+// full scan (a test checks it against one). A leaf's distances are computed
+// eight centres at a time, each lane summing its dimensions in index order
+// with the scalar code's single-precision operations: the same distances to
+// the bit, in vector registers (AVX2 when the processor has it).
 #pragma once
 
 #include <cstddef>
@@ -47,6 +50,10 @@ class GrowingEpsilonClusters {
   /// writes its squared distance to *dist2 if given.
   int nearest(const float* x, float* dist2 = nullptr) const;
 
+  /// Whether the vector kernels may use AVX2 where the processor has it (default true); false runs the SSE2
+  /// ones, which every x86-64 has, so that a test compares both. For every instance of the process.
+  static void allow_avx2(bool allow);
+
   /// Appends a centre (to restore saved clusters); throws std::invalid_argument
   /// when it lies within ε of an existing centre or is not finite.
   void add_centre(const float* x);
@@ -77,8 +84,13 @@ class GrowingEpsilonClusters {
   struct Node {
     int32_t begin = 0, end = 0;
     int32_t left = -1, right = -1;  // children, -1 for a leaf
+    int32_t lanes = -1;             // a leaf: where its centres start in lanes_
   };
+  // a leaf's centres scanned eight at a time: the centres, in the leaf's order, in blocks of 8 lanes, dimension k
+  // of a block's lanes contiguous; lanes past the leaf's end hold +inf and are never within ε
+  void scan_leaf(const float* x, const Node& node, int* best, float* best_d, float* bound) const;
   std::vector<Node> nodes_;
+  std::vector<float> lanes_;
   std::vector<float> boxes_;
   std::vector<int32_t> ids_;
   int tree_size_ = 0;

@@ -113,6 +113,37 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
   }
 }
 
+TEST_CASE("both_vector_kernels_and_any_dimension_give_the_labels_of_a_full_scan") {
+  // the leaves' lanes and the 8-d box gaps in AVX2 and in SSE2, and a 2-d and a 5-d stream (scalar box gaps,
+  // leaves with padding lanes), each against the full scan
+  for (const bool avx2 : {true, false}) {
+    GrowingEpsilonClusters::allow_avx2(avx2);
+    for (const int dim : {8, 2, 5}) {
+      const double eps = dim == 2 ? 150.0 : 450.0;
+      GrowingEpsilonClusters fast(dim, eps);
+      BruteForce slow{dim, eps, {}};
+      evite::sim::WorldRng rng(41 + dim);
+      std::vector<float> batch(4000 * size_t(dim));
+      std::vector<int32_t> got(4000);
+      for (int part = 0; part < 3; ++part) {
+        for (float& v : batch) v = float(rng.uniform() < 0.5 ? 67 + 30 * rng.normal() : 4095 * rng.uniform());
+        fast.assign_batch(batch.data(), 4000, got.data(), 2);
+        for (int t = 0; t < 4000; ++t) {
+          const int want = slow.assign(&batch[size_t(t) * size_t(dim)]);
+          CHECK(got[size_t(t)] == want);
+          if (got[size_t(t)] != want) {
+            GrowingEpsilonClusters::allow_avx2(true);
+            return;
+          }
+        }
+      }
+      CHECK(fast.centres() == slow.centres);
+      CHECK(fast.size() > 100);
+    }
+  }
+  GrowingEpsilonClusters::allow_avx2(true);
+}
+
 TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
   // a first batch from scratch, then batches against a grown tree, on 1 and 3 threads
   evite::sim::WorldRng rng(5);
