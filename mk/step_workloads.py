@@ -9,6 +9,10 @@
         run 0 of (A, M) as a reproduction's worker runs it, from the folder's phase 1 and discretisation; prints the
         seconds of its imports, its set-up (the controller, EvITE's tables filled from K), its run and writing its
         arrays, and its steps per second
+    python mk/step_workloads.py assign PHASE1_DIR --readings 40000 --repeats 5
+        phase 1's ε-assignment on one thread: the first readings of a phase-1 run's archive K, in the run's sensor
+        space, against the sensor centres of its checkpoint (a copy of them each repeat); prints the best repeat's
+        nanoseconds per reading and a hash of the labels (two builds that agree print the same hash)
 """
 
 from __future__ import annotations
@@ -69,6 +73,27 @@ def task(args) -> None:
           f"run {run:.2f} s ({steps / run:,.0f} steps/s), writing {write:.3f} s")
 
 
+def assign(args) -> None:
+    import hashlib
+
+    d = Path(args.phase1)
+    state, k = np.load(d / "checkpoint.npz"), np.load(d / "archive.npz")
+    centres = np.ascontiguousarray(state["fitness_sensor_centres"], np.float32)
+    eps = float(state["fitness_eps"][0])
+    readings = np.ascontiguousarray(k["sensors"].reshape(-1, _core.NUM_IR)[:args.readings], np.float32)
+    x = np.ascontiguousarray(_core.sensor_transform(readings, space=str(state["fitness_sensor_space"]),
+                                                    ir_table=str(state["fitness_ir_table"])), np.float32)
+    best = float("inf")
+    for _ in range(args.repeats):
+        clusters = _core.EpsilonClusters.from_centres(centres, eps)
+        t = time.perf_counter()
+        labels = clusters.assign_batch(x, threads=1)
+        best = min(best, time.perf_counter() - t)
+    digest = hashlib.sha256(np.ascontiguousarray(labels, np.int32).tobytes()).hexdigest()[:16]
+    print(f"assign {len(x)} readings against {len(centres)} centres (ε {eps:g}): {best / len(x) * 1e9:.0f} ns a reading, "
+          f"labels {digest}")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     sub = p.add_subparsers(dest="what", required=True)
@@ -90,6 +115,11 @@ def main(argv=None) -> int:
     k.add_argument("--method", required=True)
     k.add_argument("--out", default="/tmp", help="where the task's table file goes (default: /tmp)")
     k.set_defaults(func=task)
+    a = sub.add_parser("assign")
+    a.add_argument("phase1", help="a phase-1 run directory (archive.npz, checkpoint.npz)")
+    a.add_argument("--readings", type=int, default=40000)
+    a.add_argument("--repeats", type=int, default=5)
+    a.set_defaults(func=assign)
     args = p.parse_args(argv)
     args.func(args)
     return 0

@@ -61,5 +61,33 @@ def test_the_workloads_run_a_reproductions_tables_and_tasks(small_reproduction, 
     workloads.main(["task", folder, "--arena", "easy", "--method", "evite", "--out", str(tmp_path)])
     line = capsys.readouterr().out
     assert line.startswith("evite easy: imports ") and "steps/s" in line and (tmp_path / "task.evtab").is_file()
+    # phase 1's ε-assignment of K's readings against the run's centres: the time a reading and the labels' hash,
+    # the hash that of the labels a full scan gives
+    workloads.main(["assign", str(small_reproduction / "phase1" / "easy"), "--readings", "300", "--repeats", "2"])
+    line = capsys.readouterr().out
+    assert line.startswith("assign 300 readings against ") and " ns a reading, labels " in line
+    import hashlib
+
+    import numpy as np
+
+    from evite import _core
+
+    state, k = np.load(small_reproduction / "phase1" / "easy" / "checkpoint.npz"), \
+        np.load(small_reproduction / "phase1" / "easy" / "archive.npz")
+    centres = state["fitness_sensor_centres"].astype(np.float32)
+    x = _core.sensor_transform(np.ascontiguousarray(k["sensors"].reshape(-1, 8)[:300], np.float32),
+                               space=str(state["fitness_sensor_space"]), ir_table=str(state["fitness_ir_table"]))
+    eps2, full = np.float32(float(state["fitness_eps"][0]) ** 2), []
+    for v in x:  # in order, in float32, dimension 0 first as the C++ sums; a reading past ε founds a centre
+        d2 = np.zeros(len(centres), np.float32)
+        for k in range(8):
+            d2 = d2 + (v[k] - centres[:, k]) ** 2
+        if d2.min() <= eps2:
+            full.append(int(d2.argmin()))
+        else:
+            full.append(len(centres))
+            centres = np.vstack([centres, v[None, :]])
+    full = np.array(full, np.int32)
+    assert line.split("labels ")[1].strip() == hashlib.sha256(full.astype(np.int32).tobytes()).hexdigest()[:16]
     workloads.main(["crowd", "--arena", "field", "--robots", "3", "--steps", "50"])
     assert "'robot_steps': 150" in capsys.readouterr().out
