@@ -26,10 +26,10 @@ constexpr int kLanes = 8;            // centres per block of a leaf's lanes
 typedef float F8 __attribute__((vector_size(32)));
 typedef int32_t I8 __attribute__((vector_size(32)));
 
-// the squared distances from x to the centres of `blocks` blocks of lanes, block b's into d[b]: lane by lane,
+// the squared distances from x to the centres of `blocks` blocks of lanes, block b's into d[8b, 8b + 8): lane by lane,
 // dimension 0 first, d = d + u * u as the scalar loop does (no contraction: neither SSE2 nor AVX2 fuses)
 template <bool kAvx2>
-inline void block_distances(const float* x, const float* lanes, int dim, int blocks, F8* d) {
+inline void block_distances(const float* x, const float* lanes, int dim, int blocks, float* d) {
   for (int b = 0; b < blocks; ++b) {
     const float* m = lanes + size_t(b) * size_t(dim) * kLanes;
     F8 acc = {};
@@ -39,15 +39,15 @@ inline void block_distances(const float* x, const float* lanes, int dim, int blo
       const F8 u = x[k] - c;
       acc = acc + u * u;
     }
-    d[b] = acc;
+    __builtin_memcpy(d + size_t(b) * kLanes, &acc, sizeof acc);
   }
 }
 
-void distances_sse2(const float* x, const float* lanes, int dim, int blocks, F8* d) {
+void distances_sse2(const float* x, const float* lanes, int dim, int blocks, float* d) {
   block_distances<false>(x, lanes, dim, blocks, d);
 }
 
-__attribute__((target("avx2"))) void distances_avx2(const float* x, const float* lanes, int dim, int blocks, F8* d) {
+__attribute__((target("avx2"))) void distances_avx2(const float* x, const float* lanes, int dim, int blocks, float* d) {
   block_distances<true>(x, lanes, dim, blocks, d);
 }
 
@@ -68,6 +68,16 @@ inline float box_gap8(const float* x, const float* lo, const float* hi) {
   float gap = q[0];
   for (int k = 1; k < kLanes; ++k) gap += q[k];
   return gap;
+}
+
+// whether one of eight distances is within ε
+inline bool any_within(const float* d, float eps2) {
+  F8 v;
+  __builtin_memcpy(&v, d, sizeof v);
+  const I8 within = v <= eps2;
+  int32_t any = 0;
+  for (int l = 0; l < kLanes; ++l) any |= within[l];
+  return any != 0;
 }
 
 float box_gap8_sse2(const float* x, const float* lo, const float* hi) { return box_gap8<false>(x, lo, hi); }
@@ -252,18 +262,15 @@ void GrowingEpsilonClusters::scan_leaf(const float* x, const Node& node, int* be
   // a leaf: keep a centre within ε nearer (ties: older) than the best so far, in the leaf's order
   const int n = node.end - node.begin;
   const int blocks = (n + kLanes - 1) / kLanes;
-  F8 d[(kLeafSize + kLanes - 1) / kLanes];
+  float d[(kLeafSize + kLanes - 1) / kLanes * kLanes];
   if (cpu_has_avx2())
     distances_avx2(x, lanes_.data() + node.lanes, dim_, blocks, d);
   else
     distances_sse2(x, lanes_.data() + node.lanes, dim_, blocks, d);
   for (int b = 0; b < blocks; ++b) {
-    const I8 within = d[b] <= eps2_;
-    int32_t any = 0;
-    for (int l = 0; l < kLanes; ++l) any |= within[l];
-    if (!any) continue;
+    if (!any_within(d + b * kLanes, eps2_)) continue;
     for (int l = 0; l < kLanes && b * kLanes + l < n; ++l) {
-      const float dl = d[b][l];
+      const float dl = d[b * kLanes + l];
       const int32_t c = ids_[size_t(node.begin + b * kLanes + l)];
       if (dl <= eps2_ && (*best < 0 || dl < *best_d || (dl == *best_d && c < *best))) {
         *best = c;
@@ -295,26 +302,38 @@ void GrowingEpsilonClusters::assign_batch(const float* xs, int64_t n, int32_t* l
     for (auto& th : pool) th.join();
   }
 
-  // in order: a centre founded during the call wins only when strictly nearer
+  // in order: a centre founded during the call wins only when strictly nearer (ties: the older). The founded
+  // centres are kept in lanes too, eight distances at a time, each the scalar sum to the bit
+  const size_t block = size_t(dim_) * kLanes;
+  std::vector<float> fresh;  // the centres founded during the call, in blocks of lanes (+inf past the last)
+  std::vector<float> d;
+  const bool avx2 = cpu_has_avx2();
   for (int64_t i = 0; i < n; ++i) {
     const float* x = xs + size_t(i) * size_t(dim_);
     int best = labels[i];
     float best_d = d0[size_t(i)];
-    for (int c = n0; c < size(); ++c) {
-      const float* m = centres_.data() + size_t(c) * size_t(dim_);
-      float d = 0.0f;
-      for (int k = 0; k < dim_ && d <= eps2_; ++k) {
-        const float u = x[k] - m[k];
-        d += u * u;
-      }
-      if (d <= eps2_ && (best < 0 || d < best_d)) {
-        best = c;
-        best_d = d;
-      }
+    const int founded = size() - n0, blocks = (founded + kLanes - 1) / kLanes;
+    d.resize(size_t(blocks) * kLanes);
+    if (avx2)
+      distances_avx2(x, fresh.data(), dim_, blocks, d.data());
+    else
+      distances_sse2(x, fresh.data(), dim_, blocks, d.data());
+    for (int b = 0; b < blocks; ++b) {
+      const float* db = d.data() + size_t(b) * kLanes;
+      if (!any_within(db, eps2_)) continue;
+      for (int l = 0; l < kLanes && b * kLanes + l < founded; ++l)
+        if (db[l] <= eps2_ && (best < 0 || db[l] < best_d)) {
+          best = n0 + b * kLanes + l;
+          best_d = db[l];
+        }
     }
     if (best < 0) {
       centres_.insert(centres_.end(), x, x + dim_);
       best = size() - 1;
+      const int lane = founded % kLanes;
+      if (lane == 0) fresh.resize(fresh.size() + block, std::numeric_limits<float>::infinity());
+      float* m = fresh.data() + fresh.size() - block;
+      for (int k = 0; k < dim_; ++k) m[size_t(k) * kLanes + size_t(lane)] = x[k];
     }
     labels[i] = best;
   }
