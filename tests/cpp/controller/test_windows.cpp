@@ -178,4 +178,55 @@ TEST_CASE("incremental_equals_recount_wide_counts") {
   check_against_recount<3, 2, 600>(14, 3, 2, 600, 20000);
 }
 
+// a configuration empties only the rows its clusters use: a controller that learned over 6 x 4 clusters, then
+// over 2 x 2, then over 5 x 3 has the tables and makes the decisions of a new one over 5 x 3
+TEST_CASE("reconfigured_controller_equals_a_new_one") {
+  using C = Controller<6, 4, 16, 8>;
+  static C used(7), fresh(7);
+  PortableRng r(99);
+  for (const int n : {6, 2}) {
+    CHECK(configure_line(&used, evite_test::params(16, 8), n, n == 6 ? 4 : 2) == Status::Ok);
+    for (int t = 0; t < 3000; ++t) {
+      const int i = static_cast<int>(r.below(static_cast<std::uint32_t>(n)));
+      CHECK(used.add_transition(i, static_cast<int>(r.below(n == 6 ? 4u : 2u)), static_cast<int>(r.below(static_cast<std::uint32_t>(n)))) == Status::Ok);
+    }
+    float s[8], m[2];
+    for (int t = 0; t < 500; ++t) {
+      evite_test::sensor_of(static_cast<int>(r.below(static_cast<std::uint32_t>(n))), s);
+      CHECK(used.step(s, m) == Status::Ok);
+    }
+  }
+  used.reseed(5);
+  fresh.reseed(5);
+  CHECK(configure_line(&used, evite_test::params(16, 8), 5, 3) == Status::Ok);
+  CHECK(configure_line(&fresh, evite_test::params(16, 8), 5, 3) == Status::Ok);
+  for (int i = 0; i < 5; ++i) {
+    CHECK_EQ(used.mu_window_size(i), 0);
+    CHECK_EQ(used.babbling(i), fresh.babbling(i));
+    for (int j = 0; j < 3; ++j) {
+      CHECK_EQ(used.window_size(i, j), 0);
+      CHECK_EQ(used.clogc_sum(i, j), 0);
+      CHECK_EQ(used.mu_action_count(i, j), 0);
+      for (int k = 0; k < 5; ++k) CHECK_EQ(used.next_state_count(i, j, k), 0);
+    }
+  }
+  float s[8], mu[2], mf[2];
+  for (int t = 0; t < 4000; ++t) {
+    evite_test::sensor_of(static_cast<int>(r.below(5)), s);
+    Decision du, df;
+    CHECK(used.step(s, mu, &du) == Status::Ok);
+    CHECK(fresh.step(s, mf, &df) == Status::Ok);
+    CHECK(du.action == df.action && du.mode == df.mode && du.score == df.score);
+    CHECK(mu[0] == mf[0] && mu[1] == mf[1]);
+  }
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j) {
+      CHECK_EQ(used.window_size(i, j), fresh.window_size(i, j));
+      CHECK_EQ(used.clogc_sum(i, j), fresh.clogc_sum(i, j));
+      CHECK_EQ(used.q(i, j), fresh.q(i, j));
+      CHECK_EQ(used.stay_probability(i, j), fresh.stay_probability(i, j));
+      for (int k = 0; k < 5; ++k) CHECK_EQ(used.next_state_count(i, j, k), fresh.next_state_count(i, j, k));
+    }
+}
+
 TEST_MAIN()

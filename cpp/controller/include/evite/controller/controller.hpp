@@ -179,7 +179,7 @@ class Controller {
   static constexpr int kMotorDim = MDim;
 
   /// An unconfigured controller whose generator starts from seed.
-  explicit Controller(std::uint64_t seed = 0) : rng_(seed) { clear_all(); }
+  explicit Controller(std::uint64_t seed = 0) : rng_(seed) { clear_all(0, 0); }
 
   /// Set the discretisation and parameters and empty every table.
   /// Centres and boxes are row-major: sensor_centres[i * SDim + d],
@@ -415,7 +415,7 @@ class Controller {
   template <class Floats>
   void install(const ControllerParams& p, int n_s, int n_a, const Floats& sensor_centres, const Floats& motor_centres,
                const Floats& box_lo, const Floats& box_hi) {
-    clear_all();
+    clear_all(n_s, n_a);
     set_params(p, n_a);
     n_s_ = n_s;
     for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = sensor_centres[k];
@@ -427,18 +427,24 @@ class Controller {
     }
   }
 
-  void clear_all() {
-    window_.clear();
-    std::memset(head_, 0, sizeof head_);
-    std::memset(size_, 0, sizeof size_);
-    std::memset(clogc_sum_, 0, sizeof clogc_sum_);
-    std::memset(next_count_, 0, sizeof next_count_);
-    std::memset(stay_count_, 0, sizeof stay_count_);
-    std::memset(mu_window_, 0, sizeof mu_window_);
-    std::memset(mu_head_, 0, sizeof mu_head_);
-    std::memset(mu_size_, 0, sizeof mu_size_);
-    std::memset(mu_count_, 0, sizeof mu_count_);
-    std::memset(babble_count_, 0, sizeof babble_count_);
+  // The tables are emptied for the n_s x n_a clusters being installed only: every read of a table is of a
+  // state i < n_s, an action j < n_a and a next state k < n_s, and of a window's entries below its size, so the
+  // rest of the capacities is never read. A host build sized for 1,280 x 32 clusters then writes (and the
+  // system maps) the few MB that a 24 x 12 discretisation uses, not its whole 150 MB. The windows' entries are
+  // not cleared: each is written before it is read.
+  void clear_all(int n_s, int n_a) {
+    const std::size_t pairs = static_cast<std::size_t>(n_s) * MaxA;
+    std::memset(head_, 0, pairs * sizeof head_[0]);
+    std::memset(size_, 0, pairs * sizeof size_[0]);
+    std::memset(clogc_sum_, 0, pairs * sizeof clogc_sum_[0]);
+    std::memset(stay_count_, 0, pairs * sizeof stay_count_[0]);
+    std::memset(mu_count_, 0, pairs * sizeof mu_count_[0]);
+    for (int i = 0; i < n_s; ++i)
+      for (int j = 0; j < n_a; ++j)
+        std::memset(next_count_ + static_cast<std::size_t>(pair(i, j)) * MaxS, 0, n_s * sizeof next_count_[0]);
+    std::memset(mu_head_, 0, n_s * sizeof mu_head_[0]);
+    std::memset(mu_size_, 0, n_s * sizeof mu_size_[0]);
+    std::memset(babble_count_, 0, n_s * sizeof babble_count_[0]);
     sensor_centres_.setZero();
     sensor_index_.build(sensor_centres_.data(), 0);
     motor_centres_.setZero();

@@ -13,7 +13,9 @@ namespace evite::ctl {
 /// The paper's sensor epsilon (450 raw IR units) gives 600 to 1,200 sensor
 /// clusters over an archive of 100,000 steps, and the default motor epsilon
 /// (150 steps/s) 8 to 32 motor clusters (docs/evolution.md); the object takes
-/// about 150 MB, so it lives on the heap. The microcontroller builds use
+/// about 150 MB, so it lives on the heap, where a configuration writes (and
+/// the system maps) only the rows its n_s x n_a clusters use: a few MB for
+/// 24 x 12. The microcontroller builds use
 /// small capacities (docs/controller.md).
 using HostController = Controller<1280, 32, 500, 60>;
 
