@@ -34,5 +34,6 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="lower right", fontsize=7)
     if title:
         ax.set_title(title)
-    fig.tight_layout()
+    # fixed margins for the two axes' labels (tight_layout would measure every text first, a third of the time)
+    fig.subplots_adjust(left=0.1, right=0.89, bottom=0.12, top=0.92 if title else 0.97)
     save_png(fig, png)
