@@ -320,3 +320,57 @@ def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, 
     with pytest.raises(RuntimeError, match="differs from its run file"):
         reproduce(TINY, tmp_path / "b", executor=Apart(), progress=False, replay_pages=True)
     assert (tmp_path / "b" / "table1.csv").is_file()  # the report was written meanwhile
+
+
+def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must(tmp_path, monkeypatch):
+    # the last phase 1's k-means made slow: the runs of the other phase 1 begin meanwhile, no run begins
+    # before its own discretisation file is written, and Table 1 is that of one process doing the stages in turn
+    import sys
+    import threading
+    import time as clock
+
+    R = sys.modules["evite.experiment.reproduce"]
+    slow_kmeans, run_task = R.discretisation_task, R.timed_run
+    events = []
+    lock = threading.Lock()
+
+    easy_done = threading.Event()
+    first_phase1 = R.ensure_phase1
+
+    def kmeans(task):
+        if task["phase1"].endswith("maze"):
+            clock.sleep(1.5)
+        result = slow_kmeans(task)
+        with lock:
+            events.append(("kmeans", task["phase1"].rsplit("/", 1)[-1]))
+        if task["phase1"].endswith("easy"):
+            easy_done.set()
+        return result
+
+    def phase1(config, d, **kw):
+        # maze's phase 1 ends once easy's k-means has (so that phase 2 finds it done)
+        result = first_phase1(config, d, **kw)
+        if str(d).endswith("maze"):
+            assert easy_done.wait(60)
+            clock.sleep(0.3)
+        return result
+
+    def run(task):
+        assert Path(task["discretisation"]).is_file(), f"{task['method']} began before its discretisation"
+        with lock:
+            events.append(("run", task["method"]))
+        return run_task(task)
+
+    from pathlib import Path
+
+    monkeypatch.setattr(R, "discretisation_task", kmeans)
+    monkeypatch.setattr(R, "timed_run", run)
+    monkeypatch.setattr(R, "ensure_phase1", phase1)
+    reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
+    maze = events.index(("kmeans", "maze"))
+    assert any(e[0] == "run" for e in events[:maze])  # runs of easy's phase 1 before maze's k-means ended
+    local = [i for i, e in enumerate(events) if e == ("run", "evite_local")]
+    assert local and min(local) > maze
+    ref = tmp_path / "ref"
+    reproduce(TINY, ref, executor=LocalExecutor(), progress=False)
+    assert (ref / "table1.csv").read_bytes() == (tmp_path / "a" / "table1.csv").read_bytes()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import itertools
 import json
 import resource
 import time
@@ -22,7 +23,7 @@ from evite.evolution.run import finished_run, run_evolution
 from evite.experiment import report
 from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      methods_in, phase1_runs, read_run_file, result_path, run_seed)
-from evite.experiment.discretise import ensure_discretisation, load_discretisation
+from evite.experiment.discretise import discretisation_path, ensure_discretisation, load_discretisation
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, check_listed, read_folder_config, to_toml
@@ -343,30 +344,45 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     stages = dict.fromkeys(("phase1", "kmeans", "phase2", "report", "replay_pages"), 0.0)
     # each phase 1's k-means runs in a worker while the next phase 1 runs (its rollouts take the other workers)
     made = {}
+    per_method = dict.fromkeys(config.experiment.methods, 0.0)
     with _Background(executor) as background:
         for key, (d, c) in p1.items():
             t = time.perf_counter()
             folder = ensure_phase1(c, d, executor=executor, progress=progress)
             stages["phase1"] += time.perf_counter() - t
             made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict()})
-        with stage("k-means: the discretisation of every phase 1", enabled=progress and bool(made)):
-            disc = {}
-            for key, future in made.items():
-                disc[key], seconds = future.result()
-                stages["kmeans"] += seconds
+        # the k-means done by now (read once: one that ends meanwhile counts as running); one that failed stops
+        # the call before phase 2
+        done = {key for key, future in made.items() if future.done()}
+        for key in done:
+            made[key].result()
+        disc = {key: discretisation_path(d, c) for key, (d, c) in p1.items()}
+        all_tasks = tasks(config, out, p1, disc, references_root)
+        todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).exists()]
+        for p in result_paths(config, out):
+            if p.exists():
+                read_result(p, config)  # a run file found is this config's, whole, before any run is made
+        # phase 2 begins with the runs whose discretisation is written; the runs of a phase 1 whose k-means still
+        # runs go to the workers from the background thread once it ends (behind the others in the queue)
+        waiting = {str(disc[key]) for key in made if key not in done}
+        now = [t for t in todo if t["discretisation"] not in waiting]
+        later = [t for t in todo if t["discretisation"] in waiting]
 
-    all_tasks = tasks(config, out, p1, disc, references_root)
-    todo = [t for t in all_tasks if not result_path(out, t["arena"], t["method"], t["run"]).exists()]
-    for p in result_paths(config, out):
-        if p.exists():
-            read_result(p, config)  # a run file found is this config's, whole, before any run is made
-    per_method = dict.fromkeys(config.experiment.methods, 0.0)
-    t = time.perf_counter()
-    with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
-        for method, seconds in executor.map_unordered(timed_run, todo):
-            per_method[method] += seconds
-            b.update(1)
-    stages["phase2"] = time.perf_counter() - t
+        def after_kmeans():
+            for future in made.values():
+                future.result()
+            return list(executor.map_unordered(timed_run, later))
+
+        rest = background.run(after_kmeans) if later else None
+        t = time.perf_counter()
+        with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
+            for method, seconds in itertools.chain(executor.map_unordered(timed_run, now),
+                                                   (r for f in ([rest] if rest else []) for r in f.result())):
+                per_method[method] += seconds
+                b.update(1)
+        stages["phase2"] = time.perf_counter() - t
+        for future in made.values():
+            stages["kmeans"] += future.result()[1]
 
     # the replay pages' runs go to the workers while this process writes the report: both read only the run files
     with _Background(executor) as background:
