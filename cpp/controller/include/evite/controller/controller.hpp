@@ -361,8 +361,11 @@ class Controller {
   }
   /// Fixed-point sum of c ln c over S(i, j) (units 2^-32), for exact checks.
   std::int64_t clogc_sum(int i, int j) const { return clogc_sum_[pair(i, j)]; }
-  /// The score (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j)).
+  /// The score (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j)), computed from the window's counts.
   float score(int i, int j) const { return one_minus_alpha_ * q(i, j) + params_.alpha * (1.0f - stay_probability(i, j)); }
+  /// The score the curious mode reads: score(i, j) as it was stored when S(i, j) or the parameters last changed,
+  /// the same float bit for bit.
+  float cached_score(int i, int j) const { return score_[pair(i, j)]; }
   /// Entries in state i's mu-window.
   int mu_window_size(int i) const { return mu_size_[i]; }
   /// How often action j is in state i's mu-window.
@@ -417,6 +420,7 @@ class Controller {
                const Floats& box_lo, const Floats& box_hi) {
     clear_all();
     set_params(p, n_a);
+    fill_empty_scores();
     n_s_ = n_s;
     for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = sensor_centres[k];
     sensor_index_.build(sensor_centres_.data(), n_s);
@@ -452,6 +456,14 @@ class Controller {
     prev_used_centre_ = false;
     for (auto& v : prev_motor_) v = 0.0f;
     one_minus_alpha_ = 1.0f - params_.alpha;
+    fill_empty_scores();
+  }
+
+  // every window is empty: each pair's cached score is that of an empty window under the current parameters
+  void fill_empty_scores() {
+    EVITE_CTL_ASSERT(size_[0] == 0);
+    const float empty = score(0, 0);
+    for (auto& v : score_) v = empty;
   }
 
   // checked parameters and what follows from them: the pair size at which a
@@ -523,6 +535,7 @@ class Controller {
     cnt[k] = static_cast<WindowCount>(c + 1);
     if (k == i) ++stay_count_[p];
     clogc_sum_[p] = sum;
+    score_[p] = score(i, j);
   }
 
   // remember action j in state i's mu-window
@@ -542,35 +555,34 @@ class Controller {
     ++cnt[j];
   }
 
-  // the action j whose key(j) ranks first (first(a, b): a ranks strictly before b), ties uniformly at random
-  // (one draw, and only when there is a tie); *best gets its key
-  template <class Key, class T, class First>
-  int first_action(Key key, First first, T* best) {
+  // the action j whose key keys[j] ranks first (first(a, b): a ranks strictly before b), ties uniformly at random
+  // (one draw, and only when there is a tie); *best gets its key. Two passes over the n_a keys: the first key
+  // that no later one outranks, then every j whose key equals it, in index order (the keys are never NaN).
+  template <class T, class First>
+  int first_action(const T* keys, First first, T* best) {
+    T b = keys[0];
+    for (int j = 1; j < n_a_; ++j) b = first(keys[j], b) ? keys[j] : b;
     ActionIndex ties[MaxA];
     int n_ties = 0;
     for (int j = 0; j < n_a_; ++j) {
-      const T k = key(j);
-      if (n_ties == 0 || first(k, *best)) {
-        *best = k;
-        ties[0] = static_cast<ActionIndex>(j);
-        n_ties = 1;
-      } else if (k == *best) {
-        ties[n_ties++] = static_cast<ActionIndex>(j);
-      }
+      ties[n_ties] = static_cast<ActionIndex>(j);
+      n_ties += keys[j] == b ? 1 : 0;
     }
+    *best = b;
     return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
   }
 
   // the j with the highest score, ties uniformly at random
   int choose_curious(int i, float* best_score) {
-    return first_action([&](int j) { return score(i, j); }, [](float a, float b) { return a > b; }, best_score);
+    return first_action(score_ + static_cast<std::size_t>(i) * MaxA, [](float a, float b) { return a > b; },
+                        best_score);
   }
 
   // the j least often in state i's mu-window, ties uniformly at random
   int choose_exploratory(int i) {
-    const MuCount* cnt = mu_count_ + static_cast<std::size_t>(i) * MaxA;
-    int fewest = 0;
-    return first_action([&](int j) { return static_cast<int>(cnt[j]); }, [](int a, int b) { return a < b; }, &fewest);
+    MuCount fewest = 0;
+    return first_action(mu_count_ + static_cast<std::size_t>(i) * MaxA, [](MuCount a, MuCount b) { return a < b; },
+                        &fewest);
   }
 
   // uniform in the box of cluster j, kept when its nearest centre is j;
@@ -596,6 +608,7 @@ class Controller {
   // storage, widest members first
   std::int64_t clogc_sum_[MaxS * MaxA];
   std::uint64_t steps_ = 0;
+  float score_[MaxS * MaxA];  // score(i, j) of each pair, kept by record_transition and the parameters' changes
   Eigen::Matrix<float, SDim, MaxS> sensor_centres_;
   CentreIndex<MaxS, SDim> sensor_index_;  // the same centres, laid out for the search
   Eigen::Matrix<float, MDim, MaxA> motor_centres_;
