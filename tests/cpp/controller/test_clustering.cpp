@@ -1,4 +1,6 @@
 // Epsilon-clustering and nearest-centre lookup.
+#include <limits>
+
 #include "check.hpp"
 #include "evite/controller/clustering.hpp"
 #include "evite/controller/rng.hpp"
@@ -122,6 +124,154 @@ TEST_CASE("every_kernel_gives_the_full_scan_answer") {
   }
   CHECK_EQ(mismatches, 0);
   CHECK(kernels_run >= 300);
+}
+
+// centres for the pruned index: uniform over the IR range, a coarse lattice (duplicates, exact ties across blocks
+// and groups), clumps, a line (seven dimensions constant) and all alike (every box a point)
+static void fill_centres(float* centres, int n, int kind, evite::ctl::PortableRng* rng) {
+  constexpr int kDim = 8;
+  for (int c = 0; c < n; ++c) {
+    const float base = float(rng->below(6)) * 600.0f;
+    const float along = rng->uniform01() * 4095.0f;
+    for (int d = 0; d < kDim; ++d) {
+      float& x = centres[c * kDim + d];
+      switch (kind) {
+        case 0: x = rng->uniform01() * 4095.0f; break;
+        case 1: x = float(rng->below(3)) * 100.0f; break;
+        case 2: x = base + rng->uniform01() * 150.0f * float(1 + d % 3); break;
+        case 3: x = d == 2 ? along : 7.0f; break;
+        default: x = 1234.5f; break;
+      }
+    }
+  }
+}
+
+// a query for those centres: near a centre, on the lattice, anywhere, or far outside every box
+static void fill_query(float* v, const float* centres, int n, int kind, evite::ctl::PortableRng* rng) {
+  constexpr int kDim = 8;
+  const int c = int(rng->below(uint32_t(n)));
+  const int how = int(rng->below(4));
+  for (int d = 0; d < kDim; ++d) {
+    if (kind == 1 && how != 3) v[d] = float(rng->below(5)) * 50.0f;
+    else if (how == 0 || how == 1) v[d] = centres[c * kDim + d] + 40.0f * (rng->uniform01() - 0.5f);
+    else if (how == 2) v[d] = rng->uniform01() * 4095.0f;
+    else v[d] = (rng->uniform01() - 0.5f) * 2.0e5f;
+  }
+}
+
+TEST_CASE("pruned_index_matches_a_full_scan") {
+  // the host build's capacity: k-d ordered blocks with bounding boxes above kPlainUpTo centres in use
+  constexpr int kN = 1280, kDim = 8;
+  using Index = evite::ctl::CentreIndex<kN, kDim>;
+  static_assert(Index::kPruned, "the host capacity is pruned");
+  static float centres[kN * kDim];
+  static Index index;
+  evite::ctl::PortableRng rng(29);
+  const int sizes[] = {1, 8, 33, 65, 100, 192, 193, 200, 511, 513, 660, 1279, 1280};
+  int mismatches = 0, queries = 0, ties = 0;
+  for (int kind = 0; kind < 5; ++kind)
+    for (int n : sizes) {
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      // every centre in exactly one lane
+      static bool seen[kN];
+      for (int c = 0; c < n; ++c) seen[c] = false;
+      for (int k = 0; k < n; ++k) {
+        const int c = index.lane_centre(k);
+        CHECK(c >= 0 && c < n && !seen[c]);
+        if (c >= 0 && c < n) seen[c] = true;
+      }
+      for (int q = 0; q < 150; ++q) {
+        float v[kDim];
+        fill_query(v, centres, n, kind, &rng);
+        const int want = full_scan<kDim>(centres, n, v);
+        for (int c = want + 1; c < n && kind == 1; ++c)
+          ties += squared_distance<kDim>(centres + c * kDim, v) == squared_distance<kDim>(centres + want * kDim, v);
+        mismatches += index.nearest(v) != want;
+        ++queries;
+      }
+    }
+  CHECK_EQ(mismatches, 0);
+  CHECK_EQ(queries, 5 * 13 * 150);
+  CHECK(ties > 0);  // the lattice's queries tie, so the tie rule was exercised
+}
+
+TEST_CASE("pruned_index_ties_go_to_the_lowest_index_across_groups") {
+  // the same point many times over, scattered by the k-d order over blocks and groups: the lowest index wins
+  constexpr int kN = 1280, kDim = 8;
+  static float centres[kN * kDim];
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  evite::ctl::PortableRng rng(31);
+  int mismatches = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 200 + int(rng.below(1081));
+    for (int c = 0; c < n; ++c)
+      for (int d = 0; d < kDim; ++d) centres[c * kDim + d] = float(rng.below(2)) * 1000.0f + float(d);
+    index.build(centres, n);
+    for (int q = 0; q < 64; ++q) {
+      float v[kDim];
+      for (int d = 0; d < kDim; ++d) v[d] = float(rng.below(3)) * 500.0f + float(d);  // equidistant from many
+      mismatches += index.nearest(v) != full_scan<kDim>(centres, n, v);
+    }
+  }
+  CHECK_EQ(mismatches, 0);
+}
+
+TEST_CASE("pruned_index_answers_a_full_scan_for_overflowing_and_non_finite_queries") {
+  constexpr int kN = 1280, kDim = 8;
+  static float centres[kN * kDim];
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  evite::ctl::PortableRng rng(37);
+  fill_centres(centres, 700, 0, &rng);
+  index.build(centres, 700);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float values[] = {1e19f, -1e19f, 3e38f, inf, -inf, __builtin_nanf("")};
+  int mismatches = 0;
+  for (float x : values)
+    for (int at = -1; at < kDim; ++at) {
+      // every component x, or one component x and the others near a centre
+      float v[kDim];
+      for (int d = 0; d < kDim; ++d) v[d] = at < 0 || d == at ? x : centres[5 * kDim + d];
+      mismatches += index.nearest(v) != full_scan<kDim>(centres, 700, v);
+    }
+  CHECK_EQ(mismatches, 0);
+}
+
+TEST_CASE("every_pruned_kernel_gives_the_full_scan_answer") {
+  // the pruned search compiled for any target (SSE2 here), for AVX2 where this processor runs it, and the portable
+  // full scan over the k-d ordered lanes
+  constexpr int kN = 300, kDim = 8;
+  using Index = evite::ctl::CentreIndex<kN, kDim>;
+  static_assert(Index::kPruned, "above kPlainUpTo");
+  static float centres[kN * kDim];
+  static Index index;
+  evite::ctl::PortableRng rng(41);
+  int mismatches = 0, kernels_run = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int kind = trial % 4;
+    const int n = 33 + int(rng.below(kN - 32));
+    fill_centres(centres, n, kind, &rng);
+    index.build(centres, n);
+    float v[kDim];
+    fill_query(v, centres, n, kind, &rng);
+    const int want = full_scan<kDim>(centres, n, v);
+    const auto& t = index.pruned_layout();
+    mismatches += evite::ctl::detail::scan_lanes_scalar<kDim>(index.data(), t.lane_centre, index.blocks(), v) != want;
+    ++kernels_run;
+#ifdef EVITE_CTL_VECTOR_EXT
+    mismatches += evite::ctl::detail::scan_pruned<kN, kDim>(index.data(), t, index.blocks(), v) != want;
+    ++kernels_run;
+#endif
+#ifdef EVITE_CTL_X86_KERNELS
+    if (evite::ctl::detail::cpu_has_avx2()) {
+      mismatches += evite::ctl::detail::scan_pruned_avx2<kN, kDim>(index.data(), t, index.blocks(), v) != want;
+      ++kernels_run;
+    }
+#endif
+    mismatches += index.nearest(v) != want;
+  }
+  CHECK_EQ(mismatches, 0);
+  CHECK(kernels_run >= 200);
 }
 
 TEST_MAIN()
