@@ -258,8 +258,17 @@ class Controller {
     if (n_s_ == 0) return Status::NotConfigured;
     if (!sensors || !motor_out) return Status::BadParameter;
     if (!all_finite(sensors, SDim)) return Status::NonFinite;
+    if (has_prev_ && far_tables_) prefetch_transition(prev_i_, prev_j_);
     const int i = lookup(sensors);
-    if (has_prev_) record_transition(prev_i_, prev_j_, i);
+    // far tables: the transition from another state changes nothing the decision for state i reads (that state's
+    // babbling counter and scores, its mu-window, the generator), so it is recorded after the decision, its count
+    // fetched from memory meanwhile; a transition from state i itself is recorded first
+    const bool record_after = far_tables_ && has_prev_ && prev_i_ != i;
+    const int from_i = prev_i_, from_j = prev_j_;
+    if (record_after)
+      prefetch_count(from_i, from_j, i);
+    else if (has_prev_)
+      record_transition(from_i, from_j, i);
 
     Decision d;
     d.state = i;
@@ -297,6 +306,8 @@ class Controller {
     prev_i_ = i;
     prev_j_ = d.action;
     has_prev_ = true;
+    if (record_after) record_transition(from_i, from_j, i);
+    if (far_tables_) prefetch_window(i, d.action);
     if (info) *info = d;
     return Status::Ok;
   }
@@ -402,6 +413,8 @@ class Controller {
 
  private:
   static constexpr ClogcTable<Lambda> kClogc{};
+  // the bytes of next-state counts and windows beyond which a step asks the memory for them ahead of use
+  static constexpr std::uint64_t kFarTableBytes = std::uint64_t{1} << 20;
 
   static int wrap(int x, std::uint32_t n) { return x >= static_cast<int>(n) ? x - static_cast<int>(n) : x; }
   static int pair(int i, int j) { return i * MaxA + j; }
@@ -422,6 +435,11 @@ class Controller {
     set_params(p, n_a);
     fill_empty_scores();
     n_s_ = n_s;
+    // the next-state counts and windows a step's transition lands in: beyond about a host core's second-level
+    // cache, a step asks the memory for them ahead of use
+    const std::uint64_t row_bytes =
+        static_cast<std::uint64_t>(n_s) * sizeof(WindowCount) + std::uint64_t{p.lam} * sizeof(StateIndex);
+    far_tables_ = static_cast<std::uint64_t>(n_s) * static_cast<std::uint64_t>(n_a) * row_bytes > kFarTableBytes;
     for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = sensor_centres[k];
     sensor_index_.build(sensor_centres_.data(), n_s);
     for (int k = 0; k < n_a * MDim; ++k) {
@@ -454,6 +472,7 @@ class Controller {
     prev_i_ = prev_j_ = 0;
     prev_mode_ = Mode::Babbling;
     prev_used_centre_ = false;
+    far_tables_ = false;
     for (auto& v : prev_motor_) v = 0.0f;
     one_minus_alpha_ = 1.0f - params_.alpha;
     fill_empty_scores();
@@ -536,6 +555,40 @@ class Controller {
     if (k == i) ++stay_count_[p];
     clogc_sum_[p] = sum;
     score_[p] = score(i, j);
+  }
+
+  // Prefetches, where the compiler has them (hints only: they change no value). With hundreds of states the
+  // next-state counts span tens of megabytes and the windows several, so each access of a transition is a cache
+  // miss; a step asks for them ahead: the count that a full window's oldest entry drops while the sensor lookup
+  // runs, the count of the new state while the decision is made, the window slot of the next step's transition at
+  // the end of this one.
+  void prefetch_transition(int i, int j) const {
+#if defined(__GNUC__) || defined(__clang__)
+    const int p = pair(i, j);
+    if (size_[p] == params_.lam)
+      __builtin_prefetch(next_count_ + static_cast<std::size_t>(p) * MaxS + window_.row(p)[head_[p]]);
+#else
+    (void)i;
+    (void)j;
+#endif
+  }
+  void prefetch_count(int i, int j, int k) const {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(next_count_ + static_cast<std::size_t>(pair(i, j)) * MaxS + k);
+#else
+    (void)i;
+    (void)j;
+    (void)k;
+#endif
+  }
+  void prefetch_window(int i, int j) const {
+#if defined(__GNUC__) || defined(__clang__)
+    const int p = pair(i, j);
+    __builtin_prefetch(window_.row(p) + head_[p]);
+#else
+    (void)i;
+    (void)j;
+#endif
   }
 
   // remember action j in state i's mu-window
@@ -628,6 +681,7 @@ class Controller {
   bool has_prev_ = false;
   Mode prev_mode_ = Mode::Babbling;
   bool prev_used_centre_ = false;
+  bool far_tables_ = false;  // the counts and windows of n_s x n_a pairs exceed kFarTableBytes
   std::uint16_t head_[MaxS * MaxA];
   std::uint16_t size_[MaxS * MaxA];
   std::uint16_t mu_head_[MaxS];
