@@ -3,7 +3,7 @@
 # the headers are proven to compile as the firmware compiles them.
 evite_room_tests(controller evite_controller_strict
   rng entropy clustering windows modes sampling table_file ram sensor_space babbling motor_vector table_fit
-  window_storage score_cache large_tables)
+  window_storage score_cache large_tables motor_rivals)
 # test_ram compares its table with the one docs/controller.md prints
 target_compile_definitions(test_controller_ram PRIVATE EVITE_CONTROLLER_DOC="${PROJECT_SOURCE_DIR}/docs/controller.md")
 

@@ -408,11 +408,41 @@ class Controller {
   }
   /// Nearest action cluster of a motor vector (configured controller).
   int classify_motor(const float* a) const { return nearest_centre<MDim>(motor_centres_.data(), n_a_, a); }
+  /// Whether a motor vector v drawn in action cluster j's box is kept: its nearest motor centre is j's
+  /// (classify_motor(v) == j), asked of j's rivals only (find_rivals). v in the box (a few ulps out at most).
+  bool keeps_draw(int j, const float* v) const {
+    const std::uint32_t* rivals = rivals_ + static_cast<std::size_t>(j) * kRivalWords;
+    std::uint32_t any = 0;
+    for (int w = 0; w < kRivalWords; ++w) any |= rivals[w];
+    if (any == 0) return true;
+    // nearest_centre's test with j as the hint: no centre strictly nearer, none as near with a lower index
+    const float dj = squared_distance<MDim>(motor_centres_.data() + j * MDim, v);
+    for (int w = 0; w < kRivalWords; ++w)
+      for (std::uint32_t bits = rivals[w]; bits != 0; bits &= bits - 1) {
+        const int c = w * 32 + lowest_bit(bits);
+        const float* x = motor_centres_.data() + c * MDim;
+        float acc = 0.0f;
+        int d = 0;
+        for (; d < MDim; ++d) {
+          const float diff = x[d] - v[d];
+          acc = acc + diff * diff;
+          if (acc > dj) break;
+        }
+        if (d == MDim && (acc < dj || (acc == dj && c < j))) return false;
+      }
+    return true;
+  }
+  /// Whether action cluster c is one of j's rivals: a centre that may be as near as j's to a point of j's box.
+  bool is_rival(int j, int c) const {
+    return (rivals_[static_cast<std::size_t>(j) * kRivalWords + c / 32] >> (c % 32)) & 1u;
+  }
   /// The generator (for snapshots in tests).
   const PortableRng& rng() const { return rng_; }
 
  private:
   static constexpr ClogcTable<Lambda> kClogc{};
+  static constexpr int kRivalWords = (MaxA + 31) / 32;
+  static_assert(MDim <= 16, "a box's corners are counted in an int");
   // the bytes of next-state counts and windows beyond which a step asks the memory for them ahead of use
   static constexpr std::uint64_t kFarTableBytes = std::uint64_t{1} << 20;
 
@@ -447,6 +477,7 @@ class Controller {
       box_lo_.data()[k] = box_lo[k];
       box_hi_.data()[k] = box_hi[k];
     }
+    find_rivals();
   }
 
   void clear_all() {
@@ -461,6 +492,7 @@ class Controller {
     std::memset(mu_size_, 0, sizeof mu_size_);
     std::memset(mu_count_, 0, sizeof mu_count_);
     std::memset(babble_count_, 0, sizeof babble_count_);
+    std::memset(rivals_, 0, sizeof rivals_);
     sensor_centres_.setZero();
     sensor_index_.build(sensor_centres_.data(), 0);
     motor_centres_.setZero();
@@ -646,7 +678,7 @@ class Controller {
     float v[MDim];
     for (std::uint32_t t = 0; t < params_.sample_tries; ++t) {
       for (int d = 0; d < MDim; ++d) v[d] = lo[d] + rng_.uniform01() * (hi[d] - lo[d]);
-      if (nearest_centre<MDim>(motor_centres_.data(), n_a_, v, j) == j) {
+      if (keeps_draw(j, v)) {
         for (int d = 0; d < MDim; ++d) out[d] = v[d];
         *draws = static_cast<int>(t + 1);
         *used_centre = false;
@@ -656,6 +688,52 @@ class Controller {
     for (int d = 0; d < MDim; ++d) out[d] = motor_centres_(d, j);
     *draws = static_cast<int>(params_.sample_tries);
     *used_centre = true;
+  }
+
+  static int lowest_bit(std::uint32_t x) {
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz(x);
+#else
+    int k = 0;
+    for (; (x & 1u) == 0u; x >>= 1) ++k;
+    return k;
+#endif
+  }
+
+  // For each action cluster j, the clusters c whose centre may be as near as j's to a point of j's box (bit c of
+  // rivals_[j * kRivalWords + c / 32]); a draw in the box is checked against those only. c is left out when, at
+  // every corner v of the box widened by 2^-20 of its extent (a draw may round a few ulps outside the box),
+  // (1 - 2^-20) |v - c|^2 - (1 + 2^-20) |v - j|^2 > 1e-30 in double. That function is concave in v, so its least
+  // value over the box is at a corner; a float squared distance is within 4 roundings (relative 2^-24 each, plus
+  // underflow far below 1e-30) of the exact one, and the double's rounding is smaller still, so every float
+  // distance from c to a draw then exceeds the one from j, and nearest_centre could never answer c.
+  void find_rivals() {
+    std::memset(rivals_, 0, sizeof rivals_);
+    constexpr double kRel = 1.0 / 1048576.0;
+    for (int j = 0; j < n_a_; ++j) {
+      double lo[MDim], hi[MDim];
+      for (int d = 0; d < MDim; ++d) {
+        const double l = box_lo_(d, j), h = box_hi_(d, j);
+        const double pad = ((l < 0 ? -l : l) + (h < 0 ? -h : h) + (h - l)) * kRel + 1e-30;
+        lo[d] = l - pad;
+        hi[d] = h + pad;
+      }
+      for (int c = 0; c < n_a_; ++c) {
+        if (c == j) continue;
+        bool rival = false;
+        for (int corner = 0; corner < (1 << MDim) && !rival; ++corner) {
+          double dc = 0.0, dj = 0.0;
+          for (int d = 0; d < MDim; ++d) {
+            const double x = (corner >> d) & 1 ? hi[d] : lo[d];
+            const double a = x - motor_centres_(d, c), b = x - motor_centres_(d, j);
+            dc = dc + a * a;
+            dj = dj + b * b;
+          }
+          rival = !((1.0 - kRel) * dc - (1.0 + kRel) * dj > 1e-30);
+        }
+        if (rival) rivals_[static_cast<std::size_t>(j) * kRivalWords + c / 32] |= std::uint32_t{1} << (c % 32);
+      }
+    }
   }
 
   // storage, widest members first
@@ -674,6 +752,7 @@ class Controller {
   float prev_motor_[MDim];        // motor_vector hold: the motor vector of the held decision
   std::uint32_t count_at_ = 0;
   std::uint32_t babble_target_ = 1;
+  std::uint32_t rivals_[MaxA * kRivalWords];  // find_rivals: per action cluster, the clusters a draw is checked against
   int n_s_ = 0;
   int n_a_ = 0;
   int prev_i_ = 0;
