@@ -641,20 +641,25 @@ class Controller {
   }
 
   // the action j whose key keys[j] ranks first (first(a, b): a ranks strictly before b), ties uniformly at random
-  // (one draw, and only when there is a tie); *best gets its key. Two passes over the n_a keys: the first key
-  // that no later one outranks, then every j whose key equals it, in index order (the keys are never NaN).
+  // (one draw, and only when there is a tie: the draw-th of the tied actions in index order); *best gets its key.
+  // Two passes over the n_a keys (never NaN): the first key that no later one outranks, and where it is, then how
+  // many equal it.
   template <class T, class First>
   int first_action(const T* keys, First first, T* best) {
     T b = keys[0];
-    for (int j = 1; j < n_a_; ++j) b = first(keys[j], b) ? keys[j] : b;
-    ActionIndex ties[MaxA];
-    int n_ties = 0;
-    for (int j = 0; j < n_a_; ++j) {
-      ties[n_ties] = static_cast<ActionIndex>(j);
-      n_ties += keys[j] == b ? 1 : 0;
+    int at = 0;
+    for (int j = 1; j < n_a_; ++j) {
+      const bool ahead = first(keys[j], b);
+      b = ahead ? keys[j] : b;
+      at = ahead ? j : at;
     }
+    int n_ties = 0;
+    for (int j = 0; j < n_a_; ++j) n_ties += keys[j] == b ? 1 : 0;
     *best = b;
-    return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
+    if (n_ties == 1) return at;
+    std::uint32_t k = rng_.below(static_cast<std::uint32_t>(n_ties));
+    for (int j = at;; ++j)
+      if (keys[j] == b && k-- == 0) return j;
   }
 
   // the j with the highest score, ties uniformly at random
