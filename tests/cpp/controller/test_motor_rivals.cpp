@@ -13,7 +13,8 @@ using C = Controller<2, 32, 8, 8>;
 
 // n_a motor clusters of one kind: 0 random centres and boxes (overlapping), 1 a coarse lattice (duplicate centres,
 // ties on the bisectors, boxes reaching over the neighbours), 2 a spiral of isolated boxes (the benchmark's), 3 tiny
-// and huge coordinates
+// and large coordinates, 4 boxes near the origin with some centres so far out that float distances overflow (they
+// all become infinite and tie, the lowest index winning)
 static Outcome configure_kind(C* c, int kind, int n_a, PortableRng* r) {
   const float s[2 * 8] = {0, 0, 0, 0, 0, 0, 0, 0, 1000, 0, 0, 0, 0, 0, 0, 0};
   float m[32 * 2], lo[32 * 2], hi[32 * 2];
@@ -35,15 +36,21 @@ static Outcome configure_kind(C* c, int kind, int n_a, PortableRng* r) {
           centre = -900.0f + 150.0f * static_cast<float>(d == 0 ? j % 12 : j / 12);
           below = above = 60.0f;
           break;
-        default:
+        case 3:
           centre = (r->below(2) == 0 ? 1e-20f : 3e4f) * (r->uniform01() - 0.5f);
           below = centre * centre * r->uniform01() + 1e-25f;
           above = 1e-3f * r->uniform01();
           break;
+        default: {
+          const float far[4] = {1e19f, 2.5e35f, 1e37f, 1.7e38f};  // 1e19: near enough not to overflow
+          centre = far[r->below(4)] * (r->uniform01() < 0.5f ? -1.0f : 1.0f) * (0.5f + r->uniform01());
+          below = above = 100.0f * r->uniform01();
+          break;
+        }
       }
       m[2 * j + d] = centre;
-      lo[2 * j + d] = centre - below;
-      hi[2 * j + d] = centre + above;
+      lo[2 * j + d] = kind == 4 ? -600.0f + 150.0f * static_cast<float>(j % 8) - below : centre - below;
+      hi[2 * j + d] = kind == 4 ? -600.0f + 150.0f * static_cast<float>(j % 8) + above : centre + above;
     }
   ControllerParams p = evite_test::params(8, 8);
   return c->configure(p, 2, n_a, s, m, lo, hi);
@@ -51,13 +58,15 @@ static Outcome configure_kind(C* c, int kind, int n_a, PortableRng* r) {
 
 // points of cluster j's box: its corners, edge midpoints, a lattice of sixteenths, and draws as a step makes them
 // (lo + u (hi - lo), u on the grid k 2^-24, its extremes included); returns how many disagreed with a full scan
+// hinted with j, the test a draw had before the rivals (it differs from classify_motor only for a NaN draw, which
+// keeps the hint)
 static int disagreements(const C& c, int j, PortableRng* r, int* kept, int* refused) {
   const float* lo = c.box_lo(j);
   const float* hi = c.box_hi(j);
   int bad = 0;
   auto check = [&](const float v[2]) {
     const bool keep = c.keeps_draw(j, v);
-    bad += keep != (c.classify_motor(v) == j);
+    bad += keep != (nearest_centre<2>(c.motor_centre(0), c.n_action_clusters(), v, j) == j);
     ++(keep ? *kept : *refused);
   };
   for (int a = 0; a <= 16; ++a)
@@ -83,7 +92,7 @@ TEST_CASE("a_draw_is_kept_exactly_when_its_nearest_centre_is_the_clusters") {
   PortableRng r(43);
   static C c(1);
   int bad = 0, kept = 0, refused = 0, rivalries = 0;
-  for (int kind = 0; kind < 4; ++kind)
+  for (int kind = 0; kind < 5; ++kind)
     for (int trial = 0; trial < 12; ++trial) {
       const int n_a = 1 + static_cast<int>(r.below(32));
       CHECK(configure_kind(&c, kind, n_a, &r).ok());
@@ -117,6 +126,33 @@ TEST_CASE("isolated_boxes_have_no_rivals_and_overlapping_ones_do") {
   const float hi_clear[2 * 2] = {40, 10, 110, 10};
   CHECK(c.configure(evite_test::params(8, 8), 1, 2, s, m, lo, hi_clear).ok());
   CHECK(!c.is_rival(0, 1));
+}
+
+TEST_CASE("distances_that_overflow_tie_so_far_clusters_are_rivals") {
+  // the fuzzer's table: centre 0 at y = -1.7e38, cluster 1's box near the origin with its centre at x = -2.5e35;
+  // from that box both float distances overflow to infinity and tie, so centre 0 is every draw's nearest
+  static C c(1);
+  const float s[2 * 8] = {};
+  const float m[2 * 2] = {-500.0f, -1.7147e38f, -2.53124e35f, 0.0f};
+  const float lo[2 * 2] = {-600.0f, -100.012f, 400.0f, -100.0f};
+  const float hi[2 * 2] = {-400.0f, 100.0f, 600.0f, 100.0f};
+  CHECK(c.configure(evite_test::params(8, 8), 1, 2, s, m, lo, hi).ok());
+  CHECK(c.is_rival(1, 0));
+  const float v[2] = {500.0f, 0.0f};
+  CHECK_EQ(c.classify_motor(v), 0);
+  CHECK(!c.keeps_draw(1, v));
+  PortableRng r(59);
+  int kept = 0, refused = 0;
+  CHECK_EQ(disagreements(c, 0, &r, &kept, &refused) + disagreements(c, 1, &r, &kept, &refused), 0);
+  // a box whose extent overflows a float: its draws are infinite or NaN
+  const float m3[3 * 2] = {0.0f, 0.0f, 10.0f, 0.0f, 20.0f, 0.0f};
+  const float lo3[3 * 2] = {-1.0f, -1.0f, 9.0f, -1.0f, -3e38f, -1.0f};
+  const float hi3[3 * 2] = {1.0f, 1.0f, 11.0f, 1.0f, 3e38f, 1.0f};
+  CHECK(c.configure(evite_test::params(8, 8), 1, 3, s, m3, lo3, hi3).ok());
+  CHECK(c.is_rival(2, 0) && c.is_rival(2, 1));
+  int bad = 0;
+  for (int j = 0; j < 3; ++j) bad += disagreements(c, j, &r, &kept, &refused);
+  CHECK_EQ(bad, 0);
 }
 
 TEST_CASE("a_loaded_table_finds_its_rivals_again") {

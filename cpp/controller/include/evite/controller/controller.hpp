@@ -708,10 +708,12 @@ class Controller {
   // For each action cluster j, the clusters c whose centre may be as near as j's to a point of j's box (bit c of
   // rivals_[j * kRivalWords + c / 32]); a draw in the box is checked against those only. c is left out when, at
   // every corner v of the box widened by 2^-20 of its extent (a draw may round a few ulps outside the box),
-  // (1 - 2^-20) |v - c|^2 - (1 + 2^-20) |v - j|^2 > 1e-30 in double. That function is concave in v, so its least
-  // value over the box is at a corner; a float squared distance is within 4 roundings (relative 2^-24 each, plus
-  // underflow far below 1e-30) of the exact one, and the double's rounding is smaller still, so every float
-  // distance from c to a draw then exceeds the one from j, and nearest_centre could never answer c.
+  // (1 - 2^-20) |v - c|^2 - (1 + 2^-20) |v - j|^2 > 1e-30 in double, and both squared distances stay below 2^120.
+  // That function is concave in v, so its least value over the box is at a corner; a float squared distance below
+  // 2^120 does not overflow and is within 4 roundings (relative 2^-24 each, plus underflow far below 1e-30) of the
+  // exact one, and the double's rounding is smaller still, so every float distance from c to a draw then exceeds
+  // the one from j, and nearest_centre could never answer c. (Distances that overflow a float are all infinite and
+  // tie: a box that far from a centre, or whose draws overflow, has every cluster for a rival.)
   void find_rivals() {
     std::memset(rivals_, 0, sizeof rivals_);
     constexpr double kRel = 1.0 / 1048576.0;
@@ -734,7 +736,8 @@ class Controller {
             dc = dc + a * a;
             dj = dj + b * b;
           }
-          rival = !((1.0 - kRel) * dc - (1.0 + kRel) * dj > 1e-30);
+          constexpr double kFloatSafe = 1329227995784915872903807060280344576.0;  // 2^120
+          rival = !((1.0 - kRel) * dc - (1.0 + kRel) * dj > 1e-30) || !(dc < kFloatSafe) || !(dj < kFloatSafe);
         }
         if (rival) rivals_[static_cast<std::size_t>(j) * kRivalWords + c / 32] |= std::uint32_t{1} << (c % 32);
       }
