@@ -127,7 +127,8 @@ TEST_CASE("every_kernel_gives_the_full_scan_answer") {
 }
 
 // centres for the pruned index: uniform over the IR range, a coarse lattice (duplicates, exact ties across blocks
-// and groups), clumps, a line (seven dimensions constant) and all alike (every box a point)
+// and groups), clumps, a line (seven dimensions constant), all alike (every box a point), and some so far out that
+// distances and bounds overflow to infinity
 static void fill_centres(float* centres, int n, int kind, evite::ctl::PortableRng* rng) {
   constexpr int kDim = 8;
   for (int c = 0; c < n; ++c) {
@@ -140,7 +141,8 @@ static void fill_centres(float* centres, int n, int kind, evite::ctl::PortableRn
         case 1: x = float(rng->below(3)) * 100.0f; break;
         case 2: x = base + rng->uniform01() * 150.0f * float(1 + d % 3); break;
         case 3: x = d == 2 ? along : 7.0f; break;
-        default: x = 1234.5f; break;
+        case 4: x = 1234.5f; break;
+        default: x = rng->below(3) == 0 ? (rng->uniform01() - 0.5f) * 3e38f : rng->uniform01() * 4095.0f; break;
       }
     }
   }
@@ -169,7 +171,7 @@ TEST_CASE("pruned_index_matches_a_full_scan") {
   evite::ctl::PortableRng rng(29);
   const int sizes[] = {1, 8, 33, 65, 100, 192, 193, 200, 511, 513, 660, 1279, 1280};
   int mismatches = 0, queries = 0, ties = 0;
-  for (int kind = 0; kind < 5; ++kind)
+  for (int kind = 0; kind < 6; ++kind)
     for (int n : sizes) {
       fill_centres(centres, n, kind, &rng);
       index.build(centres, n);
@@ -192,7 +194,7 @@ TEST_CASE("pruned_index_matches_a_full_scan") {
       }
     }
   CHECK_EQ(mismatches, 0);
-  CHECK_EQ(queries, 5 * 13 * 150);
+  CHECK_EQ(queries, 6 * 13 * 150);
   CHECK(ties > 0);  // the lattice's queries tie, so the tie rule was exercised
 }
 
@@ -248,7 +250,7 @@ TEST_CASE("every_pruned_kernel_gives_the_full_scan_answer") {
   evite::ctl::PortableRng rng(41);
   int mismatches = 0, kernels_run = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const int kind = trial % 4;
+    const int kind = trial % 6;
     const int n = 33 + int(rng.below(kN - 32));
     fill_centres(centres, n, kind, &rng);
     index.build(centres, n);
