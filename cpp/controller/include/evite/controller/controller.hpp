@@ -258,8 +258,17 @@ class Controller {
     if (n_s_ == 0) return Status::NotConfigured;
     if (!sensors || !motor_out) return Status::BadParameter;
     if (!all_finite(sensors, SDim)) return Status::NonFinite;
+    if (has_prev_ && far_tables_) prefetch_transition(prev_i_, prev_j_);
     const int i = lookup(sensors);
-    if (has_prev_) record_transition(prev_i_, prev_j_, i);
+    // far tables: the transition from another state changes nothing the decision for state i reads (that state's
+    // babbling counter and scores, its mu-window, the generator), so it is recorded after the decision, its count
+    // fetched from memory meanwhile; a transition from state i itself is recorded first
+    const bool record_after = far_tables_ && has_prev_ && prev_i_ != i;
+    const int from_i = prev_i_, from_j = prev_j_;
+    if (record_after)
+      prefetch_count(from_i, from_j, i);
+    else if (has_prev_)
+      record_transition(from_i, from_j, i);
 
     Decision d;
     d.state = i;
@@ -297,6 +306,8 @@ class Controller {
     prev_i_ = i;
     prev_j_ = d.action;
     has_prev_ = true;
+    if (record_after) record_transition(from_i, from_j, i);
+    if (far_tables_) prefetch_window(i, d.action);
     if (info) *info = d;
     return Status::Ok;
   }
@@ -361,8 +372,11 @@ class Controller {
   }
   /// Fixed-point sum of c ln c over S(i, j) (units 2^-32), for exact checks.
   std::int64_t clogc_sum(int i, int j) const { return clogc_sum_[pair(i, j)]; }
-  /// The score (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j)).
-  float score(int i, int j) const { return one_minus_alpha_ * q(i, j) + params_.alpha * (1.0f - stay_probability(i, j)); }
+  /// The score (1 - alpha) Q(i, j) + alpha (1 - Pr(stay | i, j)), computed from the window's counts.
+  float score(int i, int j) const { return score_of(q(i, j), stay_probability(i, j)); }
+  /// The score the curious mode reads: score(i, j) as it was stored when S(i, j) or the parameters last changed,
+  /// the same float bit for bit.
+  float cached_score(int i, int j) const { return score_[pair(i, j)]; }
   /// Entries in state i's mu-window.
   int mu_window_size(int i) const { return mu_size_[i]; }
   /// How often action j is in state i's mu-window.
@@ -394,11 +408,46 @@ class Controller {
   }
   /// Nearest action cluster of a motor vector (configured controller).
   int classify_motor(const float* a) const { return nearest_centre<MDim>(motor_centres_.data(), n_a_, a); }
+  /// Whether a motor vector v drawn in action cluster j's box is kept: its nearest motor centre is j's
+  /// (classify_motor(v) == j), asked of j's rivals only (find_rivals). v in the box (a few ulps out at most).
+  bool keeps_draw(int j, const float* v) const {
+    const std::uint32_t* rivals = rivals_ + static_cast<std::size_t>(j) * kRivalWords;
+    std::uint32_t any = 0;
+    for (int w = 0; w < kRivalWords; ++w) any |= rivals[w];
+    if (any == 0) return true;
+    // nearest_centre's test with j as the hint: no centre strictly nearer, none as near with a lower index
+    const float dj = squared_distance<MDim>(motor_centres_.data() + j * MDim, v);
+    for (int w = 0; w < kRivalWords; ++w)
+      for (std::uint32_t bits = rivals[w]; bits != 0; bits &= bits - 1) {
+        const int c = w * 32 + lowest_bit(bits);
+        const float* x = motor_centres_.data() + c * MDim;
+        float acc = 0.0f;
+        int d = 0;
+        for (; d < MDim; ++d) {
+          const float diff = x[d] - v[d];
+          acc = acc + diff * diff;
+          if (acc > dj) break;
+        }
+        if (d == MDim && (acc < dj || (acc == dj && c < j))) return false;
+      }
+    return true;
+  }
+  /// Whether action cluster c is one of j's rivals: a centre that may be as near as j's to a point of j's box.
+  bool is_rival(int j, int c) const {
+    return (rivals_[static_cast<std::size_t>(j) * kRivalWords + c / 32] >> (c % 32)) & 1u;
+  }
   /// The generator (for snapshots in tests).
   const PortableRng& rng() const { return rng_; }
 
  private:
   static constexpr ClogcTable<Lambda> kClogc{};
+  static constexpr int kRivalWords = (MaxA + 31) / 32;
+  static_assert(MDim <= 16, "a box's corners are counted in an int");
+  // the bytes of next-state counts and windows beyond which a step asks the memory for them ahead of use
+  static constexpr std::uint64_t kFarTableBytes = std::uint64_t{1} << 20;
+
+  // the curious score of a pair whose window has entropy q and staying probability stay
+  float score_of(float q, float stay) const { return one_minus_alpha_ * q + params_.alpha * (1.0f - stay); }
 
   static int wrap(int x, std::uint32_t n) { return x >= static_cast<int>(n) ? x - static_cast<int>(n) : x; }
   static int pair(int i, int j) { return i * MaxA + j; }
@@ -417,7 +466,13 @@ class Controller {
                const Floats& box_lo, const Floats& box_hi) {
     clear_all(n_s, n_a);
     set_params(p, n_a);
+    fill_empty_scores(n_s);
     n_s_ = n_s;
+    // the next-state counts and windows a step's transition lands in: beyond about a host core's second-level
+    // cache, a step asks the memory for them ahead of use
+    const std::uint64_t row_bytes =
+        static_cast<std::uint64_t>(n_s) * sizeof(WindowCount) + std::uint64_t{p.lam} * sizeof(StateIndex);
+    far_tables_ = static_cast<std::uint64_t>(n_s) * static_cast<std::uint64_t>(n_a) * row_bytes > kFarTableBytes;
     for (int k = 0; k < n_s * SDim; ++k) sensor_centres_.data()[k] = sensor_centres[k];
     sensor_index_.build(sensor_centres_.data(), n_s);
     for (int k = 0; k < n_a * MDim; ++k) {
@@ -425,6 +480,7 @@ class Controller {
       box_lo_.data()[k] = box_lo[k];
       box_hi_.data()[k] = box_hi[k];
     }
+    find_rivals();
   }
 
   // The tables are emptied for the n_s x n_a clusters being installed only: every read of a table is of a
@@ -445,6 +501,7 @@ class Controller {
     std::memset(mu_head_, 0, n_s * sizeof mu_head_[0]);
     std::memset(mu_size_, 0, n_s * sizeof mu_size_[0]);
     std::memset(babble_count_, 0, n_s * sizeof babble_count_[0]);
+    std::memset(rivals_, 0, sizeof rivals_);
     sensor_centres_.setZero();
     sensor_index_.build(sensor_centres_.data(), 0);
     motor_centres_.setZero();
@@ -456,8 +513,17 @@ class Controller {
     prev_i_ = prev_j_ = 0;
     prev_mode_ = Mode::Babbling;
     prev_used_centre_ = false;
+    far_tables_ = false;
     for (auto& v : prev_motor_) v = 0.0f;
     one_minus_alpha_ = 1.0f - params_.alpha;
+    fill_empty_scores(n_s);
+  }
+
+  // every window of the n_s states' pairs is empty: each one's cached score is that of an empty window (Q and
+  // Pr(stay) 0) under the current parameters, by score's own expression
+  void fill_empty_scores(int n_s) {
+    const float empty = score_of(0.0f, 0.0f);
+    for (std::size_t p = 0; p < static_cast<std::size_t>(n_s) * MaxA; ++p) score_[p] = empty;
   }
 
   // checked parameters and what follows from them: the pair size at which a
@@ -529,6 +595,41 @@ class Controller {
     cnt[k] = static_cast<WindowCount>(c + 1);
     if (k == i) ++stay_count_[p];
     clogc_sum_[p] = sum;
+    score_[p] = score(i, j);
+  }
+
+  // Prefetches, where the compiler has them (hints only: they change no value). With hundreds of states the
+  // next-state counts span tens of megabytes and the windows several, so each access of a transition is a cache
+  // miss; a step asks for them ahead: the count that a full window's oldest entry drops while the sensor lookup
+  // runs, the count of the new state while the decision is made, the window slot of the next step's transition at
+  // the end of this one.
+  void prefetch_transition(int i, int j) const {
+#if defined(__GNUC__) || defined(__clang__)
+    const int p = pair(i, j);
+    if (size_[p] == params_.lam)
+      __builtin_prefetch(next_count_ + static_cast<std::size_t>(p) * MaxS + window_.row(p)[head_[p]]);
+#else
+    (void)i;
+    (void)j;
+#endif
+  }
+  void prefetch_count(int i, int j, int k) const {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(next_count_ + static_cast<std::size_t>(pair(i, j)) * MaxS + k);
+#else
+    (void)i;
+    (void)j;
+    (void)k;
+#endif
+  }
+  void prefetch_window(int i, int j) const {
+#if defined(__GNUC__) || defined(__clang__)
+    const int p = pair(i, j);
+    __builtin_prefetch(window_.row(p) + head_[p]);
+#else
+    (void)i;
+    (void)j;
+#endif
   }
 
   // remember action j in state i's mu-window
@@ -548,35 +649,39 @@ class Controller {
     ++cnt[j];
   }
 
-  // the action j whose key(j) ranks first (first(a, b): a ranks strictly before b), ties uniformly at random
-  // (one draw, and only when there is a tie); *best gets its key
-  template <class Key, class T, class First>
-  int first_action(Key key, First first, T* best) {
-    ActionIndex ties[MaxA];
-    int n_ties = 0;
-    for (int j = 0; j < n_a_; ++j) {
-      const T k = key(j);
-      if (n_ties == 0 || first(k, *best)) {
-        *best = k;
-        ties[0] = static_cast<ActionIndex>(j);
-        n_ties = 1;
-      } else if (k == *best) {
-        ties[n_ties++] = static_cast<ActionIndex>(j);
-      }
+  // the action j whose key keys[j] ranks first (first(a, b): a ranks strictly before b), ties uniformly at random
+  // (one draw, and only when there is a tie: the draw-th of the tied actions in index order); *best gets its key.
+  // Two passes over the n_a keys (never NaN): the first key that no later one outranks, and where it is, then how
+  // many equal it.
+  template <class T, class First>
+  int first_action(const T* keys, First first, T* best) {
+    T b = keys[0];
+    int at = 0;
+    for (int j = 1; j < n_a_; ++j) {
+      const bool ahead = first(keys[j], b);
+      b = ahead ? keys[j] : b;
+      at = ahead ? j : at;
     }
-    return n_ties == 1 ? ties[0] : ties[rng_.below(static_cast<std::uint32_t>(n_ties))];
+    int n_ties = 0;
+    for (int j = 0; j < n_a_; ++j) n_ties += keys[j] == b ? 1 : 0;
+    *best = b;
+    if (n_ties == 1) return at;
+    std::uint32_t k = rng_.below(static_cast<std::uint32_t>(n_ties));
+    for (int j = at;; ++j)
+      if (keys[j] == b && k-- == 0) return j;
   }
 
   // the j with the highest score, ties uniformly at random
   int choose_curious(int i, float* best_score) {
-    return first_action([&](int j) { return score(i, j); }, [](float a, float b) { return a > b; }, best_score);
+    return first_action(score_ + static_cast<std::size_t>(i) * MaxA, [](float a, float b) { return a > b; },
+                        best_score);
   }
 
   // the j least often in state i's mu-window, ties uniformly at random
   int choose_exploratory(int i) {
-    const MuCount* cnt = mu_count_ + static_cast<std::size_t>(i) * MaxA;
-    int fewest = 0;
-    return first_action([&](int j) { return static_cast<int>(cnt[j]); }, [](int a, int b) { return a < b; }, &fewest);
+    MuCount fewest = 0;
+    return first_action(mu_count_ + static_cast<std::size_t>(i) * MaxA, [](MuCount a, MuCount b) { return a < b; },
+                        &fewest);
   }
 
   // uniform in the box of cluster j, kept when its nearest centre is j;
@@ -587,7 +692,7 @@ class Controller {
     float v[MDim];
     for (std::uint32_t t = 0; t < params_.sample_tries; ++t) {
       for (int d = 0; d < MDim; ++d) v[d] = lo[d] + rng_.uniform01() * (hi[d] - lo[d]);
-      if (nearest_centre<MDim>(motor_centres_.data(), n_a_, v, j) == j) {
+      if (keeps_draw(j, v)) {
         for (int d = 0; d < MDim; ++d) out[d] = v[d];
         *draws = static_cast<int>(t + 1);
         *used_centre = false;
@@ -599,9 +704,59 @@ class Controller {
     *used_centre = true;
   }
 
+  static int lowest_bit(std::uint32_t x) {
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz(x);
+#else
+    int k = 0;
+    for (; (x & 1u) == 0u; x >>= 1) ++k;
+    return k;
+#endif
+  }
+
+  // For each action cluster j, the clusters c whose centre may be as near as j's to a point of j's box (bit c of
+  // rivals_[j * kRivalWords + c / 32]); a draw in the box is checked against those only. c is left out when, at
+  // every corner v of the box widened by 2^-20 of its extent (a draw may round a few ulps outside the box),
+  // (1 - 2^-20) |v - c|^2 - (1 + 2^-20) |v - j|^2 > 1e-30 in double, and both squared distances stay below 2^120.
+  // That function is concave in v, so its least value over the box is at a corner; a float squared distance below
+  // 2^120 does not overflow and is within 4 roundings (relative 2^-24 each, plus underflow far below 1e-30) of the
+  // exact one, and the double's rounding is smaller still, so every float distance from c to a draw then exceeds
+  // the one from j, and nearest_centre could never answer c. (Distances that overflow a float are all infinite and
+  // tie: a box that far from a centre, or whose draws overflow, has every cluster for a rival.)
+  void find_rivals() {
+    std::memset(rivals_, 0, sizeof rivals_);
+    constexpr double kRel = 1.0 / 1048576.0;
+    for (int j = 0; j < n_a_; ++j) {
+      double lo[MDim], hi[MDim];
+      for (int d = 0; d < MDim; ++d) {
+        const double l = box_lo_(d, j), h = box_hi_(d, j);
+        const double pad = ((l < 0 ? -l : l) + (h < 0 ? -h : h) + (h - l)) * kRel + 1e-30;
+        lo[d] = l - pad;
+        hi[d] = h + pad;
+      }
+      for (int c = 0; c < n_a_; ++c) {
+        if (c == j) continue;
+        bool rival = false;
+        for (int corner = 0; corner < (1 << MDim) && !rival; ++corner) {
+          double dc = 0.0, dj = 0.0;
+          for (int d = 0; d < MDim; ++d) {
+            const double x = (corner >> d) & 1 ? hi[d] : lo[d];
+            const double a = x - motor_centres_(d, c), b = x - motor_centres_(d, j);
+            dc = dc + a * a;
+            dj = dj + b * b;
+          }
+          constexpr double kFloatSafe = 1329227995784915872903807060280344576.0;  // 2^120
+          rival = !((1.0 - kRel) * dc - (1.0 + kRel) * dj > 1e-30) || !(dc < kFloatSafe) || !(dj < kFloatSafe);
+        }
+        if (rival) rivals_[static_cast<std::size_t>(j) * kRivalWords + c / 32] |= std::uint32_t{1} << (c % 32);
+      }
+    }
+  }
+
   // storage, widest members first
   std::int64_t clogc_sum_[MaxS * MaxA];
   std::uint64_t steps_ = 0;
+  float score_[MaxS * MaxA];  // score(i, j) of each pair, kept by record_transition and the parameters' changes
   Eigen::Matrix<float, SDim, MaxS> sensor_centres_;
   CentreIndex<MaxS, SDim> sensor_index_;  // the same centres, laid out for the search
   Eigen::Matrix<float, MDim, MaxA> motor_centres_;
@@ -614,6 +769,7 @@ class Controller {
   float prev_motor_[MDim];        // motor_vector hold: the motor vector of the held decision
   std::uint32_t count_at_ = 0;
   std::uint32_t babble_target_ = 1;
+  std::uint32_t rivals_[MaxA * kRivalWords];  // find_rivals: per action cluster, the clusters a draw is checked against
   int n_s_ = 0;
   int n_a_ = 0;
   int prev_i_ = 0;
@@ -621,6 +777,7 @@ class Controller {
   bool has_prev_ = false;
   Mode prev_mode_ = Mode::Babbling;
   bool prev_used_centre_ = false;
+  bool far_tables_ = false;  // the counts and windows of n_s x n_a pairs exceed kFarTableBytes
   std::uint16_t head_[MaxS * MaxA];
   std::uint16_t size_[MaxS * MaxA];
   std::uint16_t mu_head_[MaxS];
