@@ -232,3 +232,37 @@ def test_an_executor_says_whether_its_tasks_run_in_processes_of_their_own():
         assert not one.apart and two.apart
     with DaskExecutor(workers=1, processes=False) as threads, DaskExecutor(workers=1, processes=True) as procs:
         assert not threads.apart and procs.apart
+
+
+@pytest.mark.slow
+def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tmp_path):
+    # Ctrl-C to the caller alone (not its workers) during phase 2, with the background thread of the overlapped
+    # stages alive: the call ends within seconds, interrupted, and leaves no process behind
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--workers", "2", "--no-progress",
+           "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 180
+        while not list(out.glob("runs/*/*/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert list(out.glob("runs/*/*/*.npz")), "phase 2 did not begin"
+        time.sleep(1.0)
+        tree = _descendants(proc.pid)
+        assert len(tree) >= 3
+        proc.send_signal(signal.SIGINT)
+        t = time.monotonic()
+        proc.wait(timeout=30)
+        assert time.monotonic() - t < 10, "the interrupt waited for the background's runs"
+        assert proc.returncode == 130 and b"interrupted" in proc.stderr.read()
+        alive, _ = _wait_gone(tree, seconds=10)
+        assert alive == set(), f"still running after the interrupt: {sorted(alive)}"
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()

@@ -193,7 +193,7 @@ class _Background:
     """Work this process hands to one thread of its own and goes on meanwhile, one piece at a time and in order:
     ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With an executor whose tasks
     run in this process (``apart`` false), both do the work at once. Leaving the ``with`` waits for what was
-    handed out (on an error, only for what is running)."""
+    handed out; on an error it cancels what has not begun and waits for nothing."""
 
     def __init__(self, executor):
         self._executor = executor
@@ -217,7 +217,9 @@ class _Background:
         return self.run(lambda: next(iter(self._executor.map_unordered(fn, [item]))))
 
     def __exit__(self, kind, *exc):
-        self._pool.shutdown(wait=True, cancel_futures=kind is not None)
+        # on an error or an interrupt, no wait: the executor, closed next by its owner, ends the workers' tasks
+        # that the thread waits on
+        self._pool.shutdown(wait=kind is None, cancel_futures=kind is not None)
 
 
 def _timed_pages(config: Config, out: Path, executor, phase1_root: Path) -> tuple[dict, float]:
