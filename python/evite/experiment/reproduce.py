@@ -183,35 +183,56 @@ def run_one(task: dict) -> str:
 
 def discretisation_task(task: dict) -> tuple[str, float]:
     """:func:`ensure_discretisation` of a phase-1 folder under a config (a task: ``phase1``, ``config`` as a
-    dict); returns (its file, the seconds it took in its worker)."""
+    dict, ``progress``: the restarts' bars); returns (its file, the seconds it took where it ran)."""
     t = time.perf_counter()
-    path, _ = ensure_discretisation(Path(task["phase1"]), Config().with_values(task["config"]))
+    path, _ = ensure_discretisation(Path(task["phase1"]), Config().with_values(task["config"]),
+                                   progress=task.get("progress", False))
     return str(path), time.perf_counter() - t
 
 
 class _Background:
     """Work this process hands to one thread of its own and goes on meanwhile, one piece at a time and in order:
-    ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With an executor whose tasks
-    run in this process (``apart`` false), both do the work at once. Leaving the ``with`` waits for what was
-    handed out; on an error it cancels what has not begun and waits for nothing."""
+    ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With ``apart`` false (an
+    executor whose tasks run in this process, or work that must show its progress bars), both do the work at once.
+    Leaving the ``with`` waits for what was handed out; on an error it cancels what has not begun and waits for
+    nothing. The thread is a daemon: an interrupted call exits without waiting on work its closed executor will
+    never finish."""
 
-    def __init__(self, executor):
+    def __init__(self, executor, *, apart: bool | None = None):
         self._executor = executor
+        self._apart = executor.apart if apart is None else apart
 
     def __enter__(self):
-        from concurrent.futures import ThreadPoolExecutor
+        import queue
+        import threading
 
-        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="evite-background")
+        self._jobs = queue.SimpleQueue()
+        self._cancelled = False
+        self._thread = threading.Thread(target=self._serve, name="evite-background", daemon=True)
+        self._thread.start()
         return self
 
+    def _serve(self):
+        while (job := self._jobs.get()) is not None:
+            future, fn, args = job
+            if self._cancelled:
+                future.cancel()
+            if not future.set_running_or_notify_cancel():
+                continue
+            try:
+                future.set_result(fn(*args))
+            except BaseException as e:  # noqa: BLE001  (the caller gets it from the future)
+                future.set_exception(e)
+
     def run(self, fn, *args):
-        if self._executor.apart:
-            return self._pool.submit(fn, *args)
         from concurrent.futures import Future
 
-        done = Future()
-        done.set_result(fn(*args))
-        return done
+        future = Future()
+        if self._apart:
+            self._jobs.put((future, fn, args))
+        else:
+            future.set_result(fn(*args))
+        return future
 
     def task(self, fn, item):
         return self.run(lambda: next(iter(self._executor.map_unordered(fn, [item]))))
@@ -219,7 +240,10 @@ class _Background:
     def __exit__(self, kind, *exc):
         # on an error or an interrupt, no wait: the executor, closed next by its owner, ends the workers' tasks
         # that the thread waits on
-        self._pool.shutdown(wait=kind is None, cancel_futures=kind is not None)
+        self._cancelled = kind is not None
+        self._jobs.put(None)
+        if kind is None:
+            self._thread.join()
 
 
 def _timed_pages(config: Config, out: Path, executor, phase1_root: Path) -> tuple[dict, float]:
@@ -345,14 +369,18 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
     stages = dict.fromkeys(("phase1", "kmeans", "phase2", "report", "replay_pages"), 0.0)
     # each phase 1's k-means runs in a worker while the next phase 1 runs (its rollouts take the other workers)
+    # (with progress bars, every stage runs in turn instead, each under its own bar: two stages at once would
+    # share the one stderr, and a bar would no longer say which stage the call is in)
+    overlap = executor.apart and not progress
     made = {}
     per_method = dict.fromkeys(config.experiment.methods, 0.0)
-    with _Background(executor) as background:
+    with _Background(executor, apart=overlap) as background:
         for key, (d, c) in p1.items():
             t = time.perf_counter()
             folder = ensure_phase1(c, d, executor=executor, progress=progress)
             stages["phase1"] += time.perf_counter() - t
-            made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict()})
+            made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict(),
+                                                              "progress": progress})
         # the k-means done by now (read once: one that ends meanwhile counts as running); one that failed stops
         # the call before phase 2
         done = {key for key, future in made.items() if future.done()}
@@ -387,7 +415,7 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             stages["kmeans"] += future.result()[1]
 
     # the replay pages' runs go to the workers while this process writes the report: both read only the run files
-    with _Background(executor) as background:
+    with _Background(executor, apart=overlap) as background:
         pages = background.run(_timed_pages, config, out, executor, p1_root) if replay_pages else None
         t = time.perf_counter()
         desc = "report: Table 1, stats, Fig. 2 and Fig. 3" + (" (the replay pages' runs meanwhile)" if pages else "")
