@@ -28,6 +28,7 @@ typedef int32_t I8 __attribute__((vector_size(32)));
 
 // the squared distances from x to the centres of `blocks` blocks of lanes, block b's into d[8b, 8b + 8): lane by lane,
 // dimension 0 first, d = d + u * u as the scalar loop does (no contraction: neither SSE2 nor AVX2 fuses)
+// (kAvx2 only keeps the AVX2 and the SSE2 copies apart, each inlined into its own target's function)
 template <bool kAvx2>
 inline void block_distances(const float* x, const float* lanes, int dim, int blocks, float* d) {
   for (int b = 0; b < blocks; ++b) {

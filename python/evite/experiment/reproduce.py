@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import itertools
 import json
 import resource
 import time
@@ -404,10 +403,15 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             return list(executor.map_unordered(timed_run, later))
 
         rest = background.run(after_kmeans) if later else None
+
+        def results():
+            yield from executor.map_unordered(timed_run, now)
+            if rest is not None:
+                yield from rest.result()
+
         t = time.perf_counter()
         with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
-            for method, seconds in itertools.chain(executor.map_unordered(timed_run, now),
-                                                   (r for f in ([rest] if rest else []) for r in f.result())):
+            for method, seconds in results():
                 per_method[method] += seconds
                 b.update(1)
         stages["phase2"] = time.perf_counter() - t
