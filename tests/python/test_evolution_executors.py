@@ -1,5 +1,6 @@
 """Executors: the same seed gives the same run whatever runs the rollouts."""
 
+import contextlib
 import os
 from pathlib import Path
 
@@ -125,6 +126,21 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@contextlib.contextmanager
+def _caller(cmd, **popen):
+    """A command in a session of its own; whatever of it still runs when the block ends is killed, group and all."""
+    import signal
+    import subprocess
+
+    proc = subprocess.Popen(cmd, start_new_session=True, **popen)
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+
+
 def _wait_gone(pids, paths=(), seconds: float = 30.0) -> tuple[set, list]:
     import time
 
@@ -173,8 +189,7 @@ def test_ctrl_c_during_an_evolution_prints_one_line_and_leaves_no_process(tmp_pa
 
     cmd = [sys.executable, "-m", "evite", "evolve", "--arena", "easy", "--generations", "1000", "--offspring", "8",
            "--steps", "2000", "--workers", "2", "--no-progress", "--out", str(tmp_path / "run")]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    try:
+    with _caller(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as proc:
         deadline = time.monotonic() + 60
         while len(_descendants(proc.pid)) < 4 and time.monotonic() < deadline:
             time.sleep(0.2)
@@ -187,10 +202,6 @@ def test_ctrl_c_during_an_evolution_prints_one_line_and_leaves_no_process(tmp_pa
         assert err == "evite evolve: interrupted\n"
         alive, _ = _wait_gone(tree)
         assert alive == set()
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
 
 
 @pytest.mark.slow
@@ -205,8 +216,7 @@ def test_dask_workers_die_with_a_killed_reproduction(tmp_path, sig):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--executor", "dask", "--workers", "2",
            "--no-progress", "--out", str(out)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    try:
+    with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as proc:
         deadline = time.monotonic() + 120
         log = out / "phase1" / "easy" / "log.csv"
         while not log.exists() and proc.poll() is None and time.monotonic() < deadline:
@@ -218,10 +228,6 @@ def test_dask_workers_die_with_a_killed_reproduction(tmp_path, sig):
         proc.wait(timeout=30)
         alive, _ = _wait_gone(tree, seconds=10)
         assert alive == set(), f"still running after the caller's {sig}: {sorted(alive)}"
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
 
 
 @pytest.mark.slow
@@ -246,8 +252,7 @@ def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tm
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--workers", "2", "--no-progress",
            "--out", str(out)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
-    try:
+    with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE) as proc:
         deadline = time.monotonic() + 180
         while not list(out.glob("runs/*/*/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.2)
@@ -262,7 +267,3 @@ def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tm
         assert proc.returncode == 130 and b"interrupted" in proc.stderr.read()
         alive, _ = _wait_gone(tree, seconds=10)
         assert alive == set(), f"still running after the interrupt: {sorted(alive)}"
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
