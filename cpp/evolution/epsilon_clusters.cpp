@@ -19,7 +19,7 @@ GrowingEpsilonClusters::GrowingEpsilonClusters(int dim, double epsilon) : dim_(d
 }
 
 namespace {
-constexpr int kLeafSize = 16;         // centres per k-d leaf
+constexpr int kLeafSize = 64;         // centres per k-d leaf
 constexpr int kRebuildAfter = 64;    // centres added outside the tree before it is rebuilt
 constexpr int kLanes = 8;            // centres per block of a leaf's lanes
 
