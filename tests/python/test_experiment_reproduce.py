@@ -322,6 +322,34 @@ def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, 
     assert (tmp_path / "b" / "table1.csv").is_file()  # the report was written meanwhile
 
 
+def test_with_progress_bars_the_replay_pages_run_during_the_report_and_its_bar_says_so(tmp_path, monkeypatch, capsys):
+    # the report waits until the pages have begun: it returns only if they run beside it, not after it
+    import sys
+    import threading
+
+    R = sys.modules["evite.experiment.reproduce"]
+    import evite.experiment.replay as replay
+
+    begun = threading.Event()
+    real_pages, real_report = replay.reproduction_pages, R.write_report
+
+    def pages(*a, **kw):
+        begun.set()
+        return real_pages(*a, **kw)
+
+    def report(*a, **kw):
+        assert begun.wait(30), "the replay pages did not begin during the report"
+        return real_report(*a, **kw)
+
+    monkeypatch.setattr(replay, "reproduction_pages", pages)
+    monkeypatch.setattr(R, "write_report", report)
+    reproduce(TINY, tmp_path / "a", executor=Apart(), progress=True, replay_pages=True)
+    err = capsys.readouterr().err
+    assert "report: Table 1, stats, Fig. 2 and Fig. 3 (the replay pages' runs meanwhile)" in err
+    assert "replay pages: run 0 of every method at the last epoch, checked" in err
+    assert list((tmp_path / "a").glob("replay-*.html"))
+
+
 def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must(tmp_path, monkeypatch):
     # the last phase 1's k-means made slow: the runs of the other phase 1 begin meanwhile, no run begins
     # before its own discretisation file is written, and Table 1 is that of one process doing the stages in turn

@@ -24,8 +24,9 @@ from evite.params import Config, to_toml
 pytestmark = pytest.mark.slow
 
 #: a reproduction whose every stage lasts a second or more on two busy cores: two phase 1s (easy, and maze for
-#: evite_local) of 12 generations, 20 k-means restarts over each archive, 22 runs, the report and the pages
-SOAK = {"experiment.arenas": ("easy", "maze"), "experiment.runs": 2, "experiment.epochs": 4, "sim.steps": 400,
+#: evite_local) of 12 generations, 20 k-means restarts over each archive, 22 runs of 200 epochs, the report and
+#: the pages (whose runs go to the workers during the report)
+SOAK = {"experiment.arenas": ("easy", "maze"), "experiment.runs": 2, "experiment.epochs": 200, "sim.steps": 400,
         "seed": 2, "phase1.generations": 12, "phase1.offspring": 16, "phase1.parents": 3, "phase1.eval_epochs": 8,
         "phase1.archive_epochs": 4, "clusters.restarts": 20, "phase2.lam": 40, "phase2.mu": 10,
         "experiment.phase1_runs": "shared"}
@@ -60,10 +61,11 @@ KILLS = [
     ("runs-8", "runs", 8, 0.05),
     ("runs-11", "runs", 11, 0.05),
     ("runs-14", "runs", 14, 0.05),
+    # the replay pages' runs go to the workers while the report is written: these kills strike both
     ("report-early", "report", None, 0.2),
     ("report-late", "report", None, 0.8),
-    ("replay-pages-early", "replay pages", None, 0.1),
-    ("replay-pages-late", "replay pages", None, 0.4),
+    ("report-pages-early", "report", None, 0.5),
+    ("report-pages-late", "report", None, 1.6),
 ]
 #: the 5 moments of make test: one in each stage
 QUICK = ("evolve-easy-2", "archive-easy", "k-means-easy-sensors-3", "runs-11", "report-early")

@@ -368,7 +368,7 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
     stages = dict.fromkeys(("phase1", "kmeans", "phase2", "report", "replay_pages"), 0.0)
     # each phase 1's k-means runs in a worker while the next phase 1 runs (its rollouts take the other workers)
-    # (with progress bars, every stage runs in turn instead, each under its own bar: two stages at once would
+    # (with progress bars, these stages run in turn instead, each under its own bar: two stages at once would
     # share the one stderr, and a bar would no longer say which stage the call is in)
     overlap = executor.apart and not progress
     made = {}
@@ -418,8 +418,9 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
         for future in made.values():
             stages["kmeans"] += future.result()[1]
 
-    # the replay pages' runs go to the workers while this process writes the report: both read only the run files
-    with _Background(executor, apart=overlap) as background:
+    # the replay pages' runs go to the workers while this process writes the report: both read only the run
+    # files; the pages show no bar of their own, so the report's bar says both, with progress bars too
+    with _Background(executor, apart=executor.apart) as background:
         pages = background.run(_timed_pages, config, out, executor, p1_root) if replay_pages else None
         t = time.perf_counter()
         desc = "report: Table 1, stats, Fig. 2 and Fig. 3" + (" (the replay pages' runs meanwhile)" if pages else "")
