@@ -51,6 +51,21 @@ def test_the_lowest_distortion_restart_is_kept():
     assert (labels == d.argmin(axis=1)).mean() > 0.999
 
 
+def test_restarts_on_a_pool_of_workers_keep_the_result_of_one_process(capsys):
+    # the restarts finish in any order on two workers: the same distortions in restart order, the same centres
+    # and labels, and a bar that counts every restart
+    from evite.evolution.executors import ProcessExecutor
+
+    s, _ = _vectors(3)
+    here = best_kmeans(s, 12, restarts=6, seed=5)
+    with ProcessExecutor(workers=2) as pool:
+        there = best_kmeans(s, 12, restarts=6, seed=5, executor=pool, progress="k-means sensors, k=12")
+    for a, b in zip(here, there):
+        np.testing.assert_array_equal(a, b)
+        assert a.dtype == b.dtype
+    assert "k-means sensors, k=12" in capsys.readouterr().err
+
+
 @pytest.mark.slow
 def test_same_seed_same_discretisation_other_seed_other_restarts():
     s, m = _vectors(4)

@@ -58,35 +58,47 @@ class Discretisation:
 
 
 def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
-                progress: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """P independent k-means runs (k-means++ starts), the lowest distortion kept.
+                progress: str | None = None, executor=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """P independent k-means runs (k-means++ starts), the lowest distortion kept (ties: the earlier restart).
 
-    The runs use one thread, so that the result is the same bytes for any
+    The runs use one thread each, so that the result is the same bytes for any
     thread count, core count, executor and worker count. ``progress`` names
-    a bar on stderr that counts the restarts (none if None).
+    a bar on stderr that counts the restarts (none if None). ``executor``
+    (an :class:`evite.evolution.executors.Executor`): where the restarts run,
+    side by side on its workers; in this process if None.
 
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
     """
-    from sklearn.cluster import KMeans
-    from threadpoolctl import threadpool_limits
-
+    from evite.evolution.executors import LocalExecutor
     from evite.progress import bar
 
     seeds = np.random.SeedSequence(seed).generate_state(restarts)
-    best = None
-    distortions = np.empty(restarts)
+    vectors = np.ascontiguousarray(vectors)
+    tasks = [(vectors, k, r, int(s)) for r, s in enumerate(seeds)]
+    runs = {}
+    with bar(progress or "", restarts, unit="restart", enabled=bool(progress)) as b:
+        for r, inertia, centres, labels in (executor or LocalExecutor()).map_unordered(kmeans_restart, tasks):
+            runs[r] = (inertia, centres, labels)
+            b.update(1)
+    distortions = np.array([runs[r][0] for r in range(restarts)], dtype=float)
+    best = min(range(restarts), key=lambda r: (runs[r][0], r))
+    return runs[best][1], runs[best][2], distortions
+
+
+def kmeans_restart(task) -> tuple[int, float, np.ndarray, np.ndarray]:
+    """One restart of :func:`best_kmeans` (a task: vectors, k, its index, its seed), on one thread: (its index,
+    distortion, centres (k, d) float32, labels (n,) int32)."""
+    from sklearn.cluster import KMeans
+    from threadpoolctl import threadpool_limits
+
+    vectors, k, r, seed = task
     # one thread (OpenMP and BLAS): scikit-learn's Lloyd iterations sum the
     # centres per thread chunk, so their float rounding, and then the labels,
     # would depend on the thread count (docs/reliability.md)
-    with threadpool_limits(limits=1), bar(progress or "", restarts, unit="restart", enabled=bool(progress)) as b:
-        for r, s in enumerate(seeds):
-            km = KMeans(n_clusters=k, n_init=1, init="k-means++", random_state=int(s)).fit(vectors)
-            distortions[r] = km.inertia_
-            if best is None or km.inertia_ < best.inertia_:
-                best = km
-            b.update(1)
-    return best.cluster_centers_.astype(np.float32), best.labels_.astype(np.int32), distortions
+    with threadpool_limits(limits=1):
+        km = KMeans(n_clusters=k, n_init=1, init="k-means++", random_state=seed).fit(vectors)
+    return r, float(km.inertia_), km.cluster_centers_.astype(np.float32), km.labels_.astype(np.int32)
 
 
 def _check(name: str, a: np.ndarray, dim: int) -> np.ndarray:
@@ -104,7 +116,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
                ir_table: str = _SCORE["ir_table"], target=None, kmeans_input: str | None = None,
-               progress: bool = False) -> Discretisation:
+               progress: bool = False, executor=None) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as the paper's §3.2 does.
 
     Args:
@@ -121,6 +133,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
         kmeans_input: what the sensor k-means runs on (``clusters.kmeans_input``): ``vectors`` (every sensor
             vector; also None), ``unique`` (the distinct vectors) or ``eps_centres`` (the ε-cluster centres).
         progress: a bar on stderr per space, counting its restarts (``k-means sensors, k=24``).
+        executor: where the restarts run (:func:`best_kmeans`); the same result anywhere.
 
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
@@ -146,9 +159,9 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                              f"--target epuck2")
     ss, sm = np.random.SeedSequence(seed).spawn(2)
     sc, _, sd = best_kmeans(s_input, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]),
-                            progress=f"k-means sensors, k={n_s}" if progress else None)
+                            progress=f"k-means sensors, k={n_s}" if progress else None, executor=executor)
     mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]),
-                             progress=f"k-means motors, k={n_a}" if progress else None)
+                             progress=f"k-means motors, k={n_a}" if progress else None, executor=executor)
     lo, hi = sampling_boxes(a, ml, mc)
     return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md,
                           sensor_space, ir_table)
@@ -247,10 +260,12 @@ def discretisation_path(phase1_dir, config) -> Path:
     return Path(phase1_dir) / f"discretisation-{discretisation_key(archive_path, config)}.npz"
 
 
-def ensure_discretisation(phase1_dir, config, *, progress: bool = False) -> tuple[Path, Discretisation]:
+def ensure_discretisation(phase1_dir, config, *, progress: bool = False,
+                          executor=None) -> tuple[Path, Discretisation]:
     """The k-means discretisation of a phase-1 run's archive under a config: computed once and cached in the
     phase-1 folder (:func:`discretisation_path`), its name hashing everything it depends on, so a change of
-    restarts, ε or seed never reuses a stale file. ``progress``: the restarts' bars on stderr."""
+    restarts, ε or seed never reuses a stale file. ``progress``: the restarts' bars on stderr; ``executor``:
+    where the restarts run (this process if None)."""
     from evite import _core
     from evite.evolution.archive import load_archive
     from evite.target import parse_target
@@ -268,6 +283,6 @@ def ensure_discretisation(phase1_dir, config, *, progress: bool = False) -> tupl
                       sensor_space=c.sensor_space, ir_table=k.ir_table, restarts=c.restarts,
                       target=parse_target(c.target), seed=config.seed, kmeans_input=c.kmeans_input,
                       max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, progress=progress)
+                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, progress=progress, executor=executor)
     save_discretisation(disc, path)
     return path, disc

@@ -189,6 +189,14 @@ def discretisation_task(task: dict) -> tuple[str, float]:
     return str(path), time.perf_counter() - t
 
 
+def discretise_here(folder: Path, config: Config, executor, progress: bool) -> tuple[str, float]:
+    """:func:`ensure_discretisation` in this process, its k-means restarts on the executor's workers; returns
+    (its file, the seconds it took)."""
+    t = time.perf_counter()
+    path, _ = ensure_discretisation(folder, config, progress=progress, executor=executor)
+    return str(path), time.perf_counter() - t
+
+
 class _Background:
     """Work this process hands to one thread of its own and goes on meanwhile, one piece at a time and in order:
     ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With ``apart`` false (an
@@ -378,8 +386,12 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
             t = time.perf_counter()
             folder = ensure_phase1(c, d, executor=executor, progress=progress)
             stages["phase1"] += time.perf_counter() - t
-            made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict(),
-                                                              "progress": progress})
+            if overlap:
+                made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict(),
+                                                                  "progress": progress})
+            else:
+                # in turn, here: its restarts go to the workers side by side
+                made[key] = background.run(discretise_here, folder, c, executor, progress)
         # the k-means done by now (read once: one that ends meanwhile counts as running); one that failed stops
         # the call before phase 2
         done = {key for key, future in made.items() if future.done()}
