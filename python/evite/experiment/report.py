@@ -335,7 +335,9 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
             if j == 0:
                 ax.set_ylabel("y (m)", fontsize=7)
             after = early_epoch if when == "early" else epochs
-            ax.set_title(f"{METHOD_LABELS[m]}, {a}:\nafter {after} epochs", fontsize=7)
+            # y given: matplotlib then leaves the title where it is instead of measuring every tick label of the
+            # axes at each draw to lift it over them (the x tick labels are below, so it stays where it would)
+            ax.set_title(f"{METHOD_LABELS[m]}, {a}:\nafter {after} epochs", fontsize=7, y=1.0)
     if image is not None:
         bar = fig.colorbar(image, cax=fig.add_axes((1 - (right - 0.25) / width, bottom / height, 0.18 / width,
                                                     1 - (bottom + top) / height)))
