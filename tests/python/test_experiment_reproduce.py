@@ -299,6 +299,29 @@ class Apart(LocalExecutor):
     apart = True
 
 
+def test_k_means_restarts_go_to_workers_only_when_these_are_processes(tmp_path):
+    # each restart limits its process's thread pools to one thread: restarts side by side in threads of one
+    # process would lift each other's limit, so an executor whose workers are threads runs them here, in turn
+    class Threads(LocalExecutor):
+        workers = 2
+
+        def __init__(self):
+            self.fns = []
+
+        def map_unordered(self, fn, items):
+            self.fns.append(fn.__name__)
+            return super().map_unordered(fn, items)
+
+    class Processes(Threads):
+        apart = True
+
+    threads, processes = Threads(), Processes()
+    reproduce(TINY, tmp_path / "t", executor=threads, progress=True)
+    reproduce(TINY, tmp_path / "p", executor=processes, progress=True)
+    assert "kmeans_restart" not in threads.fns and "kmeans_restart" in processes.fns
+    assert (tmp_path / "t" / "table1.csv").read_bytes() == (tmp_path / "p" / "table1.csv").read_bytes()
+
+
 def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, monkeypatch):
     import sys
 

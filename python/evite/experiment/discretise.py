@@ -65,7 +65,10 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
     thread count, core count, executor and worker count. ``progress`` names
     a bar on stderr that counts the restarts (none if None). ``executor``
     (an :class:`evite.evolution.executors.Executor`): where the restarts run,
-    side by side on its workers; in this process if None.
+    side by side on its workers; in this process if None. Its workers must be
+    processes (``Executor.apart``): each restart limits its process's thread
+    pools to one thread while it runs, which would reach a restart beside it
+    in another thread.
 
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).

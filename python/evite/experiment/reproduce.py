@@ -190,10 +190,11 @@ def discretisation_task(task: dict) -> tuple[str, float]:
 
 
 def discretise_here(folder: Path, config: Config, executor, progress: bool) -> tuple[str, float]:
-    """:func:`ensure_discretisation` in this process, its k-means restarts on the executor's workers; returns
-    (its file, the seconds it took)."""
+    """:func:`ensure_discretisation` in this process, its k-means restarts side by side on the executor's workers
+    when these are processes of their own (threads would share the one-thread limit each restart sets for its
+    process); returns (its file, the seconds it took)."""
     t = time.perf_counter()
-    path, _ = ensure_discretisation(folder, config, progress=progress, executor=executor)
+    path, _ = ensure_discretisation(folder, config, progress=progress, executor=executor if executor.apart else None)
     return str(path), time.perf_counter() - t
 
 
