@@ -183,18 +183,17 @@ def run_one(task: dict) -> str:
 def discretisation_task(task: dict) -> tuple[str, float]:
     """:func:`ensure_discretisation` of a phase-1 folder under a config (a task: ``phase1``, ``config`` as a
     dict, ``progress``: the restarts' bars); returns (its file, the seconds it took where it ran)."""
-    t = time.perf_counter()
-    path, _ = ensure_discretisation(Path(task["phase1"]), Config().with_values(task["config"]),
-                                   progress=task.get("progress", False))
-    return str(path), time.perf_counter() - t
+    return discretise_here(Path(task["phase1"]), Config().with_values(task["config"]), None,
+                           task.get("progress", False))
 
 
 def discretise_here(folder: Path, config: Config, executor, progress: bool) -> tuple[str, float]:
     """:func:`ensure_discretisation` in this process, its k-means restarts side by side on the executor's workers
     when these are processes of their own (threads would share the one-thread limit each restart sets for its
-    process); returns (its file, the seconds it took)."""
+    process; None: here, in turn); returns (its file, the seconds it took)."""
     t = time.perf_counter()
-    path, _ = ensure_discretisation(folder, config, progress=progress, executor=executor if executor.apart else None)
+    apart = executor is not None and executor.apart
+    path, _ = ensure_discretisation(folder, config, progress=progress, executor=executor if apart else None)
     return str(path), time.perf_counter() - t
 
 
