@@ -9,6 +9,8 @@ import re
 import uuid
 from pathlib import Path
 
+from evite.testpoints import reach
+
 
 class WriteFailed(OSError):
     """A file that could not be written (a full disk, a read-only folder): ``str()`` is one line naming the file,
@@ -45,14 +47,19 @@ def _commit(tmp: str, path: Path) -> None:
 
 
 @contextlib.contextmanager
-def atomic_path(path: str | os.PathLike):
+def atomic_path(path: str | os.PathLike, *, point: str | None = None):
     """Yields a temporary path beside ``path``; on success it replaces ``path`` in one rename.
 
     This is the one function through which every result is written. A write that fails (an exception in the
     block, or in the fsync and rename after it) removes the temporary and leaves ``path`` as it was; a failure
     of the disk (ENOSPC, EROFS, EDQUOT, ...) is raised as :class:`WriteFailed`, naming ``path``.
+
+    ``point`` names the write's test points (:mod:`evite.testpoints`: ``POINT:before``, ``:during``, ``:after``);
+    by default ``write:PATH``.
     """
     path = Path(path)
+    point = point or f"write:{path}"
+    reach(f"{point}:before")
     # a fresh name beside the target, created with the usual permissions (umask), unlike mkstemp's 0600
     tmp = str(path.parent / f".{path.name}.{os.getpid()}.{uuid.uuid4().hex}.tmp")
     try:
@@ -63,6 +70,7 @@ def atomic_path(path: str | os.PathLike):
         raise _write_failed(path, e, tmp) from None
     try:
         yield tmp
+        reach(f"{point}:during")
         _commit(tmp, path)
     except BaseException as e:
         with contextlib.suppress(OSError):
@@ -72,6 +80,7 @@ def atomic_path(path: str | os.PathLike):
             if failed is not e:
                 raise failed from None
         raise
+    reach(f"{point}:after")
 
 
 def write_text(path: str | os.PathLike, text: str) -> Path:
@@ -81,9 +90,9 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
     return Path(path)
 
 
-def write_bytes(path: str | os.PathLike, data: bytes) -> Path:
-    """Writes bytes atomically."""
-    with atomic_path(path) as tmp:
+def write_bytes(path: str | os.PathLike, data: bytes, *, point: str | None = None) -> Path:
+    """Writes bytes atomically (``point``: as :func:`atomic_path`'s)."""
+    with atomic_path(path, point=point) as tmp:
         Path(tmp).write_bytes(data)
     return Path(path)
 

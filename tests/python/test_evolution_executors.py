@@ -243,27 +243,43 @@ def test_an_executor_says_whether_its_tasks_run_in_processes_of_their_own():
 @pytest.mark.slow
 def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tmp_path):
     # Ctrl-C to the caller alone (not its workers) during phase 2, with the background thread of the overlapped
-    # stages alive: the call ends within seconds, interrupted, and leaves no process behind
+    # stages waiting: the last phase 1's k-means is held in its worker (frozen at a test point, evite.testpoints),
+    # so the runs that read it wait in the background thread while the others run. The call ends interrupted,
+    # without waiting for that work (which can never finish here), runs none of it and leaves no process behind
+    import re
     import signal
     import subprocess
     import sys
     import time
 
+    from evite.testpoints import ENV
+
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--workers", "2", "--no-progress",
            "--out", str(out)]
-    with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE) as proc:
-        deadline = time.monotonic() + 180
-        while not list(out.glob("runs/*/*/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.2)
-        assert list(out.glob("runs/*/*/*.npz")), "phase 2 did not begin"
-        time.sleep(1.0)
+    env = {**os.environ, ENV: "kmeans:*/phase1/maze:sensors:1"}
+    with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env) as proc:
+        line = proc.stderr.readline().decode()
+        while line == "\n":
+            line = proc.stderr.readline().decode()
+        held = int(re.fullmatch(r"evite: test stop at kmeans:\S+ \(pid (\d+)\)\n", line)[1])
+        assert held != proc.pid, "the last k-means ran in the caller, not in a worker"
+        # the group froze; all of it but the k-means goes on, and phase 2 begins without it
+        deadline = time.monotonic() + 180  # a guard against a hang, not a measure of speed
+        while _alive(held) and Path(f"/proc/{held}/stat").read_text().rsplit(")", 1)[1].split()[0] != "T":
+            time.sleep(0.01)
         tree = _descendants(proc.pid)
-        assert len(tree) >= 3
+        for pid in {proc.pid, *tree} - {held}:
+            os.kill(pid, signal.SIGCONT)
+        while not list(out.glob("runs/*/*/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert list(out.glob("runs/*/*/*.npz")), "phase 2 did not begin"
+        assert proc.poll() is None
         proc.send_signal(signal.SIGINT)
-        t = time.monotonic()
-        proc.wait(timeout=30)
-        assert time.monotonic() - t < 10, "the interrupt waited for the background's runs"
+        # had the call waited for the background's work, it would wait for ever: the k-means is frozen
+        proc.wait(timeout=60)
         assert proc.returncode == 130 and b"interrupted" in proc.stderr.read()
-        alive, _ = _wait_gone(tree, seconds=10)
+        assert not list(out.glob("runs/maze/evite_local/*.npz")), "a run that waited on the held k-means was made"
+        alive, _ = _wait_gone(tree, seconds=30)
         assert alive == set(), f"still running after the interrupt: {sorted(alive)}"
+

@@ -35,6 +35,7 @@ from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution.fitness import SensorimotorFitness, epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
+from evite.testpoints import reach
 from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml
 from evite.readback import Array, BadFile, read_npz
 
@@ -136,7 +137,8 @@ def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitnes
     arrays.update({"strategy_" + k: v for k, v in strategy.state_dict().items()})
     buf = io.BytesIO()
     np.savez(buf, **arrays)
-    write_bytes(path, buf.getvalue())
+    # its test points name the generation it closes (the path alone would name every generation's)
+    write_bytes(path, buf.getvalue(), point=f"phase1:{path.parent}:{generation - 1}:checkpoint")
 
 
 #: what to do about a bad checkpoint: without it, phase 1 starts again
@@ -309,6 +311,7 @@ def run_evolution(
                     seeds = world_seeds(config.seed, STREAM_EVALUATION, g, len(genomes))
                     t1 = time.perf_counter()
                     r = executor.rollout(spec, genomes, seeds)
+                    reach(f"phase1:{out}:{g}:rolled")
                     t2 = time.perf_counter()
                     f = fitness.score(r.sensors, r.motors)
                     t3 = time.perf_counter()
@@ -356,6 +359,7 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     k_spec = spec.with_options(epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
     with stage(f"archive: the {len(best_x)} best re-run for {k_spec.epochs} epochs each", enabled=progress):
         r = executor.rollout(k_spec, best_x, seeds)
+        reach(f"phase1:{out}:archive:rolled")
     eps_s, eps_a = config.clusters.eps_sensor, config.clusters.eps_motor
     n_s = epsilon_count(_core.sensor_transform(r.sensors.reshape(-1, r.sensors.shape[-1]), space=config.clusters.sensor_space,
                                                ir_table=config.sim.ir_table), eps_s)

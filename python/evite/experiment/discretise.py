@@ -22,6 +22,7 @@ from evite.evolution.fitness import epsilon_count
 from evite.outputs import atomic_path
 from evite.readback import Array, BadFile, read_npz
 from evite.tables import sampling_boxes
+from evite.testpoints import reach
 
 _SCORE = _core.defaults()["score"]
 
@@ -58,7 +59,8 @@ class Discretisation:
 
 
 def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
-                progress: str | None = None, executor=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                progress: str | None = None, executor=None,
+                point: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """P independent k-means runs (k-means++ starts), the lowest distortion kept (ties: the earlier restart).
 
     The runs use one thread each, so that the result is the same bytes for any
@@ -68,7 +70,7 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
     side by side on its workers; in this process if None. Its workers must be
     processes (``Executor.apart``): each restart limits its process's thread
     pools to one thread while it runs, which would reach a restart beside it
-    in another thread.
+    in another thread. ``point``: the test points :mod:`evite.testpoints` names ``POINT:R`` (R restarts done).
 
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
@@ -84,6 +86,8 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
         for r, inertia, centres, labels in (executor or LocalExecutor()).map_unordered(kmeans_restart, tasks):
             runs[r] = (inertia, centres, labels)
             b.update(1)
+            if point:
+                reach(f"{point}:{len(runs)}")
     distortions = np.array([runs[r][0] for r in range(restarts)], dtype=float)
     best = min(range(restarts), key=lambda r: (runs[r][0], r))
     return runs[best][1], runs[best][2], distortions
@@ -119,7 +123,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                restarts: int, seed: int, max_sensor_clusters: int | None = None,
                max_motor_clusters: int | None = None, sensor_space: str = _SCORE["sensor_space"],
                ir_table: str = _SCORE["ir_table"], target=None, kmeans_input: str | None = None,
-               progress: bool = False, executor=None) -> Discretisation:
+               progress: bool = False, executor=None, point: str | None = None) -> Discretisation:
     """Discretises sensor vectors (n, 8) and motor vectors (n, 2) as the paper's §3.2 does.
 
     Args:
@@ -137,6 +141,7 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
             vector; also None), ``unique`` (the distinct vectors) or ``eps_centres`` (the ε-cluster centres).
         progress: a bar on stderr per space, counting its restarts (``k-means sensors, k=24``).
         executor: where the restarts run (:func:`best_kmeans`); the same result anywhere.
+        point: names the restarts' test points, ``POINT:sensors:R`` and ``POINT:motors:R`` (:mod:`evite.testpoints`).
 
     Raises:
         ValueError: bad shapes, non-finite values, ε <= 0, restarts < 1, or k above a capacity.
@@ -162,9 +167,11 @@ def discretise(sensors: np.ndarray, motors: np.ndarray, *, eps_sensor: float, ep
                              f"--target epuck2")
     ss, sm = np.random.SeedSequence(seed).spawn(2)
     sc, _, sd = best_kmeans(s_input, n_s, restarts=restarts, seed=int(ss.generate_state(1)[0]),
-                            progress=f"k-means sensors, k={n_s}" if progress else None, executor=executor)
+                            progress=f"k-means sensors, k={n_s}" if progress else None, executor=executor,
+                            point=point and f"{point}:sensors")
     mc, ml, md = best_kmeans(a, n_a, restarts=restarts, seed=int(sm.generate_state(1)[0]),
-                             progress=f"k-means motors, k={n_a}" if progress else None, executor=executor)
+                             progress=f"k-means motors, k={n_a}" if progress else None, executor=executor,
+                             point=point and f"{point}:motors")
     lo, hi = sampling_boxes(a, ml, mc)
     return Discretisation(sc, mc, lo, hi, n_s, n_a, float(eps_sensor), float(eps_motor), float(sd.min()), float(md.min()), sd, md,
                           sensor_space, ir_table)
@@ -286,6 +293,7 @@ def ensure_discretisation(phase1_dir, config, *, progress: bool = False,
                       sensor_space=c.sensor_space, ir_table=k.ir_table, restarts=c.restarts,
                       target=parse_target(c.target), seed=config.seed, kmeans_input=c.kmeans_input,
                       max_sensor_clusters=_core.Controller.MAX_SENSOR_CLUSTERS,
-                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, progress=progress, executor=executor)
+                      max_motor_clusters=_core.Controller.MAX_ACTION_CLUSTERS, progress=progress, executor=executor,
+                      point=f"kmeans:{phase1_dir}")
     save_discretisation(disc, path)
     return path, disc

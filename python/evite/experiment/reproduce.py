@@ -28,6 +28,7 @@ from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folde
 from evite.params import Config, check_listed, read_folder_config, to_toml
 from evite.progress import bar, stage
 from evite.readback import Array, read_npz
+from evite.testpoints import reach
 
 
 def peak_rss_mib() -> float:
@@ -422,11 +423,15 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
                 yield from rest.result()
 
         t = time.perf_counter()
-        with bar("runs", len(all_tasks), initial=len(all_tasks) - len(todo), unit="run", enabled=progress) as b:
+        received = len(all_tasks) - len(todo)
+        with bar("runs", len(all_tasks), initial=received, unit="run", enabled=progress) as b:
             for method, seconds in results():
                 per_method[method] += seconds
                 b.update(1)
+                received += 1
+                reach(f"runs:{received}")
         stages["phase2"] = time.perf_counter() - t
+        runs_made = len(todo)
         for future in made.values():
             stages["kmeans"] += future.result()[1]
 
@@ -446,7 +451,8 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
     write_text(out / "timing.json", json.dumps({
-        "wall_seconds": wall, "phase2_robot_steps": steps, "workers": getattr(executor, "workers", 1),
+        "wall_seconds": wall, "phase2_robot_steps": steps, "phase2_runs": runs_made,
+        "workers": getattr(executor, "workers", 1),
         "stage_seconds": stages, "phase2_worker_seconds": per_method, "peak_rss_mib": peak_rss_mib()}) + "\n")
     return {"paths": paths, "wall_seconds": wall, "results": results}
 
