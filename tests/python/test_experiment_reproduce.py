@@ -14,7 +14,7 @@ from evite import arenas
 from evite.cli import main
 from evite.evolution.executors import LocalExecutor
 from evite.experiment import report
-from evite.experiment.reproduce import reproduce
+from evite.experiment.reproduce import reproduce, result_paths
 from evite.params import Config, read_toml
 
 TINY = Config().with_values({
@@ -208,7 +208,7 @@ def test_timing_json_gives_each_stage_and_each_methods_phase2_seconds(done, tmp_
     reproduce(TINY, again, executor=LocalExecutor(), resume=True, progress=False)
     t2 = json.loads((again / "timing.json").read_text())
     assert all(v == 0 for v in t2["phase2_worker_seconds"].values())
-    assert t2["stage_seconds"]["phase2"] < stages["phase2"]
+    assert t["phase2_runs"] == len(result_paths(TINY, done)) and t2["phase2_runs"] == 0
 
 
 def test_readings_that_share_the_world_share_their_reference_runs(done, tmp_path, monkeypatch):
@@ -374,42 +374,44 @@ def test_with_progress_bars_the_replay_pages_run_during_the_report_and_its_bar_s
 
 
 def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must(tmp_path, monkeypatch):
-    # the last phase 1's k-means made slow: the runs of the other phase 1 begin meanwhile, no run begins
-    # before its own discretisation file is written, and Table 1 is that of one process doing the stages in turn
+    # the last phase 1's k-means held until a run has begun: the runs of the other phase 1 begin meanwhile, no run
+    # begins before its own discretisation file is written, and Table 1 is that of one process doing the stages in
+    # turn (had phase 2 waited for every k-means, the held one would give up after a minute and fail the call)
     import sys
     import threading
-    import time as clock
 
     R = sys.modules["evite.experiment.reproduce"]
     slow_kmeans, run_task = R.discretisation_task, R.timed_run
     events = []
     lock = threading.Lock()
-
-    easy_done = threading.Event()
-    first_phase1 = R.ensure_phase1
+    first_run = threading.Event()
+    first_phase1, handed = R.ensure_phase1, R._Background.task
+    futures = []
 
     def kmeans(task):
         if task["phase1"].endswith("maze"):
-            clock.sleep(1.5)
+            assert first_run.wait(60), "no run began while the last k-means ran"
         result = slow_kmeans(task)
         with lock:
             events.append(("kmeans", task["phase1"].rsplit("/", 1)[-1]))
-        if task["phase1"].endswith("easy"):
-            easy_done.set()
         return result
+
+    def task(self, fn, item):
+        futures.append(handed(self, fn, item))
+        return futures[-1]
 
     def phase1(config, d, **kw):
         # maze's phase 1 ends once easy's k-means has (so that phase 2 finds it done)
         result = first_phase1(config, d, **kw)
         if str(d).endswith("maze"):
-            assert easy_done.wait(60)
-            clock.sleep(0.3)
+            futures[0].result(timeout=60)
         return result
 
     def run(task):
         assert Path(task["discretisation"]).is_file(), f"{task['method']} began before its discretisation"
         with lock:
             events.append(("run", task["method"]))
+        first_run.set()
         return run_task(task)
 
     from pathlib import Path
@@ -417,6 +419,7 @@ def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must
     monkeypatch.setattr(R, "discretisation_task", kmeans)
     monkeypatch.setattr(R, "timed_run", run)
     monkeypatch.setattr(R, "ensure_phase1", phase1)
+    monkeypatch.setattr(R._Background, "task", task)
     reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
     maze = events.index(("kmeans", "maze"))
     assert any(e[0] == "run" for e in events[:maze])  # runs of easy's phase 1 before maze's k-means ended
