@@ -13,3 +13,4 @@ target_compile_definitions(test_controller_ram PRIVATE EVITE_CONTROLLER_DOC="${P
 add_executable(controller_firmware_golden ${PROJECT_SOURCE_DIR}/cpp/examples/firmware/main_host.cpp)
 target_link_libraries(controller_firmware_golden PRIVATE evite_controller_strict)
 add_test(NAME controller.firmware_golden_checksum COMMAND controller_firmware_golden 2014 500 bfb08434)
+set_tests_properties(controller.firmware_golden_checksum PROPERTIES TIMEOUT ${EVITE_TEST_TIMEOUT})

@@ -1,0 +1,35 @@
+"""A hung test fails at its timeout, named, instead of holding the suite until CI's limit (docs/testing.md)."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_every_python_test_has_a_timeout_and_a_hung_one_fails_at_it_named(pytestconfig, tmp_path):
+    # the suite's own default (pyproject.toml), then a test that hangs, run by the same pytest and plugin
+    assert float(pytestconfig.getini("timeout")) > 0, "pyproject.toml sets no pytest timeout"
+    (tmp_path / "test_hang.py").write_text("import time\n\n\ndef test_that_hangs():\n    time.sleep(3600)\n")
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "timeout=2",
+                        "test_hang.py"], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "Timeout" in r.stdout and "FAILED test_hang.py::test_that_hangs" in r.stdout, r.stdout
+
+
+def test_every_cpp_test_has_a_timeout():
+    # the C++ tests of a configured build (make test and make check configure build/cpp-asan before pytest runs)
+    build = ROOT / "build" / "cpp-asan"
+    if not (build / "CTestTestfile.cmake").is_file() or shutil.which("ctest") is None:
+        pytest.skip(f"no C++ test build at {build}: make cpp-test configures it")
+    r = subprocess.run(["ctest", "--show-only=json-v1"], capture_output=True, text=True, timeout=120, cwd=build,
+                       check=True)
+    tests = json.loads(r.stdout)["tests"]
+    assert tests
+    untimed = [t["name"] for t in tests if not any(p["name"] == "TIMEOUT" and float(p["value"]) > 0
+                                                    for p in t.get("properties", []))]
+    assert untimed == [], f"C++ tests without a TIMEOUT property: {untimed}"
