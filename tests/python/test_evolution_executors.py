@@ -126,13 +126,21 @@ def _alive(pid: int) -> bool:
         return False
 
 
+def _default_sigint() -> None:
+    # a shell's background job starts with Ctrl-C ignored, and a child inherits that: the command gets it back
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @contextlib.contextmanager
 def _caller(cmd, **popen):
-    """A command in a session of its own; whatever of it still runs when the block ends is killed, group and all."""
+    """A command in a session of its own, with Ctrl-C at its default whatever this process does with it; whatever
+    of it still runs when the block ends is killed, group and all."""
     import signal
     import subprocess
 
-    proc = subprocess.Popen(cmd, start_new_session=True, **popen)
+    proc = subprocess.Popen(cmd, start_new_session=True, preexec_fn=_default_sigint, **popen)
     try:
         yield proc
     finally:
