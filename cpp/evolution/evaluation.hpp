@@ -17,7 +17,7 @@ namespace evite::evolution {
 /// type, default, range, unit, meaning (evite/fields/field.hpp).
 #define EVITE_ROLLOUT_FIELDS(F)                                                                                    \
   F(epochs, int, 1, fields::at_least(1), "epochs", "epochs per genome, each from the arena's start pose")          \
-  F(steps, int, 2000, fields::at_least(1), "steps", "control steps per epoch (32 ms each)")                         \
+  F(steps, int, 2000, fields::at_least(1), "steps", "control steps per epoch (sim.time_step each)")                         \
   F(start_jitter_m, double, 0.0, fields::at_least(0), "m",                                                          \
     "std of each epoch's start position offset from the arena's start, per axis (0: the start itself)")            \
   F(start_jitter_rad, double, 0.0, fields::at_least(0), "rad", "std of each epoch's start heading offset (0: the start heading)")
@@ -76,7 +76,7 @@ constexpr int option_count(Phase1Entropy) { return kPhase1EntropyCount; }
     "of the raw value")                                                                                             \
   F(ir_table, robot::IrTable, robot::IrTable::Webots2022, fields::kOptions, "",                                      \
     "the IR table whose noise-free curve the distance space inverts (the rollouts' table)")                         \
-  F(entropy, Phase1Entropy, Phase1Entropy::Pairs, fields::kOptions, "",                                             \
+  F(entropy, Phase1Entropy, Phase1Entropy::Sensor, fields::kOptions, "",                                            \
     "the fitness's entropy: of (sensor, motor) cluster pairs, of the sensor clusters alone, or the sum of both "     \
     "spaces' entropies")
 

@@ -38,11 +38,15 @@ constexpr int option_count(Contact) { return kContactCount; }
 /// in it, less than its radius, so one step cannot carry it through a wall.
 inline constexpr double kMaxTimeStep = 0.25;
 
+/// The default control step, s: twice Webots' basic time step (epuck::kControlStep), so that the robot crosses
+/// an arena in the 175 steps at average speed that the paper's section 4 gives (docs/model.md).
+inline constexpr double kDefaultTimeStep = 2 * epuck::kControlStep;
+
 /// The options of a world that a run chooses, one line each: name, type,
 /// default, range, unit, meaning (evite/fields/field.hpp). A World and a
 /// phase-1 rollout (evolution::RolloutDef) both hold them; World checks them.
 #define EVITE_WORLD_OPTIONS(F)                                                                                     \
-  F(time_step, double, epuck::kControlStep, (fields::Range{0, kMaxTimeStep, true, nullptr}), "s",                  \
+  F(time_step, double, kDefaultTimeStep, (fields::Range{0, kMaxTimeStep, true, nullptr}), "s",                  \
     "duration of a control step: one IR reading, one wheel command, one world step")                               \
   F(motor_noise, double, 0.05, fields::at_least(0), "fraction of the command", "std of each wheel speed's noise")  \
   F(ir_noise_scale, double, 1.0, fields::at_least(0), "",                                                          \

@@ -88,7 +88,7 @@ def test_binary_sim_takes_every_world_option_as_python_does(setup, tmp_path, con
     c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=0)
     fill_from_archive(c, traj["sensors"][None], traj["motors"][None])
     table = write_table_file(c, tmp_path / "t.evtab")
-    world = {"time_step": 0.064, "motor_noise": 0.1, "ir_noise_scale": 0.5, "ir_table": "webots6",
+    world = {"time_step": 0.032, "motor_noise": 0.1, "ir_noise_scale": 0.5, "ir_table": "webots6",
              "contact": "friction", "wall_friction": 0.4}
     flags = [x for k, v in world.items() for x in ("--" + k.replace("_", "-"), str(v))]
 
@@ -103,7 +103,9 @@ def test_binary_sim_takes_every_world_option_as_python_does(setup, tmp_path, con
 
     assert binary(*flags) == python(world)
     assert binary(*flags) != python(None)
-    assert binary("--time-step", "0.064") == python({"time_step": 0.064}) != python(None)
+    # one option away from its default, the rest at the defaults: the binary's defaults are Python's
+    assert binary("--time-step", "0.032") == python({"time_step": 0.032}) != python(None)
+    assert binary() == python(None)
 
 
 def test_binary_loop_answers_each_line_and_refuses_bad_lines(setup, tmp_path, controller_binary):

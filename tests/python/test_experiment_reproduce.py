@@ -91,10 +91,12 @@ def test_report_rebuilds_the_folder_under_every_measure_without_rerunning_it(don
         assert report.MEASURE_NAMES[m] in (dest / "stats.md").read_text().splitlines()[0]
         rows = list(csv.DictReader((dest / "table1.csv").open()))
         assert {r["measure"] for r in rows} == {m}
-    # the run measure's p1 median is the median of the run files' cumulative counts
-    run_rows = {(r["arena"], r["method"]): r for r in csv.DictReader((out / "measure-run" / "table1.csv").open())}
-    p1 = np.concatenate([np.load(f)["p1_run"] for f in sorted((out / "runs" / "easy" / "im").glob("run*.npz"))])
-    assert float(run_rows[("easy", "im")]["p1_median"]) == pytest.approx(np.median(p1), abs=1e-4)
+    # each measure's p1 median is the median of the run files' counts under it (the config's: the folder's own)
+    for m, key in (("run", "p1_run"), ("footprint", "p1")):
+        dest = out if m == TINY.experiment.measure else out / f"measure-{m}"
+        rows = {(r["arena"], r["method"]): r for r in csv.DictReader((dest / "table1.csv").open())}
+        p1 = np.concatenate([np.load(f)[key] for f in sorted((out / "runs" / "easy" / "im").glob("run*.npz"))])
+        assert float(rows[("easy", "im")]["p1_median"]) == pytest.approx(np.median(p1), abs=1e-4)
     # the mechanism table is in stats.md, with a row per (arena, method)
     stats = (out / "stats.md").read_text()
     assert "## What the robot does" in stats and "| maze | EvITE, phase 1 on this arena |" in stats
@@ -140,18 +142,18 @@ def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, t
                           "--steps", "200", "--seed", "12"], capture_output=True, text=True, check=True).stdout.splitlines()
     assert got[1:] == [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in rows]
     assert (out / "tables.evtab").stat().st_size > 0
-    # at the default reading's 64 ms step, the binary gives the run's numbers with the run's --time-step
-    out64 = tmp_path / "ex64"
+    # at another step than the default, the binary gives the run's numbers with the run's --time-step
+    out32 = tmp_path / "ex32"
     assert main(["explore", "--methods", "evite", "--arenas", "maze", "--phase1", str(p1), "--epochs", "3", "--steps", "200",
-                 "--seed", "12", "--lam", "40", "--mu", "10", "--restarts", "1", "--time-step", "0.064",
-                 "--out", str(out64)]) == 0
-    assert read_toml(out64 / "config.toml").sim.time_step == 0.064
-    rows64 = [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in csv.DictReader((out64 / "epochs.csv").open())]
-    binary = [controller_binary, "sim", "--table", str(out64 / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
+                 "--seed", "12", "--lam", "40", "--mu", "10", "--restarts", "1", "--time-step", "0.032",
+                 "--out", str(out32)]) == 0
+    assert read_toml(out32 / "config.toml").sim.time_step == 0.032
+    rows32 = [f"{r['epoch']},{r['p1']},{r['p2']},{r['collisions']}" for r in csv.DictReader((out32 / "epochs.csv").open())]
+    binary = [controller_binary, "sim", "--table", str(out32 / "tables-initial.evtab"), "--arena", maze, "--epochs", "3",
               "--steps", "200", "--seed", "12"]
-    assert subprocess.run([*binary, "--time-step", "0.064"], capture_output=True, text=True,
-                          check=True).stdout.splitlines()[1:] == rows64
-    assert subprocess.run(binary, capture_output=True, text=True, check=True).stdout.splitlines()[1:] != rows64
+    assert subprocess.run([*binary, "--time-step", "0.032"], capture_output=True, text=True,
+                          check=True).stdout.splitlines()[1:] == rows32
+    assert subprocess.run(binary, capture_output=True, text=True, check=True).stdout.splitlines()[1:] != rows32
 
 
 def test_explore_refuses_a_directory_that_is_not_a_phase1_run(tmp_path, capsys):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from evite import _core, arenas
+from evite.params import Config
 
 
 def test_batch_runner_returns_arrays_of_the_promised_shapes():
@@ -321,8 +322,12 @@ def test_the_control_step_is_a_world_option_that_scales_each_step_s_motion():
     assert moved[0.064] == pytest.approx(2 * moved[0.032], rel=1e-4)
     # the batch runner and phase 1's rollouts take it as the other world options
     r = _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3, time_step=0.064)
-    q = _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3)
+    q = _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3, time_step=0.032)
     assert r["path_m"][0] == pytest.approx(2 * q["path_m"][0], rel=0.05)
+    # a world not told its step takes the default one, the tree's
+    d = _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3)
+    assert d["path_m"][0] == _core.simulate(arena, _core.BraitenbergController(), epochs=1, steps=100, seed=3,
+                                            time_step=Config().sim.time_step)["path_m"][0]
     with pytest.raises(ValueError, match="time_step"):
         _core.World(arena, seed=1, time_step=0.3)
 

@@ -27,6 +27,9 @@ import numpy as np
 from evite import _core, arenas
 from evite.outputs import write_text
 
+#: the world's options at their defaults (the C++ field table's), for a replay that does not give one
+_WORLD_DEFAULTS = {d["name"]: d["default"] for d in _core.FIELDS["world"]}
+
 #: the page's data format, written into it
 PAGE_FORMAT = "evite-replay-1"
 #: the EvITE controller's modes, in the order of the record's mode index
@@ -94,7 +97,7 @@ def panel_data(r) -> dict:
             "name": arena.name, "walls": arena.walls.tolist(), "bounds": [x0, y0, x1, y1], "grid": arena.grid,
             "square": arena.square_side},
         "run": s.run, "epoch": r.epoch, "epochs": s.epochs, "seed": str(s.seed), "steps": int(r.poses.shape[0]),
-        "dt": float(s.world.get("time_step", _core.CONTROL_STEP)),
+        "dt": float(s.world.get("time_step", _WORLD_DEFAULTS["time_step"])),
         "p1": r.p1, "p2": r.p2, "collisions": r.collisions, "checked": r.checked,
         "learns": learns, "n_a": int(r.q_rows.shape[1]) if learns else None,
         # Q(i, j) is the entropy of a window of at most lambda next states among n_s: at most ln min(lambda, n_s)

@@ -9,8 +9,8 @@
 
 using namespace evite::sim;
 
-// the distance one step at full speed covers, plus 0.3 mm (as in test_walls)
-static const double kOneStep = epuck::kMaxSpeed * epuck::kRadPerStep * epuck::kWheelRadius * epuck::kControlStep + 0.0003;
+// the distance one step of the default length at full speed covers, plus 0.3 mm (as in test_walls)
+static const double kOneStep = epuck::kMaxSpeed * epuck::kRadPerStep * epuck::kWheelRadius * WorldOptions{}.time_step + 0.0003;
 
 static Arena open_box() {
   Arena a;

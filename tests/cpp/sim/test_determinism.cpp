@@ -15,6 +15,7 @@ static uint64_t scenario_hash() {
   const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/easy.arena");
   WorldDef def;
   def.seed = 42;
+  def.world.time_step = epuck::kControlStep;  // the scenario's own step, whatever the world's default
   World w(a, def);
   const int robot = w.add_robot();
   w.add_robot(Pose{0.45, 0.5, 1.0});  // a second, idle robot in the world

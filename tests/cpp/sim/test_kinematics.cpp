@@ -37,7 +37,7 @@ TEST_CASE("opposite wheel speeds turn in place at 2 v / axle") {
   }
   const Pose p = w.pose(0);
   const double v = 500 * 6.283185307179586 / 1000 * 0.0205;
-  CHECK_NEAR(p.theta, 2 * v / 0.052 * steps * 0.032, 1e-4);
+  CHECK_NEAR(p.theta, 2 * v / 0.052 * steps * def.world.time_step, 1e-4);
   CHECK_NEAR(p.x, 0.1, 1e-5);
   CHECK_NEAR(p.y, -0.2, 1e-5);
 }
@@ -67,7 +67,7 @@ TEST_CASE("wheel speeds are clamped to 1000 steps/s") {
   w.add_robot(Pose{});
   w.set_wheels(0, 5000, 5000);
   w.step();
-  CHECK_NEAR(w.pose(0).x, 6.283185307179586 * 0.0205 * 0.032, 1e-6);
+  CHECK_NEAR(w.pose(0).x, 6.283185307179586 * 0.0205 * def.world.time_step, 1e-6);
 }
 
 TEST_MAIN()

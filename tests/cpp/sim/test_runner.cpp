@@ -49,7 +49,7 @@ TEST_CASE("driving straight in the open: the path is speed x time, each window's
   Scripted c(500, 500);
   const int steps = 350;  // three whole windows and half of one
   const EpochStats s = run_epoch(w, robot, c, steps, nullptr);
-  const double per_step = 0.5 * 2 * M_PI * 0.0205 * 0.032;  // half a revolution per second, 32 ms a step
+  const double per_step = 0.5 * 2 * M_PI * 0.0205 * still().world.time_step;  // half a revolution per second
   CHECK_NEAR(s.path_m, steps * per_step, 1e-4);
   CHECK(s.windows == steps / kDisplacementWindow);
   CHECK_NEAR(s.net_m / s.windows, kDisplacementWindow * per_step, 1e-4);

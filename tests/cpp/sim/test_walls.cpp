@@ -7,8 +7,8 @@
 
 using namespace evite::sim;
 
-// the distance one step at full speed covers, plus 0.3 mm
-static const double kOneStep = epuck::kMaxSpeed * epuck::kRadPerStep * epuck::kWheelRadius * epuck::kControlStep + 0.0003;
+// the distance one step of the default length at full speed covers, plus 0.3 mm
+static const double kOneStep = epuck::kMaxSpeed * epuck::kRadPerStep * epuck::kWheelRadius * WorldOptions{}.time_step + 0.0003;
 
 // does the centre's path from a to b cross the wall?
 static bool crosses(const Pose& a, const Pose& b, const Segment& s) {
