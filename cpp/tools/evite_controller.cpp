@@ -3,6 +3,7 @@
 //   evite-controller sim  --table FILE --arena ARENA --epochs E --steps T --seed S [--save-table OUT] [WORLD]
 //   evite-controller loop --table FILE --seed S
 //   evite-controller pil  --table FILE --arena ARENA_FILE --epochs E --seed S ... (pil.cpp)
+//   evite-controller defaults
 //
 // ARENA is an .arena file or the name of one, looked up in $EVITE_ARENAS, then
 // beside the install (share/evite/arenas), then in the source tree's arenas/.
@@ -15,6 +16,9 @@
 // --contact NAME, --wall-friction F; one not given is the world's default. `loop` is a firmware-like
 // loop: each stdin line holds 8 raw IR values in [0, 4095], each stdout line the
 // two wheel speeds (steps/s) the controller chose; blank lines are skipped.
+// `defaults` prints the value `sim` gives each world option it is not given,
+// one `name = value` line each (an option's name quoted): the field table's
+// defaults, which are the Python tree's sim.* defaults too.
 // A user error prints one line and exits 2; a controller failure exits 1.
 #include <sys/stat.h>
 #include <unistd.h>
@@ -68,6 +72,7 @@ std::string usage() {
              "[WORLD]\n"
              "       evite-controller loop --table FILE --seed S\n"
              "       evite-controller pil  --table FILE --arena ARENA --epochs E --seed S [--steps T] [--firmware ELF] ...\n"
+             "       evite-controller defaults\n"
              "ARENA: an .arena file, or a name looked up in $EVITE_ARENAS, then the shipped arenas\n"
              "WORLD: any of") +
          world +
@@ -306,6 +311,14 @@ int run_loop(int argc, char** argv) {
   return 0;
 }
 
+// every world option's default, as `sim` runs it when its flag is not given
+int run_defaults(int argc, char** argv) {
+  parse_flags(argc, argv, 2, {});
+  for (const evite::fields::Field& f : evite::fields::table_of<evite::sim::WorldOptions>())
+    std::printf("%s = %s\n", f.name, evite::fields::value_text(f, f.def).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -314,6 +327,7 @@ int main(int argc, char** argv) {
   if (cmd == "sim") return run_sim(argc, argv);
   if (cmd == "loop") return run_loop(argc, argv);
   if (cmd == "pil") return evite::tools::run_pil(argc, argv);
+  if (cmd == "defaults") return run_defaults(argc, argv);
   if (cmd == "--help" || cmd == "-h") {
     std::fputs(usage().c_str(), stdout);
     return 0;

@@ -21,7 +21,7 @@ SIMULATE_FIELDS = ["seed", *params.section_fields("sim", top=False), "experiment
 
 
 def _cmd_params(args) -> int:
-    config = params.with_reading(params.Config(), args.reading or params.DEFAULT_READING)
+    config = params.with_reading(params.Config(), args.reading)
     if args.toml:
         print(params.to_toml(config, title=f"reading {args.reading}" if args.reading else "the defaults"), end="")
         return 0
@@ -162,13 +162,13 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
     progress.add_flag(s)
     params.add_config_flag(s)
-    params.add_flags(s, SIMULATE_FIELDS, defaults=params.default_config(params.Config().with_values(DEMO)))
+    params.add_flags(s, SIMULATE_FIELDS, defaults=params.Config().with_values(DEMO))
     s.set_defaults(func=_cmd_simulate)
 
     q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
     q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")
     q.add_argument("--reading", choices=tuple(params.READINGS), default=None,
-                   help=f"show a named reading's values (default: {params.DEFAULT_READING})")
+                   help="show a named reading's values (default: the defaults, which are the chosen reading)")
     q.set_defaults(func=_cmd_params)
 
     b = sub.add_parser("bench", help="benchmarks (print numbers)")
@@ -182,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_executor_flags(b, work="evolve's rollouts")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     progress.add_flag(b)
-    params.add_flags(b, BENCH_FIELDS, defaults=params.default_config(params.Config().with_values({"experiment.arenas": ("easy",)})))
+    params.add_flags(b, BENCH_FIELDS, defaults=params.Config().with_values({"experiment.arenas": ("easy",)}))
     b.set_defaults(func=_cmd_bench)
 
     t = sub.add_parser("table", help="inspect a table file (the controller's learned discretisation and windows)")

@@ -361,7 +361,7 @@ def test_measures_md_gives_every_measures_medians_beside_the_papers(runs, report
 def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
     from evite.experiment.reproduce import load_result, result_paths
 
-    results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports["footprint"])]
+    results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports[CONFIG.experiment.measure])]
     want = expected_table1(runs, "footprint")
     rows = report.sweep_rows("phase2.alpha", 0.25, results) + report.sweep_rows("phase2.alpha", 1.0, results)
     got = list(csv.DictReader(report.sweep_csv("phase2.alpha", rows).splitlines()))
@@ -382,7 +382,7 @@ def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
 def test_table1_md_has_a_column_pair_for_each_method_it_holds_only(runs, reports):
     from evite.experiment.reproduce import load_result, result_paths
 
-    results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports["footprint"])]
+    results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports[CONFIG.experiment.measure])]
     for kept in (("im", "evite"), ("curiosity", "evite_local", "random")):
         text = report.table1_markdown(report.table1_rows([r for r in results if r.method in kept]))
         assert md_tables(text)[0][0] == ["arena", ""] + [f"{LABELS[m]} {n}" for m in PAPER_ORDER if m in kept

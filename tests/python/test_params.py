@@ -221,10 +221,14 @@ def test_importing_evite_imports_neither_gymnasium_nor_matplotlib():
 
 
 def test_a_named_reading_sets_every_open_choice_and_flags_override_it(capsys):
-    for name, values in params.READINGS.items():
-        assert set(values) == set(params.OPEN_CHOICES), name
-        c = params.with_reading(Config(), name)
-        assert all(c.get(k) == v for k, v in values.items())
+    # a reading is its changes to the defaults; applied to any tree, it sets every open choice
+    away = Config().with_values({"phase2.alpha": 0.9, "clusters.eps_motor": 300.0, "seed": 4})
+    for name, changes in params.READINGS.items():
+        values = params.reading_values(name)
+        assert set(values) == set(params.OPEN_CHOICES) and set(changes) <= set(values), name
+        assert {k: values[k] for k in changes} == changes
+        c = params.with_reading(away, name)
+        assert all(c.get(k) == v for k, v in values.items()) and c.seed == 4
     assert main(["params", "--reading", "first", "--toml"]) == 0
     text = capsys.readouterr().out
     assert params.from_toml_text(text) == params.with_reading(Config(), "first")

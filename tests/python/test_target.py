@@ -88,8 +88,8 @@ def test_discretise_for_the_robot_runs_k_means_with_the_capped_k():
 
 
 def test_the_tree_records_the_target_and_checks_its_windows(tmp_path):
-    c = Config().with_values({"clusters.target": "epuck2"})
-    assert c.to_dict()["clusters.target"] == "epuck2" and Config().clusters.target == "host"
+    c = Config().with_values({"clusters.target": "host"})
+    assert c.to_dict()["clusters.target"] == "host" and Config().clusters.target == "epuck2"
     with pytest.raises(ValueError, match="lam = 500 > 100, the most target 32x9x100x60 holds"):
         Config().with_values({"clusters.target": "32x9x100x60"})
     with pytest.raises(ValueError, match="target must be"):

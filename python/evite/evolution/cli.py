@@ -27,7 +27,7 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     )
     p.add_argument("--out", required=True, help="run directory")
     params.add_config_flag(p)
-    params.add_flags(p, EVOLVE_FIELDS, defaults=params.default_config())
+    params.add_flags(p, EVOLVE_FIELDS, defaults=params.Config())
     add_executor_flags(p, work="rollouts")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")

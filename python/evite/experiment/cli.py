@@ -109,7 +109,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
                    help=f"the experiment's scale (default: {preset_default}, unless --config is given)")
     params.add_config_flag(p)
     p.add_argument("--out", required=True, help="the folder of the results")
-    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.default_config(params.preset(preset_default)))
+    params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset(preset_default))
     p.set_defaults(preset_default=preset_default)
     add_executor_flags(p)
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
@@ -243,7 +243,7 @@ def explore_config(args) -> tuple[params.Config, Path]:
         if "experiment.arenas" not in given:
             config = config.with_values({"experiment.arenas": (config.phase1.arena,)})
     if args.reading:  # of a reading, explore takes the fields it has flags for: the rest is the phase-1 run's
-        config = config.with_values({k: v for k, v in params.READINGS[args.reading].items() if k in EXPLORE_FIELDS})
+        config = config.with_values({k: v for k, v in params.reading_values(args.reading).items() if k in EXPLORE_FIELDS})
     config = config.with_values(params.flag_values(args))
     for f in ("archive.npz", "best.npz", "config.toml"):
         if not (p1 / f).is_file():

@@ -22,7 +22,7 @@ public names are all here.
 
 from evite.params.flags import (add_config_flag, add_flags, base_of_args, config_from_args, flag, flag_values, help_text,
                                 section_fields)
-from evite.params.readings import (DEFAULT_READING, DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READINGS, default_config, preset,
+from evite.params.readings import (DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READINGS, preset, reading_values,
                                    with_reading)
 from evite.params.spec import Section, Spec, cpp_param, param
 from evite.params.tomlfile import (FACTS_TABLE, TOML_FORMAT, check_listed, from_toml_text, read_facts, read_folder_config,
@@ -32,9 +32,10 @@ from evite.params.tree import (DISCRETISATION_FIELDS, METHODS, SECTIONS, Cluster
                                parse_value, walk)
 
 __all__ = [
-    "ClusterParams", "Config", "DEFAULT_READING", "DEFAULT_RECORD", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
+    "ClusterParams", "Config", "DEFAULT_RECORD", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "METHODS", "OPEN_CHOICES",
     "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
-    "add_config_flag", "add_flags", "base_of_args", "check_listed", "config_from_args", "cpp_param", "cpp_values", "default_config", "field_kind",
+    "add_config_flag", "add_flags", "base_of_args", "check_listed", "config_from_args", "cpp_param", "cpp_values", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",
-    "read_facts", "read_folder_config", "read_toml", "section_fields", "to_toml", "walk", "with_reading",
+    "read_facts", "read_folder_config", "read_toml", "reading_values", "section_fields", "to_toml", "walk",
+    "with_reading",
 ]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from evite.params.readings import DEFAULT_READING, READINGS, with_reading
+from evite.params.readings import READINGS, with_reading
 from evite.params.tomlfile import read_toml
 from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, field_kind, field_spec, parse_value
 
@@ -79,22 +79,19 @@ def add_config_flag(parser) -> None:
     parser.add_argument("--config", metavar="FILE",
                         help="start from the tree in FILE (a run folder's config.toml, or the folder); flags override it")
     parser.add_argument("--reading", choices=tuple(READINGS), default=None,
-                        help="set every open modelling choice as a named reading does (docs/fidelity.md; default: "
-                        f"{DEFAULT_READING}, or none on a --config file); flags override it")
+                        help="set every open modelling choice as a named reading does (docs/fidelity.md; without it "
+                        "the defaults, which are the chosen reading, or the --config file's values); flags override it")
 
 
 def config_from_args(args, base: Config) -> Config:
     """The tree of ``--config`` when given (a whole tree: no reading is applied to it unless ``--reading`` names
-    one), otherwise ``base`` with the named ``--reading`` or the default reading; then the fields the flags set."""
+    one), otherwise ``base`` under the named ``--reading`` (if any); then the fields the flags set."""
     return base_of_args(args, base).with_values(flag_values(args))
 
 
 def base_of_args(args, base: Config) -> Config:
-    """What the flags apply to: the ``--config`` file's tree, or ``base`` under ``--reading`` (default: the
-    default reading)."""
+    """What the flags apply to: the ``--config`` file's tree, or ``base``, under ``--reading`` when given."""
     reading = getattr(args, "reading", None)
-    if getattr(args, "config", None):
-        return with_reading(read_toml(args.config), reading)
-    return with_reading(base, reading or DEFAULT_READING)
+    return with_reading(read_toml(args.config) if getattr(args, "config", None) else base, reading)
 
 

@@ -35,6 +35,9 @@ class Spec:
         choices: the accepted strings (for a str, or each item of a list).
         source: the C++ field it is, ``"cpp:STRUCT.NAME"``, or ``""`` for a field of the tree alone.
         cpp_range: a C++ field's range, as its check says it (the C++ check applies it, not this module).
+        open: an open modelling choice of the paper, one that a reading sets (docs/fidelity.md).
+        absent: the value a run had when its config.toml, written by evite before the field existed, does not list
+            it: the field's default when it was made (None: its default now, which has not changed since).
     """
 
     doc: str
@@ -45,6 +48,8 @@ class Spec:
     choices: tuple[str, ...] | None = None
     source: str = ""
     cpp_range: str = ""
+    open: bool = False
+    absent: object = None
 
     def range_text(self) -> str:
         if self.cpp_range:
@@ -68,9 +73,12 @@ def _num(x) -> str:
     return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(float(x))
 
 
-def param(default, doc: str, *, unit: str = "", lo=None, hi=None, above: bool = False, choices=None):
-    """A field of a section: its default and its Spec."""
-    spec = Spec(doc=doc, unit=unit, lo=lo, hi=hi, above=above, choices=tuple(choices) if choices else None)
+def param(default, doc: str, *, unit: str = "", lo=None, hi=None, above: bool = False, choices=None,
+          open: bool = False, absent=None):
+    """A field of a section: its default and its Spec (``open``: an open choice of the paper; ``absent``: the value
+    of an older config.toml that does not list it, where the default has changed since the field was made)."""
+    spec = Spec(doc=doc, unit=unit, lo=lo, hi=hi, above=above, choices=tuple(choices) if choices else None, open=open,
+                absent=absent)
     return dataclasses.field(default=default, metadata={"spec": spec})
 
 
@@ -82,18 +90,26 @@ def _cpp_descriptor(key: str) -> dict:
         raise RuntimeError(f"the C++ core has no field '{key}'") from None
 
 
-def cpp_param(key: str, doc: str | None = None):
+def cpp_param(key: str, doc: str | None = None, *, open: bool = False, absent=None):
     """A field that is the C++ field ``STRUCT.NAME`` (``_core.FIELDS``): its default, unit, range and checks are the
-    C++ table's; ``doc`` replaces its meaning where the tree's field means more (the epochs of an evaluation)."""
+    C++ table's; ``doc`` replaces its meaning where the tree's field means more (the epochs of an evaluation);
+    ``open`` and ``absent`` as :func:`param`'s."""
     d = _cpp_descriptor(key)
-    spec = Spec(doc=doc or d["doc"], unit=d["unit"], choices=d["choices"], source=f"cpp:{key}", cpp_range=d["range"])
+    spec = Spec(doc=doc or d["doc"], unit=d["unit"], choices=d["choices"], source=f"cpp:{key}", cpp_range=d["range"],
+                open=open, absent=absent)
     return dataclasses.field(default=d["default"], metadata={"spec": spec})
 
 
-def cpp_fields(struct: str, *, exclude: tuple[str, ...] = ()) -> list[tuple[str, type, dataclasses.Field]]:
-    """Every field of a C++ struct but ``exclude``, in its table's order, as ``dataclasses.make_dataclass`` takes them."""
-    return [(name, _KINDS[d["kind"]], cpp_param(f"{struct}.{name}")) for name, d in CPP_FIELDS[struct].items()
-            if name not in exclude]
+def cpp_fields(struct: str, *, exclude: tuple[str, ...] = (), open: tuple[str, ...] = (),
+               absent: dict | None = None) -> list[tuple[str, type, dataclasses.Field]]:
+    """Every field of a C++ struct but ``exclude``, in its table's order, as ``dataclasses.make_dataclass`` takes them;
+    those named in ``open`` are open choices of the paper, and ``absent`` gives fields' values as :func:`param`'s."""
+    absent = absent or {}
+    unknown = (set(open) | set(absent)) - set(CPP_FIELDS[struct])
+    if unknown:
+        raise RuntimeError(f"the C++ struct '{struct}' has no field {', '.join(sorted(unknown))}")
+    return [(name, _KINDS[d["kind"]], cpp_param(f"{struct}.{name}", open=name in open, absent=absent.get(name)))
+            for name, d in CPP_FIELDS[struct].items() if name not in exclude]
 
 
 def cpp_section(name: str, doc: str, fields: list, *, module: str, check=None) -> type:

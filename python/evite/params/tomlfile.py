@@ -68,6 +68,10 @@ def from_toml_text(text: str, *, source: str = "<string>") -> Config:
             values[key] = value
         else:
             raise ValueError(f"{source}: unknown key or table '{key}' (tables: {', '.join(SECTIONS)}, {FACTS_TABLE})")
+    if text.startswith("# evite-config-"):
+        # a file evite wrote lists every field it knew: one it does not list did not exist yet, and the run had
+        # that field's value of those days (a file of the user's own takes the defaults for what it leaves out)
+        values = {**{name: spec.absent for name, spec, _ in walk() if spec.absent is not None}, **values}
     try:
         return Config().with_values(values)
     except ValueError as e:
@@ -93,7 +97,8 @@ def read_toml(path) -> Config:
 def read_folder_config(path, *, todo: str) -> Config:
     """The config.toml that a tool wrote into its folder, checked to be one: it begins with the format line
     ``# evite-config-1`` (a newer version is refused, naming both) and parses as the tree; ``todo`` says what to do
-    about a bad one. A field the file does not list takes its default (a file written before the field existed).
+    about a bad one. A field the file does not list was made after it: it takes its value of those days
+    (``Spec.absent``, else its default).
 
     Raises:
         FileNotFoundError: no such file.

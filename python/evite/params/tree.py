@@ -10,7 +10,11 @@ from evite.target import parse_target
 
 #: the robot and its world: an epoch's steps, then every option of the C++ world (WorldOptions)
 SimParams = cpp_section("SimParams", "The robot and its world (docs/simulator.md).",
-                        [("steps", int, cpp_param("rollout.steps")), *cpp_fields("world")], module=__name__)
+                        [("steps", int, cpp_param("rollout.steps")),
+                         # Webots' basic time step was the default until the paper's 175 steps were read
+                         *cpp_fields("world", open=("time_step", "ir_table", "contact", "wall_friction"),
+                                     absent={"time_step": 0.032})],
+                        module=__name__)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -23,15 +27,15 @@ class Phase1Params(Section):
                       choices=("es", "cmaes"))
     parents: int = param(5, "ES parents kept each generation, and the number of best genomes saved", lo=1)
     offspring: int = param(20, "genomes evaluated each generation (the ES's offspring, CMA-ES's population)", lo=2)
-    eval_epochs: int = cpp_param("rollout.epochs", "epochs per evaluation; the fitness is their mean entropy")
+    eval_epochs: int = cpp_param("rollout.epochs", "epochs per evaluation; the fitness is their mean entropy", open=True)
     init_scale: float = param(1.0, "std of the weights of generation 0 (CMA-ES: its sigma0)", lo=0, above=True)
     sigma0: float = param(0.5, "the ES's initial mutation step size", lo=0, above=True)
     archive_epochs: int = param(10, "epochs each of the best genomes is re-run for the archive K", lo=1)
     reevaluate_parents: bool = param(False, "the ES rolls its parents out again each generation instead of keeping "
-                                     "their first fitness")
-    start_jitter_m: float = cpp_param("rollout.start_jitter_m")
-    start_jitter_rad: float = cpp_param("rollout.start_jitter_rad")
-    entropy: str = cpp_param("score.entropy")
+                                     "their first fitness", open=True)
+    start_jitter_m: float = cpp_param("rollout.start_jitter_m", open=True)
+    start_jitter_rad: float = cpp_param("rollout.start_jitter_rad", open=True)
+    entropy: str = cpp_param("score.entropy", open=True, absent="pairs")
 
     def check(self) -> None:
         if self.reevaluate_parents and self.algo != "es":
@@ -45,18 +49,19 @@ class Phase1Params(Section):
 class ClusterParams(Section):
     """The epsilon-clustering of phase 1's fitness and the k-means of phase 2's discretisation."""
 
-    sensor_space: str = cpp_param("score.sensor_space")
+    sensor_space: str = cpp_param("score.sensor_space", open=True)
     eps_sensor: float = cpp_param("controller.eps_sensor", "sensor epsilon of phase 1's clustering and of the k-means "
-                                  "count (the paper's 450)")
+                                  "count (the paper's 450)", open=True)
     eps_motor: float = cpp_param("controller.eps_motor", "motor epsilon of phase 1's clustering and of the k-means "
-                                 "count, Euclidean on (left, right)")
+                                 "count, Euclidean on (left, right)", open=True)
     kmeans_input: str = param("vectors", "what the sensor k-means runs on: every sensor vector of the archive, the "
                               "distinct ones (duplicates removed), or the archive's epsilon-cluster centres (so that "
                               "each region of the sensor space weighs the same)",
-                              choices=("vectors", "unique", "eps_centres"))
+                              choices=("vectors", "unique", "eps_centres"), open=True)
     restarts: int = param(10, "k-means restarts P; the lowest distortion is kept", lo=1)
-    target: str = param("host", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
-                        "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)")
+    target: str = param("epuck2", "the controller build the tables must fit: host (k is the epsilon-cluster count), "
+                        "epuck2 or SxAxLxM capacities (k capped at them; docs/controller.md)", open=True,
+                        absent="host")
 
     def check(self) -> None:
         try:
@@ -71,7 +76,9 @@ DISCRETISATION_FIELDS = ("eps_sensor", "eps_motor", "sensor_space", "ir_table")
 
 #: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give
 Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controller.md).",
-                           cpp_fields("controller", exclude=DISCRETISATION_FIELDS), module=__name__)
+                           cpp_fields("controller", exclude=DISCRETISATION_FIELDS,
+                                      open=("babble_test", "babble_threshold", "motor_vector", "lam", "mu", "alpha")),
+                           module=__name__)
 
 
 #: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena; braitenberg and
@@ -90,11 +97,12 @@ class ExperimentParams(Section):
     snapshot_epoch: int = param(0, "the early visit map of Fig. 3 is taken after this many epochs; "
                                 "0 means a quarter of the epochs (the paper's 500 of 2,000)", lo=0)
     phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
-                             choices=("shared", "per_run"))
-    measure: str = param("footprint", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
+                             choices=("shared", "per_run"), open=True)
+    measure: str = param("run", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
                          "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
                          "covered twice, run_epochs: p2 covered in two epochs), or squares the centre entered since "
-                         "the run began", choices=("footprint", "centre", "run", "run_epochs", "run_centre"))
+                         "the run began", choices=("footprint", "centre", "run", "run_epochs", "run_centre"), open=True,
+                         absent="footprint")
 
     def check(self) -> None:
         if self.snapshot_epoch > self.epochs:
