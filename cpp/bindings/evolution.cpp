@@ -44,8 +44,9 @@ py::ssize_t check_genomes(const FloatArray& genomes, const SeedArray& seeds) {
   return n;
 }
 
-// roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), p1/p2 unused
-py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds,
+// roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), collisions and the
+// coverage of each epoch (N, E)
+py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds, bool coverage,
                          const py::kwargs& options) {
   const RolloutDef def = make_rollout(options);
   const int epochs = def.epochs, steps = def.steps;
@@ -53,25 +54,35 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
   py::array_t<float> sensors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(epuck::kNumIR)});
   py::array_t<float> motors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(2)});
   py::array_t<int64_t> collisions({n, py::ssize_t(epochs)});
+  py::array_t<int32_t> p1({n, py::ssize_t(epochs)}), p1_run({n, py::ssize_t(epochs)});
   const float* g = genomes.data();
   const uint64_t* sd = seeds.data();
   float* sp = sensors.mutable_data();
   float* mp = motors.mutable_data();
   int64_t* cp = collisions.mutable_data();
+  int32_t* p1p = p1.mutable_data();
+  int32_t* p1r = p1_run.mutable_data();
   {
     py::gil_scoped_release release;
     const size_t per = size_t(epochs) * size_t(steps);
     std::vector<EpochStats> stats(static_cast<size_t>(epochs));
     for (py::ssize_t k = 0; k < n; ++k) {
       rollout_genome(arena, g + size_t(k) * neural::kGenomeSize, sd[k], def, sp + size_t(k) * per * epuck::kNumIR,
-                     mp + size_t(k) * per * 2, stats.data());
-      for (int e = 0; e < epochs; ++e) cp[size_t(k) * size_t(epochs) + size_t(e)] = stats[size_t(e)].collisions;
+                     mp + size_t(k) * per * 2, stats.data(), coverage);
+      for (int e = 0; e < epochs; ++e) {
+        const size_t at = size_t(k) * size_t(epochs) + size_t(e);
+        cp[at] = stats[size_t(e)].collisions;
+        p1p[at] = stats[size_t(e)].p1;
+        p1r[at] = stats[size_t(e)].p1_run;
+      }
     }
   }
   py::dict out;
   out["sensors"] = sensors;
   out["motors"] = motors;
   out["collisions"] = collisions;
+  out["p1"] = p1;
+  out["p1_run"] = p1_run;
   return out;
 }
 
@@ -185,10 +196,13 @@ void bind_evolution(py::module_& m) {
         return c;
       }, py::arg("centres"), py::arg("epsilon"), "Restores clusters from saved (n, dim) centres.");
 
-  m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"),
+  m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"), py::kw_only(),
+        py::arg("coverage") = false,
         ("Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
          "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
-         "collisions (N, E). The keyword arguments are a rollout's fields (FIELDS['rollout']) and its worlds'\n"
+         "collisions (N, E), and with coverage=True per epoch p1 (N, E), the squares the disk covered in it, and\n"
+         "p1_run (N, E), those it covered since the genome's first epoch, at the epoch's end (0 without; phase 1\n"
+         "measures none). The other keyword arguments are a rollout's fields (FIELDS['rollout']) and its worlds'\n"
          "options (FIELDS['world'], see World). A jittered start is drawn from a stream of its own seeded by\n"
          "(seed, epoch); a position is redrawn until the disk lies 5 mm clear of every wall (after 1000 misses,\n"
          "the start position).\n" +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "evite/fields/text.hpp"
 #include "evite/random/splitmix64.hpp"
 #include "evolution/neural_controller.hpp"
+#include "sim/coverage.hpp"
 #include "sim/rng.hpp"
 #include "sim/world.hpp"
 
@@ -20,7 +22,7 @@ void check_rollout(const RolloutDef& def) {
 }
 
 void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
-                    float* sensors, float* motors, sim::EpochStats* stats) {
+                    float* sensors, float* motors, sim::EpochStats* stats, bool measure_coverage) {
   check_rollout(def);
   NeuralController controller(genome, neural::kGenomeSize);
   sim::WorldDef wd;
@@ -28,13 +30,14 @@ void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed,
   wd.world = def.world;
   sim::World world(arena, wd);
   const int robot = world.add_robot();
+  std::unique_ptr<sim::Coverage> coverage = measure_coverage ? std::make_unique<sim::Coverage>(arena) : nullptr;
   for (int e = 0; e < def.epochs; ++e) {
     const size_t off = size_t(e) * size_t(def.steps);
     sim::Recording rec;
     rec.sensors = sensors + off * sim::epuck::kNumIR;
     rec.motors = motors + off * 2;
     const sim::Pose start = jittered_start(arena, def, seed, e);
-    const sim::EpochStats s = sim::run_epoch(world, robot, controller, def.steps, nullptr, rec, &start);
+    const sim::EpochStats s = sim::run_epoch(world, robot, controller, def.steps, coverage.get(), rec, &start);
     if (stats) stats[e] = s;
   }
 }

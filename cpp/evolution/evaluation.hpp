@@ -50,10 +50,12 @@ sim::Pose jittered_start(const sim::Arena& arena, const RolloutDef& def, uint64_
 /// Rolls out one genome (kGenomeSize weights) in a fresh world seeded with
 /// `seed`: def.epochs epochs of def.steps steps. Writes sensors
 /// (epochs × steps × 8 raw IR values) and motors (epochs × steps × 2 commanded
-/// wheel speeds, steps/s); stats (epochs entries) may be null. Throws
+/// wheel speeds, steps/s); stats (epochs entries) may be null. With
+/// `measure_coverage`, the stats' coverage counts are measured too (over the
+/// genome's epochs, as one run's; phase 1 itself does without). Throws
 /// std::invalid_argument on a bad def or genome.
 void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
-                    float* sensors, float* motors, sim::EpochStats* stats);
+                    float* sensors, float* motors, sim::EpochStats* stats, bool measure_coverage = false);
 
 /// What phase 1's entropy (the paper's Eq. 2) is taken over, per epoch.
 enum class Phase1Entropy : uint8_t {

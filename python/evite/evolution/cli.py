@@ -9,6 +9,7 @@ configuration tree that a phase-1 run reads (``evite.params``).
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from evite import params, progress
 from evite.evolution.executors import add_executor_flags
@@ -52,4 +53,20 @@ def run_evolve_command(args) -> int:
     last = result.log[-1]
     print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} nats, "
           f"n_s {last['n_s']}, n_a {last['n_a']}; archive {result.archive_path}")
+    if result.finished:
+        from evite.evolution.outcome import EXPLORES_P1, best_network_p1, outcome, phase1_markdown
+
+        p1, rnd = best_network_p1(config, result.out_dir)
+        row = {"arena": Path(config.phase1.arena).stem, "run": "this", "curiosity_p1": p1, "random_p1": rnd,
+               "explores": bool(p1 >= EXPLORES_P1 and p1 > rnd), **outcome(config, result.out_dir)}
+        from evite.outputs import write_text
+
+        write_text(Path(result.out_dir) / "phase1.md", phase1_markdown(
+            [row], config.experiment.measure, note=f"Curiosity p1 here is the best network's over the archive's "
+            f"{config.phase1.archive_epochs} epochs (its re-runs for K), random actions' over as many, from the "
+            "arena's start; K's actions are its motor vectors' ε-clusters."))
+        print(f"{result.out_dir / 'phase1.md'}: the best network's p1 {p1:.0f} (random actions {rnd:.0f}), elite "
+              f"since generation {row['elite_since']}, rho(fitness, coverage) {row['fitness_coverage']:.2f}, K's "
+              f"actions left/straight/right {row['left']}/{row['straight']}/{row['right']}"
+              + (f", pinned wheel: {row['pinned']}" if row["pinned"] else ""))
     return 0

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evite.params import METHODS
+from evite.params import MEASURE_NAMES, METHODS
 
 from evite.experiment.stats import mann_whitney
 from evite.outputs import save_png, write_text
@@ -22,9 +22,6 @@ NO_MODES = ("curiosity", "braitenberg", "random")
 
 #: what p1 and p2 count under each coverage measure (experiment.measure; docs/model.md, "Coverage"): a short name
 #: for titles, then what p1 and what p2 count
-MEASURE_NAMES = {"footprint": "disk footprint per epoch", "centre": "centre per epoch",
-                 "run": "cumulative per run", "run_epochs": "cumulative per run, p2 in two epochs",
-                 "run_centre": "centre, cumulative per run"}
 _RUN = ", read at each epoch's end"
 MEASURE_P1 = {"footprint": "squares the robot's disk covered in the epoch",
               "centre": "squares the robot's centre entered in the epoch",

@@ -23,6 +23,7 @@ from evite.experiment import report
 from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      methods_in, phase1_runs, read_run_file, result_path, run_seed)
 from evite.experiment.discretise import discretisation_path, ensure_discretisation, load_discretisation
+from evite.experiment.phase1_outcomes import write_phase1
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, check_listed, read_folder_config, to_toml
@@ -443,6 +444,7 @@ def _reproduce_locked(config: Config, out: Path, *, executor, progress: bool, ph
         desc = "report: Table 1, stats, Fig. 2 and Fig. 3" + (" (the replay pages' runs meanwhile)" if pages else "")
         with stage(desc, enabled=progress):
             paths, results = write_report(config, out)
+            paths["phase1.md"] = write_phase1(config, out, p1_root, results)
         stages["report"] = time.perf_counter() - t
         if pages is not None:
             with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
