@@ -89,7 +89,8 @@ KEYWORD_ONLY = {
                                                "kmeans_input", "progress", "executor", "point"),
     "evite.experiment.discretise.ensure_discretisation": ("progress", "executor"),
     "evite.experiment.discretise.load_discretisation": ("config",),
-    "evite.evolution.fitness.SensorimotorFitness": ("eps_sensor", "eps_motor", "sensor_space", "ir_table", "entropy"),
+    "evite.evolution.fitness.SensorimotorFitness": ("eps_sensor", "eps_motor", "sensor_space", "ir_table", "entropy",
+                                                   "clusters"),
 }
 
 

@@ -3,8 +3,9 @@
 A sensori-motor state is the pair (sensor ε-cluster, motor ε-cluster). Sensor
 vectors are clustered in a sensor space (``raw`` IR values, ``distance``:
 linear in the distance the IR table's curve gives, or ``log``; see
-``_core.sensor_transform``). The clusters live for the whole evolution run and grow as trajectories are scored,
-always in genome order, so a run's fitness values depend only on its seed.
+``_core.sensor_transform``). By default the clusters live for the whole evolution run and grow as trajectories are
+scored, always in genome order, so a run's fitness values depend only on its seed; with ``clusters="genome"`` each
+genome's trajectories are clustered afresh, by themselves.
 The ε-assignment runs in C++ (``evite._core``).
 """
 
@@ -13,8 +14,12 @@ from __future__ import annotations
 import numpy as np
 
 from evite import _core
+from evite.params import Phase1Params
 
 _SCORE = _core.defaults()["score"]
+#: whose ε-clusters a genome's entropy counts (phase1.clusters)
+CLUSTERS = ("run", "genome")
+_PHASE1 = Phase1Params()
 
 
 def entropy(sensor_labels, motor_labels) -> float:
@@ -45,12 +50,19 @@ class SensorimotorFitness:
         ir_table: the IR table whose curve the ``distance`` space inverts (the rollouts' table).
         entropy: what an epoch's entropy is taken over: ``pairs`` of (sensor, motor) clusters,
             ``sensor`` clusters alone (the paper's §3.1 text), or ``sum`` of both entropies.
+        clusters: ``run``, the clusters grow over every genome scored; ``genome``, each genome's are its own,
+            made from its trajectories alone (then n_s and n_a are the largest counts of the last generation).
     """
 
     def __init__(self, *, eps_sensor: float, eps_motor: float, sensor_space: str = _SCORE["sensor_space"],
-                 ir_table: str = _SCORE["ir_table"], entropy: str = _SCORE["entropy"]):
+                 ir_table: str = _SCORE["ir_table"], entropy: str = _SCORE["entropy"],
+                 clusters: str = _PHASE1.clusters):
+        if clusters not in CLUSTERS:
+            raise ValueError(f"clusters must be one of {', '.join(CLUSTERS)}, got {clusters!r}")
         self.sensor_clusters = _core.EpsilonClusters(_core.NUM_IR, float(eps_sensor))
         self.motor_clusters = _core.EpsilonClusters(_core.Controller.MOTOR_DIM, float(eps_motor))
+        self.clusters = clusters
+        self._own_counts = (0, 0)  # the largest per-genome counts of the last generation (clusters="genome")
         self.options = {"sensor_space": sensor_space, "ir_table": ir_table, "entropy": entropy}
         # refuse a bad name now rather than at the first score
         _core.sensor_transform(np.zeros((0, _core.NUM_IR), np.float32), space=sensor_space, ir_table=ir_table)
@@ -58,13 +70,13 @@ class SensorimotorFitness:
 
     @property
     def n_s(self) -> int:
-        """Sensor clusters so far."""
-        return self.sensor_clusters.size
+        """Sensor clusters so far (clusters="genome": the most one genome of the last generation made)."""
+        return self._own_counts[0] if self.clusters == "genome" else self.sensor_clusters.size
 
     @property
     def n_a(self) -> int:
-        """Motor clusters so far."""
-        return self.motor_clusters.size
+        """Motor clusters so far (clusters="genome": the most one genome of the last generation made)."""
+        return self._own_counts[1] if self.clusters == "genome" else self.motor_clusters.size
 
     def score(self, sensors: np.ndarray, motors: np.ndarray) -> np.ndarray:
         """Fitness (N,) in nats of trajectories sensors (N, E, T, 8) and motors (N, E, T, 2).
@@ -72,9 +84,19 @@ class SensorimotorFitness:
         Every vector is ε-assigned in genome, epoch, step order (which may add
         clusters); a genome's fitness is the mean over its E epochs of the
         entropy of that epoch's sensori-motor states (as ``entropy`` says).
+        With clusters="genome", each genome's vectors are assigned to clusters of its own, made afresh.
         """
-        return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters,
-                                        **self.options)["fitness"]
+        if self.clusters == "run":
+            return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters,
+                                            **self.options)["fitness"]
+        out, counts = np.empty(len(sensors)), []
+        for k in range(len(sensors)):
+            sc = _core.EpsilonClusters(_core.NUM_IR, self.sensor_clusters.epsilon)
+            mc = _core.EpsilonClusters(_core.Controller.MOTOR_DIM, self.motor_clusters.epsilon)
+            out[k] = _core.score_trajectories(sensors[k:k + 1], motors[k:k + 1], sc, mc, **self.options)["fitness"][0]
+            counts.append((sc.size, mc.size))
+        self._own_counts = tuple(int(x) for x in np.max(counts, axis=0)) if counts else (0, 0)
+        return out
 
     def state(self) -> dict[str, np.ndarray]:
         """The clusters as arrays (for a checkpoint)."""
@@ -82,6 +104,7 @@ class SensorimotorFitness:
             "sensor_centres": self.sensor_clusters.centres,
             "motor_centres": self.motor_clusters.centres,
             "eps": np.array([self.sensor_clusters.epsilon, self.motor_clusters.epsilon]),
+            "clusters": np.array(self.clusters), "own_counts": np.array(self._own_counts, dtype=np.int64),
             **{k: np.array(v) for k, v in self.options.items()},
         }
 
@@ -90,7 +113,9 @@ class SensorimotorFitness:
         """Restores the clusters saved by state()."""
         eps = np.asarray(state["eps"], dtype=float)
         options = {k: str(state[k]) for k in _SCORE if k in state}  # states saved before the options: defaults
-        f = cls(eps_sensor=eps[0], eps_motor=eps[1], **options)
+        f = cls(eps_sensor=eps[0], eps_motor=eps[1], clusters=str(state.get("clusters", "run")), **options)
+        if "own_counts" in state:
+            f._own_counts = tuple(int(x) for x in np.asarray(state["own_counts"]))
         f.sensor_clusters = _core.EpsilonClusters.from_centres(np.asarray(state["sensor_centres"], np.float32), eps[0])
         f.motor_clusters = _core.EpsilonClusters.from_centres(np.asarray(state["motor_centres"], np.float32), eps[1])
         return f

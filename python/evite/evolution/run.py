@@ -5,7 +5,8 @@ One run directory holds:
 - ``config.toml``: the whole configuration tree (and facts of the run: arena file, n_s, n_a of K);
 - ``log.csv``: one row per generation (LOG_COLUMNS);
 - ``checkpoint.npz``: the state after the last finished generation;
-- ``best.npz``: the best genomes (phase1.parents of them) of the last generation and their fitness;
+- ``best.npz``: the best genomes (phase1.parents of them) of the last generation and their fitness, and the last
+  generation's evaluated genomes with their fitness (``population``);
 - ``archive.npz``: the archive K, their trajectories re-run (see archive.py);
 - ``fitness.png``: fitness, n_s and n_a per generation.
 
@@ -40,8 +41,8 @@ from evite.params import Config, check_listed, cpp_values, read_facts, read_fold
 from evite.readback import Array, BadFile, read_npz
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
-LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "n_s", "n_a", "sigma")
-INT_COLUMNS = {"generation", "evaluations", "n_s", "n_a"}
+LOG_COLUMNS = ("generation", "evaluations", "best", "mean", "std", "elite", "elite_since", "n_s", "n_a", "sigma")
+INT_COLUMNS = {"generation", "evaluations", "elite_since", "n_s", "n_a"}
 
 # seed streams: evaluations and the archive re-runs never share a world seed
 STREAM_EVALUATION = 0
@@ -125,13 +126,14 @@ def read_log(path) -> list[dict]:
         return [{k: int(v) if k in INT_COLUMNS else float(v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
-def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitness, log) -> None:
+def _save_checkpoint(path: Path, config, arena_sha, generation, strategy, fitness, log, population) -> None:
     arrays = {
         "format": np.array(CHECKPOINT_FORMAT),
         "config": np.array(_config_key(config)),
         "arena_sha256": np.array(arena_sha),
         "generations_done": np.array(generation),
         "log": np.array([[r[c] for c in LOG_COLUMNS] for r in log], dtype=float).reshape(-1, len(LOG_COLUMNS)),
+        "population": population[0], "population_fitness": population[1],
     }
     arrays.update({"fitness_" + k: v for k, v in fitness.state().items()})
     arrays.update({"strategy_" + k: v for k, v in strategy.state_dict().items()})
@@ -147,12 +149,14 @@ RESTART = "remove it (evite reproduce --resume then starts its phase 1 again), o
 OTHER_CONFIG = "resume with the options it was made with, or remove it and resume (phase 1 starts again)"
 #: the keys of a checkpoint that say what made it
 _CHECKPOINT_KEYS = {"config": Array("text"), "arena_sha256": Array("text"), "generations_done": Array("int"),
-                    "log": Array("float", ("G", len(LOG_COLUMNS)))}
+                    "log": Array("float", ("G", len(LOG_COLUMNS))),
+                    "population": Array("float32", ("N", _core.GENOME_SIZE)), "population_fitness": Array("float", ("N",))}
 #: the fitness's ε-clusters (SensorimotorFitness.state), and the strategy's state (state_dict) of each algo
 _FITNESS_KEYS = {"fitness_sensor_centres": Array("float32", (None, _core.NUM_IR)),
                  "fitness_motor_centres": Array("float32", (None, _core.Controller.MOTOR_DIM)),
                  "fitness_eps": Array("float", (2,)), "fitness_sensor_space": Array("text"),
-                 "fitness_ir_table": Array("text"), "fitness_entropy": Array("text")}
+                 "fitness_ir_table": Array("text"), "fitness_entropy": Array("text"), "fitness_clusters": Array("text"),
+                 "fitness_own_counts": Array("int", (2,))}
 _STRATEGY_KEYS = {
     "es": {"strategy_generation": Array("int"), "strategy_parents": Array("float32", ("P", _core.GENOME_SIZE)),
            "strategy_parent_sigma": Array("float", ("P",)), "strategy_parent_fitness": Array("float", ("P",))},
@@ -188,7 +192,8 @@ def _load_checkpoint(path: Path, config: Config, arena_sha: str):
         raise BadFile(path, f"records {done} generations done but its log has {len(z['log'])} rows", RESTART)
     state = read_npz(path, {**_FITNESS_KEYS, **_STRATEGY_KEYS[config.phase1.algo]}, kind=kind, todo=RESTART,
                      sizes={"G": done, "offspring": config.phase1.offspring},
-                     optional=("fitness_sensor_space", "fitness_ir_table", "fitness_entropy"))
+                     optional=("fitness_sensor_space", "fitness_ir_table", "fitness_entropy", "fitness_clusters",
+                               "fitness_own_counts"))
     strategy = make_strategy(config)
     try:
         strategy.load_state_dict({k[len("strategy_"):]: v for k, v in state.items() if k.startswith("strategy_")})
@@ -197,7 +202,7 @@ def _load_checkpoint(path: Path, config: Config, arena_sha: str):
     except ValueError as e:
         raise BadFile(path, f"its state does not load: {e}", RESTART) from None
     log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
-    return done, strategy, fitness, log
+    return done, strategy, fitness, log, (z["population"], z["population_fitness"])
 
 
 def finished_run(config: Config, out_dir) -> bool:
@@ -280,14 +285,14 @@ def run_evolution(
     if resume:
         if not ckpt.is_file():
             raise FileNotFoundError(f"{ckpt}: no checkpoint to resume")
-        done, strategy, fitness, log = _load_checkpoint(ckpt, config, sha)
+        done, strategy, fitness, log, population = _load_checkpoint(ckpt, config, sha)
     else:
         if ckpt.exists():
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
-        done, strategy, log = 0, make_strategy(config), []
+        done, strategy, log, population = 0, make_strategy(config), [], None
         fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
                                       sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy,
-                                      ir_table=config.sim.ir_table)
+                                      ir_table=config.sim.ir_table, clusters=config.phase1.clusters)
     spec = rollout_spec(config, source, text)
     own = executor is None
     end = p1.generations if stop_after is None else min(p1.generations, stop_after)
@@ -315,14 +320,20 @@ def run_evolution(
                     t2 = time.perf_counter()
                     f = fitness.score(r.sensors, r.motors)
                     t3 = time.perf_counter()
+                    before = strategy.best()[0][:1] if g else None
                     strategy.tell(f)
+                    population = (np.asarray(genomes, np.float32), np.asarray(f, float))
+                    elite = strategy.best()
+                    # the generation since which the best genome kept is the same genome
+                    same = before is not None and len(before) and before[0].tobytes() == elite[0][0].tobytes()
                     log.append({
                         "generation": g, "evaluations": (log[-1]["evaluations"] if log else 0) + len(genomes), "best": float(f.max()), "mean": float(f.mean()),
-                        "std": float(f.std()), "elite": float(strategy.best()[1][0]), "n_s": fitness.n_s, "n_a": fitness.n_a,
+                        "std": float(f.std()), "elite": float(elite[1][0]),
+                        "elite_since": log[-1]["elite_since"] if same else g, "n_s": fitness.n_s, "n_a": fitness.n_a,
                         "sigma": strategy.sigma,
                     })
                     _write_log(out / "log.csv", log)
-                    _save_checkpoint(ckpt, config, sha, g + 1, strategy, fitness, log)
+                    _save_checkpoint(ckpt, config, sha, g + 1, strategy, fitness, log, population)
                     done = g + 1
                     bar.set_postfix(best=f"{f.max():.3f}", mean=f"{f.mean():.3f}", n_s=fitness.n_s, n_a=fitness.n_a)
                     bar.update(1)
@@ -331,13 +342,13 @@ def run_evolution(
                     seconds["other"] += time.perf_counter() - t3 + t1 - t0
             if not log:
                 raise ValueError("no generation to report: stop_after=0 on a fresh run")
-            best_x, best_f = strategy.best()
+            best_x, best_f = best_of(config, strategy, population)
             finished = done == p1.generations
             archive_path = None
             if finished:
                 t0 = time.perf_counter()
                 archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log,
-                                              progress=progress)
+                                              population, progress=progress)
                 seconds["outputs"] = time.perf_counter() - t0
         finally:
             if own and executor is not None:
@@ -345,12 +356,25 @@ def run_evolution(
     return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
 
 
-def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, *, progress: bool) -> Path:
+def best_of(config: Config, strategy, population) -> tuple[np.ndarray, np.ndarray]:
+    """The best genomes phase 1 gives (``phase1.best_of``) and their fitness, best first: the strategy's parents,
+    or the ``phase1.parents`` best of the last generation's evaluated genomes by their scores there (ties: the
+    earlier asked)."""
+    if config.phase1.best_of == "parents":
+        return strategy.best()
+    genomes, fitness = population
+    keep = np.argsort(-np.asarray(fitness), kind="stable")[: config.phase1.parents]
+    return np.asarray(genomes, np.float32)[keep], np.asarray(fitness, float)[keep]
+
+
+def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, population, *,
+                   progress: bool) -> Path:
     from evite.evolution.plots import plot_fitness
     from evite.progress import stage
 
     buf = io.BytesIO()
-    np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT))
+    np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT), population=population[0],
+             population_fitness=population[1])
     write_bytes(out / "best.npz", buf.getvalue())
 
     # the archive K: the best genomes re-run for archive_epochs epochs each
@@ -400,10 +424,24 @@ def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.nda
     if not path.exists():
         raise FileNotFoundError(f"{path}: no such file")
     sizes = {"M": config.phase1.parents} if config is not None else {}
-    z = read_npz(path, BEST_KEYS, kind="a best-genomes file", todo=REWRITE, sizes=sizes, optional=("layout",))
+    z = read_npz(path, BEST_KEYS, kind="a best-genomes file", todo=REWRITE, sizes=sizes,
+                 optional=("layout", "population", "population_fitness"))
     return z["genomes"], z["fitness"]
+
+
+def load_population(path) -> tuple[np.ndarray, np.ndarray] | None:
+    """The last generation's evaluated genomes (N, 112) and their fitness (N,) that a run's best.npz holds, in the
+    order they were asked; None for a file written before it held them."""
+    from evite.evolution.archive import REWRITE
+
+    z = read_npz(Path(path), BEST_KEYS, kind="a best-genomes file", todo=REWRITE,
+                 optional=("layout", "population", "population_fitness"))
+    if "population" not in z or "population_fitness" not in z:
+        return None
+    return z["population"], z["population_fitness"]
 
 
 #: what each key of best.npz holds
 BEST_KEYS = {"genomes": Array("float32", ("M", _core.GENOME_SIZE)), "fitness": Array("float", ("M",)),
-             "layout": Array("text")}
+             "layout": Array("text"), "population": Array("float32", ("N", _core.GENOME_SIZE)),
+             "population_fitness": Array("float", ("N",))}

@@ -36,6 +36,12 @@ class Phase1Params(Section):
     start_jitter_m: float = cpp_param("rollout.start_jitter_m", open=True)
     start_jitter_rad: float = cpp_param("rollout.start_jitter_rad", open=True)
     entropy: str = cpp_param("score.entropy", open=True, absent="pairs")
+    clusters: str = param("run", "whose epsilon-clusters a genome's entropy counts: one set grown over the whole run "
+                          "from every genome's trajectories, or the genome's own, grown from its trajectories alone",
+                          choices=("run", "genome"), open=True)
+    best_of: str = param("parents", "the best genomes phase 1 gives (Curiosity's network and the archive K's): the "
+                         "parents kept by the strategy at the end, or the genomes evaluated in the last generation, "
+                         "ranked by their scores there", choices=("parents", "generation"), open=True)
 
     def check(self) -> None:
         if self.reevaluate_parents and self.algo != "es":
@@ -86,6 +92,12 @@ Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controlle
 METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg", "random")
 
 
+#: what p1 counts under each coverage measure (experiment.measure), in the words Table 1's title gives
+MEASURE_NAMES = {"footprint": "disk footprint per epoch", "centre": "centre per epoch",
+                 "run": "cumulative per run", "run_epochs": "cumulative per run, p2 in two epochs",
+                 "run_centre": "centre, cumulative per run"}
+
+
 @dataclasses.dataclass(frozen=True)
 class ExperimentParams(Section):
     """The paper's experiment (docs/experiment.md)."""
@@ -101,7 +113,7 @@ class ExperimentParams(Section):
     measure: str = param("run", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
                          "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
                          "covered twice, run_epochs: p2 covered in two epochs), or squares the centre entered since "
-                         "the run began", choices=("footprint", "centre", "run", "run_epochs", "run_centre"), open=True,
+                         "the run began", choices=tuple(MEASURE_NAMES), open=True,
                          absent="footprint")
 
     def check(self) -> None:
