@@ -30,6 +30,7 @@ import numpy as np
 
 from evite import params
 from evite.evolution.config import phase1_key
+from evite.evolution.outcome import EXPLORES_P1
 from evite.experiment.layout import CONFIG_REMEDY
 from evite.experiment.report import MEASURE_NAMES
 from evite.outputs import write_text
@@ -37,16 +38,17 @@ from evite.readback import BadFile
 
 #: the robot's budget of (state, action) pairs at lam = 500, mu = 60 (docs/controller.md)
 ROBOT_PAIRS = 288
-#: the paper's Curiosity p1 median on easy is 2,884; a reading whose evolved controllers explore reaches this, in the
-#: coverage measure the text gives (docs/fidelity.md): 69 % of the paper's own figure, as in the first round
-EXPLORES_P1 = 2000
+#: "most seeds" of rules 1 and 2 (docs/fidelity.md, the third round): this share of the phase-1 runs, 12 of 15 or
+#: 8 of 10
+MOST = 0.8
 
 #: the open choices on which the paper's text states a value: the values that read it literally, and its words
 #: (docs/fidelity.md, "What counts as a departure"); a field the text is silent on is not here
 LITERAL: dict[str, tuple[tuple, str]] = {
     "clusters.sensor_space": (("raw",), "§3.1: s_t the sensor value vector; §4: epsilon 450"),
     "clusters.kmeans_input": (("vectors", "unique"), "§3.2: k-means \"launched on the set of sensor vectors\""),
-    "phase1.entropy": (("sensor",), "§3.1: p_c, the fraction of time s_t belongs to c"),
+    "phase1.clusters": (("genome",), "[3]: the sensori-motor states an individual discovers, transmitted to its "
+                        "offspring only in a cultural mode"),
     "phase2.babble_test": (("all_below",), "§3.3: |Z(i, j)| less than lambda for all actions j"),
     "phase2.babble_threshold": ((0,), "§3.3: less than lambda"),
     "phase2.motor_vector": (("redraw",), "§3.3: a_t selected uniformly in the j-th cluster at time t"),
@@ -176,7 +178,7 @@ def report_screen(out) -> dict:
             rows.append(failed(e["name"], c, why, base=base))
             continue
         results = [load_result(f, config.experiment.measure, config=config) for f in files]
-        rows.append(summarise(e["name"], config, results, base=base))
+        rows.append(summarise(e["name"], config, results, base=base, phase1_root=out / "phase1" / _key_hash(config)))
     write_screen(rows, out)
     return {"rows": rows}
 
@@ -207,7 +209,7 @@ def run_screen(base: params.Config, readings: list[dict], out, *, executor, prog
             continue
         if (sub / NOT_RUN).exists():
             (sub / NOT_RUN).unlink()
-        rows.append(summarise(name, config, r["results"], base=base))
+        rows.append(summarise(name, config, r["results"], base=base, phase1_root=p1_root))
     write_screen(rows, out)
     return {"rows": rows}
 
@@ -218,7 +220,8 @@ def failed(name: str, config: params.Config, reason: str, *, base: params.Config
            "measure": config.experiment.measure, "error": reason}
     for c in COLUMNS:
         row.setdefault(c, float("nan"))
-    row.update(n_s=0, n_a=0, pairs=0, explores=False, leaves_babbling=False, fits_robot=False,
+    row.update(n_s=0, n_a=0, pairs=0, explores=False, turns_both_ways=False, leaves_babbling=False, fits_robot=False,
+               phase1_runs=0, explores_runs=0, both_ways_runs=0, pinned_runs=0,
                departures=len(departures(config)), departed=" ".join(departures(config)))
     return row
 
@@ -227,8 +230,10 @@ def _diff(base: params.Config, config: params.Config) -> dict:
     return {k: config.get(k) for k in base.diff(config)}
 
 
-def summarise(name: str, config: params.Config, results, *, base: params.Config) -> dict:
-    """The screen's figures of one reading (its first arena), and the rule's verdicts on them."""
+def summarise(name: str, config: params.Config, results, *, base: params.Config, phase1_root=None) -> dict:
+    """The screen's figures of one reading (its first arena), and the rule's verdicts on them; ``phase1_root``, the
+    folder of its phase-1 runs (:func:`evite.experiment.phase1_outcomes.phase1_rows`: without it, rules 1 and 2
+    read the pooled Curiosity p1 and no archive)."""
     arena = Path(config.experiment.arenas[0]).stem
     by = {}
     for r in results:
@@ -265,7 +270,23 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config)
     row["n_s"] = int(ctl[0].n_s) if ctl else 0
     row["n_a"] = int(ctl[0].n_a) if ctl else 0
     row["pairs"] = row["n_s"] * row["n_a"]
-    row["explores"] = bool(row["curiosity_p1_median"] >= EXPLORES_P1)
+    # rules 1 and 2, run by run: each phase-1 run's Curiosity against random actions, and its archive's actions
+    p1_rows = []
+    if phase1_root is not None:
+        from evite.experiment.phase1_outcomes import phase1_rows
+
+        p1_rows = [r for r in phase1_rows(config, Path(phase1_root), results) if r["arena"] == arena]
+    row["phase1_runs"] = len(p1_rows)
+    row["explores_runs"] = sum(r["explores"] for r in p1_rows)
+    row["both_ways_runs"] = sum(r["left"] > 0 and r["right"] > 0 for r in p1_rows)
+    row["pinned_runs"] = sum(bool(r["pinned"]) for r in p1_rows)
+    if p1_rows:
+        row["explores"] = bool(row["explores_runs"] >= MOST * len(p1_rows))
+        row["turns_both_ways"] = bool(row["both_ways_runs"] >= MOST * len(p1_rows))
+    else:
+        row["explores"] = bool(row["curiosity_p1_median"] >= EXPLORES_P1
+                               and row["curiosity_p1_median"] > row["random_p1_median"])
+        row["turns_both_ways"] = False
     row["leaves_babbling"] = bool(all(row.get(f"{m}_babbling_last", 1.0) < BABBLING_LEFT for m in CONTROLLER_METHODS))
     row["fits_robot"] = bool(0 < row["pairs"] <= ROBOT_PAIRS)
     row["departures"] = len(departures(config))
@@ -279,10 +300,11 @@ MECHANISM_FIGURES = ("top_state_share", "net_cm_per_100", "p1_run_10")
 
 
 def choose(rows: list[dict]) -> tuple[str | None, list[dict]]:
-    """The rule of docs/fidelity.md: the readings that pass rules 1 (Curiosity explores), 2 (phase 2 leaves
-    babbling) and 3 (the tables fit the robot) are the candidates; when none passes all three, those that pass
-    the most of them, taken in that order. Among the candidates: the fewest departures from the text, then the
-    fewest changed fields from the base, then the highest sum of IM's and EvITE's p1 medians.
+    """The rule of docs/fidelity.md's third round: the readings that pass rules 1 (Curiosity explores on most
+    phase-1 runs), 2 (K turns both ways on most phase-1 runs), 3 (phase 2 leaves babbling) and 4 (the tables fit
+    the robot) are the candidates; when none passes all four, those that pass the most of them, taken in that
+    order. Among the candidates: the fewest departures from the text, then the fewest changed fields from the
+    base, then the highest sum of IM's and EvITE's p1 medians.
 
     Returns:
         (the chosen reading's name or None, the candidates in the rule's order)
@@ -290,8 +312,8 @@ def choose(rows: list[dict]) -> tuple[str | None, list[dict]]:
     ran = [r for r in rows if not r.get("error")]
     if not ran:
         return None, []
-    passes = [(r["explores"], r["leaves_babbling"], r["fits_robot"]) for r in ran]
-    best = max(passes)  # (True, True, True) first, then the most rules passed in the order 1, 2, 3
+    passes = [(r["explores"], r.get("turns_both_ways", False), r["leaves_babbling"], r["fits_robot"]) for r in ran]
+    best = max(passes)  # all four first, then the most rules passed in the order 1, 2, 3, 4
     candidates = [r for r, p in zip(ran, passes) if p == best]
     candidates.sort(key=lambda r: (r["departures"], r["changes"], -(r["im_p1_median"] + r["evite_p1_median"])))
     return candidates[0]["reading"], candidates
@@ -303,7 +325,8 @@ COLUMNS = ["reading", "changes", "arena", "curiosity_p1_median", "curiosity_coll
            "braitenberg_collisions", "random_p1_median", "random_collisions",
            "measure", "im_top_state_share", "evite_top_state_share", "im_net_cm_per_100", "evite_net_cm_per_100",
            "curiosity_net_cm_per_100", "braitenberg_net_cm_per_100", "im_p1_run_10", "evite_p1_run_10",
-           "n_s", "n_a", "pairs", "explores", "leaves_babbling", "fits_robot", "departures", "departed", "error"]
+           "n_s", "n_a", "pairs", "phase1_runs", "explores_runs", "both_ways_runs", "pinned_runs", "explores",
+           "turns_both_ways", "leaves_babbling", "fits_robot", "departures", "departed", "error"]
 
 
 def _cell(v) -> str:
@@ -333,8 +356,8 @@ def write_screen(rows: list[dict], out: Path) -> None:
     head = ["reading", "Curiosity p1", "Curiosity coll.", "IM p1", "IM coll.", "IM babbling (last 10 %)",
             "IM windows fill", "EvITE p1", "EvITE coll.", "EvITE babbling (last 10 %)", "EvITE windows fill",
             "Braitenberg p1", "random p1", "IM / EvITE p1 after 10 epochs", "IM / EvITE top state",
-            "net cm / 100 steps: Curiosity, IM, EvITE, Braitenberg", "n_s x n_a", "explores", "leaves babbling",
-            "fits robot", "departures"]
+            "net cm / 100 steps: Curiosity, IM, EvITE, Braitenberg", "n_s x n_a", "Curiosity explores (runs)",
+            "K turns both ways (runs)", "leaves babbling", "fits robot", "departures"]
     md = ["| " + " | ".join(head) + " |", "| --- | " + " | ".join("---:" for _ in head[1:]) + " |"]
     for r in rows:
         if r.get("error"):
@@ -355,7 +378,9 @@ def write_screen(rows: list[dict], out: Path) -> None:
             f"{_percent(r['im_top_state_share'])} / {_percent(r['evite_top_state_share'])}",
             ", ".join(_cell(r[f"{m}_net_cm_per_100"]) for m in ("curiosity", "im", "evite", "braitenberg")),
             f"{r['n_s']} x {r['n_a']} = {r['pairs']}",
-            _cell(r["explores"]), _cell(r["leaves_babbling"]), _cell(r["fits_robot"]),
+            f"{_cell(r['explores'])} ({r.get('explores_runs', 0)} of {r.get('phase1_runs', 0)})",
+            f"{_cell(r.get('turns_both_ways', False))} ({r.get('both_ways_runs', 0)} of {r.get('phase1_runs', 0)})",
+            _cell(r["leaves_babbling"]), _cell(r["fits_robot"]),
             f"{r['departures']}" + (f" ({r['departed']})" if r["departed"] else "")]) + " |")
     chosen, candidates = choose(rows)
     measures = sorted({_measure(r) for r in rows} - {""})
@@ -364,9 +389,11 @@ def write_screen(rows: list[dict], out: Path) -> None:
             f"last tenth); windows fill: the median epoch (from 0) with a first step out of babbling; p1 after 10 "
             f"epochs: squares covered since the run began; top state: the share of steps in the EvITE controller's "
             f"most visited sensor state; net cm / 100 steps: the net displacement per 100-step window (medians over "
-            f"runs). explores: Curiosity's p1 median >= {EXPLORES_P1}; leaves babbling: IM's and EvITE's last-tenth "
-            f"babbling share < {BABBLING_LEFT}; fits robot: n_s x n_a <= {ROBOT_PAIRS}; departures: the fields whose "
-            f"values depart from the paper's text.\n")
+            f"runs). Curiosity explores: in at least {MOST:.0%} of the phase-1 runs, the run's Curiosity p1 median "
+            f"is >= {EXPLORES_P1} and above random actions' (the runs that do, of the phase-1 runs); K turns both "
+            f"ways: in at least {MOST:.0%} of them, K's action clusters hold one turning left and one turning right; "
+            f"leaves babbling: IM's and EvITE's last-tenth babbling share < {BABBLING_LEFT}; fits robot: n_s x n_a "
+            f"<= {ROBOT_PAIRS}; departures: the fields whose values depart from the paper's text.\n")
     if chosen is not None:
         order = ", ".join(f"`{c['reading']}`" for c in candidates[:5])
         note += (f"\nBy the rule (docs/fidelity.md): **`{chosen}`**. Candidates in the rule's order: {order}"
