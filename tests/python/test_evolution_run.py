@@ -162,3 +162,30 @@ def test_resume_removes_the_temporaries_of_a_killed_writer(tmp_path):
                       stop_after=2)
     assert not stale.exists()
     assert not [p for p in (tmp_path / "run").iterdir() if p.name.endswith(".tmp")]
+
+
+@pytest.mark.parametrize("algo", ["es", "cmaes"])
+def test_the_best_of_the_last_generation_are_its_genomes_ranked_by_their_scores_there(tmp_path, algo):
+    from evite.evolution.run import load_population
+
+    cfg = SMALL.with_values({"phase1.algo": algo, "phase1.best_of": "generation"})
+    with LocalExecutor() as ex:
+        r = run_evolution(cfg, tmp_path, executor=ex, progress=False)
+    genomes, fitness = load_population(tmp_path / "best.npz")
+    assert genomes.shape == (6, _core.GENOME_SIZE) and fitness.shape == (6,)
+    order = np.argsort(-fitness, kind="stable")[:3]
+    np.testing.assert_array_equal(r.best_genomes, genomes[order])
+    np.testing.assert_array_equal(r.best_fitness, fitness[order])
+    # the last row of the log scored those genomes: its best is the best of them
+    assert read_log(tmp_path / "log.csv")[-1]["best"] == pytest.approx(fitness.max())
+
+
+def test_elite_since_is_the_generation_the_best_kept_genome_first_led(tmp_path):
+    with LocalExecutor() as ex:
+        run_evolution(SMALL, tmp_path, executor=ex, progress=False)
+    log = read_log(tmp_path / "log.csv")
+    assert log[0]["elite_since"] == 0
+    for a, b in zip(log, log[1:]):
+        # plus-selection keeps an elite until a better one comes: its fitness changes exactly when it does
+        assert (b["elite_since"] == a["elite_since"]) == (b["elite"] == a["elite"])
+        assert b["elite_since"] in (a["elite_since"], b["generation"])

@@ -430,3 +430,28 @@ def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must
     ref = tmp_path / "ref"
     reproduce(TINY, ref, executor=LocalExecutor(), progress=False)
     assert (ref / "table1.csv").read_bytes() == (tmp_path / "a" / "table1.csv").read_bytes()
+
+
+def test_phase1_md_gives_each_phase_1_runs_curiosity_beside_random_actions_and_its_archive(done):
+    from evite.experiment.phase1_outcomes import phase1_rows
+    from evite.experiment.reproduce import load_measures
+
+    results = load_measures(TINY, done)[TINY.experiment.measure]
+    rows = phase1_rows(TINY, done, results)
+    assert [(r["arena"], r["run"]) for r in rows] == [("easy", "shared"), ("maze", "shared")]
+    # Curiosity is measured where phase 1 learned; the control's phase 1 has no Curiosity of its own
+    files = sorted((done / "runs" / "easy" / "curiosity").glob("run*.npz"))
+    assert rows[0]["curiosity_p1"] == np.median(np.concatenate([np.load(f)["p1_run"] for f in files]))
+    rnd = sorted((done / "runs" / "easy" / "random").glob("run*.npz"))
+    assert rows[0]["random_p1"] == np.median(np.concatenate([np.load(f)["p1_run"] for f in rnd]))
+    assert rows[0]["explores"] == (rows[0]["curiosity_p1"] >= 2000 and rows[0]["curiosity_p1"] > rows[0]["random_p1"])
+    assert np.isnan(rows[1]["curiosity_p1"]) and not rows[1]["explores"]
+    # the action clusters counted are the discretisation's
+    from evite.experiment.discretise import discretisation_path, load_discretisation
+
+    disc = load_discretisation(discretisation_path(done / "phase1" / "easy", TINY))
+    assert rows[0]["left"] + rows[0]["straight"] + rows[0]["right"] == disc.n_a
+    text = (done / "phase1.md").read_text()
+    table = [line for line in text.splitlines() if line.startswith("| easy") or line.startswith("| maze")]
+    assert len(table) == 2 and table[0].split(" | ")[2] == f"{rows[0]['curiosity_p1']:.0f}"
+    assert f"explores in {int(rows[0]['explores'])} of 1 phase-1 runs measured" in text

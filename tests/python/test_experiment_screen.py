@@ -2,6 +2,7 @@
 
 import csv
 import json
+from pathlib import Path
 
 import pytest
 
@@ -69,9 +70,11 @@ def test_a_reading_the_controller_cannot_hold_is_reported_and_the_screen_goes_on
     assert (out / "screen.csv").read_bytes() == before
 
 
-def _row(name, *, explores=True, babbling=True, fits=True, departures=1, changes=1, im=1000.0, evite=1000.0):
-    return {"reading": name, "explores": explores, "leaves_babbling": babbling, "fits_robot": fits,
-            "departures": departures, "changes": changes, "im_p1_median": im, "evite_p1_median": evite, "error": ""}
+def _row(name, *, explores=True, both=True, babbling=True, fits=True, departures=1, changes=1, im=1000.0,
+         evite=1000.0):
+    return {"reading": name, "explores": explores, "turns_both_ways": both, "leaves_babbling": babbling,
+            "fits_robot": fits, "departures": departures, "changes": changes, "im_p1_median": im,
+            "evite_p1_median": evite, "error": ""}
 
 
 def test_the_rule_takes_the_readings_that_pass_then_the_fewest_departures_changes_and_the_most_coverage():
@@ -89,9 +92,9 @@ def test_the_rule_takes_the_readings_that_pass_then_the_fewest_departures_change
 def test_when_none_passes_every_rule_the_rules_are_taken_in_their_order():
     from evite.experiment.screen import choose
 
-    rows = [_row("only 2 and 3", explores=False, departures=0), _row("1 and 3", babbling=False, departures=3),
-            _row("1 and 2", fits=False, departures=2)]
-    assert choose(rows)[0] == "1 and 2"  # rule 1 first, then rule 2
+    rows = [_row("only 2, 3 and 4", explores=False, departures=0), _row("1, 2 and 4", babbling=False, departures=3),
+            _row("1, 2 and 3", fits=False, departures=2), _row("1, 3 and 4", both=False, departures=0)]
+    assert choose(rows)[0] == "1, 2 and 3"  # rule 1 first, then rule 2, then rule 3
     assert choose([{"reading": "x", "error": "e"}]) == (None, [])
 
 
@@ -106,3 +109,20 @@ def test_departures_count_the_fields_whose_values_the_text_does_not_state():
     assert departures(literal.with_values({"clusters.kmeans_input": "eps_centres",
                                            "phase2.motor_vector": "hold"})) == ["clusters.kmeans_input",
                                                                                  "phase2.motor_vector"]
+
+
+def test_rules_1_and_2_count_the_phase_1_runs_that_explore_and_whose_archive_turns_both_ways(monkeypatch):
+    # eight of ten phase-1 runs pass: the reading passes; seven do not
+    from evite.experiment import phase1_outcomes, screen
+
+    def rows_of(explore, both):
+        return lambda config, root, results: [
+            {"arena": "easy", "explores": k < explore, "left": 1, "right": int(k < both), "pinned": ""}
+            for k in range(10)]
+
+    base = params.preset("screen")
+    for explore, both, verdict in ((8, 8, (True, True)), (7, 9, (False, True)), (10, 7, (True, False))):
+        monkeypatch.setattr(phase1_outcomes, "phase1_rows", rows_of(explore, both))
+        row = screen.summarise("r", base, [], base=base, phase1_root=Path("unused"))
+        assert (row["explores"], row["turns_both_ways"]) == verdict
+        assert (row["explores_runs"], row["both_ways_runs"], row["phase1_runs"]) == (explore, both, 10)

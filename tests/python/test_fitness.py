@@ -131,3 +131,33 @@ def test_fitness_takes_the_configured_entropy():
 def test_the_fitness_takes_its_parameters_by_keyword_only():
     with pytest.raises(TypeError, match="positional"):
         SensorimotorFitness(450, 400)
+
+
+def test_each_genomes_own_clusters_score_it_as_fresh_clusters_would_and_keep_nothing():
+    # the oracle: a fresh run-long fitness per genome; the genome mode's counts are the most one genome made
+    # genome 0 founds clusters at 0 and 1000 on ps0; genome 1's 400 and 600 join those two under run-long
+    # clusters (two states), but are one cluster of its own (one state); genomes 2 and 3 at random
+    rng = np.random.default_rng(5)
+    sensors = rng.choice([0.0, 900.0, 2000.0, 4000.0], size=(4, 2, 50, 8)).astype(np.float32)
+    sensors[:2] = 0.0
+    sensors[0, :, ::2, 0], sensors[0, :, 1::2, 0] = 0.0, 1000.0
+    sensors[1, :, ::2, 0], sensors[1, :, 1::2, 0] = 400.0, 600.0
+    motors = rng.choice([-800.0, 0.0, 800.0], size=(4, 2, 50, 2)).astype(np.float32)
+    motors[:2] = 0.0
+    own = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs", clusters="genome")
+    got = own.score(sensors, motors)
+    want, counts = [], []
+    for k in range(4):
+        fresh = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs")
+        want.append(fresh.score(sensors[k:k + 1], motors[k:k + 1])[0])
+        counts.append((fresh.n_s, fresh.n_a))
+    np.testing.assert_array_equal(got, want)
+    assert (own.n_s, own.n_a) == tuple(np.max(counts, axis=0))
+    # scoring the same genomes again gives the same fitness (nothing carries over), unlike run-long clusters
+    np.testing.assert_array_equal(own.score(sensors, motors), got)
+    shared = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs").score(sensors, motors)
+    assert got[1] == 0.0 and shared[1] == pytest.approx(math.log(2)) and shared[0] == got[0] == pytest.approx(math.log(2))
+    restored = SensorimotorFitness.from_state(own.state())
+    assert restored.clusters == "genome" and (restored.n_s, restored.n_a) == (own.n_s, own.n_a)
+    with pytest.raises(ValueError, match="clusters must be one of run, genome"):
+        SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, clusters="lineage")
