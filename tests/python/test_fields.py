@@ -74,7 +74,7 @@ def test_the_world_rollout_and_score_bindings_take_every_field_of_their_tables()
 
 def test_the_trees_cpp_fields_are_the_tables_lines():
     c = Config()
-    phase2 = [f for f in params.field_names() if f.startswith("phase2.")]
+    phase2 = [name for name, spec, _ in params.walk() if name.startswith("phase2.") and spec.source]
     assert [f.split(".")[1] for f in phase2] + list(DISCRETISATION_FIELDS) == [
         n for n in _names("controller") if n not in DISCRETISATION_FIELDS] + list(DISCRETISATION_FIELDS)
     assert [f.split(".")[1] for f in params.field_names() if f.startswith("sim.")] == ["steps", *_names("world")]

@@ -46,9 +46,8 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
 
     ``curiosity``: the best network of phase 1's last generation; ``im``: the
     EvITE controller over ``disc`` with empty tables; ``evite``: the same,
-    filled from phase 1's archive K.
+    filled from phase 1's archive K (or the prior ``params.prior`` names: evite.experiment.priors).
     """
-    from evite.evolution.archive import load_archive
     from evite.evolution.run import load_best
 
     phase1 = Path(phase1)
@@ -62,8 +61,9 @@ def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phas
         raise ValueError(f"unknown method '{method}': choose curiosity, im, evite, braitenberg or random")
     controller = make_controller(disc, params, run_seed=run_seed)
     if method == "evite":
-        k = load_archive(phase1 / "archive.npz")
-        fill_from_archive(controller, k.sensors, k.motors)
+        from evite.experiment.priors import prior_trajectories
+
+        fill_from_archive(controller, *prior_trajectories(phase1, params.prior))
     return controller
 
 

@@ -23,6 +23,7 @@ from evite.experiment import report
 from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      methods_in, phase1_runs, read_run_file, result_path, run_seed)
 from evite.experiment.discretise import discretisation_path, ensure_discretisation, load_discretisation
+from evite.experiment.over_time import epoch_rows, epochs_csv, epochs_markdown
 from evite.experiment.phase1_outcomes import write_phase1
 from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
@@ -536,16 +537,19 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
 def sweep(name: str, values: list, configs: list[Config], out, *, executor, progress: bool = True) -> str:
     """A reproduction per value of the field `name` (configs[k] is the tree with values[k]) into ``out/LABEL=VALUE``,
     each resuming what a previous sweep into ``out`` left and sharing the phase-1 runs and the reference runs of
-    ``out`` (out/phase1, out/references); writes sweep.csv
-    and sweep.md and returns the markdown."""
+    ``out`` (out/phase1, out/references); writes sweep.csv and sweep.md, and sweep-epochs.csv and .md (p1 since the
+    run began after given epochs, EvITE against IM: evite.experiment.over_time); returns sweep.md."""
     out = Path(out)
     label = name.rsplit(".", 1)[-1]
-    rows = []
+    rows, over_time = [], []
     for v, config in zip(values, configs):
         r = reproduce(config, out / f"{label}={v}", executor=executor, resume=True, progress=progress, phase1_root=out,
                       references_root=out / "references")
         rows += report.sweep_rows(name, v, r["results"])
+        over_time += epoch_rows(name, v, r["results"])
     write_text(out / "sweep.csv", report.sweep_csv(name, rows))
+    write_text(out / "sweep-epochs.csv", epochs_csv(name, over_time))
+    write_text(out / "sweep-epochs.md", epochs_markdown(name, over_time))
     md = report.sweep_markdown(name, rows)
     write_text(out / "sweep.md", md)
     return md

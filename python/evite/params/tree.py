@@ -80,10 +80,18 @@ class ClusterParams(Section):
 #: world's fields); every other parameter of the C++ controller is a field of phase2
 DISCRETISATION_FIELDS = ("eps_sensor", "eps_motor", "sensor_space", "ir_table")
 
-#: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give
+#: the archives EvITE's tables may be filled from (phase2.prior; evite.experiment.priors)
+PRIORS = ("curiosity", "braitenberg", "random")
+
+#: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give,
+#: then what EvITE starts from
 Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controller.md).",
-                           cpp_fields("controller", exclude=DISCRETISATION_FIELDS,
-                                      open=("babble_test", "babble_threshold", "motor_vector", "lam", "mu", "alpha")),
+                           [*cpp_fields("controller", exclude=DISCRETISATION_FIELDS,
+                                        open=("babble_test", "babble_threshold", "motor_vector", "lam", "mu", "alpha")),
+                            ("prior", str, param("curiosity", "the trajectories EvITE's tables are filled from: phase "
+                                                 "1's archive K (the paper), or as many of the Braitenberg avoider's or "
+                                                 "of random wheel speeds in the phase-1 arena; the discretisation is "
+                                                 "K's in each case", choices=PRIORS))],
                            module=__name__)
 
 
