@@ -117,11 +117,27 @@ def test_cli_refuses_bad_input_in_one_line(tmp_path, capsys):
     assert "no checkpoint to resume" in capsys.readouterr().err
 
 
+def params_of(args):
+    """The tree ``evite evolve`` runs with these arguments."""
+    from evite.cli import build_parser
+    from evite.params import config_from_args
+
+    return config_from_args(build_parser().parse_args(args), Config())
+
+
 def test_cli_runs_and_resumes(tmp_path, capsys):
     args = ["evolve", "--arena", "easy", "--generations", "3", "--offspring", "4", "--parents", "2", "--steps", "200",
             "--archive-epochs", "1", "--seed", "5", "--workers", "1", "--no-progress", "--out", str(tmp_path)]
     assert main(args) == 0
-    assert "3 generations" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "3 generations" in out
+    # what the phase 1 gave: its phase1.md, and a line saying so, with the best network's p1 against random actions'
+    from evite.evolution.outcome import best_network_p1
+
+    p1, rnd = best_network_p1(params_of(args), tmp_path)
+    assert f"the best network's p1 {p1:.0f} (random actions {rnd:.0f})" in out
+    row = [line for line in (tmp_path / "phase1.md").read_text().splitlines() if line.startswith("| easy")]
+    assert len(row) == 1 and row[0].split(" | ")[2:4] == [f"{p1:.0f}", f"{rnd:.0f}"]
     log = (tmp_path / "log.csv").read_bytes()
     assert main(args[:4] + ["4"] + args[5:] + ["--resume"]) == 0
     assert (tmp_path / "log.csv").read_bytes().startswith(log)
