@@ -186,9 +186,9 @@ def _value(text: str):
 class Template(string.Formatter):
     def convert_field(self, value, conversion):
         if conversion == "label":
-            from evite.experiment.report import METHOD_LABELS
+            from evite.experiment.report import method_label
 
-            return METHOD_LABELS[value]
+            return method_label(value)
         return super().convert_field(value, conversion)
 
     def parse(self, format_string):

@@ -30,7 +30,7 @@ from evite import _core, arenas  # noqa: E402
 from evite.experiment.discretise import ensure_discretisation  # noqa: E402
 from evite.experiment.explore import (load_table_file, method_controller, run_controller, world_options,  # noqa: E402
                                       write_table_file)
-from evite.experiment.layout import phase1_runs, run_seed  # noqa: E402
+from evite.experiment.layout import phase1_on_target, phase1_runs, run_seed  # noqa: E402
 from evite.params import read_toml  # noqa: E402
 
 IMPORT_SECONDS = time.perf_counter() - t_start
@@ -52,12 +52,12 @@ def task(args) -> None:
     folder = Path(args.folder)
     config = read_toml(folder / "config.toml")
     t = time.perf_counter()
-    source = args.arena if args.method == "evite_local" else config.phase1.arena
+    source = args.arena if phase1_on_target(args.method) else config.phase1.arena
     (p1, c1), = [v for k, v in phase1_runs(config, folder).items() if k[0] == source and k[1] in (None, 0)]
     _, disc = ensure_discretisation(p1, c1)
     seed = run_seed(config, args.arena, args.method, 0)
-    controller = method_controller("evite" if args.method == "evite_local" else args.method, p1, disc, config.phase2,
-                                   run_seed=seed)
+    controller = method_controller(config, args.method, arena=arenas.load(args.arena), phase1=p1, run=0,
+                                   run_seed=seed, disc=disc)
     setup = time.perf_counter() - t
     t = time.perf_counter()
     r = run_controller(arenas.load(args.arena), controller, epochs=config.experiment.epochs, steps=config.sim.steps,
@@ -65,7 +65,7 @@ def task(args) -> None:
     run = time.perf_counter() - t
     t = time.perf_counter()
     np.savez(io.BytesIO(), **{k: v for k, v in r.items() if isinstance(v, np.ndarray)})
-    if args.method in ("im", "evite", "evite_local"):
+    if isinstance(controller, _core.Controller):
         write_table_file(controller, Path(args.out) / "task.evtab")
     write = time.perf_counter() - t
     steps = config.experiment.epochs * config.sim.steps

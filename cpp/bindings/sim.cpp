@@ -4,6 +4,7 @@
 #include "bindings/arrays.hpp"
 #include "bindings/fields.hpp"
 #include "bindings/options.hpp"
+#include "bindings/py_controller.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -61,11 +62,11 @@ WorldDef make_def(uint64_t seed, const py::kwargs& world) {
 // run E epochs of one robot with a C++ controller; the GIL is released for the loop, taken back only to call
 // on_epoch (when not None) after each epoch
 // with n_states, n_actions > 0, the controller's decisions are tallied per (state, action) over the whole run,
-// and a record keeps each step's Q and stay rows; a record keeps the epochs from record_from on; the other keyword
-// arguments are the world's options
+// and with rows too a record keeps each step's Q and stay rows; a record keeps the epochs from record_from on; the
+// other keyword arguments are the world's options
 py::dict simulate(const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed, bool record,
                   int record_from, int snapshot_epoch, const py::object& on_epoch, int n_states, int n_actions,
-                  const py::kwargs& world_options) {
+                  bool with_rows, const py::kwargs& world_options) {
   if (epochs < 0) throw py::value_error("epochs must be >= 0, got " + std::to_string(epochs));
   if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
   if (snapshot_epoch < 0) throw py::value_error("snapshot_epoch must be >= 0, got " + std::to_string(snapshot_epoch));
@@ -94,7 +95,7 @@ py::dict simulate(const Arena& arena, RobotController& controller, int epochs, i
   std::vector<uint32_t> snapshot;
   py::array_t<float> sensors, motors, poses, rays, scores, q_rows, stay_rows;
   py::array_t<int32_t> decisions, so_far;
-  const bool rows = n_states > 0 && n_actions > 0;
+  const bool rows = with_rows && n_states > 0 && n_actions > 0;
   py::array_t<int64_t> tally({std::max(n_states, 0), std::max(n_actions, 0)});
   std::fill_n(tally.mutable_data(), size_t(tally.size()), int64_t(0));
   Recording rec;
@@ -314,14 +315,32 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("cumulative_visits", [](const Coverage& c) { return copy_grid(c.cumulative_visits(), c.grid()); })
       .def("clear_cumulative", &Coverage::clear_cumulative);
 
-  py::class_<RobotController>(m, "RobotController", "A C++ controller that the batch runner can drive.")
+  py::register_exception<WheelsError>(m, "WheelsError", PyExc_ValueError);
+  py::class_<RobotController, PyRobotController>(m, "RobotController", R"doc(
+A controller that the batch runner can drive: one of the C++ controllers, or a Python subclass.
+
+A Python subclass calls RobotController.__init__(self) and defines act(ir): ir is (8,) float32 raw IR
+values in [0, 4095]; it returns the wheel speeds (left, right), each finite and in [-1000, 1000]
+steps/s (WheelsError, a ValueError, otherwise). It may define begin_epoch() (the robot is back at its
+start pose), last_decision() -> (mode, state, action[, score]) or None, and decision_space() ->
+(n_states, n_actions), the sizes of what last_decision() names (docs/plugins.md).)doc")
+      .def(py::init<>())
       .def("act", [](RobotController& c, py::array_t<float, py::array::c_style | py::array::forcecast> ir) {
         check_shape(ir, "ir", {epuck::kNumIR}, "(8,)");
         py::array_t<float> out(2);
         c.act(ir.data(), out.mutable_data());
         return out;
       }, py::arg("ir"))
-      .def("begin_epoch", &RobotController::begin_epoch);
+      .def("begin_epoch", &RobotController::begin_epoch)
+      .def("last_decision", [](const RobotController& c) -> py::object {
+        const StepDecision d = c.last_decision();
+        if (d.mode < 0 && d.state < 0 && d.action < 0) return py::none();
+        return py::make_tuple(d.mode, d.state, d.action, d.score);
+      }, "What the last act() decided: (mode, state, action, score), or None (-1 where it has none).")
+      .def("decision_space", [](const RobotController& c) {
+        const DecisionSpace s = c.decision_space();
+        return py::make_tuple(s.n_states, s.n_actions);
+      }, "(n_states, n_actions): the sizes of what last_decision() names; (0, 0) for none.");
   py::class_<BraitenbergController, RobotController>(m, "BraitenbergController")
       .def(py::init<float>(), py::arg("cruise") = 600.0f);
   py::class_<RandomController, RobotController>(m, "RandomController",
@@ -332,7 +351,10 @@ void bind_sim(py::module_& m) {
   def_simulate(m, [](const Arena& arena, RobotController& controller, int epochs, int steps, uint64_t seed,
                      bool record, int record_from, int snapshot_epoch, const py::object& on_epoch,
                      const py::kwargs& world) {
-    return simulate(arena, controller, epochs, steps, seed, record, record_from, snapshot_epoch, on_epoch, 0, 0, world);
+    // a controller that names states and actions (a Python one may) has its decisions tallied
+    const DecisionSpace space = controller.decision_space();
+    return simulate(arena, controller, epochs, steps, seed, record, record_from, snapshot_epoch, on_epoch,
+                    space.n_states, space.n_actions, false, world);
   },
         "Runs `epochs` epochs of `steps` steps of one robot driven by a C++ controller, without the GIL.\n"
         "Returns a dict: p1, p2 (squares whose centres the disk covered, once / twice in the epoch),\n"
@@ -351,14 +373,16 @@ void bind_sim(py::module_& m) {
         "and so_far (epochs, steps, 3) the epoch's p1, p2 and collisions after each step; record_from=K keeps\n"
         "those of the epochs from K on (epochs - K of them), the run unchanged.\n"
         "The other keyword arguments are the world's options, as World takes them. on_epoch, when given, is\n"
-        "called with no arguments after each epoch (a progress bar's update); it does not change the run.");
+        "called with no arguments after each epoch (a progress bar's update); it does not change the run.\n"
+        "A controller whose decision_space() is (n_s, n_a) with both > 0 also gives decisions (n_s, n_a): the\n"
+        "steps at which its last_decision() named state i and action j, over the whole run.");
 
   def_simulate(m, [](const Arena& arena, ctl::HostController& controller, int epochs, int steps, uint64_t seed,
                      bool record, int record_from, int snapshot_epoch, const py::object& on_epoch,
                      const py::kwargs& world) {
     evite::driver::EviteDriver<ctl::HostController> driver(controller);
     py::dict out = simulate(arena, driver, epochs, steps, seed, record, record_from, snapshot_epoch, on_epoch,
-                            controller.n_sensor_clusters(), controller.n_action_clusters(), world);
+                            controller.n_sensor_clusters(), controller.n_action_clusters(), true, world);
     if (driver.status() != ctl::Status::Ok)
       throw py::value_error(std::string("the EvITE controller failed during the run: ") + ctl::status_name(driver.status()));
     return out;

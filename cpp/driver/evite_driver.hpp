@@ -34,6 +34,8 @@ class EviteDriver final : public sim::RobotController {
 
   sim::StepDecision last_decision() const override { return last_; }
 
+  sim::DecisionSpace decision_space() const override { return {c_.n_sensor_clusters(), c_.n_action_clusters()}; }
+
   // step() records the transition into the previous (state, action) before it chooses, and nothing after the
   // choice changes a window: read now, the rows are those the choice saw
   void last_rows(float* q, float* stay, int n) const override {

@@ -18,6 +18,14 @@ struct StepDecision {
   float score = 0.0f;  ///< the curious score of j (0 in the other modes and without clusters)
 };
 
+/// The states and actions that a controller's last_decision() names: each
+/// state in [0, n_states), each action in [0, n_actions); 0 and 0 for a
+/// controller that names none.
+struct DecisionSpace {
+  int n_states = 0;   ///< the states a decision's state indexes
+  int n_actions = 0;  ///< the actions a decision's action indexes
+};
+
 /// A controller for one robot. The batch runner calls begin_epoch() at each
 /// epoch start, then act() once per control step.
 class RobotController {
@@ -30,6 +38,8 @@ class RobotController {
   virtual void act(const float* ir, float* wheels) = 0;
   /// What the last act() decided (all -1 for a controller without modes or clusters).
   virtual StepDecision last_decision() const { return {}; }
+  /// The states and actions last_decision() names, for a tally of the run's (state, action) decisions.
+  virtual DecisionSpace decision_space() const { return {}; }
   /// The values behind the last act()'s choice, for the record: for j < n, Q(i, j) in nats and Pr(stay | i, j)
   /// of the state i it read, as the choice saw them. A controller without clusters writes nothing.
   virtual void last_rows(float* q, float* stay, int n) const {

@@ -33,6 +33,24 @@ def _cmd_params(args) -> int:
     return 0
 
 
+def _cmd_methods(args) -> int:
+    from evite.methods import names, resolve
+
+    listed = []
+    for name in args.names or names():
+        m = resolve(name)
+        listed.append({"name": m.name, "label": m.label, "target": m.target, "package": m.package,
+                       "version": m.version, "params": m.params, "reference": m.traits.reference,
+                       "phase1_on_target": m.traits.phase1_on_target})
+    if args.json:
+        print(json.dumps(listed))
+        return 0
+    for d in listed:
+        given = ", ".join(f"{k}={v!r}" for k, v in d["params"].items()) or "no parameters"
+        print(f"{d['name']:14} {d['label']:30} {d['target']}  ({d['package'] or 'no package'} {d['version']}; {given})")
+    return 0
+
+
 def _cmd_arenas(args) -> int:
     from evite import arenas
 
@@ -164,6 +182,12 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_config_flag(s)
     params.add_flags(s, SIMULATE_FIELDS, defaults=params.Config().with_values(DEMO))
     s.set_defaults(func=_cmd_simulate)
+
+    mt = sub.add_parser("methods", help="phase 2's methods: the registered ones (evite.methods), or those named")
+    mt.add_argument("names", nargs="*", help="registered names or package.module:Factory (default: every registered "
+                    "method)")
+    mt.add_argument("--json", action="store_true", help="print one JSON list")
+    mt.set_defaults(func=_cmd_methods)
 
     q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
     q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")

@@ -77,7 +77,7 @@ def test_rows_take_the_median_over_runs_and_the_table_marks_what_a_method_lacks(
     assert im["runs"] == 3 and im["top_state_share"] == pytest.approx(shares[1])
     assert im["p1_run_1"] == 2.0  # runs read 1, 2, 3 after one epoch
     assert np.isnan(br["top_state_share"])
-    text = mechanism.markdown(rows, report.METHOD_LABELS)
+    text = mechanism.markdown(rows, {r["method"]: report.method_label(r["method"]) for r in rows})
     line = next(l for l in text.splitlines() if l.startswith("| easy | Braitenberg |"))
     assert line.count("—") == 6 and "5.0" in line
 

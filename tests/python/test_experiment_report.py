@@ -28,8 +28,8 @@ def test_fig2_says_median_and_quartiles_and_keeps_its_legend_off_the_data():
     assert "median over 3 runs" in fig._suptitle.get_text() and "quartiles" in fig._suptitle.get_text()
     assert all(ax.get_legend() is None for ax in fig.axes)  # no legend inside a panel
     (legend,) = fig.legends
-    assert [t.get_text() for t in legend.get_texts()] == [report.METHOD_LABELS[m] for m in report.METHODS]
-    assert "EvITE, phase 1 on this arena" in report.METHOD_LABELS.values()
+    assert [t.get_text() for t in legend.get_texts()] == ["Curiosity", "IM", "EvITE", "EvITE, phase 1 on this arena",
+                                                          "Braitenberg", "random actions"]
     # the legend lies below every panel
     fig.canvas.draw()
     top = legend.get_window_extent().y1

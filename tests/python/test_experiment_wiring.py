@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from evite import params
+from evite import arenas, params
 from evite.evolution.archive import load_archive
 from evite.evolution.run import load_best
 from evite.experiment.discretise import discretisation_path, load_discretisation
@@ -66,26 +66,30 @@ def phase1(small_reproduction):
     return d, load_discretisation(discretisation_path(d, config)), config
 
 
+def _start(config, method, d, disc):
+    return rp.method_controller(config, method, arena=arenas.load("easy"), phase1=d, run=0, run_seed=7, disc=disc)
+
+
 def test_each_method_starts_with_its_own_controller(phase1):
     d, disc, config = phase1
-    made = {m: rp.method_controller(m, d, disc, config.phase2, run_seed=7) for m in
-            ("curiosity", "im", "evite", "braitenberg", "random")}
+    made = {m: _start(config, m, d, disc) for m in ("curiosity", "im", "evite", "evite_local", "braitenberg", "random")}
     assert {m: type(c).__name__ for m, c in made.items()} == {
-        "curiosity": "NeuralController", "im": "Controller", "evite": "Controller",
+        "curiosity": "NeuralController", "im": "Controller", "evite": "Controller", "evite_local": "Controller",
         "braitenberg": "BraitenbergController", "random": "RandomController"}
     # Curiosity: phase 1's best network; IM: empty tables; EvITE: the same, which learned every trajectory of K
     np.testing.assert_array_equal(made["curiosity"].genome, load_best(d / "best.npz")[0][0])
     assert made["im"].window_sizes().sum() == 0
     k = load_archive(d / "archive.npz")
-    filled = rp.method_controller("im", d, disc, config.phase2, run_seed=7)
+    filled = _start(config, "im", d, disc)
     for g in range(k.sensors.shape[0]):
         for e in range(k.sensors.shape[1]):
             filled.learn_trajectory(k.sensors[g, e], k.motors[g, e])
     assert made["evite"].window_sizes().sum() > 0
-    np.testing.assert_array_equal(made["evite"].window_sizes(), filled.window_sizes())
-    np.testing.assert_array_equal(made["evite"].q_matrix(), filled.q_matrix())
-    with pytest.raises(ValueError, match="unknown method 'evite_local'"):
-        rp.method_controller("evite_local", d, disc, config.phase2, run_seed=7)
+    for m in ("evite", "evite_local"):  # the control is EvITE from the phase 1 it is given
+        np.testing.assert_array_equal(made[m].window_sizes(), filled.window_sizes())
+        np.testing.assert_array_equal(made[m].q_matrix(), filled.q_matrix())
+    with pytest.raises(ValueError, match="unknown method 'evite_locale': registered methods are braitenberg, curiosity"):
+        _start(config, "evite_locale", d, disc)
 
 
 def test_a_run_of_the_control_is_evite_from_the_phase_1_its_task_names(phase1, tmp_path, monkeypatch):
@@ -93,9 +97,9 @@ def test_a_run_of_the_control_is_evite_from_the_phase_1_its_task_names(phase1, t
     asked = []
     real = rp.method_controller
 
-    def spy(method, p1, disc, phase2, *, run_seed):
-        asked.append((method, Path(p1), phase2, run_seed))
-        return real(method, p1, disc, phase2, run_seed=run_seed)
+    def spy(config, method, *, arena, phase1, run, run_seed, disc):
+        asked.append((method, Path(phase1), arena.name, run, run_seed))
+        return real(config, method, arena=arena, phase1=phase1, run=run, run_seed=run_seed, disc=disc)
 
     monkeypatch.setattr(rp, "method_controller", spy)
     config = config.with_values({"experiment.epochs": 2, "sim.steps": 40})
@@ -103,7 +107,7 @@ def test_a_run_of_the_control_is_evite_from_the_phase_1_its_task_names(phase1, t
             "run": 2, "discretisation": str(discretisation_path(d, config))}
     rp.run_one(task)
     seed = run_seed(config, "maze", "evite_local", 2)
-    assert asked == [("evite", d, config.phase2, seed)]
+    assert asked == [("evite_local", d, "maze", 2, seed)]
     with np.load(result_path(tmp_path, "maze", "evite_local", 2)) as z:
         assert (str(z["arena"]), str(z["method"]), int(z["run"]), int(z["seed"])) == ("maze", "evite_local", 2, seed)
         assert z["p1"].shape == (2,) and z["modes"].sum() == 2 * 40

@@ -108,7 +108,7 @@ def test_toml_round_trip_keeps_every_field():
     ("[phase3]\nalpha = 0.3\n", "unknown key or table 'phase3'"),
     ("[phase2]\nalpha = 2.0\n", "'phase2.alpha' must be >= 0 and <= 1, got 2.0"),
     ("[phase2]\nlam = 'big'\n", "'phase2.lam' must be an integer"),
-    ("[experiment]\nmethods = ['im', 'foo']\n", "'experiment.methods' has 'foo'"),
+    ("[experiment]\nmethods = ['im', 'foo']\n", "'experiment.methods': unknown method 'foo'"),
     ("[experiment]\nepochs = 10\nsnapshot_epoch = 20\n", "'experiment.snapshot_epoch' must be <= experiment.epochs"),
     ("seed = [\n", "not valid TOML"),
 ])
@@ -162,7 +162,7 @@ def test_bad_flag_values_are_refused_before_any_work(tmp_path, capsys):
     assert main(["sweep", "--param", "phase2.alfa", "--values", "0,1", "--out", str(out)]) == 2
     assert "unknown config field 'phase2.alfa'" in capsys.readouterr().err
     assert main(["reproduce", "--methods", "im,foo", "--out", str(out)]) == 2
-    assert "'experiment.methods' has 'foo'" in capsys.readouterr().err
+    assert "'experiment.methods': unknown method 'foo'" in capsys.readouterr().err
     assert not out.exists()
 
 

@@ -20,10 +20,6 @@ EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "c
                   "clusters.kmeans_input", "experiment.arenas", "experiment.methods", "experiment.epochs"]
 #: the fields ``reproduce`` and ``sweep`` take: the whole tree
 REPRODUCE_FIELDS = params.field_names()
-#: what explore runs: one method of the experiment
-EXPLORE_METHODS = ("curiosity", "im", "evite", "braitenberg", "random")
-#: what replay shows of a reproduction: any of its methods
-REPLAY_METHODS = (*EXPLORE_METHODS, "evite_local")
 
 
 def add_parsers(sub) -> None:
@@ -36,6 +32,7 @@ def add_parsers(sub) -> None:
     progress.add_flag(e)
     params.add_config_flag(e)
     params.add_flags(e, EXPLORE_FIELDS)
+    params.add_method_param_flag(e)
     e.set_defaults(func=_cmd_explore)
 
     r = sub.add_parser("reproduce", help="the paper's experiment: Table 1, Fig. 2, Fig. 3 and significance tests")
@@ -74,9 +71,8 @@ def add_parsers(sub) -> None:
                     "with --arenas")
     rl.add_argument("--epoch", type=int, default=None, metavar="E",
                     help="the epoch shown, 0 the first (default: the run's last; a table file's 0)")
-    rl.add_argument("--method", nargs="+", action="extend", default=None, choices=REPLAY_METHODS, metavar="M",
-                    help="a reproduction's methods, side by side (default: every method of the arena): "
-                    + ", ".join(REPLAY_METHODS))
+    rl.add_argument("--method", nargs="+", action="extend", default=None, metavar="M",
+                    help="a reproduction's methods, side by side (default: every method of the arena)")
     rl.add_argument("--run", dest="run_index", type=int, default=0, metavar="R", help="a reproduction's run index (default: 0)")
     # the fields' own flags, each for what replay takes of it
     d = params.Config()
@@ -110,6 +106,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
     params.add_config_flag(p)
     p.add_argument("--out", required=True, help="the folder of the results")
     params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset(preset_default))
+    params.add_method_param_flag(p)
     p.set_defaults(preset_default=preset_default)
     add_executor_flags(p)
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")
@@ -248,9 +245,14 @@ def explore_config(args) -> tuple[params.Config, Path]:
     for f in ("archive.npz", "best.npz", "config.toml"):
         if not (p1 / f).is_file():
             raise FileNotFoundError(f"{p1 / f}: not a finished phase-1 run directory (evite evolve --out {p1})")
+    from evite.experiment.layout import phase1_on_target
+
     e = config.experiment
-    if len(e.methods) != 1 or e.methods[0] not in EXPLORE_METHODS:
-        raise ValueError(f"explore runs one method: give --methods with one of {', '.join(EXPLORE_METHODS)}")
+    if len(e.methods) != 1:
+        raise ValueError(f"explore runs one method: give --methods with one, got {', '.join(e.methods)}")
+    if phase1_on_target(e.methods[0]):
+        raise ValueError(f"explore runs a method from the phase-1 run it is given: {e.methods[0]}'s phase 1 runs on "
+                         f"the target arena, so give that run with --phase1 and its twin method")
     if len(e.arenas) != 1:
         raise ValueError(f"explore runs in one arena: give --arenas with one arena, got {', '.join(e.arenas)}")
     from evite import arenas
@@ -266,7 +268,7 @@ def _cmd_explore(args) -> int:
     config, p1 = explore_config(args)
     summary = run_explore(config, p1, args.out, force=args.force, progress=not args.no_progress)
     print(json.dumps(summary))
-    if summary["method"] in ("im", "evite"):
+    if (Path(args.out) / "tables.evtab").is_file():  # the EvITE controller's tables
         out, arena = Path(args.out), arenas.load(config.experiment.arenas[0])
         print(f"tables: {out / 'tables.evtab'} (learned), {out / 'tables-initial.evtab'} (as the run began: "
               f"evite-controller sim --table {out / 'tables-initial.evtab'} --arena {arena.source} "

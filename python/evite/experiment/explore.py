@@ -10,61 +10,22 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, tables
-from evite.params import DISCRETISATION_FIELDS, Phase2Params, cpp_values
+from evite.methods.evite_controller import fill_from_archive, make_controller  # noqa: F401  (this module's API too)
+from evite.params import cpp_values
 
-_CONTROLLER = _core.defaults()["controller"]
+def method_controller(config, method: str, *, arena: _core.Arena, phase1: str | os.PathLike, run: int, run_seed: int,
+                      disc=None):
+    """The controller a method starts a run with: its factory given the run's context (evite.methods), from a
+    phase-1 run directory and its discretisation (a Discretisation, or the file it is read from when the factory
+    asks for it).
 
-
-def make_controller(disc, params: Phase2Params, *, run_seed: int) -> _core.Controller:
-    """An EvITE controller over a discretisation, with empty tables (the IM start).
-
-    Its generator is seeded with ``_core.controller_seed(run_seed)``, as the
-    standalone binary does, the world taking ``run_seed`` itself.
+    Raises:
+        ValueError: naming the method: it is not found, its factory raised, or it returned no controller.
     """
-    # every parameter of phase 2, and what the discretisation gives (one made by hand without a sensor space: raw)
-    given = {k: getattr(disc, k, _CONTROLLER[k]) for k in DISCRETISATION_FIELDS}
-    return _core.Controller(disc.sensor_centres, disc.motor_centres, disc.box_lo, disc.box_hi,
-                            seed=_core.controller_seed(run_seed), **cpp_values(params, "controller"), **given)
+    from evite.methods import MethodContext, start
 
-
-def fill_from_archive(controller: _core.Controller, sensors: np.ndarray, motors: np.ndarray) -> None:
-    """EvITE's initialisation: every trajectory of K (M, E, T, 8) / (M, E, T, 2) fills the tables.
-
-    Trajectories are taken genome by genome, epoch by epoch; no transition links two of them.
-    """
-    motor_shape = sensors.shape[:-1] + (_core.Controller.MOTOR_DIM,)
-    if sensors.ndim != 4 or sensors.shape[-1] != _core.NUM_IR or motors.shape != motor_shape:
-        raise ValueError(f"archive trajectories must be (M, E, T, {_core.NUM_IR}) and (M, E, T, "
-                         f"{_core.Controller.MOTOR_DIM}), got {sensors.shape} and {motors.shape}")
-    for g in range(sensors.shape[0]):
-        for e in range(sensors.shape[1]):
-            controller.learn_trajectory(sensors[g, e], motors[g, e])
-
-
-def method_controller(method: str, phase1: str | os.PathLike, disc, params: Phase2Params, *, run_seed: int):
-    """The controller of a method at the start of a run, from a phase-1 run directory.
-
-    ``curiosity``: the best network of phase 1's last generation; ``im``: the
-    EvITE controller over ``disc`` with empty tables; ``evite``: the same,
-    filled from phase 1's archive K (or the prior ``params.prior`` names: evite.experiment.priors).
-    """
-    from evite.evolution.run import load_best
-
-    phase1 = Path(phase1)
-    if method == "braitenberg":
-        return _core.BraitenbergController()
-    if method == "random":
-        return _core.RandomController(seed=_core.controller_seed(run_seed))
-    if method == "curiosity":
-        return _core.NeuralController(load_best(phase1 / "best.npz")[0][0])
-    if method not in ("im", "evite"):
-        raise ValueError(f"unknown method '{method}': choose curiosity, im, evite, braitenberg or random")
-    controller = make_controller(disc, params, run_seed=run_seed)
-    if method == "evite":
-        from evite.experiment.priors import prior_trajectories
-
-        fill_from_archive(controller, *prior_trajectories(phase1, params.prior))
-    return controller
+    return start(MethodContext(method=method, arena=arena, config=config, run=run, run_seed=run_seed,
+                               phase1_dir=Path(phase1), discretisation_source=disc))
 
 
 def world_options(sim) -> dict:
@@ -73,11 +34,17 @@ def world_options(sim) -> dict:
 
 
 def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, seed: int, snapshot_epoch: int | None = None,
-                   world: dict | None = None, on_epoch=None) -> dict:
-    """E epochs × T steps of one robot in C++ (EvITE / IM controller or a network); see ``_core.simulate``
-    (``on_epoch``, called after each epoch, e.g. a progress bar's update)."""
-    return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed, snapshot_epoch=snapshot_epoch or 0,
-                          on_epoch=on_epoch, **(world or {}))
+                   world: dict | None = None, on_epoch=None, method: str | None = None) -> dict:
+    """E epochs × T steps of one robot in C++ (EvITE / IM controller, a network, or a Python controller); see
+    ``_core.simulate`` (``on_epoch``, called after each epoch, e.g. a progress bar's update). With ``method``, a
+    Python controller's error or wheels the robot cannot take are a ValueError naming it (evite.methods.start)."""
+    import contextlib
+
+    from evite.methods.start import naming
+
+    with naming(method, controller) if method else contextlib.nullcontext():
+        return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed,
+                              snapshot_epoch=snapshot_epoch or 0, on_epoch=on_epoch, **(world or {}))
 
 
 def write_table_file(controller: _core.Controller, path: str | os.PathLike) -> Path:
@@ -111,8 +78,8 @@ def run_table_file(table: str | os.PathLike, arena: _core.Arena, *, epochs: int,
 def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, force: bool = False,
                 progress: bool = False) -> dict:
     """One run of ``config.experiment.methods[0]`` in ``config.experiment.arenas[0]`` from a phase-1 run directory,
-    into ``out``: config.toml (which reruns it), epochs.csv, summary.json and, for IM and EvITE, the table files as
-    the run began and as it ended. ``out`` is checked before the discretisation (cached beside the phase-1 run) is
+    into ``out``: config.toml (which reruns it), epochs.csv, summary.json and, for a method whose controller is the
+    EvITE controller (IM, EvITE), the table files as the run began and as it ended. ``out`` is checked before the discretisation (cached beside the phase-1 run) is
     made, and written only once it is known to fit ``clusters.target``. Returns the summary.
 
     Raises:
@@ -135,13 +102,13 @@ def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, fo
     prepare_out(out, force=force)
     write_text(out / "config.toml", tree.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
         "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
-    controller = method_controller(method, p1, disc, config.phase2, run_seed=seed)
-    learns = method in ("im", "evite")
+    controller = method_controller(config, method, arena=arena, phase1=p1, run=0, run_seed=seed, disc=disc)
+    learns = isinstance(controller, _core.Controller)  # the EvITE controller's tables are written
     if learns:
         write_table_file(controller, out / "tables-initial.evtab")
     with bar(f"{method} in {arena.name}", epochs, unit="epoch", enabled=progress) as b:
         r = run_controller(arena, controller, epochs=epochs, steps=steps, seed=seed, world=world_options(config.sim),
-                           on_epoch=b.update if progress else None)
+                           on_epoch=b.update if progress else None, method=method)
     lines = ["epoch,p1,p2,collisions,babbling,curious,exploratory"]
     lines += [f"{e},{r['p1'][e]},{r['p2'][e]},{r['collisions'][e]},{','.join(str(x) for x in r['modes'][e])}"
               for e in range(epochs)]

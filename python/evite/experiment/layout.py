@@ -98,18 +98,35 @@ def result_path(out: Path, arena: str, method: str, run: int) -> Path:
     return Path(out) / "runs" / arena_name(arena) / method / f"run{run:02d}.npz"
 
 
+def is_reference(method: str) -> bool:
+    """Whether a method learns nothing and reads nothing of phase 1, the discretisation or phase 2's parameters
+    (evite.methods.Traits.reference: Braitenberg, random actions): its runs depend only on what
+    ``reproduce.reference_key`` hashes, so readings that agree on it share them."""
+    from evite.methods import resolve
+
+    return resolve(method).traits.reference
+
+
+def phase1_on_target(method: str) -> bool:
+    """Whether a method's phase 1 runs on the target arena (evite.methods.Traits.phase1_on_target: evite_local)."""
+    from evite.methods import resolve
+
+    return resolve(method).traits.phase1_on_target
+
+
 def methods_in(config: Config, arena: str) -> tuple:
-    """The methods run in an arena: evite_local is EvITE itself where phase 1 ran."""
+    """The methods run in an arena: one whose phase 1 runs on the target arena is not run where phase 1 ran (there
+    evite_local is EvITE itself)."""
     same = arena_name(arena) == arena_name(config.phase1.arena)
-    return tuple(m for m in config.experiment.methods if not (m == "evite_local" and same))
+    return tuple(m for m in config.experiment.methods if not (same and phase1_on_target(m)))
 
 
 def phase1_runs(config: Config, root: Path) -> dict:
     """Every phase-1 run the reproduction needs, {(arena, run): (directory, config)}: on the phase-1 arena, and on
-    each target arena for evite_local; run is None when every run shares one phase 1
+    each target arena for a method whose phase 1 runs there (evite_local); run is None when every run shares one phase 1
     (``experiment.phase1_runs = "shared"``), otherwise each run has its own, seeded from the run."""
     arenas_needed = [config.phase1.arena]
-    if "evite_local" in config.experiment.methods:
+    if any(phase1_on_target(m) for m in config.experiment.methods):
         arenas_needed += [a for a in config.experiment.arenas if arena_name(a) != arena_name(config.phase1.arena)]
     out = {}
     for a in arenas_needed:

@@ -19,9 +19,6 @@ from evite import _core, arenas
 from evite.params import Config, read_facts, read_folder_config
 from evite.readback import BadFile
 
-#: the methods whose controller is the EvITE controller, with a state, a mode and Q rows
-LEARNING_METHODS = ("im", "evite", "evite_local")
-
 
 @dataclasses.dataclass(frozen=True)
 class RunSource:
@@ -37,8 +34,8 @@ class RunSource:
         world: ``_core.simulate``'s world options.
         config: the run's tree as a dict (its phase2 section builds the EvITE controller).
         run: the run's index in its reproduction (None elsewhere).
-        phase1: the phase-1 folder the controller comes from (curiosity, im, evite).
-        discretisation: the discretisation file of the EvITE controller.
+        phase1: the phase-1 folder the method's factory reads.
+        discretisation: the discretisation file it reads (None: a method that reads none, or a table file).
         table: a table file the controller is loaded from, instead.
         record: the file that recorded the run's epochs (None: nothing to check against).
         recorded: per epoch, the recorded (p1, p2, collisions).
@@ -58,10 +55,6 @@ class RunSource:
     table: str | None = None
     record: str | None = None
     recorded: tuple = ()
-
-    @property
-    def learns(self) -> bool:
-        return self.method in (*LEARNING_METHODS, "table")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -116,9 +109,9 @@ class Replay:
 
 
 def _label(method: str) -> str:
-    from evite.experiment.report import METHOD_LABELS
+    from evite.experiment.report import method_label
 
-    return METHOD_LABELS[method]
+    return method_label(method)
 
 
 def reproduction_sources(config: Config, folder, *, arena: str | None = None, methods=None, run: int = 0,
@@ -139,7 +132,8 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     """
     from evite.experiment.discretise import discretisation_path
     from evite.experiment.explore import world_options
-    from evite.experiment.layout import arena_name, methods_in, phase1_runs, result_path, run_seed
+    from evite.experiment.layout import (arena_name, is_reference, methods_in, phase1_on_target, phase1_runs,
+                                         result_path, run_seed)
 
     folder = Path(folder)
     names = {arena_name(a): a for a in config.experiment.arenas}
@@ -162,10 +156,10 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
     for m in methods:
         path = result_path(folder, arena_entry, m, run)
         recorded = _read_run_file(path, config)
-        source_arena = arena if m == "evite_local" else arena_name(config.phase1.arena)
+        source_arena = arena if phase1_on_target(m) else arena_name(config.phase1.arena)
         p1_dir, p1_config = p1_runs[(source_arena, None if shared else run)]
         disc = None
-        if m in LEARNING_METHODS:
+        if not is_reference(m):
             disc = discretisation_path(p1_dir, p1_config)
             if not disc.is_file():
                 raise FileNotFoundError(f"{disc}: no such discretisation: the phase-1 archive in {p1_dir} is not the "
@@ -195,8 +189,8 @@ def explore_again(folder: Path) -> str:
 
 
 def explore_source(folder) -> RunSource:
-    """The run of an ``evite explore`` folder: its config, its initial tables (EvITE, IM) or its phase 1, and the
-    p1, p2 and collisions its ``epochs.csv`` recorded.
+    """The run of an ``evite explore`` folder: its config, its initial tables (EvITE, IM) or its phase 1 and
+    discretisation, and the p1, p2 and collisions its ``epochs.csv`` recorded.
 
     Raises:
         FileNotFoundError: a file the run needs is missing.
@@ -210,23 +204,22 @@ def explore_source(folder) -> RunSource:
         raise BadFile(folder / "config.toml", "lists no phase1_dir in its [run] facts: cut short, or not an explore "
                                               "run's", explore_again(folder))
     method, arena = config.experiment.methods[0], config.experiment.arenas[0]
+    # a run whose controller was the EvITE controller starts again from the tables it began with; any other from its
+    # method's factory, reading the run's phase 1 and discretisation
     table = folder / "tables-initial.evtab"
     phase1 = facts.get("phase1_dir")
-    if method in ("im", "evite") and not table.is_file():
-        raise FileNotFoundError(f"{table}: no such table file: the explore run is not finished")
-    if method in ("im", "evite"):
+    if table.is_file():
         from evite.tables import read_tables
 
         try:
             read_tables(table)  # the C++ reader checks every byte
         except ValueError as e:
             raise BadFile(table, str(e).removeprefix(f"{table}: "), explore_again(folder)) from None
-    if method == "curiosity" and not (phase1 and (Path(phase1) / "best.npz").is_file()):
-        raise FileNotFoundError(f"{folder / 'config.toml'}: its phase-1 folder {phase1} has no best.npz")
     record = folder / "epochs.csv"
     return RunSource(label=_label(method), method=method, arena=arena, seed=config.seed, steps=config.sim.steps,
                      epochs=config.experiment.epochs, world=world_options(config.sim), config=config.to_dict(),
-                     phase1=phase1, table=str(table) if method in ("im", "evite") else None, record=str(record),
+                     phase1=phase1, discretisation=facts.get("discretisation"),
+                     table=str(table) if table.is_file() else None, record=str(record),
                      recorded=_read_epochs_csv(record, config.experiment.epochs, explore_again(folder)))
 
 
@@ -298,15 +291,13 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
 
 def build_controller(source: RunSource):
     """The source's controller as its run began."""
-    from evite.experiment.discretise import load_discretisation
     from evite.experiment.explore import load_table_file, method_controller
 
     if source.table is not None:
         return load_table_file(source.table, run_seed=source.seed)
-    method = "evite" if source.method == "evite_local" else source.method
-    disc = load_discretisation(source.discretisation) if source.discretisation else None
-    return method_controller(method, source.phase1, disc, Config().with_values(source.config).phase2,
-                             run_seed=source.seed)
+    return method_controller(Config().with_values(source.config), source.method, arena=arenas.load(source.arena),
+                             phase1=source.phase1, run=source.run or 0, run_seed=source.seed,
+                             disc=source.discretisation)
 
 
 def replay(source: RunSource, epoch: int, *, on_epoch=None) -> Replay:
@@ -320,11 +311,14 @@ def replay(source: RunSource, epoch: int, *, on_epoch=None) -> Replay:
     if epoch < 0 or (source.epochs is not None and epoch >= source.epochs):
         last = f"0 to {source.epochs - 1}" if source.epochs is not None else "from 0 on"
         raise ValueError(f"--epoch {epoch}: {source.record or source.label} has epochs {last}")
+    from evite.methods.start import naming
+
     arena = arenas.load(source.arena)
     controller = build_controller(source)
     # the visit map under the page is that of the epochs before this one (snapshot_epoch reads it, changing nothing)
-    r = _core.simulate(arena, controller, epochs=epoch + 1, steps=source.steps, seed=source.seed, record=True,
-                       record_from=epoch, snapshot_epoch=epoch, on_epoch=on_epoch, **source.world)
+    with naming(source.method, controller):
+        r = _core.simulate(arena, controller, epochs=epoch + 1, steps=source.steps, seed=source.seed, record=True,
+                           record_from=epoch, snapshot_epoch=epoch, on_epoch=on_epoch, **source.world)
     got = (int(r["p1"][epoch]), int(r["p2"][epoch]), int(r["collisions"][epoch]))
     checked = "no record to check against (a table file)"
     if source.record is not None:

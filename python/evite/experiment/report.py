@@ -15,10 +15,31 @@ from evite.params import MEASURE_NAMES, METHODS
 from evite.experiment.stats import mann_whitney
 from evite.outputs import save_png, write_text
 
-METHOD_LABELS = {"curiosity": "Curiosity", "im": "IM", "evite": "EvITE", "evite_local": "EvITE, phase 1 on this arena",
-                 "braitenberg": "Braitenberg", "random": "random actions"}
-#: methods without the EvITE controller's modes
-NO_MODES = ("curiosity", "braitenberg", "random")
+#: the order Table 1's Markdown gives the experiment's methods, the paper's; any other method follows them
+PAPER_ORDER = ("im", "curiosity", "evite", "evite_local", "braitenberg", "random")
+
+
+def method_label(method: str) -> str:
+    """A method's name in tables and figures: its label (evite.methods.Traits), or its name when it has none or is
+    not installed here (a report of an old folder)."""
+    from evite.methods import resolve
+
+    try:
+        return resolve(method).label
+    except ValueError:
+        return method
+
+
+def ordered(methods, first=METHODS) -> list[str]:
+    """Methods in the order reports give them: those of ``first`` in its order (the experiment's), then the others
+    in the order given."""
+    methods = list(dict.fromkeys(methods))
+    return [m for m in first if m in methods] + [m for m in methods if m not in first]
+
+
+def _colour(method: str, methods) -> str:
+    """A method's colour in the figures: the same for an experiment's method whichever others ran beside it."""
+    return f"C{(list(METHODS) + [m for m in ordered(methods) if m not in METHODS]).index(method)}"
 
 #: what p1 and p2 count under each coverage measure (experiment.measure; docs/model.md, "Coverage"): a short name
 #: for titles, then what p1 and what p2 count
@@ -89,7 +110,7 @@ def table1_rows(results: list[RunResult]) -> list[dict]:
     rows = []
     g = _group(results)
     for arena in _arenas_in_order(results):
-        for method in METHODS:
+        for method in ordered(r.method for r in results):
             runs = g.get((arena, method))
             if not runs:
                 continue
@@ -121,9 +142,8 @@ def table1_csv(rows: list[dict]) -> str:
 
 def table1_markdown(rows: list[dict]) -> str:
     """The paper's layout: per arena, median / average / (std) rows; per method, 1-visit and 2-visit columns."""
-    methods = [m for m in ("im", "curiosity", "evite", "evite_local", "braitenberg", "random")
-               if any(r["method"] == m for r in rows)]
-    head = "| arena | | " + " | ".join(f"{METHOD_LABELS[m]} 1 visit | {METHOD_LABELS[m]} 2 visits" for m in methods) + " |"
+    methods = ordered((r["method"] for r in rows), first=PAPER_ORDER)
+    head = "| arena | | " + " | ".join(f"{method_label(m)} 1 visit | {method_label(m)} 2 visits" for m in methods) + " |"
     sep = "| --- | --- | " + " | ".join("---: | ---:" for _ in methods) + " |"
     out = [head, sep]
     by = {(r["arena"], r["method"]): r for r in rows}
@@ -134,8 +154,14 @@ def table1_markdown(rows: list[dict]) -> str:
                 r = by.get((arena, m))
                 cells += [fmt.format(r[f"p1_{key}"]), fmt.format(r[f"p2_{key}"])] if r else ["", ""]
             out.append(f"| {arena if label == 'median' else ''} | {label} | " + " | ".join(cells) + " |")
-    ns = "; ".join(f"{a}: n_s = {by[(a, m)]['n_s']}, n_a = {by[(a, m)]['n_a']}" for a in dict.fromkeys(r["arena"] for r in rows)
-                   for m in ["evite"] if (a, m) in by)
+    # the discretisation of phase 1's arena, which every method but those with a phase 1 of their own reads
+    from evite.experiment.layout import phase1_on_target
+
+    shared = {}
+    for r in rows:
+        if not phase1_on_target(r["method"]):
+            shared.setdefault(r["arena"], r)
+    ns = "; ".join(f"{a}: n_s = {r['n_s']}, n_a = {r['n_a']}" for a, r in shared.items())
     runs = rows[0]["runs"] if rows else 0
     epochs = rows[0]["epochs"] if rows else 0
     measure = rows[0]["measure"]
@@ -174,7 +200,7 @@ def measures_markdown(by_measure: dict[str, list[RunResult]]) -> str:
         for m in measures:
             r = rows[m].get((arena, method))
             cells += [f"{r['p1_median']:.0f}", f"{r['p2_median']:.0f}"] if r else ["", ""]
-        lines.append(f"| {arena} | {METHOD_LABELS[method]} | " + " | ".join(cells) + " |")
+        lines.append(f"| {arena} | {method_label(method)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -183,9 +209,10 @@ def safety_markdown(rows: list[dict]) -> str:
     out = ["| arena | method | collisions per epoch | babbling | curious | exploratory |",
            "| --- | --- | ---: | ---: | ---: | ---: |"]
     for r in rows:
-        modes = ("—", "—", "—") if r["method"] in NO_MODES else tuple(
-            f"{100 * r[k]:.1f} %" for k in ("babbling_frac", "curious_frac", "exploratory_frac"))
-        out.append(f"| {r['arena']} | {METHOD_LABELS[r['method']]} | {r['collisions_mean']:.1f} | " + " | ".join(modes) + " |")
+        fracs = [r[k] for k in ("babbling_frac", "curious_frac", "exploratory_frac")]
+        # a controller without modes (a network, the references) spent no step in any
+        modes = ("—", "—", "—") if not any(fracs) else tuple(f"{100 * f:.1f} %" for f in fracs)
+        out.append(f"| {r['arena']} | {method_label(r['method'])} | {r['collisions_mean']:.1f} | " + " | ".join(modes) + " |")
     return "\n".join(out) + "\n\nA collision is a step that ends in contact with a wall; modes are those of the EvITE controller.\n"
 
 
@@ -203,16 +230,17 @@ def stats_markdown(results: list[RunResult], *, steps: int | None = None) -> str
              "| arena | measure | A | B | median A | median B | U | p | r | Pr(A > B) |",
              "| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for arena in _arenas_in_order(results):
-        present = [m for m in METHODS if (arena, m) in g]
+        present = [m for m in ordered(r.method for r in results) if (arena, m) in g]
         for measure in ("p1", "p2"):
             for a, b in itertools.combinations(reversed(present), 2):
                 xa = [getattr(r, measure).mean() for r in g[(arena, a)]]
                 xb = [getattr(r, measure).mean() for r in g[(arena, b)]]
                 c = mann_whitney(xa, xb, name_a=a, name_b=b)
-                lines.append(f"| {arena} | {measure} | {METHOD_LABELS[a]} | {METHOD_LABELS[b]} | {c.median_a:.1f} | {c.median_b:.1f} | "
+                lines.append(f"| {arena} | {measure} | {method_label(a)} | {method_label(b)} | {c.median_a:.1f} | {c.median_b:.1f} | "
                              f"{c.u:.1f} | {c.p_value:.3g} | {c.rank_biserial:+.2f} | {c.prob_superiority:.2f} |")
     text = "\n".join(lines) + "\n"
-    table = mechanism.markdown(mechanism.rows(results, steps), METHOD_LABELS) if steps else ""
+    rows = mechanism.rows(results, steps) if steps else []
+    table = mechanism.markdown(rows, {r["method"]: method_label(r["method"]) for r in rows})
     return text + ("\n" + table if table else "")
 
 
@@ -232,21 +260,23 @@ def fig2_figure(results: list[RunResult]):
     axes = fig.subplots(1, len(arenas), squeeze=False)
     handles = {}
     measure = results[0].measure
+    methods = ordered(r.method for r in results)
     for ax, arena in zip(axes[0], arenas):
-        for k, m in enumerate(METHODS):
+        for m in methods:
             runs = g.get((arena, m))
             if not runs:
                 continue
             p1 = np.stack([r.p1 for r in runs]).astype(float)
             epochs = np.arange(1, p1.shape[1] + 1)
             q1, med, q3 = np.percentile(p1, [25, 50, 75], axis=0)
-            (line,) = ax.plot(epochs, med, color=f"C{k}", label=METHOD_LABELS[m])
-            ax.fill_between(epochs, q1, q3, color=f"C{k}", alpha=0.25, lw=0)
+            colour = _colour(m, methods)
+            (line,) = ax.plot(epochs, med, color=colour, label=method_label(m))
+            ax.fill_between(epochs, q1, q3, color=colour, alpha=0.25, lw=0)
             handles[m] = line
         ax.set_title(arena)
         ax.set_xlabel("epoch")
         ax.set_ylabel(f"p1 ({MEASURE_NAMES[measure]})")
-    fig.legend([handles[m] for m in METHODS if m in handles], [METHOD_LABELS[m] for m in METHODS if m in handles],
+    fig.legend([handles[m] for m in methods if m in handles], [method_label(m) for m in methods if m in handles],
                loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
     fig.suptitle(f"p1 ({MEASURE_NAMES[measure]}): {MEASURE_P1[measure]}\n"
                  f"line: median over {runs_n} runs; band: quartiles (25th to 75th percentile)", fontsize=9)
@@ -286,7 +316,7 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
 
     g = _group(results)
     names = _arenas_in_order(results)
-    methods = [m for m in METHODS if any((a, m) in g for a in names)]
+    methods = [m for m in ordered(r.method for r in results) if any((a, m) in g for a in names)]
     cols = [(a, "early") for a in names] + [(a, "all") for a in names]
     epochs = max(r.p1.size for r in results)
     runs_n = max(len(v) for v in g.values())
@@ -334,7 +364,7 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
             after = early_epoch if when == "early" else epochs
             # y given: matplotlib then leaves the title where it is instead of measuring every tick label of the
             # axes at each draw to lift it over them (the x tick labels are below, so it stays where it would)
-            ax.set_title(f"{METHOD_LABELS[m]}, {a}:\nafter {after} epochs", fontsize=7, y=1.0)
+            ax.set_title(f"{method_label(m)}, {a}:\nafter {after} epochs", fontsize=7, y=1.0)
     if image is not None:
         bar = fig.colorbar(image, cax=fig.add_axes((1 - (right - 0.25) / width, bottom / height, 0.18 / width,
                                                     1 - (bottom + top) / height)))
@@ -384,6 +414,6 @@ def sweep_markdown(name: str, rows: list[dict]) -> str:
     """sweep.md: per value, arena and method, p1's median and mean, p2's mean and the collisions per epoch."""
     md = [f"# Sweep of {name}", "", f"| {name} | arena | method | p1 median | p1 mean | p2 mean | collisions/epoch |",
           "| ---: | --- | --- | ---: | ---: | ---: | ---: |"]
-    md += [f"| {r[name]} | {r['arena']} | {METHOD_LABELS[r['method']]} | {r['p1_median']:.0f} | {r['p1_mean']:.1f} | "
+    md += [f"| {r[name]} | {r['arena']} | {method_label(r['method'])} | {r['p1_median']:.0f} | {r['p1_mean']:.1f} | "
            f"{r['p2_mean']:.1f} | {r['collisions_mean']:.1f} |" for r in rows]
     return "\n".join(md) + "\n"

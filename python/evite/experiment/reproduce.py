@@ -17,11 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from evite import arenas
+from evite import _core, arenas
 from evite.evolution.run import finished_run, run_evolution
 from evite.experiment import report
 from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
-                                     methods_in, phase1_runs, read_run_file, result_path, run_seed)
+                                     is_reference, methods_in, phase1_on_target, phase1_runs, read_run_file,
+                                     result_path, run_seed)
 from evite.experiment.discretise import discretisation_path, ensure_discretisation, load_discretisation
 from evite.experiment.over_time import epoch_rows, epochs_csv, epochs_markdown
 from evite.experiment.phase1_outcomes import write_phase1
@@ -88,9 +89,6 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
 # ---------------------------------------------------------------- one run
 
 
-#: the methods that learn nothing and read nothing of phase 1, the discretisation or phase 2's parameters: their
-#: runs depend only on what reference_key hashes, so readings that agree on it share them
-REFERENCES = ("braitenberg", "random")
 #: the format of a shared reference run (references/ARENA/METHOD/runNN-KEY.npz)
 REFERENCE_FORMAT = "evite-reference-1"
 
@@ -129,7 +127,7 @@ _RUN_ARRAYS = {"collisions": RUN_KEYS["collisions"], "modes": RUN_KEYS["modes"],
 def _simulate(task: dict, config: Config, arena, method: str, seed: int, p1: Path, disc) -> dict:
     """The run of a task: made here, or for a reference with ``task["references"]``, read from the shared folder
     where an earlier run of the same reference left it (and left there for the next)."""
-    shared = task.get("references") if method in REFERENCES else None
+    shared = task.get("references") if is_reference(method) else None
     path = reference_path(Path(shared), config, task["arena"], method, task["run"]) if shared else None
     keys = {**{k: Array("int", ("E",)) for k in COUNT_ARRAYS}, **{k: RUN_KEYS[k] for k in MOTION_ARRAYS}, **_RUN_ARRAYS}
     if path is not None and path.exists():
@@ -137,10 +135,9 @@ def _simulate(task: dict, config: Config, arena, method: str, seed: int, p1: Pat
                      todo="delete it: the next reproduction that needs it runs it again",
                      sizes={"E": config.experiment.epochs})
         return {k: z[k] for k in keys}
-    controller = method_controller("evite" if method == "evite_local" else method, p1, disc, config.phase2,
-                                   run_seed=seed)
+    controller = method_controller(config, method, arena=arena, phase1=p1, run=task["run"], run_seed=seed, disc=disc)
     r = run_controller(arena, controller, epochs=config.experiment.epochs, steps=config.sim.steps, seed=seed,
-                       snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim))
+                       snapshot_epoch=config.experiment.snapshot(), world=world_options(config.sim), method=method)
     r["controller"] = controller
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -162,7 +159,7 @@ def run_one(task: dict) -> str:
     r = _simulate(task, config, arena, method, seed, p1, disc)
     controller = r.get("controller")
     path = result_path(out, entry, method, run)
-    if method in ("im", "evite", "evite_local") and run == 0:
+    if isinstance(controller, _core.Controller) and run == 0:
         # the learned tables of each (arena, method)'s first run, loadable by evite-controller
         # (every run's would take several MB each at the paper's sensor epsilon)
         write_table_file(controller, path.with_suffix(".evtab"))
@@ -170,6 +167,10 @@ def run_one(task: dict) -> str:
     # what the robot did, for the mechanism table (evite.experiment.mechanism): how it moved, and for the EvITE
     # controller which (state, action) it chose, with the centres that name them
     motion = {k: r[k] for k in MOTION_ARRAYS}
+    if "decisions" in r and r["decisions"].shape != (disc.n_s, disc.n_a):
+        raise ValueError(f"method '{method}': its controller's decision_space() is {r['decisions'].shape}, not the "
+                         f"discretisation's ({disc.n_s}, {disc.n_a}): the states and actions it names must be the "
+                         f"run's sensor and action clusters (docs/plugins.md)")
     if "decisions" in r:
         motion.update(decisions=r["decisions"], sensor_centres=disc.sensor_centres, motor_centres=disc.motor_centres,
                       sensor_space=np.array(disc.sensor_space), ir_table=np.array(disc.ir_table))
@@ -321,7 +322,7 @@ def tasks(config: Config, out: Path, p1: dict, disc: dict, references=None) -> l
     for a in config.experiment.arenas:
         for m in methods_in(config, a):
             for r in range(config.experiment.runs):
-                source = arena_name(a) if m == "evite_local" else arena_name(config.phase1.arena)
+                source = arena_name(a) if phase1_on_target(m) else arena_name(config.phase1.arena)
                 key = (source, None if shared else r)
                 items.append({"out": str(out), "phase1": str(p1[key][0]), "config": tree, "arena": a,
                               "method": m, "run": r, "discretisation": str(disc[key]),
@@ -335,7 +336,7 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
 
     ``phase1_root`` (default ``out``) is where the phase-1 runs live: a sweep of
     phase-2 parameters shares them. ``references_root`` (default: none) is where
-    the reference runs (:data:`REFERENCES`) are shared: a screen or a sweep runs
+    the reference runs (:func:`is_reference`) are shared: a screen or a sweep runs
     each once for all its readings (:func:`reference_key`). With ``replay_pages``, the report is followed by
     ``replay-ARENA.html`` per arena: the first run of every method at the last
     epoch, each replay checked against its run file (docs/replay.md).

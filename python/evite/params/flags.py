@@ -62,9 +62,25 @@ def _arg_value(name: str, text: str):
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
+def add_method_param_flag(parser) -> None:
+    """``--method-param NAME.KEY=VALUE``: a plug-in method's parameter (the field ``method.NAME.KEY``), repeatable."""
+    import argparse
+
+    def field(text: str):
+        name, eq, value = text.partition("=")
+        if not eq or "." not in name:
+            raise argparse.ArgumentTypeError(f"expected NAME.KEY=VALUE (a method's parameter), got {text!r}")
+        return f"method.{name.strip()}", value
+
+    parser.add_argument("--method-param", dest="method_params", action="append", type=field, default=[],
+                        metavar="NAME.KEY=VALUE", help="a parameter of a plug-in method of --methods (repeatable; "
+                        "evite methods lists each method's parameters and defaults)")
+
+
 def flag_values(args) -> dict:
     """The fields set by flags of parsed arguments, by dotted name."""
-    return {k[len("field:"):]: v for k, v in vars(args).items() if k.startswith("field:")}
+    values = {k[len("field:"):]: v for k, v in vars(args).items() if k.startswith("field:")}
+    return {**values, **dict(getattr(args, "method_params", None) or [])}
 
 
 def section_fields(*sections: str, top: bool = True) -> list[str]:

@@ -126,7 +126,7 @@ class Section:
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            if isinstance(getattr(self, f.name), Section):
+            if isinstance(getattr(self, f.name), Section) or "spec" not in f.metadata:
                 continue
             _check_value(self, f)
         _check_cpp_fields(self)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+from evite.params import methods as _methods
 from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, walk
 
 #: the format of the TOML files, written on their first line
@@ -40,6 +41,10 @@ def to_toml(config: Config, *, title: str = "", facts: dict | None = None) -> st
             current = section
         comment = spec.doc + (f" ({spec.unit})" if spec.unit else "")
         lines.append(f"{field} = {_toml_value(value)}  # {comment}")
+    for name, items in config.method_params:
+        lines += ["", f"[{_methods.PREFIX}.{_methods.toml_key(name)}]",
+                  f"# the method {name}: the package it came from, its version, and its parameters"]
+        lines += [f"{k} = {_toml_value(v)}" for k, v in items]
     if facts:
         lines += ["", f"[{FACTS_TABLE}]", "# facts of the run, not parameters"]
         lines += [f"{k} = {_toml_value(v)}" for k, v in facts.items()]
@@ -66,8 +71,11 @@ def from_toml_text(text: str, *, source: str = "<string>") -> Config:
                 values[f"{key}.{k}"] = v
         elif key in _TOP_FIELDS:
             values[key] = value
+        elif key == _methods.PREFIX:
+            values.update(_methods.from_toml(value, source))
         else:
-            raise ValueError(f"{source}: unknown key or table '{key}' (tables: {', '.join(SECTIONS)}, {FACTS_TABLE})")
+            raise ValueError(f"{source}: unknown key or table '{key}' (tables: {', '.join(SECTIONS)}, "
+                             f"{_methods.PREFIX}, {FACTS_TABLE})")
     if text.startswith("# evite-config-"):
         # a file evite wrote lists every field it knew: one it does not list did not exist yet, and the run had
         # that field's value of those days (a file of the user's own takes the defaults for what it leaves out)
@@ -146,7 +154,9 @@ def check_listed(path, names, *, todo: str) -> None:
         data = tomllib.load(f)
     listed = set()
     for k, v in data.items():
-        if k != FACTS_TABLE:
+        if k == _methods.PREFIX and isinstance(v, dict):
+            listed |= set(_methods.from_toml(v, str(path)))
+        elif k != FACTS_TABLE:
             listed |= {f"{k}.{f}" for f in v} if isinstance(v, dict) else {k}
     absent = [k for k in names if k not in listed]
     if absent:

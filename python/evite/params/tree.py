@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from evite.params import methods as _methods
 from evite.params.spec import Section, Spec, _SECTION_NAMES, _kind, cpp_fields, cpp_param, cpp_section, param
 from evite.target import parse_target
 
@@ -95,8 +96,9 @@ Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controlle
                            module=__name__)
 
 
-#: the methods of the experiment; evite_local is the control whose phase 1 ran on the target arena; braitenberg and
-#: random are references that learn nothing: the e-puck's classic obstacle avoider, and random wheel speeds
+#: the methods of the experiment (evite.methods.builtin); evite_local is the control whose phase 1 ran on the target
+#: arena; braitenberg and random are references that learn nothing: the e-puck's classic obstacle avoider, and
+#: random wheel speeds. Any other registered method, or package.module:Factory, may stand beside them
 METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg", "random")
 
 
@@ -111,7 +113,8 @@ class ExperimentParams(Section):
     """The paper's experiment (docs/experiment.md)."""
 
     arenas: tuple[str, ...] = param(("easy", "graph", "maze"), "target arenas: names or .arena files")
-    methods: tuple[str, ...] = param(METHODS, "methods run in every arena", choices=METHODS)
+    # registered names (evite methods lists them) or package.module:Factory: the tree's check finds each
+    methods: tuple[str, ...] = param(METHODS, "methods run in every arena")
     runs: int = param(15, "independent runs per (arena, method)", lo=1)
     epochs: int = param(2000, "epochs per run; the robot restarts at the start pose each epoch", lo=1)
     snapshot_epoch: int = param(0, "the early visit map of Fig. 3 is taken after this many epochs; "
@@ -149,6 +152,8 @@ class Config(Section):
     clusters: ClusterParams = dataclasses.field(default_factory=ClusterParams)
     phase2: Phase2Params = dataclasses.field(default_factory=Phase2Params)
     experiment: ExperimentParams = dataclasses.field(default_factory=ExperimentParams)
+    #: the plug-in methods' fields (evite.params.methods): ((name, ((key, value), ...)), ...), made when checked
+    method_params: tuple = dataclasses.field(default=(), metadata={"methods": True})
 
     # ---- dotted names
 
@@ -157,17 +162,30 @@ class Config(Section):
             parse_target(self.clusters.target).check_windows(self.phase2.lam, self.phase2.mu)
         except ValueError as e:
             raise ValueError(f"config fields 'phase2.lam', 'phase2.mu': {e}") from None
+        given = {name: dict(items) for name, items in self.method_params}
+        object.__setattr__(self, "method_params", _methods.records(self.experiment.methods, given))
+
+    def method_values(self, method: str) -> dict:
+        """A method's parameters as the tree holds them (its package and version left out; {} for none)."""
+        items = dict(dict(self.method_params).get(method, ()))
+        return {k: v for k, v in items.items() if k not in ("package", "version")}
 
     def get(self, name: str):
-        """The value of a field by its dotted name (``phase2.alpha``, ``seed``)."""
+        """The value of a field by its dotted name (``phase2.alpha``, ``seed``, ``method.NAME.KEY``)."""
+        if _methods.is_method_field(name):
+            return _methods.as_dotted(self.method_params)[name]
         section, field = _split(name)
         return getattr(getattr(self, section), field) if section else getattr(self, field)
 
     def with_values(self, values: dict) -> "Config":
-        """A copy with fields set by dotted name; ValueError on an unknown name or a bad value."""
+        """A copy with fields set by dotted name (a plug-in method's as ``method.NAME.KEY``); ValueError on an
+        unknown name or a bad value."""
         top: dict = {}
         per: dict[str, dict] = {}
+        plugin = {name: value for name, value in values.items() if _methods.is_method_field(name)}
         for name, value in values.items():
+            if name in plugin:
+                continue
             section, field = _split(name)
             if section:
                 per.setdefault(section, {})[field] = value
@@ -176,16 +194,21 @@ class Config(Section):
         changes = dict(top)
         for section, fields in per.items():
             changes[section] = dataclasses.replace(getattr(self, section), **fields)
+        if plugin:
+            methods = changes["experiment"].methods if "experiment" in changes else self.experiment.methods
+            given = _methods.merged(self.method_params, plugin, methods)
+            changes["method_params"] = tuple((name, tuple(v.items())) for name, v in given.items())
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        """Every field by dotted name, in declaration order (lists for tuples)."""
-        return {name: (list(v) if isinstance(v, tuple) else v) for name, _, v in walk(self)}
+        """Every field by dotted name, in declaration order (lists for tuples), the plug-in methods' last."""
+        out = {name: (list(v) if isinstance(v, tuple) else v) for name, _, v in walk(self)}
+        return {**out, **_methods.as_dotted(self.method_params)}
 
     def diff(self, other: "Config") -> list[str]:
         """Dotted names of the fields whose values differ."""
         a, b = self.to_dict(), other.to_dict()
-        return [k for k in a if a[k] != b[k]]
+        return [k for k in dict.fromkeys([*a, *b]) if a.get(k) != b.get(k)]
 
 
 def _split(name: str) -> tuple[str, str]:
@@ -203,7 +226,7 @@ def _field_names(cls) -> list[str]:
     return [f.name for f in dataclasses.fields(cls)]
 
 
-_TOP_FIELDS = [f.name for f in dataclasses.fields(Config) if f.name not in SECTIONS]
+_TOP_FIELDS = [f.name for f in dataclasses.fields(Config) if f.name not in SECTIONS and "spec" in f.metadata]
 
 
 def walk(config: Config | None = None):
@@ -214,7 +237,7 @@ def walk(config: Config | None = None):
             section = getattr(config, f.name)
             for g in dataclasses.fields(section):
                 yield f"{f.name}.{g.name}", g.metadata["spec"], getattr(section, g.name)
-        else:
+        elif "spec" in f.metadata:  # the plug-in methods' fields are walked by evite.params.methods
             yield f.name, f.metadata["spec"], getattr(config, f.name)
 
 
@@ -226,7 +249,7 @@ def cpp_values(tree, struct: str) -> dict:
         value = getattr(tree, f.name)
         if isinstance(value, Section):
             out.update(cpp_values(value, struct))
-        elif (where := f.metadata["spec"].cpp_field()) and where[0] == struct:
+        elif "spec" in f.metadata and (where := f.metadata["spec"].cpp_field()) and where[0] == struct:
             out[where[1]] = value
     return out
 
