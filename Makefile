@@ -65,9 +65,10 @@ cpp-test: .stamp-deps
 	cmake --build build/cpp-asan -j $(JOBS)
 	cd build/cpp-asan && ctest --output-on-failure
 
-# EVITE_REQUIRE_BROWSER=1: a missing browser fails the browser tests instead of skipping them
-py-test: venv browser-deps
-	EVITE_REQUIRE_BROWSER=1 $(VENV)/bin/pytest -q
+# EVITE_REQUIRE_BROWSER=1: a missing browser fails the browser tests instead of skipping them; EVITE_REQUIRE_CROSS=1
+# likewise the Cortex-M4 compiler, for the controller package's cross build (examples/controller_cmake)
+py-test: venv browser-deps embedded-deps
+	EVITE_REQUIRE_BROWSER=1 EVITE_REQUIRE_CROSS=1 $(VENV)/bin/pytest -q
 
 # the kill soak: a reproduction killed 20 times over every stage, resumed after each (make test kills it 5 times)
 soak: venv

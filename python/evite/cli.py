@@ -51,6 +51,16 @@ def _cmd_methods(args) -> int:
     return 0
 
 
+def _cmd_cmake_dir(args) -> int:
+    import evite
+
+    found = Path(evite.__file__).parent / "share" / "cmake" / "evite"
+    if not (found / "eviteConfig.cmake").is_file():
+        raise FileNotFoundError(f"{found}: no eviteConfig.cmake: this evite was not installed by pip")
+    print(found)
+    return 0
+
+
 def _cmd_arenas(args) -> int:
     from evite import arenas
 
@@ -188,6 +198,11 @@ def build_parser() -> argparse.ArgumentParser:
                     "method)")
     mt.add_argument("--json", action="store_true", help="print one JSON list")
     mt.set_defaults(func=_cmd_methods)
+
+    cd = sub.add_parser("cmake-dir", help="the folder of the controller library's CMake package (eviteConfig.cmake)",
+                        description="Prints the folder that find_package(evite CONFIG) reads: give it as evite_DIR, "
+                        "or its package's folder in CMAKE_PREFIX_PATH, and link evite::controller (docs/plugins.md).")
+    cd.set_defaults(func=_cmd_cmake_dir)
 
     q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
     q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")
