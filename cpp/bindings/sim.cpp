@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -196,6 +197,28 @@ void def_simulate(py::module_& m, F f, const char* doc) {
   m.def("simulate", f, py::arg("arena"), py::arg("controller"), py::kw_only(), py::arg("epochs"), py::arg("steps"),
         py::arg("seed"), py::arg("record") = false, py::arg("record_from") = 0, py::arg("snapshot_epoch") = 0,
         py::arg("on_epoch") = py::none(), doc);
+}
+
+// nanoseconds per control step of a controller as the runner calls it (act, then last_decision), without the GIL
+// (a Python controller's trampoline takes it at each call), over `steps` readings taken in turn from (n, 8) ones
+double time_steps(RobotController& controller, const py::array_t<float, py::array::c_style | py::array::forcecast>& ir,
+                  int64_t steps) {
+  check_shape(ir, "readings", {-1, epuck::kNumIR}, "(n, 8)");
+  const int64_t n = ir.shape(0);
+  if (n < 1 || steps < 1) throw py::value_error("bench_steps needs readings and steps >= 1");
+  const float* in = ir.data();
+  float wheels[2];
+  int64_t sink = 0;
+  py::gil_scoped_release release;
+  controller.begin_epoch();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int64_t k = 0; k < steps; ++k) {
+    controller.act(in + (k % n) * epuck::kNumIR, wheels);
+    sink += controller.last_decision().action;
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  (void)sink;
+  return std::chrono::duration<double, std::nano>(t1 - t0).count() / double(steps);
 }
 
 py::dict bench_dict(const BenchResult& r) {
@@ -403,6 +426,17 @@ start pose), last_decision() -> (mode, state, action[, score]) or None, and deci
     }
     return bench_dict(r);
   }, py::arg("arena"), py::arg("steps"), py::arg("robots"), py::arg("seed"));
+  m.def("bench_steps", &time_steps, py::arg("controller"), py::arg("readings"), py::arg("steps"),
+        "Nanoseconds per control step of a controller as the batch runner calls it (act, then last_decision), the\n"
+        "GIL released: a Python controller's calls take it, as in a run. readings (n, 8) raw IR, used in turn.");
+  m.def("bench_steps", [](ctl::HostController& c, const py::array_t<float, py::array::c_style | py::array::forcecast>& ir,
+                          int64_t steps) {
+    evite::driver::EviteDriver<ctl::HostController> driver(c);
+    const double ns = time_steps(driver, ir, steps);
+    if (driver.status() != ctl::Status::Ok)
+      throw py::value_error(std::string("the EvITE controller failed: ") + ctl::status_name(driver.status()));
+    return ns;
+  }, py::arg("controller"), py::arg("readings"), py::arg("steps"), "The same, of an EvITE Controller.");
   m.def("bench_raw_box2d", [](const Arena& a, int64_t steps) {
     BenchResult r;
     {

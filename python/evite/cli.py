@@ -149,6 +149,10 @@ def _cmd_bench(args) -> int:
     if args.what == "sim":
         r = core_bench.bench_sim(arena=config.experiment.arenas[0], steps=args.total_steps, robots=args.robots,
                             seed=config.seed, python_loop=args.python_loop)
+    elif args.what == "controller" and args.method:
+        config = config.with_values({"experiment.methods": (args.method,), **params.flag_values(args)})
+        r = core_bench.bench_method(method=args.method, config=config, phase1=args.phase1, steps=args.total_steps,
+                                    seed=config.seed)
     elif args.what == "controller":
         r = core_bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
@@ -216,6 +220,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="sim: steps per robot; controller: decide+update steps (default: %(default)s)")
     b.add_argument("--n-s", type=int, default=30, help="controller: sensor clusters (default: %(default)s)")
     b.add_argument("--n-a", type=int, default=16, help="controller: action clusters (default: %(default)s)")
+    b.add_argument("--method", default=None, metavar="M",
+                   help="controller: a method's controller (a registered name or package.module:Factory) beside the "
+                   "C++ EvITE controller, per step and over a whole run, instead of the EvITE controller's tables alone")
+    b.add_argument("--phase1", default=None, metavar="DIR",
+                   help="controller --method: the phase-1 run folder the controllers start from (default: a tiny "
+                   "phase 1 evolved for the benchmark)")
+    params.add_method_param_flag(b)
     b.add_argument("--robots", type=int, default=1, help="sim: robots in one world (default: %(default)s)")
     b.add_argument("--python-loop", action="store_true", help="sim: measure the per-step Python API")
     add_executor_flags(b, work="evolve's rollouts")

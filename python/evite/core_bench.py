@@ -73,3 +73,64 @@ def bench_controller(*, n_s: int, n_a: int, steps: int, seed: int) -> dict:
         raise ValueError("steps must be >= 1")
     ns = _core.bench_controller(n_s=n_s, n_a=n_a, steps=steps, seed=seed)
     return {"benchmark": "controller", "n_s": n_s, "n_a": n_a, "steps": steps, "ns_per_step": ns, **machine()}
+
+
+#: the phase 1 that :func:`bench_method` evolves when it is given none: a few genomes, enough for an archive to
+#: discretise (the controllers' costs do not depend on how good phase 1 was)
+TINY_PHASE1 = {"phase1.generations": 2, "phase1.offspring": 4, "phase1.parents": 2, "phase1.archive_epochs": 2}
+
+
+def bench_method(*, method: str, config, phase1=None, steps: int, seed: int) -> dict:
+    """A method's controller beside the C++ EvITE controller: nanoseconds per control step as the batch runner
+    calls it (act, then last_decision, the GIL released: a Python controller takes it at each call), on the
+    phase-1 archive's readings; then robot-steps per second of a whole simulated run with each, the world included.
+
+    ``phase1``: a phase-1 run folder whose tree and archive the controllers start from (its discretisation is cached
+    there); None evolves a tiny one (:data:`TINY_PHASE1`) under ``config`` in a temporary folder.
+    """
+    import tempfile
+    from pathlib import Path
+
+    from evite.evolution.archive import load_archive
+    from evite.evolution.executors import LocalExecutor
+    from evite.evolution.run import run_evolution
+    from evite.experiment.discretise import ensure_discretisation
+    from evite.experiment.explore import method_controller, run_controller, world_options
+    from evite.methods import resolve
+    from evite.methods.start import is_python
+    from evite.params import read_folder_config
+
+    if steps < 1:
+        raise ValueError("steps must be >= 1")
+    with tempfile.TemporaryDirectory(prefix="evite-bench-") as tmp:
+        if phase1 is None:
+            phase1 = Path(tmp) / "phase1"
+            run_evolution(config.with_values(TINY_PHASE1), phase1, executor=LocalExecutor(), progress=False)
+            base = config.with_values(TINY_PHASE1)
+        else:
+            phase1 = Path(phase1)
+            base = read_folder_config(phase1 / "config.toml", todo=f"give another --phase1 than {phase1}")
+        values = {k: v for k, v in config.to_dict().items() if k.startswith("method.")}
+        tree = base.with_values({"experiment.methods": (method, "evite"), **values})
+        _, disc = ensure_discretisation(phase1, tree)
+        readings = load_archive(phase1 / "archive.npz").sensors.reshape(-1, 8)
+        arena = arenas.load(tree.experiment.arenas[0])
+
+        def made(name):
+            return method_controller(tree, name, arena=arena, phase1=phase1, run=0, run_seed=seed, disc=disc)
+
+        out = {"benchmark": "controller", "method": method, "label": resolve(method).label,
+               "python": is_python(made(method)), "n_s": disc.n_s, "n_a": disc.n_a, "steps": steps}
+        for key, name in (("", method), ("evite_", "evite")):
+            out[f"{key}ns_per_step"] = _core.bench_steps(made(name), readings, steps)
+        epochs = max(1, steps // tree.sim.steps)
+        for key, name in (("", method), ("evite_", "evite")):
+            controller = made(name)
+            t0 = time.perf_counter()
+            run_controller(arena, controller, epochs=epochs, steps=tree.sim.steps, seed=seed,
+                           world=world_options(tree.sim), method=name)
+            out[f"{key}run_steps_per_s"] = epochs * tree.sim.steps / (time.perf_counter() - t0)
+    out["step_ratio_to_evite"] = out["ns_per_step"] / out["evite_ns_per_step"]
+    out["run_ratio_to_evite"] = out["evite_run_steps_per_s"] / out["run_steps_per_s"]
+    out.update(machine())
+    return out

@@ -79,3 +79,40 @@ def test_version():
     with pytest.raises(SystemExit) as e:
         main(["--version"])
     assert e.value.code == 0
+
+
+def test_bench_steps_calls_the_controller_once_a_step_on_the_readings_in_turn():
+    import numpy as np
+
+    from evite import _core
+
+    class Counting(_core.RobotController):
+        def __init__(self):
+            super().__init__()
+            self.seen, self.decisions = [], 0
+
+        def act(self, ir):
+            self.seen.append(ir.copy())
+            return (1.0, 2.0)
+
+        def last_decision(self):
+            self.decisions += 1
+            return None
+
+    readings = np.arange(7 * 8, dtype=np.float32).reshape(7, 8)
+    c = Counting()
+    assert _core.bench_steps(c, readings, 30) > 0
+    assert len(c.seen) == c.decisions == 30
+    np.testing.assert_array_equal(np.stack(c.seen), readings[np.arange(30) % 7])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method, python", [("plugin_methods:spin", True), ("braitenberg", False)])
+def test_bench_controller_of_a_method_prints_its_step_beside_the_cpp_controllers(capsys, method, python):
+    assert main(["bench", "controller", "--method", method, "--total-steps", "3000", "--json", "--no-progress"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["method"] == method and r["python"] is python and r["steps"] == 3000 and r["n_s"] > 0
+    for k in ("ns_per_step", "evite_ns_per_step", "run_steps_per_s", "evite_run_steps_per_s"):
+        assert r[k] > 0
+    assert r["step_ratio_to_evite"] == r["ns_per_step"] / r["evite_ns_per_step"]
+    assert r["run_ratio_to_evite"] == r["evite_run_steps_per_s"] / r["run_steps_per_s"]
