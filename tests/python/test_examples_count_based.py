@@ -4,6 +4,7 @@ the package's wheel, found by its entry point, run by `evite reproduce --methods
 
 import csv
 import json
+import shutil
 import subprocess
 import sys
 
@@ -33,7 +34,9 @@ def fresh(tmp_path_factory):
     (wheel,) = wheels.glob("evite-*.whl")
     venv = root / "venv"
     _run([sys.executable, "-m", "venv", str(venv)])
-    _run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", str(wheel), str(ROOT / "examples" / "count_based")])
+    # a copy of the example: pip builds it where it stands, and the tree stays as it is
+    example = shutil.copytree(ROOT / "examples" / "count_based", root / "count_based")
+    _run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", str(wheel), str(example)])
     return venv
 
 
