@@ -45,8 +45,9 @@ py::ssize_t check_genomes(const FloatArray& genomes, const SeedArray& seeds) {
 }
 
 // roll out N genomes without the GIL; returns sensors (N, E, T, 8), motors (N, E, T, 2), collisions and the
-// coverage of each epoch (N, E)
+// coverage of each epoch (N, E) and, with poses, poses (N, E, T, 3)
 py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const SeedArray& seeds, bool coverage,
+                         bool with_poses,
                          const py::kwargs& options) {
   const RolloutDef def = make_rollout(options);
   const int epochs = def.epochs, steps = def.steps;
@@ -55,6 +56,9 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
   py::array_t<float> motors({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(2)});
   py::array_t<int64_t> collisions({n, py::ssize_t(epochs)});
   py::array_t<int32_t> p1({n, py::ssize_t(epochs)}), p1_run({n, py::ssize_t(epochs)});
+  py::array_t<float> poses;
+  if (with_poses) poses = py::array_t<float>({n, py::ssize_t(epochs), py::ssize_t(steps), py::ssize_t(3)});
+  float* pp = with_poses ? poses.mutable_data() : nullptr;
   const float* g = genomes.data();
   const uint64_t* sd = seeds.data();
   float* sp = sensors.mutable_data();
@@ -68,7 +72,8 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
     std::vector<EpochStats> stats(static_cast<size_t>(epochs));
     for (py::ssize_t k = 0; k < n; ++k) {
       rollout_genome(arena, g + size_t(k) * neural::kGenomeSize, sd[k], def, sp + size_t(k) * per * epuck::kNumIR,
-                     mp + size_t(k) * per * 2, stats.data(), coverage);
+                     mp + size_t(k) * per * 2, stats.data(), coverage,
+                     pp ? pp + size_t(k) * per * 3 : nullptr);
       for (int e = 0; e < epochs; ++e) {
         const size_t at = size_t(k) * size_t(epochs) + size_t(e);
         cp[at] = stats[size_t(e)].collisions;
@@ -83,6 +88,7 @@ py::dict rollout_genomes(const Arena& arena, const FloatArray& genomes, const Se
   out["collisions"] = collisions;
   out["p1"] = p1;
   out["p1_run"] = p1_run;
+  if (with_poses) out["poses"] = poses;
   return out;
 }
 
@@ -197,12 +203,13 @@ void bind_evolution(py::module_& m) {
       }, py::arg("centres"), py::arg("epsilon"), "Restores clusters from saved (n, dim) centres.");
 
   m.def("rollout_genomes", &rollout_genomes, py::arg("arena"), py::arg("genomes"), py::arg("seeds"), py::kw_only(),
-        py::arg("coverage") = false,
+        py::arg("coverage") = false, py::arg("poses") = false,
         ("Rolls out genomes (N, 112) float32, genome k in a fresh world seeded with seeds[k] (N,) uint64,\n"
          "without the GIL. Returns a dict: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2) steps/s,\n"
          "collisions (N, E), and with coverage=True per epoch p1 (N, E), the squares the disk covered in it, and\n"
          "p1_run (N, E), those it covered since the genome's first epoch, at the epoch's end (0 without; phase 1\n"
-         "measures none). The other keyword arguments are a rollout's fields (FIELDS['rollout']) and its worlds'\n"
+         "measures none); with poses=True, poses (N, E, T, 3): x, y (m) and theta (rad) after each step.\n"
+         "The other keyword arguments are a rollout's fields (FIELDS['rollout']) and its worlds'\n"
          "options (FIELDS['world'], see World). A jittered start is drawn from a stream of its own seeded by\n"
          "(seed, epoch); a position is redrawn until the disk lies 5 mm clear of every wall (after 1000 misses,\n"
          "the start position).\n" +

@@ -22,7 +22,7 @@ void check_rollout(const RolloutDef& def) {
 }
 
 void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
-                    float* sensors, float* motors, sim::EpochStats* stats, bool measure_coverage) {
+                    float* sensors, float* motors, sim::EpochStats* stats, bool measure_coverage, float* poses) {
   check_rollout(def);
   NeuralController controller(genome, neural::kGenomeSize);
   sim::WorldDef wd;
@@ -36,6 +36,7 @@ void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed,
     sim::Recording rec;
     rec.sensors = sensors + off * sim::epuck::kNumIR;
     rec.motors = motors + off * 2;
+    rec.poses = poses ? poses + off * 3 : nullptr;
     const sim::Pose start = jittered_start(arena, def, seed, e);
     const sim::EpochStats s = sim::run_epoch(world, robot, controller, def.steps, coverage.get(), rec, &start);
     if (stats) stats[e] = s;

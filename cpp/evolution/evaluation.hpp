@@ -52,10 +52,13 @@ sim::Pose jittered_start(const sim::Arena& arena, const RolloutDef& def, uint64_
 /// (epochs × steps × 8 raw IR values) and motors (epochs × steps × 2 commanded
 /// wheel speeds, steps/s); stats (epochs entries) may be null. With
 /// `measure_coverage`, the stats' coverage counts are measured too (over the
-/// genome's epochs, as one run's; phase 1 itself does without). Throws
+/// genome's epochs, as one run's; phase 1 itself does without). poses may be
+/// null too, or receive epochs × steps × 3 (x m, y m, theta rad after each
+/// step: what a behaviour descriptor of novelty search reads). Throws
 /// std::invalid_argument on a bad def or genome.
 void rollout_genome(const sim::Arena& arena, const float* genome, uint64_t seed, const RolloutDef& def,
-                    float* sensors, float* motors, sim::EpochStats* stats, bool measure_coverage = false);
+                    float* sensors, float* motors, sim::EpochStats* stats, bool measure_coverage = false,
+                    float* poses = nullptr);
 
 /// What phase 1's entropy (the paper's Eq. 2) is taken over, per epoch.
 enum class Phase1Entropy : uint8_t {

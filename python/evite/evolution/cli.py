@@ -29,6 +29,7 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="run directory")
     params.add_config_flag(p)
     params.add_flags(p, EVOLVE_FIELDS, defaults=params.Config())
+    params.add_fitness_flags(p)
     add_executor_flags(p, work="rollouts")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     p.add_argument("--force", action="store_true", help="clear --out first if it holds anything")
@@ -50,8 +51,11 @@ def run_evolve_command(args) -> int:
     prepare_out(args.out, resume=args.resume, force=args.force)
     with executor_of_args(args) as executor:
         result = run_evolution(config, args.out, executor=executor, resume=args.resume, progress=not args.no_progress)
+    from evite.evolution.fitnesses import make
+
     last = result.log[-1]
-    print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} nats, "
+    unit = getattr(make(config), "MEASURE", ("", ""))[1]
+    print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} {unit}, "
           f"n_s {last['n_s']}, n_a {last['n_a']}; archive {result.archive_path}")
     if result.finished:
         from evite.evolution.outcome import EXPLORES_P1, best_network_p1, outcome, phase1_markdown

@@ -12,12 +12,13 @@ from evite.params import Config
 
 
 def phase1_key(config: Config) -> dict:
-    """The fields that decide a phase-1 run's result, by dotted name (``phase1.generations`` aside:
+    """The fields that decide a phase-1 run's result, by dotted name, phase 1's fitness among them
+    (``phase1.generations`` aside:
     a run may be resumed with more generations; ``clusters.restarts``, ``target`` and ``kmeans_input`` aside:
     phase 2's k-means uses them)."""
     skip = {"phase1.generations", "clusters.restarts", "clusters.target", "clusters.kmeans_input"}
     return {k: v for k, v in config.to_dict().items()
-            if k.split(".")[0] in ("seed", "sim", "phase1", "clusters") and k not in skip}
+            if k.split(".")[0] in ("seed", "sim", "phase1", "clusters", "fitness") and k not in skip}
 
 
 def resolve_arena(arena: str):

@@ -43,6 +43,8 @@ from evite import _core
 _ROLLOUT = _core.defaults()["rollout"]
 #: wheel speeds per motor command
 _MOTOR_DIM = _core.Controller.MOTOR_DIM
+#: x, y, theta of a pose
+_POSE_DIM = 3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,6 +72,11 @@ class RolloutSpec:
         """Steps per epoch."""
         return self.options.get("steps", _ROLLOUT["steps"])
 
+    @property
+    def poses(self) -> bool:
+        """Whether the rollouts keep the robot's pose after each step (a novelty fitness reads them)."""
+        return bool(self.options.get("poses", False))
+
     def with_options(self, **changes) -> "RolloutSpec":
         """The same rollout with some options changed."""
         return dataclasses.replace(self, options={**self.options, **changes})
@@ -78,11 +85,13 @@ class RolloutSpec:
 @dataclasses.dataclass
 class Rollouts:
     """Trajectories of N genomes: sensors (N, E, T, 8) raw IR, motors (N, E, T, 2)
-    steps/s, collisions (N, E) steps in contact."""
+    steps/s, collisions (N, E) steps in contact; poses (N, E, T, 3), x m, y m, theta rad after each step, when
+    the spec asks for them (None otherwise)."""
 
     sensors: np.ndarray
     motors: np.ndarray
     collisions: np.ndarray
+    poses: np.ndarray | None = None
 
 
 @functools.lru_cache(maxsize=8)
@@ -92,8 +101,9 @@ def _arena(text: str, source: str):
     return _core.parse_arena(text, source)
 
 
-def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rolls out a chunk of genomes (n, P) with seeds (n,) (runs in a worker)."""
+def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> tuple:
+    """Rolls out a chunk of genomes (n, P) with seeds (n,) (runs in a worker): sensors, motors, collisions and the
+    poses (None unless the spec asks for them)."""
     from evite import _core
 
     r = _core.rollout_genomes(
@@ -102,27 +112,31 @@ def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> 
         np.ascontiguousarray(seeds, np.uint64),
         **spec.options,
     )
-    return r["sensors"], r["motors"], r["collisions"]
+    return r["sensors"], r["motors"], r["collisions"], r.get("poses")
 
 
 class TrajectoryBlock:
     """The trajectories of n genomes laid out in one shared-memory block:
     sensors (n, E, T, 8) float32, then motors (n, E, T, 2) float32, then
-    collisions (n, E) int64. The calling process creates it; workers attach by name."""
+    collisions (n, E) int64, then with ``poses`` the poses (n, E, T, 3) float32. The calling process creates it;
+    workers attach by name."""
 
-    def __init__(self, shm: shared_memory.SharedMemory, n: int, epochs: int, steps: int):
+    def __init__(self, shm: shared_memory.SharedMemory, n: int, epochs: int, steps: int, poses: bool = False):
         sensor_bytes, motor_bytes = (4 * d * n * epochs * steps for d in (_core.NUM_IR, _MOTOR_DIM))
         self.sensors = np.ndarray((n, epochs, steps, _core.NUM_IR), np.float32, shm.buf, 0)
         self.motors = np.ndarray((n, epochs, steps, _MOTOR_DIM), np.float32, shm.buf, sensor_bytes)
         self.collisions = np.ndarray((n, epochs), np.int64, shm.buf, sensor_bytes + motor_bytes)
+        self.poses = np.ndarray((n, epochs, steps, _POSE_DIM), np.float32, shm.buf,
+                                sensor_bytes + motor_bytes + 8 * n * epochs) if poses else None
 
     @staticmethod
-    def nbytes(n: int, epochs: int, steps: int) -> int:
-        return 4 * (_core.NUM_IR + _MOTOR_DIM) * n * epochs * steps + 8 * n * epochs
+    def nbytes(n: int, epochs: int, steps: int, poses: bool = False) -> int:
+        dims = _core.NUM_IR + _MOTOR_DIM + (_POSE_DIM if poses else 0)
+        return 4 * dims * n * epochs * steps + 8 * n * epochs
 
     def release(self) -> None:
         # views first: the buffer cannot close while an array still exports it
-        self.sensors = self.motors = self.collisions = None
+        self.sensors = self.motors = self.collisions = self.poses = None
 
 
 _attached: dict[str, shared_memory.SharedMemory] = {}
@@ -147,7 +161,7 @@ def rollout_from_counter(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarr
     counter hands out indices below len(genomes), into the block `name`
     (runs in a worker); returns how many it rolled out."""
     n = len(genomes)
-    block = TrajectoryBlock(_attach(name), n, spec.epochs, spec.steps)
+    block = TrajectoryBlock(_attach(name), n, spec.epochs, spec.steps, spec.poses)
     done = 0
     try:
         while True:
@@ -156,8 +170,10 @@ def rollout_from_counter(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarr
                 _counter.value = k + 1
             if k >= n:
                 return done
-            s, m, c = rollout_chunk(spec, genomes[k:k + 1], seeds[k:k + 1])
+            s, m, c, p = rollout_chunk(spec, genomes[k:k + 1], seeds[k:k + 1])
             block.sensors[k], block.motors[k], block.collisions[k] = s[0], m[0], c[0]
+            if p is not None:
+                block.poses[k] = p[0]
             done += 1
     finally:
         block.release()
@@ -202,8 +218,9 @@ def _check(genomes: np.ndarray, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarr
 
 
 def _join(parts) -> Rollouts:
-    s, m, c = zip(*parts)
-    return Rollouts(np.concatenate(s), np.concatenate(m), np.concatenate(c))
+    s, m, c, p = zip(*parts)
+    return Rollouts(np.concatenate(s), np.concatenate(m), np.concatenate(c),
+                    None if p[0] is None else np.concatenate(p))
 
 
 class Executor(abc.ABC):
@@ -282,8 +299,8 @@ class ProcessExecutor(Executor):
         if self._pool is None:
             return _join([rollout_chunk(spec, genomes, seeds)])
         n = len(genomes)
-        block = TrajectoryBlock(self._block(TrajectoryBlock.nbytes(n, spec.epochs, spec.steps)), n, spec.epochs,
-                                spec.steps)
+        block = TrajectoryBlock(self._block(TrajectoryBlock.nbytes(n, spec.epochs, spec.steps, spec.poses)), n,
+                                spec.epochs, spec.steps, spec.poses)
         try:
             # one task per worker; the workers share out the genomes through the counter
             with self._counter.get_lock():
@@ -293,7 +310,8 @@ class ProcessExecutor(Executor):
             if sum(f.result() for f in futures) != n:
                 raise RuntimeError("the process pool's workers did not roll out every genome")
             # copies: the block is rewritten by the next call
-            return Rollouts(block.sensors.copy(), block.motors.copy(), block.collisions.copy())
+            return Rollouts(block.sensors.copy(), block.motors.copy(), block.collisions.copy(),
+                            None if block.poses is None else block.poses.copy())
         finally:
             block.release()
 

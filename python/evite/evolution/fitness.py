@@ -98,6 +98,14 @@ class SensorimotorFitness:
         self._own_counts = tuple(int(x) for x in np.max(counts, axis=0)) if counts else (0, 0)
         return out
 
+    #: what its fitness measures, and the unit (the log's and the plot's)
+    MEASURE = ("sensori-motor entropy", "nats")
+
+    def score_rollouts(self, rollouts) -> np.ndarray:
+        """:meth:`score` of an :class:`evite.evolution.executors.Rollouts` (a phase-1 fitness:
+        evite.evolution.fitnesses)."""
+        return self.score(rollouts.sensors, rollouts.motors)
+
     def state(self) -> dict[str, np.ndarray]:
         """The clusters as arrays (for a checkpoint)."""
         return {

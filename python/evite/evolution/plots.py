@@ -5,7 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 
-def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
+def plot_fitness(log: list[dict], png: Path, *, title: str = "",
+                 measure: tuple[str, str] = ("sensori-motor entropy", "nats")) -> None:
     """Best, elite and mean fitness per generation, with n_s and n_a on a second axis.
 
     Args:
@@ -23,11 +24,12 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "") -> None:
     ax.plot(g, [r["best"] for r in log], label="best of generation", color="tab:orange", lw=0.8)
     ax.plot(g, [r["mean"] for r in log], label="mean of generation", color="tab:blue", lw=0.8)
     ax.set_xlabel("generation")
-    ax.set_ylabel("fitness: sensori-motor entropy (nats)")
+    ax.set_ylabel(f"fitness: {measure[0]} ({measure[1]})")
     ax2 = ax.twinx()
     ax2.plot(g, [r["n_s"] for r in log], color="0.5", ls="--", lw=0.8, label="n_s (sensor clusters)")
     ax2.plot(g, [r["n_a"] for r in log], color="0.5", ls=":", lw=0.8, label="n_a (motor clusters)")
-    ax2.set_yscale("log")
+    if max(max(r["n_s"], r["n_a"]) for r in log) > 0:  # a fitness without clusters logs none
+        ax2.set_yscale("log")
     ax2.set_ylabel("ε-clusters so far")
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()

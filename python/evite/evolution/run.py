@@ -34,7 +34,8 @@ from evite.evolution.cmaes import CMAES
 from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import PlusSelectionES
 from evite.evolution.executors import Executor, RolloutSpec, make_executor
-from evite.evolution.fitness import SensorimotorFitness, epsilon_count
+from evite.evolution import fitnesses
+from evite.evolution.fitness import epsilon_count
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
 from evite.testpoints import reach
 from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml
@@ -190,15 +191,16 @@ def _load_checkpoint(path: Path, config: Config, arena_sha: str):
                          f"phase1.generations={config.phase1.generations}")
     if len(z["log"]) != done:
         raise BadFile(path, f"records {done} generations done but its log has {len(z['log'])} rows", RESTART)
-    state = read_npz(path, {**_FITNESS_KEYS, **_STRATEGY_KEYS[config.phase1.algo]}, kind=kind, todo=RESTART,
+    fitness_keys = getattr(type(fitnesses.make(config)), "CHECKPOINT_KEYS", _FITNESS_KEYS)
+    state = read_npz(path, {**fitness_keys, **_STRATEGY_KEYS[config.phase1.algo]}, kind=kind, todo=RESTART,
                      sizes={"G": done, "offspring": config.phase1.offspring},
-                     optional=("fitness_sensor_space", "fitness_ir_table", "fitness_entropy", "fitness_clusters",
-                               "fitness_own_counts"))
+                     optional=tuple(k for k in ("fitness_sensor_space", "fitness_ir_table", "fitness_entropy",
+                                                "fitness_clusters", "fitness_own_counts") if k in fitness_keys))
     strategy = make_strategy(config)
     try:
         strategy.load_state_dict({k[len("strategy_"):]: v for k, v in state.items() if k.startswith("strategy_")})
-        fitness = SensorimotorFitness.from_state({k[len("fitness_"):]: v for k, v in state.items()
-                                                  if k.startswith("fitness_")})
+        fitness = fitnesses.restore(config, {k[len("fitness_"):]: v for k, v in state.items()
+                                             if k.startswith("fitness_")})
     except ValueError as e:
         raise BadFile(path, f"its state does not load: {e}", RESTART) from None
     log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
@@ -230,7 +232,7 @@ def finished_run(config: Config, out_dir) -> bool:
                       "restore the arena file it ran on, or start over with --force")
     want = phase1_key(config)
     if have != want:
-        diff = [k for k in want if have.get(k) != want[k]]
+        diff = [k for k in dict.fromkeys([*want, *have]) if have.get(k) != want.get(k)]
         check_listed(d / "config.toml", diff, todo=REWRITE)
         raise ValueError(f"{d}: holds a phase 1 of another config (fields {', '.join(diff)})")
     archive = load_archive(d / "archive.npz", config=config)
@@ -290,10 +292,10 @@ def run_evolution(
         if ckpt.exists():
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log, population = 0, make_strategy(config), [], None
-        fitness = SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
-                                      sensor_space=config.clusters.sensor_space, entropy=config.phase1.entropy,
-                                      ir_table=config.sim.ir_table, clusters=config.phase1.clusters)
+        fitness = fitnesses.make(config)
     spec = rollout_spec(config, source, text)
+    if getattr(fitness, "needs_poses", False):
+        spec = spec.with_options(poses=True)
     own = executor is None
     end = p1.generations if stop_after is None else min(p1.generations, stop_after)
     seconds = {"rollout": 0.0, "score": 0.0, "other": 0.0, "outputs": 0.0}
@@ -318,7 +320,7 @@ def run_evolution(
                     r = executor.rollout(spec, genomes, seeds)
                     reach(f"phase1:{out}:{g}:rolled")
                     t2 = time.perf_counter()
-                    f = fitness.score(r.sensors, r.motors)
+                    f = fitness.score_rollouts(r)
                     t3 = time.perf_counter()
                     before = strategy.best()[0][:1] if g else None
                     strategy.tell(f)
@@ -380,7 +382,8 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     # the archive K: the best genomes re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
-    k_spec = spec.with_options(epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0)
+    k_spec = spec.with_options(epochs=config.phase1.archive_epochs, start_jitter_m=0.0, start_jitter_rad=0.0,
+                               poses=False)
     with stage(f"archive: the {len(best_x)} best re-run for {k_spec.epochs} epochs each", enabled=progress):
         r = executor.rollout(k_spec, best_x, seeds)
         reach(f"phase1:{out}:archive:rolled")
@@ -395,7 +398,7 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
         "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,
         "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"],
     })
-    plot_fitness(log, out / "fitness.png",
+    plot_fitness(log, out / "fitness.png", measure=getattr(fitnesses.make(config), "MEASURE", ("fitness", "")),
                  title=f"phase 1 on {config.phase1.arena}: {config.phase1.algo}, seed {config.seed}")
     # the archive last: a finished phase 1 is one whose archive is there, so a run killed before it has every
     # other output written again when it resumes

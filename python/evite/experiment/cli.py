@@ -107,6 +107,7 @@ def _reproduce_args(p, *, preset_default: str = "quick") -> None:
     p.add_argument("--out", required=True, help="the folder of the results")
     params.add_flags(p, REPRODUCE_FIELDS, defaults=params.preset(preset_default))
     params.add_method_param_flag(p)
+    params.add_fitness_flags(p)
     p.set_defaults(preset_default=preset_default)
     add_executor_flags(p)
     p.add_argument("--resume", action="store_true", help="continue the reproduction in --out")

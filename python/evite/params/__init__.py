@@ -20,8 +20,8 @@ readings), ``tomlfile`` (config.toml) and ``flags`` (the command line); their
 public names are all here.
 """
 
-from evite.params.flags import (add_config_flag, add_flags, add_method_param_flag, base_of_args, config_from_args,
-                                flag, flag_values, help_text, section_fields)
+from evite.params.flags import (add_config_flag, add_fitness_flags, add_flags, add_method_param_flag, base_of_args,
+                                config_from_args, flag, flag_values, help_text, section_fields)
 from evite.params.readings import (DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READINGS, preset, reading_values,
                                    with_reading)
 from evite.params.spec import Section, Spec, cpp_param, param
@@ -34,7 +34,7 @@ from evite.params.tree import (DISCRETISATION_FIELDS, MEASURE_NAMES, METHODS, PR
 __all__ = [
     "ClusterParams", "Config", "DEFAULT_RECORD", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "MEASURE_NAMES", "METHODS", "OPEN_CHOICES", "PRIORS",
     "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
-    "add_config_flag", "add_flags", "add_method_param_flag", "base_of_args", "check_listed", "config_from_args",
+    "add_config_flag", "add_fitness_flags", "add_flags", "add_method_param_flag", "base_of_args", "check_listed", "config_from_args",
     "cpp_param", "cpp_values", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",
     "read_facts", "read_folder_config", "read_toml", "reading_values", "section_fields", "to_toml", "walk",

@@ -77,10 +77,32 @@ def add_method_param_flag(parser) -> None:
                         "evite methods lists each method's parameters and defaults)")
 
 
+def add_fitness_flags(parser) -> None:
+    """``--phase1-fitness NAME`` (phase 1's fitness: an entropy variant, which sets phase1.entropy, or another
+    fitness of the evite.fitness group, the field ``fitness.name``) and ``--fitness-param KEY=VALUE`` (its parameter
+    ``fitness.KEY``, repeatable)."""
+    import argparse
+
+    def field(text: str):
+        key, eq, value = text.partition("=")
+        if not eq or not key.strip() or "." in key:
+            raise argparse.ArgumentTypeError(f"expected KEY=VALUE (a parameter of phase 1's fitness), got {text!r}")
+        return f"fitness.{key.strip()}", value
+
+    parser.add_argument("--phase1-fitness", dest="fitness_name", default=None, metavar="NAME",
+                        help="phase 1's fitness: an entropy variant of phase1.entropy (pairs, sensor, sum), novelty, "
+                        "or another of the evite.fitness group or package.module:Factory (docs/evolution.md)")
+    parser.add_argument("--fitness-param", dest="fitness_params", action="append", type=field, default=[],
+                        metavar="KEY=VALUE", help="a parameter of phase 1's fitness (repeatable)")
+
+
 def flag_values(args) -> dict:
     """The fields set by flags of parsed arguments, by dotted name."""
     values = {k[len("field:"):]: v for k, v in vars(args).items() if k.startswith("field:")}
-    return {**values, **dict(getattr(args, "method_params", None) or [])}
+    if getattr(args, "fitness_name", None):
+        values["fitness.name"] = args.fitness_name
+    plugins = [*(getattr(args, "method_params", None) or []), *(getattr(args, "fitness_params", None) or [])]
+    return {**values, **dict(plugins)}
 
 
 def section_fields(*sections: str, top: bool = True) -> list[str]:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from evite.params import methods as _methods
+from evite.params import fitness_fields as _fitness
+from evite.params import method_fields as _methods
 from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, walk
 
 #: the format of the TOML files, written on their first line
@@ -45,6 +46,10 @@ def to_toml(config: Config, *, title: str = "", facts: dict | None = None) -> st
         lines += ["", f"[{_methods.PREFIX}.{_methods.toml_key(name)}]",
                   f"# the method {name}: the package it came from, its version, and its parameters"]
         lines += [f"{k} = {_toml_value(v)}" for k, v in items]
+    if config.fitness_params:
+        lines += ["", f"[{_fitness.PREFIX}]", "# phase 1's fitness: its name, the package it came from, its version, "
+                  "and its parameters"]
+        lines += [f"{k} = {_toml_value(v)}" for k, v in config.fitness_params]
     if facts:
         lines += ["", f"[{FACTS_TABLE}]", "# facts of the run, not parameters"]
         lines += [f"{k} = {_toml_value(v)}" for k, v in facts.items()]
@@ -73,9 +78,11 @@ def from_toml_text(text: str, *, source: str = "<string>") -> Config:
             values[key] = value
         elif key == _methods.PREFIX:
             values.update(_methods.from_toml(value, source))
+        elif key == _fitness.PREFIX:
+            values.update(_fitness.from_toml(value, source))
         else:
             raise ValueError(f"{source}: unknown key or table '{key}' (tables: {', '.join(SECTIONS)}, "
-                             f"{_methods.PREFIX}, {FACTS_TABLE})")
+                             f"{_methods.PREFIX}, {_fitness.PREFIX}, {FACTS_TABLE})")
     if text.startswith("# evite-config-"):
         # a file evite wrote lists every field it knew: one it does not list did not exist yet, and the run had
         # that field's value of those days (a file of the user's own takes the defaults for what it leaves out)
@@ -156,6 +163,8 @@ def check_listed(path, names, *, todo: str) -> None:
     for k, v in data.items():
         if k == _methods.PREFIX and isinstance(v, dict):
             listed |= set(_methods.from_toml(v, str(path)))
+        elif k == _fitness.PREFIX and isinstance(v, dict):
+            listed |= set(_fitness.from_toml(v, str(path)))
         elif k != FACTS_TABLE:
             listed |= {f"{k}.{f}" for f in v} if isinstance(v, dict) else {k}
     absent = [k for k in names if k not in listed]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
-from evite.params import methods as _methods
+from evite.params import fitness_fields as _fitness
+from evite.params import method_fields as _methods
 from evite.params.spec import Section, Spec, _SECTION_NAMES, _kind, cpp_fields, cpp_param, cpp_section, param
 from evite.target import parse_target
 
@@ -152,8 +153,10 @@ class Config(Section):
     clusters: ClusterParams = dataclasses.field(default_factory=ClusterParams)
     phase2: Phase2Params = dataclasses.field(default_factory=Phase2Params)
     experiment: ExperimentParams = dataclasses.field(default_factory=ExperimentParams)
-    #: the plug-in methods' fields (evite.params.methods): ((name, ((key, value), ...)), ...), made when checked
+    #: the plug-in methods' fields (evite.params.method_fields): ((name, ((key, value), ...)), ...), made when checked
     method_params: tuple = dataclasses.field(default=(), metadata={"methods": True})
+    #: phase 1's fitness when it is not the entropy of phase1.entropy (evite.params.fitness_fields): ((key, value), ...)
+    fitness_params: tuple = dataclasses.field(default=(), metadata={"fitness": True})
 
     # ---- dotted names
 
@@ -164,6 +167,12 @@ class Config(Section):
             raise ValueError(f"config fields 'phase2.lam', 'phase2.mu': {e}") from None
         given = {name: dict(items) for name, items in self.method_params}
         object.__setattr__(self, "method_params", _methods.records(self.experiment.methods, given))
+        object.__setattr__(self, "fitness_params", _fitness.record(self.phase1.entropy, dict(self.fitness_params)))
+
+    def fitness(self) -> tuple[str, dict]:
+        """Phase 1's fitness: its name in the ``evite.fitness`` group and its parameters."""
+        given = dict(self.fitness_params)
+        return given.pop("name", self.phase1.entropy), {k: v for k, v in given.items() if k not in ("package", "version")}
 
     def method_values(self, method: str) -> dict:
         """A method's parameters as the tree holds them (its package and version left out; {} for none)."""
@@ -172,8 +181,8 @@ class Config(Section):
 
     def get(self, name: str):
         """The value of a field by its dotted name (``phase2.alpha``, ``seed``, ``method.NAME.KEY``)."""
-        if _methods.is_method_field(name):
-            return _methods.as_dotted(self.method_params)[name]
+        if _methods.is_method_field(name) or _fitness.is_fitness_field(name):
+            return {**_methods.as_dotted(self.method_params), **_fitness.as_dotted(self.fitness_params)}[name]
         section, field = _split(name)
         return getattr(getattr(self, section), field) if section else getattr(self, field)
 
@@ -183,8 +192,12 @@ class Config(Section):
         top: dict = {}
         per: dict[str, dict] = {}
         plugin = {name: value for name, value in values.items() if _methods.is_method_field(name)}
+        fitness = {_fitness.key(name): value for name, value in values.items() if _fitness.is_fitness_field(name)}
+        entropy = fitness.get("name") in _fitness.ENTROPIES
+        if entropy:  # an entropy variant is phase1.entropy's choice, and the fitness then has no table
+            values = {"phase1.entropy": fitness.pop("name"), **values}
         for name, value in values.items():
-            if name in plugin:
+            if name in plugin or _fitness.is_fitness_field(name):
                 continue
             section, field = _split(name)
             if section:
@@ -198,12 +211,19 @@ class Config(Section):
             methods = changes["experiment"].methods if "experiment" in changes else self.experiment.methods
             given = _methods.merged(self.method_params, plugin, methods)
             changes["method_params"] = tuple((name, tuple(v.items())) for name, v in given.items())
+        if entropy:
+            changes["fitness_params"] = tuple(fitness.items())
+        elif fitness:
+            current = dict(self.fitness_params)
+            if fitness.get("name", current.get("name")) != current.get("name"):
+                current = {}  # another fitness: none of the other's fields
+            changes["fitness_params"] = tuple({**current, **fitness}.items())
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
         """Every field by dotted name, in declaration order (lists for tuples), the plug-in methods' last."""
         out = {name: (list(v) if isinstance(v, tuple) else v) for name, _, v in walk(self)}
-        return {**out, **_methods.as_dotted(self.method_params)}
+        return {**out, **_methods.as_dotted(self.method_params), **_fitness.as_dotted(self.fitness_params)}
 
     def diff(self, other: "Config") -> list[str]:
         """Dotted names of the fields whose values differ."""
@@ -237,7 +257,7 @@ def walk(config: Config | None = None):
             section = getattr(config, f.name)
             for g in dataclasses.fields(section):
                 yield f"{f.name}.{g.name}", g.metadata["spec"], getattr(section, g.name)
-        elif "spec" in f.metadata:  # the plug-in methods' fields are walked by evite.params.methods
+        elif "spec" in f.metadata:  # the plug-in methods' fields are walked by evite.params.method_fields
             yield f.name, f.metadata["spec"], getattr(config, f.name)
 
 

@@ -1,0 +1,64 @@
+"""Phase 1's fitnesses found by name: an entry point of the ``evite.fitness`` group, or ``package.module:Factory``
+(evite.plugins).
+
+A fitness is a factory: called with the run's tree (:class:`evite.params.Config`) and its parameters as keyword
+arguments, it returns the object that scores each generation. That object has ``score_rollouts(rollouts)`` (the
+fitness (N,) of an :class:`evite.evolution.executors.Rollouts`, genome by genome in order), ``n_s`` and ``n_a``
+(what the log reports of its clusters; 0 for a fitness without), ``state()`` (arrays, for a checkpoint) and a
+class method ``from_state(state)`` that restores it; ``needs_poses`` says that it reads the rollouts' poses.
+
+Registered here (pyproject.toml): the curiosity fitness of the paper, one entry per entropy variant of
+``phase1.entropy`` (``pairs``, ``sensor``, ``sum``: :class:`~evite.evolution.fitness.SensorimotorFitness`), and
+``novelty``, novelty search (:mod:`evite.evolution.novelty`). The tree names the fitness by ``phase1.entropy``, or
+by a ``[fitness]`` table for any other (evite.params.fitness_fields).
+"""
+
+from __future__ import annotations
+
+import functools
+
+from evite import _core, plugins
+
+#: the entry-point group that names phase 1's fitnesses
+GROUP = "evite.fitness"
+#: the entropy variants, phase1.entropy's choices: each is a registered fitness of that name
+ENTROPIES = tuple(_core.OPTIONS["entropy"])
+
+
+@functools.cache
+def resolve(name: str) -> plugins.Plugin:
+    """The fitness a name stands for: a registered name, or ``package.module:Factory``.
+
+    Raises:
+        ValueError: one line naming the fitness (evite.plugins.find).
+    """
+    return plugins.find(GROUP, name, kind="fitness", field="fitness", argument="the run's tree",
+                        doc="docs/evolution.md")
+
+
+def make(config):
+    """A run's fitness, fresh: its factory given the tree and its parameters (``Config.fitness``)."""
+    name, params = config.fitness()
+    return resolve(name).factory(config, **params)
+
+
+def restore(config, state: dict):
+    """A run's fitness as a checkpoint's ``state`` saved it (the class of :func:`make`'s, ``from_state``)."""
+    return type(make(config)).from_state(state)
+
+
+def _entropy(variant: str):
+    def factory(config):
+        from evite.evolution.fitness import SensorimotorFitness
+
+        return SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
+                                   sensor_space=config.clusters.sensor_space, entropy=variant,
+                                   ir_table=config.sim.ir_table, clusters=config.phase1.clusters)
+
+    factory.__name__ = f"entropy_{variant}"
+    factory.__doc__ = f"The curiosity fitness (the paper's Eq. 2), its epoch entropy over {variant}."
+    return factory
+
+
+#: the curiosity fitness of each entropy variant (registered as pairs, sensor and sum)
+entropy_pairs, entropy_sensor, entropy_sum = (_entropy(v) for v in ("pairs", "sensor", "sum"))
