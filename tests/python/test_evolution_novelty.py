@@ -147,3 +147,19 @@ def test_phase_1_by_novelty_search_runs_resumes_and_records_its_fitness(tmp_path
     # the fitness decides the run: an entropy phase 1 in the folder is another config
     assert main([*entropy, "--out", str(tmp_path / "whole"), "--resume"]) == 2
     assert "fitness." in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_dask_brings_the_poses_back_in_genome_order():
+    from evite import _core
+    from evite.evolution.config import arena_text
+    from evite.evolution.executors import DaskExecutor, LocalExecutor, RolloutSpec
+
+    source, text, _ = arena_text("maze")
+    spec = RolloutSpec(text, source, {"epochs": 1, "steps": 60, "poses": True})
+    genomes = np.random.default_rng(8).normal(0, 1, (5, _core.GENOME_SIZE)).astype(np.float32)
+    seeds = np.arange(5, dtype=np.uint64)
+    want = LocalExecutor().rollout(spec, genomes, seeds)
+    with DaskExecutor(workers=2, processes=True) as dask:
+        got = dask.rollout(spec, genomes, seeds)
+    np.testing.assert_array_equal(got.poses, want.poses)
