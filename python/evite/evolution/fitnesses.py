@@ -15,25 +15,8 @@ by a ``[fitness]`` table for any other (evite.params.fitness_fields).
 
 from __future__ import annotations
 
-import functools
 
-from evite import _core, plugins
-
-#: the entry-point group that names phase 1's fitnesses
-GROUP = "evite.fitness"
-#: the entropy variants, phase1.entropy's choices: each is a registered fitness of that name
-ENTROPIES = tuple(_core.OPTIONS["entropy"])
-
-
-@functools.cache
-def resolve(name: str) -> plugins.Plugin:
-    """The fitness a name stands for: a registered name, or ``package.module:Factory``.
-
-    Raises:
-        ValueError: one line naming the fitness (evite.plugins.find).
-    """
-    return plugins.find(GROUP, name, kind="fitness", field="fitness", argument="the run's tree",
-                        doc="docs/evolution.md")
+from evite.params.fitness_fields import ENTROPIES, GROUP, resolve  # noqa: F401  (the group's names, checked by the tree)
 
 
 def make(config):

@@ -1,16 +1,30 @@
 """Phase 1's fitness in the tree: the entropy variant ``phase1.entropy`` names (the paper's curiosity), or another
-fitness of the ``evite.fitness`` group (evite.evolution.fitnesses), which a ``[fitness]`` table of config.toml
+fitness of the ``evite.fitness`` group (evite.evolution.fitnesses; found here, where the tree checks it), which a ``[fitness]`` table of config.toml
 names with its package, version and parameters (``fitness.name``, ``fitness.KEY``). A tree of the entropy fitness
 has no such table: it is written, hashed and compared as it was before fitnesses were plug-ins."""
 
 from __future__ import annotations
 
-from evite import _core
+import functools
+
+from evite import _core, plugins
 
 #: the first part of the fitness's dotted field names, and its config.toml table
 PREFIX = "fitness"
 #: the entropy variants, phase1.entropy's choices (each a registered fitness of that name)
 ENTROPIES = tuple(_core.OPTIONS["entropy"])
+#: the entry-point group that names phase 1's fitnesses (evite.evolution.fitnesses)
+GROUP = "evite.fitness"
+
+
+@functools.cache
+def resolve(name: str) -> plugins.Plugin:
+    """The fitness a name stands for: a registered name, or ``package.module:Factory``.
+
+    Raises:
+        ValueError: one line naming the fitness (evite.plugins.find).
+    """
+    return plugins.find(GROUP, name, kind="fitness", field=PREFIX, argument="the run's tree", doc="docs/evolution.md")
 
 
 def is_fitness_field(name) -> bool:
@@ -36,8 +50,6 @@ def record(entropy: str, given: dict) -> tuple:
     given = dict(given)
     if not given:
         return ()  # the entropy of phase1.entropy: found when phase 1 runs
-    from evite.evolution.fitnesses import resolve
-
     name = given.pop("name", entropy)
     if name in ENTROPIES and name != entropy:
         raise ValueError(f"config field '{PREFIX}.name': the entropy variant {name} is phase1.entropy's choice: "
