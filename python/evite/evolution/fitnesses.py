@@ -15,7 +15,6 @@ by a ``[fitness]`` table for any other (evite.params.fitness_fields).
 
 from __future__ import annotations
 
-
 from evite.params.fitness_fields import ENTROPIES, GROUP, resolve  # noqa: F401  (the group's names, checked by the tree)
 
 
