@@ -1,8 +1,8 @@
 """The experiment's six methods (docs/experiment.md), registered in the ``evite.methods`` group as any method is.
 
 Each reads what its paper's definition needs of the run's context: Curiosity the best network of phase 1,
-IM the EvITE controller with empty tables, EvITE the same filled from phase 1's archive K (or another prior), the control EvITE
-whose phase 1 ran on the target arena, and the two references that read nothing but the world.
+IM the EvITE controller with empty tables, EvITE the same filled from phase 1's archive K (or another prior),
+the control EvITE whose phase 1 ran on the target arena, and the two references that read nothing but the world.
 """
 
 from __future__ import annotations
