@@ -52,14 +52,20 @@ def test_evite_reads_the_prior_its_config_names(phase1):
     _, disc = ensure_discretisation(phase1, SMALL.with_values({"clusters.restarts": 1}))
     runs = {}
     for prior in ("curiosity", "braitenberg", "random"):
-        p = SMALL.phase2.replace(prior=prior, lam=20, mu=5)
-        c = method_controller("evite", phase1, disc, p, run_seed=3)
+        config = SMALL.with_values({"phase2.prior": prior, "phase2.lam": 20, "phase2.mu": 5})
+        p = config.phase2
+
+        def evite():
+            return method_controller(config, "evite", arena=arenas.load("easy"), phase1=phase1, run=0, run_seed=3,
+                                     disc=disc)
+
+        c = evite()
         runs[prior] = run_controller(arenas.load("easy"), c, epochs=2, steps=200, seed=3)["p1"].tolist()
         # its tables are those of an empty controller filled with the prior's trajectories by hand
         from evite.experiment.explore import fill_from_archive, make_controller
 
         by_hand = make_controller(disc, p, run_seed=3)
         fill_from_archive(by_hand, *prior_trajectories(phase1, prior))
-        fresh = method_controller("evite", phase1, disc, p, run_seed=3)
+        fresh = evite()
         assert fresh.to_table_bytes() == by_hand.to_table_bytes()
     assert len({tuple(v) for v in runs.values()}) == 3

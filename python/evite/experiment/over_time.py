@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from evite.experiment.report import METHOD_LABELS
+from evite.experiment.report import method_label
 from evite.experiment.stats import mann_whitney
 
 #: the epochs after which the table reads the runs (those beyond a run's epochs are left out)
@@ -58,5 +58,5 @@ def epochs_markdown(name: str, rows: list[dict]) -> str:
                 cells.append("")
                 continue
             cells.append(f"{r['p1_median']:.0f}" + (f" (p = {r['p_vs_im']:.3g})" if not np.isnan(r["p_vs_im"]) else ""))
-        md.append(f"| {v} | {arena} | {METHOD_LABELS[method]} | " + " | ".join(cells) + " |")
+        md.append(f"| {v} | {arena} | {method_label(method)} | " + " | ".join(cells) + " |")
     return "\n".join(md) + "\n"
