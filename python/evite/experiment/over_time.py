@@ -14,6 +14,8 @@ from evite.experiment.stats import mann_whitney
 
 #: the epochs after which the table reads the runs (those beyond a run's epochs are left out)
 EPOCHS = (1, 10, 50, 500, 2000)
+#: the methods whose runs are tested against IM's at each epoch: EvITE, IM's controller with a prior
+AGAINST_IM = ("evite",)
 
 
 def epoch_rows(name: str, value, results, epochs=EPOCHS) -> list[dict]:
@@ -29,8 +31,8 @@ def epoch_rows(name: str, value, results, epochs=EPOCHS) -> list[dict]:
             row = {name: value, "arena": arena, "method": method, "epoch": e, "runs": len(runs),
                    "p1_median": float(np.median(runs[:, e - 1])), "p_vs_im": float("nan")}
             im = by.get((arena, "im"))
-            if method == "evite" and im is not None:
-                row["p_vs_im"] = mann_whitney(runs[:, e - 1], np.stack(im)[:, e - 1], name_a="evite", name_b="im").p_value
+            if method in AGAINST_IM and im is not None:
+                row["p_vs_im"] = mann_whitney(runs[:, e - 1], np.stack(im)[:, e - 1], name_a=method, name_b="im").p_value
             rows.append(row)
     return rows
 

@@ -18,7 +18,7 @@ from evite.experiment.layout import arena_name, phase1_runs
 from evite.outputs import write_text
 
 def _median_p1(results, arena: str, method: str, run: int | None) -> float:
-    runs = [r for r in results if r.arena == arena and r.method == method and (run is None or r.run == run)]
+    runs = [r for r in results if (r.arena, r.method) == (arena, method) and run in (None, r.run)]
     return float(np.median(np.concatenate([r.p1 for r in runs]))) if runs else float("nan")
 
 
