@@ -205,3 +205,34 @@ def test_elite_since_is_the_generation_the_best_kept_genome_first_led(tmp_path):
         # plus-selection keeps an elite until a better one comes: its fitness changes exactly when it does
         assert (b["elite_since"] == a["elite_since"]) == (b["elite"] == a["elite"])
         assert b["elite_since"] in (a["elite_since"], b["generation"])
+
+
+def test_a_run_of_lineages_takes_the_best_of_each_independent_run_in_turn(tmp_path):
+    from evite.evolution.run import lineage_config
+
+    cfg = SMALL.with_values({"phase1.lineages": 2, "phase1.generations": 3})
+    with LocalExecutor() as ex:
+        r = run_evolution(cfg, tmp_path / "both", executor=ex, progress=False)
+        # the oracle: each lineage run alone, as an ordinary phase 1 of its own tree
+        alone = [run_evolution(lineage_config(cfg, k), tmp_path / f"alone{k}", executor=ex, progress=False)
+                 for k in range(2)]
+    assert lineage_config(cfg, 0).seed != lineage_config(cfg, 1).seed != cfg.seed
+    for k in range(2):
+        assert (tmp_path / "both" / f"lineage{k}" / "log.csv").read_bytes() == (tmp_path / f"alone{k}" / "log.csv").read_bytes()
+    # P = 3: lineage 0's best, lineage 1's best, lineage 0's second, ordered by fitness
+    taken = [(alone[0].best_genomes[0], alone[0].best_fitness[0]), (alone[1].best_genomes[0], alone[1].best_fitness[0]),
+             (alone[0].best_genomes[1], alone[0].best_fitness[1])]
+    order = np.argsort([-f for _, f in taken], kind="stable")
+    np.testing.assert_array_equal(r.best_genomes, np.stack([taken[i][0] for i in order]))
+    np.testing.assert_array_equal(r.best_fitness, [taken[i][1] for i in order])
+    k = load_archive(r.archive_path)
+    np.testing.assert_array_equal(k.genomes, r.best_genomes)
+    # the run is finished as any phase 1: found done, it runs nothing again
+    from evite.evolution.run import finished_run
+
+    assert finished_run(cfg, tmp_path / "both")
+    before = (tmp_path / "both" / "archive.npz").read_bytes()
+    with LocalExecutor() as ex:
+        again = run_evolution(cfg, tmp_path / "both", executor=ex, progress=False)
+    assert (tmp_path / "both" / "archive.npz").read_bytes() == before
+    np.testing.assert_array_equal(again.best_genomes, r.best_genomes)

@@ -57,6 +57,7 @@ def last_generation_coverage(config, folder) -> tuple[np.ndarray, np.ndarray] | 
     """(fitness, squares covered) of each genome of a finished run's last generation: its evaluation's trajectories
     rolled out again in this process, with the same world seeds and options, their coverage measured (the squares
     the disk covered over the evaluation's epochs). None for a run whose best.npz does not hold its last generation.
+    A run of several lineages records the last generation of the one its best genome comes from.
     """
     from evite.evolution.config import arena_text
     from evite.evolution.run import STREAM_EVALUATION, load_population, rollout_spec, world_seeds
@@ -65,6 +66,15 @@ def last_generation_coverage(config, folder) -> tuple[np.ndarray, np.ndarray] | 
     if population is None:
         return None
     genomes, fitness = population
+    if config.phase1.lineages > 1:
+        # the run records the last generation of the lineage its best genome comes from: that lineage's seeds
+        from evite.evolution.run import lineage_config
+
+        for k in range(config.phase1.lineages):
+            theirs = load_population(Path(folder) / f"lineage{k}" / "best.npz")
+            if theirs is not None and theirs[0].tobytes() == genomes.tobytes():
+                config = lineage_config(config, k)
+                break
     source, text, _ = arena_text(config.phase1.arena)
     spec = rollout_spec(config, source, text)
     seeds = world_seeds(config.seed, STREAM_EVALUATION, config.phase1.generations - 1, len(genomes))

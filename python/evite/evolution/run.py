@@ -48,6 +48,8 @@ INT_COLUMNS = {"generation", "evaluations", "elite_since", "n_s", "n_a"}
 # seed streams: evaluations and the archive re-runs never share a world seed
 STREAM_EVALUATION = 0
 STREAM_ARCHIVE = 1
+#: the seeds of a run's lineages (phase1.lineages) derive from its seed on a stream of their own
+STREAM_LINEAGE = 3
 
 
 def world_seeds(run_seed: int, stream: int, generation: int, n: int) -> np.ndarray:
@@ -279,6 +281,9 @@ def run_evolution(
         raise ValueError(f"config must be an evite.params.Config, got {type(config).__name__}")
     if stop_after is not None and stop_after < 0:
         raise ValueError(f"stop_after must be >= 0, got {stop_after}")
+    if config.phase1.lineages > 1:
+        return _run_lineages(config, Path(out_dir), executor=executor, workers=workers, stop_after=stop_after,
+                             progress=progress)
     p1 = config.phase1
     source, text, sha = arena_text(p1.arena)
     _core.parse_arena(text, source)  # a bad arena file is refused before any work
@@ -356,6 +361,56 @@ def run_evolution(
             if own and executor is not None:
                 executor.close()
     return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
+
+
+def lineage_config(config: Config, k: int) -> Config:
+    """The tree of lineage k of a run of ``phase1.lineages`` > 1: one run, seeded from the run's seed and k."""
+    seed = int(np.random.SeedSequence([config.seed, STREAM_LINEAGE, k]).generate_state(1, np.uint64)[0] >> 1)
+    return config.with_values({"seed": seed, "phase1.lineages": 1})
+
+
+def _run_lineages(config: Config, out: Path, *, executor, workers, stop_after, progress: bool) -> EvolutionResult:
+    """``phase1.lineages`` independent runs in ``out/lineageK/`` (each resumed from its checkpoint, or found done),
+    then the run's own outputs: its best genomes the lineages' bests, the best of each in turn (lineage 0's best,
+    lineage 1's, ..., then each one's second), ``phase1.parents`` of them ordered by fitness (ties: the earlier
+    taken); K their re-runs, with the run's own seeds. The log and last generation it records are those of the
+    lineage its best genome comes from."""
+    p1 = config.phase1
+    source, text, sha = arena_text(p1.arena)
+    own = executor is None
+    if own:
+        executor = make_executor("process", workers=workers)
+    try:
+        runs = []
+        for k in range(p1.lineages):
+            sub, c = out / f"lineage{k}", lineage_config(config, k)
+            if finished_run(c, sub):
+                x, f = load_best(sub / "best.npz", config=c)
+                runs.append((sub, x, f, read_log(sub / "log.csv"), load_population(sub / "best.npz")))
+                continue
+            r = run_evolution(c, sub, executor=executor, resume=(sub / "checkpoint.npz").is_file(),
+                              stop_after=stop_after, progress=progress)
+            if not r.finished:
+                return EvolutionResult(out, r.generations_done, False, r.log, r.best_genomes, r.best_fitness, None,
+                                       r.n_s, r.n_a)
+            runs.append((sub, r.best_genomes, r.best_fitness, r.log, load_population(sub / "best.npz")))
+        taken = [(k, rank) for rank in range(p1.parents) for k in range(p1.lineages)][: p1.parents]
+        x = np.stack([runs[k][1][rank] for k, rank in taken]).astype(np.float32)
+        f = np.array([runs[k][2][rank] for k, rank in taken], float)
+        order = np.argsort(-f, kind="stable")
+        best_x, best_f = x[order], f[order]
+        lead = taken[order[0]][0]
+        log, population = runs[lead][3], runs[lead][4]
+        with folder_lock(out, "evite evolve"):
+            write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
+            _write_log(out / "log.csv", log)
+            archive_path = _write_outputs(config, out, executor, rollout_spec(config, source, text), best_x, best_f,
+                                          source, sha, log, population, progress=progress)
+    finally:
+        if own:
+            executor.close()
+    return EvolutionResult(out, p1.generations, True, log, best_x, best_f, archive_path, log[-1]["n_s"],
+                           log[-1]["n_a"])
 
 
 def best_of(config: Config, strategy, population) -> tuple[np.ndarray, np.ndarray]:

@@ -41,6 +41,9 @@ class Phase1Params(Section):
     clusters: str = param("run", "whose epsilon-clusters a genome's entropy counts: one set grown over the whole run "
                           "from every genome's trajectories, or the genome's own, grown from its trajectories alone",
                           choices=("run", "genome"), open=True)
+    lineages: int = param(1, "independent phase-1 runs the best genomes are taken from: 1, the run itself; L, L runs "
+                          "seeded apart, and their bests, the best of each first, in turn (K then holds robots of "
+                          "distinct lineages; each run costs a phase 1)", lo=1, open=True)
     best_of: str = param("parents", "the best genomes phase 1 gives (Curiosity's network and the archive K's): the "
                          "parents kept by the strategy at the end, or the genomes evaluated in the last generation, "
                          "ranked by their scores there", choices=("parents", "generation"), open=True)
