@@ -18,7 +18,7 @@ def test_a_tree_of_the_built_in_methods_has_no_method_fields():
     assert c.method_params == () and not any(k.startswith("method.") for k in c.to_dict())
     assert "[method" not in to_toml(c)
     # the hash a run file records is that of the same fields as before
-    assert config_sha256(c) == hashlib.sha256(json.dumps(c.to_dict(), sort_keys=True).encode()).hexdigest()
+    assert config_sha256(c) == hashlib.sha256(json.dumps(c.identity(), sort_keys=True).encode()).hexdigest()
 
 
 def test_a_plug_ins_defaults_are_recorded_and_its_table_reruns_it():

@@ -17,7 +17,7 @@ def phase1_key(config: Config) -> dict:
     a run may be resumed with more generations; ``clusters.restarts``, ``target`` and ``kmeans_input`` aside:
     phase 2's k-means uses them)."""
     skip = {"phase1.generations", "clusters.restarts", "clusters.target", "clusters.kmeans_input"}
-    return {k: v for k, v in config.to_dict().items()
+    return {k: v for k, v in config.identity().items()
             if k.split(".")[0] in ("seed", "sim", "phase1", "clusters", "fitness") and k not in skip}
 
 

@@ -43,8 +43,9 @@ RUN_OPTIONAL = ("path_m", "net_m", "free_steps", "decisions", "sensor_centres", 
 
 
 def config_sha256(config: Config) -> str:
-    """The SHA-256 of a tree's fields and values: what a run file records of the config that made it."""
-    return hashlib.sha256(json.dumps(config.to_dict(), sort_keys=True).encode()).hexdigest()
+    """The SHA-256 of a tree's fields and values (its identity: ``Config.identity``): what a run file records of the
+    config that made it."""
+    return hashlib.sha256(json.dumps(config.identity(), sort_keys=True).encode()).hexdigest()
 
 
 def read_run_file(path: Path, keys: dict[str, Array], *, config: Config | None = None, optional=()) -> Arrays:

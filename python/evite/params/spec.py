@@ -38,6 +38,9 @@ class Spec:
         open: an open modelling choice of the paper, one that a reading sets (docs/fidelity.md).
         absent: the value a run had when its config.toml, written by evite before the field existed, does not list
             it: the field's default when it was made (None: its default now, which has not changed since).
+        added: a field added after runs were recorded without it, whose default keeps what those runs did: at its
+            default it is left out of the tree's identity (:meth:`evite.params.Config.identity`), so that those runs'
+            hashes and phase-1 keys stay the config's.
     """
 
     doc: str
@@ -50,6 +53,7 @@ class Spec:
     cpp_range: str = ""
     open: bool = False
     absent: object = None
+    added: bool = False
 
     def range_text(self) -> str:
         if self.cpp_range:
@@ -74,11 +78,12 @@ def _num(x) -> str:
 
 
 def param(default, doc: str, *, unit: str = "", lo=None, hi=None, above: bool = False, choices=None,
-          open: bool = False, absent=None):
+          open: bool = False, absent=None, added: bool = False):
     """A field of a section: its default and its Spec (``open``: an open choice of the paper; ``absent``: the value
-    of an older config.toml that does not list it, where the default has changed since the field was made)."""
+    of an older config.toml that does not list it, where the default has changed since the field was made;
+    ``added``: left out of the tree's identity at its default)."""
     spec = Spec(doc=doc, unit=unit, lo=lo, hi=hi, above=above, choices=tuple(choices) if choices else None, open=open,
-                absent=absent)
+                absent=absent, added=added)
     return dataclasses.field(default=default, metadata={"spec": spec})
 
 

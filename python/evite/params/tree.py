@@ -43,7 +43,7 @@ class Phase1Params(Section):
                           choices=("run", "genome"), open=True)
     lineages: int = param(1, "independent phase-1 runs the best genomes are taken from: 1, the run itself; L, L runs "
                           "seeded apart, and their bests, the best of each first, in turn (K then holds robots of "
-                          "distinct lineages; each run costs a phase 1)", lo=1, open=True)
+                          "distinct lineages; each run costs a phase 1)", lo=1, open=True, added=True)
     best_of: str = param("parents", "the best genomes phase 1 gives (Curiosity's network and the archive K's): the "
                          "parents kept by the strategy at the end, or the genomes evaluated in the last generation, "
                          "ranked by their scores there", choices=("parents", "generation"), open=True)
@@ -96,7 +96,7 @@ Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controlle
                             ("prior", str, param("curiosity", "the trajectories EvITE's tables are filled from: phase "
                                                  "1's archive K (the paper), or as many of the Braitenberg avoider's or "
                                                  "of random wheel speeds in the phase-1 arena; the discretisation is "
-                                                 "K's in each case", choices=PRIORS))],
+                                                 "K's in each case", choices=PRIORS, added=True))],
                            module=__name__)
 
 
@@ -228,6 +228,14 @@ class Config(Section):
         out = {name: (list(v) if isinstance(v, tuple) else v) for name, _, v in walk(self)}
         return {**out, **_methods.as_dotted(self.method_params), **_fitness.as_dotted(self.fitness_params)}
 
+    def identity(self) -> dict:
+        """What a run of this tree is a function of, by dotted name (:meth:`to_dict` without the fields added after
+        runs were recorded without them, where they stand at their default: ``Spec.added``): what a run file's hash
+        and phase 1's key are taken over."""
+        defaults = Config()
+        return {k: v for k, v in self.to_dict().items()
+                if not (k in _ADDED and v == defaults.get(k))}
+
     def diff(self, other: "Config") -> list[str]:
         """Dotted names of the fields whose values differ."""
         a, b = self.to_dict(), other.to_dict()
@@ -316,3 +324,6 @@ def parse_value(name: str, text: str):
         what = {bool: "true or false", int: "an integer", float: "a number"}.get(kind, "a value")
         raise ValueError(f"config field '{name}' must be {what}, got {text!r}") from None
 
+
+#: the fields left out of a tree's identity at their default (Spec.added)
+_ADDED = frozenset(name for name, spec, _ in walk() if spec.added)
