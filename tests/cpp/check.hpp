@@ -1,6 +1,7 @@
 // The C++ tests' one harness: TEST_CASE("name") { ... } registers a case,
 // CHECK, CHECK_EQ and CHECK_NEAR record a failure with its line and go on,
-// TEST_MAIN() runs every case in file order and exits 1 when any failed.
+// TEST_MAIN() runs every case in file order and exits 1 when any failed or none
+// is registered.
 // It needs neither exceptions nor RTTI, so the controller's tests compile
 // under the firmware's flags (CHECK_THROWS_WITH is for the host's tests).
 #pragma once
@@ -47,8 +48,13 @@ inline void fail(const char* file, int line, const char* what) {
   ++failures();
 }
 
-/// Runs every case; 0 when every check passed, 1 otherwise (one line per case, then a summary).
+/// Runs every case; 0 when every check passed, 1 otherwise (one line per case, then a summary). A file that
+/// registers no case fails: it checked nothing.
 inline int run_all() {
+  if (case_count() == 0) {
+    std::printf("no case registered: a test file that runs no case checks nothing\n");
+    return 1;
+  }
   if (case_count() > kMaxCases) {
     std::printf("%d cases, more than the harness holds (%d)\n", case_count(), kMaxCases);
     return 1;
