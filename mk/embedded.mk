@@ -49,10 +49,13 @@ PIL_STEPS    ?= 300
 PIL_SEED     ?= 7
 PIL_DIR      ?= build/pil-check
 
-.PHONY: embedded embedded-deps embedded-pil pil-check fuzz fuzz-deps
+.PHONY: embedded embedded-deps embedded-pil no-allocator-selfcheck pil-check fuzz fuzz-deps
 
-# $(call no_allocator,ELF): fails when malloc, free or sbrk is linked into ELF
-no_allocator = if arm-none-eabi-nm $(1) | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
+# $(call no_allocator,ELF): fails when malloc, free or sbrk is linked into ELF, and when nm cannot read ELF's
+# symbols (a missing or damaged ELF has no allocator to find: that is no pass); the shell has no pipefail, so nm's
+# status is taken before grep reads its output
+no_allocator = syms=$$(arm-none-eabi-nm $(1)) || { echo "embedded: cannot read the symbols of $(1)" >&2; exit 1; }; \
+	if printf '%s\n' "$$syms" | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
 	  echo "embedded: an allocator is linked into $(1)" >&2; exit 1; fi
 
 # $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing (a package removed but not
@@ -93,7 +96,21 @@ $(EMB_DIR)/pil-%.elf: $(PIL_SOURCES) $(PIL_LDS) $(EMB_HEADERS) | embedded-deps
 embedded-pil: $(foreach c,$(PIL_CONFIGS),$(EMB_DIR)/pil-epuck2-$(c).elf) $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
 	@for f in $^; do $(call no_allocator,$$f); sh mk/region-sizes.sh $$f $${f%.elf}.map || exit 1; done
 
-embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host embedded-pil
+# a firmware that does link malloc, for the no-heap check to fail on
+$(EMB_DIR)/with_malloc.elf: cpp/embedded/startup.cpp tests/cpp/embedded/with_malloc.cpp cpp/embedded/stm32f405.ld | embedded-deps
+	@mkdir -p $(EMB_DIR)
+	arm-none-eabi-g++ $(EMB_COMMON) $(EMB_ARMFLAGS) $(EMB_INCLUDES) cpp/embedded/startup.cpp tests/cpp/embedded/with_malloc.cpp \
+	  --specs=nosys.specs -nostartfiles -T cpp/embedded/stm32f405.ld -Wl,--gc-sections -Wl,--defsym=end=_ebss -o $@
+
+# the no-heap check must fail on an ELF that links malloc and on one that is not there, or its pass says nothing
+no-allocator-selfcheck: $(EMB_DIR)/with_malloc.elf
+	@if ( $(call no_allocator,$(EMB_DIR)/with_malloc.elf) ) >/dev/null 2>&1; then \
+	  echo "embedded: the no-heap check passed a firmware that links malloc" >&2; exit 1; fi
+	@if ( $(call no_allocator,$(EMB_DIR)/no-such.elf) ) >/dev/null 2>&1; then \
+	  echo "embedded: the no-heap check passed an ELF that does not exist" >&2; exit 1; fi
+	@echo "embedded: the no-heap check fails on a firmware with malloc and on a missing ELF"
+
+embedded: $(EMB_DIR)/firmware.elf $(EMB_DIR)/firmware_host embedded-pil no-allocator-selfcheck
 	@# no allocator may be linked
 	@$(call no_allocator,$(EMB_DIR)/firmware.elf)
 	@echo "embedded: no malloc/sbrk linked"
