@@ -66,9 +66,10 @@ cpp-test: .stamp-deps
 	cd build/cpp-asan && ctest --output-on-failure
 
 # EVITE_REQUIRE_BROWSER=1: a missing browser fails the browser tests instead of skipping them; EVITE_REQUIRE_CROSS=1
-# likewise the Cortex-M4 compiler, for the controller package's cross build (examples/controller_cmake)
+# likewise the Cortex-M4 compiler, for the controller package's cross build (examples/controller_cmake);
+# EVITE_REQUIRE_MOUNT=1 a refused mount, for the disk-fault tests
 py-test: venv browser-deps embedded-deps
-	EVITE_REQUIRE_BROWSER=1 EVITE_REQUIRE_CROSS=1 $(VENV)/bin/pytest -q
+	EVITE_REQUIRE_BROWSER=1 EVITE_REQUIRE_CROSS=1 EVITE_REQUIRE_MOUNT=1 $(VENV)/bin/pytest -q
 
 # the kill soak: a reproduction killed 20 times over every stage, resumed after each (make test kills it 5 times)
 soak: venv

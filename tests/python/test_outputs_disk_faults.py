@@ -5,7 +5,9 @@ disk takes writes again finishes with the bytes of an undisturbed run.
 Where this machine lets the tests mount (root with CAP_SYS_ADMIN, as here and on CI), the disk is a real one: a
 tmpfs of a few megabytes filled to the brim, and a read-only bind mount of a folder of the reproduction. Where it
 does not, those tests skip and the same failures are injected as an OSError at the one function every write goes
-through (``evite.outputs._commit``, inside ``atomic_path``); the injected tests run everywhere.
+through (``evite.outputs._commit``, inside ``atomic_path``); the injected tests run everywhere. Under
+EVITE_REQUIRE_MOUNT=1, which make test sets, a refused mount fails the test instead of skipping it: there the real
+disk is what is tested.
 """
 
 import contextlib
@@ -30,12 +32,20 @@ def _mount(*args: str) -> bool:
     return subprocess.run(["mount", *args], capture_output=True).returncode == 0
 
 
+def _no_mount(why: str) -> None:
+    """Skips the test, or fails it under EVITE_REQUIRE_MOUNT=1 (set by make test), where a skip would leave the real
+    disk untested."""
+    if os.environ.get("EVITE_REQUIRE_MOUNT") == "1":
+        pytest.fail(f"{why}; EVITE_REQUIRE_MOUNT=1 (set by make test) requires the real disk")
+    pytest.skip(why)
+
+
 @contextlib.contextmanager
 def _mounted(target: Path, *args: str):
     """``mount ARGS TARGET`` for the block, unmounted after; skips the test where this machine does not let it."""
     target.mkdir(parents=True, exist_ok=True)
     if not _mount(*args, str(target)):
-        pytest.skip(f"this machine does not let the tests mount ({' '.join(args)}): the injected tests stand for it")
+        _no_mount(f"this machine does not let the tests mount ({' '.join(args)}): the injected tests stand for it")
     try:
         yield target
     finally:
@@ -124,7 +134,7 @@ def test_a_read_only_folder_names_the_file_and_erofs_keeps_what_was_there_and_re
     before = _snapshot(out)
     with _mounted(runs, "--bind", str(runs)):
         if not _mount("-o", "remount,bind,ro", str(runs)):
-            pytest.skip("this machine does not let the tests remount a bind mount read-only")
+            _no_mount("this machine does not let the tests remount a bind mount read-only")
         r = _resume(out, options, "--executor", "local")
         assert r.returncode == 2, r.stderr
         assert r.stderr == _refusal(out / RUN, "EROFS", "Read-only file system")
