@@ -58,14 +58,42 @@ def test_archive_fill_leaves_windows_filled(setup):
     assert counts.sum() == 2 * 399
 
 
-def test_same_seed_same_run_and_tables_persist_across_calls(setup):
+def _transitions(runs, shape):
+    """Brute force: each recorded epoch's transitions (i_t, j_t) -> i_{t+1}, counted per (i, j), no transition
+    linking two epochs."""
+    n = np.zeros(shape, np.int64)
+    for r in runs:
+        d = r["decision_steps"]
+        for e in range(d.shape[0]):
+            np.add.at(n, (d[e, :-1, 1], d[e, :-1, 2]), 1)
+    return n
+
+
+def test_same_seed_same_run_and_tables_persist_across_epochs_and_calls(setup):
     a, traj, disc = setup
+    lam = 20
 
-    def run(seed):
-        c = make_controller(disc, Phase2Params(lam=20, mu=10), run_seed=seed)
-        return run_controller(a, c, epochs=2, steps=300, seed=seed)["p1"]
+    def fresh(seed):
+        return make_controller(disc, Phase2Params(lam=lam, mu=10), run_seed=seed)
 
-    np.testing.assert_array_equal(run(5), run(5))
+    def run(c, seed, epochs):
+        return _core.simulate(a, c, epochs=epochs, steps=300, seed=seed, record=True)
+
+    np.testing.assert_array_equal(run(fresh(5), 5, 2)["p1"], run(fresh(5), 5, 2)["p1"])
+    # across epochs: after two, the windows hold every transition of both (capped at lam), not the second's alone
+    c = fresh(5)
+    first = run(c, 5, 2)
+    shape = c.window_sizes().shape
+    both = np.minimum(_transitions([first], shape), lam)
+    second_alone = np.minimum(_transitions([{"decision_steps": first["decision_steps"][1:]}], shape), lam)
+    assert not np.array_equal(both, second_alone)
+    np.testing.assert_array_equal(c.window_sizes(), both)
+    # across calls: a second call goes on from the tables the first left, so it babbles less than a fresh
+    # controller in the same world (babbling ends where a state's table has its counts, whatever was drawn)
+    then = run(c, 6, 1)
+    np.testing.assert_array_equal(c.window_sizes(), np.minimum(_transitions([first, then], shape), lam))
+    alone = run(fresh(5), 6, 1)
+    assert then["modes"][0, 0] < alone["modes"][0, 0]
 
 
 def test_binary_sim_gives_the_python_numbers(setup, tmp_path, controller_binary):
