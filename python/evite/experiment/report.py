@@ -12,7 +12,7 @@ import numpy as np
 
 from evite.params import MEASURE_NAMES, METHODS
 
-from evite.experiment.stats import mann_whitney
+from evite.experiment.stats import P_METHOD, mann_whitney
 from evite.outputs import save_png, write_text
 
 #: the order Table 1's Markdown gives the experiment's methods, the paper's; any other method follows them
@@ -226,6 +226,7 @@ def stats_markdown(results: list[RunResult], *, steps: int | None = None) -> str
     lines = [f"# Significance between methods ({MEASURE_NAMES[measure]})", "",
              f"Measure: {measure_text(measure)}.",
              "Two-sided Mann–Whitney U over runs; each run is summarised by its mean p1 (or p2) over epochs.",
+             P_METHOD,
              "Effect sizes: the rank-biserial correlation r = 2U/(n_a n_b) - 1 and Pr(A > B).", "",
              "| arena | measure | A | B | median A | median B | U | p | r | Pr(A > B) |",
              "| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
