@@ -272,15 +272,16 @@ def run(args) -> int:
     return status
 
 
-def _os_error(e: OSError) -> str:
-    """An OSError in one line: a result that could not be written says so itself (evite.outputs.WriteFailed); any
-    other names its file, the reason and the errno's name."""
+def _os_error(e: OSError, *, resume: bool) -> str:
+    """An OSError in one line: a result that could not be written says so itself (evite.outputs.WriteFailed), its
+    advice naming --resume only for a command that takes it; any other names its file, the reason and the errno's
+    name."""
     import errno
 
     from evite.outputs import WriteFailed
 
     if isinstance(e, WriteFailed):
-        return str(e)
+        return e.message(resume=resume)
     where = f"{e.filename}: " if e.filename else ""
     name = f" ({errno.errorcode[e.errno]})" if e.errno in errno.errorcode else ""
     return f"{where}{e.strerror or e}{name}"
@@ -294,7 +295,7 @@ def _status(args) -> int:
         print(f"evite {args.command}: error: {e}", file=sys.stderr)
         return 2
     except OSError as e:  # a folder that cannot be written, a full disk: the path, the reason and the errno
-        print(f"evite {args.command}: error: {_os_error(e)}", file=sys.stderr)
+        print(f"evite {args.command}: error: {_os_error(e, resume=hasattr(args, 'resume'))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"evite {args.command}: interrupted", file=sys.stderr)

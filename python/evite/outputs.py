@@ -20,9 +20,13 @@ class WriteFailed(OSError):
     """
 
     def __str__(self) -> str:
+        return self.message()
+
+    def message(self, *, resume: bool = True) -> str:
+        """The one line; ``resume``: whether the command that failed takes ``--resume``, which the advice names."""
         name = errno.errorcode.get(self.errno, str(self.errno))
         return (f"{self.filename}: cannot write it: {self.strerror} ({name}); the file is as it was before: free space "
-                f"or make its folder writable, then run again (with --resume to continue)")
+                f"or make its folder writable, then run again" + (" (with --resume to continue)" if resume else ""))
 
 
 #: the errors of a write that say the disk, not the data, is at fault
@@ -134,16 +138,27 @@ def prepare_out(out: str | os.PathLike, *, resume: bool = False, force: bool = F
     continues what is there or ``force`` clears it first.
 
     Raises:
-        ValueError: ``out`` is a file, or not empty without ``resume`` or ``force``.
+        ValueError: ``out`` is a file, not empty without ``resume`` or ``force``, or cannot be made or written (a
+            read-only file system, a full disk): checked with a file made and removed there, before any work.
     """
     import shutil
 
     out = Path(out)
     held = check_out(out, resume=resume, force=force)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / f".evite-probe.{os.getpid()}.{uuid.uuid4().hex}.tmp"
+        probe.touch(exist_ok=False)  # a folder that takes no file is refused before any work, not after it
+        probe.unlink()
+    except OSError as e:
+        if e.errno not in _WRITE_ERRORS:
+            raise
+        name = errno.errorcode.get(e.errno, str(e.errno))
+        raise ValueError(f"{out}: --out cannot be written: {e.strerror} ({name}): make it writable, or choose another "
+                         "--out") from None
     if force:
         for p in held:
             shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
-    out.mkdir(parents=True, exist_ok=True)
     return out
 
 

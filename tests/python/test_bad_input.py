@@ -12,11 +12,19 @@ from pathlib import Path
 
 import pytest
 
-#: each case runs a command in a subprocess: make test runs them, make check leaves them out
-pytestmark = pytest.mark.slow
-
 import table_oracle as oracle
-from evite import _core
+from evite import _core, outputs
+from evite.cli import main
+from mounts import read_only
+
+#: each case runs a command in a subprocess: make test runs every case, make check these (one or two a table), so
+#: that a change which breaks the refusals is seen in the fast loop
+SAMPLE = {"binary", "unknown_key", "reproduce_workers", "reproduce_workers_above_cores", "crc", "nan"}
+
+
+def _cases(cases):
+    """The cases of a table as pytest parameters, those outside SAMPLE marked slow."""
+    return [pytest.param(*c, id=c[0], marks=() if c[0] in SAMPLE else pytest.mark.slow) for c in cases]
 
 ARENA_HEAD = "evite-arena 1\nname t\nunits m\n"
 GOOD_REST = "bounds 0 0 1 1\nstart 0.5 0.5 90\nbox 0 0 1 1\n"
@@ -75,7 +83,7 @@ def _check_refusal(r: subprocess.CompletedProcess, code: int, *fragments: str) -
 
 
 @pytest.mark.parametrize("command", sorted(ARENA_COMMANDS))
-@pytest.mark.parametrize("case, content, fragment", ARENA_CASES, ids=[c[0] for c in ARENA_CASES])
+@pytest.mark.parametrize("case, content, fragment", _cases(ARENA_CASES))
 def test_a_bad_arena_file_is_one_line_naming_the_file_and_key(tmp_path, controller_binary, command, case, content, fragment):
     arena = tmp_path / f"{case}.arena"
     if content is None:
@@ -95,6 +103,7 @@ def test_a_bad_arena_file_is_one_line_naming_the_file_and_key(tmp_path, controll
 OPEN_ARENA = ARENA_HEAD + "bounds 0 0 0.6 0.6\nstart 0.1 0.1 0\nwall 0.3 0.1 0.3 0.5\n"
 
 
+@pytest.mark.slow
 def test_an_arena_that_is_not_closed_fails_the_check_with_its_reason(tmp_path):
     arena = tmp_path / "open.arena"
     arena.write_text(OPEN_ARENA)
@@ -105,6 +114,8 @@ def test_an_arena_that_is_not_closed_fails_the_check_with_its_reason(tmp_path):
 
 NOT_CLOSED = ["OPEN: ", "the arena is not closed"]
 SCHEDULER = ["--scheduler", "tcp://127.0.0.1:1"]
+#: a worker process a core at most: thousands of them never start
+ABOVE_CORES = f"--workers 100000 is more than this machine's {os.cpu_count()} cores: give at most {os.cpu_count()}"
 #: (case, the arguments of evite before --out, what stderr must hold); OPEN is an open arena file, PHASE1 a folder
 #: that looks like a finished phase-1 run
 RUN_REFUSALS = [
@@ -121,6 +132,9 @@ RUN_REFUSALS = [
      ["--scheduler needs --executor dask"]),
     ("screen_scheduler", ["screen", *SCHEDULER], ["--scheduler needs --executor dask"]),
     ("reproduce_workers", ["reproduce", "--workers", "0"], ["--workers must be >= 1, got 0"]),
+    *[(f"{c}_workers_above_cores", [c, *more, "--workers", "100000"], [ABOVE_CORES])
+      for c, more in (("reproduce", []), ("evolve", ["--generations", "1"]), ("screen", []),
+                      ("sweep", ["--param", "phase2.alpha", "--values", "0.5"]))],
     ("evolve_resume_without_checkpoint", ["evolve", "--resume", "--generations", "1"], ["OUT/checkpoint.npz: no checkpoint"]),
 ]
 
@@ -136,7 +150,7 @@ def _fake_phase1(folder: Path) -> Path:
 
 
 @pytest.mark.parametrize("folder", ["existing", "new"])
-@pytest.mark.parametrize("case, args, fragments", RUN_REFUSALS, ids=[c[0] for c in RUN_REFUSALS])
+@pytest.mark.parametrize("case, args, fragments", _cases(RUN_REFUSALS))
 def test_a_refused_run_leaves_its_out_folder_as_it_was_or_makes_none(tmp_path, case, args, fragments, folder):
     arena = tmp_path / "open.arena"
     arena.write_text(OPEN_ARENA)
@@ -183,7 +197,7 @@ TABLE_CASES = [
 
 
 @pytest.mark.parametrize("command", ["sim", "loop"])
-@pytest.mark.parametrize("case, make, fragment", TABLE_CASES, ids=[c[0] for c in TABLE_CASES])
+@pytest.mark.parametrize("case, make, fragment", _cases(TABLE_CASES))
 def test_a_bad_table_file_is_one_line_naming_the_file_and_reason(tmp_path, controller_binary, command, case, make, fragment):
     src = tmp_path / "tables"
     src.mkdir()
@@ -215,10 +229,74 @@ LOOP_CASES = [
 ]
 
 
-@pytest.mark.parametrize("case, line, fragment", LOOP_CASES, ids=[c[0] for c in LOOP_CASES])
+@pytest.mark.parametrize("case, line, fragment", _cases(LOOP_CASES))
 def test_a_bad_loop_line_is_one_line_naming_the_line_and_the_range(controller_binary, case, line, fragment):
     r = subprocess.run([controller_binary, "loop", "--table", TABLE, "--seed", "1"],
                        input=b"100 100 100 100 100 100 100 100\n" + line, capture_output=True, timeout=60)
     _check_refusal(r, 2, "evite-controller: stdin line 2: ", fragment)
     assert len(r.stderr) < 200
     assert len(r.stdout.splitlines()) == 1  # the good line was answered before the bad one
+
+
+SIMULATE = ["simulate", "--epochs", "1", "--steps", "50", "--no-progress"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("where", ["folder", "inside"])
+def test_simulate_into_an_unwritable_out_is_refused_before_any_work_with_advice_it_takes(tmp_path, where):
+    # --out an empty read-only folder, or a folder to make inside one: one line, exit 2, before a step is run
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    with read_only(ro):
+        out = ro if where == "folder" else ro / "demo"
+        r = subprocess.run([sys.executable, "-m", "evite", *SIMULATE, "--out", str(out)], capture_output=True,
+                           timeout=120)
+        _check_refusal(r, 2, f"evite simulate: error: {out}: --out cannot be written: Read-only file system (EROFS): "
+                             "make it writable, or choose another --out")
+        assert b"--resume" not in r.stderr and r.stdout == b""  # no epoch was run, and no flag simulate lacks named
+        assert list(ro.iterdir()) == []
+
+
+def test_a_write_that_fails_in_a_command_without_resume_gives_advice_it_takes(tmp_path, monkeypatch, capsys):
+    # the disk fills while simulate writes its results: the one line names the file and no --resume
+    def full(tmp, path):
+        raise OSError(28, os.strerror(28))
+
+    monkeypatch.setattr(outputs, "_commit", full)
+    out = tmp_path / "demo"
+    assert main([*SIMULATE, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--resume" not in err, err
+    assert err.startswith(f"evite simulate: error: {out}/") and "cannot write it: No space left on device (ENOSPC)" in err
+    assert err.endswith("free space or make its folder writable, then run again\n"), err
+
+
+POOL_ERROR = """
+import sys
+from evite.evolution.executors import ProcessExecutor
+from evite.progress import bar
+
+
+def task(x):
+    with bar("a worker's bar", 1, enabled=False):  # a bar made in a worker, as the k-means restarts make them
+        pass
+    raise ValueError(f"task {x} failed")
+
+
+if __name__ == "__main__":
+    try:
+        with ProcessExecutor(workers=2) as pool:
+            list(pool.map_unordered(task, range(4)))
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+"""
+
+
+@pytest.mark.slow
+def test_an_error_of_a_pool_run_is_its_one_line_alone(tmp_path):
+    # the workers are killed with their pool; nothing they made is left for the resource tracker to warn about
+    script = tmp_path / "pool_error.py"
+    script.write_text(POOL_ERROR)
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert r.returncode == 2 and r.stderr.startswith("error: task ") and r.stderr.count("\n") == 1, r.stderr

@@ -10,7 +10,6 @@ EVITE_REQUIRE_MOUNT=1, which make test sets, a refused mount fails the test inst
 disk is what is tested.
 """
 
-import contextlib
 import errno
 import os
 import shutil
@@ -22,34 +21,9 @@ import pytest
 
 from evite import outputs
 from evite.cli import main
-
-pytestmark = pytest.mark.slow
+from mounts import mounted, read_only
 
 RUN = Path("runs/easy/curiosity/run00.npz")
-
-
-def _mount(*args: str) -> bool:
-    return subprocess.run(["mount", *args], capture_output=True).returncode == 0
-
-
-def _no_mount(why: str) -> None:
-    """Skips the test, or fails it under EVITE_REQUIRE_MOUNT=1 (set by make test), where a skip would leave the real
-    disk untested."""
-    if os.environ.get("EVITE_REQUIRE_MOUNT") == "1":
-        pytest.fail(f"{why}; EVITE_REQUIRE_MOUNT=1 (set by make test) requires the real disk")
-    pytest.skip(why)
-
-
-@contextlib.contextmanager
-def _mounted(target: Path, *args: str):
-    """``mount ARGS TARGET`` for the block, unmounted after; skips the test where this machine does not let it."""
-    target.mkdir(parents=True, exist_ok=True)
-    if not _mount(*args, str(target)):
-        _no_mount(f"this machine does not let the tests mount ({' '.join(args)}): the injected tests stand for it")
-    try:
-        yield target
-    finally:
-        subprocess.run(["umount", "-l", str(target)], capture_output=True)
 
 
 def _resume(out: Path, options: Path, *extra: str) -> subprocess.CompletedProcess:
@@ -95,9 +69,10 @@ def _fill(folder: Path, leave: int) -> Path:
     return ballast
 
 
+@pytest.mark.slow
 def test_a_full_disk_names_the_file_and_enospc_keeps_what_was_there_and_resume_ends_the_same(small_reproduction,
                                                                                             tmp_path):
-    with _mounted(tmp_path / "disk", "-t", "tmpfs", "-o", "size=16m", "evite-test") as disk:
+    with mounted(tmp_path / "disk", "-t", "tmpfs", "-o", "size=16m", "evite-test") as disk:
         out = disk / "repro"
         options = _a_run_to_make_again(small_reproduction, out)
         # room for config.toml, rewritten first, not for the run file (86 kB), written by a worker process
@@ -126,25 +101,24 @@ def test_a_full_disk_names_the_file_and_enospc_keeps_what_was_there_and_resume_e
         assert _results(out) == _results(small_reproduction) and _temporaries(disk) == []
 
 
+@pytest.mark.slow
 def test_a_read_only_folder_names_the_file_and_erofs_keeps_what_was_there_and_resume_ends_the_same(small_reproduction,
                                                                                                   tmp_path):
     out = tmp_path / "repro"
     options = _a_run_to_make_again(small_reproduction, out)
     runs = out / RUN.parent
     before = _snapshot(out)
-    with _mounted(runs, "--bind", str(runs)):
-        if not _mount("-o", "remount,bind,ro", str(runs)):
-            _no_mount("this machine does not let the tests remount a bind mount read-only")
+    with read_only(runs):
         r = _resume(out, options, "--executor", "local")
         assert r.returncode == 2, r.stderr
         assert r.stderr == _refusal(out / RUN, "EROFS", "Read-only file system")
         # a whole reproduction folder read-only: its lock is the first file written
-        with _mounted(out, "--bind", str(out)):
-            assert _mount("-o", "remount,bind,ro", str(out))
+        with read_only(out):
             capture = subprocess.run([sys.executable, "-m", "evite", "report", str(out)], capture_output=True, text=True)
             assert capture.returncode == 2
+            # report takes no --resume, so its advice does not name it
             assert capture.stderr == _refusal(out / outputs.LOCK_NAME, "EROFS", "Read-only file system").replace(
-                "evite reproduce", "evite report")
+                "evite reproduce", "evite report").replace(" (with --resume to continue)", "")
     assert _temporaries(out) == [] and _snapshot(out) == before
     r = _resume(out, options, "--executor", "local")
     assert r.returncode == 0, r.stderr
@@ -154,7 +128,8 @@ def test_a_read_only_folder_names_the_file_and_erofs_keeps_what_was_there_and_re
 # ---------------------------------------------------------------- the same failures, injected
 
 
-@pytest.mark.parametrize("code", [errno.ENOSPC, errno.EROFS], ids=["ENOSPC", "EROFS"])
+# ENOSPC in make check too, as a sample of the faults (make test runs both)
+@pytest.mark.parametrize("code", [errno.ENOSPC, pytest.param(errno.EROFS, marks=pytest.mark.slow)], ids=["ENOSPC", "EROFS"])
 def test_an_injected_write_failure_is_named_with_its_errno_and_resume_ends_the_same(small_reproduction, tmp_path,
                                                                                   monkeypatch, capsys, code):
     out = tmp_path / "repro"

@@ -225,8 +225,12 @@ def _check_refusal(status: int, err: str, path: Path, fragment: str) -> None:
     assert not any(word in err for word in BARE), err
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("case, name, damage, fragment", CASES, ids=[c[0] for c in CASES])
+#: the cases make check runs too (make test runs them all)
+SAMPLE = {"run_garbage", "config_bad_value"}
+
+
+@pytest.mark.parametrize("case, name, damage, fragment",
+                         [pytest.param(*c, id=c[0], marks=() if c[0] in SAMPLE else pytest.mark.slow) for c in CASES])
 def test_a_damaged_file_is_refused_in_one_line_naming_it_what_is_wrong_and_what_to_do(folder, capsys, case, name,
                                                                                      damage, fragment):
     path = folder / name

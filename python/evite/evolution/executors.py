@@ -198,6 +198,12 @@ def _start_worker(counter, lifeline) -> None:
     threading.Thread(target=_exit_when_closed, args=(lifeline,), daemon=True, name="evite-lifeline").start()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _counter = counter
+    # tqdm makes a process-shared lock (a named semaphore) at a process's first bar, shown or not; a worker killed
+    # with its pool after an error would leave it registered, and the resource tracker would then print a "leaked
+    # semaphore" warning after the error's one line. A worker's bars never show, so a thread lock serves them.
+    from tqdm import tqdm
+
+    tqdm.set_lock(threading.RLock())
     import evite._core  # noqa: F401
 
 
@@ -436,6 +442,11 @@ def check_choice(kind: str, *, workers: int | None = None, scheduler: str | None
         raise ValueError("--scheduler needs --executor dask")
     if workers is not None and workers < 1:
         raise ValueError(f"--workers must be >= 1, got {workers}")
+    cores = os.cpu_count() or 1
+    if workers is not None and workers > cores and kind in ("process", "dask") and not scheduler:
+        # a worker is a process of this machine: more than its cores only queue behind each other (and thousands
+        # of them never start)
+        raise ValueError(f"--workers {workers} is more than this machine's {cores} cores: give at most {cores}")
 
 
 def make_executor(kind: str = "process", *, workers: int | None = None, scheduler: str | None = None) -> Executor:
