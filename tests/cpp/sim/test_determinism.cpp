@@ -2,6 +2,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -9,6 +11,15 @@
 #include "sim/runner.hpp"
 
 using namespace evite::sim;
+
+// FNV-1a of n bytes, continuing from h
+static uint64_t fnv1a(uint64_t h, const void* data, size_t n) {
+  const unsigned char* b = static_cast<const unsigned char*>(data);
+  for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  return h;
+}
+
+static constexpr uint64_t kFnvBasis = 1469598103934665603ull;
 
 // FNV-1a over the recorded sensors, motors and poses of 3 epochs × 1,000 steps on `easy`, seed 42
 static uint64_t scenario_hash() {
@@ -23,11 +34,8 @@ static uint64_t scenario_hash() {
   Coverage cov(a);
   const int steps = 1000;
   std::vector<float> s(steps * 8), m(steps * 2), p(steps * 3);
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, size_t n) {
-    const unsigned char* b = static_cast<const unsigned char*>(data);
-    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
-  };
+  uint64_t h = kFnvBasis;
+  auto mix = [&h](const void* data, size_t n) { h = fnv1a(h, data, n); };
   for (int e = 0; e < 3; ++e) {
     const EpochStats st = run_epoch(w, robot, ctrl, steps, &cov, Recording{s.data(), m.data(), p.data()});
     mix(s.data(), s.size() * 4);
@@ -40,8 +48,22 @@ static uint64_t scenario_hash() {
   return h;
 }
 
-// the golden value; regenerate only for a deliberate change of the simulation
+// the golden value; regenerate only for a deliberate change of the simulation (docs/testing.md, "The golden
+// hash", says why it changed once)
 static constexpr uint64_t kGolden = 0x58588e76ec994205ull;
+
+// the bytes of arenas/easy.arena the golden value was made on: the scenario runs in the shipped arena, so an edit
+// of it moves the trajectory, and this case names that cause
+static constexpr uint64_t kArenaGolden = 0xab756186a3a0922cull;
+
+TEST_CASE("the scenario's arena file is the one the golden hash was made on") {
+  std::ifstream f(std::string(EVITE_ARENAS_DIR) + "/easy.arena", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const uint64_t h = fnv1a(kFnvBasis, bytes.data(), bytes.size());
+  std::printf("  easy.arena hash 0x%016llxull\n", (unsigned long long)h);
+  CHECK(!bytes.empty());
+  CHECK(h == kArenaGolden);
+}
 
 TEST_CASE("the fixed scenario gives the golden hash, identically on reruns") {
   const uint64_t a = scenario_hash(), b = scenario_hash();
