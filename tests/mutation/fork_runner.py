@@ -4,8 +4,10 @@ Started by python_mutants.py with the project's Python (``.venv``) and the
 pytest arguments; then reads one JSON request a line on stdin, ``{"path": P,
 "source": S, "timeout": T}``: writes S to P, runs pytest in a forked child
 (which imports the package anew, so that it reads the mutant), puts P back as
-it was, and answers one JSON line, ``{"failed": bool, "timeout": bool,
-"seconds": float}``. A fork costs the tests' own time, not the seconds
+it was, and answers one JSON line, ``{"status": int, "timeout": bool,
+"seconds": float}``: pytest's exit status (0 passed, 1 a test failed, 2 to 5
+the tests did not run: a collection error, an internal or usage error, no
+test), or minus the signal that ended the child (a crash in the compiled core). A fork costs the tests' own time, not the seconds
 NumPy, SciPy, scikit-learn, Matplotlib, pytest and the compiled core take to
 import.
 """
@@ -34,7 +36,7 @@ def run_child(pytest_args: list[str]) -> int:
     os.dup2(devnull, 2)
     try:
         return int(pytest.main(pytest_args))
-    except BaseException:  # noqa: BLE001 - whatever a mutant raises, it failed the tests
+    except BaseException:  # noqa: BLE001 - pytest itself failed: its internal error's status
         return 3
 
 
@@ -51,12 +53,12 @@ def one(pytest_args: list[str], path: str, source: str, timeout: float) -> dict:
         while True:
             done, status = os.waitpid(pid, os.WNOHANG)
             if done:
-                return {"failed": os.waitstatus_to_exitcode(status) != 0, "timeout": False,
+                return {"status": os.waitstatus_to_exitcode(status), "timeout": False,
                         "seconds": time.monotonic() - t0}
             if time.monotonic() - t0 > timeout:
                 os.kill(pid, signal.SIGKILL)
                 os.waitpid(pid, 0)
-                return {"failed": True, "timeout": True, "seconds": time.monotonic() - t0}
+                return {"status": None, "timeout": True, "seconds": time.monotonic() - t0}
             time.sleep(0.02)
     finally:
         with open(path, "w", encoding="utf-8") as f:

@@ -66,6 +66,12 @@ MODULES = {
     "target.py": ["test_target.py", "test_experiment_discretise.py", "test_tables.py", "test_params.py"],
     "evolution/fitness.py": ["test_fitness.py", "test_evolution_strategies.py", "test_sensor_space.py", "test_modules.py"],
     "params/readings.py": ["test_default_reading.py", "test_params.py"],
+    "experiment/mechanism.py": ["test_experiment_mechanism.py", "test_experiment_table1.py"],
+    "experiment/layout.py": ["test_experiment_wiring.py", "test_experiment_table1.py", "test_tables.py"],
+    "experiment/reproduce.py": ["test_experiment_wiring.py", "test_experiment_reproduce.py", "test_default_reading.py"],
+    "evolution/es.py": ["test_evolution_strategies.py", "test_evolution_run.py"],
+    "evolution/cmaes.py": ["test_evolution_strategies.py", "test_evolution_run.py"],
+    "evolution/archive.py": ["test_evolution_run.py", "test_experiment_discretise.py", "test_readback.py"],
 }
 #: functions that compute no reported number: they draw the figures
 NOT_MUTATED = {"experiment/report.py": {"fig2", "fig2_figure", "fig3", "fig3_figure", "_arena_of"}}
@@ -99,13 +105,17 @@ class Runner:
                                       *tests], cwd=ROOT, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                      text=True)
 
-    def failed(self, path: Path, source: str, timeout: float = TIMEOUT) -> bool | None:
-        """Whether the tests failed on the source; None when they ran past the timeout (no verdict: on a loaded
-        machine a timeout says nothing of the mutant)."""
+    def verdict(self, path: Path, source: str, timeout: float = TIMEOUT) -> str | None:
+        """The tests' verdict on the source: "killed" (a test failed, or the process crashed), "survived", or "did
+        not run" (a collection error, pytest's internal or usage error, no test: not a test's verdict, so none);
+        None when they ran past the timeout (no verdict: on a loaded machine a timeout says nothing of the mutant)."""
         self.proc.stdin.write(json.dumps({"path": str(path), "source": source, "timeout": timeout}) + "\n")
         self.proc.stdin.flush()
         answer = json.loads(self.proc.stdout.readline())
-        return None if answer["timeout"] else answer["failed"]
+        if answer["timeout"]:
+            return None
+        status = answer["status"]
+        return "survived" if status == 0 else "killed" if status == 1 or status < 0 else "did not run"
 
     def close(self) -> None:
         self.proc.stdin.close()
@@ -174,11 +184,13 @@ def run_session(session: Path, runner: Runner, *, again: bool) -> int:
             if source is None:
                 db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NO_TEST))
                 continue
-            failed = runner.failed(Path(m.module_path), source)
-            if failed is None:
+            verdict = runner.verdict(Path(m.module_path), source)
+            if verdict is None:
                 timed_out += 1
                 continue
-            outcome = TestOutcome.KILLED if failed else TestOutcome.SURVIVED
+            # a mutant whose tests did not run is "incompetent" in cosmic-ray's words: no verdict, left out
+            outcome = {"killed": TestOutcome.KILLED, "survived": TestOutcome.SURVIVED}.get(verdict,
+                                                                                          TestOutcome.INCOMPETENT)
             diff = "\n".join(_make_diff(original, source, m.module_path))
             db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.NORMAL, test_outcome=outcome, diff=diff))
     return timed_out
@@ -207,10 +219,36 @@ def changed_lines(diff: str) -> tuple[str, str]:
     return "\n".join(before), "\n".join(after)
 
 
-def equivalents() -> dict:
-    """{(module, before, after): reason} of equivalent.toml."""
+def equivalents() -> tuple[list[dict], list[str]]:
+    """The entries of equivalent.toml whose ``relies_on`` holds in the project's .venv (module, line, column,
+    operator, the line before and after, the reason), and a line for each entry that it leaves out."""
     entries = tomllib.loads(EQUIVALENT.read_text())["equivalent"] if EQUIVALENT.is_file() else []
-    return {(e["module"], e["before"].strip(), e["after"].strip()): e["reason"] for e in entries}
+    wanted = sorted({k for e in entries for k in e.get("relies_on", {}) if k != "python"})
+    probe = ("import importlib.metadata as md, json, platform, sys; "
+             "print(json.dumps({'python': platform.python_implementation(), "
+             "**{n: md.version(n) for n in sys.argv[1:]}}))")
+    have = json.loads(subprocess.run([str(VENV_PYTHON), "-c", probe, *wanted], capture_output=True, text=True,
+                                     check=True).stdout)
+    kept, left_out = [], []
+    for e in entries:
+        wrong = {k: v for k, v in e.get("relies_on", {}).items() if have.get(k) != v}
+        if wrong:
+            left_out.append(f"- {e['module']}:{e['line']}:{e['column']} {e['operator']}: relies on "
+                            + ", ".join(f"{k} {v} (here {have.get(k)})" for k, v in wrong.items()))
+        else:
+            kept.append(e)
+    return kept, left_out
+
+
+def equivalent_entry(entries: list[dict], module: str, m, diff: str) -> dict | None:
+    """The entry that names the mutant: by its location and operator, and the lines it changes (an entry that an
+    edit moved, or whose line changed, names nothing and is reported)."""
+    before, after = changed_lines(diff)
+    for e in entries:
+        if (e["module"], e["line"], e["column"], e["operator"]) == (module, *m.start_pos, m.operator_name) \
+                and (e["before"].strip(), e["after"].strip()) == (before, after):
+            return e
+    return None
 
 
 def session_of(module: str) -> Path:
@@ -244,7 +282,7 @@ def main(argv=None) -> int:
             init_session(module, session)
         runner = Runner([f"tests/python/{t}" for t in MODULES[module]])
         path = SITE / "evite" / module
-        if runner.failed(path, path.read_text()) is not False:
+        if runner.verdict(path, path.read_text()) != "survived":
             raise SystemExit(f"{module}: its tests fail (or run past the timeout) on the unmutated package")
         timed_out[module] = run_session(session, runner, again=args.again)
         runner.close()
@@ -253,39 +291,59 @@ def main(argv=None) -> int:
               flush=True)
     # what survived them, against the whole fast suite
     lines = ["# Mutation testing: the Python modules", "",
-             "| module | mutants | not yet run | tested | killed | equivalent | survived | score |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    known = equivalents()
+             "| module | mutants | not yet run | no verdict | tested | killed | equivalent | survived | score |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    entries, left_out = equivalents()
+    used = set()
     suite = Runner([])
-    survivors_md, failed = [], False
+    survivors_md, no_verdict_md, failed = [], [], False
     for module in args.modules:
-        tested = results(session_of(module))
+        done = results(session_of(module))
         waiting = pending(session_of(module))
+        idle = [(m, r) for m, r in done if r.test_outcome == TestOutcome.INCOMPETENT]
+        tested = [(m, r) for m, r in done if r.test_outcome != TestOutcome.INCOMPETENT]
         survived = [(m, r) for m, r in tested if r.test_outcome == TestOutcome.SURVIVED]
-        same = [(m, r) for m, r in survived if (module, *changed_lines(r.diff or "")) in known]
-        verdicts = {id(m): suite.failed(Path(m.module_path), mutant_source(m), TIMEOUT * 4)
+        same = []
+        for m, r in survived:
+            entry = equivalent_entry(entries, module, m, r.diff or "")
+            if entry is not None:
+                same.append((m, r))
+                used.add(id(entry))
+        # the survivors of the module's own tests, against the whole fast suite
+        verdicts = {id(m): suite.verdict(Path(m.module_path), mutant_source(m), TIMEOUT * 4)
                     for m, r in survived if (m, r) not in same}
-        unexplained = [(m, r) for m, r in survived if verdicts.get(id(m)) is False]
+        unexplained = [(m, r) for m, r in survived if verdicts.get(id(m)) == "survived"]
         timed_out[module] += sum(v is None for v in verdicts.values())
-        tested = [(m, r) for m, r in tested if verdicts.get(id(m), True) is not None]
+        idle += [(m, r) for m, r in survived if verdicts.get(id(m)) == "did not run"]
+        tested = [(m, r) for m, r in tested if verdicts.get(id(m), "killed") in ("killed", "survived")]
         survived = same + unexplained
         counted = len(tested) - len(same)
         score = 1 - len(unexplained) / counted if counted else 1.0
         failed |= score < THRESHOLD or timed_out[module] > 0 or waiting > 0
-        lines.append(f"| {module} | {len(tested) + waiting} | {waiting} | {len(tested)} | {len(tested) - len(survived)} "
-                     f"| {len(same)} | {len(unexplained)} | {100 * score:.1f} % |")
+        lines.append(f"| {module} | {len(done) + waiting} | {waiting} | {len(idle)} | {len(tested)} | "
+                     f"{len(tested) - len(survived)} | {len(same)} | {len(unexplained)} | {100 * score:.1f} % |")
         for m, r in unexplained:
-            survivors_md += [f"### {module}:{m.start_pos[0]} ({m.definition_name}), {m.operator_name} #{m.occurrence}",
+            survivors_md += [f"### {module}:{m.start_pos[0]}:{m.start_pos[1]} ({m.definition_name}), {m.operator_name}",
                              "", "```diff", (r.diff or "").strip(), "```", ""]
+        no_verdict_md += [f"- {module}:{m.start_pos[0]}:{m.start_pos[1]} ({m.definition_name}), {m.operator_name}"
+                          for m, r in idle]
         print(lines[-1], flush=True)
     suite.close()
     if any(timed_out.values()):
         lines += ["", "Without a verdict, their tests having run past the timeout (``--resume`` runs them again): "
                   + ", ".join(f"{module} {n}" for module, n in timed_out.items() if n) + "."]
-    text = "\n".join(lines + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])) + "\n"
+    stale = [e for e in entries if id(e) not in used and e["module"] in args.modules]
+    text = "\n".join(
+        lines + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])
+        + ["", "## Without a verdict: the tests did not run (a collection error, pytest's own error)", ""]
+        + (no_verdict_md or ["None."])
+        + ["", "## Entries of equivalent.toml that name no surviving mutant", ""]
+        + ([f"- {e['module']}:{e['line']}:{e['column']} {e['operator']}: `{e['before']}`" for e in stale] or ["None."])
+        + ["", "## Entries left out: what they rely on is not what the .venv has", ""] + (left_out or ["None."])
+    ) + "\n"
     (OUT / "python.md").write_text(text)
     print(text)
-    return 1 if failed else 0
+    return 1 if failed or stale or left_out else 0
 
 
 if __name__ == "__main__":
