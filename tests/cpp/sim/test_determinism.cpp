@@ -65,6 +65,57 @@ TEST_CASE("the scenario's arena file is the one the golden hash was made on") {
   CHECK(h == kArenaGolden);
 }
 
+// FNV-1a over both robots' poses and collision counts after every step of 3 epochs × 1,000 steps on `easy`, seed 42,
+// each robot a Braitenberg avoider, the second started beside the first so that they meet: the contact models and
+// noise settings that the default scenario leaves out (grip, friction, a second robot's disk in the rays)
+static uint64_t two_robot_hash(const WorldDef& def) {
+  const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/easy.arena");
+  World w(a, def);
+  w.add_robot();
+  w.add_robot(Pose{a.start.x + 0.09, a.start.y, a.start.theta + 2.5});
+  BraitenbergController c0, c1;
+  RobotController* controllers[2] = {&c0, &c1};
+  Coverage* coverages[2] = {nullptr, nullptr};
+  uint64_t h = kFnvBasis;
+  for (int e = 0; e < 3; ++e)
+    for (int t = 0; t < 1000; ++t) {
+      const std::vector<EpochStats> st = run_together(w, controllers, coverages, 1);
+      for (int r = 0; r < 2; ++r) {
+        const Pose q = w.pose(r);
+        const int64_t hits = st[size_t(r)].collisions;
+        h = fnv1a(h, &q, sizeof q);
+        h = fnv1a(h, &hits, sizeof hits);
+      }
+    }
+  return h;
+}
+
+// the golden values of the two-robot scenario, one per setting; regenerate only for a deliberate change
+static const struct {
+  const char* name;
+  Contact contact;
+  double motor_noise, ir_noise_scale;
+  uint64_t golden;
+} kTwoRobotCases[] = {
+    {"grip", Contact::Grip, -1, -1, 0xbc859d90a38c3e1aull},
+    {"friction", Contact::Friction, -1, -1, 0x1c8d27576602d8e1ull},
+    {"motor noise without IR noise", Contact::Slide, 0.2, 0.0, 0x5ba3951dbad861d3ull},
+};
+
+TEST_CASE("two robots under each contact model and noise setting give their golden hashes") {
+  for (const auto& c : kTwoRobotCases) {
+    WorldDef def;
+    def.seed = 42;
+    def.world.contact = c.contact;
+    if (c.motor_noise >= 0) def.world.motor_noise = c.motor_noise;
+    if (c.ir_noise_scale >= 0) def.world.ir_noise_scale = c.ir_noise_scale;
+    const uint64_t a = two_robot_hash(def), b = two_robot_hash(def);
+    std::printf("  %s: hash 0x%016llxull\n", c.name, (unsigned long long)a);
+    CHECK(a == b);
+    CHECK(a == c.golden);
+  }
+}
+
 TEST_CASE("the fixed scenario gives the golden hash, identically on reruns") {
   const uint64_t a = scenario_hash(), b = scenario_hash();
   std::printf("  scenario hash 0x%016llxull\n", (unsigned long long)a);

@@ -70,4 +70,13 @@ TEST_CASE("wheel speeds are clamped to 1000 steps/s") {
   CHECK_NEAR(w.pose(0).x, 6.283185307179586 * 0.0205 * def.world.time_step, 1e-6);
 }
 
+TEST_CASE("a wheel speed that is not finite is refused, either wheel") {
+  World w(open_room(), WorldDef{});
+  w.add_robot(Pose{});
+  const double nan = std::nan("");
+  CHECK_THROWS_WITH(w.set_wheels(0, nan, 0), "finite");
+  CHECK_THROWS_WITH(w.set_wheels(0, 0, nan), "finite");
+  CHECK_THROWS_WITH(w.set_wheels(0, 0, INFINITY), "finite");
+}
+
 TEST_MAIN()
