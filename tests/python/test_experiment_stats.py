@@ -4,6 +4,7 @@ with and without ties, against oracles of the standard library alone (no scipy).
 import functools
 import itertools
 import math
+import sys
 from fractions import Fraction
 
 import numpy as np
@@ -76,20 +77,21 @@ def test_a_comparison_cannot_be_changed_once_made():
 
 
 @functools.lru_cache(maxsize=None)
-def _splits_with_u(u: int, m: int, n: int) -> int:
-    """How many of the C(m + n, m) orderings of m values of A among n of B, none tied, give A's U = u: Mann and
-    Whitney's (1947) recurrence on the largest value, which is A's (it beats all n of B) or B's."""
-    if u < 0:
-        return 0
+def _splits_by_u(m: int, n: int) -> tuple[int, ...]:
+    """How many of the C(m + n, m) orderings of m values of A among n of B, none tied, give A's U = 0, 1, ..., m n:
+    Mann and Whitney's (1947) recurrence on the largest value, which is A's (it beats all n of B) or B's."""
     if m == 0 or n == 0:
-        return 1 if u == 0 else 0
-    return _splits_with_u(u - n, m - 1, n) + _splits_with_u(u, m, n - 1)
+        return (1,) + (0,) * (m * n)
+    a_largest, b_largest = _splits_by_u(m - 1, n), _splits_by_u(m, n - 1)
+    return tuple((a_largest[u - n] if u >= n else 0) + (b_largest[u] if u < len(b_largest) else 0)
+                 for u in range(m * n + 1))
 
 
 def _untied_oracle(u: int, m: int, n: int) -> Fraction:
     """The exact two-sided p of an untied U by the recurrence's counts."""
+    counts = _splits_by_u(m, n)
     far = [v for v in range(m * n + 1) if abs(2 * v - m * n) >= abs(2 * u - m * n)]
-    return Fraction(sum(_splits_with_u(v, m, n) for v in far), math.comb(m + n, m))
+    return Fraction(sum(counts[v] for v in far), math.comb(m + n, m))
 
 
 def _tied_oracle(a, b) -> Fraction:
@@ -181,3 +183,14 @@ def test_stats_md_prints_the_exact_p_of_15_runs_and_says_which_p_it_is():
     u = u_statistic(means["evite"], means["im"])
     assert cells[2:4] == ["EvITE", "IM"] and float(cells[6]) == u
     assert cells[7] == f"{float(_untied_oracle(int(u), RUNS, RUNS)):.3g}"
+
+
+def test_the_p_of_samples_whose_splits_overflow_64_bits_is_still_exact():
+    # C(80, 40) and C(70, 35) splits are beyond an int64: the counts go on in Python's integers, and stay exact
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 1000))
+    rng = np.random.default_rng(11)
+    a, b = rng.normal(size=40) + 0.3, rng.normal(size=40)
+    c = mann_whitney(a, b)
+    assert math.comb(80, 40) > 2 ** 63 and c.p_value == float(_untied_oracle(int(c.u), 40, 40))
+    a, b = rng.integers(0, 5, size=35).astype(float), rng.integers(1, 6, size=35).astype(float)
+    assert mann_whitney(a, b).p_value == float(_tied_oracle(a.tolist(), b.tolist()))

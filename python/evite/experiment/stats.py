@@ -68,17 +68,9 @@ def mann_whitney(a, b, *, name_a: str = "a", name_b: str = "b") -> Comparison:
 
 def _doubled_midranks(pooled: np.ndarray) -> np.ndarray:
     """Twice each value's mid-rank (1-based) in the pooled sample: integers, ties sharing the mean of their ranks."""
-    order = np.argsort(pooled, kind="stable")
-    ranks2 = np.empty(pooled.size, np.int64)
-    sorted_values = pooled[order]
-    start = 0
-    while start < pooled.size:
-        end = start
-        while end + 1 < pooled.size and sorted_values[end + 1] == sorted_values[start]:
-            end += 1
-        ranks2[order[start:end + 1]] = start + end + 2  # twice the mean of ranks start + 1 .. end + 1
-        start = end + 1
-    return ranks2
+    _, group, sizes = np.unique(pooled, return_inverse=True, return_counts=True)
+    last = np.cumsum(sizes)  # each group's last rank
+    return (2 * last - sizes + 1)[group].astype(np.int64)  # first + last = (last - size + 1) + last
 
 
 def _int_dtype(count: int):
@@ -96,8 +88,7 @@ def _untied_p(n_a: int, n_b: int, u: int) -> float:
     counts[0] = 1
     for i in range(1, m + 1):
         a = n - m + i
-        if a < counts.size:
-            counts[a:] = counts[a:] - counts[:-a]  # times (1 - q^a)
+        counts[a:] = counts[a:] - counts[:-a]  # times (1 - q^a): nothing once a is past the series' end
         for r in range(i):  # divided by (1 - q^i): a running sum along each residue class mod i
             counts[r::i] = np.cumsum(counts[r::i])
     far = np.abs(2 * np.arange(counts.size) - n_a * n_b) >= abs(2 * u - n_a * n_b)
