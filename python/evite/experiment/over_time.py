@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from evite.experiment.report import method_label
-from evite.experiment.stats import mann_whitney
+from evite.experiment.stats import P_METHOD, mann_whitney
 
 #: the epochs after which the table reads the runs (those beyond a run's epochs are left out)
 EPOCHS = (1, 10, 50, 500, 2000)
@@ -48,7 +48,7 @@ def epochs_markdown(name: str, rows: list[dict]) -> str:
     epochs = sorted({r["epoch"] for r in rows})
     md = [f"# p1 since the run began, after each epoch ({name})", "",
           "Median over runs of the squares covered since the run began, at the end of the epoch; EvITE's p: "
-          "two-sided Mann–Whitney against IM's runs at that epoch.", "",
+          "two-sided Mann–Whitney against IM's runs at that epoch.", P_METHOD, "",
           f"| {name} | arena | method | " + " | ".join(f"after {e}" for e in epochs) + " |",
           "| ---: | --- | --- | " + " | ".join("---:" for _ in epochs) + " |"]
     keys = list(dict.fromkeys((r[name], r["arena"], r["method"]) for r in rows))
