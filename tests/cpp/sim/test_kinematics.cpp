@@ -79,4 +79,24 @@ TEST_CASE("a wheel speed that is not finite is refused, either wheel") {
   CHECK_THROWS_WITH(w.set_wheels(0, 0, INFINITY), "finite");
 }
 
+TEST_CASE("solver iterations below 1 are refused, each alone, and 1 is taken") {
+  for (int k = 0; k < 2; ++k) {
+    WorldDef def;
+    (k == 0 ? def.velocity_iterations : def.position_iterations) = 0;
+    CHECK_THROWS_WITH(World(open_room(), def), "must be >= 1");
+    (k == 0 ? def.velocity_iterations : def.position_iterations) = 1;
+    World w(open_room(), def);  // the smallest count is a world
+    CHECK(w.num_robots() == 0);
+  }
+}
+
+TEST_CASE("a robot index is refused below 0 and at the robot count") {
+  World w(open_room(), WorldDef{});
+  w.add_robot(Pose{});
+  w.add_robot(Pose{0.5, 0, 0});
+  CHECK_THROWS_WITH(w.set_wheels(2, 0, 0), "robot index 2 not in [0, 2)");
+  CHECK_THROWS_WITH(w.set_wheels(-1, 0, 0), "robot index -1 not in [0, 2)");
+  w.set_wheels(1, 100, 100);  // the last index is a robot
+}
+
 TEST_MAIN()
