@@ -1,6 +1,7 @@
 // The batch runner's movement figures (path, net displacement per window, steps that see no wall), its
 // decision tally and its per-step record of decisions, value rows, ray distances and counts so far.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "check.hpp"
@@ -176,6 +177,45 @@ TEST_CASE("a controller without decisions reports none") {
   float q[2] = {7, 7}, stay[2] = {7, 7};
   b.last_rows(q, stay, 2);
   CHECK(q[0] == 7 && q[1] == 7 && stay[0] == 7 && stay[1] == 7);
+}
+
+TEST_CASE("scattered poses: the start first, then n in all, inside the bounds, clear of the walls and of each other") {
+  const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/field.arena");
+  const double r = epuck::kBodyRadius, clearance = 0.005;
+  const std::vector<Pose> poses = scatter_poses(a, 40, 7, clearance);
+  CHECK(poses.size() == 40u);
+  CHECK(poses[0].x == a.start.x && poses[0].y == a.start.y && poses[0].theta == a.start.theta);
+  for (size_t k = 1; k < poses.size(); ++k) {
+    const Pose& p = poses[k];
+    CHECK(p.x >= a.xmin + r && p.x <= a.xmax - r && p.y >= a.ymin + r && p.y <= a.ymax - r);
+    CHECK(p.theta >= 0 && p.theta < 2 * M_PI);
+    CHECK(distance_to_walls(a, p.x, p.y) >= r + clearance);
+    for (size_t j = 0; j < k; ++j) CHECK(std::hypot(p.x - poses[j].x, p.y - poses[j].y) >= 2 * r + clearance);
+  }
+  // spread over the field, not huddled in a corner: the poses reach into every quarter of it
+  int quarters[4] = {0, 0, 0, 0};
+  const double cx = 0.5 * (a.xmin + a.xmax), cy = 0.5 * (a.ymin + a.ymax);
+  for (const Pose& p : poses) ++quarters[(p.x > cx ? 1 : 0) + (p.y > cy ? 2 : 0)];
+  for (int q : quarters) CHECK(q > 0);
+  // the same seed the same poses, none for n = 0 and the start alone for n = 1
+  const std::vector<Pose> again = scatter_poses(a, 40, 7, clearance);
+  for (size_t k = 0; k < poses.size(); ++k) CHECK(again[k].x == poses[k].x && again[k].theta == poses[k].theta);
+  CHECK(scatter_poses(a, 0, 7).empty());
+  CHECK(scatter_poses(a, 1, 7).size() == 1u);
+  CHECK_THROWS_WITH(scatter_poses(open_room(), 100000, 7), "cannot place 100000 robots");
+}
+
+TEST_CASE("steps below 0 are refused, 0 steps are no step, by both runners") {
+  World w(open_room(), still());
+  const int robot = w.add_robot(Pose{});
+  Scripted c(500, 500);
+  CHECK_THROWS_WITH(run_epoch(w, robot, c, -1, nullptr, Recording{}), "steps must be >= 0");
+  const EpochStats none = run_epoch(w, robot, c, 0, nullptr, Recording{});
+  CHECK(none.path_m == 0 && none.collisions == 0);
+  RobotController* controllers[1] = {&c};
+  Coverage* coverages[1] = {nullptr};
+  CHECK_THROWS_WITH(run_together(w, controllers, coverages, -1), "steps must be >= 0");
+  CHECK(run_together(w, controllers, coverages, 0)[0].path_m == 0);
 }
 
 TEST_MAIN()
