@@ -265,6 +265,9 @@ def main(argv=None) -> int:
     ap.add_argument("--no-run", action="store_true",
                     help="keep the last run's sessions and run none of their mutants: the report of the verdicts they "
                          "hold (a module with mutants not yet run is marked so, and the script exits 1)")
+    ap.add_argument("--no-suite", action="store_true",
+                    help="leave the survivors of a module's own tests untried against the whole fast suite: they "
+                         "count as survivors, so each score is a lower bound (the report says so)")
     args = ap.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     copy_package()
@@ -310,7 +313,8 @@ def main(argv=None) -> int:
                 same.append((m, r))
                 used.add(id(entry))
         # the survivors of the module's own tests, against the whole fast suite
-        verdicts = {id(m): suite.verdict(Path(m.module_path), mutant_source(m), TIMEOUT * 4)
+        verdicts = {id(m): "survived" if args.no_suite else suite.verdict(Path(m.module_path), mutant_source(m),
+                                                                          TIMEOUT * 4)
                     for m, r in survived if (m, r) not in same}
         unexplained = [(m, r) for m, r in survived if verdicts.get(id(m)) == "survived"]
         timed_out[module] += sum(v is None for v in verdicts.values())
@@ -332,6 +336,9 @@ def main(argv=None) -> int:
     if any(timed_out.values()):
         lines += ["", "Without a verdict, their tests having run past the timeout (``--resume`` runs them again): "
                   + ", ".join(f"{module} {n}" for module, n in timed_out.items() if n) + "."]
+    if args.no_suite:
+        lines += ["", "The survivors of each module's own tests were not tried against the whole fast suite "
+                  "(--no-suite): they count as survivors, and each score is a lower bound."]
     stale = [e for e in entries if id(e) not in used and e["module"] in args.modules]
     text = "\n".join(
         lines + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])
