@@ -121,10 +121,12 @@ MODULES = {
     "evolution/epsilon_clusters.cpp": Module("cpp/evolution/epsilon_clusters.cpp", "cpp/evolution/epsilon_clusters.cpp",
                                              "^evolution_", EVOLUTION_TESTS, reach="^evolution_"),
     "evolution/neural_controller.cpp": Module("cpp/evolution/neural_controller.cpp",
-                                              "cpp/evolution/neural_controller.cpp", "^evolution_", EVOLUTION_TESTS,
+                                              "cpp/evolution/neural_controller.cpp",
+                                              "^evolution_(evaluation|growing|neural)", EVOLUTION_TESTS,
                                               reach="^evolution_"),
-    "evolution/evaluation.cpp": Module("cpp/evolution/evaluation.cpp", "cpp/evolution/evaluation.cpp", "^evolution_",
-                                       EVOLUTION_TESTS, reach="^evolution_"),
+    # the epsilon-clusters' slow k-d tree test is epsilon_clusters.cpp's own, not the rollouts'
+    "evolution/evaluation.cpp": Module("cpp/evolution/evaluation.cpp", "cpp/evolution/evaluation.cpp",
+                                       "^evolution_(evaluation|growing|neural)", EVOLUTION_TESTS, reach="^evolution_"),
     "controller/clustering.hpp": Module(f"{CONTROLLER}/clustering.hpp", "tests/cpp/controller/test_clustering.cpp",
                                         "^(controller[._]|evolution_growing)",
                                         CONTROLLER_TESTS + ("test_evolution_growing_and_fixed_clusters",),
@@ -151,6 +153,10 @@ ARITHMETIC = {"+", "-", "*", "/", "+=", "-=", "*=", "/="}
 #: the types arithmetic is mutated on: numbers (not pointers, iterators or Eigen expressions)
 NUMBER = re.compile(r"^(const )?((unsigned |signed )?(char|short|int|long|long long)|float|double|bool|size_t|"
                     r"std::size_t|(std::)?u?int(8|16|32|64)_t|(std::)?ptrdiff_t|uintptr_t)$")
+
+
+#: GCC's vector types, whose operators work lane by lane inside functions compiled for AVX2
+SIMD = re.compile(r"__vector|vector_size|__m(64|128|256|512)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -231,6 +237,7 @@ def generate(name: str, module: Module) -> list[Mutant]:
     path = (SRC / module.file).resolve()
     data = path.read_bytes()
     found: dict[tuple, Mutant] = {}
+    simd: set[int] = set()  # where an operator works on SIMD vectors (its operands' end)
     current = [None]  # the file of the last location clang wrote
 
     def located(loc: dict) -> int | None:
@@ -263,6 +270,10 @@ def generate(name: str, module: Module) -> list[Mutant]:
             operands = children if node["kind"] == "BinaryOperator" else children[:1]
             if not all(NUMBER.match(_type(c)) for c in operands) or not NUMBER.match(_type(node)):
                 return
+        if any(SIMD.search(_type(c)) for c in children):
+            # SIMD lanes (the nearest-centre scans), in some instantiation of a template: no mutant there at all
+            simd.add(left[1])
+            return
         gap = data[left[1]: right[0]].decode()
         if gap.strip() != op:
             return  # the operator is not alone between its operands (a macro, a comment)
@@ -309,7 +320,9 @@ def generate(name: str, module: Module) -> list[Mutant]:
     for doc in ast_documents(module.tu):
         visit(doc, "", False)
     # in the file's order; a node's mutants in the order of BINARY's list (the helpers' mutant numbers follow it)
-    return sorted(found.values(), key=lambda m: m.offset)
+    return sorted((m for m in found.values() if m.operands[0][1] not in simd or m.kind not in ("binary", "logical",
+                                                                                                "assign")),
+                  key=lambda m: m.offset)
 
 
 # ---------------------------------------------------------------- the schema: every mutant of a file in one build
@@ -331,10 +344,11 @@ inline int active() {
   return k;
 }
 
-// a comparison or arithmetic operator at mutants id, id + 1 (the replacements in the order the generator lists them)
+// a comparison or arithmetic operator at mutants id, id + 1 (the replacements in the order the generator lists them);
+// the operands are numbers, pointers or enumerators, taken by value (an element of a SIMD vector has no address)
 #define EVITE_MUTATION_BINARY(name, op, alt1, alt2)                                                       \\
   template <class A, class B>                                                                              \\
-  inline auto name(int id, const A& a, const B& b) -> decltype(a op b) {                                   \\
+  inline auto name(int id, A a, B b) -> decltype(a op b) {                                                 \\
     const int k = active();                                                                                \\
     return k == id ? (a alt1 b) : k == id + 1 ? (alt2) : (a op b);                                         \\
   }
