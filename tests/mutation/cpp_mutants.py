@@ -649,8 +649,8 @@ def main(argv=None) -> int:
     entries = equivalents()
     used, failed = set(), False
     lines = ["# Mutation testing: the C++ modules", "",
-             "| module | mutants | no verdict | tested | killed | equivalent | survived | score |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             "| module | mutants | not yet run | no verdict | tested | killed | equivalent | survived | score |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     survivors_md, no_verdict_md = [], []
     for name, ms in mutants.items():
         module, t_module = MODULES[name], time.time()
@@ -718,11 +718,13 @@ def main(argv=None) -> int:
         score = len(killed) / counted if counted else 1.0
         failed |= score < THRESHOLD or bool(survived) or any(verdicts[m] in ("timed out", "not yet run")
                                                              for m in unsettled)
-        lines.append(f"| {name} | {len(ms)} | {len(unsettled)} | {len(tested)} | {len(killed)} | {len(same)} | "
-                     f"{len(survived)} | {100 * score:.1f} % |")
+        waiting = [m for m in unsettled if verdicts[m] == "not yet run"]
+        lines.append(f"| {name} | {len(ms)} | {len(waiting)} | {len(unsettled) - len(waiting)} | {len(tested)} | "
+                     f"{len(killed)} | {len(same)} | {len(survived)} | "
+                     + (f"{100 * score:.1f} % |" if counted else "— |"))
         survivors_md += [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}: {show(m)}" for m in survived]
         no_verdict_md += [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}, {verdicts[m]}: {show(m)}"
-                          for m in unsettled]
+                          for m in unsettled if verdicts[m] != "not yet run"]
         print(f"{name}: {len(ms)} mutants, {(time.time() - t_module) / 60:.1f} min", flush=True)
     stale = [e for e in entries if id(e) not in used and any(e["file"] == MODULES[n].file for n in args.modules)]
     text = "\n".join(
