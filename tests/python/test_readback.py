@@ -89,6 +89,13 @@ def _cut(path: Path) -> None:
     path.write_bytes(data[: len(data) // 2])
 
 
+def _cut_at_line(path: Path) -> None:
+    """Half the bytes, back to the last line's end: a text file cut short between two lines (a cut inside a line
+    is the garbage case's, a file that does not parse)."""
+    data = path.read_bytes()
+    path.write_bytes(data[: data.rfind(b"\n", 0, len(data) // 2) + 1])
+
+
 def _cut_lines(path: Path) -> None:
     """The first half of the lines: a text file cut short that still parses."""
     lines = path.read_text().splitlines(keepends=True)
@@ -187,7 +194,7 @@ CASES = [
      "key 'motors' has shape (2, 1, 200, 1), expected (2, 1, 200, 2)"),
     ("config_empty", "config.toml", _empty, "an empty file, not a config; remove it and resume with the run's own "
                                             "options"),
-    ("config_cut", "config.toml", _cut, "lists no "),
+    ("config_cut", "config.toml", _cut_at_line, "lists no "),
     ("config_garbage", "config.toml", _garbage, "not a config: byte 0x"),
     ("config_not_ours", "config.toml", _text("# evite-config-1: reproduction", "# my notes"),
      "not a config evite wrote: its first line is '# my notes', not '# evite-config-1: ...'"),
