@@ -30,8 +30,10 @@ def controller_binary() -> str:
     return found
 
 
-#: a small reproduction: one arena, the three methods of the paper, one run of 3 epochs
-SMALL = {"experiment.arenas": ("easy",), "experiment.methods": ("curiosity", "im", "evite"), "experiment.runs": 1,
+#: a small reproduction: one arena, the three methods of the paper, one run of 3 epochs, from one phase 1 of one
+#: lineage shared by the runs (the layout the tests of a folder's files read; the default's lineages and phase 1
+#: per run have tests of their own)
+SMALL = {"experiment.phase1_runs": "shared", "phase1.lineages": 1, "experiment.arenas": ("easy",), "experiment.methods": ("curiosity", "im", "evite"), "experiment.runs": 1,
          "experiment.epochs": 3, "sim.steps": 200, "seed": 3, "phase1.generations": 2, "phase1.offspring": 4,
          "phase1.parents": 2, "phase1.archive_epochs": 1, "clusters.restarts": 1, "phase2.lam": 40, "phase2.mu": 10}
 

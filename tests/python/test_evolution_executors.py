@@ -11,6 +11,10 @@ from evite.evolution import load_archive, run_evolution
 from evite.params import Config
 from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
 
+#: a quick reproduction's phase 1 as one run of one lineage per arena, shared by the runs (phase1/ARENA/): the
+#: layout the tests of processes below watch
+ONE_PHASE1 = ["--phase1-runs", "shared", "--lineages", "1"]
+
 CFG = Config().with_values({"phase1.arena": "easy", "phase1.generations": 3, "phase1.parents": 2, "phase1.offspring": 5,
                             "sim.steps": 250, "seed": 7, "phase1.archive_epochs": 1})
 
@@ -223,7 +227,7 @@ def test_dask_workers_die_with_a_killed_reproduction(tmp_path, sig):
 
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--executor", "dask", "--workers", "2",
-           "--no-progress", "--out", str(out)]
+           "--no-progress", "--out", str(out), *ONE_PHASE1]
     with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as proc:
         deadline = time.monotonic() + 120
         log = out / "phase1" / "easy" / "log.csv"
@@ -264,7 +268,7 @@ def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tm
 
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--workers", "2", "--no-progress",
-           "--out", str(out)]
+           "--out", str(out), *ONE_PHASE1]
     env = {**os.environ, ENV: "kmeans:*/phase1/maze:sensors:1"}
     with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env) as proc:
         line = proc.stderr.readline().decode()

@@ -14,9 +14,10 @@ from evite.params import Config, read_toml
 
 
 def phase1(**fields):
-    """A tree with phase-1 fields set by short name (seed and sim.steps included)."""
+    """A tree with phase-1 fields set by short name (seed and sim.steps included), of one lineage unless told: the
+    run's files at the top of its folder."""
     top = {"seed": "seed", "steps": "sim.steps"}
-    return Config().with_values({top.get(k, f"phase1.{k}"): v for k, v in fields.items()})
+    return Config().with_values({"phase1.lineages": 1, **{top.get(k, f"phase1.{k}"): v for k, v in fields.items()}})
 
 
 SMALL = phase1(arena="easy", generations=6, parents=3, offspring=6, steps=300, seed=11, archive_epochs=2)
@@ -68,17 +69,20 @@ def test_killed_and_resumed_run_equals_uninterrupted(tmp_path, algo):
     assert (whole.n_s, whole.n_a) == (resumed.n_s, resumed.n_a)
 
 
-def test_outputs_of_a_run(tmp_path):
+@pytest.mark.parametrize("clusters", ["genome", "run"])
+def test_outputs_of_a_run(tmp_path, clusters):
+    config = SMALL.with_values({"phase1.clusters": clusters})
     with LocalExecutor() as ex:
-        r = run_evolution(SMALL, tmp_path, executor=ex, progress=False)
+        r = run_evolution(config, tmp_path, executor=ex, progress=False)
     for name in ("config.toml", "log.csv", "checkpoint.npz", "best.npz", "archive.npz", "fitness.png"):
         assert (tmp_path / name).is_file(), name
-    assert read_toml(tmp_path / "config.toml") == SMALL
+    assert read_toml(tmp_path / "config.toml") == config
     log = read_log(tmp_path / "log.csv")
     assert [row["generation"] for row in log] == list(range(6))
     assert log == r.log
     assert all(row["n_s"] >= 1 and row["n_a"] >= 1 for row in log)
-    assert all(b["n_s"] >= a["n_s"] for a, b in zip(log, log[1:]))  # clusters only grow
+    if clusters == "run":
+        assert all(b["n_s"] >= a["n_s"] for a, b in zip(log, log[1:]))  # the run's clusters only grow
     k = load_archive(r.archive_path)
     assert k.sensors.shape == (3, 2, 300, 8) and k.motors.shape == (3, 2, 300, 2)
     assert k.sensor_vectors.shape == (3 * 2 * 300, 8)

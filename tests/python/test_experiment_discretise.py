@@ -24,7 +24,7 @@ def _distortion(x, centres):
 @pytest.mark.slow
 def test_k_is_the_epsilon_cluster_count_and_shapes_follow():
     s, m = _vectors()
-    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=3, seed=1)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=3, seed=1, sensor_space="raw")
     assert d.n_s == epsilon_count(s, 450.0) and d.n_a == epsilon_count(m, 150.0)
     assert d.sensor_centres.shape == (d.n_s, 8) and d.sensor_centres.dtype == np.float32
     assert d.motor_centres.shape == (d.n_a, 2)
@@ -236,7 +236,7 @@ def test_kmeans_over_epsilon_centres_gives_a_sparse_region_as_much_room_as_a_den
     far = {}
     for how in ("vectors", "eps_centres"):
         d = discretise(s, m, eps_sensor=200.0, eps_motor=500.0, restarts=2, seed=1, kmeans_input=how,
-                       target=parse_target("6x4x50x10"))
+                       target=parse_target("6x4x50x10"), sensor_space="raw")
         far[how] = int((np.abs(d.sensor_centres - 2000).max(axis=1) > 300).sum())
         assert d.n_s == 6
     assert far["eps_centres"] > far["vectors"]
@@ -276,7 +276,8 @@ def test_an_archive_is_not_discretised_in_another_space_or_table_than_it_was_mad
     (field, value), = change.items()
     with pytest.raises(ValueError, match=f"archive.npz: the archive of another phase 1: it records {field} = '.*', "
                                          f"the config has '{value}'"):
-        ensure_discretisation(tmp_path, Config().with_values({**change, "clusters.restarts": 1, "phase1.parents": 1,
+        ensure_discretisation(tmp_path, Config().with_values({"clusters.sensor_space": "raw", **change,
+                                                             "clusters.restarts": 1, "phase1.parents": 1,
                                                              "phase1.archive_epochs": 1}))
     assert [p.name for p in tmp_path.iterdir()] == ["archive.npz"]
 
@@ -306,7 +307,7 @@ def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_a
     from evite.params import Config
 
     s, m = _vectors(n=200)
-    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1, sensor_space="raw")
     save_discretisation(d, tmp_path / "d.npz")
     config = Config().with_values({"clusters.eps_sensor": 450.0, "clusters.eps_motor": 150.0, "clusters.restarts": 2,
                                    "clusters.sensor_space": "raw", "sim.ir_table": "webots2022"})

@@ -20,7 +20,9 @@ from evite.params import Config, read_toml
 TINY = Config().with_values({
     "experiment.arenas": ("easy", "maze"), "experiment.runs": 2, "experiment.epochs": 3, "sim.steps": 150,
     "experiment.snapshot_epoch": 2, "seed": 3, "phase1.generations": 2, "phase1.offspring": 4, "phase1.parents": 2,
-    "phase1.archive_epochs": 1, "clusters.restarts": 1, "phase2.lam": 40, "phase2.mu": 10})
+    "phase1.archive_epochs": 1, "clusters.restarts": 1, "phase2.lam": 40, "phase2.mu": 10,
+    # one phase 1 of one lineage per arena, shared by its runs: the layout these tests read (phase1/ARENA/)
+    "experiment.phase1_runs": "shared", "phase1.lineages": 1})
 
 
 class Killed(Exception):

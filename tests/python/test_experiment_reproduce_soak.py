@@ -34,7 +34,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
 SOAK = {"experiment.arenas": ("easy", "maze"), "experiment.runs": 2, "experiment.epochs": 200, "sim.steps": 400,
         "seed": 2, "phase1.generations": 12, "phase1.offspring": 16, "phase1.parents": 3, "phase1.eval_epochs": 8,
         "phase1.archive_epochs": 4, "clusters.restarts": 20, "phase2.lam": 40, "phase2.mu": 10,
-        "experiment.phase1_runs": "shared"}
+        "experiment.phase1_runs": "shared", "phase1.lineages": 1}
 
 #: the stage each progress bar names, by the start of its name (the replay pages are the report's last part)
 STAGES = {"evolve": "phase 1", "archive": "archive", "k-means": "k-means", "runs": "phase 2", "report": "report",

@@ -60,7 +60,7 @@ def test_restored_clusters_continue_identically():
     rng = np.random.default_rng(3)
     s = rng.uniform(0, 4095, (3, 1, 50, 8)).astype(np.float32)
     m = rng.uniform(-1000, 1000, (3, 1, 50, 2)).astype(np.float32)
-    a = SensorimotorFitness(eps_sensor=1500, eps_motor=300)
+    a = SensorimotorFitness(eps_sensor=1500, eps_motor=300, clusters="run", sensor_space="raw")  # run-long clusters
     a.score(s[:1], m[:1])
     b = SensorimotorFitness.from_state(a.state())
     np.testing.assert_array_equal(a.score(s[1:], m[1:]), b.score(s[1:], m[1:]))
@@ -144,18 +144,22 @@ def test_each_genomes_own_clusters_score_it_as_fresh_clusters_would_and_keep_not
     sensors[1, :, ::2, 0], sensors[1, :, 1::2, 0] = 400.0, 600.0
     motors = rng.choice([-800.0, 0.0, 800.0], size=(4, 2, 50, 2)).astype(np.float32)
     motors[:2] = 0.0
-    own = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs", clusters="genome")
+    # in raw units, as the readings above are
+    own = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs", clusters="genome",
+                              sensor_space="raw")
     got = own.score(sensors, motors)
     want, counts = [], []
     for k in range(4):
-        fresh = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs")
+        fresh = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs", clusters="run",
+                                    sensor_space="raw")
         want.append(fresh.score(sensors[k:k + 1], motors[k:k + 1])[0])
         counts.append((fresh.n_s, fresh.n_a))
     np.testing.assert_array_equal(got, want)
     assert (own.n_s, own.n_a) == tuple(np.max(counts, axis=0))
     # scoring the same genomes again gives the same fitness (nothing carries over), unlike run-long clusters
     np.testing.assert_array_equal(own.score(sensors, motors), got)
-    shared = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs").score(sensors, motors)
+    shared = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, entropy="pairs", clusters="run",
+                                 sensor_space="raw").score(sensors, motors)
     assert got[1] == 0.0 and shared[1] == pytest.approx(math.log(2)) and shared[0] == got[0] == pytest.approx(math.log(2))
     restored = SensorimotorFitness.from_state(own.state())
     assert restored.clusters == "genome" and (restored.n_s, restored.n_a) == (own.n_s, own.n_a)

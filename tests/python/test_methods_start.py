@@ -63,7 +63,8 @@ def test_what_a_methods_code_gets_wrong_is_one_error_naming_the_method(phase1, m
 def test_reproduce_exits_2_with_one_line_naming_the_method(tmp_path, capsys, method, says):
     args = ["reproduce", "--methods", f"im,{method}", "--arenas", "easy", "--runs", "1", "--epochs", "2", "--steps",
             "100", "--generations", "2", "--offspring", "4", "--parents", "2", "--archive-epochs", "1", "--restarts",
-            "1", "--lam", "40", "--mu", "10", "--out", str(tmp_path / "o"), "--executor", "local", "--no-progress"]
+            "1", "--lam", "40", "--mu", "10", "--out", str(tmp_path / "o"), "--executor", "local", "--no-progress",
+            "--phase1-runs", "shared", "--lineages", "1"]
     assert main(args) == 2
     err = capsys.readouterr().err
     assert err.startswith("evite reproduce: error: ") and says in err and len(err.splitlines()) == 1

@@ -43,7 +43,7 @@ def test_the_rank_correlation_is_spearmans_with_mean_ranks_for_ties():
 def test_the_last_generation_rolls_out_again_with_its_seeds_and_coverage(tmp_path, clusters):
     cfg = Config().with_values({"seed": 4, "sim.steps": 300, "phase1.generations": 3, "phase1.parents": 2,
                                 "phase1.offspring": 5, "phase1.archive_epochs": 2, "phase1.eval_epochs": 2,
-                                "phase1.clusters": clusters})
+                                "phase1.clusters": clusters, "phase1.lineages": 1})
     with LocalExecutor() as ex:
         run_evolution(cfg, tmp_path, executor=ex, progress=False)
     fitness, covered = oc.last_generation_coverage(cfg, tmp_path)

@@ -82,7 +82,7 @@ def test_the_workloads_run_a_reproductions_tables_and_tasks(small_reproduction, 
         d2 = np.zeros(len(centres), np.float32)
         for k in range(8):
             d2 = d2 + (v[k] - centres[:, k]) ** 2
-        if d2.min() <= eps2:
+        if len(centres) and d2.min() <= eps2:
             full.append(int(d2.argmin()))
         else:
             full.append(len(centres))

@@ -111,9 +111,16 @@ def _empty(path: Path) -> None:
 
 
 def _flip(path: Path) -> None:
-    """One byte of the middle of a member changed: the zip directory is whole, the member's CRC fails."""
+    """One byte of the middle of the largest member's data changed: the zip directory is whole, the member's CRC
+    fails (a byte of the middle of the file may fall in a member's local header, whose date no reader checks)."""
+    import struct
+    import zipfile
+
     data = bytearray(path.read_bytes())
-    data[len(data) // 2] ^= 0xFF
+    with zipfile.ZipFile(path) as z:
+        info = max(z.infolist(), key=lambda i: i.compress_size)
+    name_len, extra_len = struct.unpack("<HH", data[info.header_offset + 26:info.header_offset + 30])
+    data[info.header_offset + 30 + name_len + extra_len + info.compress_size // 2] ^= 0xFF
     path.write_bytes(bytes(data))
 
 

@@ -68,8 +68,9 @@ def test_controller_refuses_an_unknown_option():
 def test_phase1_scoring_clusters_in_the_space(space):
     raw = _readings(3, 600).reshape(2, 1, 300, 8)
     motors = np.random.default_rng(4).uniform(-1000, 1000, (2, 1, 300, 2)).astype(np.float32)
-    f = SensorimotorFitness(eps_sensor=450.0, eps_motor=300.0, sensor_space=space)
-    oracle = SensorimotorFitness(eps_sensor=450.0, eps_motor=300.0)
+    # run-long clusters, whose centres are kept; the oracle scores the transformed readings as raw values
+    f = SensorimotorFitness(eps_sensor=450.0, eps_motor=300.0, sensor_space=space, clusters="run")
+    oracle = SensorimotorFitness(eps_sensor=450.0, eps_motor=300.0, sensor_space="raw", clusters="run")
     transformed = _core.sensor_transform(raw.reshape(-1, 8), space=space).reshape(raw.shape)
     assert f.score(raw, motors).tobytes() == oracle.score(transformed, motors).tobytes()
     assert f.sensor_clusters.centres.tobytes() == oracle.sensor_clusters.centres.tobytes()
@@ -92,7 +93,8 @@ def test_discretisation_centres_live_in_the_space(tmp_path):
     raw = _readings(5, 1200)
     m = np.random.default_rng(6).uniform(-1000, 1000, (1200, 2)).astype(np.float32)
     d = discretise(raw, m, eps_sensor=900.0, eps_motor=400.0, restarts=2, seed=3, sensor_space="log")
-    oracle = discretise(_core.sensor_transform(raw, space="log"), m, eps_sensor=900.0, eps_motor=400.0, restarts=2, seed=3)
+    oracle = discretise(_core.sensor_transform(raw, space="log"), m, eps_sensor=900.0, eps_motor=400.0, restarts=2,
+                        seed=3, sensor_space="raw")
     assert d.sensor_centres.tobytes() == oracle.sensor_centres.tobytes() and d.n_s == oracle.n_s
     assert d.sensor_space == "log" and oracle.sensor_space == "raw"
     back = load_discretisation(save_discretisation(d, tmp_path / "d.npz"))

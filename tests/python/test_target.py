@@ -79,11 +79,11 @@ def test_a_target_refuses_windows_and_tables_it_cannot_hold():
 def test_discretise_for_the_robot_runs_k_means_with_the_capped_k():
     s, m = _many_clusters()
     assert epsilon_count(s, 450.0) > 24 and epsilon_count(m, 150.0) > 12
-    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=2, target=EPUCK2)
+    d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=2, target=EPUCK2, sensor_space="raw")
     assert (d.n_s, d.n_a) == (24, 12)
     assert d.sensor_centres.shape == (24, 8) and d.motor_centres.shape == (12, 2)
     # without a target k stays the ε-cluster count
-    h = discretise(s[:400], m[:400], eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=2)
+    h = discretise(s[:400], m[:400], eps_sensor=450.0, eps_motor=150.0, restarts=1, seed=2, sensor_space="raw")
     assert h.n_s == epsilon_count(s[:400], 450.0)
 
 

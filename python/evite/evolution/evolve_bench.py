@@ -32,8 +32,10 @@ def bench_evolve(config: Config, *, workers: int | None = None, executor: str = 
     process, right after the executor's rollout of it, and the two times are
     set against each other. These reference rollouts are left out of every
     other figure. The ceiling is what the cores give when each rolls out on
-    its own, with no pool traffic at all.
+    its own, with no pool traffic at all. It times one lineage: a run of
+    ``phase1.lineages`` L is L such evolutions, one after another.
     """
+    config = config.with_values({"phase1.lineages": 1})
     arena, generations, offspring = config.phase1.arena, config.phase1.generations, config.phase1.offspring
     steps, seed, algo = config.sim.steps, config.seed, config.phase1.algo
     with tempfile.TemporaryDirectory(prefix="evite-bench-") as out:

@@ -40,6 +40,20 @@ def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
     return len(clusters)
 
 
+#: the scoring options of a fitness state saved before they were saved with it: what it was scored with then
+SAVED_BEFORE = {"sensor_space": "raw", "ir_table": "webots2022", "entropy": "pairs"}
+
+
+def _check_batch(sensors: np.ndarray, motors: np.ndarray) -> None:
+    """Refuses trajectories that are not sensors (N, E, T, 8) and motors (N, E, T, 2), in the core's words."""
+    s, m = np.shape(sensors), np.shape(motors)
+    shape = lambda t: "(" + ", ".join(str(x) for x in t) + ")"  # noqa: E731
+    if len(s) != 4 or s[3] != _core.NUM_IR:
+        raise ValueError(f"sensors must have shape (N, E, T, {_core.NUM_IR}), got {shape(s)}")
+    if tuple(m) != (*s[:3], _core.Controller.MOTOR_DIM):
+        raise ValueError(f"motors must have shape {shape((*s[:3], _core.Controller.MOTOR_DIM))}, got {shape(m)}")
+
+
 class SensorimotorFitness:
     """Run-long ε-clusters of sensor and motor vectors, and the entropy fitness.
 
@@ -89,6 +103,7 @@ class SensorimotorFitness:
         if self.clusters == "run":
             return _core.score_trajectories(sensors, motors, self.sensor_clusters, self.motor_clusters,
                                             **self.options)["fitness"]
+        _check_batch(sensors, motors)  # the whole batch's shapes, before it is cut genome by genome
         out, counts = np.empty(len(sensors)), []
         for k in range(len(sensors)):
             sc = _core.EpsilonClusters(_core.NUM_IR, self.sensor_clusters.epsilon)
@@ -120,7 +135,8 @@ class SensorimotorFitness:
     def from_state(cls, state: dict[str, np.ndarray]) -> "SensorimotorFitness":
         """Restores the clusters saved by state()."""
         eps = np.asarray(state["eps"], dtype=float)
-        options = {k: str(state[k]) for k in _SCORE if k in state}  # states saved before the options: defaults
+        # a state saved before the options existed was scored as they were then
+        options = {k: str(state[k]) if k in state else v for k, v in SAVED_BEFORE.items()}
         f = cls(eps_sensor=eps[0], eps_motor=eps[1], clusters=str(state.get("clusters", "run")), **options)
         if "own_counts" in state:
             f._own_counts = tuple(int(x) for x in np.asarray(state["own_counts"]))

@@ -282,8 +282,8 @@ def run_evolution(
     if stop_after is not None and stop_after < 0:
         raise ValueError(f"stop_after must be >= 0, got {stop_after}")
     if config.phase1.lineages > 1:
-        return _run_lineages(config, Path(out_dir), executor=executor, workers=workers, stop_after=stop_after,
-                             progress=progress)
+        return _run_lineages(config, Path(out_dir), executor=executor, workers=workers, resume=resume,
+                             stop_after=stop_after, progress=progress)
     p1 = config.phase1
     source, text, sha = arena_text(p1.arena)
     _core.parse_arena(text, source)  # a bad arena file is refused before any work
@@ -369,14 +369,28 @@ def lineage_config(config: Config, k: int) -> Config:
     return config.with_values({"seed": seed, "phase1.lineages": 1})
 
 
-def _run_lineages(config: Config, out: Path, *, executor, workers, stop_after, progress: bool) -> EvolutionResult:
-    """``phase1.lineages`` independent runs in ``out/lineageK/`` (each resumed from its checkpoint, or found done),
-    then the run's own outputs: its best genomes the lineages' bests, the best of each in turn (lineage 0's best,
+def started_run(config: Config, out_dir) -> bool:
+    """Whether a run directory holds a started run that ``run_evolution(resume=True)`` goes on with: its checkpoint,
+    or, of a run of several lineages, a lineage's."""
+    d = Path(out_dir)
+    if config.phase1.lineages == 1:
+        return (d / "checkpoint.npz").is_file()
+    return any((d / f"lineage{k}" / "checkpoint.npz").is_file() for k in range(config.phase1.lineages))
+
+
+def _run_lineages(config: Config, out: Path, *, executor, workers, resume: bool, stop_after,
+                  progress: bool) -> EvolutionResult:
+    """``phase1.lineages`` independent runs in ``out/lineageK/`` (each resumed from its checkpoint, or found done:
+    finished, with the config's generations), then the run's own outputs: its best genomes the lineages' bests, the best of each in turn (lineage 0's best,
     lineage 1's, ..., then each one's second), ``phase1.parents`` of them ordered by fitness (ties: the earlier
     taken); K their re-runs, with the run's own seeds. The log and last generation it records are those of the
     lineage its best genome comes from."""
     p1 = config.phase1
     source, text, sha = arena_text(p1.arena)
+    _core.parse_arena(text, source)  # a bad arena file is refused before any work
+    if resume and not started_run(config, out):
+        raise FileNotFoundError(f"{out / 'checkpoint.npz'}: no checkpoint to resume, nor one of its {p1.lineages} "
+                                f"lineages' ({out / 'lineage0' / 'checkpoint.npz'} ...)")
     own = executor is None
     if own:
         executor = make_executor("process", workers=workers)
@@ -384,7 +398,7 @@ def _run_lineages(config: Config, out: Path, *, executor, workers, stop_after, p
         runs = []
         for k in range(p1.lineages):
             sub, c = out / f"lineage{k}", lineage_config(config, k)
-            if finished_run(c, sub):
+            if finished_run(c, sub) and len(read_log(sub / "log.csv")) >= p1.generations:
                 x, f = load_best(sub / "best.npz", config=c)
                 runs.append((sub, x, f, read_log(sub / "log.csv"), load_population(sub / "best.npz")))
                 continue

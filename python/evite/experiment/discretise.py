@@ -58,6 +58,10 @@ class Discretisation:
     ir_table: str = _SCORE["ir_table"]
 
 
+#: the values of a discretisation file's fields added after files were written without them
+WRITTEN_BEFORE = {"sensor_space": "raw", "ir_table": "webots2022"}
+
+
 def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
                 progress: str | None = None, executor=None,
                 point: str | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -225,8 +229,8 @@ def load_discretisation(path: str | os.PathLike, *, config=None) -> Discretisati
     optional = [f.name for f in dataclasses.fields(Discretisation) if f.default is not dataclasses.MISSING]
     sizes = {"P": config.clusters.restarts} if config is not None else {}
     z = read_npz(path, DISCRETISATION_KEYS, kind=kind, todo=RECOMPUTE, optional=optional, sizes=sizes)
-    # written before a field existed: its default
-    kw = {k: (v if v.ndim else v.item()) for k, v in z.items()}
+    # written before a field existed: the value files had then (raw IR values, Webots' 2022 table)
+    kw = {**WRITTEN_BEFORE, **{k: (v if v.ndim else v.item()) for k, v in z.items()}}
     disc = Discretisation(**kw)
     if (disc.n_s, disc.n_a) != (len(disc.sensor_centres), len(disc.motor_centres)):
         raise BadFile(path, f"records n_s {disc.n_s}, n_a {disc.n_a} for {len(disc.sensor_centres)} sensor and "

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
-from evite.evolution.run import finished_run, run_evolution
+from evite.evolution.run import finished_run, run_evolution, started_run
 from evite.experiment import report
 from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      is_reference, methods_in, phase1_on_target, phase1_runs, read_run_file,
@@ -81,8 +81,7 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
     finished phase 1 of another config)."""
     if finished_phase1(config, d):
         return d
-    resume = (d / "checkpoint.npz").is_file()
-    run_evolution(config, d, executor=executor, resume=resume, progress=progress)
+    run_evolution(config, d, executor=executor, resume=started_run(config, d), progress=progress)
     return d
 
 

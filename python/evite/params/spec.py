@@ -38,9 +38,9 @@ class Spec:
         open: an open modelling choice of the paper, one that a reading sets (docs/fidelity.md).
         absent: the value a run had when its config.toml, written by evite before the field existed, does not list
             it: the field's default when it was made (None: its default now, which has not changed since).
-        added: a field added after runs were recorded without it, whose default keeps what those runs did: at its
-            default it is left out of the tree's identity (:meth:`evite.params.Config.identity`), so that those runs'
-            hashes and phase-1 keys stay the config's.
+        added: a field added after runs were recorded without it: at the value those runs had (``absent``, else
+            its default) it is left out of the tree's identity (:meth:`evite.params.Config.identity`), so that those
+            runs' hashes and phase-1 keys stay the config's, whatever its default becomes.
     """
 
     doc: str

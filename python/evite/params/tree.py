@@ -40,13 +40,14 @@ class Phase1Params(Section):
     entropy: str = cpp_param("score.entropy", open=True, absent="pairs")
     clusters: str = param("run", "whose epsilon-clusters a genome's entropy counts: one set grown over the whole run "
                           "from every genome's trajectories, or the genome's own, grown from its trajectories alone",
-                          choices=("run", "genome"), open=True)
+                          choices=("run", "genome"), open=True, absent="run")
     lineages: int = param(1, "independent phase-1 runs the best genomes are taken from: 1, the run itself; L, L runs "
                           "seeded apart, and their bests, the best of each first, in turn (K then holds robots of "
-                          "distinct lineages; each run costs a phase 1)", lo=1, open=True, added=True)
+                          "distinct lineages; each run costs a phase 1)", lo=1, open=True, absent=1, added=True)
     best_of: str = param("parents", "the best genomes phase 1 gives (Curiosity's network and the archive K's): the "
                          "parents kept by the strategy at the end, or the genomes evaluated in the last generation, "
-                         "ranked by their scores there", choices=("parents", "generation"), open=True)
+                         "ranked by their scores there", choices=("parents", "generation"), open=True,
+                         absent="parents")
 
     def check(self) -> None:
         if self.reevaluate_parents and self.algo != "es":
@@ -60,7 +61,7 @@ class Phase1Params(Section):
 class ClusterParams(Section):
     """The epsilon-clustering of phase 1's fitness and the k-means of phase 2's discretisation."""
 
-    sensor_space: str = cpp_param("score.sensor_space", open=True)
+    sensor_space: str = cpp_param("score.sensor_space", open=True, absent="raw")
     eps_sensor: float = cpp_param("controller.eps_sensor", "sensor epsilon of phase 1's clustering and of the k-means "
                                   "count (the paper's 450)", open=True)
     eps_motor: float = cpp_param("controller.eps_motor", "motor epsilon of phase 1's clustering and of the k-means "
@@ -96,7 +97,8 @@ Phase2Params = cpp_section("Phase2Params", "The EvITE controller (docs/controlle
                             ("prior", str, param("curiosity", "the trajectories EvITE's tables are filled from: phase "
                                                  "1's archive K (the paper), or as many of the Braitenberg avoider's or "
                                                  "of random wheel speeds in the phase-1 arena; the discretisation is "
-                                                 "K's in each case", choices=PRIORS, added=True))],
+                                                 "K's in each case", choices=PRIORS, absent="curiosity",
+                                                 added=True))],
                            module=__name__)
 
 
@@ -124,7 +126,7 @@ class ExperimentParams(Section):
     snapshot_epoch: int = param(0, "the early visit map of Fig. 3 is taken after this many epochs; "
                                 "0 means a quarter of the epochs (the paper's 500 of 2,000)", lo=0)
     phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
-                             choices=("shared", "per_run"), open=True)
+                             choices=("shared", "per_run"), open=True, absent="shared")
     measure: str = param("run", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
                          "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
                          "covered twice, run_epochs: p2 covered in two epochs), or squares the centre entered since "
@@ -230,11 +232,9 @@ class Config(Section):
 
     def identity(self) -> dict:
         """What a run of this tree is a function of, by dotted name (:meth:`to_dict` without the fields added after
-        runs were recorded without them, where they stand at their default: ``Spec.added``): what a run file's hash
-        and phase 1's key are taken over."""
-        defaults = Config()
-        return {k: v for k, v in self.to_dict().items()
-                if not (k in _ADDED and v == defaults.get(k))}
+        runs were recorded without them, where they stand at the value those runs had: ``Spec.added``): what a run
+        file's hash and phase 1's key are taken over."""
+        return {k: v for k, v in self.to_dict().items() if not (k in _ADDED and v == _ADDED[k])}
 
     def diff(self, other: "Config") -> list[str]:
         """Dotted names of the fields whose values differ."""
@@ -325,5 +325,5 @@ def parse_value(name: str, text: str):
         raise ValueError(f"config field '{name}' must be {what}, got {text!r}") from None
 
 
-#: the fields left out of a tree's identity at their default (Spec.added)
-_ADDED = frozenset(name for name, spec, _ in walk() if spec.added)
+#: the fields left out of a tree's identity (Spec.added), and the value at which they are: what runs had before them
+_ADDED = {name: (spec.absent if spec.absent is not None else value) for name, spec, value in walk() if spec.added}
