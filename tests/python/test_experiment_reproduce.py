@@ -447,7 +447,7 @@ def test_phase1_md_gives_each_phase_1_runs_curiosity_beside_random_actions_and_i
     rnd = sorted((done / "runs" / "easy" / "random").glob("run*.npz"))
     assert rows[0]["random_p1"] == np.median(np.concatenate([np.load(f)["p1_run"] for f in rnd]))
     assert rows[0]["explores"] == (rows[0]["curiosity_p1"] >= 2000 and rows[0]["curiosity_p1"] > rows[0]["random_p1"])
-    assert np.isnan(rows[1]["curiosity_p1"]) and not rows[1]["explores"]
+    assert np.isnan(rows[1]["curiosity_p1"]) and rows[1]["explores"] is None  # shown as "—", not "no"
     # the action clusters counted are the discretisation's
     from evite.experiment.discretise import discretisation_path, load_discretisation
 

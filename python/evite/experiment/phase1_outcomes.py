@@ -33,7 +33,8 @@ def phase1_rows(config, p1_root: Path, results) -> list[dict]:
             else float("nan")
         rnd = _median_p1(results, arena, "random", None)
         rows.append({"arena": arena, "run": "shared" if run is None else run, "curiosity_p1": curiosity,
-                     "random_p1": rnd, "explores": bool(curiosity >= EXPLORES_P1 and curiosity > rnd),
+                     "random_p1": rnd,
+                     "explores": None if np.isnan(curiosity) else bool(curiosity >= EXPLORES_P1 and curiosity > rnd),
                      **outcome(c, folder, motor_centres=disc.motor_centres)})
     return rows
 

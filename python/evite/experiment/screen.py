@@ -277,7 +277,7 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config,
 
         p1_rows = [r for r in phase1_rows(config, Path(phase1_root), results) if r["arena"] == arena]
     row["phase1_runs"] = len(p1_rows)
-    row["explores_runs"] = sum(r["explores"] for r in p1_rows)
+    row["explores_runs"] = sum(bool(r["explores"]) for r in p1_rows)
     row["both_ways_runs"] = sum(r["left"] > 0 and r["right"] > 0 for r in p1_rows)
     row["pinned_runs"] = sum(bool(r["pinned"]) for r in p1_rows)
     if p1_rows:
