@@ -76,7 +76,7 @@ constexpr int option_count(Phase1Entropy) { return kPhase1EntropyCount; }
 
 /// How trajectories are scored, one line each: name, type, default, range, unit, meaning.
 #define EVITE_SCORE_FIELDS(F)                                                                                      \
-  F(sensor_space, robot::SensorSpace, robot::SensorSpace::Raw, fields::kOptions, "",                                \
+  F(sensor_space, robot::SensorSpace, robot::SensorSpace::Distance, fields::kOptions, "",                           \
     "the space sensor vectors are clustered in: raw IR values, linear in distance (the IR table inverted), or log "  \
     "of the raw value")                                                                                             \
   F(ir_table, robot::IrTable, robot::IrTable::Webots2022, fields::kOptions, "",                                      \

@@ -76,7 +76,9 @@ def test_config_evite_params_a_partial_config_and_every_command_start_from_the_s
     old = tmp_path / "old.toml"
     old.write_text("# evite-config-1: reproduction\nseed = 3\n\n[sim]\nsteps = 200\n")
     assert _differences(wanted.with_values({"sim.time_step": 0.032, "phase1.entropy": "pairs",
-                                            "clusters.target": "host", "experiment.measure": "footprint"}),
+                                            "clusters.target": "host", "experiment.measure": "footprint",
+                                            "phase1.clusters": "run", "phase1.lineages": 1,
+                                            "clusters.sensor_space": "raw", "experiment.phase1_runs": "shared"}),
                         params.read_toml(old)) == []
     # every command runs the defaults' open choices, and its help says so
     assert _tree_of([]) == params.preset("quick")
@@ -114,6 +116,12 @@ def test_the_second_reading_is_its_recorded_runs_open_choices():
     # the full run docs/results.md reports beside the default's, under the reading the first round chose
     record = params.read_toml(DOCS / "results" / "second-full-config.toml")
     assert {k: record.get(k) for k in params.OPEN_CHOICES} == params.reading_values("second")
+
+
+def test_the_third_reading_is_its_recorded_runs_open_choices():
+    # the full run docs/results.md reports under the reading the second round chose, the defaults before the third
+    record = params.read_toml(DOCS / "results" / "third-full-config.toml")
+    assert {k: record.get(k) for k in params.OPEN_CHOICES} == params.reading_values("third")
 
 
 def test_the_quick_preset_runs_the_recorded_make_run():

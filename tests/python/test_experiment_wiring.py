@@ -27,7 +27,7 @@ def _tasks(config, root):
     return p1, rp.tasks(config, root, p1, {key: root / f"disc-{key[0]}-{key[1]}.npz" for key in p1})
 
 
-@pytest.mark.parametrize("reading", [None, "first"])
+@pytest.mark.parametrize("reading", ["third", "first"])
 def test_every_run_reads_its_methods_phase_1_and_runs_the_whole_tree(tmp_path, reading):
     config = params.with_reading(params.preset("quick"), reading)
     assert config.experiment.arenas == ARENAS and config.experiment.methods == METHODS
@@ -45,7 +45,7 @@ def test_every_run_reads_its_methods_phase_1_and_runs_the_whole_tree(tmp_path, r
 
 
 def test_with_a_phase_1_per_run_each_run_reads_its_own_seeded_one(tmp_path):
-    config = params.preset("quick").with_values({"experiment.phase1_runs": "per_run"})
+    config = params.preset("quick")  # the default: a phase 1 per run
     p1, items = _tasks(config, tmp_path)
     assert set(p1) == {(a, r) for a in ARENAS for r in range(5)}
     for (arena, r), (d, c) in p1.items():

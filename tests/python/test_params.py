@@ -253,8 +253,9 @@ def test_no_abbreviation_stands_for_a_flag():
         parser.parse_args(["simulate", "--arena", "maze"])  # simulate's field is --arenas; --arena is phase 1's
 
 
-def test_a_field_added_after_runs_were_recorded_leaves_their_identity_as_it_was_at_its_default():
-    # the identity a run file's hash and phase 1's key are taken over: the tree as it was before the added fields
+def test_a_field_added_after_runs_were_recorded_leaves_their_identity_as_it_was_at_their_value():
+    # the identity a run file's hash and phase 1's key are taken over: the tree as it was before the added fields,
+    # wherever they stand at the value the runs recorded without them had, whatever their default is now
     import hashlib
     import json
 
@@ -263,12 +264,13 @@ def test_a_field_added_after_runs_were_recorded_leaves_their_identity_as_it_was_
 
     added = [name for name, spec, _ in params.walk() if spec.added]
     assert added == ["phase1.lineages", "phase2.prior"]
-    c = Config()
+    c = Config().with_values({"phase1.lineages": 1, "phase2.prior": "curiosity"})
     before = {k: v for k, v in c.to_dict().items() if k not in added}
     assert c.identity() == before
     assert config_sha256(c) == hashlib.sha256(json.dumps(before, sort_keys=True).encode()).hexdigest()
     assert "phase1.lineages" not in phase1_key(c)
-    # set away from its default, it is part of the run
+    # set away from that value, default or not, it is part of the run
+    assert Config().phase1.lineages != 1 and Config().identity()["phase1.lineages"] == Config().phase1.lineages
     five = c.with_values({"phase1.lineages": 5, "phase2.prior": "random"})
     assert five.identity()["phase1.lineages"] == 5 and five.identity()["phase2.prior"] == "random"
     assert config_sha256(five) != config_sha256(c) and phase1_key(five)["phase1.lineages"] == 5

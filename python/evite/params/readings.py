@@ -42,20 +42,26 @@ OPEN_CHOICES = _open_choices()
 #: the recorded run of the defaults at the full preset, the one docs/results.md reports: its config file under
 #: docs/results/. The tests hold the default tree to it and to docs/results/chosen-reading.toml: a new default
 #: changes the field tables' defaults, that file and the record in one commit
-DEFAULT_RECORD = "third-full-config.toml"
+DEFAULT_RECORD = "fourth-full-config.toml"
 
 #: named readings of the paper, each as its changes to the defaults. The defaults are the reading the fidelity
-#: screen chose (``third``: docs/fidelity.md); ``first`` is the project's first reading, under which the results
-#: before the screen were made, and reruns them byte for byte; ``second`` is the one the screen's first round chose.
+#: screen's third round chose (``fourth``: docs/fidelity.md); ``first`` is the project's first reading, under which
+#: the results before the screen were made, and reruns them byte for byte; ``second`` and ``third`` are the ones
+#: the screen's first and second rounds chose.
 READINGS: dict[str, dict] = {
+    # one phase 1 per run, K from the best robots of five independent phase-1 runs, each genome's entropy over its
+    # own epsilon-clusters of sensor vectors in the distance space
+    "fourth": {},
     # p1 and p2 counted over the run, the 64 ms control step that crosses the arena in the text's 175 steps,
-    # phase 1's entropy over the sensor clusters alone, k capped at the e-puck2's 24 x 12 clusters
-    "third": {},
-    # p1 and p2 per epoch, Webots' 32 ms basic time step, phase 1's entropy over sensori-motor pairs, k the
-    # epsilon-cluster counts
-    "first": {"experiment.measure": "footprint", "sim.time_step": 0.032, "phase1.entropy": "pairs",
-              "clusters.target": "host"},
+    # phase 1's entropy over the sensor clusters alone, k capped at the e-puck2's 24 x 12 clusters; one phase 1
+    # shared by the runs, one lineage, clusters over the whole run, raw IR values
+    "third": {"experiment.phase1_runs": "shared", "phase1.lineages": 1, "phase1.clusters": "run",
+              "clusters.sensor_space": "raw"},
 }
+#: p1 and p2 per epoch, Webots' 32 ms basic time step, phase 1's entropy over sensori-motor pairs, k the
+#: epsilon-cluster counts
+READINGS["first"] = {**READINGS["third"], "experiment.measure": "footprint", "sim.time_step": 0.032,
+                     "phase1.entropy": "pairs", "clusters.target": "host"}
 #: the first reading with the sensor epsilon doubled to 900 raw units and k capped at the e-puck2's 24 x 12 clusters
 READINGS["second"] = {**READINGS["first"], "clusters.eps_sensor": 900.0, "clusters.target": "epuck2"}
 

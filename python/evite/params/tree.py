@@ -38,10 +38,10 @@ class Phase1Params(Section):
     start_jitter_m: float = cpp_param("rollout.start_jitter_m", open=True)
     start_jitter_rad: float = cpp_param("rollout.start_jitter_rad", open=True)
     entropy: str = cpp_param("score.entropy", open=True, absent="pairs")
-    clusters: str = param("run", "whose epsilon-clusters a genome's entropy counts: one set grown over the whole run "
+    clusters: str = param("genome", "whose epsilon-clusters a genome's entropy counts: one set grown over the whole run "
                           "from every genome's trajectories, or the genome's own, grown from its trajectories alone",
                           choices=("run", "genome"), open=True, absent="run")
-    lineages: int = param(1, "independent phase-1 runs the best genomes are taken from: 1, the run itself; L, L runs "
+    lineages: int = param(5, "independent phase-1 runs the best genomes are taken from: 1, the run itself; L, L runs "
                           "seeded apart, and their bests, the best of each first, in turn (K then holds robots of "
                           "distinct lineages; each run costs a phase 1)", lo=1, open=True, absent=1, added=True)
     best_of: str = param("parents", "the best genomes phase 1 gives (Curiosity's network and the archive K's): the "
@@ -125,7 +125,7 @@ class ExperimentParams(Section):
     epochs: int = param(2000, "epochs per run; the robot restarts at the start pose each epoch", lo=1)
     snapshot_epoch: int = param(0, "the early visit map of Fig. 3 is taken after this many epochs; "
                                 "0 means a quarter of the epochs (the paper's 500 of 2,000)", lo=0)
-    phase1_runs: str = param("shared", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
+    phase1_runs: str = param("per_run", "one phase 1 shared by every run of an arena, or one seeded phase 1 per run",
                              choices=("shared", "per_run"), open=True, absent="shared")
     measure: str = param("run", "what p1 and p2 count: squares the disk covers in an epoch, squares its centre "
                          "enters in an epoch, squares covered since the run began (read at each epoch's end; run: p2 "
