@@ -381,8 +381,8 @@ def started_run(config: Config, out_dir) -> bool:
 def _run_lineages(config: Config, out: Path, *, executor, workers, resume: bool, stop_after,
                   progress: bool) -> EvolutionResult:
     """``phase1.lineages`` independent runs in ``out/lineageK/`` (each resumed from its checkpoint, or found done:
-    finished, with the config's generations), then the run's own outputs: its best genomes the lineages' bests, the best of each in turn (lineage 0's best,
-    lineage 1's, ..., then each one's second), ``phase1.parents`` of them ordered by fitness (ties: the earlier
+    finished, with the config's generations), then the run's own outputs: its best genomes the lineages' bests,
+    the best of each in turn (lineage 0's best, lineage 1's, ..., then each one's second), ``phase1.parents`` of them ordered by fitness (ties: the earlier
     taken); K their re-runs, with the run's own seeds. The log and last generation it records are those of the
     lineage its best genome comes from."""
     p1 = config.phase1
