@@ -1,7 +1,6 @@
 """A hung test fails at its timeout, named, instead of holding the suite until CI's limit (docs/testing.md)."""
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -21,11 +20,14 @@ def test_every_python_test_has_a_timeout_and_a_hung_one_fails_at_it_named(pytest
     assert "Timeout" in r.stdout and "FAILED test_hang.py::test_that_hangs" in r.stdout, r.stdout
 
 
-def test_every_cpp_test_has_a_timeout():
-    # the C++ tests of a configured build (make test and make check configure build/cpp-asan before pytest runs)
+def test_every_cpp_test_has_a_timeout(tmp_path):
+    # the C++ tests of a configured build: make test's and make check's build/cpp-asan, or one configured here
+    # (configuring is enough: ctest lists the tests without building them)
     build = ROOT / "build" / "cpp-asan"
-    if not (build / "CTestTestfile.cmake").is_file() or shutil.which("ctest") is None:
-        pytest.skip(f"no C++ test build at {build}: make cpp-test configures it")
+    if not (build / "CTestTestfile.cmake").is_file():
+        build = tmp_path / "cpp"
+        subprocess.run(["cmake", "-S", ROOT, "-B", build, "-DEVITE_BUILD_TESTS=ON", "-DEVITE_BUILD_PYTHON=OFF"],
+                       capture_output=True, text=True, timeout=300, check=True)
     r = subprocess.run(["ctest", "--show-only=json-v1"], capture_output=True, text=True, timeout=120, cwd=build,
                        check=True)
     tests = json.loads(r.stdout)["tests"]
