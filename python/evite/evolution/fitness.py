@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from evite import _core
-from evite.params import Phase1Params
+from evite.params import Phase1Params, absent_values
 
 _SCORE = _core.defaults()["score"]
 #: whose ε-clusters a genome's entropy counts (phase1.clusters)
@@ -40,8 +40,10 @@ def epsilon_count(vectors: np.ndarray, epsilon: float) -> int:
     return len(clusters)
 
 
-#: the scoring options of a fitness state saved before they were saved with it: what it was scored with then
-SAVED_BEFORE = {"sensor_space": "raw", "ir_table": "webots2022", "entropy": "pairs"}
+#: the scoring options of a fitness state saved before they were saved with it: what it was scored with then,
+#: the values of their fields before those existed
+SAVED_BEFORE = {name.split(".")[1]: v for name, v in
+                absent_values(["clusters.sensor_space", "sim.ir_table", "phase1.entropy"]).items()}
 
 
 def _check_batch(sensors: np.ndarray, motors: np.ndarray) -> None:

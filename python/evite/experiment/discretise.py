@@ -20,6 +20,7 @@ import numpy as np
 from evite import _core
 from evite.evolution.fitness import epsilon_count
 from evite.outputs import atomic_path
+from evite.params import absent_values
 from evite.readback import Array, BadFile, read_npz
 from evite.tables import sampling_boxes
 from evite.testpoints import reach
@@ -58,8 +59,9 @@ class Discretisation:
     ir_table: str = _SCORE["ir_table"]
 
 
-#: the values of a discretisation file's fields added after files were written without them
-WRITTEN_BEFORE = {"sensor_space": "raw", "ir_table": "webots2022"}
+#: the values of a discretisation file's fields added after files were written without them: their config
+#: fields' values before those existed
+WRITTEN_BEFORE = {name.split(".")[1]: v for name, v in absent_values(["clusters.sensor_space", "sim.ir_table"]).items()}
 
 
 def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,

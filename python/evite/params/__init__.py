@@ -27,14 +27,14 @@ from evite.params.readings import (DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READIN
 from evite.params.spec import Section, Spec, cpp_param, param
 from evite.params.tomlfile import (FACTS_TABLE, TOML_FORMAT, check_listed, from_toml_text, read_facts, read_folder_config,
                                    read_toml, to_toml)
-from evite.params.tree import (DISCRETISATION_FIELDS, MEASURE_NAMES, METHODS, PRIORS, SECTIONS, ClusterParams, Config, ExperimentParams,
+from evite.params.tree import (DISCRETISATION_FIELDS, absent_values, MEASURE_NAMES, METHODS, PRIORS, SECTIONS, ClusterParams, Config, ExperimentParams,
                                Phase1Params, Phase2Params, SimParams, cpp_values, field_kind, field_names, field_spec,
                                parse_value, walk)
 
 __all__ = [
     "ClusterParams", "Config", "DEFAULT_RECORD", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "MEASURE_NAMES", "METHODS", "OPEN_CHOICES", "PRIORS",
     "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
-    "add_config_flag", "add_fitness_flags", "add_flags", "add_method_param_flag", "base_of_args", "check_listed", "config_from_args",
+    "absent_values", "add_config_flag", "add_fitness_flags", "add_flags", "add_method_param_flag", "base_of_args", "check_listed", "config_from_args",
     "cpp_param", "cpp_values", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",
     "read_facts", "read_folder_config", "read_toml", "reading_values", "section_fields", "to_toml", "walk",

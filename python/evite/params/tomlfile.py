@@ -7,7 +7,7 @@ from pathlib import Path
 
 from evite.params import fitness_fields as _fitness
 from evite.params import method_fields as _methods
-from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, walk
+from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, absent_values, walk
 
 #: the format of the TOML files, written on their first line
 TOML_FORMAT = "evite-config-1"
@@ -86,7 +86,7 @@ def from_toml_text(text: str, *, source: str = "<string>") -> Config:
     if text.startswith("# evite-config-"):
         # a file evite wrote lists every field it knew: one it does not list did not exist yet, and the run had
         # that field's value of those days (a file of the user's own takes the defaults for what it leaves out)
-        values = {**{name: spec.absent for name, spec, _ in walk() if spec.absent is not None}, **values}
+        values = {**absent_values(), **values}
     try:
         return Config().with_values(values)
     except ValueError as e:

@@ -325,5 +325,12 @@ def parse_value(name: str, text: str):
         raise ValueError(f"config field '{name}' must be {what}, got {text!r}") from None
 
 
+def absent_values(names=None) -> dict:
+    """The value each field had for what was written before it existed, by dotted name (``Spec.absent``, else
+    its default, which has not changed since): of the fields named, or of every field."""
+    return {name: (spec.absent if spec.absent is not None else value) for name, spec, value in walk()
+            if names is None or name in names}
+
+
 #: the fields left out of a tree's identity (Spec.added), and the value at which they are: what runs had before them
-_ADDED = {name: (spec.absent if spec.absent is not None else value) for name, spec, value in walk() if spec.added}
+_ADDED = absent_values([name for name, spec, _ in walk() if spec.added])
