@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from evite import params, progress
-from evite.evolution.cli import add_evolve_parser
+from evite.evolution.cli import add_evolve_parser, add_probe_parser
 from evite.evolution.executors import add_executor_flags
 from evite.experiment.cli import add_parsers as add_experiment_parsers
 from evite.demo import DEMO
@@ -244,6 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
     ts.set_defaults(func=_cmd_table_show)
 
     add_evolve_parser(sub)
+    add_probe_parser(sub)
     add_experiment_parsers(sub)
     # a flag is its field's whole name: no abbreviation may stand for another field's flag (--arena, --arenas)
     p.allow_abbrev = False

@@ -80,9 +80,10 @@ def test_every_output_file_is_written_and_the_csv_parses(done):
 def test_report_rebuilds_the_folder_under_every_measure_without_rerunning_it(done, tmp_path, capsys):
     out = tmp_path / "rep"
     shutil.copytree(done, out)
-    before = {n: (out / n).read_bytes() for n in ("table1.csv", "stats.md", "measures.md")}
+    before = {n: (out / n).read_bytes() for n in ("table1.csv", "stats.md", "measures.md", "phase1.md")}
+    (out / "phase1.md").unlink()
     assert main(["report", str(out)]) == 0  # the config's measure: the folder's own report, the same bytes
-    assert {n: (out / n).read_bytes() for n in before} == before
+    assert {n: (out / n).read_bytes() for n in before} == before  # phase1.md too, from the folder's phase 1
     assert main(["report", str(out), "--measure", "all"]) == 0
     capsys.readouterr()
     for m in report.MEASURE_ORDER:

@@ -74,3 +74,88 @@ def run_evolve_command(args) -> int:
               f"actions left/straight/right {row['left']}/{row['straight']}/{row['right']}"
               + (f", pinned wheel: {row['pinned']}" if row["pinned"] else ""))
     return 0
+
+
+def add_probe_parser(subparsers) -> argparse.ArgumentParser:
+    """Adds the ``probe`` subcommand: the phase-1 fitness of reference robots under every reading of it."""
+    from evite.evolution import probe
+
+    p = subparsers.add_parser(
+        "probe",
+        help="phase 1's fitness of its best networks, the Braitenberg avoider and random wheel speeds, reading by "
+        "reading",
+        description="Scores phase 1's best networks (one per phase-1 run given), the Braitenberg avoider and random "
+        "wheel speeds, each rolled out from the phase-1 arena's start, under every reading of the entropy fitness "
+        "asked (sensor space, entropy, sensor epsilon, IR noise), and writes probe.md and probe.csv: does the fitness "
+        "rank an explorer first? (docs/evolution.md, \"What the fitness ranks first\")")
+    p.add_argument("phase1", nargs="+", help="phase-1 run folders (each with best.npz and config.toml), or folders "
+                   "holding them (a reproduction's phase1/ARENA)")
+    p.add_argument("--out", required=True, help="the folder probe.md and probe.csv are written to")
+    p.add_argument("--spaces", default=",".join(probe.SPACES), help="sensor spaces, comma-separated (default: %(default)s)")
+    p.add_argument("--entropies", default=",".join(probe.ENTROPIES),
+                   help="entropies, comma-separated (default: %(default)s)")
+    p.add_argument("--eps-factors", default=",".join(f"{f:g}" for f in probe.EPS_FACTORS),
+                   help="sensor epsilons, as factors of the runs' clusters.eps_sensor, comma-separated "
+                   "(default: %(default)s)")
+    p.add_argument("--ir-noise", default=",".join(f"{f:g}" for f in probe.NOISES),
+                   help="IR noise scales, comma-separated (default: %(default)s)")
+    p.add_argument("--worlds", type=int, default=probe.WORLDS,
+                   help="evaluations per robot, each in a world of its own (default: %(default)s)")
+    p.set_defaults(func=run_probe_command)
+    return p
+
+
+def _listed(value: str, flag: str, *, choices=None, number=False) -> list:
+    items = [v.strip() for v in value.split(",") if v.strip()]
+    if not items:
+        raise ValueError(f"{flag}: give at least one value")
+    if number:
+        try:
+            items = [float(v) for v in items]
+        except ValueError:
+            raise ValueError(f"{flag}: not a number in {value!r}") from None
+        if any(not v >= 0 for v in items):
+            raise ValueError(f"{flag}: values must be >= 0, got {value!r}")
+    elif choices is not None and (bad := [v for v in items if v not in choices]):
+        raise ValueError(f"{flag}: unknown {', '.join(bad)}; choose among {', '.join(choices)}")
+    return items
+
+
+def phase1_folders(paths) -> list[Path]:
+    """The phase-1 run folders that ``paths`` name: each a run folder (it holds best.npz) or a folder of runs
+    (its subfolders that hold one, in name order)."""
+    out = []
+    for p in map(Path, paths):
+        if (p / "best.npz").is_file():
+            out.append(p)
+        elif p.is_dir() and (runs := sorted(q for q in p.iterdir() if (q / "best.npz").is_file())):
+            out += runs
+        else:
+            raise ValueError(f"{p}: neither a phase-1 run folder (no best.npz) nor a folder of them")
+    return out
+
+
+def run_probe_command(args) -> int:
+    """Runs ``probe``: writes probe.md and probe.csv into --out, and prints the verdict line."""
+    from evite import _core
+    from evite.evolution import probe
+    from evite.outputs import write_text
+
+    spaces = _listed(args.spaces, "--spaces", choices=_core.OPTIONS["sensor_space"])
+    entropies = _listed(args.entropies, "--entropies", choices=probe.ENTROPIES)
+    factors = _listed(args.eps_factors, "--eps-factors", number=True)
+    if 0.0 in factors:
+        raise ValueError("--eps-factors: a sensor epsilon must be > 0")
+    noises = _listed(args.ir_noise, "--ir-noise", number=True)
+    if args.worlds < 1:
+        raise ValueError(f"--worlds: must be >= 1, got {args.worlds}")
+    folders = phase1_folders(args.phase1)
+    rows = probe.probe(folders, spaces=spaces, entropies=entropies, eps_factors=factors, noises=noises,
+                       worlds=args.worlds)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_text(out / "probe.csv", probe.probe_csv(rows))
+    md = write_text(out / "probe.md", probe.probe_markdown(rows, args.phase1))
+    first = sum(r["avoider_rank"] == 1 for r in rows)
+    print(f"{md}: the avoider ranks first in {first} of {len(rows)} readings ({len(folders)} phase-1 runs)")
+    return 0

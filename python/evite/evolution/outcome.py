@@ -6,7 +6,9 @@ over the last generation, between each genome's fitness and the squares its eval
 trajectories, rolled out again with the same world seeds, coverage measured); and K's motor repertoire: the share
 of its commands with a wheel at full speed, its action clusters that turn left, go straight or turn right, whether
 one wheel holds the same full speed in every cluster (then phase 2 can turn one way only), and how many distinct
-genomes K re-ran.
+genomes K re-ran; and the fitness the run's own fitness gives its best network, the Braitenberg avoider and random
+wheel speeds (evite.evolution.probe), beside the squares each covers per epoch: does the fitness rank an explorer
+first?
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
+from evite.evolution.probe import ROBOTS, reference_fitness
 from evite.params import MEASURE_NAMES
 
 #: a wheel command at or beyond this magnitude, steps/s, is at full speed (the network's tanh saturated)
@@ -98,7 +101,8 @@ def outcome(config, folder, *, motor_centres: np.ndarray | None = None) -> dict:
     which the best genome kept has been the same, or None for a log without the column), ``fitness_coverage``
     (Spearman's ρ over the last generation, or nan), ``coverage_median`` (of the last generation), K's motor
     repertoire (:func:`motor_repertoire`, over ``motor_centres``: the discretisation's action centres, or by default
-    the ε-clusters of K's motor vectors) and ``distinct_genomes`` of the ``genomes`` K re-ran."""
+    the ε-clusters of K's motor vectors), ``distinct_genomes`` of the ``genomes`` K re-ran, and the reference
+    robots' fitness and behaviour (:func:`evite.evolution.probe.reference_fitness`)."""
     from evite.evolution.archive import load_archive
     from evite.evolution.run import read_log
 
@@ -112,7 +116,8 @@ def outcome(config, folder, *, motor_centres: np.ndarray | None = None) -> dict:
             "fitness_coverage": rank_correlation(*cov) if cov is not None else float("nan"),
             "coverage_median": float(np.median(cov[1])) if cov is not None else float("nan"),
             **motor_repertoire(k.motor_vectors, centres),
-            "distinct_genomes": len({g.tobytes() for g in np.asarray(k.genomes)}), "genomes": len(k.genomes)}
+            "distinct_genomes": len({g.tobytes() for g in np.asarray(k.genomes)}), "genomes": len(k.genomes),
+            **reference_fitness(config, folder)}
 
 
 def best_network_p1(config, folder) -> tuple[float, float]:
@@ -155,7 +160,7 @@ def phase1_markdown(rows: list[dict], measure: str, *, note: str = "") -> str:
     explore."""
     head = ["arena", "run", "Curiosity p1", "random p1", "explores", "elite since", "ρ(fitness, coverage)",
             "coverage, last generation", "K at full speed", "actions left / straight / right", "pinned wheel",
-            "distinct genomes in K"]
+            "distinct genomes in K", "fitness: best / avoider / random", "squares per epoch: best / avoider / random"]
     lines = ["# Phase 1, run by run", "",
              f"Measure: {MEASURE_NAMES[measure]}. Curiosity p1 is the median over its runs' epochs of the best "
              f"network, beside random actions' in the same arena; it explores at p1 ≥ {EXPLORES_P1} above random "
@@ -165,17 +170,29 @@ def phase1_markdown(rows: list[dict], measure: str, *, note: str = "") -> str:
              "motor commands with a wheel at full speed (|v| ≥ 990 steps/s); its action clusters turning left "
              "(right wheel 100 steps/s or more faster), going straight, turning right; a wheel at 940 steps/s or "
              "more with one sign in every action cluster (phase 2 then turns one way only); the distinct genomes "
-             "K re-ran." + (f" {note}" if note else ""), "",
-             "| " + " | ".join(head) + " |", "| " + " | ".join(["---"] * 2 + ["---:"] * 8 + ["---", "---:"]) + " |"]
+             "K re-ran. Fitness: the run's own fitness (nats) of its best network, the Braitenberg avoider and "
+             "random wheel speeds, each the median of 8 evaluations from the arena's start, beside the squares "
+             "each covered per epoch (docs/evolution.md, \"What the fitness ranks first\")."
+             + (f" {note}" if note else ""), "",
+             "| " + " | ".join(head) + " |", "| " + " | ".join(["---"] * 2 + ["---:"] * 8 + ["---", "---:", "---", "---"]) + " |"]
     for r in rows:
         cells = [r["arena"], str(r["run"]), _cell(r["curiosity_p1"]), _cell(r["random_p1"]), _cell(r["explores"]),
                  _cell(r["elite_since"]), _cell(r["fitness_coverage"], 2), _cell(r["coverage_median"]),
                  f"{100 * r['full_speed']:.0f} %", f"{r['left']} / {r['straight']} / {r['right']}", _cell(r["pinned"]),
-                 f"{r['distinct_genomes']} of {r['genomes']}"]
+                 f"{r['distinct_genomes']} of {r['genomes']}",
+                 " / ".join(_cell(r[f"fitness_{k}"], 2) for k in ROBOTS),
+                 " / ".join(_cell(r[f"squares_{k}"]) for k in ROBOTS)]
         lines.append("| " + " | ".join(cells) + " |")
     measured = [r for r in rows if not np.isnan(r["curiosity_p1"])]
+    scored = [r for r in rows if not np.isnan(r["fitness_avoider"])]
     lines += ["", f"Curiosity explores in {sum(r['explores'] for r in measured)} of {len(measured)} phase-1 runs "
               f"measured; a wheel is pinned in {sum(bool(r['pinned']) for r in rows)} of {len(rows)}."]
+    if scored:
+        lines.append(f"The fitness ranks the avoider above the best network in "
+                     f"{sum(r['fitness_avoider'] > r['fitness_best'] for r in scored)} of {len(scored)} runs, and "
+                     f"above random wheel speeds in {sum(r['fitness_avoider'] > r['fitness_random'] for r in scored)}; "
+                     f"the avoider covers more squares per epoch than the best network in "
+                     f"{sum(r['squares_avoider'] > r['squares_best'] for r in scored)}.")
     return "\n".join(lines) + "\n"
 
 

@@ -508,7 +508,7 @@ def write_report(config: Config, out: Path, *, measure: str | None = None, dest:
 
 def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]:
     """What ``evite report`` does: the report of a finished reproduction folder under one measure (``None``: the
-    config's) or ``"all"``; returns the folders written. The config's measure rewrites the folder's own report,
+    config's) or ``"all"``, with its phase1.md when the folder holds its phase-1 runs; returns the folders written. The config's measure rewrites the folder's own report,
     another goes to ``FOLDER/measure-NAME/`` unless ``out`` is given.
 
     Raises:
@@ -529,9 +529,17 @@ def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]
         for m in wanted:
             dest = Path(out) if out is not None else (folder if m == config.experiment.measure
                                                        else folder / f"measure-{m}")
-            write_report(config, folder, measure=m, dest=dest, by_measure=by_measure)
+            _, results = write_report(config, folder, measure=m, dest=dest, by_measure=by_measure)
+            if _holds_its_phase1(config, folder):
+                write_phase1(config, dest, folder, results)
             written.append(dest)
     return written
+
+
+def _holds_its_phase1(config: Config, folder: Path) -> bool:
+    """Whether every phase-1 run a reproduction reads is finished inside its folder (not so for a sweep's value,
+    whose phase 1 the sweep shares)."""
+    return all((d / "best.npz").is_file() for d, _ in phase1_runs(config, folder).values())
 
 
 def sweep(name: str, values: list, configs: list[Config], out, *, executor, progress: bool = True) -> str:
