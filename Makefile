@@ -84,11 +84,14 @@ docs: venv
 docs-check: venv
 	$(VPY) mk/docs.py --check
 
-# make run's Table 1 and config as the README shows them: recorded under docs/results/, then the docs rebuilt
+# make run's Table 1, phase1.md and config as the README shows them: recorded under docs/results/, then the docs rebuilt
 record-quick: run
 	cp out/quick/table1.md docs/results/quick-table1.md
 	cp out/quick/table1.csv docs/results/quick-table1.csv
 	cp out/quick/config.toml docs/results/quick-config.toml
+	cp out/quick/phase1.md docs/results/quick-phase1.md
+	cp out/quick/fig2.png docs/img/quick-fig2.png
+	cp out/quick/fig3.png docs/img/quick-fig3.png
 	$(VPY) mk/docs.py
 
 bench: venv

@@ -267,8 +267,9 @@ def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tm
     from evite.testpoints import ENV
 
     out = tmp_path / "out"
+    # the control (evite_local) gives maze a phase 1 and its k-means
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--workers", "2", "--no-progress",
-           "--out", str(out), *ONE_PHASE1]
+           "--methods", "curiosity,im,evite,evite_local,braitenberg,random", "--out", str(out), *ONE_PHASE1]
     env = {**os.environ, ENV: "kmeans:*/phase1/maze:sensors:1"}
     with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env) as proc:
         line = proc.stderr.readline().decode()

@@ -29,7 +29,8 @@ def _tasks(config, root):
 
 @pytest.mark.parametrize("reading", ["third", "first"])
 def test_every_run_reads_its_methods_phase_1_and_runs_the_whole_tree(tmp_path, reading):
-    config = params.with_reading(params.preset("quick"), reading)
+    # the quick preset with the control too (the preset itself leaves it out)
+    config = params.with_reading(params.preset("quick"), reading).with_values({"experiment.methods": METHODS})
     assert config.experiment.arenas == ARENAS and config.experiment.methods == METHODS
     p1, items = _tasks(config, tmp_path)
     assert set(p1) == {(a, None) for a in ARENAS}  # one phase 1 per arena, shared by its runs
@@ -45,7 +46,7 @@ def test_every_run_reads_its_methods_phase_1_and_runs_the_whole_tree(tmp_path, r
 
 
 def test_with_a_phase_1_per_run_each_run_reads_its_own_seeded_one(tmp_path):
-    config = params.preset("quick")  # the default: a phase 1 per run
+    config = params.preset("quick").with_values({"experiment.methods": METHODS})  # the default: a phase 1 per run
     p1, items = _tasks(config, tmp_path)
     assert set(p1) == {(a, r) for a in ARENAS for r in range(5)}
     for (arena, r), (d, c) in p1.items():

@@ -9,8 +9,11 @@ from evite.params.tree import Config
 PRESETS: dict[str, dict] = {
     # the paper's scale: 15 runs x 2,000 epochs x 2,000 steps, 200 generations
     "full": {},
-    # the same shape, small: what `make run` runs
-    "quick": {"experiment.runs": 5, "experiment.epochs": 60, "phase1.generations": 30, "phase1.archive_epochs": 4, "clusters.restarts": 3},
+    # the same shape, small: what `make run` runs; without the control EvITE whose phase 1 ran on each target
+    # arena (evite_local: its phase 1s in graph and maze would triple phase 1's cost, most of the run's)
+    "quick": {"experiment.runs": 5, "experiment.epochs": 60, "phase1.generations": 30, "phase1.archive_epochs": 4,
+              "clusters.restarts": 3,
+              "experiment.methods": ("curiosity", "im", "evite", "braitenberg", "random")},
     # a screen of readings: phase 1 at the paper's scale, 5 runs x 200 epochs in the arena phase 1 learns in,
     # the two references beside the three methods; 3 k-means restarts, as quick has
     "screen": {"experiment.arenas": ("easy",),
