@@ -210,7 +210,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     q = sub.add_parser("params", help="every field of the configuration tree: default, unit, range, meaning")
     q.add_argument("--toml", action="store_true", help="print the defaults as a config.toml")
-    q.add_argument("--reading", choices=tuple(params.READINGS), default=None,
+    q.add_argument("--reading", choices=params.READING_NAMES, default=None,
                    help="show a named reading's values (default: the defaults, which are the chosen reading)")
     q.set_defaults(func=_cmd_params)
 

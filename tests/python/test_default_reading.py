@@ -50,7 +50,7 @@ def test_the_defaults_are_the_chosen_reading_value_for_value():
     chosen = _chosen()
     assert sorted(chosen) == ["reading", "record"]
     # the chosen reading changes nothing of the defaults, which hold the record's value of every open choice
-    assert params.READINGS[chosen["reading"]] == {}
+    assert params.reading_changes(chosen["reading"]) == {}
     record = params.read_toml(DOCS / "results" / chosen["record"])
     values = {k: record.get(k) for k in params.OPEN_CHOICES}
     assert params.reading_values(chosen["reading"]) == values == {k: params.Config().get(k) for k in values}

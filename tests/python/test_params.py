@@ -234,7 +234,23 @@ def test_a_named_reading_sets_every_open_choice_and_flags_override_it(capsys):
     assert params.from_toml_text(text) == params.with_reading(Config(), "first")
     args = build_parser().parse_args(["evolve", "--reading", "first", "--sensor-space", "log", "--out", "x"])
     c = params.config_from_args(args, Config())
-    assert c.clusters.sensor_space == "log" and c.phase1.entropy == params.READINGS["first"]["phase1.entropy"]
+    assert c.clusters.sensor_space == "log" and c.phase1.entropy == params.reading_changes("first")["phase1.entropy"]
+
+
+def test_a_reading_is_named_by_what_it_is_and_its_earlier_name_is_an_alias(capsys):
+    assert params.ALIASES == {"first": "footprint-host", "second": "footprint-eps900", "third": "shared-raw",
+                              "fourth": "distance-lineages"}
+    for alias, name in params.ALIASES.items():
+        assert params.reading_name(alias) == name and params.reading_values(alias) == params.reading_values(name)
+        args = build_parser().parse_args(["params", "--reading", alias])
+        assert args.reading == alias
+    # the earlier names, by the order they were chosen in, each name a reading of its own changes
+    assert len({tuple(sorted(params.READINGS[n].items())) for n in params.ALIASES.values()}) == 4
+    with pytest.raises(ValueError, match="unknown reading 'fifth': choose distance-lineages, shared-raw.*first = "):
+        params.reading_values("fifth")
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["params", "--reading", "fifth"])
+    assert "invalid choice: 'fifth'" in capsys.readouterr().err
 
 
 def test_the_stable_modules_name_what_the_core_binds():

@@ -38,12 +38,12 @@ from evite.readback import BadFile
 
 #: the robot's budget of (state, action) pairs at lam = 500, mu = 60 (docs/controller.md)
 ROBOT_PAIRS = 288
-#: "most seeds" of rules 1 and 2 (docs/fidelity.md, the third round): this share of the phase-1 runs, 12 of 15 or
+#: "most seeds" of rules 1 and 2 (docs/history/fidelity.md, the third round): this share of the phase-1 runs, 12 of 15 or
 #: 8 of 10
 MOST = 0.8
 
 #: the open choices on which the paper's text states a value: the values that read it literally, and its words
-#: (docs/fidelity.md, "What counts as a departure"); a field the text is silent on is not here
+#: (docs/fidelity.md, "The default reading, choice by choice"); a field the text is silent on is not here
 LITERAL: dict[str, tuple[tuple, str]] = {
     "clusters.sensor_space": (("raw",), "§3.1: s_t the sensor value vector; §4: epsilon 450"),
     "clusters.kmeans_input": (("vectors", "unique"), "§3.2: k-means \"launched on the set of sensor vectors\""),
@@ -300,7 +300,7 @@ MECHANISM_FIGURES = ("top_state_share", "net_cm_per_100", "p1_run_10")
 
 
 def choose(rows: list[dict]) -> tuple[str | None, list[dict]]:
-    """The rule of docs/fidelity.md's third round: the readings that pass rules 1 (Curiosity explores on most
+    """The rule of the third round (docs/history/fidelity.md): the readings that pass rules 1 (Curiosity explores on most
     phase-1 runs), 2 (K turns both ways on most phase-1 runs), 3 (phase 2 leaves babbling) and 4 (the tables fit
     the robot) are the candidates; when none passes all four, those that pass the most of them, taken in that
     order. Among the candidates: the fewest departures from the text, then the fewest changed fields from the

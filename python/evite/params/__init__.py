@@ -22,8 +22,8 @@ public names are all here.
 
 from evite.params.flags import (add_config_flag, add_fitness_flags, add_flags, add_method_param_flag, base_of_args,
                                 config_from_args, flag, flag_values, help_text, section_fields)
-from evite.params.readings import (DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READINGS, preset, reading_values,
-                                   with_reading)
+from evite.params.readings import (ALIASES, DEFAULT_RECORD, OPEN_CHOICES, PRESETS, READING_NAMES, READINGS, preset,
+                                   reading_changes, reading_name, reading_values, with_reading)
 from evite.params.spec import Section, Spec, cpp_param, param
 from evite.params.tomlfile import (FACTS_TABLE, TOML_FORMAT, check_listed, from_toml_text, read_facts, read_folder_config,
                                    read_toml, to_toml)
@@ -33,10 +33,10 @@ from evite.params.tree import (DISCRETISATION_FIELDS, absent_values, MEASURE_NAM
 
 __all__ = [
     "ClusterParams", "Config", "DEFAULT_RECORD", "DISCRETISATION_FIELDS", "ExperimentParams", "FACTS_TABLE", "MEASURE_NAMES", "METHODS", "OPEN_CHOICES", "PRIORS",
-    "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
+    "PRESETS", "Phase1Params", "Phase2Params", "READINGS", "READING_NAMES", "ALIASES", "SECTIONS", "Section", "SimParams", "Spec", "TOML_FORMAT",
     "absent_values", "add_config_flag", "add_fitness_flags", "add_flags", "add_method_param_flag", "base_of_args", "check_listed", "config_from_args",
     "cpp_param", "cpp_values", "field_kind",
     "field_names", "field_spec", "flag", "flag_values", "from_toml_text", "help_text", "param", "parse_value", "preset",
-    "read_facts", "read_folder_config", "read_toml", "reading_values", "section_fields", "to_toml", "walk",
+    "read_facts", "read_folder_config", "read_toml", "reading_changes", "reading_name", "reading_values", "section_fields", "to_toml", "walk",
     "with_reading",
 ]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from evite.params.readings import READINGS, with_reading
+from evite.params.readings import READING_NAMES, with_reading
 from evite.params.tomlfile import read_toml
 from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, field_kind, field_spec, parse_value
 
@@ -116,7 +116,7 @@ def section_fields(*sections: str, top: bool = True) -> list[str]:
 def add_config_flag(parser) -> None:
     parser.add_argument("--config", metavar="FILE",
                         help="start from the tree in FILE (a run folder's config.toml, or the folder); flags override it")
-    parser.add_argument("--reading", choices=tuple(READINGS), default=None,
+    parser.add_argument("--reading", choices=READING_NAMES, default=None,
                         help="set every open modelling choice as a named reading does (docs/fidelity.md; without it "
                         "the defaults, which are the chosen reading, or the --config file's values); flags override it")
 

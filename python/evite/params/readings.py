@@ -47,34 +47,52 @@ OPEN_CHOICES = _open_choices()
 #: changes the field tables' defaults, that file and the record in one commit
 DEFAULT_RECORD = "fourth-full-config.toml"
 
-#: named readings of the paper, each as its changes to the defaults. The defaults are the reading the fidelity
-#: screen's third round chose (``fourth``: docs/fidelity.md); ``first`` is the project's first reading, under which
-#: the results before the screen were made, and reruns them byte for byte; ``second`` and ``third`` are the ones
-#: the screen's first and second rounds chose.
+#: named readings of the paper, each as its changes to the defaults, named by what sets it apart. The defaults are
+#: ``distance-lineages``, the reading the fidelity screen chose last (docs/fidelity.md); ``footprint-host`` is the
+#: project's first reading, under which the results before the screen were made, and reruns them byte for byte;
+#: ``footprint-eps900`` and ``shared-raw`` are the ones the screen chose before (docs/history/fidelity.md).
 READINGS: dict[str, dict] = {
     # one phase 1 per run, K from the best robots of five independent phase-1 runs, each genome's entropy over its
     # own epsilon-clusters of sensor vectors in the distance space
-    "fourth": {},
+    "distance-lineages": {},
     # p1 and p2 counted over the run, the 64 ms control step that crosses the arena in the text's 175 steps,
     # phase 1's entropy over the sensor clusters alone, k capped at the e-puck2's 24 x 12 clusters; one phase 1
     # shared by the runs, one lineage, clusters over the whole run, raw IR values
-    "third": {"experiment.phase1_runs": "shared", "phase1.lineages": 1, "phase1.clusters": "run",
-              "clusters.sensor_space": "raw"},
+    "shared-raw": {"experiment.phase1_runs": "shared", "phase1.lineages": 1, "phase1.clusters": "run",
+                   "clusters.sensor_space": "raw"},
 }
-#: p1 and p2 per epoch, Webots' 32 ms basic time step, phase 1's entropy over sensori-motor pairs, k the
-#: epsilon-cluster counts
-READINGS["first"] = {**READINGS["third"], "experiment.measure": "footprint", "sim.time_step": 0.032,
-                     "phase1.entropy": "pairs", "clusters.target": "host"}
+#: p1 and p2 per epoch (the disk's footprint), Webots' 32 ms basic time step, phase 1's entropy over sensori-motor
+#: pairs, k the epsilon-cluster counts (the host build's capacities)
+READINGS["footprint-host"] = {**READINGS["shared-raw"], "experiment.measure": "footprint", "sim.time_step": 0.032,
+                              "phase1.entropy": "pairs", "clusters.target": "host"}
 #: the first reading with the sensor epsilon doubled to 900 raw units and k capped at the e-puck2's 24 x 12 clusters
-READINGS["second"] = {**READINGS["first"], "clusters.eps_sensor": 900.0, "clusters.target": "epuck2"}
+READINGS["footprint-eps900"] = {**READINGS["footprint-host"], "clusters.eps_sensor": 900.0, "clusters.target": "epuck2"}
+
+#: the readings' earlier names, by the order they were chosen in, kept as aliases
+ALIASES: dict[str, str] = {"first": "footprint-host", "second": "footprint-eps900", "third": "shared-raw",
+                           "fourth": "distance-lineages"}
+#: every name ``--reading`` takes: the readings' names, then their aliases
+READING_NAMES = (*READINGS, *ALIASES)
+
+
+def reading_name(name: str) -> str:
+    """A reading's name, given it or its alias."""
+    name = ALIASES.get(name, name)
+    if name not in READINGS:
+        raise ValueError(f"unknown reading '{name}': choose {', '.join(READINGS)} (or an alias: "
+                         f"{', '.join(f'{a} = {n}' for a, n in ALIASES.items())})")
+    return name
+
+
+def reading_changes(name: str) -> dict:
+    """A named reading's (or alias's) changes to the defaults."""
+    return READINGS[reading_name(name)]
 
 
 def reading_values(name: str) -> dict:
-    """The value of every open choice under a named reading: the defaults' with the reading's changes."""
-    if name not in READINGS:
-        raise ValueError(f"unknown reading '{name}': choose {', '.join(READINGS)}")
+    """The value of every open choice under a named reading (or its alias): the defaults' with its changes."""
     defaults = Config()
-    return {**{k: defaults.get(k) for k in OPEN_CHOICES}, **READINGS[name]}
+    return {**{k: defaults.get(k) for k in OPEN_CHOICES}, **reading_changes(name)}
 
 
 def with_reading(config: Config, name: str | None) -> Config:
