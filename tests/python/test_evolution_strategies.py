@@ -8,7 +8,7 @@ from evite.evolution.es import PlusSelectionES
 
 STRATEGIES = [
     lambda seed=0: PlusSelectionES(dim=6, parents=2, offspring=6, seed=seed, init_scale=1.0, sigma0=0.5),
-    lambda seed=0: CMAES(dim=6, offspring=6, parents=2, seed=seed),
+    lambda seed=0: CMAES(dim=6, offspring=6, parents=2, seed=seed, init_scale=1.0),
 ]
 
 
@@ -92,7 +92,7 @@ def test_state_dict_round_trip_continues_identically(make):
 
 def test_cmaes_leaves_numpy_global_state_alone():
     before = np.random.get_state()[1].copy()
-    s = CMAES(dim=6, offspring=6, parents=2, seed=0)
+    s = CMAES(dim=6, offspring=6, parents=2, seed=0, init_scale=1.0)
     x = s.ask()
     s.tell(-np.sum(x**2, 1))
     np.testing.assert_array_equal(np.random.get_state()[1], before)

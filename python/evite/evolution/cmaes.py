@@ -21,12 +21,14 @@ class CMAES:
         dim: genome length.
         offspring: population size.
         seed: seeds every draw.
-        sigma0: initial step size (the std of generation 0 around x0).
+        init_scale: the std of generation 0 around x0, which is CMA-ES's initial step size (its ``sigma0``): the
+            tree's ``phase1.init_scale``, as the plus-selection ES's generation 0 is N(0, init_scale²). The ES's own
+            initial mutation step (``phase1.sigma0``) has no counterpart here.
         x0: initial mean; zeros if not given.
         parents: how many best genomes best() returns.
     """
 
-    def __init__(self, *, dim: int, offspring: int, seed: int, sigma0: float = 1.0, x0=None, parents: int):
+    def __init__(self, *, dim: int, offspring: int, seed: int, init_scale: float, x0=None, parents: int):
         import cma
 
         if dim < 2:
@@ -34,10 +36,10 @@ class CMAES:
         if offspring < 2 or not 1 <= parents <= offspring:
             raise ValueError(f"need offspring >= 2 and 1 <= parents <= offspring, got offspring={offspring}, "
                              f"parents={parents}")
-        if not sigma0 > 0:
-            raise ValueError(f"sigma0 must be > 0, got {sigma0}")
+        if not init_scale > 0:
+            raise ValueError(f"init_scale must be > 0, got {init_scale}")
         self.dim, self.n_offspring, self.n_parents = int(dim), int(offspring), int(parents)
-        self.seed, self.sigma0 = int(seed), float(sigma0)
+        self.seed, self.init_scale = int(seed), float(init_scale)
         self._x0 = np.zeros(self.dim) if x0 is None else np.asarray(x0, float)
         if self._x0.shape != (self.dim,):
             raise ValueError(f"x0 must have shape ({self.dim},), got {self._x0.shape}")
@@ -56,7 +58,7 @@ class CMAES:
             "tolstagnation": np.inf,
             "tolflatfitness": np.inf,
         }
-        self._es = cma.CMAEvolutionStrategy(self._x0, self.sigma0, opts)
+        self._es = cma.CMAEvolutionStrategy(self._x0, self.init_scale, opts)
         self._pending: list | None = None
         self._history: list[np.ndarray] = []
         self._last_x = np.zeros((0, self.dim), np.float32)

@@ -73,7 +73,8 @@ def make_strategy(config: Config):
     if p.algo == "es":
         return PlusSelectionES(dim=_core.GENOME_SIZE, parents=p.parents, offspring=p.offspring, seed=config.seed,
                               init_scale=p.init_scale, sigma0=p.sigma0, reevaluate_parents=p.reevaluate_parents)
-    return CMAES(dim=_core.GENOME_SIZE, offspring=p.offspring, parents=p.parents, seed=config.seed, sigma0=p.init_scale)
+    return CMAES(dim=_core.GENOME_SIZE, offspring=p.offspring, parents=p.parents, seed=config.seed,
+                 init_scale=p.init_scale)
 
 
 @dataclasses.dataclass
