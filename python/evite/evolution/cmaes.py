@@ -25,7 +25,8 @@ class CMAES:
             tree's ``phase1.init_scale``, as the plus-selection ES's generation 0 is N(0, init_scale²). The ES's own
             initial mutation step (``phase1.sigma0``) has no counterpart here.
         x0: initial mean; zeros if not given.
-        parents: how many best genomes best() returns.
+        parents: how many best genomes best() returns (at most ``offspring``: the tree's rule, checked with
+            phase1.parents; with more, best() returns the whole last generation).
     """
 
     def __init__(self, *, dim: int, offspring: int, seed: int, init_scale: float, x0=None, parents: int):
@@ -33,9 +34,8 @@ class CMAES:
 
         if dim < 2:
             raise ValueError(f"CMA-ES needs dim >= 2, got {dim}")
-        if offspring < 2 or not 1 <= parents <= offspring:
-            raise ValueError(f"need offspring >= 2 and 1 <= parents <= offspring, got offspring={offspring}, "
-                             f"parents={parents}")
+        if offspring < 2 or parents < 1:
+            raise ValueError(f"need offspring >= 2 and parents >= 1, got offspring={offspring}, parents={parents}")
         if not init_scale > 0:
             raise ValueError(f"init_scale must be > 0, got {init_scale}")
         self.dim, self.n_offspring, self.n_parents = int(dim), int(offspring), int(parents)

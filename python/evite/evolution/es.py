@@ -43,7 +43,8 @@ class PlusSelectionES:
 
     Args:
         dim: genome length.
-        parents: parents kept.
+        parents: parents kept (at most ``offspring``: the tree's rule, checked with phase1.parents; with more,
+            generation 0 keeps all its offspring).
         offspring: offspring per generation.
         seed: seeds every draw.
         init_scale: std of generation 0's genomes.
@@ -56,8 +57,8 @@ class PlusSelectionES:
                  reevaluate_parents: bool = False):
         if dim < 1:
             raise ValueError(f"dim must be >= 1, got {dim}")
-        if not 1 <= parents <= offspring:
-            raise ValueError(f"need 1 <= parents <= offspring, got parents={parents}, offspring={offspring}")
+        if parents < 1 or offspring < 1:
+            raise ValueError(f"need parents >= 1 and offspring >= 1, got parents={parents}, offspring={offspring}")
         if not (init_scale > 0 and sigma0 > 0):
             raise ValueError(f"init_scale and sigma0 must be > 0, got {init_scale}, {sigma0}")
         self.dim, self.n_parents, self.n_offspring, self.seed = int(dim), int(parents), int(offspring), int(seed)
