@@ -38,10 +38,14 @@ EMB_HEADERS  := $(wildcard cpp/random/include/evite/random/*.hpp cpp/fields/incl
 EMB_QEMU     := qemu-system-arm -machine netduinoplus2 -display none -monitor none -serial none \
                 -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost
 
+# the e-puck2's capacities n_s x n_a x lambda x mu, read from the one file that holds them
+EPUCK2_CAPACITIES_FILE := cpp/controller/include/evite/controller/epuck2_capacities.hpp
+EPUCK2_CONFIG := $(shell awk '$$1 ~ /^.define$$/ && $$2 ~ /^EVITE_EPUCK2_/ { v[$$2] = $$3 } END { printf "%sx%sx%sx%s", v["EVITE_EPUCK2_MAX_S"], \
+                   v["EVITE_EPUCK2_MAX_A"], v["EVITE_EPUCK2_LAMBDA"], v["EVITE_EPUCK2_MU"] }' $(EPUCK2_CAPACITIES_FILE))
 # the processor-in-the-loop firmware: n_s x n_a x lambda x mu configurations
-# of docs/controller.md that fit the e-puck2, and the one run under QEMU
-PIL_CONFIGS  ?= 24x12x500x60 18x16x500x60 32x9x500x60
-PIL_QEMU_CONFIG ?= 24x12x500x60
+# of docs/controller.md that fit the e-puck2 (its own first), and the one run under QEMU
+PIL_CONFIGS  ?= $(EPUCK2_CONFIG) 18x16x500x60 32x9x500x60
+PIL_QEMU_CONFIG ?= $(EPUCK2_CONFIG)
 PIL_SOURCES  := cpp/embedded/startup.cpp cpp/embedded/main_pil.cpp
 PIL_LDS      := cpp/embedded/epuck2.ld cpp/embedded/netduinoplus2.ld cpp/embedded/stm32f4_pil_sections.ld
 PIL_EPOCHS   ?= 3
@@ -132,7 +136,8 @@ pil-check: venv $(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf
 	  --seed $(PIL_SEED) --out $(PIL_DIR)/phase1 --no-progress > $(PIL_DIR)/evolve.log
 	$(VENV)/bin/evite explore --methods evite --target epuck2 --arenas easy --phase1 $(PIL_DIR)/phase1 \
 	  --epochs 20 --steps 2000 --restarts 1 --seed $(PIL_SEED) --out $(PIL_DIR)/explore > $(PIL_DIR)/explore.log
-	EVITE_PIL_FIRMWARE=$(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf sh mk/pil-check.sh $(VENV)/bin/evite-controller \
+	EVITE_PIL_FIRMWARE=$(EMB_DIR)/pil-qemu-$(PIL_QEMU_CONFIG).elf EVITE_PIL_MAX_S=$(firstword $(subst x, ,$(PIL_QEMU_CONFIG))) \
+	  sh mk/pil-check.sh $(VENV)/bin/evite-controller \
 	  $(PIL_DIR) arenas/easy.arena $(PIL_EPOCHS) $(PIL_STEPS) $(PIL_SEED)
 
 # clang, and the runtime of libFuzzer and the sanitizers (only a Recommends of clang in Debian 12)

@@ -6,9 +6,11 @@
 # update whose CRC is wrong (and run on unchanged, so the bytes stay the
 # same) and a table larger than it was built for, saying which size. The
 # table must drive all three modes (babbling, curious, exploratory).
-#   usage: pil-check.sh EVITE_CONTROLLER DIR ARENA EPOCHS STEPS SEED   (EVITE_PIL_FIRMWARE set)
+#   usage: pil-check.sh EVITE_CONTROLLER DIR ARENA EPOCHS STEPS SEED
+#   (EVITE_PIL_FIRMWARE set, and EVITE_PIL_MAX_S, its n_s capacity, below 40)
 set -eu
 bin=$1 dir=$2 arena=$3 epochs=$4 steps=$5 seed=$6
+max_s=${EVITE_PIL_MAX_S:?the n_s capacity of the firmware}
 table=$dir/explore/tables.evtab
 py=$(dirname "$bin")/python
 fail() { echo "pil-check: $*" >&2; exit 1; }
@@ -61,5 +63,5 @@ PY
 if "$bin" pil --table "$dir/too-large.evtab" --arena "$arena" --epochs 1 --steps 1 --seed 0 > /dev/null 2> "$dir/too-large.err"; then
   fail "a table of 40 sensor clusters was accepted"
 fi
-grep -q "table needs n_s = 40 > 24 compiled" "$dir/too-large.err" || { cat "$dir/too-large.err" >&2; fail "no reason for the refusal"; }
+grep -q "table needs n_s = 40 > $max_s compiled" "$dir/too-large.err" || { cat "$dir/too-large.err" >&2; fail "no reason for the refusal"; }
 echo "pil-check: $(cat "$dir/too-large.err")"

@@ -15,6 +15,7 @@
 #include "bindings/options.hpp"
 #include "evite/controller/benchmark.hpp"
 #include "evite/controller/controller.hpp"
+#include "evite/controller/epuck2_capacities.hpp"
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_file.hpp"
 #include "evite/controller/table_fit.hpp"
@@ -478,6 +479,8 @@ vectors 2 (wheel speeds, steps/s). Modes are 0 babbling, 1 curious,
       "Raw IR readings (N, 8) in a sensor space, float32 (N, 8): 'raw' as they are, 'distance' "
       "4095 (1 - d / 0.07) with d the distance on ir_table's noise-free curve, 'log' 4095 ln(1 + raw) / ln(4096).");
   m.attr("TABLE_FORMAT_VERSION") = ctl::table::kVersion;
+  // evite/controller/epuck2_capacities.hpp, for evite.target.EPUCK2
+  m.attr("EPUCK2") = py::make_tuple(EVITE_EPUCK2_MAX_S, EVITE_EPUCK2_MAX_A, EVITE_EPUCK2_LAMBDA, EVITE_EPUCK2_MU);
   bind_table_format(m);
   m.def("bench_controller", &bench_controller, py::arg("n_s") = 30, py::arg("n_a") = 16, py::arg("steps") = 1000000L,
         py::arg("seed") = 0u, "Nanoseconds per controller step (decide + update), GIL released.");

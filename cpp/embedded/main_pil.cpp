@@ -5,13 +5,15 @@
 // (cpp/embedded/wire.hpp, docs/controller.md "Processor in the loop").
 //
 // Capacities are fixed at build time (EVITE_PIL_MAX_S, _MAX_A, _LAMBDA,
-// _MU); the S(i, j) windows fill the CCM first and continue in SRAM, the
+// _MU; the e-puck2's, evite/controller/epuck2_capacities.hpp, when not
+// given); the S(i, j) windows fill the CCM first and continue in SRAM, the
 // rest of the controller is in SRAM.
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
 #include "evite/controller.hpp"
+#include "evite/controller/epuck2_capacities.hpp"
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_fit.hpp"
 #include "firmware.hpp"
@@ -21,16 +23,16 @@
 #include "wire.hpp"
 
 #ifndef EVITE_PIL_MAX_S
-#define EVITE_PIL_MAX_S 24
+#define EVITE_PIL_MAX_S EVITE_EPUCK2_MAX_S
 #endif
 #ifndef EVITE_PIL_MAX_A
-#define EVITE_PIL_MAX_A 12
+#define EVITE_PIL_MAX_A EVITE_EPUCK2_MAX_A
 #endif
 #ifndef EVITE_PIL_LAMBDA
-#define EVITE_PIL_LAMBDA 500
+#define EVITE_PIL_LAMBDA EVITE_EPUCK2_LAMBDA
 #endif
 #ifndef EVITE_PIL_MU
-#define EVITE_PIL_MU 60
+#define EVITE_PIL_MU EVITE_EPUCK2_MU
 #endif
 // bytes of the CCM given to windows (the linker fails if they do not fit)
 #ifndef EVITE_PIL_CCM_WINDOW_BYTES

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "evite/controller/epuck2_capacities.hpp"
 #include "flash_slots.hpp"
 #include "sim/arena.hpp"
 #include "sim/coverage.hpp"
@@ -37,14 +38,20 @@ namespace evite::tools {
 
 namespace {
 
+#define EVITE_PIL_TEXT(x) #x
+#define EVITE_PIL_NUMBER(x) EVITE_PIL_TEXT(x)
+// what `make embedded` builds for QEMU, from the repository's root: the firmware of the e-puck2's capacities
+#define EVITE_PIL_DEFAULT_FIRMWARE                                                                   \
+  "build/embedded/pil-qemu-" EVITE_PIL_NUMBER(EVITE_EPUCK2_MAX_S) "x" EVITE_PIL_NUMBER(EVITE_EPUCK2_MAX_A) "x" \
+      EVITE_PIL_NUMBER(EVITE_EPUCK2_LAMBDA) "x" EVITE_PIL_NUMBER(EVITE_EPUCK2_MU) ".elf"
+
 constexpr const char* kPilUsage =
     "usage: evite-controller pil --table FILE --arena ARENA_FILE --epochs E --seed S [--steps T (2000)]\n"
-    "         [--firmware ELF ($EVITE_PIL_FIRMWARE, else build/embedded/pil-qemu-24x12x500x60.elf)]\n"
+    "         [--firmware ELF ($EVITE_PIL_FIRMWARE, else " EVITE_PIL_DEFAULT_FIRMWARE ")]\n"
     "         [--qemu BIN (qemu-system-arm)] [--update FILE --update-epoch K]\n"
     "         [--icount] [--timeout SECONDS (60)]\n";
 
-// what `make embedded` builds for QEMU, from the repository's root
-constexpr const char* kDefaultFirmware = "build/embedded/pil-qemu-24x12x500x60.elf";
+constexpr const char* kDefaultFirmware = EVITE_PIL_DEFAULT_FIRMWARE;
 
 [[noreturn]] void fail(const std::string& msg, int code = 2) {
   std::fprintf(stderr, "evite-controller pil: %s\n", msg.c_str());

@@ -1,14 +1,17 @@
 // The robot's side of a firmware on the EvITE controller: a controller of the e-puck2's capacities (24 sensor and
-// 12 action clusters, lambda 500, mu 60; docs/controller.md) in static storage, loaded from a table file's bytes
-// (flash) and stepped once per control step by the firmware's loop. No heap, no exceptions.
+// 12 action clusters, lambda 500, mu 60: evite/controller/epuck2_capacities.hpp; docs/controller.md) in static
+// storage, loaded from a table file's bytes (flash) and stepped once per control step by the firmware's loop. No
+// heap, no exceptions.
 #include <cstddef>
 #include <cstdint>
 
+#include "evite/controller/epuck2_capacities.hpp"
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_file.hpp"
 
 namespace {
-using RobotController = evite::ctl::Controller<24, 12, 500, 60>;
+using RobotController =
+    evite::ctl::Controller<EVITE_EPUCK2_MAX_S, EVITE_EPUCK2_MAX_A, EVITE_EPUCK2_LAMBDA, EVITE_EPUCK2_MU>;
 RobotController g_controller(0);
 }  // namespace
 

@@ -11,6 +11,9 @@ fits a build when each is at most the build's capacity.
 - ``epuck2``: the e-puck2's STM32F407 firmware, n_s ≤ 24, n_a ≤ 12
   (n_s · n_a = 288), λ ≤ 500, μ ≤ 60, which with its windows split between
   the 128 KB SRAM and the 64 KB CCM fits the robot (docs/controller.md).
+  These four are written once, in
+  ``cpp/controller/include/evite/controller/epuck2_capacities.hpp``; the
+  core gives them as ``_core.EPUCK2``.
 - ``SxAxLxM`` (e.g. ``32x9x500x60``): a firmware built with those capacities.
 
 For a firmware target the rule is k-means with k capped: n_a = min(ε-clusters
@@ -84,8 +87,9 @@ def host() -> Target:
     return Target("host", c.MAX_SENSOR_CLUSTERS, c.MAX_ACTION_CLUSTERS, c.MAX_LAMBDA, c.MAX_MU, cap=False)
 
 
-#: the e-puck2 firmware's capacities: make embedded links this configuration for the robot and runs it under QEMU
-EPUCK2 = Target("epuck2", 24, 12, 500, 60, cap=True)
+#: the e-puck2 firmware's capacities (epuck2_capacities.hpp, through the core): make embedded links this
+#: configuration for the robot and runs it under QEMU
+EPUCK2 = Target("epuck2", *_core.EPUCK2, cap=True)
 
 TARGET_NAMES = ("host", "epuck2")
 

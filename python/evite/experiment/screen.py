@@ -35,9 +35,10 @@ from evite.experiment.layout import CONFIG_REMEDY
 from evite.experiment.report import MEASURE_NAMES
 from evite.outputs import write_text
 from evite.readback import BadFile
+from evite.target import EPUCK2
 
-#: the robot's budget of (state, action) pairs at lam = 500, mu = 60 (docs/controller.md)
-ROBOT_PAIRS = 288
+#: the robot's budget of (state, action) pairs at lam = 500, mu = 60: the e-puck2 build's n_s x n_a (docs/controller.md)
+ROBOT_PAIRS = EPUCK2.max_sensor_clusters * EPUCK2.max_action_clusters
 #: "most seeds" of rules 1 and 2 (docs/fidelity.md, the third round): this share of the phase-1 runs, 12 of 15 or
 #: 8 of 10
 MOST = 0.8

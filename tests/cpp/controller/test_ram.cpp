@@ -6,12 +6,15 @@
 
 #include "check.hpp"
 #include "evite/controller/controller.hpp"
+#include "evite/controller/epuck2_capacities.hpp"
 
 using evite::ctl::Controller;
 
 inline constexpr unsigned long kEpuck2Ram = 192ul * 1024ul;  // STM32F407: 128 KB SRAM + 64 KB CCM
 
-static_assert(sizeof(Controller<24, 12, 500, 60>) <= kEpuck2Ram, "24 x 12 (288 pairs) must fit");
+// the e-puck2 firmware's own capacities, then the other configurations of 288 pairs
+using Epuck2 = Controller<EVITE_EPUCK2_MAX_S, EVITE_EPUCK2_MAX_A, EVITE_EPUCK2_LAMBDA, EVITE_EPUCK2_MU>;
+static_assert(sizeof(Epuck2) <= kEpuck2Ram, "the e-puck2's capacities must fit its RAM");
 static_assert(sizeof(Controller<18, 16, 500, 60>) <= kEpuck2Ram, "18 x 16 (288 pairs) must fit");
 static_assert(sizeof(Controller<32, 9, 500, 60>) <= kEpuck2Ram, "32 x 9 (288 pairs) must fit");
 
