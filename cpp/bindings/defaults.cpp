@@ -13,6 +13,7 @@
 #include "evite/controller/controller.hpp"
 #include "evite/controller/host.hpp"
 #include "evite/controller/table_fit.hpp"
+#include "evite/robot/sensor_model.hpp"
 #include "evolution/evaluation.hpp"
 #include "sim/world.hpp"
 
@@ -86,6 +87,10 @@ void bind_defaults(py::module_& m) {
         options[f.name] = names;
       }
   m.attr("OPTIONS") = options;
+  py::tuple model(robot::kSensorModelFieldCount);
+  for (int k = 0; k < robot::kSensorModelFieldCount; ++k) model[k] = robot::kSensorModelFields[k];
+  // the fields of evite/robot/sensor_model.hpp: one concept in every struct that holds them
+  m.attr("SENSOR_MODEL") = model;
   m.def(
       "check_params",
       [](const std::string& name, const py::dict& values) -> py::object {

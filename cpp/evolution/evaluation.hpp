@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "evite/robot/ir.hpp"
+#include "evite/robot/sensor_model.hpp"
 #include "sim/arena.hpp"
 #include "evolution/epsilon_clusters.hpp"
 #include "sim/runner.hpp"
@@ -74,13 +75,10 @@ constexpr const char* option_name(Phase1Entropy e) {
 }
 constexpr int option_count(Phase1Entropy) { return kPhase1EntropyCount; }
 
-/// How trajectories are scored, one line each: name, type, default, range, unit, meaning.
+/// How trajectories are scored, one line each: name, type, default, range, unit, meaning; first the sensor
+/// model's fields (evite/robot/sensor_model.hpp), the sensor space distance by default, the IR table the rollouts'.
 #define EVITE_SCORE_FIELDS(F)                                                                                      \
-  F(sensor_space, robot::SensorSpace, robot::SensorSpace::Distance, fields::kOptions, "",                           \
-    "the space sensor vectors are clustered in: raw IR values, linear in distance (the IR table inverted), or log "  \
-    "of the raw value")                                                                                             \
-  F(ir_table, robot::IrTable, robot::IrTable::Webots2022, fields::kOptions, "",                                      \
-    "the IR table whose noise-free curve the distance space inverts (the rollouts' table)")                         \
+  EVITE_SENSOR_MODEL_FIELDS(F, ::evite::robot::SensorSpace::Distance, , )                                           \
   F(entropy, Phase1Entropy, Phase1Entropy::Sensor, fields::kOptions, "",                                            \
     "the fitness's entropy: of (sensor, motor) cluster pairs, of the sensor clusters alone, or the sum of both "     \
     "spaces' entropies")

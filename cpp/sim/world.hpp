@@ -13,6 +13,7 @@
 #include "sim/rng.hpp"
 #include "evite/fields/field.hpp"
 #include "evite/robot/ir.hpp"
+#include "evite/robot/sensor_model.hpp"
 
 class b2World;
 class b2Body;
@@ -43,16 +44,16 @@ inline constexpr double kMaxTimeStep = 0.25;
 inline constexpr double kDefaultTimeStep = 2 * epuck::kControlStep;
 
 /// The options of a world that a run chooses, one line each: name, type,
-/// default, range, unit, meaning (evite/fields/field.hpp). A World and a
-/// phase-1 rollout (evolution::RolloutDef) both hold them; World checks them.
+/// default, range, unit, meaning (evite/fields/field.hpp); the IR table is
+/// the sensor model's (evite/robot/sensor_model.hpp). A World and a phase-1
+/// rollout (evolution::RolloutDef) both hold them; World checks them.
 #define EVITE_WORLD_OPTIONS(F)                                                                                     \
   F(time_step, double, kDefaultTimeStep, (fields::Range{0, kMaxTimeStep, true, nullptr}), "s",                  \
     "duration of a control step: one IR reading, one wheel command, one world step")                               \
   F(motor_noise, double, 0.05, fields::at_least(0), "fraction of the command", "std of each wheel speed's noise")  \
   F(ir_noise_scale, double, 1.0, fields::at_least(0), "",                                                          \
     "multiplies the IR lookup table's noise fractions (0: noise-free)")                                            \
-  F(ir_table, robot::IrTable, robot::IrTable::Webots2022, fields::kOptions, "",                                     \
-    "the IR lookup table: Webots R2022's with its noise, or Webots 6-7's noise-free one")                           \
+  EVITE_SENSOR_MODEL_IR_TABLE(F, )                                                                                \
   F(contact, Contact, Contact::Slide, fields::kOptions, "",                                                          \
     "how the disk meets a wall: it slides along it, its wheels grip (no sideways slip), or Coulomb friction")      \
   F(wall_friction, double, 1.0, fields::at_least(0), "",                                                           \

@@ -80,14 +80,38 @@ def test_the_trees_cpp_fields_are_the_tables_lines():
     assert [f.split(".")[1] for f in params.field_names() if f.startswith("sim.")] == ["steps", *_names("world")]
     for struct in STRUCTS:
         values = params.cpp_values(c, struct)
-        assert values == {k: _core.defaults()[struct][k] for k in values}, struct
-    # the controller's sensor space and IR table are the tree's scoring and world's (clusters.sensor_space, sim.ir_table)
-    assert set(params.cpp_values(c, "controller")) | {"sensor_space", "ir_table"} == set(_names("controller"))
+        # each at the default of the C++ field the tree's field is (a sensor-model field: of the struct the tree names)
+        owner = {spec.cpp_field()[1]: spec.cpp_field()[0] for _, spec, _ in params.walk() if spec.source
+                 and (spec.cpp_field()[0] == struct or spec.cpp_field()[1] in _core.SENSOR_MODEL)}
+        assert values == {k: _core.defaults()[owner[k]][k] for k in values}, struct
+    # the tree gives every field of the controller, its sensor space and IR table those of the scoring and the world
+    # (clusters.sensor_space, sim.ir_table), which the scoring holds too
+    assert sorted(params.cpp_values(c, "controller")) == sorted(_names("controller"))
+    assert {k: params.cpp_values(c, s)[k] for s in ("score", "controller") for k in _core.SENSOR_MODEL} == {
+        "sensor_space": c.clusters.sensor_space, "ir_table": c.sim.ir_table}
     for name, spec, _ in params.walk():
         if spec.source:
             struct, field = spec.cpp_field()
             d = next(d for d in _core.FIELDS[struct] if d["name"] == field)
             assert spec.range_text() == d["range"] and spec.unit == d["unit"], name
+
+
+def test_the_sensor_model_is_declared_once_for_every_struct_that_holds_it():
+    # evite/robot/sensor_model.hpp: the world holds the IR table, phase 1's scoring and the controller both fields
+    assert _core.SENSOR_MODEL == ("sensor_space", "ir_table")
+    holders = {struct: {d["name"]: d for d in _core.FIELDS[struct]} for struct in STRUCTS}
+    assert [s for s in STRUCTS if "ir_table" in holders[s]] == ["world", "score", "controller"]
+    assert [s for s in STRUCTS if "sensor_space" in holders[s]] == ["score", "controller"]
+    for name in _core.SENSOR_MODEL:
+        found = [holders[s][name] for s in STRUCTS if name in holders[s]]
+        described = [{k: v for k, v in d.items() if k not in ("default", "header")} for d in found]
+        assert all(d == described[0] for d in described), name
+    # one default for the IR table; the sensor space's is the struct's (the controller's raw is a table file's code 0)
+    assert {holders[s]["ir_table"]["default"] for s in ("world", "score", "controller")} == {"webots2022"}
+    assert (holders["score"]["sensor_space"]["default"], holders["controller"]["sensor_space"]["default"]) == (
+        "distance", "raw")
+    # what the tree holds outside phase2: the epsilons of clusters, and the sensor model where sim and clusters hold it
+    assert DISCRETISATION_FIELDS == ("eps_sensor", "eps_motor", *_core.SENSOR_MODEL)
 
 
 @pytest.mark.parametrize("struct,field,value,problem", [

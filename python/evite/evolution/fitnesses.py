@@ -16,6 +16,7 @@ by a ``[fitness]`` table for any other (evite.params.fitness_fields).
 from __future__ import annotations
 
 from evite.params.fitness_fields import ENTROPIES, GROUP, resolve  # noqa: F401  (the group's names, checked by the tree)
+from evite.params import cpp_values
 
 
 def make(config):
@@ -33,9 +34,10 @@ def _entropy(variant: str):
     def factory(config):
         from evite.evolution.fitness import SensorimotorFitness
 
+        # the scoring's fields as the tree gives them (the sensor model's from sim and clusters), the variant's entropy
+        score = {**cpp_values(config, "score"), "entropy": variant}
         return SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
-                                   sensor_space=config.clusters.sensor_space, entropy=variant,
-                                   ir_table=config.sim.ir_table, clusters=config.phase1.clusters)
+                                   clusters=config.phase1.clusters, **score)
 
     factory.__name__ = f"entropy_{variant}"
     factory.__doc__ = f"The curiosity fitness (the paper's Eq. 2), its epoch entropy over {variant}."

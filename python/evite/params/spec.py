@@ -21,6 +21,9 @@ from evite import _core
 CPP_FIELDS = {struct: {d["name"]: d for d in described} for struct, described in _core.FIELDS.items()}
 #: the Python type of each kind of C++ field
 _KINDS = {"int": int, "float": float, "option": str}
+#: the sensor model's fields (evite/robot/sensor_model.hpp): one concept, the same field in each C++ struct that holds
+#: it (the world's IR table is phase 1's scoring's and the controller's)
+SENSOR_MODEL = tuple(_core.SENSOR_MODEL)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -115,6 +118,18 @@ def cpp_fields(struct: str, *, exclude: tuple[str, ...] = (), open: tuple[str, .
         raise RuntimeError(f"the C++ struct '{struct}' has no field {', '.join(sorted(unknown))}")
     return [(name, _KINDS[d["kind"]], cpp_param(f"{struct}.{name}", open=name in open, absent=absent.get(name)))
             for name, d in CPP_FIELDS[struct].items() if name not in exclude]
+
+
+def cpp_fields_held(struct: str, *sections) -> tuple[str, ...]:
+    """The fields of a C++ struct that fields of the given sections already are, in the struct's order: a field of
+    that struct, or a sensor-model field (:data:`SENSOR_MODEL`) of any struct that holds it."""
+    held = set()
+    for section in sections:
+        for f in dataclasses.fields(section):
+            where = f.metadata["spec"].cpp_field() if "spec" in f.metadata else None
+            if where and (where[0] == struct or where[1] in SENSOR_MODEL):
+                held.add(where[1])
+    return tuple(name for name in CPP_FIELDS[struct] if name in held)
 
 
 def cpp_section(name: str, doc: str, fields: list, *, module: str, check=None) -> type:

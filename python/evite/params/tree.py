@@ -6,7 +6,8 @@ import dataclasses
 
 from evite.params import fitness_fields as _fitness
 from evite.params import method_fields as _methods
-from evite.params.spec import Section, Spec, _SECTION_NAMES, _kind, cpp_fields, cpp_param, cpp_section, param
+from evite.params.spec import (CPP_FIELDS, SENSOR_MODEL, Section, Spec, _SECTION_NAMES, _kind, cpp_fields,
+                               cpp_fields_held, cpp_param, cpp_section, param)
 from evite.target import parse_target
 
 
@@ -82,9 +83,10 @@ class ClusterParams(Section):
             raise ValueError(f"config field 'clusters.target': {e}") from None
 
 
-#: the controller's parameters that its discretisation gives (its epsilons and sensor space, the clusters' and the
-#: world's fields); every other parameter of the C++ controller is a field of phase2
-DISCRETISATION_FIELDS = ("eps_sensor", "eps_motor", "sensor_space", "ir_table")
+#: the controller's parameters that its discretisation gives: those the sim and clusters sections already hold (its
+#: epsilons, and the sensor model's fields, _core.SENSOR_MODEL); every other parameter of the C++ controller is a field
+#: of phase2
+DISCRETISATION_FIELDS = cpp_fields_held("controller", SimParams, ClusterParams)
 
 #: the archives EvITE's tables may be filled from (phase2.prior; evite.experiment.priors)
 PRIORS = ("curiosity", "braitenberg", "random")
@@ -274,13 +276,16 @@ def walk(config: Config | None = None):
 
 def cpp_values(tree, struct: str) -> dict:
     """What a tree (a Config or one of its sections) gives the fields of a C++ struct (``world``, ``rollout``,
-    ``score`` or ``controller``), by their C++ names: keyword arguments of the binding that takes that struct."""
+    ``score`` or ``controller``), by their C++ names: keyword arguments of the binding that takes that struct. A
+    sensor-model field (``SENSOR_MODEL``: ``sim.ir_table``, ``clusters.sensor_space``) gives every struct that holds
+    it."""
     out = {}
     for f in dataclasses.fields(tree):
         value = getattr(tree, f.name)
         if isinstance(value, Section):
             out.update(cpp_values(value, struct))
-        elif "spec" in f.metadata and (where := f.metadata["spec"].cpp_field()) and where[0] == struct:
+        elif "spec" in f.metadata and (where := f.metadata["spec"].cpp_field()) and (
+                where[0] == struct or (where[1] in SENSOR_MODEL and where[1] in CPP_FIELDS[struct])):
             out[where[1]] = value
     return out
 

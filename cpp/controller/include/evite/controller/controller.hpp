@@ -21,6 +21,7 @@
 #include "evite/controller/status.hpp"
 #include "evite/fields/field.hpp"
 #include "evite/robot/ir.hpp"
+#include "evite/robot/sensor_model.hpp"
 
 namespace evite::ctl {
 
@@ -63,7 +64,9 @@ constexpr int option_count(MotorVector) { return kMotorVectorCount; }
 
 /// The controller's run-time parameters, one line each: name, type, default,
 /// range, unit, meaning, and the table file's header byte that holds it
-/// (evite/fields/field.hpp). configure() and the table file's reader check
+/// (evite/fields/field.hpp); the sensor space, raw by default (code 0, as a
+/// table file without options holds it), and the IR table are the sensor
+/// model's (evite/robot/sensor_model.hpp). configure() and the table file's reader check
 /// them (check_params; the rules beyond a field's own range are written
 /// there), the table file stores each at its byte, and the Python binding
 /// takes and gives them by these names. docs/model.md, "Adding a parameter".
@@ -84,10 +87,7 @@ constexpr int option_count(MotorVector) { return kMotorVectorCount; }
     "the sensor epsilon of the discretisation (recorded in the table file, not used by a step)", 60)                 \
   F(eps_motor, float, 150.0f, fields::above(0), "steps/s",                                                          \
     "the motor epsilon of the discretisation (recorded in the table file, not used by a step)", 64)                  \
-  F(sensor_space, SensorSpace, SensorSpace::Raw, fields::kOptions, "",                                               \
-    "the space of the sensor centres: raw IR values, linear in distance (the IR table inverted), or log", 68)        \
-  F(ir_table, IrTable, IrTable::Webots2022, fields::kOptions, "",                                                    \
-    "the IR table whose noise-free curve the distance space inverts", 69)                                            \
+  EVITE_SENSOR_MODEL_FIELDS(F, SensorSpace::Raw, 68, 69)                                                           \
   F(babble_test, BabbleTest, BabbleTest::AllBelow, fields::kOptions, "",                                             \
     "when a state babbles: every |Z(i, j)| below the threshold, some action never tried, or the sum of |Z(i, j)| "  \
     "below the threshold", 70)                                                                                       \
