@@ -26,22 +26,26 @@ check: venv
 	cd build/cpp-asan && ctest -j $(JOBS) -LE slow --output-on-failure
 	$(VENV)/bin/pytest -x -q -m "not slow"
 
-# Debian packages, installed only when missing
-APT_PKGS := libbox2d-dev libeigen3-dev
-deps: .stamp-deps
-.stamp-deps:
-	@missing=""; \
-	for p in $(APT_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
-	command -v g++ >/dev/null 2>&1 || missing="$$missing g++"; \
-	command -v cmake >/dev/null 2>&1 || missing="$$missing cmake"; \
-	command -v make >/dev/null 2>&1 || missing="$$missing make"; \
-	$(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1 || missing="$$missing python3-venv"; \
-	$(PYTHON) -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
-	  || missing="$$missing python3-dev"; \
+# $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing, the one installer of every
+# target (a package removed but not purged keeps a status that dpkg -s accepts: only "install ok installed" counts)
+apt_missing = missing=""; \
+	for p in $(1); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q '^install ok installed$$' \
+	  || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
+
+# Debian packages, installed only when missing; the tools and the Python headers count as there when the commands
+# and Python.h are, whichever installed them (a pyenv Python has its own)
+APT_PKGS := libbox2d-dev libeigen3-dev
+TOOL_PKGS = $(shell for t in g++ cmake make; do command -v $$t >/dev/null 2>&1 || printf '%s ' $$t; done; \
+	$(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1 || printf 'python3-venv '; \
+	$(PYTHON) -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' \
+	  2>/dev/null || printf 'python3-dev ')
+deps: .stamp-deps
+.stamp-deps:
+	@$(call apt_missing,$(APT_PKGS) $(TOOL_PKGS))
 	@touch $@
 
 # the headless browser that the replay page's tests drive (tests/python/browser.py), installed when missing;

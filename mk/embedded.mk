@@ -17,7 +17,6 @@
 #                   arena parser, each for a fixed budget, from its checked-in seed corpus
 
 EMB_DIR      ?= build/embedded
-EMB_SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 EMB_PKGS     := gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm libeigen3-dev
 EMB_EIGEN    ?= /usr/include/eigen3
 EMB_SEED     ?= 2014
@@ -62,16 +61,7 @@ no_allocator = syms=$$(arm-none-eabi-nm $(1)) || { echo "embedded: cannot read t
 	if printf '%s\n' "$$syms" | grep -E ' (malloc|_malloc_r|free|_free_r|realloc|calloc|sbrk|_sbrk|_sbrk_r)$$$$'; then \
 	  echo "embedded: an allocator is linked into $(1)" >&2; exit 1; fi
 
-# $(call apt_missing,PACKAGES): installs those of the Debian packages that are missing (a package removed but not
-# purged keeps a status that dpkg -s accepts: only "install ok installed" counts as there)
-apt_missing = missing=""; \
-	for p in $(1); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q '^install ok installed$$' \
-	  || missing="$$missing $$p"; done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing Debian packages:$$missing"; \
-	  $(EMB_SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(EMB_SUDO) apt-get install -y -qq $$missing; \
-	fi
-
+# apt_missing: the Makefile's one installer
 embedded-deps:
 	@$(call apt_missing,$(EMB_PKGS))
 
