@@ -27,8 +27,8 @@ t_start = time.perf_counter()
 import numpy as np  # noqa: E402
 
 from evite import _core, arenas  # noqa: E402
-from evite.experiment.discretise import ensure_discretisation  # noqa: E402
-from evite.experiment.explore import (load_table_file, method_controller, run_controller, world_options,  # noqa: E402
+from evite.phase2.discretise import ensure_discretisation  # noqa: E402
+from evite.phase2.explore import (load_table_file, method_controller, run_controller, world_options,  # noqa: E402
                                       write_table_file)
 from evite.experiment.layout import phase1_on_target, phase1_runs, run_seed  # noqa: E402
 from evite.params import read_toml  # noqa: E402

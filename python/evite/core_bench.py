@@ -94,8 +94,8 @@ def bench_method(*, method: str, config, phase1=None, steps: int, seed: int) -> 
     from evite.evolution.archive import load_archive
     from evite.evolution.executors import LocalExecutor
     from evite.evolution.run import run_evolution
-    from evite.experiment.discretise import ensure_discretisation
-    from evite.experiment.explore import method_controller, run_controller, world_options
+    from evite.phase2.discretise import ensure_discretisation
+    from evite.phase2.explore import method_controller, run_controller, world_options
     from evite.methods import resolve
     from evite.methods.start import is_python
     from evite.params import read_folder_config

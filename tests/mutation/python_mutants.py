@@ -61,7 +61,7 @@ PYTEST = ["-q", "-p", "no:cacheprovider", "-m", "not slow", "-o", "addopts=", "-
 MODULES = {
     "experiment/report.py": ["test_experiment_table1.py", "test_modules.py"],
     "experiment/stats.py": ["test_experiment_stats.py", "test_experiment_table1.py", "test_modules.py"],
-    "experiment/discretise.py": ["test_experiment_discretise.py", "test_sensor_space.py", "test_target.py",
+    "phase2/discretise.py": ["test_experiment_discretise.py", "test_sensor_space.py", "test_target.py",
                                  "test_modules.py"],
     "target.py": ["test_target.py", "test_experiment_discretise.py", "test_tables.py", "test_params.py"],
     "evolution/fitness.py": ["test_fitness.py", "test_evolution_strategies.py", "test_sensor_space.py", "test_modules.py"],

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from evite import _core
-from evite.experiment.discretise import best_kmeans, discretisation_key, discretise, ensure_discretisation, epsilon_count
+from evite.phase2.discretise import best_kmeans, discretisation_key, discretise, ensure_discretisation, epsilon_count
 from evite.target import parse_target
 
 
@@ -127,7 +127,7 @@ def test_host_capacities_cover_the_cluster_counts_measured_on_full_archives():
 
 
 def test_a_saved_discretisation_loads_identically_and_a_foreign_file_is_refused(tmp_path):
-    from evite.experiment.discretise import load_discretisation, save_discretisation
+    from evite.phase2.discretise import load_discretisation, save_discretisation
 
     s, m = _vectors(8)
     d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
@@ -176,7 +176,7 @@ def test_on_equal_distortions_the_first_restart_is_kept():
 
 _DISCRETISE_AND_PRINT_BYTES = """
 import hashlib, numpy as np
-from evite.experiment.discretise import discretise
+from evite.phase2.discretise import discretise
 rng = np.random.default_rng(0)
 n = 2000
 s = (rng.choice([70.0, 400.0, 1500.0, 3000.0], size=(n, 8)) + rng.normal(0, 300, size=(n, 8))).astype(np.float32)
@@ -208,7 +208,7 @@ def test_discretisation_is_the_same_bytes_under_one_and_two_threads():
 
 
 def test_kmeans_points_are_the_vectors_the_distinct_vectors_or_the_epsilon_centres():
-    from evite.experiment.discretise import kmeans_points
+    from evite.phase2.discretise import kmeans_points
 
     v = np.array([[0, 0], [1, 0], [0, 0], [5, 0], [5.5, 0], [1, 0]], np.float32)
     clusters = _core.EpsilonClusters(2, 2.0)
@@ -285,7 +285,7 @@ def test_an_archive_is_not_discretised_in_another_space_or_table_than_it_was_mad
 def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path):
     import dataclasses
 
-    from evite.experiment.discretise import load_discretisation, save_discretisation
+    from evite.phase2.discretise import load_discretisation, save_discretisation
 
     s, m = _vectors(n=50)
     d = discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=1)
@@ -303,7 +303,7 @@ def test_a_discretisation_is_frozen_short_to_print_and_never_unpickled(tmp_path)
 def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_another_or_miscounted(tmp_path):
     import re
 
-    from evite.experiment.discretise import load_discretisation, save_discretisation
+    from evite.phase2.discretise import load_discretisation, save_discretisation
     from evite.params import Config
 
     s, m = _vectors(n=200)
@@ -348,7 +348,7 @@ def test_a_saved_discretisation_is_read_under_its_own_config_and_refused_under_a
 def test_a_discretisation_is_cached_beside_its_archive_read_back_silently_and_computed_again_when_damaged(tmp_path,
                                                                                                        capfd):
     from evite.evolution.archive import Archive
-    from evite.experiment.discretise import discretisation_path
+    from evite.phase2.discretise import discretisation_path
     from evite.params import Config
 
     s, m = _vectors(n=200)

@@ -7,7 +7,7 @@ import pytest
 
 from evite import _core, arenas
 from evite.params import Phase2Params
-from evite.experiment.explore import (fill_from_archive, load_table_file, make_controller,
+from evite.phase2.explore import (fill_from_archive, load_table_file, make_controller,
                                       run_controller, run_table_file, write_table_file)
 
 

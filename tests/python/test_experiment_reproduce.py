@@ -450,7 +450,7 @@ def test_phase1_md_gives_each_phase_1_runs_curiosity_beside_random_actions_and_i
     assert rows[0]["explores"] == (rows[0]["curiosity_p1"] >= 2000 and rows[0]["curiosity_p1"] > rows[0]["random_p1"])
     assert np.isnan(rows[1]["curiosity_p1"]) and rows[1]["explores"] is None  # shown as "—", not "no"
     # the action clusters counted are the discretisation's
-    from evite.experiment.discretise import discretisation_path, load_discretisation
+    from evite.phase2.discretise import discretisation_path, load_discretisation
 
     disc = load_discretisation(discretisation_path(done / "phase1" / "easy", TINY))
     assert rows[0]["left"] + rows[0]["straight"] + rows[0]["right"] == disc.n_a

@@ -11,7 +11,7 @@ import pytest
 from evite import arenas, params
 from evite.evolution.archive import load_archive
 from evite.evolution.run import load_best
-from evite.experiment.discretise import discretisation_path, load_discretisation
+from evite.phase2.discretise import discretisation_path, load_discretisation
 from evite.experiment.layout import phase1_runs, result_path, run_seed
 from evite.params import Config, read_toml
 

@@ -4,8 +4,8 @@ import pytest
 
 from evite import arenas
 from evite.cli import main
-from evite.experiment.discretise import discretisation_path
-from evite.experiment.explore import method_controller, run_controller
+from evite.phase2.discretise import discretisation_path
+from evite.phase2.explore import method_controller, run_controller
 from evite.params import Config, read_toml
 
 

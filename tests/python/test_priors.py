@@ -1,4 +1,4 @@
-"""The priors EvITE's tables may be filled from (evite.experiment.priors): as many trajectories as K, of the robot
+"""The priors EvITE's tables may be filled from (evite.phase2.priors): as many trajectories as K, of the robot
 the prior names, in the phase-1 run's world; a run reads the prior its config names."""
 
 import numpy as np
@@ -8,7 +8,7 @@ from evite import _core, arenas
 from evite.evolution.archive import load_archive
 from evite.evolution.executors import LocalExecutor
 from evite.evolution.run import run_evolution
-from evite.experiment.priors import prior_trajectories
+from evite.phase2.priors import prior_trajectories
 from evite.params import Config
 
 SMALL = Config().with_values({"seed": 6, "sim.steps": 200, "phase1.generations": 2, "phase1.parents": 2,
@@ -46,8 +46,8 @@ def test_each_prior_holds_as_many_trajectories_as_k_of_its_own_robot(phase1):
 
 
 def test_evite_reads_the_prior_its_config_names(phase1):
-    from evite.experiment.discretise import ensure_discretisation
-    from evite.experiment.explore import method_controller, run_controller
+    from evite.phase2.discretise import ensure_discretisation
+    from evite.phase2.explore import method_controller, run_controller
 
     _, disc = ensure_discretisation(phase1, SMALL.with_values({"clusters.restarts": 1}))
     runs = {}
@@ -62,7 +62,7 @@ def test_evite_reads_the_prior_its_config_names(phase1):
         c = evite()
         runs[prior] = run_controller(arenas.load("easy"), c, epochs=2, steps=200, seed=3)["p1"].tolist()
         # its tables are those of an empty controller filled with the prior's trajectories by hand
-        from evite.experiment.explore import fill_from_archive, make_controller
+        from evite.phase2.explore import fill_from_archive, make_controller
 
         by_hand = make_controller(disc, p, run_seed=3)
         fill_from_archive(by_hand, *prior_trajectories(phase1, prior))

@@ -283,7 +283,7 @@ def test_removing_the_named_file_and_resuming_gives_the_undamaged_results(small_
                                     _npz(sensor_centres=lambda a: a[:, :3])],
                          ids=["cut", "garbage", "crc", "counts", "other_config", "shape"])
 def test_a_damaged_discretisation_is_computed_again_saying_so(small_reproduction, folder, capsys, damage):
-    from evite.experiment.discretise import discretisation_path
+    from evite.phase2.discretise import discretisation_path
     from evite.params import read_toml
 
     path = discretisation_path(folder / P1, read_toml(folder / "config.toml"))  # the one the reproduction reads

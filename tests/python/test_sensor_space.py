@@ -9,7 +9,7 @@ import pytest
 
 from evite import _core
 from evite.evolution.fitness import SensorimotorFitness
-from evite.experiment.discretise import discretise, load_discretisation, save_discretisation
+from evite.phase2.discretise import discretise, load_discretisation, save_discretisation
 
 WEBOTS2022 = [(0, 4095), (0.005, 2133.33), (0.01, 1465.73), (0.015, 601.46), (0.02, 383.84), (0.03, 234.93),
               (0.04, 158.03), (0.05, 120), (0.06, 104.09), (0.07, 67.19)]

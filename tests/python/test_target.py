@@ -9,7 +9,7 @@ import pytest
 from evite import _core, tables
 from evite.cli import main
 from evite.evolution.fitness import epsilon_count
-from evite.experiment.discretise import discretisation_key, discretise
+from evite.phase2.discretise import discretisation_key, discretise
 from evite.params import Config
 from evite.target import EPUCK2, host, parse_target
 

@@ -264,7 +264,7 @@ def explore_config(args) -> tuple[params.Config, Path]:
 
 def _cmd_explore(args) -> int:
     from evite import arenas
-    from evite.experiment.explore import run_explore
+    from evite.phase2.explore import run_explore
 
     config, p1 = explore_config(args)
     summary = run_explore(config, p1, args.out, force=args.force, progress=not args.no_progress)

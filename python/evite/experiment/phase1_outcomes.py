@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from evite.evolution.outcome import EXPLORES_P1, outcome, phase1_markdown
-from evite.experiment.discretise import discretisation_path, load_discretisation
+from evite.phase2.discretise import discretisation_path, load_discretisation
 from evite.experiment.layout import arena_name, phase1_runs
 from evite.outputs import write_text
 

@@ -130,8 +130,8 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
         ValueError: an arena, method or run the reproduction does not have.
         FileNotFoundError: a run file or phase-1 file is missing.
     """
-    from evite.experiment.discretise import discretisation_path
-    from evite.experiment.explore import world_options
+    from evite.phase2.discretise import discretisation_path
+    from evite.phase2.explore import world_options
     from evite.experiment.layout import (arena_name, is_reference, methods_in, phase1_on_target, phase1_runs,
                                          result_path, run_seed)
 
@@ -195,7 +195,7 @@ def explore_source(folder) -> RunSource:
     Raises:
         FileNotFoundError: a file the run needs is missing.
     """
-    from evite.experiment.explore import world_options
+    from evite.phase2.explore import world_options
 
     folder = Path(folder)
     config = read_folder_config(folder / "config.toml", todo=explore_again(folder))
@@ -291,7 +291,7 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
 
 def build_controller(source: RunSource):
     """The source's controller as its run began."""
-    from evite.experiment.explore import load_table_file, method_controller
+    from evite.phase2.explore import load_table_file, method_controller
 
     if source.table is not None:
         return load_table_file(source.table, run_seed=source.seed)

@@ -23,10 +23,10 @@ from evite.experiment import report
 from evite.experiment.layout import (CONFIG_REMEDY, RESULT_FORMAT, RUN_KEYS, RUN_OPTIONAL, arena_name, config_sha256,
                                      is_reference, methods_in, phase1_on_target, phase1_runs, read_run_file,
                                      result_path, run_seed)
-from evite.experiment.discretise import discretisation_path, ensure_discretisation, load_discretisation
+from evite.phase2.discretise import discretisation_path, ensure_discretisation, load_discretisation
 from evite.experiment.over_time import epoch_rows, epochs_csv, epochs_markdown
 from evite.experiment.phase1_outcomes import write_phase1
-from evite.experiment.explore import method_controller, run_controller, world_options, write_table_file
+from evite.phase2.explore import method_controller, run_controller, world_options, write_table_file
 from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, write_text
 from evite.params import Config, check_listed, read_folder_config, to_toml
 from evite.progress import bar, stage

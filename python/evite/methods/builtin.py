@@ -26,8 +26,8 @@ def im(context):
 @method(label="EvITE")
 def evite(context):
     """The EvITE controller whose tables learned every trajectory of phase 1's archive K (or of the prior
-    ``phase2.prior`` names: evite.experiment.priors)."""
-    from evite.experiment.priors import prior_trajectories
+    ``phase2.prior`` names: evite.phase2.priors)."""
+    from evite.phase2.priors import prior_trajectories
     from evite.methods.evite_controller import fill_from_archive
 
     controller = context.evite_controller()

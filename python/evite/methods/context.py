@@ -19,7 +19,7 @@ class MethodContext:
         run_seed: the world's seed; a controller that draws seeds its generator from :attr:`controller_seed`.
         phase1_dir: the phase-1 run folder the method reads (``best.npz``, ``archive.npz``).
         discretisation_source: the phase-1 archive's discretisation (an
-            :class:`evite.experiment.discretise.Discretisation`) or the file it is read from, on first use.
+            :class:`evite.phase2.discretise.Discretisation`) or the file it is read from, on first use.
     """
 
     method: str
@@ -46,7 +46,7 @@ class MethodContext:
     @functools.cached_property
     def discretisation(self):
         """Phase 2's discretisation of the phase-1 archive: its sensor and motor centres (n_s, 8), (n_a, 2)."""
-        from evite.experiment.discretise import Discretisation, load_discretisation
+        from evite.phase2.discretise import Discretisation, load_discretisation
 
         d = self.discretisation_source
         if d is None:

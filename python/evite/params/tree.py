@@ -86,7 +86,7 @@ class ClusterParams(Section):
 #: world's fields); every other parameter of the C++ controller is a field of phase2
 DISCRETISATION_FIELDS = ("eps_sensor", "eps_motor", "sensor_space", "ir_table")
 
-#: the archives EvITE's tables may be filled from (phase2.prior; evite.experiment.priors)
+#: the archives EvITE's tables may be filled from (phase2.prior; evite.phase2.priors)
 PRIORS = ("curiosity", "braitenberg", "random")
 
 #: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give,

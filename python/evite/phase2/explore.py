@@ -87,7 +87,7 @@ def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, fo
     """
     from evite import arenas
     from evite import params as tree
-    from evite.experiment.discretise import ensure_discretisation
+    from evite.phase2.discretise import ensure_discretisation
     from evite.outputs import check_out, prepare_out, write_text
     from evite.progress import bar
     from evite.target import parse_target
