@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 from evite import params, progress
+from evite.cli_executors import add_executor_flags, check_executor_args
 from evite.evolution.cli import add_evolve_parser, add_probe_parser
-from evite.evolution.executors import add_executor_flags
 from evite.experiment.cli import add_parsers as add_experiment_parsers
 from evite.demo import DEMO
 
@@ -157,7 +157,6 @@ def _cmd_bench(args) -> int:
         r = core_bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
         from evite.evolution.evolve_bench import bench_evolve
-        from evite.evolution.executors import check_executor_args
 
         check_executor_args(args)
         r = bench_evolve(config, workers=args.workers, executor=args.executor, scheduler=args.scheduler,

@@ -92,7 +92,7 @@ def bench_method(*, method: str, config, phase1=None, steps: int, seed: int) -> 
     from pathlib import Path
 
     from evite.evolution.archive import load_archive
-    from evite.evolution.executors import LocalExecutor
+    from evite.executors import LocalExecutor
     from evite.evolution.run import run_evolution
     from evite.phase2.discretise import ensure_discretisation
     from evite.phase2.explore import method_controller, run_controller, world_options

@@ -41,7 +41,7 @@ SMALL = {"experiment.phase1_runs": "shared", "phase1.lineages": 1, "experiment.a
 @pytest.fixture(scope="session")
 def small_reproduction(tmp_path_factory) -> Path:
     """A finished small reproduction folder, with its replay page (replay-easy.html); tests copy it to change it."""
-    from evite.evolution.executors import LocalExecutor
+    from evite.executors import LocalExecutor
     from evite.experiment.reproduce import reproduce
     from evite.params import Config
 

@@ -273,7 +273,7 @@ def test_a_write_that_fails_in_a_command_without_resume_gives_advice_it_takes(tm
 
 POOL_ERROR = """
 import sys
-from evite.evolution.executors import ProcessExecutor
+from evite.executors import ProcessExecutor
 from evite.progress import bar
 
 

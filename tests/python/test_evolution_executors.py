@@ -9,7 +9,7 @@ import pytest
 
 from evite.evolution import load_archive, run_evolution
 from evite.params import Config
-from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
+from evite.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
 
 #: a quick reproduction's phase 1 as one run of one lineage per arena, shared by the runs (phase1/ARENA/): the
 #: layout the tests of processes below watch
@@ -48,7 +48,7 @@ def test_process_pool_trajectories_through_shared_memory_equal_in_process_ones()
     # a small call, a larger one (the block grows), a smaller one again (the block is reused)
     from evite import _core
     from evite.evolution.config import arena_text
-    from evite.evolution.executors import RolloutSpec
+    from evite.executors import RolloutSpec
 
     source, text, _ = arena_text("easy")
     rng = np.random.default_rng(3)
@@ -98,7 +98,7 @@ def test_map_unordered_runs_every_task_once(make):
 
 _HOLD_A_POOL = """
 import json, time
-from evite.evolution.executors import ProcessExecutor
+from evite.executors import ProcessExecutor
 if __name__ == "__main__":
     ex = ProcessExecutor(workers=2)
     ex._block(1 << 20)

@@ -101,7 +101,7 @@ def test_bad_parameters_are_refused_naming_them(kw, says):
 def test_the_poses_reach_the_fitness_from_every_executor_as_in_process():
     from evite import _core
     from evite.evolution.config import arena_text
-    from evite.evolution.executors import LocalExecutor, ProcessExecutor, RolloutSpec
+    from evite.executors import LocalExecutor, ProcessExecutor, RolloutSpec
 
     source, text, _ = arena_text("easy")
     spec = RolloutSpec(text, source, {"epochs": 2, "steps": 90, "poses": True})
@@ -136,7 +136,7 @@ def test_phase_1_by_novelty_search_runs_resumes_and_records_its_fitness(tmp_path
                                             "rho_min": 0.1, "raise_above": 4, "lower_after": 2500,
                                             "add_probability": 0.05})
     # two generations, then resumed: the same run as an uninterrupted one (its archive in the checkpoint)
-    from evite.evolution.executors import LocalExecutor
+    from evite.executors import LocalExecutor
     from evite.evolution.run import run_evolution
 
     run_evolution(config, tmp_path / "split", executor=LocalExecutor(), stop_after=2, progress=False)
@@ -153,7 +153,7 @@ def test_phase_1_by_novelty_search_runs_resumes_and_records_its_fitness(tmp_path
 def test_dask_brings_the_poses_back_in_genome_order():
     from evite import _core
     from evite.evolution.config import arena_text
-    from evite.evolution.executors import DaskExecutor, LocalExecutor, RolloutSpec
+    from evite.executors import DaskExecutor, LocalExecutor, RolloutSpec
 
     source, text, _ = arena_text("maze")
     spec = RolloutSpec(text, source, {"epochs": 1, "steps": 60, "poses": True})

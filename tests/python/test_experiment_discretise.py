@@ -54,7 +54,7 @@ def test_the_lowest_distortion_restart_is_kept():
 def test_restarts_on_a_pool_of_workers_keep_the_result_of_one_process(capsys):
     # the restarts finish in any order on two workers: the same distortions in restart order, the same centres
     # and labels, and a bar that counts every restart
-    from evite.evolution.executors import ProcessExecutor
+    from evite.executors import ProcessExecutor
 
     s, _ = _vectors(3)
     here = best_kmeans(s, 12, restarts=6, seed=5)

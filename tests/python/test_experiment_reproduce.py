@@ -12,7 +12,7 @@ pytestmark = pytest.mark.slow
 
 from evite import arenas
 from evite.cli import main
-from evite.evolution.executors import LocalExecutor
+from evite.executors import LocalExecutor
 from evite.experiment import report
 from evite.experiment.reproduce import reproduce, result_paths
 from evite.params import Config, read_toml
@@ -281,7 +281,7 @@ def _outputs(folder):
 def test_a_pool_that_overlaps_the_stages_writes_the_bytes_of_one_process(tmp_path):
     # with worker processes, each phase 1's k-means runs in a worker during the next phase 1, and the replay
     # pages' runs during the report: the same files, byte for byte, as one process doing each stage in turn
-    from evite.evolution.executors import ProcessExecutor
+    from evite.executors import ProcessExecutor
 
     reproduce(TINY, tmp_path / "one", executor=LocalExecutor(), progress=False, replay_pages=True)
     with ProcessExecutor(workers=2) as pool:

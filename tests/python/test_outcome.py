@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from evite.evolution import outcome as oc
-from evite.evolution.executors import LocalExecutor
+from evite.executors import LocalExecutor
 from evite.evolution.run import read_log, run_evolution
 from evite.params import Config
 

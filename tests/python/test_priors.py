@@ -6,7 +6,7 @@ import pytest
 
 from evite import _core, arenas
 from evite.evolution.archive import load_archive
-from evite.evolution.executors import LocalExecutor
+from evite.executors import LocalExecutor
 from evite.evolution.run import run_evolution
 from evite.phase2.priors import prior_trajectories
 from evite.params import Config

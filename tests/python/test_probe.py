@@ -8,7 +8,7 @@ from evite import _core, arenas
 from evite.cli import main
 from evite.evolution import outcome as oc
 from evite.evolution import probe
-from evite.evolution.executors import LocalExecutor
+from evite.executors import LocalExecutor
 from evite.evolution.fitness import SensorimotorFitness
 from evite.evolution.run import load_best, run_evolution, world_seeds
 from evite.params import Config, cpp_values

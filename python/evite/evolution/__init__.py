@@ -1,20 +1,18 @@
 """Phase 1: curiosity-driven neuroevolution (the paper's §3.1; docs/evolution.md).
 
 The network and the ε-clustering run in C++ (``evite._core``); this package
-holds the strategies (ask/tell), the executors, the resumable run and its
-outputs, and the ``evolve`` command.
+holds the strategies (ask/tell), the resumable run and its outputs, and the
+``evolve`` command; the rollouts run on an executor (``evite.executors``).
 """
 
 from evite.evolution.archive import Archive, load_archive
 from evite.evolution.cmaes import CMAES
 from evite.evolution.config import phase1_key, resolve_arena
 from evite.evolution.es import PlusSelectionES
-from evite.evolution.executors import DaskExecutor, LocalExecutor, ProcessExecutor, make_executor
 from evite.evolution.fitness import SensorimotorFitness, entropy, epsilon_count
 from evite.evolution.run import EvolutionResult, load_best, read_log, run_evolution, world_seeds
 
 __all__ = [
-    "Archive", "CMAES", "DaskExecutor", "EvolutionResult", "LocalExecutor", "PlusSelectionES", "ProcessExecutor",
-    "SensorimotorFitness", "entropy", "epsilon_count", "load_archive", "load_best", "make_executor", "phase1_key",
-    "read_log", "resolve_arena", "run_evolution", "world_seeds",
+    "Archive", "CMAES", "EvolutionResult", "PlusSelectionES", "SensorimotorFitness", "entropy", "epsilon_count",
+    "load_archive", "load_best", "phase1_key", "read_log", "resolve_arena", "run_evolution", "world_seeds",
 ]

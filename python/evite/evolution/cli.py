@@ -12,7 +12,7 @@ import argparse
 from pathlib import Path
 
 from evite import params, progress
-from evite.evolution.executors import add_executor_flags
+from evite.cli_executors import add_executor_flags, check_executor_args, executor_of_args
 
 #: the fields of the tree that ``evolve`` takes as flags
 EVOLVE_FIELDS = params.section_fields("sim", "phase1", "clusters")
@@ -41,7 +41,6 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
 def run_evolve_command(args) -> int:
     """Runs ``evolve`` (a user error raises: the package's CLI prints it in one line, exit status 2)."""
     from evite import arenas
-    from evite.evolution.executors import check_executor_args, executor_of_args
     from evite.evolution.run import run_evolution
     from evite.outputs import prepare_out
 

@@ -18,9 +18,9 @@ import os
 import tempfile
 import time
 
-from evite.params import Config
-from evite.evolution.executors import LocalExecutor, make_executor
 from evite.evolution.run import run_evolution
+from evite.executors import LocalExecutor, make_executor
+from evite.params import Config
 
 
 def bench_evolve(config: Config, *, workers: int | None = None, executor: str = "process", scheduler: str | None = None,

@@ -119,7 +119,7 @@ class SensorimotorFitness:
     MEASURE = ("sensori-motor entropy", "nats")
 
     def score_rollouts(self, rollouts) -> np.ndarray:
-        """:meth:`score` of an :class:`evite.evolution.executors.Rollouts` (a phase-1 fitness:
+        """:meth:`score` of an :class:`evite.executors.Rollouts` (a phase-1 fitness:
         evite.evolution.fitnesses)."""
         return self.score(rollouts.sensors, rollouts.motors)
 

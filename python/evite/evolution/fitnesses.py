@@ -3,7 +3,7 @@
 
 A fitness is a factory: called with the run's tree (:class:`evite.params.Config`) and its parameters as keyword
 arguments, it returns the object that scores each generation. That object has ``score_rollouts(rollouts)`` (the
-fitness (N,) of an :class:`evite.evolution.executors.Rollouts`, genome by genome in order), ``n_s`` and ``n_a``
+fitness (N,) of an :class:`evite.executors.Rollouts`, genome by genome in order), ``n_s`` and ``n_a``
 (what the log reports of its clusters; 0 for a fitness without), ``state()`` (arrays, for a checkpoint) and a
 class method ``from_state(state)`` that restores it; ``needs_poses`` says that it reads the rollouts' poses.
 

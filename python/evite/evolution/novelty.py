@@ -136,7 +136,7 @@ class NoveltyFitness:
         return f
 
     def score_rollouts(self, rollouts) -> np.ndarray:
-        """:meth:`score` of an :class:`evite.evolution.executors.Rollouts` (made with poses)."""
+        """:meth:`score` of an :class:`evite.executors.Rollouts` (made with poses)."""
         if rollouts.poses is None:
             raise ValueError("novelty search reads the rollouts' poses: roll out with poses=True")
         return self.score(rollouts.poses)

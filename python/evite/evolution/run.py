@@ -33,9 +33,9 @@ from evite.evolution.archive import Archive
 from evite.evolution.cmaes import CMAES
 from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import PlusSelectionES
-from evite.evolution.executors import Executor, RolloutSpec, make_executor
 from evite.evolution import fitnesses
 from evite.evolution.fitness import epsilon_count
+from evite.executors import Executor, RolloutSpec, make_executor
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
 from evite.testpoints import reach
 from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml

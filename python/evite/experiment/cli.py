@@ -13,7 +13,7 @@ from pathlib import Path
 
 
 from evite import params, progress
-from evite.evolution.executors import add_executor_flags, check_executor_args, executor_of_args
+from evite.cli_executors import add_executor_flags, check_executor_args, executor_of_args
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
 EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",

@@ -72,7 +72,7 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
     The runs use one thread each, so that the result is the same bytes for any
     thread count, core count, executor and worker count. ``progress`` names
     a bar on stderr that counts the restarts (none if None). ``executor``
-    (an :class:`evite.evolution.executors.Executor`): where the restarts run,
+    (an :class:`evite.executors.Executor`): where the restarts run,
     side by side on its workers; in this process if None. Its workers must be
     processes (``Executor.apart``): each restart limits its process's thread
     pools to one thread while it runs, which would reach a restart beside it
@@ -81,7 +81,7 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
     """
-    from evite.evolution.executors import LocalExecutor
+    from evite.executors import LocalExecutor
     from evite.progress import bar
 
     seeds = np.random.SeedSequence(seed).generate_state(restarts)
