@@ -12,9 +12,10 @@ pytestmark = pytest.mark.slow
 
 from evite import arenas
 from evite.cli import main
-from evite.executors import LocalExecutor
-from evite.experiment import report
-from evite.experiment.reproduce import reproduce, result_paths
+from evite.executors import LocalExecutor, ProcessExecutor
+from evite.experiment import one_run, report, schedule
+from evite.experiment.layout import result_paths
+from evite.experiment.reproduce import reproduce
 from evite.params import Config, read_toml
 
 TINY = Config().with_values({
@@ -184,7 +185,7 @@ def test_sweep_of_alpha_writes_one_row_per_value_arena_and_method(done, tmp_path
 
 
 def test_each_coverage_measure_reads_its_own_counts(done):
-    from evite.experiment.reproduce import load_result
+    from evite.experiment.results import load_result
 
     for f in sorted((done / "runs").rglob("run*.npz")):
         foot, centre, run = (load_result(f, m) for m in ("footprint", "centre", "run"))
@@ -217,18 +218,15 @@ def test_timing_json_gives_each_stage_and_each_methods_phase2_seconds(done, tmp_
 
 
 def test_readings_that_share_the_world_share_their_reference_runs(done, tmp_path, monkeypatch):
-    import importlib
-
-    rep = importlib.import_module("evite.experiment.reproduce")
     shared = tmp_path / "references"
     ran = []
-    real = rep.run_controller
+    real = one_run.run_controller
 
     def counting(arena, controller, **kw):
         ran.append(type(controller).__name__)
         return real(arena, controller, **kw)
 
-    monkeypatch.setattr(rep, "run_controller", counting)
+    monkeypatch.setattr(one_run, "run_controller", counting)
     # the first reading runs its references and leaves them in the shared folder
     reproduce(TINY, tmp_path / "a", executor=LocalExecutor(), progress=False, phase1_root=done,
               references_root=shared)
@@ -259,7 +257,7 @@ def test_readings_that_share_the_world_share_their_reference_runs(done, tmp_path
 
 
 def test_a_damaged_shared_reference_run_is_named(done, tmp_path):
-    from evite.experiment.reproduce import reference_path
+    from evite.experiment.one_run import reference_path
     from evite.readback import BadFile
 
     shared = tmp_path / "references"
@@ -281,8 +279,6 @@ def _outputs(folder):
 def test_a_pool_that_overlaps_the_stages_writes_the_bytes_of_one_process(tmp_path):
     # with worker processes, each phase 1's k-means runs in a worker during the next phase 1, and the replay
     # pages' runs during the report: the same files, byte for byte, as one process doing each stage in turn
-    from evite.executors import ProcessExecutor
-
     reproduce(TINY, tmp_path / "one", executor=LocalExecutor(), progress=False, replay_pages=True)
     with ProcessExecutor(workers=2) as pool:
         assert pool.apart
@@ -304,38 +300,56 @@ class Apart(LocalExecutor):
     apart = True
 
 
-def test_k_means_restarts_go_to_workers_only_when_these_are_processes(tmp_path):
-    # each restart limits its process's thread pools to one thread: restarts side by side in threads of one
-    # process would lift each other's limit, so an executor whose workers are threads runs them here, in turn
-    class Threads(LocalExecutor):
+def test_progress_bars_only_show_the_schedule_they_do_not_change_it(tmp_path, capsys):
+    # with bars or without, the same work goes to the executor from the same thread (phase 2's runs aside, which
+    # the main thread or the background thread hands on as the k-means happen to end): with workers apart, each
+    # k-means is one worker's task, handed on from the background thread, and a line among the bars says so; with
+    # an executor whose tasks run here, it runs here in turn under its bars. Never are its restarts tasks of their
+    # own (each limits its process's thread pools while it runs), and the files are the same bytes.
+    import threading
+
+    class Recording(LocalExecutor):
         workers = 2
 
         def __init__(self):
-            self.fns = []
+            self.calls = []
 
         def map_unordered(self, fn, items):
-            self.fns.append(fn.__name__)
+            items = list(items)
+            self.calls.append((fn.__name__, threading.current_thread().name, len(items)))
             return super().map_unordered(fn, items)
 
-    class Processes(Threads):
+    class Processes(Recording):
         apart = True
 
-    threads, processes = Threads(), Processes()
-    reproduce(TINY, tmp_path / "t", executor=threads, progress=True)
-    reproduce(TINY, tmp_path / "p", executor=processes, progress=True)
-    assert "kmeans_restart" not in threads.fns and "kmeans_restart" in processes.fns
-    assert (tmp_path / "t" / "table1.csv").read_bytes() == (tmp_path / "p" / "table1.csv").read_bytes()
+    def schedule_of(calls):
+        handed = sorted((fn, thread) for fn, thread, _ in calls if fn != "timed_run")
+        return handed, sum(n for fn, _, n in calls if fn == "timed_run")
+
+    for kind in (Recording, Processes):
+        shown, hidden = kind(), kind()
+        reproduce(TINY, tmp_path / "bars", executor=shown, progress=True, replay_pages=True)
+        err = capsys.readouterr().err
+        reproduce(TINY, tmp_path / "none", executor=hidden, progress=False, replay_pages=True)
+        assert capsys.readouterr().err == ""
+        assert schedule_of(shown.calls) == schedule_of(hidden.calls), kind.__name__
+        assert "kmeans_restart" not in {fn for fn, _, _ in shown.calls}
+        kmeans = [(fn, thread) for fn, thread, _ in shown.calls if fn == "discretisation_task"]
+        if kind is Processes:
+            assert kmeans == [("discretisation_task", "evite-background")] * 2
+            assert err.count("in a worker, meanwhile") == 2 and "k-means sensors" not in err
+        else:
+            assert kmeans == [] and "k-means sensors" in err and "in a worker" not in err
+        assert _outputs(tmp_path / "bars") == _outputs(tmp_path / "none")
+        shutil.rmtree(tmp_path / "bars")
+        shutil.rmtree(tmp_path / "none")
 
 
 def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, monkeypatch):
-    import sys
-
-    R = sys.modules["evite.experiment.reproduce"]  # the module (the package's name "reproduce" is its function)
-
     def broken(phase1_dir, config, **kw):
         raise ValueError(f"{phase1_dir}: no archive to cluster")
 
-    monkeypatch.setattr(R, "ensure_discretisation", broken)
+    monkeypatch.setattr(schedule, "ensure_discretisation", broken)
     with pytest.raises(ValueError, match="no archive to cluster"):
         reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
     assert not list((tmp_path / "a").glob("runs/*/*/*.npz"))  # no phase-2 run began without its discretisation
@@ -344,7 +358,7 @@ def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, 
     def no_pages(*a, **kw):
         raise RuntimeError("a replay differs from its run file")
 
-    monkeypatch.setattr("evite.experiment.replay.reproduction_pages", no_pages)
+    monkeypatch.setattr(schedule, "reproduction_pages", no_pages)
     with pytest.raises(RuntimeError, match="differs from its run file"):
         reproduce(TINY, tmp_path / "b", executor=Apart(), progress=False, replay_pages=True)
     assert (tmp_path / "b" / "table1.csv").is_file()  # the report was written meanwhile
@@ -352,14 +366,10 @@ def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, 
 
 def test_with_progress_bars_the_replay_pages_run_during_the_report_and_its_bar_says_so(tmp_path, monkeypatch, capsys):
     # the report waits until the pages have begun: it returns only if they run beside it, not after it
-    import sys
     import threading
 
-    R = sys.modules["evite.experiment.reproduce"]
-    import evite.experiment.replay as replay
-
     begun = threading.Event()
-    real_pages, real_report = replay.reproduction_pages, R.write_report
+    real_pages, real_report = schedule.reproduction_pages, schedule.write_report
 
     def pages(*a, **kw):
         begun.set()
@@ -369,8 +379,8 @@ def test_with_progress_bars_the_replay_pages_run_during_the_report_and_its_bar_s
         assert begun.wait(30), "the replay pages did not begin during the report"
         return real_report(*a, **kw)
 
-    monkeypatch.setattr(replay, "reproduction_pages", pages)
-    monkeypatch.setattr(R, "write_report", report)
+    monkeypatch.setattr(schedule, "reproduction_pages", pages)
+    monkeypatch.setattr(schedule, "write_report", report)
     reproduce(TINY, tmp_path / "a", executor=Apart(), progress=True, replay_pages=True)
     err = capsys.readouterr().err
     assert "report: Table 1, stats, Fig. 2 and Fig. 3 (the replay pages' runs meanwhile)" in err
@@ -382,15 +392,13 @@ def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must
     # the last phase 1's k-means held until a run has begun: the runs of the other phase 1 begin meanwhile, no run
     # begins before its own discretisation file is written, and Table 1 is that of one process doing the stages in
     # turn (had phase 2 waited for every k-means, the held one would give up after a minute and fail the call)
-    import sys
     import threading
 
-    R = sys.modules["evite.experiment.reproduce"]
-    slow_kmeans, run_task = R.discretisation_task, R.timed_run
+    slow_kmeans, run_task = schedule.discretisation_task, schedule.timed_run
     events = []
     lock = threading.Lock()
     first_run = threading.Event()
-    first_phase1, handed = R.ensure_phase1, R._Background.task
+    first_phase1, handed = schedule.ensure_phase1, schedule._Background.task
     futures = []
 
     def kmeans(task):
@@ -421,10 +429,10 @@ def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must
 
     from pathlib import Path
 
-    monkeypatch.setattr(R, "discretisation_task", kmeans)
-    monkeypatch.setattr(R, "timed_run", run)
-    monkeypatch.setattr(R, "ensure_phase1", phase1)
-    monkeypatch.setattr(R._Background, "task", task)
+    monkeypatch.setattr(schedule, "discretisation_task", kmeans)
+    monkeypatch.setattr(schedule, "timed_run", run)
+    monkeypatch.setattr(schedule, "ensure_phase1", phase1)
+    monkeypatch.setattr(schedule._Background, "task", task)
     reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
     maze = events.index(("kmeans", "maze"))
     assert any(e[0] == "run" for e in events[:maze])  # runs of easy's phase 1 before maze's k-means ended
@@ -437,7 +445,7 @@ def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must
 
 def test_phase1_md_gives_each_phase_1_runs_curiosity_beside_random_actions_and_its_archive(done):
     from evite.experiment.phase1_outcomes import phase1_rows
-    from evite.experiment.reproduce import load_measures
+    from evite.experiment.results import load_measures
 
     results = load_measures(TINY, done)[TINY.experiment.measure]
     rows = phase1_rows(TINY, done, results)

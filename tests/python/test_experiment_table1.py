@@ -359,7 +359,8 @@ def test_measures_md_gives_every_measures_medians_beside_the_papers(runs, report
 
 
 def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
-    from evite.experiment.reproduce import load_result, result_paths
+    from evite.experiment.layout import result_paths
+    from evite.experiment.results import load_result
 
     results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports[CONFIG.experiment.measure])]
     want = expected_table1(runs, "footprint")
@@ -380,7 +381,8 @@ def test_a_sweeps_rows_are_table1s_rows_with_the_swept_value(runs, reports):
 
 
 def test_table1_md_has_a_column_pair_for_each_method_it_holds_only(runs, reports):
-    from evite.experiment.reproduce import load_result, result_paths
+    from evite.experiment.layout import result_paths
+    from evite.experiment.results import load_result
 
     results = [load_result(p, "footprint") for p in result_paths(CONFIG, reports[CONFIG.experiment.measure])]
     for kept in (("im", "evite"), ("curiosity", "evite_local", "random")):

@@ -2,7 +2,6 @@
 the phase 1 it reads, the tree it runs under, and the controller each method starts with. (The measures' wiring is
 test_experiment_table1's, the default reading's test_default_reading's.)"""
 
-import importlib
 from pathlib import Path
 
 import numpy as np
@@ -11,11 +10,11 @@ import pytest
 from evite import arenas, params
 from evite.evolution.archive import load_archive
 from evite.evolution.run import load_best
-from evite.phase2.discretise import discretisation_path, load_discretisation
+from evite.experiment import one_run
 from evite.experiment.layout import phase1_runs, result_path, run_seed
+from evite.experiment.plan import tasks
 from evite.params import Config, read_toml
-
-rp = importlib.import_module("evite.experiment.reproduce")  # the module (evite.experiment.reproduce is also a function)
+from evite.phase2.discretise import discretisation_path, load_discretisation
 
 ARENAS = ("easy", "graph", "maze")
 #: every method, and the control (evite_local: EvITE whose phase 1 ran on the target arena) where phase 1 did not run
@@ -24,7 +23,7 @@ METHODS = ("curiosity", "im", "evite", "evite_local", "braitenberg", "random")
 
 def _tasks(config, root):
     p1 = phase1_runs(config, root)
-    return p1, rp.tasks(config, root, p1, {key: root / f"disc-{key[0]}-{key[1]}.npz" for key in p1})
+    return p1, tasks(config, root, p1, {key: root / f"disc-{key[0]}-{key[1]}.npz" for key in p1})
 
 
 @pytest.mark.parametrize("reading", ["third", "first"])
@@ -67,7 +66,7 @@ def phase1(small_reproduction):
 
 
 def _start(config, method, d, disc):
-    return rp.method_controller(config, method, arena=arenas.load("easy"), phase1=d, run=0, run_seed=7, disc=disc)
+    return one_run.method_controller(config, method, arena=arenas.load("easy"), phase1=d, run=0, run_seed=7, disc=disc)
 
 
 def test_each_method_starts_with_its_own_controller(phase1):
@@ -95,17 +94,17 @@ def test_each_method_starts_with_its_own_controller(phase1):
 def test_a_run_of_the_control_is_evite_from_the_phase_1_its_task_names(phase1, tmp_path, monkeypatch):
     d, _, config = phase1
     asked = []
-    real = rp.method_controller
+    real = one_run.method_controller
 
     def spy(config, method, *, arena, phase1, run, run_seed, disc):
         asked.append((method, Path(phase1), arena.name, run, run_seed))
         return real(config, method, arena=arena, phase1=phase1, run=run, run_seed=run_seed, disc=disc)
 
-    monkeypatch.setattr(rp, "method_controller", spy)
+    monkeypatch.setattr(one_run, "method_controller", spy)
     config = config.with_values({"experiment.epochs": 2, "sim.steps": 40})
     task = {"out": str(tmp_path), "phase1": str(d), "config": config.to_dict(), "arena": "maze", "method": "evite_local",
             "run": 2, "discretisation": str(discretisation_path(d, config))}
-    rp.run_one(task)
+    one_run.run_one(task)
     seed = run_seed(config, "maze", "evite_local", 2)
     assert asked == [("evite_local", d, "maze", 2, seed)]
     with np.load(result_path(tmp_path, "maze", "evite_local", 2)) as z:

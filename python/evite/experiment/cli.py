@@ -124,7 +124,8 @@ def reproduce_config(args, **defaults) -> params.Config:
 
 
 def _cmd_reproduce(args) -> int:
-    from evite.experiment.reproduce import check_config, reproduce
+    from evite.experiment.plan import check_config
+    from evite.experiment.reproduce import reproduce
 
     config = reproduce_config(args)
     check_config(config)
@@ -142,7 +143,7 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from evite.experiment.reproduce import report_folder
+    from evite.experiment.results import report_folder
 
     for dest in report_folder(args.folder, measure=getattr(args, "field:experiment.measure"), out=args.out):
         print(f"wrote {dest / 'table1.md'}")
@@ -151,7 +152,8 @@ def _cmd_report(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from evite.experiment.reproduce import check_config, sweep
+    from evite.experiment.plan import check_config
+    from evite.experiment.reproduce import sweep
 
     name = args.param
     params.field_kind(name)  # an unknown field is refused here, naming the fields

@@ -1,6 +1,6 @@
 """Where a reproduction's pieces live and how each of its runs is seeded: the phase-1 folders, the run files and
-their format, the methods an arena runs. The reproduction writes them (``reproduce``) and the replay reads them
-(``replay``); neither imports the other for it."""
+their format, the methods an arena runs. The reproduction writes them (``one_run``) and reads them back
+(``results``), and the replay reads them (``replay``); none imports another for it."""
 
 from __future__ import annotations
 
@@ -26,7 +26,15 @@ RUN_IDENTITY = {"arena": Array("text"), "method": Array("text"), "run": Array("i
                 "config_sha256": Array("text")}
 
 
-#: what the rest of a run file holds, beside its per-epoch coverage counts (reproduce.COUNT_ARRAYS): E epochs on a
+#: the coverage measures (experiment.measure): the arrays of a run file that hold each one's p1 and p2
+#: (docs/model.md, "Coverage")
+MEASURES = {"footprint": ("p1", "p2"), "centre": ("p1_centre", "p2_centre"), "run": ("p1_run", "p2_run"),
+            "run_epochs": ("p1_run", "p2_run_epochs"), "run_centre": ("p1_run_centre", "p2_run_centre")}
+#: every per-epoch coverage count a run file holds
+COUNT_ARRAYS = tuple(dict.fromkeys(k for pair in MEASURES.values() for k in pair))
+#: the per-epoch movement figures a run file holds
+MOTION_ARRAYS = ("path_m", "net_m", "free_steps")
+#: what the rest of a run file holds, beside its per-epoch coverage counts (COUNT_ARRAYS): E epochs on a
 #: visit grid of X x Y squares; what the robot did (for the mechanism table), the EvITE controller's choices among
 #: its S states and A actions with their centres
 RUN_KEYS = {
@@ -99,10 +107,16 @@ def result_path(out: Path, arena: str, method: str, run: int) -> Path:
     return Path(out) / "runs" / arena_name(arena) / method / f"run{run:02d}.npz"
 
 
+def result_paths(config: Config, out: Path) -> list[Path]:
+    """The result file of every (arena, method, run) of a reproduction, in the report's order."""
+    return [result_path(out, a, m, r) for a in config.experiment.arenas for m in methods_in(config, a)
+            for r in range(config.experiment.runs)]
+
+
 def is_reference(method: str) -> bool:
     """Whether a method learns nothing and reads nothing of phase 1, the discretisation or phase 2's parameters
     (evite.methods.Traits.reference: Braitenberg, random actions): its runs depend only on what
-    ``reproduce.reference_key`` hashes, so readings that agree on it share them."""
+    ``one_run.reference_key`` hashes, so readings that agree on it share them."""
     from evite.methods import resolve
 
     return resolve(method).traits.reference

@@ -143,7 +143,7 @@ def same_trees(base: params.Config, readings: list[dict]) -> dict[str, str]:
 
 
 def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, params.Config]], dict[str, str]]:
-    from evite.experiment.reproduce import check_config
+    from evite.experiment.plan import check_config
 
     out, first, dropped = [], {}, {}
     for changes in [{}, *readings]:
@@ -161,7 +161,7 @@ def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, pa
 
 def report_screen(out) -> dict:
     """Rebuilds screen.md, screen.csv and screen.png from the readings a screen folder holds, running nothing."""
-    from evite.experiment.reproduce import load_result
+    from evite.experiment.results import load_result
 
     out = Path(out)
     base = params.read_folder_config(out / "config.toml", todo=CONFIG_REMEDY)

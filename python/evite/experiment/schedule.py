@@ -1,0 +1,250 @@
+"""When and where each stage of a reproduction runs (docs/experiment.md, "Executors"): every phase 1 in turn, each
+one's k-means, phase 2's runs, then the report and the replay pages; and the wall time of each stage, in
+timing.json.
+
+There is one schedule, whether or not progress bars are shown: the bars only show it. With an executor whose tasks
+run in processes of their own (``Executor.apart``), this process hands some work to a thread of its own and goes
+on: each phase 1's k-means goes to a worker as soon as that phase 1 ends and runs while the next phase 1's
+rollouts take the other workers; phase 2 begins with the runs whose discretisation is written, and the runs of a
+phase 1 whose k-means still runs join the queue once it ends; the replay pages' runs go to the workers while this
+process writes the report. Work in a worker shows no bar of its own: a line among the bars says it runs meanwhile.
+Otherwise each stage runs here, in turn, under its own bars. What overlaps reads only files already written, so
+the files are byte for byte those of the stages in turn.
+"""
+
+from __future__ import annotations
+
+import json
+import queue
+import resource
+import threading
+import time
+from concurrent.futures import Future
+from pathlib import Path
+
+from evite.evolution.run import finished_run, run_evolution, started_run
+from evite.experiment.layout import phase1_runs, result_path
+from evite.experiment.one_run import run_one
+from evite.experiment.phase1_outcomes import write_phase1
+from evite.experiment.plan import tasks
+from evite.experiment.replay import reproduction_pages
+from evite.experiment.results import read_result, write_report
+from evite.outputs import write_text
+from evite.params import Config
+from evite.phase2.discretise import discretisation_path, ensure_discretisation
+from evite.progress import bar, note, stage
+from evite.testpoints import reach
+
+#: the stages whose wall time timing.json gives
+STAGES = ("phase1", "kmeans", "phase2", "report", "replay_pages")
+
+
+def run_stages(config: Config, out: Path, *, executor, progress: bool, phase1_root: Path, references_root,
+               replay_pages: bool, t0: float) -> dict:
+    """Every stage of a reproduction whose folder is checked and locked (``reproduce.reproduce``), started at
+    ``t0``; returns the report's paths, the wall time and the results under the config's measure."""
+    p1 = phase1_runs(config, phase1_root)
+    # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
+    stages = dict.fromkeys(STAGES, 0.0)
+    per_method = dict.fromkeys(config.experiment.methods, 0.0)
+    with _Background(executor) as background:
+        made = _phase1_and_kmeans(p1, executor, background, stages, progress)
+        runs_made = _phase2(config, out, p1, made, executor, background, references_root, per_method, stages,
+                            progress)
+    paths, results = _report_and_pages(config, out, executor, phase1_root, replay_pages, stages, progress)
+    wall = time.perf_counter() - t0
+    steps = sum(r.p1.size for r in results) * config.sim.steps
+    write_text(out / "timing.json", json.dumps({
+        "wall_seconds": wall, "phase2_robot_steps": steps, "phase2_runs": runs_made,
+        "workers": getattr(executor, "workers", 1),
+        "stage_seconds": stages, "phase2_worker_seconds": per_method, "peak_rss_mib": peak_rss_mib()}) + "\n")
+    return {"paths": paths, "wall_seconds": wall, "results": results}
+
+
+def _phase1_and_kmeans(p1: dict, executor, background: "_Background", stages: dict, progress: bool) -> dict:
+    """Every phase 1 in turn, each one's k-means handed on as soon as it ends: {key of p1: the future of
+    (its discretisation file, the seconds it took)}."""
+    made = {}
+    for key, (d, c) in p1.items():
+        t = time.perf_counter()
+        folder = ensure_phase1(c, d, executor=executor, progress=progress)
+        stages["phase1"] += time.perf_counter() - t
+        if executor.apart:
+            # in a worker, while the next phase 1's rollouts take the others: no bar of its own
+            note(f"k-means of {folder}: in a worker, meanwhile", enabled=progress)
+            made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict()})
+        else:
+            made[key] = background.run(discretise_here, folder, c, progress)  # here, in turn, under its bars
+    return made
+
+
+def _phase2(config: Config, out: Path, p1: dict, made: dict, executor, background: "_Background", references_root,
+            per_method: dict, stages: dict, progress: bool) -> int:
+    """Phase 2's runs not made yet, those whose discretisation is written first; returns how many were made."""
+    # the k-means done by now (read once: one that ends meanwhile counts as running); one that failed stops
+    # the call before phase 2
+    done = {key for key, future in made.items() if future.done()}
+    for key in done:
+        made[key].result()
+    disc = {key: discretisation_path(d, c) for key, (d, c) in p1.items()}
+    all_tasks = tasks(config, out, p1, disc, references_root)
+    files = [result_path(out, t["arena"], t["method"], t["run"]) for t in all_tasks]
+    todo = [t for t, p in zip(all_tasks, files) if not p.exists()]
+    for p in files:
+        if p.exists():
+            read_result(p, config)  # a run file found is this config's, whole, before any run is made
+    # phase 2 begins with the runs whose discretisation is written; the runs of a phase 1 whose k-means still
+    # runs go to the workers from the background thread once it ends (behind the others in the queue)
+    waiting = {str(disc[key]) for key in made if key not in done}
+    now = [t for t in todo if t["discretisation"] not in waiting]
+    later = [t for t in todo if t["discretisation"] in waiting]
+
+    def after_kmeans():
+        for future in made.values():
+            future.result()
+        return list(executor.map_unordered(timed_run, later))
+
+    rest = background.run(after_kmeans) if later else None
+
+    def results():
+        yield from executor.map_unordered(timed_run, now)
+        if rest is not None:
+            yield from rest.result()
+
+    t = time.perf_counter()
+    received = len(all_tasks) - len(todo)
+    with bar("runs", len(all_tasks), initial=received, unit="run", enabled=progress) as b:
+        for method, seconds in results():
+            per_method[method] += seconds
+            b.update(1)
+            received += 1
+            reach(f"runs:{received}")
+    stages["phase2"] = time.perf_counter() - t
+    for future in made.values():
+        stages["kmeans"] += future.result()[1]
+    return len(todo)
+
+
+def _report_and_pages(config: Config, out: Path, executor, phase1_root: Path, replay_pages: bool, stages: dict,
+                      progress: bool) -> tuple[dict, list]:
+    """The report (and phase1.md), the replay pages' runs on the workers meanwhile: (paths, the results)."""
+    # both read only the run files; the pages show no bar of their own, so the report's bar says both
+    with _Background(executor) as background:
+        pages = background.run(_timed_pages, config, out, executor, phase1_root) if replay_pages else None
+        t = time.perf_counter()
+        desc = "report: Table 1, stats, Fig. 2 and Fig. 3" + (" (the replay pages' runs meanwhile)" if pages else "")
+        with stage(desc, enabled=progress):
+            paths, results = write_report(config, out)
+            paths["phase1.md"] = write_phase1(config, out, phase1_root, results)
+        stages["report"] = time.perf_counter() - t
+        if pages is not None:
+            with stage("replay pages: run 0 of every method at the last epoch, checked", enabled=progress):
+                written, stages["replay_pages"] = pages.result()
+            paths.update(written)
+    return paths, results
+
+
+def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
+    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d (ValueError: d holds a
+    finished phase 1 of another config, or a damaged output: ``evolution.run.finished_run``)."""
+    if finished_run(config, d):
+        return d
+    run_evolution(config, d, executor=executor, resume=started_run(config, d), progress=progress)
+    return d
+
+
+def discretisation_task(task: dict) -> tuple[str, float]:
+    """:func:`discretise_here` of a phase-1 folder under a config, in a worker (a task: ``phase1``, ``config`` as a
+    dict), showing no bar; returns (its file, the seconds it took there)."""
+    return discretise_here(Path(task["phase1"]), Config().with_values(task["config"]), False)
+
+
+def discretise_here(folder: Path, config: Config, progress: bool) -> tuple[str, float]:
+    """``ensure_discretisation`` in this process, its k-means restarts in turn (each limits its process's thread
+    pools to one thread while it runs); returns (its file, the seconds it took)."""
+    t = time.perf_counter()
+    path, _ = ensure_discretisation(folder, config, progress=progress)
+    return str(path), time.perf_counter() - t
+
+
+def timed_run(task: dict) -> tuple[str, float]:
+    """``one_run.run_one``, and the seconds it took in its worker: (the task's method, seconds)."""
+    t = time.perf_counter()
+    run_one(task)
+    return task["method"], time.perf_counter() - t
+
+
+def _timed_pages(config: Config, out: Path, executor, phase1_root: Path) -> tuple[dict, float]:
+    """``replay.reproduction_pages``, and its wall time."""
+    t = time.perf_counter()
+    return reproduction_pages(config, out, executor=executor, phase1_root=phase1_root), time.perf_counter() - t
+
+
+class _Background:
+    """Work this process hands to one thread of its own and goes on meanwhile, one piece at a time and in order:
+    ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With an executor whose tasks
+    run in this process (``Executor.apart`` false), both do the work at once.
+    Leaving the ``with`` waits for what was handed out; on an error it cancels what has not begun and waits for
+    nothing. The thread is a daemon: an interrupted call exits without waiting on work its closed executor will
+    never finish."""
+
+    def __init__(self, executor):
+        self._executor = executor
+        self._apart = executor.apart
+
+    def __enter__(self):
+        self._jobs = queue.SimpleQueue()
+        self._cancelled = False
+        self._thread = threading.Thread(target=self._serve, name="evite-background", daemon=True)
+        self._thread.start()
+        return self
+
+    def _serve(self):
+        while (job := self._jobs.get()) is not None:
+            future, fn, args = job
+            if self._cancelled:
+                future.cancel()
+            if not future.set_running_or_notify_cancel():
+                continue
+            try:
+                future.set_result(fn(*args))
+            except BaseException as e:  # noqa: BLE001  (the caller gets it from the future)
+                future.set_exception(e)
+
+    def run(self, fn, *args):
+        future = Future()
+        if self._apart:
+            self._jobs.put((future, fn, args))
+        else:
+            future.set_result(fn(*args))
+        return future
+
+    def task(self, fn, item):
+        return self.run(lambda: next(iter(self._executor.map_unordered(fn, [item]))))
+
+    def __exit__(self, kind, *exc):
+        # on an error or an interrupt, no wait: the executor, closed next by its owner, ends the workers' tasks
+        # that the thread waits on
+        self._cancelled = kind is not None
+        self._jobs.put(None)
+        if kind is None:
+            self._thread.join()
+
+
+def peak_rss_mib() -> float:
+    """The largest peak resident memory of one process of this job so far, MiB: this process, its live children
+    (the pool's workers: their VmHWM under /proc) and its children already ended (getrusage)."""
+    kib = [resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss]
+    pids = []
+    for children in Path("/proc/self/task").glob("*/children"):
+        try:
+            pids += children.read_text().split()
+        except OSError:
+            continue
+    for pid in pids:
+        try:
+            status = Path(f"/proc/{pid}/status").read_text()
+        except OSError:
+            continue  # ended meanwhile
+        kib += [int(line.split()[1]) for line in status.splitlines() if line.startswith("VmHWM:")]
+    return max(kib) / 1024.0
