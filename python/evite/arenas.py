@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
+from evite.outputs import save_png
 
 ARENA_NAMES = ("easy", "graph", "maze")
 
@@ -135,7 +136,7 @@ def free_space(arena: _core.Arena, radius: float = _core.BODY_RADIUS, resolution
     ``distance`` is this arena's :func:`distance_field` on this raster,
     capped above ``radius``, to share between radii.
     """
-    from scipy import ndimage
+    from scipy import ndimage  # imported here: scipy takes most of a second
 
     x0, y0, x1, y1 = arena.bounds
     xs, ys = _raster(arena, resolution)
@@ -157,7 +158,7 @@ def leaks(arena: _core.Arena, radius: float = _core.BODY_RADIUS, resolution: flo
     No wall lies outside the bounds, so a disk that reaches their edge can
     leave: the walls do not close the arena around the start.
     """
-    from scipy import ndimage
+    from scipy import ndimage  # imported here: scipy takes most of a second
 
     xs, ys = _raster(arena, resolution)
     d = distance_field(arena, xs, ys, cap=2 * radius + resolution) if distance is None else distance
@@ -225,7 +226,7 @@ def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = 
     With ``robot``, the robot is drawn at that pose (a red disk and heading)
     and the start as a grey outline.
     """
-    from matplotlib.patches import Circle
+    from matplotlib.patches import Circle  # imported here: matplotlib takes most of a second
 
     x0, y0, x1, y1 = arena.bounds
     side = arena.square_side
@@ -253,9 +254,7 @@ def draw(ax, arena: _core.Arena, *, grid: bool = True, free: FreeSpace | None = 
 
 def render(name_or_path: str | os.PathLike, out_png: str | os.PathLike) -> Path:
     """Draws an arena (walls, start pose, grid, the robot's reachable free space) to a PNG."""
-    from matplotlib.figure import Figure
-
-    from evite.outputs import save_png
+    from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
     arena = load(name_or_path)
     fig = Figure(figsize=(5, 5), dpi=100)

@@ -3,15 +3,22 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import json
+import os
 import sys
+import traceback
 from pathlib import Path
 
-from evite import params, progress
+import evite
+from evite import __version__, arenas, core_bench, params, progress, tables
 from evite.cli_executors import add_executor_flags, check_executor_args
 from evite.evolution.cli import add_evolve_parser, add_probe_parser
 from evite.experiment.cli import add_parsers as add_experiment_parsers
-from evite.demo import DEMO
+from evite.demo import DEMO, run_demo
+from evite.evolution.evolve_bench import bench_evolve
+from evite.methods import names, resolve
+from evite.outputs import WriteFailed, missing_root, prepare_out, remove_unwritten
 
 #: the fields ``bench`` takes: sim runs in the first of --arenas, evolve is a phase-1 run
 BENCH_FIELDS = ["seed", "experiment.arenas", "sim.steps", "phase1.arena", "phase1.generations", "phase1.offspring",
@@ -34,8 +41,6 @@ def _cmd_params(args) -> int:
 
 
 def _cmd_methods(args) -> int:
-    from evite.methods import names, resolve
-
     listed = []
     for name in args.names or names():
         m = resolve(name)
@@ -52,8 +57,6 @@ def _cmd_methods(args) -> int:
 
 
 def _cmd_cmake_dir(args) -> int:
-    import evite
-
     found = Path(evite.__file__).parent / "share" / "cmake" / "evite"
     if not (found / "eviteConfig.cmake").is_file():
         raise FileNotFoundError(f"{found}: no eviteConfig.cmake: this evite was not installed by pip")
@@ -62,8 +65,6 @@ def _cmd_cmake_dir(args) -> int:
 
 
 def _cmd_arenas(args) -> int:
-    from evite import arenas
-
     names = args.names or [p.stem for p in arenas.shipped()]
     failed = 0
     if args.check or not args.render:
@@ -81,14 +82,9 @@ def _cmd_arenas(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
-    from evite.demo import DEMO, run_demo
-
     config = params.config_from_args(args, params.Config().with_values(DEMO))
     if len(config.experiment.arenas) != 1:
         raise ValueError(f"simulate runs in one arena: give --arenas with one arena, got {', '.join(config.experiment.arenas)}")
-    from evite import arenas
-    from evite.outputs import prepare_out
-
     arenas.load_closed(config.experiment.arenas[0])  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, force=args.force)
     r = run_demo(config, args.out, progress=not args.no_progress)
@@ -100,10 +96,6 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_table_show(args) -> int:
-    import os
-
-    from evite import tables
-
     c = tables.read_controller(args.file, seed=0)  # the C++ reader, every byte checked; no draw is made
     d = tables.describe(c, file_bytes=os.path.getsize(args.file))
     if args.json:
@@ -141,8 +133,6 @@ def _cmd_table_show(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from evite import core_bench
-
     config = params.config_from_args(args, params.Config().with_values({"experiment.arenas": ("easy",)}))
     if args.what in ("sim", "controller") and args.total_steps < 1:
         raise ValueError(f"--total-steps must be >= 1, got {args.total_steps}")
@@ -156,8 +146,6 @@ def _cmd_bench(args) -> int:
     elif args.what == "controller":
         r = core_bench.bench_controller(n_s=args.n_s, n_a=args.n_a, steps=args.total_steps, seed=config.seed)
     else:
-        from evite.evolution.evolve_bench import bench_evolve
-
         check_executor_args(args)
         r = bench_evolve(config, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
                          progress=not args.no_progress)
@@ -176,8 +164,6 @@ def print_bench(result: dict, *, as_json: bool) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from evite import __version__
-
     p = argparse.ArgumentParser(prog="evite", description="Evolution and information theory for robotic exploration.")
     p.add_argument("--version", action="version", version=f"evite {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
@@ -263,8 +249,6 @@ def main(argv: list[str] | None = None) -> int:
 def run(args) -> int:
     """Runs a parsed command and returns its exit status. A run that fails leaves no folder of its ``--out`` that it
     made, unless it wrote something there: a refused run leaves the file system as it was."""
-    from evite.outputs import missing_root, remove_unwritten
-
     made = missing_root(args.out) if getattr(args, "out", None) else None
     status = _status(args)
     if status and made is not None:
@@ -276,10 +260,6 @@ def _os_error(e: OSError, *, resume: bool) -> str:
     """An OSError in one line: a result that could not be written says so itself (evite.outputs.WriteFailed), its
     advice naming --resume only for a command that takes it; any other names its file, the reason and the errno's
     name."""
-    import errno
-
-    from evite.outputs import WriteFailed
-
     if isinstance(e, WriteFailed):
         return e.message(resume=resume)
     where = f"{e.filename}: " if e.filename else ""
@@ -301,8 +281,6 @@ def _status(args) -> int:
         print(f"evite {args.command}: interrupted", file=sys.stderr)
         return 130
     except Exception:  # noqa: BLE001  (anything else is a bug: show it, with its own exit status)
-        import traceback
-
         traceback.print_exc()
         print(f"evite {args.command}: internal error (exit {INTERNAL_ERROR}): please report it with the traceback above",
               file=sys.stderr)

@@ -4,10 +4,19 @@ from __future__ import annotations
 
 import os
 import platform
+import tempfile
 import time
-
+from pathlib import Path
 
 from evite import _core, arenas
+from evite.evolution.archive import load_archive
+from evite.evolution.run import run_evolution
+from evite.executors import LocalExecutor
+from evite.methods import resolve
+from evite.methods.start import is_python
+from evite.params import read_folder_config
+from evite.phase2.discretise import ensure_discretisation
+from evite.phase2.explore import method_controller, run_controller, world_options
 
 
 def machine() -> dict:
@@ -88,18 +97,6 @@ def bench_method(*, method: str, config, phase1=None, steps: int, seed: int) -> 
     ``phase1``: a phase-1 run folder whose tree and archive the controllers start from (its discretisation is cached
     there); None evolves a tiny one (:data:`TINY_PHASE1`) under ``config`` in a temporary folder.
     """
-    import tempfile
-    from pathlib import Path
-
-    from evite.evolution.archive import load_archive
-    from evite.executors import LocalExecutor
-    from evite.evolution.run import run_evolution
-    from evite.phase2.discretise import ensure_discretisation
-    from evite.phase2.explore import method_controller, run_controller, world_options
-    from evite.methods import resolve
-    from evite.methods.start import is_python
-    from evite.params import read_folder_config
-
     if steps < 1:
         raise ValueError("steps must be >= 1")
     with tempfile.TemporaryDirectory(prefix="evite-bench-") as tmp:

@@ -40,7 +40,7 @@ def run_demo(config: Config, out: str | os.PathLike, *, progress: bool = False) 
 
 def plot_paths(arena: _core.Arena, poses: np.ndarray, cumulative: np.ndarray, png: Path) -> None:
     """Draws the cumulative visit map and each epoch's path over the arena."""
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
     x0, y0, _, _ = arena.bounds
     side = arena.square_side

@@ -102,8 +102,8 @@ class EPuckEnv(gym.Env):
         """The arena, the path so far and the robot at its pose, as an RGB array (``render_mode="rgb_array"``)."""
         if self.render_mode != "rgb_array" or self._world is None:
             return None
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
+        from matplotlib.backends.backend_agg import FigureCanvasAgg  # imported here: matplotlib takes most of a second
+        from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
         fig = Figure(figsize=(3, 3), dpi=80)
         canvas = FigureCanvasAgg(fig)

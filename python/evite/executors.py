@@ -26,15 +26,15 @@ from __future__ import annotations
 import abc
 import dataclasses
 import functools
+import multiprocessing
 import os
 import signal
 import threading
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import shared_memory
 
-import multiprocessing
-
 import numpy as np
+from tqdm import tqdm
 
 from evite import _core
 
@@ -96,16 +96,12 @@ class Rollouts:
 
 @functools.lru_cache(maxsize=8)
 def _arena(text: str, source: str):
-    from evite import _core
-
     return _core.parse_arena(text, source)
 
 
 def rollout_chunk(spec: RolloutSpec, genomes: np.ndarray, seeds: np.ndarray) -> tuple:
     """Rolls out a chunk of genomes (n, P) with seeds (n,) (runs in a worker): sensors, motors, collisions and the
     poses (None unless the spec asks for them)."""
-    from evite import _core
-
     r = _core.rollout_genomes(
         _arena(spec.arena_text, spec.arena_source),
         np.ascontiguousarray(genomes, np.float32),
@@ -193,7 +189,7 @@ def _exit_when_closed(lifeline) -> None:
 
 def _start_worker(counter, lifeline) -> None:
     """A worker's start: die with the calling process, leave Ctrl-C to it,
-    keep the pool's genome counter, load the extension before the first task needs it."""
+    keep the pool's genome counter (the extension is loaded with this module, before the first task needs it)."""
     global _counter
     threading.Thread(target=_exit_when_closed, args=(lifeline,), daemon=True, name="evite-lifeline").start()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -201,10 +197,7 @@ def _start_worker(counter, lifeline) -> None:
     # tqdm makes a process-shared lock (a named semaphore) at a process's first bar, shown or not; a worker killed
     # with its pool after an error would leave it registered, and the resource tracker would then print a "leaked
     # semaphore" warning after the error's one line. A worker's bars never show, so a thread lock serves them.
-    from tqdm import tqdm
-
     tqdm.set_lock(threading.RLock())
-    import evite._core  # noqa: F401
 
 
 def _chunks(n: int, parts: int) -> list[slice]:
@@ -375,7 +368,7 @@ class DaskExecutor(Executor):
 
     def __init__(self, *, scheduler: str | None = None, workers: int | None = None, processes: bool = True):
         try:
-            from dask.distributed import Client, LocalCluster
+            from dask.distributed import Client, LocalCluster  # here: an optional dependency (evite[dask])
         except ImportError:
             raise ValueError("the dask executor needs dask[distributed]: pip install 'evite[dask]'") from None
         self._cluster = None
@@ -403,7 +396,7 @@ class DaskExecutor(Executor):
         return _join(self._client.gather(futures))
 
     def map_unordered(self, fn, items):
-        from dask.distributed import as_completed as dask_completed
+        from dask.distributed import as_completed as dask_completed  # here: an optional dependency
 
         futures = [self._client.submit(fn, item, pure=False) for item in items]
         for f in dask_completed(futures):

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import fcntl
 import os
 import re
+import shutil
+import socket
+import sys
 import uuid
 from pathlib import Path
 
+from evite.readback import BadFile, quoted
 from evite.testpoints import reach
 
 
@@ -141,8 +146,6 @@ def prepare_out(out: str | os.PathLike, *, resume: bool = False, force: bool = F
         ValueError: ``out`` is a file, not empty without ``resume`` or ``force``, or cannot be made or written (a
             read-only file system, a full disk): checked with a file made and removed there, before any work.
     """
-    import shutil
-
     out = Path(out)
     held = check_out(out, resume=resume, force=force)
     try:
@@ -176,9 +179,6 @@ def missing_root(path: str | os.PathLike) -> Path | None:
 def remove_unwritten(folder: str | os.PathLike) -> bool:
     """Removes ``folder``, made by a run that was then refused, when it holds nothing but folders and lock files
     no process holds; a folder holding anything else is kept. Returns whether it was removed."""
-    import fcntl
-    import shutil
-
     folder = Path(folder)
     if not folder.is_dir() or folder.is_symlink():
         return False
@@ -235,11 +235,6 @@ def folder_lock(folder: str | os.PathLike, command: str):
     Raises:
         ValueError: another process holds the lock, naming its command, pid and host.
     """
-    import fcntl
-    import socket
-
-    from evite.readback import BadFile
-
     folder = Path(folder)
     path = folder / LOCK_NAME
     if path.is_symlink() or (path.exists() and not path.is_file()):
@@ -270,10 +265,6 @@ def folder_lock(folder: str | os.PathLike, command: str):
 def _take_over(path: Path, record: bytes) -> None:
     """Says so, in one line on stderr, when a lock taken over records a holder no evite wrote: the file is a record,
     not data, and is rewritten (an empty one is a holder killed before it wrote its record)."""
-    import sys
-
-    from evite.readback import quoted
-
     text = record.decode("utf-8", "replace").strip()
     if text and not _HOLDER.fullmatch(text):
         print(f"evite: {path}: records no holder evite wrote ({quoted(text)}); nobody holds it: taking it over",
@@ -283,8 +274,6 @@ def _take_over(path: Path, record: bytes) -> None:
 def _holder(record: bytes) -> str:
     """Who holds a lock, as its file records it: the command, pid and host, or, for a record no evite wrote (the
     file is a record, not data: a lock nobody holds is taken over and rewritten), what it holds, escaped."""
-    from evite.readback import quoted
-
     text = record.decode("utf-8", "replace").strip()
     if _HOLDER.fullmatch(text):
         return text

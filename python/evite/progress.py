@@ -6,6 +6,8 @@ from __future__ import annotations
 import contextlib
 import sys
 
+from tqdm import tqdm
+
 
 def add_flag(parser) -> None:
     """The ``--no-progress`` flag, the same in every command."""
@@ -14,8 +16,6 @@ def add_flag(parser) -> None:
 
 def bar(desc: str, total: int | None = None, *, enabled: bool = True, unit: str = "it", initial: int = 0, **options):
     """A tqdm bar on stderr named ``desc`` (``options`` go to tqdm); one that shows nothing unless ``enabled``."""
-    from tqdm import tqdm
-
     return tqdm(total=total, initial=initial, desc=desc, unit=unit, disable=not enabled, dynamic_ncols=True, **options)
 
 
@@ -29,7 +29,5 @@ def stage(desc: str, *, enabled: bool = True):
 
 def note(text: str, *, enabled: bool = True) -> None:
     """One line on stderr among the bars, for work that runs meanwhile with no bar of its own."""
-    from tqdm import tqdm
-
     if enabled:
         tqdm.write(text, file=sys.stderr)

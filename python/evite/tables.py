@@ -21,6 +21,7 @@ from typing import Union
 import numpy as np
 
 from evite import _core
+from evite.outputs import write_bytes
 
 SENSOR_DIM = _core.Controller.SENSOR_DIM  #: IR sensors per reading (8)
 MOTOR_DIM = _core.Controller.MOTOR_DIM  #: wheels per motor command (2)
@@ -169,8 +170,6 @@ def to_bytes(t: ControllerTables, name: str = "<tables>") -> bytes:
 
 def write_tables(path: PathLike, t: ControllerTables) -> None:
     """Write a table file to `path`, atomically (ValueError names the file when `t` is bad)."""
-    from evite.outputs import write_bytes
-
     write_bytes(path, to_bytes(t, os.fspath(path)))
 
 

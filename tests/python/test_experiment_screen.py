@@ -113,7 +113,7 @@ def test_departures_count_the_fields_whose_values_the_text_does_not_state():
 
 def test_rules_1_and_2_count_the_phase_1_runs_that_explore_and_whose_archive_turns_both_ways(monkeypatch):
     # eight of ten phase-1 runs pass: the reading passes; seven do not
-    from evite.experiment import phase1_outcomes, screen
+    from evite.experiment import screen
 
     def rows_of(explore, both):
         return lambda config, root, results: [
@@ -122,7 +122,7 @@ def test_rules_1_and_2_count_the_phase_1_runs_that_explore_and_whose_archive_tur
 
     base = params.preset("screen")
     for explore, both, verdict in ((8, 8, (True, True)), (7, 9, (False, True)), (10, 7, (True, False))):
-        monkeypatch.setattr(phase1_outcomes, "phase1_rows", rows_of(explore, both))
+        monkeypatch.setattr(screen, "phase1_rows", rows_of(explore, both))
         row = screen.summarise("r", base, [], base=base, phase1_root=Path("unused"))
         assert (row["explores"], row["turns_both_ways"]) == verdict
         assert (row["explores_runs"], row["both_ways_runs"], row["phase1_runs"]) == (explore, both, 10)

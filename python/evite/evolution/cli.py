@@ -11,8 +11,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from evite import params, progress
+from evite import _core, arenas, params, progress
 from evite.cli_executors import add_executor_flags, check_executor_args, executor_of_args
+from evite.evolution import probe
+from evite.evolution.fitnesses import make
+from evite.evolution.outcome import EXPLORES_P1, best_network_p1, outcome, phase1_markdown
+from evite.evolution.run import run_evolution
+from evite.outputs import prepare_out, write_text
 
 #: the fields of the tree that ``evolve`` takes as flags
 EVOLVE_FIELDS = params.section_fields("sim", "phase1", "clusters")
@@ -40,30 +45,20 @@ def add_evolve_parser(subparsers) -> argparse.ArgumentParser:
 
 def run_evolve_command(args) -> int:
     """Runs ``evolve`` (a user error raises: the package's CLI prints it in one line, exit status 2)."""
-    from evite import arenas
-    from evite.evolution.run import run_evolution
-    from evite.outputs import prepare_out
-
     config = params.config_from_args(args, params.Config())
     check_executor_args(args)
     arenas.load_closed(config.phase1.arena)  # a bad or open arena is refused before --out is touched
     prepare_out(args.out, resume=args.resume, force=args.force)
     with executor_of_args(args) as executor:
         result = run_evolution(config, args.out, executor=executor, resume=args.resume, progress=not args.no_progress)
-    from evite.evolution.fitnesses import make
-
     last = result.log[-1]
     unit = getattr(make(config), "MEASURE", ("", ""))[1]
     print(f"{result.out_dir}: {result.generations_done} generations, best {result.best_fitness[0]:.4f} {unit}, "
           f"n_s {last['n_s']}, n_a {last['n_a']}; archive {result.archive_path}")
     if result.finished:
-        from evite.evolution.outcome import EXPLORES_P1, best_network_p1, outcome, phase1_markdown
-
         p1, rnd = best_network_p1(config, result.out_dir)
         row = {"arena": Path(config.phase1.arena).stem, "run": "this", "curiosity_p1": p1, "random_p1": rnd,
                "explores": bool(p1 >= EXPLORES_P1 and p1 > rnd), **outcome(config, result.out_dir)}
-        from evite.outputs import write_text
-
         write_text(Path(result.out_dir) / "phase1.md", phase1_markdown(
             [row], config.experiment.measure, note=f"Curiosity p1 here is the best network's over the archive's "
             f"{config.phase1.archive_epochs} epochs (its re-runs for K), random actions' over as many, from the "
@@ -77,8 +72,6 @@ def run_evolve_command(args) -> int:
 
 def add_probe_parser(subparsers) -> argparse.ArgumentParser:
     """Adds the ``probe`` subcommand: the phase-1 fitness of reference robots under every reading of it."""
-    from evite.evolution import probe
-
     p = subparsers.add_parser(
         "probe",
         help="phase 1's fitness of its best networks, the Braitenberg avoider and random wheel speeds, reading by "
@@ -136,10 +129,6 @@ def phase1_folders(paths) -> list[Path]:
 
 def run_probe_command(args) -> int:
     """Runs ``probe``: writes probe.md and probe.csv into --out, and prints the verdict line."""
-    from evite import _core
-    from evite.evolution import probe
-    from evite.outputs import write_text
-
     spaces = _listed(args.spaces, "--spaces", choices=_core.OPTIONS["sensor_space"])
     entropies = _listed(args.entropies, "--entropies", choices=probe.ENTROPIES)
     factors = _listed(args.eps_factors, "--eps-factors", number=True)

@@ -27,7 +27,7 @@ class CMAES:
     """
 
     def __init__(self, *, dim: int, offspring: int, seed: int, sigma0: float = 1.0, x0=None, parents: int):
-        import cma
+        import cma  # imported here: cma takes about 2 s, and only this strategy needs it
 
         if dim < 2:
             raise ValueError(f"CMA-ES needs dim >= 2, got {dim}")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 
+from evite.arenas import arena_path
 from evite.params import Config
 
 
@@ -27,8 +28,6 @@ def resolve_arena(arena: str):
     Raises:
         ValueError: the name is not a file and no ``NAME.arena`` is found.
     """
-    from evite.arenas import arena_path
-
     try:
         return arena_path(arena).resolve()
     except FileNotFoundError as e:

@@ -15,9 +15,14 @@ give side by side (parallel_ceiling) and what the pool keeps of it
 from __future__ import annotations
 
 import os
+import statistics
 import tempfile
 import time
 
+import numpy as np
+
+from evite import _core
+from evite.evolution.config import arena_text
 from evite.evolution.run import run_evolution
 from evite.executors import LocalExecutor, make_executor
 from evite.params import Config
@@ -134,11 +139,6 @@ class _Recording:
 
 def _timed_rollouts(arena: str, offspring: int, steps: int, seed: int, repeats: int) -> float:
     """Seconds to roll out `repeats` × `offspring` random genomes in the calling process."""
-    import numpy as np
-
-    from evite import _core
-    from evite.evolution.config import arena_text
-
     source, text, _ = arena_text(arena)
     a = _core.parse_arena(text, source)
     rng = np.random.default_rng(seed)
@@ -159,8 +159,6 @@ def parallel_ceiling(executor, arena: str, offspring: int, steps: int, seed: int
     one task per worker at once (no traffic between the processes); the median
     over a few alternating rounds, as the machine's speed drifts. Also returns
     the median steps/s of the lone task (random genomes on one core)."""
-    import statistics
-
     task = (arena, offspring, steps, seed, repeats)
     shares, alone_rates = [], []
     for _ in range(rounds):

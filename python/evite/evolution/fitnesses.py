@@ -15,6 +15,7 @@ by a ``[fitness]`` table for any other (evite.params.fitness_fields).
 
 from __future__ import annotations
 
+from evite.evolution.fitness import SensorimotorFitness
 from evite.params.fitness_fields import ENTROPIES, GROUP, resolve  # noqa: F401  (the group's names, checked by the tree)
 
 
@@ -31,8 +32,6 @@ def restore(config, state: dict):
 
 def _entropy(variant: str):
     def factory(config):
-        from evite.evolution.fitness import SensorimotorFitness
-
         return SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,
                                    sensor_space=config.clusters.sensor_space, entropy=variant,
                                    ir_table=config.sim.ir_table, clusters=config.phase1.clusters)

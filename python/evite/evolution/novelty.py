@@ -18,6 +18,8 @@ phase 2's tables, whatever the fitness.
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from evite.readback import Array
@@ -143,16 +145,12 @@ class NoveltyFitness:
 
     def state(self) -> dict[str, np.ndarray]:
         """The archive, threshold and counts as arrays (for a checkpoint)."""
-        import json
-
         return {"archive": self.archive, "rho": np.array(self.rho), "quiet": np.array(self.quiet),
                 "generation": np.array(self.generation), "options": np.array(json.dumps(self.options))}
 
     @classmethod
     def from_state(cls, state: dict[str, np.ndarray]) -> "NoveltyFitness":
         """Restores what :meth:`state` saved."""
-        import json
-
         f = cls(**json.loads(str(state["options"])))
         f.archive = np.asarray(state["archive"], np.float64)
         f.rho, f.quiet, f.generation = float(state["rho"]), int(state["quiet"]), int(state["generation"])

@@ -18,7 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
+from evite.evolution.archive import load_archive
+from evite.evolution.config import arena_text
 from evite.evolution.probe import ROBOTS, reference_fitness
+from evite.evolution.run import (STREAM_ARCHIVE, STREAM_EVALUATION, lineage_config, load_best, load_population,
+                                 read_log, rollout_spec, world_seeds)
 from evite.params import MEASURE_NAMES
 
 #: a wheel command at or beyond this magnitude, steps/s, is at full speed (the network's tanh saturated)
@@ -62,17 +66,12 @@ def last_generation_coverage(config, folder) -> tuple[np.ndarray, np.ndarray] | 
     the disk covered over the evaluation's epochs). None for a run whose best.npz does not hold its last generation.
     A run of several lineages records the last generation of the one its best genome comes from.
     """
-    from evite.evolution.config import arena_text
-    from evite.evolution.run import STREAM_EVALUATION, load_population, rollout_spec, world_seeds
-
     population = load_population(Path(folder) / "best.npz")
     if population is None:
         return None
     genomes, fitness = population
     if config.phase1.lineages > 1:
         # the run records the last generation of the lineage its best genome comes from: that lineage's seeds
-        from evite.evolution.run import lineage_config
-
         for k in range(config.phase1.lineages):
             theirs = load_population(Path(folder) / f"lineage{k}" / "best.npz")
             if theirs is not None and theirs[0].tobytes() == genomes.tobytes():
@@ -103,9 +102,6 @@ def outcome(config, folder, *, motor_centres: np.ndarray | None = None) -> dict:
     repertoire (:func:`motor_repertoire`, over ``motor_centres``: the discretisation's action centres, or by default
     the ε-clusters of K's motor vectors), ``distinct_genomes`` of the ``genomes`` K re-ran, and the reference
     robots' fitness and behaviour (:func:`evite.evolution.probe.reference_fitness`)."""
-    from evite.evolution.archive import load_archive
-    from evite.evolution.run import read_log
-
     folder = Path(folder)
     log = read_log(folder / "log.csv")
     k = load_archive(folder / "archive.npz", config=config)
@@ -125,9 +121,6 @@ def best_network_p1(config, folder) -> tuple[float, float]:
     the config's measure (the disk's squares per epoch for ``footprint``, since the first epoch for ``run`` and
     ``run_epochs``; nan for a measure of the centre, which rollouts do not count): the best genome's K re-runs with
     their coverage measured, and random wheel speeds in worlds of the same seeds."""
-    from evite.evolution.config import arena_text
-    from evite.evolution.run import STREAM_ARCHIVE, load_best, rollout_spec, world_seeds
-
     key = {"footprint": "p1", "run": "p1_run", "run_epochs": "p1_run"}.get(config.experiment.measure)
     if key is None:
         return float("nan"), float("nan")

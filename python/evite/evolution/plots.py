@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from evite.outputs import save_png
+
 
 def plot_fitness(log: list[dict], png: Path, *, title: str = "",
                  measure: tuple[str, str] = ("sensori-motor entropy", "nats")) -> None:
@@ -13,9 +15,7 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "",
         log: rows as run_evolution writes them (generation, best, mean, elite, n_s, n_a, ...).
         png: the image to write.
     """
-    from matplotlib.figure import Figure
-
-    from evite.outputs import save_png
+    from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
     g = [r["generation"] for r in log]
     fig = Figure(figsize=(7, 4), dpi=120)

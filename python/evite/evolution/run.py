@@ -29,16 +29,19 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
-from evite.evolution.archive import Archive
+from evite.evolution.archive import Archive, REWRITE, load_archive
 from evite.evolution.cmaes import CMAES
 from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import PlusSelectionES
 from evite.evolution import fitnesses
 from evite.evolution.fitness import epsilon_count
+from evite.evolution.plots import plot_fitness
 from evite.executors import Executor, RolloutSpec, make_executor
 from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
 from evite.testpoints import reach
 from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml
+from evite.progress import bar as progress_bar
+from evite.progress import stage
 from evite.readback import Array, BadFile, read_npz
 
 CHECKPOINT_FORMAT = "evite-evolution-checkpoint-1"
@@ -218,8 +221,6 @@ def finished_run(config: Config, out_dir) -> bool:
     Raises:
         ValueError: a finished run of another config (naming the fields), or a damaged output (BadFile).
     """
-    from evite.evolution.archive import REWRITE, load_archive
-
     d = Path(out_dir)
     if not all((d / f).exists() for f in ("archive.npz", "best.npz", "config.toml")):
         return False  # unfinished, or an output removed: the run resumes from its checkpoint and writes it again
@@ -312,8 +313,6 @@ def run_evolution(
             write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
             if own:
                 executor = make_executor("process", workers=workers)
-            from evite.progress import bar as progress_bar
-
             bar = progress_bar("evolve", p1.generations, initial=done, unit="gen", enabled=progress)
             with bar:
                 for g in range(done, end):
@@ -440,9 +439,6 @@ def best_of(config: Config, strategy, population) -> tuple[np.ndarray, np.ndarra
 
 def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, population, *,
                    progress: bool) -> Path:
-    from evite.evolution.plots import plot_fitness
-    from evite.progress import stage
-
     buf = io.BytesIO()
     np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT), population=population[0],
              population_fitness=population[1])
@@ -490,8 +486,6 @@ def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.nda
         FileNotFoundError: no such file.
         evite.readback.BadFile: not a best-genomes file, or one of another config.
     """
-    from evite.evolution.archive import REWRITE
-
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"{path}: no such file")
@@ -504,8 +498,6 @@ def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.nda
 def load_population(path) -> tuple[np.ndarray, np.ndarray] | None:
     """The last generation's evaluated genomes (N, 112) and their fitness (N,) that a run's best.npz holds, in the
     order they were asked; None for a file written before it held them."""
-    from evite.evolution.archive import REWRITE
-
     z = read_npz(Path(path), BEST_KEYS, kind="a best-genomes file", todo=REWRITE,
                  optional=("layout", "population", "population_fitness"))
     if "population" not in z or "population_fitness" not in z:

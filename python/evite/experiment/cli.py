@@ -11,9 +11,18 @@ import json
 import sys
 from pathlib import Path
 
-
-from evite import params, progress
+from evite import arenas, params, progress
 from evite.cli_executors import add_executor_flags, check_executor_args, executor_of_args
+from evite.evolution.archive import REWRITE
+from evite.experiment.layout import phase1_on_target
+from evite.experiment.plan import check_config
+from evite.experiment.replay import replay, sources_of
+from evite.experiment.reproduce import reproduce, sweep
+from evite.experiment.results import report_folder
+from evite.experiment.screen import one_at_a_time, parse_change, report_screen, run_screen, same_trees
+from evite.outputs import prepare_out
+from evite.phase2.explore import run_explore
+from evite.viewer import write_page
 
 #: the fields ``explore`` takes: phase 1's come from the phase-1 run it reads
 EXPLORE_FIELDS = ["seed", *params.section_fields("sim", "phase2", top=False), "clusters.restarts", "clusters.target",
@@ -124,14 +133,9 @@ def reproduce_config(args, **defaults) -> params.Config:
 
 
 def _cmd_reproduce(args) -> int:
-    from evite.experiment.plan import check_config
-    from evite.experiment.reproduce import reproduce
-
     config = reproduce_config(args)
     check_config(config)
     check_executor_args(args)
-    from evite.outputs import prepare_out
-
     prepare_out(args.out, resume=args.resume, force=args.force)
     with executor_of_args(args) as ex:
         r = reproduce(config, args.out, executor=ex, resume=args.resume, progress=not args.no_progress,
@@ -143,8 +147,6 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from evite.experiment.results import report_folder
-
     for dest in report_folder(args.folder, measure=getattr(args, "field:experiment.measure"), out=args.out):
         print(f"wrote {dest / 'table1.md'}")
         print((dest / "table1.md").read_text())
@@ -152,9 +154,6 @@ def _cmd_report(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from evite.experiment.plan import check_config
-    from evite.experiment.reproduce import sweep
-
     name = args.param
     params.field_kind(name)  # an unknown field is refused here, naming the fields
     values = [params.parse_value(name, v) for v in args.values.split(",") if v.strip()]
@@ -165,8 +164,6 @@ def _cmd_sweep(args) -> int:
     for c in configs:
         check_config(c)
     check_executor_args(args)
-    from evite.outputs import prepare_out
-
     prepare_out(args.out, resume=True, force=args.force)  # each value's reproduction resumes what is there
     with executor_of_args(args) as ex:
         print(sweep(name, values, configs, args.out, executor=ex, progress=not args.no_progress), end="")
@@ -174,9 +171,6 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_replay(args) -> int:
-    from evite.experiment.replay import replay, sources_of
-    from evite.viewer import write_page
-
     given = {k: v for k, v in params.flag_values(args).items() if v is not None}
     params.Config().with_values({k: v for k, v in given.items() if k != "experiment.arenas"})  # their ranges
     sources = sources_of(args.run, arena=given.get("experiment.arenas"), methods=args.method, run=args.run_index,
@@ -199,8 +193,6 @@ def _cmd_replay(args) -> int:
 
 
 def _cmd_screen(args) -> int:
-    from evite.experiment.screen import one_at_a_time, parse_change, report_screen, run_screen, same_trees
-
     if args.report_only:
         report_screen(args.out)
         print((Path(args.out) / "screen.md").read_text())
@@ -211,8 +203,6 @@ def _cmd_screen(args) -> int:
     for dropped, kept in same_trees(base, readings).items():
         print(f"evite screen: reading {dropped} is the same tree as {kept}: it runs once, as {kept}", file=sys.stderr)
     check_executor_args(args)
-    from evite.outputs import prepare_out
-
     prepare_out(args.out, resume=True, force=args.force)  # a screen always resumes what its folder holds
     with executor_of_args(args) as ex:
         run_screen(base, readings, args.out, executor=ex, progress=not args.no_progress)
@@ -236,8 +226,6 @@ def explore_config(args) -> tuple[params.Config, Path]:
         base = p1 / "config.toml"
         if not base.is_file():
             raise FileNotFoundError(f"{base}: not a finished phase-1 run directory (evite evolve --out {p1})")
-        from evite.evolution.archive import REWRITE
-
         config = params.read_folder_config(base, todo=REWRITE)
         given = params.flag_values(args)
         if "experiment.arenas" not in given:
@@ -248,8 +236,6 @@ def explore_config(args) -> tuple[params.Config, Path]:
     for f in ("archive.npz", "best.npz", "config.toml"):
         if not (p1 / f).is_file():
             raise FileNotFoundError(f"{p1 / f}: not a finished phase-1 run directory (evite evolve --out {p1})")
-    from evite.experiment.layout import phase1_on_target
-
     e = config.experiment
     if len(e.methods) != 1:
         raise ValueError(f"explore runs one method: give --methods with one, got {', '.join(e.methods)}")
@@ -258,16 +244,11 @@ def explore_config(args) -> tuple[params.Config, Path]:
                          f"the target arena, so give that run with --phase1 and its twin method")
     if len(e.arenas) != 1:
         raise ValueError(f"explore runs in one arena: give --arenas with one arena, got {', '.join(e.arenas)}")
-    from evite import arenas
-
     arenas.load_closed(e.arenas[0])
     return config, p1
 
 
 def _cmd_explore(args) -> int:
-    from evite import arenas
-    from evite.phase2.explore import run_explore
-
     config, p1 = explore_config(args)
     summary = run_explore(config, p1, args.out, force=args.force, progress=not args.no_progress)
     print(json.dumps(summary))

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from evite.methods import resolve
 from evite.params import Config
 from evite.readback import RERUN, Array, Arrays, BadFile, read_npz
 
@@ -117,15 +118,11 @@ def is_reference(method: str) -> bool:
     """Whether a method learns nothing and reads nothing of phase 1, the discretisation or phase 2's parameters
     (evite.methods.Traits.reference: Braitenberg, random actions): its runs depend only on what
     ``one_run.reference_key`` hashes, so readings that agree on it share them."""
-    from evite.methods import resolve
-
     return resolve(method).traits.reference
 
 
 def phase1_on_target(method: str) -> bool:
     """Whether a method's phase 1 runs on the target arena (evite.methods.Traits.phase1_on_target: evite_local)."""
-    from evite.methods import resolve
-
     return resolve(method).traits.phase1_on_target
 
 

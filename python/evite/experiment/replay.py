@@ -16,8 +16,16 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
+from evite.experiment.layout import (CONFIG_REMEDY, arena_name, is_reference, methods_in, phase1_on_target,
+                                     phase1_runs, read_run_file, result_path, run_seed)
+from evite.experiment.report import method_label
+from evite.methods.start import naming
 from evite.params import Config, read_facts, read_folder_config
-from evite.readback import BadFile
+from evite.phase2.discretise import discretisation_path
+from evite.phase2.explore import load_table_file, method_controller, world_options
+from evite.readback import Array, BadFile
+from evite.tables import read_tables
+from evite.viewer import panel_data, write_page
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,8 +117,6 @@ class Replay:
 
 
 def _label(method: str) -> str:
-    from evite.experiment.report import method_label
-
     return method_label(method)
 
 
@@ -130,11 +136,6 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
         ValueError: an arena, method or run the reproduction does not have.
         FileNotFoundError: a run file or phase-1 file is missing.
     """
-    from evite.phase2.discretise import discretisation_path
-    from evite.phase2.explore import world_options
-    from evite.experiment.layout import (arena_name, is_reference, methods_in, phase1_on_target, phase1_runs,
-                                         result_path, run_seed)
-
     folder = Path(folder)
     names = {arena_name(a): a for a in config.experiment.arenas}
     if arena is None:
@@ -174,9 +175,6 @@ def reproduction_sources(config: Config, folder, *, arena: str | None = None, me
 def _read_run_file(path: Path, config: Config) -> tuple:
     """The recorded (p1, p2, collisions) of each epoch of a reproduction's run file, checked to be a run of the
     reproduction's config (``layout.read_run_file``)."""
-    from evite.experiment.layout import read_run_file
-    from evite.readback import Array
-
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such run file: the reproduction is not finished")
     z = read_run_file(path, {k: Array("int", ("E",)) for k in ("p1", "p2", "collisions")}, config=config)
@@ -195,8 +193,6 @@ def explore_source(folder) -> RunSource:
     Raises:
         FileNotFoundError: a file the run needs is missing.
     """
-    from evite.phase2.explore import world_options
-
     folder = Path(folder)
     config = read_folder_config(folder / "config.toml", todo=explore_again(folder))
     facts = read_facts(folder / "config.toml")
@@ -209,8 +205,6 @@ def explore_source(folder) -> RunSource:
     table = folder / "tables-initial.evtab"
     phase1 = facts.get("phase1_dir")
     if table.is_file():
-        from evite.tables import read_tables
-
         try:
             read_tables(table)  # the C++ reader checks every byte
         except ValueError as e:
@@ -277,8 +271,6 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
                              f"reproduction folder")
         return [explore_source(path)]
     if (path / "runs").is_dir():
-        from evite.experiment.layout import CONFIG_REMEDY
-
         config = read_folder_config(path / "config.toml", todo=CONFIG_REMEDY)
         # a sweep's reproductions share the phase-1 runs of the folder above them
         root = path if (path / "phase1").is_dir() or not (path.parent / "phase1").is_dir() else path.parent
@@ -291,8 +283,6 @@ def sources_of(path, *, arena: str | None = None, methods=None, run: int = 0, se
 
 def build_controller(source: RunSource):
     """The source's controller as its run began."""
-    from evite.phase2.explore import load_table_file, method_controller
-
     if source.table is not None:
         return load_table_file(source.table, run_seed=source.seed)
     return method_controller(Config().with_values(source.config), source.method, arena=arenas.load(source.arena),
@@ -311,8 +301,6 @@ def replay(source: RunSource, epoch: int, *, on_epoch=None) -> Replay:
     if epoch < 0 or (source.epochs is not None and epoch >= source.epochs):
         last = f"0 to {source.epochs - 1}" if source.epochs is not None else "from 0 on"
         raise ValueError(f"--epoch {epoch}: {source.record or source.label} has epochs {last}")
-    from evite.methods.start import naming
-
     arena = arenas.load(source.arena)
     controller = build_controller(source)
     # the visit map under the page is that of the epochs before this one (snapshot_epoch reads it, changing nothing)
@@ -349,8 +337,6 @@ def replay(source: RunSource, epoch: int, *, on_epoch=None) -> Replay:
 
 def replay_panel(item) -> tuple:
     """One (key, source, epoch) replayed into its page panel, for an executor: returns (key, panel data)."""
-    from evite.viewer import panel_data
-
     key, source, epoch = item
     return key, panel_data(replay(source, epoch))
 
@@ -362,9 +348,6 @@ def reproduction_pages(config: Config, out, *, executor, phase1_root=None, run: 
     Raises:
         ValueError: a run whose replay differs from its run file.
     """
-    from evite.experiment.layout import arena_name
-    from evite.viewer import write_page
-
     out = Path(out)
     epoch = config.experiment.epochs - 1
     items = []

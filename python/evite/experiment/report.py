@@ -10,9 +10,12 @@ from pathlib import Path
 
 import numpy as np
 
+from evite import arenas
+from evite.experiment import mechanism
+from evite.experiment.layout import phase1_on_target
 from evite.params import MEASURE_NAMES, METHODS
-
 from evite.experiment.stats import P_METHOD, mann_whitney
+from evite.methods import resolve
 from evite.outputs import save_png, write_text
 
 #: the order Table 1's Markdown gives the experiment's methods, the paper's; any other method follows them
@@ -22,8 +25,6 @@ PAPER_ORDER = ("im", "curiosity", "evite", "evite_local", "braitenberg", "random
 def method_label(method: str) -> str:
     """A method's name in tables and figures: its label (evite.methods.Traits), or its name when it has none or is
     not installed here (a report of an old folder)."""
-    from evite.methods import resolve
-
     try:
         return resolve(method).label
     except ValueError:
@@ -155,8 +156,6 @@ def table1_markdown(rows: list[dict]) -> str:
                 cells += [fmt.format(r[f"p1_{key}"]), fmt.format(r[f"p2_{key}"])] if r else ["", ""]
             out.append(f"| {arena if label == 'median' else ''} | {label} | " + " | ".join(cells) + " |")
     # the discretisation of phase 1's arena, which every method but those with a phase 1 of their own reads
-    from evite.experiment.layout import phase1_on_target
-
     shared = {}
     for r in rows:
         if not phase1_on_target(r["method"]):
@@ -219,8 +218,6 @@ def safety_markdown(rows: list[dict]) -> str:
 def stats_markdown(results: list[RunResult], *, steps: int | None = None) -> str:
     """Mann–Whitney U between each pair of methods per arena, on each run's mean p1 (and p2); then, given the
     steps per epoch, the mechanism table (:mod:`evite.experiment.mechanism`)."""
-    from evite.experiment import mechanism
-
     g = _group(results)
     measure = results[0].measure
     lines = [f"# Significance between methods ({MEASURE_NAMES[measure]})", "",
@@ -252,7 +249,7 @@ def fig2(results: list[RunResult], path: Path) -> None:
 
 def fig2_figure(results: list[RunResult]):
     """p1 against epoch: median and quartiles over runs, one panel per arena, the legend below the panels."""
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
     g = _group(results)
     arenas = _arenas_in_order(results)
@@ -289,8 +286,6 @@ def _arena_of(name: str, given: dict | None):
     """The arena a result names, to draw its walls: from ``given``, else a name :mod:`evite.arenas` knows."""
     if given and name in given:
         return given[name]
-    from evite import arenas
-
     try:
         return arenas.load(name)
     except (ValueError, FileNotFoundError):
@@ -310,10 +305,10 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
     are drawn over the map, axes in metres. ``arenas`` maps a result's arena
     name to its Arena (default: looked up by name).
     """
-    from matplotlib.collections import LineCollection
-    from matplotlib.colors import LogNorm
-    from matplotlib.figure import Figure
-    from matplotlib.ticker import MaxNLocator
+    from matplotlib.collections import LineCollection  # imported here: matplotlib takes most of a second
+    from matplotlib.colors import LogNorm  # imported here: matplotlib takes most of a second
+    from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
+    from matplotlib.ticker import MaxNLocator  # imported here: matplotlib takes most of a second
 
     g = _group(results)
     names = _arenas_in_order(results)

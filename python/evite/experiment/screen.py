@@ -31,9 +31,14 @@ import numpy as np
 from evite import params
 from evite.evolution.config import phase1_key
 from evite.evolution.outcome import EXPLORES_P1
+from evite.experiment import mechanism
 from evite.experiment.layout import CONFIG_REMEDY
+from evite.experiment.phase1_outcomes import phase1_rows
+from evite.experiment.plan import check_config
 from evite.experiment.report import MEASURE_NAMES
-from evite.outputs import write_text
+from evite.experiment.reproduce import reproduce
+from evite.experiment.results import load_result
+from evite.outputs import save_png, write_text
 from evite.readback import BadFile
 
 #: the robot's budget of (state, action) pairs at lam = 500, mu = 60 (docs/controller.md)
@@ -143,8 +148,6 @@ def same_trees(base: params.Config, readings: list[dict]) -> dict[str, str]:
 
 
 def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, params.Config]], dict[str, str]]:
-    from evite.experiment.plan import check_config
-
     out, first, dropped = [], {}, {}
     for changes in [{}, *readings]:
         name = reading_name(changes)
@@ -161,8 +164,6 @@ def _plan(base: params.Config, readings: list[dict]) -> tuple[list[tuple[str, pa
 
 def report_screen(out) -> dict:
     """Rebuilds screen.md, screen.csv and screen.png from the readings a screen folder holds, running nothing."""
-    from evite.experiment.results import load_result
-
     out = Path(out)
     base = params.read_folder_config(out / "config.toml", todo=CONFIG_REMEDY)
     entries = json.loads((out / "readings.json").read_text())
@@ -185,8 +186,6 @@ def report_screen(out) -> dict:
 
 def run_screen(base: params.Config, readings: list[dict], out, *, executor, progress: bool = True) -> dict:
     """Runs (or resumes) every reading into ``out``; writes screen.csv, screen.md, screen.png; returns the rows."""
-    from evite.experiment.reproduce import reproduce
-
     out = Path(out)
     todo = plan(base, readings)
     out.mkdir(parents=True, exist_ok=True)
@@ -259,8 +258,6 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config,
             filled = [f for f in firsts if f >= 0]
             row[f"{m}_windows_fill_epoch"] = float(np.median(filled)) if len(filled) == len(firsts) else -1.0
     # what the robot does (evite.experiment.mechanism): medians over the runs
-    from evite.experiment import mechanism
-
     for m in SCREEN_METHODS:
         figs = [mechanism.run_figures(r.motion, r.p1_run, config.sim.steps) for r in by.get(m, []) if r.motion]
         for key in MECHANISM_FIGURES:
@@ -273,8 +270,6 @@ def summarise(name: str, config: params.Config, results, *, base: params.Config,
     # rules 1 and 2, run by run: each phase-1 run's Curiosity against random actions, and its archive's actions
     p1_rows = []
     if phase1_root is not None:
-        from evite.experiment.phase1_outcomes import phase1_rows
-
         p1_rows = [r for r in phase1_rows(config, Path(phase1_root), results) if r["arena"] == arena]
     row["phase1_runs"] = len(p1_rows)
     row["explores_runs"] = sum(bool(r["explores"]) for r in p1_rows)
@@ -407,9 +402,7 @@ def _short(name: str) -> str:
 
 
 def _figure(rows: list[dict], path: Path) -> None:
-    from matplotlib.figure import Figure
-
-    from evite.outputs import save_png
+    from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
     # the fields' last names are unique in the tree: the short labels say the same
     names = [_short(r["reading"]) + (" (not run: too many clusters)" if r.get("error") else "") for r in rows]

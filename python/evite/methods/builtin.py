@@ -27,8 +27,8 @@ def im(context):
 def evite(context):
     """The EvITE controller whose tables learned every trajectory of phase 1's archive K (or of the prior
     ``phase2.prior`` names: evite.phase2.priors)."""
-    from evite.phase2.priors import prior_trajectories
-    from evite.methods.evite_controller import fill_from_archive
+    from evite.phase2.priors import prior_trajectories  # cycle: evite.params loads the methods
+    from evite.methods.evite_controller import fill_from_archive  # cycle: evite.params loads the methods
 
     controller = context.evite_controller()
     fill_from_archive(controller, *prior_trajectories(context.phase1_dir, context.config.phase2.prior))

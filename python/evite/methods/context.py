@@ -6,6 +6,8 @@ import dataclasses
 import functools
 from pathlib import Path
 
+from evite import _core
+
 
 @dataclasses.dataclass(frozen=True)
 class MethodContext:
@@ -39,14 +41,12 @@ class MethodContext:
     def controller_seed(self) -> int:
         """The seed of the controller's own generator for this run (``_core.controller_seed(run_seed)``), as the
         EvITE controller and random actions take it."""
-        from evite import _core
-
         return _core.controller_seed(self.run_seed)
 
     @functools.cached_property
     def discretisation(self):
         """Phase 2's discretisation of the phase-1 archive: its sensor and motor centres (n_s, 8), (n_a, 2)."""
-        from evite.phase2.discretise import Discretisation, load_discretisation
+        from evite.phase2.discretise import Discretisation, load_discretisation  # cycle: evite.params loads the methods
 
         d = self.discretisation_source
         if d is None:
@@ -55,19 +55,19 @@ class MethodContext:
 
     def best_genome(self):
         """The best network of phase 1's last generation, (112,) float32 (``evite._core.NeuralController`` takes it)."""
-        from evite.evolution.run import load_best
+        from evite.evolution.run import load_best  # cycle: evite.params loads the methods
 
         return load_best(Path(self.phase1_dir) / "best.npz")[0][0]
 
     def archive(self):
         """Phase 1's archive K (:class:`evite.evolution.archive.Archive`): its trajectories (M, E, T, 8), (M, E, T, 2)."""
-        from evite.evolution.archive import load_archive
+        from evite.evolution.archive import load_archive  # cycle: evite.params loads the methods
 
         return load_archive(Path(self.phase1_dir) / "archive.npz")
 
     def evite_controller(self):
         """The EvITE controller over the discretisation with empty tables, under phase 2's fields and seeded from
         :attr:`controller_seed` (IM's start)."""
-        from evite.methods.evite_controller import make_controller
+        from evite.methods.evite_controller import make_controller  # cycle: evite.params loads the methods
 
         return make_controller(self.discretisation, self.config.phase2, run_seed=self.run_seed)

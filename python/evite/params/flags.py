@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 from evite.params.readings import READINGS, with_reading
 from evite.params.tomlfile import read_toml
 from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, field_kind, field_spec, parse_value
@@ -28,8 +30,6 @@ def help_text(name: str, default) -> str:
 
 def add_flags(parser, names, *, defaults: Config | None = None) -> None:
     """Adds the flags of the given fields to an argparse parser; each sets its field only when given."""
-    import argparse
-
     defaults = defaults or Config()
     groups: dict[str, object] = {}
     for name in names:
@@ -54,8 +54,6 @@ def add_flags(parser, names, *, defaults: Config | None = None) -> None:
 
 
 def _arg_value(name: str, text: str):
-    import argparse
-
     try:
         return parse_value(name, text)
     except ValueError as e:
@@ -64,8 +62,6 @@ def _arg_value(name: str, text: str):
 
 def add_method_param_flag(parser) -> None:
     """``--method-param NAME.KEY=VALUE``: a plug-in method's parameter (the field ``method.NAME.KEY``), repeatable."""
-    import argparse
-
     def field(text: str):
         name, eq, value = text.partition("=")
         if not eq or "." not in name:
@@ -81,8 +77,6 @@ def add_fitness_flags(parser) -> None:
     """``--phase1-fitness NAME`` (phase 1's fitness: an entropy variant, which sets phase1.entropy, or another
     fitness of the evite.fitness group, the field ``fitness.name``) and ``--fitness-param KEY=VALUE`` (its parameter
     ``fitness.KEY``, repeatable)."""
-    import argparse
-
     def field(text: str):
         key, eq, value = text.partition("=")
         if not eq or not key.strip() or "." in key:

@@ -29,7 +29,7 @@ def records(methods: tuple, given: dict) -> tuple:
     Raises:
         ValueError: a method that is not found, or a value refused (naming the field).
     """
-    from evite.methods.registry import resolve
+    from evite.methods.registry import resolve  # cycle: evite.methods reads the tree
 
     out = []
     for name in methods:

@@ -8,6 +8,7 @@ from pathlib import Path
 from evite.params import fitness_fields as _fitness
 from evite.params import method_fields as _methods
 from evite.params.tree import SECTIONS, _TOP_FIELDS, Config, _field_names, _split, absent_values, walk
+from evite.readback import BadFile, check_format, quoted
 
 #: the format of the TOML files, written on their first line
 TOML_FORMAT = "evite-config-1"
@@ -119,8 +120,6 @@ def read_folder_config(path, *, todo: str) -> Config:
         FileNotFoundError: no such file.
         evite.readback.BadFile: empty, not text, not a config evite wrote, of a newer format, or not a valid tree.
     """
-    from evite.readback import BadFile, check_format, quoted
-
     path = Path(path)
     try:
         data = path.read_bytes()
@@ -155,8 +154,6 @@ def check_listed(path, names, *, todo: str) -> None:
     Raises:
         evite.readback.BadFile: naming the fields the file lacks.
     """
-    from evite.readback import BadFile
-
     with open(path, "rb") as f:
         data = tomllib.load(f)
     listed = set()

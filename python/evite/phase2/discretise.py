@@ -10,19 +10,25 @@ the same space before its lookup.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from evite import _core
+from evite.evolution.archive import load_archive
 from evite.evolution.fitness import epsilon_count
+from evite.executors import LocalExecutor
 from evite.outputs import atomic_path
 from evite.params import absent_values
+from evite.progress import bar
 from evite.readback import Array, BadFile, read_npz
 from evite.tables import sampling_boxes
+from evite.target import parse_target
 from evite.testpoints import reach
 
 _SCORE = _core.defaults()["score"]
@@ -81,9 +87,6 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
     Returns:
         (centres (k, d) float32, labels (n,) int32, distortions (P,) of every restart).
     """
-    from evite.executors import LocalExecutor
-    from evite.progress import bar
-
     seeds = np.random.SeedSequence(seed).generate_state(restarts)
     vectors = np.ascontiguousarray(vectors)
     tasks = [(vectors, k, r, int(s)) for r, s in enumerate(seeds)]
@@ -102,8 +105,7 @@ def best_kmeans(vectors: np.ndarray, k: int, *, restarts: int, seed: int,
 def kmeans_restart(task) -> tuple[int, float, np.ndarray, np.ndarray]:
     """One restart of :func:`best_kmeans` (a task: vectors, k, its index, its seed), on one thread: (its index,
     distortion, centres (k, d) float32, labels (n,) int32)."""
-    from sklearn.cluster import KMeans
-    from threadpoolctl import threadpool_limits
+    from sklearn.cluster import KMeans  # imported here: scikit-learn takes about 2 s
 
     vectors, k, r, seed = task
     # one thread (OpenMP and BLAS): scikit-learn's Lloyd iterations sum the
@@ -253,8 +255,6 @@ def load_discretisation(path: str | os.PathLike, *, config=None) -> Discretisati
 
 def discretisation_key(archive_path, config) -> str:
     """What a discretisation depends on, hashed: the archive's bytes and the tree's fields that k-means reads."""
-    import hashlib
-
     h = hashlib.sha256()
     with open(archive_path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -282,10 +282,6 @@ def ensure_discretisation(phase1_dir, config, *, progress: bool = False,
     phase-1 folder (:func:`discretisation_path`), its name hashing everything it depends on, so a change of
     restarts, ε or seed never reuses a stale file. ``progress``: the restarts' bars on stderr; ``executor``:
     where the restarts run (this process if None)."""
-    from evite import _core
-    from evite.evolution.archive import load_archive
-    from evite.target import parse_target
-
     archive_path = Path(phase1_dir) / "archive.npz"
     path = discretisation_path(phase1_dir, config)
     if path.exists():

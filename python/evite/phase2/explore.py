@@ -3,15 +3,23 @@ exploring an arena; and the binary's counterpart, a table file run in the simula
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 from pathlib import Path
 
 import numpy as np
 
-from evite import _core, tables
+from evite import _core, arenas, tables
+from evite.methods import MethodContext, start
 from evite.methods.evite_controller import fill_from_archive, make_controller  # noqa: F401  (this module's API too)
-from evite.params import cpp_values
+from evite.methods.start import naming
+from evite.outputs import check_out, prepare_out, write_text
+from evite.params import cpp_values, to_toml
+from evite.phase2.discretise import ensure_discretisation
+from evite.progress import bar
+from evite.target import parse_target
+
 
 def method_controller(config, method: str, *, arena: _core.Arena, phase1: str | os.PathLike, run: int, run_seed: int,
                       disc=None):
@@ -22,8 +30,6 @@ def method_controller(config, method: str, *, arena: _core.Arena, phase1: str | 
     Raises:
         ValueError: naming the method: it is not found, its factory raised, or it returned no controller.
     """
-    from evite.methods import MethodContext, start
-
     return start(MethodContext(method=method, arena=arena, config=config, run=run, run_seed=run_seed,
                                phase1_dir=Path(phase1), discretisation_source=disc))
 
@@ -38,10 +44,6 @@ def run_controller(arena: _core.Arena, controller, *, epochs: int, steps: int, s
     """E epochs × T steps of one robot in C++ (EvITE / IM controller, a network, or a Python controller); see
     ``_core.simulate`` (``on_epoch``, called after each epoch, e.g. a progress bar's update). With ``method``, a
     Python controller's error or wheels the robot cannot take are a ValueError naming it (evite.methods.start)."""
-    import contextlib
-
-    from evite.methods.start import naming
-
     with naming(method, controller) if method else contextlib.nullcontext():
         return _core.simulate(arena, controller, epochs=epochs, steps=steps, seed=seed,
                               snapshot_epoch=snapshot_epoch or 0, on_epoch=on_epoch, **(world or {}))
@@ -85,13 +87,6 @@ def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, fo
     Raises:
         ValueError: ``out`` is refused (see ``evite.outputs.check_out``), or the tables do not fit the target.
     """
-    from evite import arenas
-    from evite import params as tree
-    from evite.phase2.discretise import ensure_discretisation
-    from evite.outputs import check_out, prepare_out, write_text
-    from evite.progress import bar
-    from evite.target import parse_target
-
     check_out(out, force=force)
     p1, out = Path(phase1), Path(out)
     method, arena_name = config.experiment.methods[0], config.experiment.arenas[0]
@@ -100,7 +95,7 @@ def run_explore(config, phase1: str | os.PathLike, out: str | os.PathLike, *, fo
     disc_path, disc = ensure_discretisation(p1, config, progress=progress)
     parse_target(config.clusters.target).check_table(disc.n_s, disc.n_a, config.phase2.lam, config.phase2.mu)
     prepare_out(out, force=force)
-    write_text(out / "config.toml", tree.to_toml(config, title=f"explore: {method} in {arena_name}", facts={
+    write_text(out / "config.toml", to_toml(config, title=f"explore: {method} in {arena_name}", facts={
         "phase1_dir": str(p1.resolve()), "discretisation": str(disc_path.resolve()), "n_s": disc.n_s, "n_a": disc.n_a}))
     controller = method_controller(config, method, arena=arena, phase1=p1, run=0, run_seed=seed, disc=disc)
     learns = isinstance(controller, _core.Controller)  # the EvITE controller's tables are written

@@ -15,7 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core, arenas
-from evite.params import PRIORS, cpp_values
+from evite.evolution.archive import REWRITE, load_archive
+from evite.evolution.run import world_seeds
+from evite.params import PRIORS, cpp_values, read_folder_config
 
 #: the world-seed stream of the priors' robots (phase 1 uses 0 for its evaluations and 1 for K's re-runs)
 STREAM_PRIOR = 2
@@ -24,10 +26,6 @@ STREAM_PRIOR = 2
 def prior_trajectories(phase1_dir, prior: str) -> tuple[np.ndarray, np.ndarray]:
     """The sensors (M, E, T, 8) and motors (M, E, T, 2) a prior fills EvITE's tables with, for the phase-1 run in
     ``phase1_dir`` (its ``archive.npz`` and ``config.toml``)."""
-    from evite.evolution.archive import REWRITE, load_archive
-    from evite.evolution.run import world_seeds
-    from evite.params import read_folder_config
-
     if prior not in PRIORS:
         raise ValueError(f"unknown prior '{prior}': choose {', '.join(PRIORS)}")
     phase1_dir = Path(phase1_dir)
