@@ -4,7 +4,6 @@ after what it does (``k-means sensors, k=24``, ``evolve``, ``runs``), and ``--no
 from __future__ import annotations
 
 import contextlib
-import sys
 
 from tqdm import tqdm
 
@@ -25,9 +24,3 @@ def stage(desc: str, *, enabled: bool = True):
     with bar(desc, total=1, enabled=enabled, bar_format="{desc} [{elapsed}]") as b:
         yield
         b.update(1)
-
-
-def note(text: str, *, enabled: bool = True) -> None:
-    """One line on stderr among the bars, for work that runs meanwhile with no bar of its own."""
-    if enabled:
-        tqdm.write(text, file=sys.stderr)

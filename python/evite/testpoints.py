@@ -18,6 +18,7 @@ The points, each reached where its name says:
   before it scores, logs or checkpoints it.
 - ``phase1:ARENA:archive:rolled``: the archive's re-runs of the best genomes are done, before any is written.
 - ``kmeans:ARENA:SPACE:R``: ``R`` k-means restarts of a space (``sensors``, ``motors``) are done.
+- ``replay:ARENA:METHOD``: a replay page's panel of a method in an arena is about to be replayed, in its worker.
 """
 
 from __future__ import annotations

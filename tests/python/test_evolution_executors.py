@@ -254,10 +254,11 @@ def test_an_executor_says_whether_its_tasks_run_in_processes_of_their_own():
 
 @pytest.mark.slow
 def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tmp_path):
-    # Ctrl-C to the caller alone (not its workers) during phase 2, with the background thread of the overlapped
-    # stages waiting: the last phase 1's k-means is held in its worker (frozen at a test point, evite.testpoints),
-    # so the runs that read it wait in the background thread while the others run. The call ends interrupted,
-    # without waiting for that work (which can never finish here), runs none of it and leaves no process behind
+    # Ctrl-C to the caller alone (not its workers) during the report, with the background thread waiting on the
+    # replay pages' runs: Curiosity's panel of maze is held in its worker (frozen at a test point,
+    # evite.testpoints), so the pages wait in the background thread while this process writes the report. The call
+    # ends interrupted, without waiting for that work (which can never finish here), writes no page of it and
+    # leaves no process behind
     import re
     import signal
     import subprocess
@@ -268,30 +269,30 @@ def test_an_interrupted_reproduction_ends_at_once_with_work_in_the_background(tm
 
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "evite", "reproduce", "--preset", "quick", "--workers", "2", "--no-progress",
-           "--out", str(out), *ONE_PHASE1]
-    env = {**os.environ, ENV: "kmeans:*/phase1/maze:sensors:1"}
+           "--generations", "3", "--runs", "1", "--epochs", "10", "--out", str(out), *ONE_PHASE1]
+    env = {**os.environ, ENV: "replay:maze:curiosity"}
     with _caller(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env) as proc:
         line = proc.stderr.readline().decode()
         while line == "\n":
             line = proc.stderr.readline().decode()
-        held = int(re.fullmatch(r"evite: test stop at kmeans:\S+ \(pid (\d+)\)\n", line)[1])
-        assert held != proc.pid, "the last k-means ran in the caller, not in a worker"
-        # the group froze; all of it but the k-means goes on, and phase 2 begins without it
+        held = int(re.fullmatch(r"evite: test stop at replay:\S+ \(pid (\d+)\)\n", line)[1])
+        assert held != proc.pid, "the replay pages' panel ran in the caller, not in a worker"
+        # the group froze; all of it but the held panel goes on, and the report is written meanwhile
         deadline = time.monotonic() + 180  # a guard against a hang, not a measure of speed
         while _alive(held) and Path(f"/proc/{held}/stat").read_text().rsplit(")", 1)[1].split()[0] != "T":
             time.sleep(0.01)
         tree = _descendants(proc.pid)
         for pid in {proc.pid, *tree} - {held}:
             os.kill(pid, signal.SIGCONT)
-        while not list(out.glob("runs/*/*/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
+        while not (out / "phase1.md").exists() and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert list(out.glob("runs/*/*/*.npz")), "phase 2 did not begin"
+        assert (out / "table1.csv").exists() and (out / "phase1.md").exists(), "the report was not written"
         assert proc.poll() is None
         proc.send_signal(signal.SIGINT)
-        # had the call waited for the background's work, it would wait for ever: the k-means is frozen
+        # had the call waited for the background's work, it would wait for ever: the panel is frozen
         proc.wait(timeout=60)
         assert proc.returncode == 130 and b"interrupted" in proc.stderr.read()
-        assert not list(out.glob("runs/maze/evite_local/*.npz")), "a run that waited on the held k-means was made"
+        assert not (out / "replay-maze.html").exists(), "a page that waited on the held panel was written"
         alive, _ = _wait_gone(tree, seconds=30)
         assert alive == set(), f"still running after the interrupt: {sorted(alive)}"
 

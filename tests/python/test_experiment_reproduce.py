@@ -277,8 +277,8 @@ def _outputs(folder):
 
 
 def test_a_pool_that_overlaps_the_stages_writes_the_bytes_of_one_process(tmp_path):
-    # with worker processes, each phase 1's k-means runs in a worker during the next phase 1, and the replay
-    # pages' runs during the report: the same files, byte for byte, as one process doing each stage in turn
+    # with worker processes, each k-means' restarts run side by side on them, and the replay pages' runs during
+    # the report: the same files, byte for byte, as one process doing each stage in turn
     reproduce(TINY, tmp_path / "one", executor=LocalExecutor(), progress=False, replay_pages=True)
     with ProcessExecutor(workers=2) as pool:
         assert pool.apart
@@ -288,7 +288,7 @@ def test_a_pool_that_overlaps_the_stages_writes_the_bytes_of_one_process(tmp_pat
     assert any("discretisation-" in k for k in one)
     differ = [k for k in one if one[k] != pool[k]]
     assert differ == []
-    # the stages that overlapped each count their own time: together more than the call's wall time is possible
+    # every stage counts its own time, the pages' during the report: together more than the wall time is possible
     t = json.loads((tmp_path / "pool" / "timing.json").read_text())
     assert all(t["stage_seconds"][k] > 0 for k in ("phase1", "kmeans", "phase2", "report", "replay_pages"))
 
@@ -301,11 +301,10 @@ class Apart(LocalExecutor):
 
 
 def test_progress_bars_only_show_the_schedule_they_do_not_change_it(tmp_path, capsys):
-    # with bars or without, the same work goes to the executor from the same thread (phase 2's runs aside, which
-    # the main thread or the background thread hands on as the k-means happen to end): with workers apart, each
-    # k-means is one worker's task, handed on from the background thread, and a line among the bars says so; with
-    # an executor whose tasks run here, it runs here in turn under its bars. Never are its restarts tasks of their
-    # own (each limits its process's thread pools while it runs), and the files are the same bytes.
+    # with bars or without, the same work goes to the executor in the same order from the same thread: each
+    # k-means in turn after its phase 1, its restarts side by side on workers that are processes of their own and
+    # here otherwise (each limits its process's thread pools while it runs), then the runs, then the replay pages
+    # from the background thread (with workers apart) while the report is written; and the files are the same bytes
     import threading
 
     class Recording(LocalExecutor):
@@ -322,39 +321,29 @@ def test_progress_bars_only_show_the_schedule_they_do_not_change_it(tmp_path, ca
     class Processes(Recording):
         apart = True
 
-    def schedule_of(calls):
-        handed = sorted((fn, thread) for fn, thread, _ in calls if fn != "timed_run")
-        return handed, sum(n for fn, _, n in calls if fn == "timed_run")
-
     for kind in (Recording, Processes):
         shown, hidden = kind(), kind()
         reproduce(TINY, tmp_path / "bars", executor=shown, progress=True, replay_pages=True)
         err = capsys.readouterr().err
         reproduce(TINY, tmp_path / "none", executor=hidden, progress=False, replay_pages=True)
         assert capsys.readouterr().err == ""
-        assert schedule_of(shown.calls) == schedule_of(hidden.calls), kind.__name__
-        assert "kmeans_restart" not in {fn for fn, _, _ in shown.calls}
-        kmeans = [(fn, thread) for fn, thread, _ in shown.calls if fn == "discretisation_task"]
+        assert shown.calls == hidden.calls, kind.__name__
+        fns = [fn for fn, _, _ in shown.calls]
+        restarts = TINY.clusters.restarts
         if kind is Processes:
-            assert kmeans == [("discretisation_task", "evite-background")] * 2
-            assert err.count("in a worker, meanwhile") == 2 and "k-means sensors" not in err
+            # two phase 1s (easy, and maze for evite_local), each k-means' two spaces
+            assert fns[:4] == ["kmeans_restart"] * 4 and all(n == restarts for _, _, n in shown.calls[:4])
+            assert shown.calls[-1] == ("replay_panel", "evite-background", shown.calls[-1][2])
         else:
-            assert kmeans == [] and "k-means sensors" in err and "in a worker" not in err
+            assert "kmeans_restart" not in fns and shown.calls[-1][:2] == ("replay_panel", "MainThread")
+        assert fns[-2] == "timed_run"
+        assert "k-means sensors" in err and "runs" in err and "(the replay pages' runs meanwhile)" in err
         assert _outputs(tmp_path / "bars") == _outputs(tmp_path / "none")
         shutil.rmtree(tmp_path / "bars")
         shutil.rmtree(tmp_path / "none")
 
 
 def test_an_error_in_work_handed_to_the_background_reaches_the_caller(tmp_path, monkeypatch):
-    def broken(phase1_dir, config, **kw):
-        raise ValueError(f"{phase1_dir}: no archive to cluster")
-
-    monkeypatch.setattr(schedule, "ensure_discretisation", broken)
-    with pytest.raises(ValueError, match="no archive to cluster"):
-        reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
-    assert not list((tmp_path / "a").glob("runs/*/*/*.npz"))  # no phase-2 run began without its discretisation
-    monkeypatch.undo()
-
     def no_pages(*a, **kw):
         raise RuntimeError("a replay differs from its run file")
 
@@ -386,61 +375,6 @@ def test_with_progress_bars_the_replay_pages_run_during_the_report_and_its_bar_s
     assert "report: Table 1, stats, Fig. 2 and Fig. 3 (the replay pages' runs meanwhile)" in err
     assert "replay pages: run 0 of every method at the last epoch, checked" in err
     assert list((tmp_path / "a").glob("replay-*.html"))
-
-
-def test_phase2_begins_while_the_last_kmeans_runs_and_waits_for_it_where_it_must(tmp_path, monkeypatch):
-    # the last phase 1's k-means held until a run has begun: the runs of the other phase 1 begin meanwhile, no run
-    # begins before its own discretisation file is written, and Table 1 is that of one process doing the stages in
-    # turn (had phase 2 waited for every k-means, the held one would give up after a minute and fail the call)
-    import threading
-
-    slow_kmeans, run_task = schedule.discretisation_task, schedule.timed_run
-    events = []
-    lock = threading.Lock()
-    first_run = threading.Event()
-    first_phase1, handed = schedule.ensure_phase1, schedule._Background.task
-    futures = []
-
-    def kmeans(task):
-        if task["phase1"].endswith("maze"):
-            assert first_run.wait(60), "no run began while the last k-means ran"
-        result = slow_kmeans(task)
-        with lock:
-            events.append(("kmeans", task["phase1"].rsplit("/", 1)[-1]))
-        return result
-
-    def task(self, fn, item):
-        futures.append(handed(self, fn, item))
-        return futures[-1]
-
-    def phase1(config, d, **kw):
-        # maze's phase 1 ends once easy's k-means has (so that phase 2 finds it done)
-        result = first_phase1(config, d, **kw)
-        if str(d).endswith("maze"):
-            futures[0].result(timeout=60)
-        return result
-
-    def run(task):
-        assert Path(task["discretisation"]).is_file(), f"{task['method']} began before its discretisation"
-        with lock:
-            events.append(("run", task["method"]))
-        first_run.set()
-        return run_task(task)
-
-    from pathlib import Path
-
-    monkeypatch.setattr(schedule, "discretisation_task", kmeans)
-    monkeypatch.setattr(schedule, "timed_run", run)
-    monkeypatch.setattr(schedule, "ensure_phase1", phase1)
-    monkeypatch.setattr(schedule._Background, "task", task)
-    reproduce(TINY, tmp_path / "a", executor=Apart(), progress=False)
-    maze = events.index(("kmeans", "maze"))
-    assert any(e[0] == "run" for e in events[:maze])  # runs of easy's phase 1 before maze's k-means ended
-    local = [i for i, e in enumerate(events) if e == ("run", "evite_local")]
-    assert local and min(local) > maze
-    ref = tmp_path / "ref"
-    reproduce(TINY, ref, executor=LocalExecutor(), progress=False)
-    assert (ref / "table1.csv").read_bytes() == (tmp_path / "a" / "table1.csv").read_bytes()
 
 
 def test_phase1_md_gives_each_phase_1_runs_curiosity_beside_random_actions_and_its_archive(done):

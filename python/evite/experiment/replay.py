@@ -25,6 +25,7 @@ from evite.phase2.discretise import discretisation_path
 from evite.phase2.explore import load_table_file, method_controller, world_options
 from evite.readback import Array, BadFile
 from evite.tables import read_tables
+from evite.testpoints import reach
 from evite.viewer import panel_data, write_page
 
 
@@ -338,6 +339,7 @@ def replay(source: RunSource, epoch: int, *, on_epoch=None) -> Replay:
 def replay_panel(item) -> tuple:
     """One (key, source, epoch) replayed into its page panel, for an executor: returns (key, panel data)."""
     key, source, epoch = item
+    reach(f"replay:{key[0]}:{source.method}")
     return key, panel_data(replay(source, epoch))
 
 

@@ -1,15 +1,13 @@
 """When and where each stage of a reproduction runs (docs/experiment.md, "Executors"): every phase 1 in turn, each
-one's k-means, phase 2's runs, then the report and the replay pages; and the wall time of each stage, in
-timing.json.
+followed by its k-means, then phase 2's runs, then the report with the replay pages; and the wall time of each
+stage, in timing.json.
 
-There is one schedule, whether or not progress bars are shown: the bars only show it. With an executor whose tasks
-run in processes of their own (``Executor.apart``), this process hands some work to a thread of its own and goes
-on: each phase 1's k-means goes to a worker as soon as that phase 1 ends and runs while the next phase 1's
-rollouts take the other workers; phase 2 begins with the runs whose discretisation is written, and the runs of a
-phase 1 whose k-means still runs join the queue once it ends; the replay pages' runs go to the workers while this
-process writes the report. Work in a worker shows no bar of its own: a line among the bars says it runs meanwhile.
-Otherwise each stage runs here, in turn, under its own bars. What overlaps reads only files already written, so
-the files are byte for byte those of the stages in turn.
+There is one schedule, whether or not progress bars are shown: the bars only show it. Each stage runs in turn
+under its own bars; the work of a stage goes to the executor's workers where it can (phase 1's rollouts, a
+k-means' restarts side by side when the workers are processes of their own, phase 2's runs). The one overlap is
+the replay pages' runs, which go to the workers while this process writes the report: they read only the run
+files, show no bar of their own, and the report's bar says that they run meanwhile. The files are byte for byte
+those of one process doing every stage in turn.
 """
 
 from __future__ import annotations
@@ -32,7 +30,7 @@ from evite.experiment.results import read_result, write_report
 from evite.outputs import write_text
 from evite.params import Config
 from evite.phase2.discretise import discretisation_path, ensure_discretisation
-from evite.progress import bar, note, stage
+from evite.progress import bar, stage
 from evite.testpoints import reach
 
 #: the stages whose wall time timing.json gives
@@ -47,10 +45,8 @@ def run_stages(config: Config, out: Path, *, executor, progress: bool, phase1_ro
     # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
     stages = dict.fromkeys(STAGES, 0.0)
     per_method = dict.fromkeys(config.experiment.methods, 0.0)
-    with _Background(executor) as background:
-        made = _phase1_and_kmeans(p1, executor, background, stages, progress)
-        runs_made = _phase2(config, out, p1, made, executor, background, references_root, per_method, stages,
-                            progress)
+    _phase1_and_kmeans(p1, executor, stages, progress)
+    runs_made = _phase2(config, out, p1, executor, references_root, per_method, stages, progress)
     paths, results = _report_and_pages(config, out, executor, phase1_root, replay_pages, stages, progress)
     wall = time.perf_counter() - t0
     steps = sum(r.p1.size for r in results) * config.sim.steps
@@ -61,31 +57,20 @@ def run_stages(config: Config, out: Path, *, executor, progress: bool, phase1_ro
     return {"paths": paths, "wall_seconds": wall, "results": results}
 
 
-def _phase1_and_kmeans(p1: dict, executor, background: "_Background", stages: dict, progress: bool) -> dict:
-    """Every phase 1 in turn, each one's k-means handed on as soon as it ends: {key of p1: the future of
-    (its discretisation file, the seconds it took)}."""
-    made = {}
-    for key, (d, c) in p1.items():
+def _phase1_and_kmeans(p1: dict, executor, stages: dict, progress: bool) -> None:
+    """Every phase 1 in turn, each followed by its k-means."""
+    for d, c in p1.values():
         t = time.perf_counter()
         folder = ensure_phase1(c, d, executor=executor, progress=progress)
         stages["phase1"] += time.perf_counter() - t
-        if executor.apart:
-            # in a worker, while the next phase 1's rollouts take the others: no bar of its own
-            note(f"k-means of {folder}: in a worker, meanwhile", enabled=progress)
-            made[key] = background.task(discretisation_task, {"phase1": str(folder), "config": c.to_dict()})
-        else:
-            made[key] = background.run(discretise_here, folder, c, progress)  # here, in turn, under its bars
-    return made
+        t = time.perf_counter()
+        discretise_here(folder, c, executor, progress)
+        stages["kmeans"] += time.perf_counter() - t
 
 
-def _phase2(config: Config, out: Path, p1: dict, made: dict, executor, background: "_Background", references_root,
-            per_method: dict, stages: dict, progress: bool) -> int:
-    """Phase 2's runs not made yet, those whose discretisation is written first; returns how many were made."""
-    # the k-means done by now (read once: one that ends meanwhile counts as running); one that failed stops
-    # the call before phase 2
-    done = {key for key, future in made.items() if future.done()}
-    for key in done:
-        made[key].result()
+def _phase2(config: Config, out: Path, p1: dict, executor, references_root, per_method: dict, stages: dict,
+            progress: bool) -> int:
+    """Phase 2's runs not made yet; returns how many were made."""
     disc = {key: discretisation_path(d, c) for key, (d, c) in p1.items()}
     all_tasks = tasks(config, out, p1, disc, references_root)
     files = [result_path(out, t["arena"], t["method"], t["run"]) for t in all_tasks]
@@ -93,35 +78,15 @@ def _phase2(config: Config, out: Path, p1: dict, made: dict, executor, backgroun
     for p in files:
         if p.exists():
             read_result(p, config)  # a run file found is this config's, whole, before any run is made
-    # phase 2 begins with the runs whose discretisation is written; the runs of a phase 1 whose k-means still
-    # runs go to the workers from the background thread once it ends (behind the others in the queue)
-    waiting = {str(disc[key]) for key in made if key not in done}
-    now = [t for t in todo if t["discretisation"] not in waiting]
-    later = [t for t in todo if t["discretisation"] in waiting]
-
-    def after_kmeans():
-        for future in made.values():
-            future.result()
-        return list(executor.map_unordered(timed_run, later))
-
-    rest = background.run(after_kmeans) if later else None
-
-    def results():
-        yield from executor.map_unordered(timed_run, now)
-        if rest is not None:
-            yield from rest.result()
-
     t = time.perf_counter()
     received = len(all_tasks) - len(todo)
     with bar("runs", len(all_tasks), initial=received, unit="run", enabled=progress) as b:
-        for method, seconds in results():
+        for method, seconds in executor.map_unordered(timed_run, todo):
             per_method[method] += seconds
             b.update(1)
             received += 1
             reach(f"runs:{received}")
     stages["phase2"] = time.perf_counter() - t
-    for future in made.values():
-        stages["kmeans"] += future.result()[1]
     return len(todo)
 
 
@@ -153,18 +118,11 @@ def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
     return d
 
 
-def discretisation_task(task: dict) -> tuple[str, float]:
-    """:func:`discretise_here` of a phase-1 folder under a config, in a worker (a task: ``phase1``, ``config`` as a
-    dict), showing no bar; returns (its file, the seconds it took there)."""
-    return discretise_here(Path(task["phase1"]), Config().with_values(task["config"]), False)
-
-
-def discretise_here(folder: Path, config: Config, progress: bool) -> tuple[str, float]:
-    """``ensure_discretisation`` in this process, its k-means restarts in turn (each limits its process's thread
-    pools to one thread while it runs); returns (its file, the seconds it took)."""
-    t = time.perf_counter()
-    path, _ = ensure_discretisation(folder, config, progress=progress)
-    return str(path), time.perf_counter() - t
+def discretise_here(folder: Path, config: Config, executor, progress: bool) -> None:
+    """``ensure_discretisation`` in this process, its k-means restarts side by side on the executor's workers when
+    these are processes of their own (threads would share the one-thread limit each restart sets for its process;
+    otherwise here, in turn)."""
+    ensure_discretisation(folder, config, progress=progress, executor=executor if executor.apart else None)
 
 
 def timed_run(task: dict) -> tuple[str, float]:
@@ -182,14 +140,13 @@ def _timed_pages(config: Config, out: Path, executor, phase1_root: Path) -> tupl
 
 class _Background:
     """Work this process hands to one thread of its own and goes on meanwhile, one piece at a time and in order:
-    ``run`` returns a future of a call, ``task`` of a task the executor's workers do. With an executor whose tasks
-    run in this process (``Executor.apart`` false), both do the work at once.
+    ``run`` returns a future of a call. With an executor whose tasks run in this process (``Executor.apart``
+    false), it does the work at once.
     Leaving the ``with`` waits for what was handed out; on an error it cancels what has not begun and waits for
     nothing. The thread is a daemon: an interrupted call exits without waiting on work its closed executor will
     never finish."""
 
     def __init__(self, executor):
-        self._executor = executor
         self._apart = executor.apart
 
     def __enter__(self):
@@ -218,9 +175,6 @@ class _Background:
         else:
             future.set_result(fn(*args))
         return future
-
-    def task(self, fn, item):
-        return self.run(lambda: next(iter(self._executor.map_unordered(fn, [item]))))
 
     def __exit__(self, kind, *exc):
         # on an error or an interrupt, no wait: the executor, closed next by its owner, ends the workers' tasks
