@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import contextlib
 
+from tqdm import tqdm
+
 
 def add_flag(parser) -> None:
     """The ``--no-progress`` flag, the same in every command."""
@@ -13,8 +15,6 @@ def add_flag(parser) -> None:
 
 def bar(desc: str, total: int | None = None, *, enabled: bool = True, unit: str = "it", initial: int = 0, **options):
     """A tqdm bar on stderr named ``desc`` (``options`` go to tqdm); one that shows nothing unless ``enabled``."""
-    from tqdm import tqdm
-
     return tqdm(total=total, initial=initial, desc=desc, unit=unit, disable=not enabled, dynamic_ncols=True, **options)
 
 

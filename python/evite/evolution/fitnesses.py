@@ -3,7 +3,7 @@
 
 A fitness is a factory: called with the run's tree (:class:`evite.params.Config`) and its parameters as keyword
 arguments, it returns the object that scores each generation. That object has ``score_rollouts(rollouts)`` (the
-fitness (N,) of an :class:`evite.evolution.executors.Rollouts`, genome by genome in order), ``n_s`` and ``n_a``
+fitness (N,) of an :class:`evite.executors.Rollouts`, genome by genome in order), ``n_s`` and ``n_a``
 (what the log reports of its clusters; 0 for a fitness without), ``state()`` (arrays, for a checkpoint) and a
 class method ``from_state(state)`` that restores it; ``needs_poses`` says that it reads the rollouts' poses.
 
@@ -15,6 +15,7 @@ by a ``[fitness]`` table for any other (evite.params.fitness_fields).
 
 from __future__ import annotations
 
+from evite.evolution.fitness import SensorimotorFitness
 from evite.params.fitness_fields import ENTROPIES, GROUP, resolve  # noqa: F401  (the group's names, checked by the tree)
 from evite.params import cpp_values
 
@@ -32,8 +33,6 @@ def restore(config, state: dict):
 
 def _entropy(variant: str):
     def factory(config):
-        from evite.evolution.fitness import SensorimotorFitness
-
         # the scoring's fields as the tree gives them (the sensor model's from sim and clusters), the variant's entropy
         score = {**cpp_values(config, "score"), "entropy": variant}
         return SensorimotorFitness(eps_sensor=config.clusters.eps_sensor, eps_motor=config.clusters.eps_motor,

@@ -18,6 +18,8 @@ phase 2's tables, whatever the fitness.
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from evite.readback import Array
@@ -136,23 +138,19 @@ class NoveltyFitness:
         return f
 
     def score_rollouts(self, rollouts) -> np.ndarray:
-        """:meth:`score` of an :class:`evite.evolution.executors.Rollouts` (made with poses)."""
+        """:meth:`score` of an :class:`evite.executors.Rollouts` (made with poses)."""
         if rollouts.poses is None:
             raise ValueError("novelty search reads the rollouts' poses: roll out with poses=True")
         return self.score(rollouts.poses)
 
     def state(self) -> dict[str, np.ndarray]:
         """The archive, threshold and counts as arrays (for a checkpoint)."""
-        import json
-
         return {"archive": self.archive, "rho": np.array(self.rho), "quiet": np.array(self.quiet),
                 "generation": np.array(self.generation), "options": np.array(json.dumps(self.options))}
 
     @classmethod
     def from_state(cls, state: dict[str, np.ndarray]) -> "NoveltyFitness":
         """Restores what :meth:`state` saved."""
-        import json
-
         f = cls(**json.loads(str(state["options"])))
         f.archive = np.asarray(state["archive"], np.float64)
         f.rho, f.quiet, f.generation = float(state["rho"]), int(state["quiet"]), int(state["generation"])

@@ -88,7 +88,7 @@ class ClusterParams(Section):
 #: of phase2
 DISCRETISATION_FIELDS = cpp_fields_held("controller", SimParams, ClusterParams)
 
-#: the archives EvITE's tables may be filled from (phase2.prior; evite.experiment.priors)
+#: the archives EvITE's tables may be filled from (phase2.prior; evite.phase2.priors)
 PRIORS = ("curiosity", "braitenberg", "random")
 
 #: the EvITE controller: every parameter of the C++ controller (ControllerParams) that the discretisation does not give,
