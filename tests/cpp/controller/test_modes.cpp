@@ -1,6 +1,7 @@
 // Mode selection: babbling exactly while every |Z(i, j)| is below the
 // threshold; then curious about 95 % and exploratory about 5 % of steps,
 // each choosing as its rule says.
+#include <cmath>
 #include <cstdint>
 
 #include "check.hpp"
@@ -142,6 +143,74 @@ TEST_CASE("same_seed_same_decisions") {
     CHECK(b.step(s, mb, &db) == Status::Ok);
     CHECK(da.action == db.action && da.mode == db.mode && ma[0] == mb[0] && ma[1] == mb[1]);
   }
+}
+
+TEST_CASE("a_draw_equal_to_the_curious_probability_is_exploratory") {
+  // the curious mode takes the draws strictly below curious_probability: set it to the very draw the step makes
+  const std::uint64_t seed = 4242;
+  PortableRng mirror(seed);
+  const float u = mirror.uniform01();
+  const float u2 = mirror.uniform01();
+  CHECK(u > 0.0f && u < 1.0f);
+  static C c(1);
+  ControllerParams p = evite_test::params(16, 12, 1);
+  p.curious_probability = u;
+  CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
+  for (int i = 0; i < 5; ++i) CHECK(c.add_transition(i, 0, (i + 1) % 5) == Status::Ok);
+  CHECK(!c.babbling(2));
+  c.reseed(seed);  // the step's mode draw is the stream's first output
+  float s[8], m[2] = {0.0f, 0.0f};
+  evite_test::sensor_of(2, s);
+  Decision d;
+  CHECK(c.step(s, m, &d) == Status::Ok);
+  CHECK(d.mode == Mode::Exploratory);
+  // and a draw below it is curious: the probability one hair above the draw
+  PortableRng again(seed);
+  const float first = again.uniform01();
+  CHECK(first == u && u2 != u);
+  p.curious_probability = std::nextafter(u, 1.0f);
+  CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
+  for (int i = 0; i < 5; ++i) CHECK(c.add_transition(i, 0, (i + 1) % 5) == Status::Ok);
+  c.reseed(seed);
+  CHECK(c.step(s, m, &d) == Status::Ok);
+  CHECK(d.mode == Mode::Curious);
+}
+
+TEST_CASE("a_held_decision_writes_the_previous_motor_vector_into_a_fresh_buffer") {
+  static C c(77);
+  ControllerParams p = evite_test::params(16, 12, 1);
+  p.motor_vector = MotorVector::Hold;
+  CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
+  float s[8];
+  evite_test::sensor_of(1, s);
+  float first[2] = {0.0f, 0.0f};
+  Decision d;
+  CHECK(c.step(s, first, &d) == Status::Ok);
+  CHECK(!d.held);
+  for (int t = 0; t < 5; ++t) {
+    float fresh[2] = {-12345.0f, 6789.0f};  // nothing of the step before in it
+    CHECK(c.step(s, fresh, &d) == Status::Ok);
+    CHECK(d.held);
+    CHECK(fresh[0] == first[0] && fresh[1] == first[1]);
+  }
+}
+
+TEST_CASE("step_refuses_a_null_reading_or_a_null_motor_buffer_and_counts_every_step_it_takes") {
+  static C c(6);
+  ControllerParams p = evite_test::params(16, 12, 3);
+  CHECK(configure_line(&c, p, 5, 4) == Status::Ok);
+  float s[8], m[2] = {0.0f, 0.0f};
+  evite_test::sensor_of(0, s);
+  CHECK(c.step(nullptr, m, nullptr) == Status::BadParameter);
+  CHECK(c.step(s, nullptr, nullptr) == Status::BadParameter);
+  CHECK(c.steps() == 0u);
+  PortableRng r(3);
+  for (int t = 1; t <= 300; ++t) {
+    evite_test::sensor_of(static_cast<int>(r.below(5)), s);
+    CHECK(c.step(s, m, nullptr) == Status::Ok);
+    CHECK(c.steps() == static_cast<std::uint64_t>(t));
+  }
+  CHECK(c.mode_count(Mode::Babbling) + c.mode_count(Mode::Curious) + c.mode_count(Mode::Exploratory) == 300u);
 }
 
 TEST_MAIN()

@@ -7,7 +7,9 @@
 #include "check.hpp"
 #include "evolution/evaluation.hpp"
 #include "evolution/neural_controller.hpp"
+#include "evite/random/splitmix64.hpp"
 #include "sim/rng.hpp"
+#include "sim/runner.hpp"
 
 using namespace evite::sim;
 using namespace evite::evolution;
@@ -202,6 +204,215 @@ TEST_CASE("start_jitter_draws_free_poses_from_its_own_stream") {
   CHECK(s1 != s0);
   d.start_jitter_m = -1;
   CHECK_THROWS_WITH(rollout_genome(a, g.data(), 7, d, s1.data(), m1.data(), nullptr), "start_jitter_m");
+}
+
+// the start pose of epoch e as jittered_start's documentation gives it, written out: a WorldRng seeded with the
+// (e + 2)-th splitmix64 output of seed ^ 0x6A09E667F3BCC909; with start_jitter_m > 0, up to kJitterTries draws of
+// (x, y) = start + start_jitter_m (N, N), the first inside the bounds by the radius and clear of the walls kept;
+// then theta = start + start_jitter_rad N
+static Pose oracle_start(const Arena& a, const RolloutDef& d, uint64_t seed, int epoch) {
+  Pose p = a.start;
+  if (d.start_jitter_m == 0.0 && d.start_jitter_rad == 0.0) return p;
+  uint64_t sm = seed ^ 0x6A09E667F3BCC909ull, out = 0;
+  for (int k = 0; k < epoch + 2; ++k) out = evite::random::splitmix64(sm);
+  WorldRng rng(out);
+  const double r = epuck::kBodyRadius;
+  if (d.start_jitter_m > 0) {
+    for (int t = 0; t < kJitterTries; ++t) {
+      const double x = a.start.x + d.start_jitter_m * rng.normal();
+      const double y = a.start.y + d.start_jitter_m * rng.normal();
+      const bool inside = !(x < a.xmin + r) && !(x > a.xmax - r) && !(y < a.ymin + r) && !(y > a.ymax - r);
+      if (inside && !(distance_to_walls(a, x, y) < r + kJitterClearance)) {
+        p.x = x;
+        p.y = y;
+        break;
+      }
+    }
+  }
+  p.theta = a.start.theta + d.start_jitter_rad * rng.normal();
+  return p;
+}
+
+static bool same_pose(const Pose& p, const Pose& q) { return p.x == q.x && p.y == q.y && p.theta == q.theta; }
+
+// a square of side 2 h around the origin without walls: only the bounds keep a jittered start in
+static Arena open_box(double h) {
+  Arena a;
+  a.name = "box";
+  a.xmin = a.ymin = -h;
+  a.xmax = a.ymax = h;
+  a.start = Pose{0, 0, 0.25};
+  return a;
+}
+
+TEST_CASE("jittered_start_is_the_documented_draw_of_its_own_stream") {
+  const Arena a = easy();
+  const std::pair<double, double> jitters[] = {{0.03, 0.5}, {0.03, 0.0}, {0.0, 0.5}, {0.2, 0.1}};
+  for (const auto& [m, rad] : jitters) {
+    RolloutDef d;
+    d.start_jitter_m = m;
+    d.start_jitter_rad = rad;
+    for (uint64_t seed : {uint64_t(1), uint64_t(5), uint64_t(0xFFFFFFFFFFull)})
+      for (int e = 0; e < 6; ++e) {
+        const Pose p = jittered_start(a, d, seed, e), want = oracle_start(a, d, seed, e);
+        CHECK(same_pose(p, want));
+        CHECK((p.x != a.start.x) == (m > 0));  // the position moves exactly when its std is above 0
+        CHECK((p.theta != a.start.theta) == (rad > 0));
+      }
+  }
+  // the bounds alone, in a box without walls: a std of 10 cm sends most draws out of a 12 cm box
+  RolloutDef d;
+  d.start_jitter_m = 0.1;
+  d.start_jitter_rad = 0.2;
+  const Arena box = open_box(0.06);
+  int moved = 0;
+  for (int e = 0; e < 40; ++e) {
+    const Pose p = jittered_start(box, d, 3, e);
+    CHECK(same_pose(p, oracle_start(box, d, 3, e)));
+    CHECK(std::fabs(p.x) <= 0.06 - epuck::kBodyRadius && std::fabs(p.y) <= 0.06 - epuck::kBodyRadius);
+    moved += p.x != 0.0;
+  }
+  CHECK(moved == 40);
+  // no draw fits (the box is narrower than the body): the start position, the heading drawn after every try
+  const Arena tight = open_box(0.03);
+  for (int e = 0; e < 3; ++e) {
+    const Pose p = jittered_start(tight, d, 3, e);
+    CHECK(p.x == 0.0 && p.y == 0.0);
+    CHECK(same_pose(p, oracle_start(tight, d, 3, e)));
+  }
+}
+
+TEST_CASE("a_jittered_start_drawn_exactly_on_a_bound_is_kept") {
+  RolloutDef d;
+  d.start_jitter_m = 0.01;
+  d.start_jitter_rad = 0.0;
+  const double r = epuck::kBodyRadius;
+  Arena base = open_box(1.0);
+  base.start = Pose{0.7, 0.7, 0.25};  // coordinates in the binade of the bounds, which then step finely enough
+  const Pose first = oracle_start(base, d, 9, 0);  // the first draw, inside the wide box
+  CHECK(first.x != 0.7 && first.y != 0.7);
+  // each bound moved so that, less or plus the radius, it is that draw's coordinate to the last bit
+  auto bound_at = [&](double v, double sign) {  // b with b + sign r == v exactly
+    double b = v - sign * r;
+    for (int k = 0; k < 64 && b + sign * r != v; ++k) b = std::nextafter(b, (b + sign * r < v) ? INFINITY : -INFINITY);
+    return b;
+  };
+  for (int side = 0; side < 4; ++side) {
+    Arena a = base;
+    if (side == 0) a.xmin = bound_at(first.x, +1);
+    if (side == 1) a.xmax = bound_at(first.x, -1);
+    if (side == 2) a.ymin = bound_at(first.y, +1);
+    if (side == 3) a.ymax = bound_at(first.y, -1);
+    CHECK(a.xmin + r == first.x || a.xmax - r == first.x || a.ymin + r == first.y || a.ymax - r == first.y);
+    const Pose p = jittered_start(a, d, 9, 0);
+    CHECK(p.x == first.x && p.y == first.y);
+  }
+  // and a draw exactly at the clearance from a wall: a wall of one point level with it, at x + r + kJitterClearance
+  Arena near = open_box(1.0);  // the start at the origin: the draw small, the wall in the binade of the clearance
+  const Pose q = oracle_start(near, d, 9, 0);
+  const double gap = r + kJitterClearance;
+  double wx = q.x + gap;
+  for (int k = 0; k < 256 && wx - q.x != gap; ++k) wx = std::nextafter(wx, wx - q.x < gap ? INFINITY : -INFINITY);
+  near.walls = {Segment{wx, q.y, wx, q.y}};
+  CHECK(distance_to_walls(near, q.x, q.y) == gap);
+  const Pose p = jittered_start(near, d, 9, 0);
+  CHECK(p.x == q.x && p.y == q.y);
+}
+
+TEST_CASE("a_rollout_is_its_epochs_run_one_after_another_in_one_world") {
+  const Arena a = easy();
+  std::vector<float> g(neural::kGenomeSize);
+  WorldRng r(21);
+  for (float& w : g) w = float(r.normal());
+  RolloutDef d;
+  d.steps = 60;
+  d.epochs = 3;
+  d.start_jitter_m = 0.02;
+  d.start_jitter_rad = 0.4;
+  const size_t n = size_t(d.epochs) * size_t(d.steps);
+  std::vector<float> s(n * 8, NAN), m(n * 2, NAN), p(n * 3, NAN);
+  std::vector<EpochStats> stats(3);
+  rollout_genome(a, g.data(), 17, d, s.data(), m.data(), stats.data(), true, p.data());
+  // the same by hand: one world seeded 17, the epochs in turn from their jittered starts, coverage throughout
+  WorldDef wd;
+  wd.seed = 17;
+  wd.world = d.world;
+  World w(a, wd);
+  const int robot = w.add_robot();
+  NeuralController c(g.data(), neural::kGenomeSize);
+  Coverage cov(a);
+  for (int e = 0; e < d.epochs; ++e) {
+    std::vector<float> se(size_t(d.steps) * 8), me(size_t(d.steps) * 2), pe(size_t(d.steps) * 3);
+    Recording rec;
+    rec.sensors = se.data();
+    rec.motors = me.data();
+    rec.poses = pe.data();
+    const Pose start = jittered_start(a, d, 17, e);
+    const EpochStats st = run_epoch(w, robot, c, d.steps, &cov, rec, &start);
+    const size_t off = size_t(e) * size_t(d.steps);
+    CHECK(std::vector<float>(s.begin() + long(off * 8), s.begin() + long((off + d.steps) * 8)) == se);
+    CHECK(std::vector<float>(m.begin() + long(off * 2), m.begin() + long((off + d.steps) * 2)) == me);
+    CHECK(std::vector<float>(p.begin() + long(off * 3), p.begin() + long((off + d.steps) * 3)) == pe);
+    CHECK(stats[e].p1 == st.p1 && stats[e].p1_run == st.p1_run && stats[e].collisions == st.collisions);
+    CHECK(stats[e].path_m == st.path_m);
+  }
+  CHECK(stats[2].p1_run >= stats[0].p1 && stats[0].p1 > 0);
+}
+
+TEST_CASE("each_genome_scores_the_mean_entropy_of_its_own_epochs") {
+  // three genomes of two epochs of 40 steps, each epoch's readings its own: genome g's epoch e steps through
+  // 1 + g + 2 e sensor states (one reading each, far apart), the motors fixed
+  const int genomes = 3, epochs = 2, steps = 40;
+  std::vector<float> s(size_t(genomes) * epochs * steps * 8), m(size_t(genomes) * epochs * steps * 2, 0.0f);
+  for (int g = 0; g < genomes; ++g)
+    for (int e = 0; e < epochs; ++e)
+      for (int t = 0; t < steps; ++t) {
+        const int k = 1 + g + 2 * e, state = t % k;
+        for (int c = 0; c < 8; ++c) s[((size_t(g) * epochs + e) * steps + t) * 8 + c] = float(1000 * state);
+      }
+  GrowingEpsilonClusters sc(8, 450), mc(2, 100);
+  std::vector<double> f(genomes, -1.0);
+  std::vector<int32_t> sl(size_t(genomes) * epochs * steps), ml(sl.size());
+  ScoreDef def;
+  def.sensor_space = evite::robot::SensorSpace::Raw;  // the readings as they are, 2.8 ε apart
+  score_trajectories(s.data(), m.data(), genomes, epochs, steps, sc, mc, f.data(), sl.data(), ml.data(), 1, def);
+  for (int g = 0; g < genomes; ++g) {
+    double want = 0;
+    for (int e = 0; e < epochs; ++e) {
+      const int k = 1 + g + 2 * e;  // 40 steps over k states: 40 mod k of them once more
+      double h = 0;
+      for (int state = 0; state < k; ++state) {
+        const double p = double(steps / k + (state < steps % k ? 1 : 0)) / steps;
+        h -= p * std::log(p);
+      }
+      want += h / epochs;
+    }
+    CHECK_NEAR(f[g], want, 1e-12);
+  }
+  CHECK(f[0] < f[1] && f[1] < f[2]);
+  CHECK(sc.size() == 5);  // states 0..4: genome 2's second epoch has five
+}
+
+TEST_CASE("score_trajectories_takes_no_genome_and_one_step_and_refuses_less") {
+  std::vector<float> s(8, 0.0f), m(2, 0.0f);
+  GrowingEpsilonClusters sc(8, 450), mc(2, 100);
+  double f = -1;
+  score_trajectories(s.data(), m.data(), 1, 1, 1, sc, mc, &f);  // one step: one state, entropy 0
+  CHECK(f == 0.0);
+  double untouched = -1;
+  score_trajectories(s.data(), m.data(), 0, 1, 1, sc, mc, &untouched);  // no genome: nothing to score
+  CHECK(untouched == -1);
+  const int bad[][3] = {{-1, 1, 1}, {1, 0, 1}, {1, 1, 0}, {1, -1, 1}, {1, 1, -1}};
+  for (const auto& b : bad)
+    CHECK_THROWS_WITH(score_trajectories(s.data(), m.data(), b[0], b[1], b[2], sc, mc, &f), "empty epochs or steps");
+}
+
+TEST_CASE("the_entropies_of_no_step_are_zero") {
+  const int32_t labels[1] = {3};
+  CHECK(sensorimotor_entropy(labels, labels, 0) == 0.0);
+  CHECK(label_entropy(labels, 0) == 0.0);
+  CHECK(label_entropy(labels, -2) == 0.0);
+  CHECK(sensorimotor_entropy(labels, labels, 1) == 0.0);
 }
 
 TEST_CASE("bad_rollout_def_is_refused") {
