@@ -1,7 +1,9 @@
 // The batch runner's movement figures (path, net displacement per window, steps that see no wall), its
 // decision tally and its per-step record of decisions, value rows, ray distances and counts so far.
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "check.hpp"
@@ -202,7 +204,28 @@ TEST_CASE("scattered poses: the start first, then n in all, inside the bounds, c
   for (size_t k = 0; k < poses.size(); ++k) CHECK(again[k].x == poses[k].x && again[k].theta == poses[k].theta);
   CHECK(scatter_poses(a, 0, 7).empty());
   CHECK(scatter_poses(a, 1, 7).size() == 1u);
-  CHECK_THROWS_WITH(scatter_poses(open_room(), 100000, 7), "cannot place 100000 robots");
+  // drawn over the whole free space: in the open room some of 1000 poses come within 2.5 radii of each wall
+  const std::vector<Pose> many = scatter_poses(open_room(), 1000, 11, clearance);
+  double lo_x = 2, hi_x = -2, lo_y = 2, hi_y = -2;
+  for (const Pose& p : many) {
+    lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+  }
+  CHECK(lo_x < -2 + 2.5 * r && hi_x > 2 - 2.5 * r && lo_y < -2 + 2.5 * r && hi_y > 2 - 2.5 * r);
+  // and every one of them keeps its clearance from the walls and from the others
+  int too_close = 0;
+  for (size_t k = 0; k < many.size(); ++k) {
+    too_close += distance_to_walls(open_room(), many[k].x, many[k].y) < r + clearance;
+    for (size_t j = 0; j < k; ++j)
+      too_close += std::hypot(many[k].x - many[j].x, many[k].y - many[j].y) < 2 * r + clearance;
+  }
+  CHECK(too_close == 0);
+  // more robots than the room holds: refused once the tries run out (a 30 cm room holds a dozen at most)
+  Arena small = open_room();
+  small.xmin = small.ymin = -0.15, small.xmax = small.ymax = 0.15;
+  small.walls = {{-0.15, -0.15, 0.15, -0.15}, {0.15, -0.15, 0.15, 0.15}, {0.15, 0.15, -0.15, 0.15},
+                 {-0.15, 0.15, -0.15, -0.15}};
+  CHECK_THROWS_WITH(scatter_poses(small, 50, 7), "cannot place 50 robots in arena 'open'");
+  CHECK(scatter_poses(small, 4, 7).size() == 4u);
 }
 
 TEST_CASE("steps below 0 are refused, 0 steps are no step, by both runners") {
@@ -216,6 +239,179 @@ TEST_CASE("steps below 0 are refused, 0 steps are no step, by both runners") {
   Coverage* coverages[1] = {nullptr};
   CHECK_THROWS_WITH(run_together(w, controllers, coverages, -1), "steps must be >= 0");
   CHECK(run_together(w, controllers, coverages, 0)[0].path_m == 0);
+}
+
+// reports the modes of `modes` in turn (any value, in range or not); stands still
+class ModeCycler final : public RobotController {
+ public:
+  explicit ModeCycler(std::vector<int> modes) : modes_(std::move(modes)) {}
+  void begin_epoch() override {}
+  void act(const float*, float* wheels) override {
+    wheels[0] = wheels[1] = 0;
+    d_ = StepDecision{modes_[t_ % modes_.size()], -1, -1, 0.0f};
+    ++t_;
+  }
+  StepDecision last_decision() const override { return d_; }
+
+ private:
+  std::vector<int> modes_;
+  size_t t_ = 0;
+  StepDecision d_;
+};
+
+TEST_CASE("each mode from 0 to 2 is counted, a mode outside them is not and touches no other figure") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  ModeCycler c({0, 1, 2, 3, -1, 0});
+  const EpochStats s = run_epoch(w, robot, c, 12, nullptr);
+  CHECK(s.modes[0] == 4 && s.modes[1] == 2 && s.modes[2] == 2);
+  CHECK(s.path_m == 0.0 && s.net_m == 0.0 && s.collisions == 0 && s.windows == 0);
+  // the same for robots run together
+  World w2(open_room(), still());
+  w2.add_robot();
+  ModeCycler c2({3, 2, -1, 0});
+  RobotController* controllers[1] = {&c2};
+  Coverage* coverages[1] = {nullptr};
+  const EpochStats t = run_together(w2, controllers, coverages, 8)[0];
+  CHECK(t.modes[0] == 2 && t.modes[1] == 0 && t.modes[2] == 2);
+  CHECK(t.path_m == 0.0 && t.collisions == 0);
+}
+
+TEST_CASE("driving along y and on a diagonal: the path and each window's net displacement are speed x time") {
+  const double per_step = 0.5 * 2 * M_PI * 0.0205 * still().world.time_step;
+  for (const double theta : {M_PI / 2, -M_PI / 2, M_PI / 4, 3 * M_PI / 4}) {
+    Arena a = open_room();
+    a.start = Pose{0, 0, theta};
+    World w(a, still());
+    const int robot = w.add_robot();
+    Scripted c(500, 500);
+    const EpochStats s = run_epoch(w, robot, c, 200, nullptr);
+    CHECK_NEAR(s.path_m, 200 * per_step, 1e-4);
+    CHECK(s.windows == 2);
+    CHECK_NEAR(s.net_m, 200 * per_step, 1e-4);
+    const Pose p = w.pose(robot);
+    CHECK_NEAR(p.x, 200 * per_step * std::cos(theta), 1e-4);
+    CHECK_NEAR(p.y, 200 * per_step * std::sin(theta), 1e-4);
+  }
+}
+
+TEST_CASE("the ray record holds every step's distances, not the first step's alone") {
+  Arena a = open_room();
+  a.start = Pose{1.93, 0, 0};
+  World w(a, still());
+  const int robot = w.add_robot();
+  Scripted c(0, 0);
+  const int steps = 4;
+  std::vector<float> rays(steps * 8, -1.0f), sensors(steps * 8, -1.0f);
+  Recording rec;
+  rec.rays = rays.data();
+  rec.sensors = sensors.data();
+  run_epoch(w, robot, c, steps, nullptr, rec);
+  const double expected = (2.0 - 1.93 - 0.030) / std::cos(17.0 * M_PI / 180.0);
+  for (int t = 0; t < steps; ++t) {
+    CHECK_NEAR(rays[t * 8 + 0], expected, 2e-3);
+    CHECK_NEAR(rays[t * 8 + 7], expected, 2e-3);
+    CHECK(rays[t * 8 + 3] >= 0.0699f);
+    CHECK(sensors[t * 8 + 0] > sensors[t * 8 + 3]);  // the wall ahead reads higher than nothing behind
+  }
+}
+
+TEST_CASE("a tally without its array and a record with one of the two rows are left alone") {
+  World w(open_room(), still());
+  const int robot = w.add_robot();
+  Scripted c(0, 0);
+  Recording rec;
+  rec.tally = DecisionTally{nullptr, 4, 2};  // sizes that every decision fits, but nothing to count into
+  std::vector<float> q(6 * 3, 99.0f);
+  rec.q_rows = q.data();  // the stay rows absent: neither row is written
+  rec.row_width = 3;
+  const EpochStats s = run_epoch(w, robot, c, 6, nullptr, rec);
+  CHECK(s.modes[1] + s.modes[2] == 6);
+  for (float v : q) CHECK(v == 99.0f);
+}
+
+TEST_CASE("an epoch's collisions and counts are its own, not those of the epochs before it") {
+  Arena a = open_room();
+  a.start = Pose{1.8, 0, 0};
+  World w(a, still());
+  const int robot = w.add_robot();
+  Scripted c(800, 800);
+  Coverage cov(a);
+  const int steps = 120;
+  const EpochStats first = run_epoch(w, robot, c, steps, &cov);
+  CHECK(first.collisions > 0);
+  std::vector<int32_t> counts(steps * 3, -1);
+  Recording rec;
+  rec.counts = counts.data();
+  const int64_t before = w.collisions(robot);
+  const EpochStats second = run_epoch(w, robot, c, steps, &cov, rec);
+  CHECK(second.collisions == w.collisions(robot) - before);
+  CHECK(second.collisions == first.collisions);  // the same start, the same noise-free run
+  CHECK(counts[2] == 0);
+  CHECK(counts[(steps - 1) * 3 + 2] == second.collisions);
+}
+
+// drives at constant speeds; counts its epochs
+class Counted final : public RobotController {
+ public:
+  Counted(float left, float right) : left_(left), right_(right) {}
+  void begin_epoch() override { ++epochs; }
+  void act(const float*, float* wheels) override {
+    wheels[0] = left_;
+    wheels[1] = right_;
+  }
+  StepDecision last_decision() const override { return StepDecision{2, -1, -1, 0.0f}; }
+  int epochs = 0;
+
+ private:
+  float left_, right_;
+};
+
+TEST_CASE("robots run together: each one's figures are those it makes alone, its collisions only this run's") {
+  // three robots far apart, one pressing the wall x = 2, one spinning, one driving along y
+  const std::vector<Pose> starts = {Pose{1.8, 0, 0}, Pose{-1, -1, 0}, Pose{-1, 0.5, M_PI / 2}};
+  const float speeds[3][2] = {{800, 800}, {-700, 700}, {500, 500}};
+  const int steps = 250;
+  std::vector<EpochStats> alone;
+  for (int r = 0; r < 3; ++r) {
+    World w(open_room(), still());
+    const int robot = w.add_robot(starts[r]);
+    Counted c(speeds[r][0], speeds[r][1]);
+    Coverage cov(open_room());
+    alone.push_back(run_epoch(w, robot, c, steps, &cov, Recording{}, &starts[r]));
+  }
+  World w(open_room(), still());
+  std::vector<Counted> cs;
+  for (int r = 0; r < 3; ++r) {
+    w.add_robot(starts[r]);
+    cs.emplace_back(speeds[r][0], speeds[r][1]);
+  }
+  std::vector<Coverage> covs(3, Coverage(open_room()));
+  RobotController* controllers[3] = {&cs[0], &cs[1], &cs[2]};
+  Coverage* coverages[3] = {&covs[0], nullptr, &covs[2]};
+  const std::vector<EpochStats> together = run_together(w, controllers, coverages, steps);
+  CHECK(together.size() == 3u);
+  for (int r = 0; r < 3; ++r) {
+    CHECK(cs[r].epochs == 1);
+    CHECK_NEAR(together[r].path_m, alone[r].path_m, 1e-6);
+    CHECK_NEAR(together[r].net_m, alone[r].net_m, 1e-6);
+    CHECK(together[r].windows == alone[r].windows);
+    CHECK(together[r].free_steps == alone[r].free_steps);
+    CHECK(together[r].modes[2] == steps);
+    CHECK(together[r].collisions == alone[r].collisions);
+    CHECK(together[r].p1 == (coverages[r] ? alone[r].p1 : 0));
+    CHECK(together[r].p2 == (coverages[r] ? alone[r].p2 : 0));
+  }
+  CHECK(alone[0].collisions > 0 && alone[1].collisions == 0);
+  CHECK(alone[0].p1 > 0 && alone[2].p1 > alone[0].p1);
+  // a second run goes on from where the first stopped; the collisions are its own
+  const int64_t before = w.collisions(0);
+  const std::vector<EpochStats> again = run_together(w, controllers, coverages, 50);
+  CHECK(before > 0);
+  CHECK(again[0].collisions == w.collisions(0) - before);
+  CHECK(again[0].collisions > 0 && again[0].collisions <= 50);
+  CHECK(cs[0].epochs == 2 && cs[2].epochs == 2);
+  CHECK_NEAR(again[2].path_m, 50 * 0.5 * 2 * M_PI * 0.0205 * still().world.time_step, 1e-4);
 }
 
 TEST_MAIN()
