@@ -67,11 +67,13 @@ MODULES = {
     "evolution/fitness.py": ["test_fitness.py", "test_evolution_strategies.py", "test_sensor_space.py", "test_modules.py"],
     "params/readings.py": ["test_default_reading.py", "test_params.py"],
     "experiment/mechanism.py": ["test_experiment_mechanism.py", "test_experiment_table1.py"],
-    "experiment/layout.py": ["test_experiment_wiring.py", "test_experiment_table1.py", "test_tables.py"],
+    "experiment/layout.py": ["test_experiment_layout.py", "test_experiment_wiring.py", "test_experiment_table1.py",
+                             "test_tables.py"],
     "experiment/reproduce.py": ["test_experiment_wiring.py", "test_experiment_reproduce.py", "test_default_reading.py"],
     "evolution/es.py": ["test_evolution_strategies.py", "test_evolution_run.py"],
     "evolution/cmaes.py": ["test_evolution_strategies.py", "test_evolution_run.py"],
-    "evolution/archive.py": ["test_evolution_run.py", "test_experiment_discretise.py", "test_readback.py"],
+    "evolution/archive.py": ["test_evolution_archive.py", "test_evolution_run.py", "test_experiment_discretise.py",
+                             "test_readback.py"],
 }
 #: functions that compute no reported number: they draw the figures
 NOT_MUTATED = {"experiment/report.py": {"fig2", "fig2_figure", "fig3", "fig3_figure", "_arena_of"}}
@@ -246,7 +248,7 @@ def equivalent_entry(entries: list[dict], module: str, m, diff: str) -> dict | N
     before, after = changed_lines(diff)
     for e in entries:
         if (e["module"], e["line"], e["column"], e["operator"]) == (module, *m.start_pos, m.operator_name) \
-                and (e["before"].strip(), e["after"].strip()) == (before, after):
+                and (e["before"].strip(), e["after"].strip()) == (before.strip(), after.strip()):
             return e
     return None
 

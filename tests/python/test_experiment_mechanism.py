@@ -1,5 +1,8 @@
 """The mechanism table: what the robot did, from hand-made run figures whose answers are known."""
 
+import dataclasses
+import re
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -117,3 +120,95 @@ def test_a_controller_without_states_gets_the_motion_figures_alone():
     e = _epoch([5, 1, 1])
     e.decisions[:] = -1
     assert sorted(mechanism.epoch_loop(e)) == ["collisions", "farthest_m", "p1", "path_m", "touching"]
+
+
+# ---------------------------------------------------------------- the cases at the edges
+
+
+def test_a_log_centre_reads_the_wall_its_raw_reading_stands_for_and_a_space_is_compared_by_value():
+    raw = np.full(8, _core.ir_lookup(0.07)[0], np.float32)
+    raw[5] = _core.ir_lookup(0.02)[0]
+    log = _core.sensor_transform(raw[None, :], space="log", ir_table="webots2022")[0]
+    want = mechanism.nearest_wall_m(raw, "raw", "webots2022")
+    assert want == pytest.approx(0.02, abs=2e-4)
+    assert mechanism.nearest_wall_m(log, "log", "webots2022") == pytest.approx(want, abs=1e-6)
+    # a space's name as a run file gives it back: a string of its own, not the literal's object
+    raw_name = "".join(["r", "a", "w"])
+    assert mechanism.nearest_wall_m(raw, raw_name, "webots2022") == want
+
+
+def test_equal_wheel_speeds_of_distinct_objects_drive_a_straight_line():
+    left, right = float(np.float32(300.0)), float(np.float32(300.0))
+    assert left is not right
+    assert mechanism.turning_radius_m(left, right) == np.inf
+
+
+def test_run_figures_at_the_edges_of_the_decisions_and_of_the_early_epochs():
+    # no step decided: no top state; one step decided: its state and action
+    none = mechanism.run_figures(_motion(np.zeros((2, 3), np.int64)), np.arange(1, 5), steps=1000)
+    assert np.isnan(none["top_state_share"]) and np.isnan(none["top_state_wall_cm"])
+    one = mechanism.run_figures(_motion(np.array([[0, 0, 0], [0, 1, 0]])), np.arange(1, 5), steps=1000)
+    assert one["top_state_share"] == 1.0 and one["top_state_wall_cm"] == pytest.approx(1.0, abs=0.02)
+    assert (one["top_left"], one["top_right"]) == (-500.0, 500.0) and one["top_radius_cm"] == 0.0
+    # a run of exactly 10 and of exactly 50 epochs reads the coverage after its last one
+    p1_run = 10 * np.arange(1, 51)
+    f = mechanism.run_figures(_motion(None, epochs=50), p1_run, steps=1000)
+    assert (f["p1_run_1"], f["p1_run_10"], f["p1_run_50"]) == (10.0, 100.0, 500.0)
+    f = mechanism.run_figures(_motion(None, epochs=10), p1_run[:10], steps=1000)
+    assert f["p1_run_10"] == 100.0 and np.isnan(f["p1_run_50"])
+    assert sorted(k for k in f if k.startswith("p1_run_")) == ["p1_run_1", "p1_run_10", "p1_run_50"]
+
+
+def test_the_table_lists_every_row_after_the_early_epochs_and_names_the_runners_window():
+    def result(method, run):
+        return report.RunResult(arena="easy", method=method, run=run, p1=np.ones(12), p2=np.ones(12),
+                                collisions=np.zeros(12), visits_early=np.zeros((2, 2)), visits_all=np.zeros((2, 2)),
+                                n_s=2, n_a=3, measure="run", p1_run=np.arange(1, 13) * (run + 1),
+                                motion=_motion(None, epochs=12))
+
+    rows = mechanism.rows([result("im", 0), result("braitenberg", 0)], steps=1000)
+    text = mechanism.markdown(rows, {"im": "IM", "braitenberg": "Braitenberg"})
+    lines = text.splitlines()
+    head = lines.index("| arena | method | after 1 epoch | after 10 epochs |")
+    assert lines[head + 2:head + 4] == ["| easy | IM | 1 | 10 |", "| easy | Braitenberg | 1 | 10 |"]
+    # the net displacement's window is the runner's (cpp/sim/runner.hpp)
+    header = (Path(__file__).resolve().parents[2] / "cpp" / "sim" / "runner.hpp").read_text()
+    window = int(re.search(r"kDisplacementWindow = (\d+);", header).group(1))
+    assert mechanism.WINDOW_STEPS == window and f"where it stood {window} steps before" in text
+
+
+def test_motion_figures_are_read_only():
+    m = _motion(None)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        m.path_m = np.zeros(4)
+
+
+def test_an_epoch_that_starts_away_from_the_origin_in_state_0_touching_and_colliding():
+    e = _epoch([0, 0, 0, 0, 7, 7, 3])
+    e.start = np.array([0.5, -0.25, 1.0])
+    e.poses[:, :2] += e.start[:2]
+    e.rays[4:, :] = 0.07
+    e.rays[4, 2] = mechanism.TOUCH_M  # a ray at exactly the touching distance is not closer than it
+    e.decisions[:, 0] = [0, 0, 1, 2, 1, 1, 0]  # babbling, curious, exploratory
+    r = mechanism.epoch_loop(e)
+    assert r["top_state"] == 0 and r["top_share"] == pytest.approx(4 / 7) and r["stays"] == 1
+    assert r["farthest_m"] == pytest.approx(0.07)
+    assert r["touching"] == pytest.approx(4 / 7)  # the first four (ray 3 at 5 mm), not the fifth (at TOUCH_M)
+    assert (r["babbling"], r["curious"], r["exploratory"]) == pytest.approx((3 / 7, 3 / 7, 1 / 7))
+    # every step ends in a collision (no state is state 5 of _epoch), the first one too
+    assert r["collided_there"] == 1.0 and r["collided_elsewhere"] == 1.0
+
+
+def test_an_epoch_spent_in_one_state_has_no_collision_elsewhere():
+    r = mechanism.epoch_loop(_epoch([5, 5, 5, 5]))
+    assert r["top_share"] == 1.0 and r["collided_elsewhere"] == 0.0 and r["collided_there"] == 0.0
+
+
+def test_the_top_state_is_told_from_the_states_above_it():
+    r = mechanism.epoch_loop(_epoch([1, 1, 1, 4, 9, 1, 6]))
+    assert r["top_state"] == 1 and r["top_share"] == pytest.approx(4 / 7) and r["stays"] == 2
+
+
+def test_an_epoch_of_one_step():
+    r = mechanism.epoch_loop(_epoch([5]))
+    assert (r["top_state"], r["stays"], r["median_stay"], r["top_share"]) == (5, 1, 1.0, 1.0)
