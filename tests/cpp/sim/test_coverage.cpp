@@ -1,5 +1,6 @@
 // Coverage: p1, p2 and the visit maps against a brute-force count on hand-made trajectories.
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "check.hpp"
@@ -218,6 +219,116 @@ TEST_CASE("epochs and the centre over a run: squares visited in two epochs, ente
   CHECK(cov.p2_run_epochs() > 0);
   cov.clear_cumulative();
   CHECK(cov.p2_run_epochs() == 0 && cov.p1_run_centre() == 0 && cov.p2_run_centre() == 0);
+}
+
+// the brute force of an arena anywhere: squares of side cell from (x0, y0), the disk's visits and the centre's
+// entries (a square entered when the centre moves into it from another square or from outside the grid)
+struct Anywhere {
+  int n;
+  double x0, y0, cell, r;
+  std::vector<int> visits, entries;
+  std::vector<char> inside;
+  int centre = -1;
+  Anywhere(const Arena& a, double r_)
+      : n(a.grid), x0(a.xmin), y0(a.ymin), cell(a.square_side() / a.grid), r(r_), visits(n * n, 0), entries(n * n, 0),
+        inside(n * n, 0) {}
+  void at(double x, double y) {
+    for (int row = 0; row < n; ++row)
+      for (int col = 0; col < n; ++col) {
+        const double cx = x0 + (col + 0.5) * cell, cy = y0 + (row + 0.5) * cell;
+        const bool in = (cx - x) * (cx - x) + (cy - y) * (cy - y) <= r * r;
+        if (in && !inside[row * n + col]) ++visits[row * n + col];
+        inside[row * n + col] = in;
+      }
+    const double c = std::floor((x - x0) / cell), w = std::floor((y - y0) / cell);
+    const int sq = (c >= 0 && c < n && w >= 0 && w < n) ? int(w) * n + int(c) : -1;
+    if (sq >= 0 && sq != centre) ++entries[sq];
+    centre = sq;
+  }
+  static int at_least(const std::vector<int>& v, int k) {
+    int c = 0;
+    for (int x : v) c += x >= k;
+    return c;
+  }
+};
+
+TEST_CASE("an arena away from the origin, walks that leave the grid and jumps: the counts of a brute force") {
+  WorldRng rng(17);
+  const std::pair<double, double> corners[] = {{-1.3, 2.4}, {3.1, -0.7}, {-2.2, -5.0}, {0.9, 0.0}};
+  for (int trial = 0; trial < 16; ++trial) {
+    const auto [x0, y0] = corners[trial % 4];
+    Arena a;
+    a.xmin = x0, a.ymin = y0, a.xmax = x0 + 0.5, a.ymax = y0 + 0.4;  // a rectangle: the grid spans its longer side
+    a.grid = trial % 2 ? 40 : 9;
+    const double cell = a.square_side() / a.grid;
+    const double radius = trial % 3 == 0 ? 0.6 * cell : 0.037;  // a disk that often covers one square of a row
+    Coverage cov(a, radius);
+    cov.use_scalar_spans(trial % 4 < 2);
+    Anywhere brute(a, radius);
+    double x = x0 + 0.25, y = y0 + 0.2, th = 0;
+    cov.begin_epoch(x, y);
+    brute.at(x, y);
+    for (int t = 0; t < 500; ++t) {
+      if (t % 7 == 3) {  // a jump anywhere, the grid's edges and beyond included
+        x = x0 - 0.1 + 0.7 * rng.uniform();
+        y = y0 - 0.1 + 0.7 * rng.uniform();
+      } else {
+        th += 0.8 * (rng.uniform() - 0.5);
+        x += 0.01 * std::cos(th);
+        y += 0.01 * std::sin(th);
+      }
+      cov.update(x, y);
+      brute.at(x, y);
+    }
+    CHECK(cov.p1() == Anywhere::at_least(brute.visits, 1));
+    CHECK(cov.p2() == Anywhere::at_least(brute.visits, 2));
+    CHECK(cov.p1_centre() == Anywhere::at_least(brute.entries, 1));
+    CHECK(cov.p2_centre() == Anywhere::at_least(brute.entries, 2));
+    bool same = true;
+    for (int k = 0; k < a.grid * a.grid; ++k) same = same && cov.epoch_visits()[size_t(k)] == brute.visits[size_t(k)];
+    CHECK(same);
+  }
+}
+
+TEST_CASE("a square whose centre is exactly a radius away is under the disk, by rows one at a time and four") {
+  // squares of 0.25 m, a disk of 0.25 m at a square's centre: the squares above, below, left and right touch it
+  Arena a;
+  a.xmin = a.ymin = 0, a.xmax = a.ymax = 1;
+  a.grid = 4;
+  for (bool scalar : {true, false}) {
+    Coverage cov(a, 0.25);
+    cov.use_scalar_spans(scalar);
+    cov.begin_epoch(0.375, 0.375);
+    CHECK(cov.p1() == 5);
+    const std::vector<uint16_t>& v = cov.epoch_visits();
+    CHECK(v[1 * 4 + 1] == 1 && v[0 * 4 + 1] == 1 && v[2 * 4 + 1] == 1 && v[1 * 4 + 0] == 1 && v[1 * 4 + 2] == 1);
+    CHECK(cov.p1_centre() == 1);
+  }
+}
+
+TEST_CASE("the centre's first square counts from the epoch's start, wherever it is, and outside the grid none") {
+  Arena a;
+  a.xmin = a.ymin = 0, a.xmax = a.ymax = 1;
+  a.grid = 10;
+  Coverage cov(a);
+  cov.begin_epoch(0.15, 0.05);  // square 1 (row 0, column 1)
+  CHECK(cov.p1_centre() == 1 && cov.p1_run_centre() == 1);
+  cov.update(-0.5, -0.5);  // outside: no square
+  cov.update(-0.5, 0.05);
+  CHECK(cov.p1_centre() == 1 && cov.p2_centre() == 0);
+  cov.update(0.15, 0.05);  // back into square 1: its second entry
+  CHECK(cov.p2_centre() == 1);
+  cov.begin_epoch(0.05, 0.05);  // square 0
+  CHECK(cov.p1_centre() == 1);
+}
+
+TEST_CASE("a radius that is not a positive finite number is refused") {
+  const Arena a = square(0.6, 100);
+  for (double bad : {0.0, -0.037, double(INFINITY), -double(INFINITY), double(NAN)})
+    CHECK_THROWS_WITH(Coverage(a, bad), "Coverage radius must be > 0 m");
+  Coverage ok(a, 1e-9);
+  ok.begin_epoch(0.3, 0.3);
+  CHECK(ok.p1() == 0);  // a point disk covers no square's centre
 }
 
 TEST_MAIN()

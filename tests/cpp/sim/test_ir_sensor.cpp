@@ -90,4 +90,26 @@ TEST_CASE("another robot is seen like a wall") {
   CHECK(d[3] >= 0.07 - 1e-9);
 }
 
+TEST_CASE("the noise's spread scales with ir_noise_scale") {
+  const Pose robot{0.0, 0.0, 0.0};
+  Arena a = room_with_wall(0, 0.03, robot);
+  auto spread = [&](double scale) {
+    WorldDef def;
+    def.world.ir_noise_scale = scale;
+    World w(a, def);
+    w.add_robot(robot);
+    const int n = 4000;
+    double s1 = 0, s2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const double v = w.sense(0)[0];
+      s1 += v;
+      s2 += v * v;
+    }
+    return std::sqrt(s2 / n - (s1 / n) * (s1 / n));
+  };
+  const double table = 0.0241 * 234.93;  // the table's spread at 3 cm, scale 1
+  CHECK_NEAR(spread(0.5), 0.5 * table, 0.1 * 0.5 * table);
+  CHECK_NEAR(spread(2.0), 2.0 * table, 0.1 * 2.0 * table);
+}
+
 TEST_MAIN()

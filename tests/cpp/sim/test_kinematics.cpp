@@ -99,4 +99,36 @@ TEST_CASE("a robot index is refused below 0 and at the robot count") {
   w.set_wheels(1, 100, 100);  // the last index is a robot
 }
 
+TEST_CASE("a speed below minus the limit is clamped to minus the limit, and each step is counted") {
+  WorldDef def;
+  def.world.motor_noise = 0;
+  World w(open_room(), def);
+  w.add_robot(Pose{});
+  CHECK(w.steps() == 0);
+  w.set_wheels(0, -5000, -5000);
+  w.step();
+  CHECK_NEAR(w.pose(0).x, -6.283185307179586 * 0.0205 * def.world.time_step, 1e-6);
+  for (int t = 2; t <= 5; ++t) {
+    w.step();
+    CHECK(w.steps() == t);
+  }
+}
+
+TEST_CASE("without motor noise a step draws nothing from the robot's stream: the IR noise goes on as if unstepped") {
+  WorldDef def;
+  def.world.motor_noise = 0;  // the IR noise on (its default)
+  Arena a = open_room();
+  a.start = Pose{1.93, 0, 0};  // a wall in range of the front sensors: noisy readings
+  World stepped(a, def), still(a, def);
+  stepped.add_robot();
+  still.add_robot();
+  for (int t = 0; t < 20; ++t) {
+    const IRReading x = stepped.sense(0), y = still.sense(0);
+    CHECK(x == y);
+    stepped.set_wheels(0, 0, 0);
+    stepped.step();  // wheels at rest: the robot stays where it is
+  }
+  CHECK(stepped.pose(0).x == still.pose(0).x);
+}
+
 TEST_MAIN()

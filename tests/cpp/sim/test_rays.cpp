@@ -2,7 +2,10 @@
 // every shipped arena (aimed at random, at the walls' end points and along the walls), and on disks.
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -196,6 +199,105 @@ TEST_CASE("a point outside the grid tests every wall") {
   // inside, the square near the middle of the maze sees some walls, not all
   const int inside = rays.candidates(0.5 * (a.xmin + a.xmax), 0.5 * (a.ymin + a.ymax), &first);
   CHECK(inside > 0 && inside < int(a.walls.size()));
+}
+
+// an arena moved by (dx, dy): its bounds, walls and start
+static Arena moved(const Arena& a, double dx, double dy) {
+  Arena b = a;
+  b.xmin += dx, b.xmax += dx, b.ymin += dy, b.ymax += dy;
+  b.start.x += dx, b.start.y += dy;
+  for (Segment& w : b.walls) w = Segment{w.x1 + dx, w.y1 + dy, w.x2 + dx, w.y2 + dy};
+  return b;
+}
+
+TEST_CASE("away from the origin each square lists the walls whose box grown by the reach overlaps it, no other") {
+  // the documented grid: squares of max(2 cm, the longer side / 256) from (xmin, ymin); a wall goes to every
+  // square its bounding box, grown by the reach and 1 mm of slack, overlaps
+  const std::pair<double, double> shifts[] = {{3.7, -2.2}, {-5.3, 4.1}, {11.0, 0.0}, {0.0, -7.5}};
+  for (const char* name : {"easy", "maze"}) {
+    const Arena shipped = load_arena(std::string(EVITE_ARENAS_DIR) + "/" + name + ".arena");
+    for (const auto& [dx, dy] : shifts) {
+      const Arena a = moved(shipped, dx, dy);
+      const WallRays rays(a, kScale, kReach);
+      const double cell = std::max(0.02, std::max(a.xmax - a.xmin, a.ymax - a.ymin) / 256);
+      const int nx = std::max(1, int(std::ceil((a.xmax - a.xmin) / cell)));
+      const int ny = std::max(1, int(std::ceil((a.ymax - a.ymin) / cell)));
+      const double r = kReach + 1e-3;
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const double x = a.xmin + (i + 0.5) * cell, y = a.ymin + (j + 0.5) * cell;
+          std::vector<int> want;
+          for (size_t w = 0; w < a.walls.size(); ++w) {
+            const Segment& s = a.walls[w];
+            const int i0 = std::max(0, int(std::floor((std::min(s.x1, s.x2) - r - a.xmin) / cell)));
+            const int i1 = std::min(nx - 1, int(std::floor((std::max(s.x1, s.x2) + r - a.xmin) / cell)));
+            const int j0 = std::max(0, int(std::floor((std::min(s.y1, s.y2) - r - a.ymin) / cell)));
+            const int j1 = std::min(ny - 1, int(std::floor((std::max(s.y1, s.y2) + r - a.ymin) / cell)));
+            if (i0 <= i && i <= i1 && j0 <= j && j <= j1) want.push_back(int(w));
+            // whatever the rule, a wall within the reach of the square's centre is listed
+            if (distance_to_segment(s, x, y) <= kReach) CHECK(i0 <= i && i <= i1 && j0 <= j && j <= j1);
+          }
+          const int* first = nullptr;
+          const int n = rays.candidates(x, y, &first);
+          const std::vector<int> got(first, first + n);
+          if (got != want) {
+            std::printf("  %s moved by (%g, %g): square (%d, %d) lists %d walls, the rule %zu\n", name, dx, dy, i, j, n,
+                        want.size());
+            CHECK(got == want);
+            return;
+          }
+        }
+      // and in the moved arena the rays are still Box2D's
+      const Box2DWalls box2d(a);
+      WorldRng rng(13);
+      for (int k = 0; k < 5000; ++k) {
+        const double cx = a.xmin + (a.xmax - a.xmin) * rng.uniform(), cy = a.ymin + (a.ymax - a.ymin) * rng.uniform();
+        Ray ray = ray_from(cx, cy, 2 * M_PI * rng.uniform());
+        const float expect = box2d.cast(ray);
+        rays.cast(cx, cy, &ray);
+        if (!same_bits(ray.max_fraction, expect)) {
+          CHECK(same_bits(ray.max_fraction, expect));
+          return;
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("a ray that starts on a wall, one tangent to a disk and one that starts on a disk: Box2D's fractions") {
+  // exact in float: small integers and powers of two, so that t = 0, sigma = 0 and a = 0 hold to the last bit
+  Arena a;
+  a.xmin = a.ymin = 0;
+  a.xmax = a.ymax = 1;
+  a.walls = {{0.5, 0.0, 0.5, 1.0}};
+  const double scale = 1.0;  // Box2D units of one metre: the vertices as written
+  const WallRays rays(a, scale, kReach);
+  Ray on{0.5f, 0.25f, 0.75f, 0.25f};  // from a point of the wall x = 0.5 outwards: t = 0
+  b2EdgeShape edge;
+  edge.SetTwoSided(b2Vec2(0.5f, 0.0f), b2Vec2(0.5f, 1.0f));
+  b2RayCastInput in;
+  in.p1.Set(on.p1x, on.p1y);
+  in.p2.Set(on.p2x, on.p2y);
+  in.maxFraction = 1.0f;
+  b2RayCastOutput out;
+  b2Transform id;
+  id.SetIdentity();
+  CHECK(edge.RayCast(&out, in, id, 0) && out.fraction == 0.0f);
+  rays.cast(0.5, 0.25, &on);
+  CHECK(on.max_fraction == 0.0f);
+  // disks: tangent (sigma = 0, the hit at 0.5) and from its rim inwards (a = 0)
+  b2CircleShape disk;
+  disk.m_radius = 1.0f;
+  const Ray cases[] = {{-4.0f, 1.0f, 4.0f, 1.0f}, {-1.0f, 0.0f, 1.0f, 0.0f}};
+  const float want[] = {0.5f, 0.0f};
+  for (int k = 0; k < 2; ++k) {
+    Ray ray = cases[k];
+    in.p1.Set(ray.p1x, ray.p1y);
+    in.p2.Set(ray.p2x, ray.p2y);
+    CHECK(disk.RayCast(&out, in, id, 0) && out.fraction == want[k]);
+    cast_circle(0.0f, 0.0f, 1.0f, &ray);
+    CHECK(ray.max_fraction == want[k]);
+  }
 }
 
 TEST_MAIN()
