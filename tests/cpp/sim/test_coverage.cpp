@@ -331,4 +331,18 @@ TEST_CASE("a radius that is not a positive finite number is refused") {
   CHECK(ok.p1() == 0);  // a point disk covers no square's centre
 }
 
+TEST_CASE("squares wider than a metre: a disk on a square's centre covers it, in every row") {
+  // a 3 m arena of 2 x 2 squares of 1.5 m
+  Arena a;
+  a.xmin = a.ymin = 0, a.xmax = a.ymax = 3;
+  a.grid = 2;
+  for (bool scalar : {true, false})
+    for (const auto& [x, y] : {std::pair<double, double>{0.75, 0.75}, {0.75, 2.25}, {2.25, 2.25}}) {
+      Coverage cov(a);
+      cov.use_scalar_spans(scalar);
+      cov.begin_epoch(x, y);
+      CHECK(cov.p1() == 1 && cov.p1_centre() == 1);
+    }
+}
+
 TEST_MAIN()
