@@ -222,8 +222,8 @@ def test_es_accepts_the_smallest_and_largest_arguments(kw):
 
 @pytest.mark.parametrize("kw,match", [
     (dict(dim=0), "dim must be >= 1"), (dict(dim=-1), "dim must be >= 1"),
-    (dict(parents=0), "1 <= parents <= offspring"), (dict(parents=-1), "1 <= parents <= offspring"),
-    (dict(parents=5), "1 <= parents <= offspring"),
+    (dict(parents=0), "parents >= 1 and offspring >= 1"), (dict(parents=-1), "parents >= 1 and offspring >= 1"),
+    (dict(offspring=0), "parents >= 1 and offspring >= 1"), (dict(offspring=-1), "parents >= 1 and offspring >= 1"),
     (dict(init_scale=0.0), "must be > 0"), (dict(init_scale=-0.5), "must be > 0"),
     (dict(sigma0=0.0), "must be > 0"), (dict(sigma0=-0.5), "must be > 0"),
     (dict(init_scale=0.0, sigma0=0.0), "must be > 0")])
@@ -247,12 +247,12 @@ def test_es_load_state_dict_takes_up_to_parents_rows_of_dim_and_refuses_others()
 
 
 def _cma(**kw):
-    args = dict(dim=3, offspring=4, parents=2, seed=0) | kw
+    args = dict(dim=3, offspring=4, parents=2, seed=0, init_scale=1.0) | kw
     return CMAES(**args)
 
 
 @pytest.mark.parametrize("kw", [dict(dim=2), dict(offspring=2, parents=1), dict(offspring=2, parents=2),
-                                dict(parents=1), dict(parents=4), dict(sigma0=1e-9), dict(x0=np.ones(3))])
+                                dict(parents=1), dict(parents=4), dict(init_scale=1e-9), dict(x0=np.ones(3))])
 def test_cmaes_accepts_the_smallest_and_largest_arguments(kw):
     c = _cma(**kw)
     assert c.ask().shape == (c.n_offspring, c.dim)
@@ -261,9 +261,8 @@ def test_cmaes_accepts_the_smallest_and_largest_arguments(kw):
 @pytest.mark.parametrize("kw,match", [
     (dict(dim=1), "dim >= 2"), (dict(dim=0), "dim >= 2"),
     (dict(offspring=1, parents=1), "offspring >= 2"), (dict(offspring=0, parents=1), "offspring >= 2"),
-    (dict(parents=0), "1 <= parents <= offspring"), (dict(parents=-1), "1 <= parents <= offspring"),
-    (dict(parents=5), "1 <= parents <= offspring"),
-    (dict(sigma0=0.0), "sigma0 must be > 0"), (dict(sigma0=-1.0), "sigma0 must be > 0"),
+    (dict(parents=0), "parents >= 1"), (dict(parents=-1), "parents >= 1"),
+    (dict(init_scale=0.0), "init_scale must be > 0"), (dict(init_scale=-1.0), "init_scale must be > 0"),
     (dict(x0=np.zeros(2)), "x0 must have shape"), (dict(x0=np.zeros(4)), "x0 must have shape"),
     (dict(x0=np.zeros((1, 3))), "x0 must have shape"), (dict(x0=np.zeros((3, 1))), "x0 must have shape")])
 def test_cmaes_refuses_arguments_out_of_range(kw, match):
@@ -271,12 +270,12 @@ def test_cmaes_refuses_arguments_out_of_range(kw, match):
         _cma(**kw)
 
 
-def test_cmaes_starts_at_x0_with_step_size_sigma0_one_by_default():
+def test_cmaes_starts_at_x0_with_step_size_init_scale():
     c = _cma(dim=4, offspring=400, parents=1)
     assert c.sigma == 1.0 and c.generation == 0
     x = c.ask()
     assert np.all(np.abs(x.mean(0)) < 0.2) and np.all(np.abs(x.std(0) - 1.0) < 0.15)
-    c = _cma(dim=4, offspring=400, parents=1, sigma0=0.1, x0=np.array([5.0, -5.0, 1.0, 0.0]))
+    c = _cma(dim=4, offspring=400, parents=1, init_scale=0.1, x0=np.array([5.0, -5.0, 1.0, 0.0]))
     assert c.sigma == 0.1
     x = c.ask()
     assert np.all(np.abs(x.mean(0) - [5, -5, 1, 0]) < 0.02) and np.all(np.abs(x.std(0) - 0.1) < 0.015)
@@ -329,8 +328,8 @@ def test_states_of_sizes_above_the_small_integers_load():
     again = PlusSelectionES(dim=300, parents=2, offspring=3, seed=1, init_scale=1.0, sigma0=0.5)
     again.load_state_dict({k: np.array(v) for k, v in es.state_dict().items()})
     np.testing.assert_array_equal(again.ask(), es.ask())
-    c = CMAES(dim=2, offspring=300, parents=1, seed=0)
+    c = CMAES(dim=2, offspring=300, parents=1, seed=0, init_scale=1.0)
     c.tell(_sphere(c.ask()))
-    d = CMAES(dim=2, offspring=300, parents=1, seed=0)
+    d = CMAES(dim=2, offspring=300, parents=1, seed=0, init_scale=1.0)
     d.load_state_dict({"fitness_history": np.array(c.state_dict()["fitness_history"])})
     np.testing.assert_array_equal(d.ask(), c.ask())
