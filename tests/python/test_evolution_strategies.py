@@ -213,7 +213,7 @@ def _es(**kw):
 
 
 @pytest.mark.parametrize("kw", [dict(dim=1), dict(parents=1), dict(parents=4), dict(parents=4, offspring=4),
-                                dict(init_scale=1e-9), dict(sigma0=1e-9)])
+                                dict(parents=1, offspring=1), dict(init_scale=1e-9), dict(sigma0=1e-9)])
 def test_es_accepts_the_smallest_and_largest_arguments(kw):
     es = _es(**kw)
     x = es.ask()

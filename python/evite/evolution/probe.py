@@ -27,14 +27,13 @@ from evite.evolution.fitness import SensorimotorFitness
 from evite.evolution.run import load_best, rollout_spec, world_seeds
 from evite.params import Config, read_folder_config
 
-#: the world-seed stream of the probe's robots (evaluations 0, the archive's re-runs 1, the priors 2)
+#: the world-seed stream of the probe's robots (evaluations 0, the archive's re-runs 1, the priors 2; 3 derives the
+#: lineages' seeds)
 STREAM_PROBE = 4
 #: worlds each robot is rolled out in (one evaluation each); the figures are medians over them
 WORLDS = 8
 #: the robots, in the order the tables give them
 ROBOTS = ("best", "avoider", "random")
-ROBOT_NAMES = {"best": "phase 1's best network", "avoider": "the Braitenberg avoider",
-               "random": "random wheel speeds"}
 
 
 def trajectories(config: Config, genomes: np.ndarray, *, worlds: int = WORLDS,
