@@ -41,10 +41,12 @@ TEST_CASE("each sensor reads the table at the table's distances (mean of noisy r
     }
 }
 
-TEST_CASE("the noise has the table's spread at 3 cm") {
-  const Pose robot{0.0, 0.0, 0.0};
-  Arena a = room_with_wall(0, 0.03, robot);
-  World w(a, WorldDef{});
+// the mean and the std of sensor 0's readings over 4000 senses of a robot at `robot`, a wall 3 cm ahead of it
+struct Spread {
+  double mean, sd;
+};
+static Spread sensor0_at_3cm(const Pose& robot, const WorldDef& def) {
+  World w(room_with_wall(0, 0.03, robot), def);
   w.add_robot(robot);
   const int n = 4000;
   double s1 = 0, s2 = 0;
@@ -53,7 +55,11 @@ TEST_CASE("the noise has the table's spread at 3 cm") {
     s1 += v;
     s2 += v * v;
   }
-  const double mean = s1 / n, sd = std::sqrt(s2 / n - mean * mean);
+  return {s1 / n, std::sqrt(s2 / n - (s1 / n) * (s1 / n))};
+}
+
+TEST_CASE("the noise has the table's spread at 3 cm") {
+  const auto [mean, sd] = sensor0_at_3cm(Pose{0.0, 0.0, 0.0}, WorldDef{});
   CHECK_NEAR(mean, 234.93, 1.0);
   CHECK_NEAR(sd, 0.0241 * 234.93, 0.1 * 0.0241 * 234.93);
 }
@@ -91,21 +97,10 @@ TEST_CASE("another robot is seen like a wall") {
 }
 
 TEST_CASE("the noise's spread scales with ir_noise_scale") {
-  const Pose robot{0.0, 0.0, 0.0};
-  Arena a = room_with_wall(0, 0.03, robot);
-  auto spread = [&](double scale) {
+  auto spread = [](double scale) {
     WorldDef def;
     def.world.ir_noise_scale = scale;
-    World w(a, def);
-    w.add_robot(robot);
-    const int n = 4000;
-    double s1 = 0, s2 = 0;
-    for (int i = 0; i < n; ++i) {
-      const double v = w.sense(0)[0];
-      s1 += v;
-      s2 += v * v;
-    }
-    return std::sqrt(s2 / n - (s1 / n) * (s1 / n));
+    return sensor0_at_3cm(Pose{0.0, 0.0, 0.0}, def).sd;
   };
   const double table = 0.0241 * 234.93;  // the table's spread at 3 cm, scale 1
   CHECK_NEAR(spread(0.5), 0.5 * table, 0.1 * 0.5 * table);
