@@ -80,13 +80,13 @@ def _scores(config: Config, traj, **reading) -> dict[str, float]:
     the median sensor clusters an evaluation made."""
     out = {}
     for robot, t in traj.items():
-        states = []
+        fits, states = [], []
         for s, m in zip(t["sensors"], t["motors"]):
             f = _fitness(config, **reading)
-            out.setdefault(robot, []).append(f.score(s[None], m[None])[0])
+            fits.append(f.score(s[None], m[None])[0])
             states.append(f.n_s)
-        out[f"states_{robot}"] = float(np.median(states))
-    return {(f"fitness_{k}" if k in traj else k): (float(np.median(v)) if k in traj else v) for k, v in out.items()}
+        out[f"fitness_{robot}"], out[f"states_{robot}"] = float(np.median(fits)), float(np.median(states))
+    return out
 
 
 def _behaviour(traj) -> dict[str, float]:
