@@ -35,4 +35,4 @@ mutate-cpp: .stamp-deps
 record-mutate:
 	cp build/mutate/python.md docs/results/mutate-python.md
 	cp build/mutate/cpp.md docs/results/mutate-cpp.md
-	$(VPY) mk/docs.py
+	$(VPY) tools/docs.py

@@ -12,9 +12,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def load_mk(name: str, module: str):
-    """A script of mk/ (mk/NAME.py), imported as a module named ``module``."""
-    spec = importlib.util.spec_from_file_location(module, ROOT / "mk" / f"{name}.py")
+def load_tool(name: str, module: str):
+    """A tool of tools/ (tools/NAME.py), imported as a module named ``module``."""
+    spec = importlib.util.spec_from_file_location(module, ROOT / "tools" / f"{name}.py")
     loaded = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(loaded)
     return loaded

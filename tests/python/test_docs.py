@@ -1,15 +1,15 @@
-"""The generated regions of the docs (mk/docs.py, make docs): each renderer on hand-made sources, and every region of
+"""The generated regions of the docs (tools/docs.py, make docs): each renderer on hand-made sources, and every region of
 README.md and docs/*.md equal to what its recorded files give."""
 
 import re
 
 import pytest
-from conftest import load_mk
+from conftest import load_tool
 
 
 @pytest.fixture(scope="module")
 def docs():
-    return load_mk("docs", "docs_regions")
+    return load_tool("docs", "docs_regions")
 
 
 def _region(spec: str, body: str = "old") -> str:

@@ -1,9 +1,9 @@
-"""mk/profile.py: perf's call stacks sorted into the parts of a step, on hand-made `perf script` output."""
+"""tools/profile.py: perf's call stacks sorted into the parts of a step, on hand-made `perf script` output."""
 
 import collections
 
 import pytest
-from conftest import load_mk
+from conftest import load_tool
 
 # three samples as `perf script -F ip,sym` prints them: a header line, then one frame per line, leaf first
 SCRIPT = """python 101
@@ -33,7 +33,7 @@ python 101
 
 @pytest.fixture(scope="module")
 def profile():
-    return load_mk("profile", "profile_tool")
+    return load_tool("profile", "profile_tool")
 
 
 def test_each_sample_goes_to_the_part_its_frames_below_the_loop_name(profile):
@@ -52,7 +52,7 @@ def test_the_table_gives_shares_of_the_loops_samples_and_the_outside(profile):
 
 @pytest.mark.slow
 def test_the_workloads_run_a_reproductions_tables_and_tasks(small_reproduction, tmp_path, capsys):
-    workloads = load_mk("step_workloads", "step_workloads")
+    workloads = load_tool("step_workloads", "step_workloads")
     folder = str(small_reproduction)
     # the learned tables of run 0 drive one robot: the last epoch's p1 is printed
     workloads.main(["table", folder, "--arena", "easy", "--method", "evite", "--epochs", "2", "--seed", "5"])

@@ -1,6 +1,6 @@
 """Where a simulation step's time goes: `perf record` of a command, its samples sorted into the parts of a step.
 
-    python mk/profile.py [--freq HZ] [--out FILE.data] -- COMMAND ARGS...
+    python tools/profile.py [--freq HZ] [--out FILE.data] -- COMMAND ARGS...
 
 It runs COMMAND under `perf record --call-graph dwarf` and prints one markdown table: each part's share of the
 samples taken inside the step loop (run_epoch or run_together, cpp/sim/runner.cpp), and the share of all samples

@@ -31,7 +31,7 @@ the comment may run over several lines. The renderers:
     name in the report, and a cell whose row is missing shows —. Key columns
     are left-aligned, the others right-aligned, unless ``align`` says.
 
-``python mk/docs.py`` (``make docs``) rewrites every region; ``--check``
+``python tools/docs.py`` (``make docs``) rewrites every region; ``--check``
 (``make docs-check``) rewrites nothing and fails naming each region whose text
 is not what its sources give.
 """

@@ -1,15 +1,15 @@
-"""The workloads docs/performance.md times and profiles (mk/profile.py runs them under perf).
+"""The workloads docs/performance.md times and profiles (tools/profile.py runs them under perf).
 
-    python mk/step_workloads.py table FOLDER --arena A --method M --epochs E --seed S
+    python tools/step_workloads.py table FOLDER --arena A --method M --epochs E --seed S
         one robot driven by the learned tables of run 0 of (A, M) in a reproduction FOLDER
         (runs/A/M/run00.evtab), in the folder's world, for E epochs; prints the last epoch's p1
-    python mk/step_workloads.py crowd --arena field --robots 64 --steps 40000
+    python tools/step_workloads.py crowd --arena field --robots 64 --steps 40000
         _core.bench_sim of that many Braitenberg robots together (no one-robot reference beside it)
-    python mk/step_workloads.py task FOLDER --arena A --method M
+    python tools/step_workloads.py task FOLDER --arena A --method M
         run 0 of (A, M) as a reproduction's worker runs it, from the folder's phase 1 and discretisation; prints the
         seconds of its imports, its set-up (the controller, EvITE's tables filled from K), its run and writing its
         arrays, and its steps per second
-    python mk/step_workloads.py assign PHASE1_DIR --readings 40000 --repeats 5
+    python tools/step_workloads.py assign PHASE1_DIR --readings 40000 --repeats 5
         phase 1's ε-assignment on one thread: the first readings of a phase-1 run's archive K, in the run's sensor
         space, against the sensor centres of its checkpoint (a copy of them each repeat); prints the best repeat's
         nanoseconds per reading and a hash of the labels (two builds that agree print the same hash)

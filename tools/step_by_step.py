@@ -1,7 +1,7 @@
 """One epoch of a reproduction's run, step by step: what docs/results.md ("Why phase 2 covers less per epoch than
 the avoider") reports of each method.
 
-    python mk/step_by_step.py FOLDER ARENA EPOCH [--run R] [--method M ...]
+    python tools/step_by_step.py FOLDER ARENA EPOCH [--run R] [--method M ...]
 
 Each epoch is replayed from the run's own files and checked against its run file (evite.experiment.replay), then
 summarised by evite.experiment.mechanism.epoch_loop; one JSON line per method.
