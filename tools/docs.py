@@ -34,6 +34,25 @@ the comment may run over several lines. The renderers:
 ``python tools/docs.py`` (``make docs``) rewrites every region; ``--check``
 (``make docs-check``) rewrites nothing and fails naming each region whose text
 is not what its sources give.
+
+Both also hold the defaults that prose quotes to the code's (``stale_defaults``),
+where the prose names the field in one of these forms:
+
+- ```FIELD`` (default VALUE)`` or ``(default: VALUE)``, with up to two words
+  between (```archive_epochs`` epochs (default 10)``);
+- ```FIELD``: VALUE by default`` (a heading's form);
+- ``VALUE ... (`FIELD`)``, a number (or a number word up to twelve) and up to
+  two words before a qualified field, as in "a 64 ms control step
+  (`sim.time_step`)";
+- a table whose first header cell is ```FIELD``` and a row whose first cell is
+  ```VALUE`` (default)``.
+
+FIELD is a field of the configuration tree (``sim.time_step``) or of a C++
+struct (``sample_tries``, ``ControllerParams::sensor_space``); an unqualified
+name the structs hold with different defaults is read as the struct a document
+is about (``DOCUMENT_STRUCT``), and is refused elsewhere. VALUE is a string, or
+a number with an optional unit (ms, s, %, cm, m) converted to the field's
+(seconds, fractions, metres).
 """
 
 from __future__ import annotations
@@ -231,6 +250,109 @@ def render_table(sources: dict[str, Path], options: dict, columns: list) -> str:
 RENDERERS = {"markdown": render_markdown, "rows": render_rows, "table": render_table}
 
 
+# ---------------------------------------------------------------- defaults quoted in prose
+
+#: the C++ struct an unqualified field name of a document is about, where the structs disagree
+DOCUMENT_STRUCT = {"docs/controller.md": "controller", "docs/table-format.md": "controller",
+                   "docs/simulator.md": "world", "docs/evolution.md": "rollout"}
+#: a quoted unit and the factor to the field's own (seconds, fractions, metres)
+UNITS = {"ms": 1e-3, "s": 1.0, "%": 1e-2, "cm": 1e-2, "m": 1.0}
+NUMBER_WORDS = {w: i for i, w in enumerate(
+    "zero one two three four five six seven eight nine ten eleven twelve".split())}
+_FIELD = r"(?:[A-Za-z]+::)?[a-z][a-z0-9_]*(?:\.[a-z][a-z0-9_]*)?"
+_VALUE = r"`?(?P<value>[-+]?\d+(?:,\d{3})*(?:\.\d+)?(?:e[-+]?\d+)?|[a-z][a-z0-9_-]*)`?(?:\s?(?P<unit>ms|s|%|cm|m)\b)?"
+QUOTES = [
+    re.compile(rf"`(?P<field>{_FIELD})`(?:\s[a-z]+){{0,2}}\s\(default:?\s{_VALUE}"),
+    re.compile(rf"`(?P<field>{_FIELD})`:\s{_VALUE}\sby\sdefault"),
+    re.compile(rf"(?<![\w.,-])(?<!Fig\.\s)(?<!Table\s)(?P<value>\d+(?:,\d{3})*(?:\.\d+)?|{'|'.join(NUMBER_WORDS)})"
+               rf"(?:\s(?P<unit>ms|s|%|cm|m)\b)?(?:\s[A-Za-z'-]+){{0,2}}\s\(`(?P<field>{_FIELD})`\)"),
+]
+#: the form whose backticked name may be no field (prose puts many names in parentheses): it counts only for a
+#: qualified name (``sim.time_step``, ``ControllerParams::sensor_space``), and one that is no field is left alone
+LOOSE = QUOTES[2]
+
+
+def _defaults() -> tuple[dict, dict]:
+    """(the tree's defaults by dotted name, each C++ struct's defaults by field)"""
+    from evite import _core, params  # the package is only needed by this check, not by the regions
+
+    return {name: value for name, _, value in params.walk()}, _core.defaults()
+
+
+def default_of(field: str, document: str, tree: dict, structs: dict):
+    """The code's default of a field a document names, or a RegionError saying why the name is not one."""
+    if field in tree:
+        return tree[field]
+    struct, sep, name = field.rpartition("::")
+    if sep:
+        cpp = {"WorldOptions": "world", "WorldDef": "world", "RolloutDef": "rollout", "ScoreDef": "score",
+               "ControllerParams": "controller"}.get(struct)
+        if cpp is None or name not in structs[cpp]:
+            raise RegionError(f"`{field}` is no field of a C++ parameter struct")
+        return structs[cpp][name]
+    holders = {s: d[field] for s, d in structs.items() if field in d}
+    if not holders:  # a tree field by its name alone, where one section has it
+        holders = {n: v for n, v in tree.items() if n.rpartition(".")[2] == field}
+    if not holders:
+        raise RegionError(f"`{field}` is no field of the tree or of a C++ parameter struct")
+    if len({repr(v) for v in holders.values()}) == 1:
+        return next(iter(holders.values()))
+    if DOCUMENT_STRUCT.get(document) in holders:
+        return holders[DOCUMENT_STRUCT[document]]
+    raise RegionError(f"`{field}` has different defaults in {', '.join(sorted(holders))}: "
+                      "qualify it (sim.ir_table, ControllerParams::sensor_space)")
+
+
+def same_value(quoted: str, unit: str | None, actual) -> bool:
+    if isinstance(actual, bool) or not isinstance(actual, (int, float)):
+        return unit is None and quoted == str(getattr(actual, "value", actual))
+    number = NUMBER_WORDS.get(quoted)
+    if number is None:
+        try:
+            number = float(quoted.replace(",", ""))
+        except ValueError:
+            return False
+    number *= UNITS[unit] if unit else 1.0
+    return abs(number - actual) <= 1e-9 * max(1.0, abs(actual))
+
+
+def quoted_defaults(text: str):
+    """(line, field, value, unit, loose) of every default the text quotes, in the forms the module docstring lists."""
+    fences = [f.span() for f in FENCE.finditer(text)]
+    outside = lambda at: not any(a <= at < b for a, b in fences)  # noqa: E731
+    for pattern in QUOTES:
+        for m in pattern.finditer(text):
+            if outside(m.start()) and (pattern is not LOOSE or "." in m["field"] or "::" in m["field"]):
+                yield text.count("\n", 0, m.start()) + 1, m["field"], m["value"], m["unit"], pattern is LOOSE
+    header = None
+    for number, line in enumerate(text.splitlines(), 1):
+        cells = [c.strip() for c in line.strip()[1:-1].split("|")] if line.startswith("|") else None
+        if cells is None:
+            header = None
+        elif header is None:
+            header = re.fullmatch(rf"`({_FIELD})`", cells[0])
+        elif header and (row := re.fullmatch(r"`([^`]+)` \(default\)", cells[0])) and outside(
+                sum(len(x) + 1 for x in text.splitlines()[:number - 1])):
+            yield number, header[1], row[1], None, False
+
+
+def stale_defaults(text: str, document: str, defaults: tuple[dict, dict] | None = None) -> list[str]:
+    """One message per default the text quotes that is not the code's, or whose field is not one."""
+    tree, structs = defaults if defaults is not None else _defaults()
+    out = []
+    for line, field, value, unit, loose in quoted_defaults(text):
+        try:
+            actual = default_of(field, document, tree, structs)
+        except RegionError as e:
+            if not (loose and "is no field" in str(e)):
+                out.append(f"{document}:{line}: {e}")
+            continue
+        if not same_value(value, unit, actual):
+            quoted = f"{value} {unit}" if unit else value
+            out.append(f"{document}:{line}: quotes {quoted} as `{field}`'s default; the code's is {actual!r}")
+    return out
+
+
 # ---------------------------------------------------------------- regions
 
 
@@ -293,7 +415,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Rebuild the generated regions of the README and docs/*.md.")
     ap.add_argument("--check", action="store_true", help="change nothing; fail naming each region that differs")
     args = ap.parse_args(argv)
-    stale = []
+    stale, wrong = [], []
+    defaults = _defaults()
     for path in documents():
         rel = str(path.relative_to(ROOT))
         text = path.read_text(encoding="utf-8")
@@ -302,6 +425,8 @@ def main(argv=None) -> int:
         except RegionError as e:
             print(f"make docs: {e}", file=sys.stderr)
             return 2
+        if not rel.startswith(("docs/history/", "docs/results")):  # dated text quotes the defaults of its day
+            wrong += stale_defaults(text, rel, defaults)
         if new == text:
             continue
         if args.check:
@@ -311,11 +436,12 @@ def main(argv=None) -> int:
         else:
             path.write_text(new, encoding="utf-8")
             print(f"wrote {rel}")
+    for message in wrong:
+        print(f"make docs: {message}", file=sys.stderr)
     if stale:
         print(f"make docs-check: {', '.join(stale)} differ from what their recorded files give: run make docs",
               file=sys.stderr)
-        return 1
-    return 0
+    return 1 if stale or wrong else 0
 
 
 if __name__ == "__main__":

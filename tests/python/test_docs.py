@@ -77,3 +77,40 @@ def test_a_bad_region_is_refused_naming_the_document_and_its_line(docs, tmp_path
 def test_a_region_in_a_code_block_is_an_example_left_as_it_is(docs, tmp_path):
     text = "```\n" + _region("nowhere.csv: table") + "```\n"
     assert docs.regenerate(text, tmp_path, "d") == text
+
+
+def test_every_default_the_docs_quote_is_the_codes(docs):
+    quoted = []
+    for path in docs.documents():
+        rel = str(path.relative_to(docs.ROOT))
+        if not rel.startswith(("docs/history/", "docs/results")):
+            text = path.read_text(encoding="utf-8")
+            quoted += [(rel, q[1]) for q in docs.quoted_defaults(text)]
+            assert docs.stale_defaults(text, rel) == []
+    # the forms are found where the docs use them: a heading, prose, a table's default row, the README
+    assert {("docs/simulator.md", "sim.time_step"), ("docs/controller.md", "sample_tries"),
+            ("docs/simulator.md", "contact"), ("README.md", "phase1.lineages")} <= set(quoted)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("## One step (`sim.time_step`: 32 ms by default)\n", "quotes 32 ms as `sim.time_step`'s default; the code's is 0.064"),
+    ("after `sample_tries` misses (default 17) use\n", "quotes 17 as `sample_tries`'s default; the code's is 16"),
+    ("runs of four independent\nlineages (`phase1.lineages`)\n", "quotes four as `phase1.lineages`'s default"),
+    ("a 32 ms control step (`sim.time_step`)\n", "quotes 32 ms as `sim.time_step`'s default"),
+    ("| `contact` | at a wall |\n| --- | --- |\n| `slide` | x |\n| `grip` (default) | y |\n",
+     "docs/some.md:5: quotes grip as `contact`'s default"),
+    ("`no_such_field` (default 3)\n", "`no_such_field` is no field of the tree or of a C++ parameter struct"),
+    ("`sensor_space` (default raw)\n", "`sensor_space` has different defaults in controller, score: qualify it"),
+])
+def test_a_default_the_code_does_not_have_is_refused_naming_the_line(docs, text, message):
+    (wrong,) = docs.stale_defaults("first line\n" + text, "docs/some.md")
+    assert (wrong.startswith("docs/some.md:2: ") or message.startswith("docs/")) and message in wrong
+
+
+def test_a_default_is_held_by_the_struct_a_document_is_about_and_a_loose_name_that_is_no_field_is_left(docs):
+    assert docs.stale_defaults("`sensor_space` (default raw)\n", "docs/controller.md") == []
+    assert docs.stale_defaults("`ControllerParams::sensor_space` (default raw)\n", "docs/some.md") == []
+    assert docs.stale_defaults("`sim.ir_table` (default webots2022)\n", "docs/some.md") == []
+    assert docs.stale_defaults("the phase-2 runs (`runs`), Fig. 2 (`fig2.png`), 3 files (`a.b`)\n", "x.md") == []
+    assert docs.stale_defaults("```\n`sample_tries` (default 17)\n```\n", "x.md") == []
+    assert docs.stale_defaults("a 64 ms control step (`sim.time_step`), 5 (`phase1.lineages`)\n", "x.md") == []
