@@ -114,6 +114,21 @@ def save_png(fig, path: str | os.PathLike) -> Path:
     return Path(path)
 
 
+def write_files(folder: str | os.PathLike, files) -> dict[str, Path]:
+    """Writes the files of a mapping of names to contents into ``folder``, each atomically and in the mapping's
+    order (so that the last can mark the others as written): a ``str`` as text, ``bytes`` as they are, and a
+    figure as a PNG (:func:`save_png`). Returns each name's path."""
+    folder, paths = Path(folder), {}
+    for name, content in files.items():
+        if isinstance(content, str):
+            paths[name] = write_text(folder / name, content)
+        elif isinstance(content, bytes):
+            paths[name] = write_bytes(folder / name, content)
+        else:
+            paths[name] = save_png(content, folder / name)
+    return paths
+
+
 #: what atomic_path names its temporaries: .NAME.PID.UUID.tmp
 _TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.(?P<uuid>[0-9a-f]{32})\.tmp$")
 

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from evite.outputs import LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, remove_unwritten, write_text
+from evite.outputs import (LOCK_NAME, atomic_path, clean_stale_temporaries, folder_lock, remove_unwritten, write_files,
+                           write_text)
 
 _WRITE_AND_HANG = """
 import sys, time
@@ -126,3 +127,28 @@ def test_atomic_write_replaces_in_one_rename(tmp_path):
         assert f.read_text() == "one"
     assert f.read_text() == "two"
     assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+
+
+def test_write_files_writes_text_bytes_and_figures_in_the_mappings_order_and_stops_at_a_failure(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    import evite.outputs as outputs
+
+    fig = Figure(figsize=(1, 1), dpi=10)
+    order = []
+    real = outputs.atomic_path
+
+    def recorded(path, **kw):
+        order.append(Path(path).name)
+        return real(path, **kw)
+
+    monkeypatch.setattr(outputs, "atomic_path", recorded)
+    paths = write_files(tmp_path, {"b.txt": "text", "a.bin": b"\x00\x01", "c.png": fig})
+    assert order == ["b.txt", "a.bin", "c.png"]
+    assert paths == {"b.txt": tmp_path / "b.txt", "a.bin": tmp_path / "a.bin", "c.png": tmp_path / "c.png"}
+    assert (tmp_path / "b.txt").read_text() == "text" and (tmp_path / "a.bin").read_bytes() == b"\x00\x01"
+    assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # a content that is none of the three fails there, and what follows it is not written
+    with pytest.raises(AttributeError):
+        write_files(tmp_path / "x", {"first.txt": "1", "bad.png": object(), "last.txt": "3"})
+    assert sorted(p.name for p in (tmp_path / "x").iterdir()) == ["first.txt"]

@@ -5,12 +5,13 @@ generation, each re-run for several epochs, ready for phase 2. Stored as one
 from __future__ import annotations
 
 import dataclasses
+import io
 from pathlib import Path
 
 import numpy as np
 
 from evite import _core
-from evite.outputs import atomic_path
+from evite.outputs import write_bytes
 from evite.readback import Array, BadFile, read_npz
 
 ARCHIVE_FORMAT = "evite-archive-1"
@@ -62,22 +63,27 @@ class Archive:
 
     def save(self, path: Path) -> None:
         """Writes the archive atomically (tmp file, then rename)."""
-        with atomic_path(path) as tmp, open(tmp, "wb") as f:
-            np.savez(
-                f,
-                format=np.array(ARCHIVE_FORMAT),
-                sensors=self.sensors.astype(np.float32),
-                motors=self.motors.astype(np.float32),
-                collisions=self.collisions.astype(np.int64),
-                genomes=self.genomes.astype(np.float32),
-                fitness=self.fitness.astype(np.float64),
-                seeds=self.seeds.astype(np.uint64),
-                eps=np.array([self.eps_sensor, self.eps_motor]),
-                n_clusters=np.array([self.n_s, self.n_a]),
-                arena=np.array(self.arena),
-                sensor_space=np.array(self.sensor_space),
-                ir_table=np.array(self.ir_table),
-            )
+        write_bytes(path, self.to_bytes())
+
+    def to_bytes(self) -> bytes:
+        """The archive's file, an uncompressed .npz."""
+        buf = io.BytesIO()
+        np.savez(
+            buf,
+            format=np.array(ARCHIVE_FORMAT),
+            sensors=self.sensors.astype(np.float32),
+            motors=self.motors.astype(np.float32),
+            collisions=self.collisions.astype(np.int64),
+            genomes=self.genomes.astype(np.float32),
+            fitness=self.fitness.astype(np.float64),
+            seeds=self.seeds.astype(np.uint64),
+            eps=np.array([self.eps_sensor, self.eps_motor]),
+            n_clusters=np.array([self.n_s, self.n_a]),
+            arena=np.array(self.arena),
+            sensor_space=np.array(self.sensor_space),
+            ir_table=np.array(self.ir_table),
+        )
+        return buf.getvalue()
 
 
 #: what each key of an archive holds: M genomes, E epochs of T steps

@@ -9,11 +9,15 @@ from evite.outputs import save_png
 
 def plot_fitness(log: list[dict], png: Path, *, title: str = "",
                  measure: tuple[str, str] = ("sensori-motor entropy", "nats")) -> None:
-    """Best, elite and mean fitness per generation, with n_s and n_a on a second axis.
+    """Writes :func:`fitness_figure` as the PNG ``png``."""
+    save_png(fitness_figure(log, title=title, measure=measure), png)
+
+
+def fitness_figure(log: list[dict], *, title: str = "", measure: tuple[str, str] = ("sensori-motor entropy", "nats")):
+    """Best, elite and mean fitness per generation, with n_s and n_a on a second axis: a ``matplotlib`` figure.
 
     Args:
         log: rows as run_evolution writes them (generation, best, mean, elite, n_s, n_a, ...).
-        png: the image to write.
     """
     from matplotlib.figure import Figure  # imported here: matplotlib takes most of a second
 
@@ -38,4 +42,4 @@ def plot_fitness(log: list[dict], png: Path, *, title: str = "",
         ax.set_title(title)
     # fixed margins for the two axes' labels (tight_layout would measure every text first, a third of the time)
     fig.subplots_adjust(left=0.1, right=0.89, bottom=0.12, top=0.92 if title else 0.97)
-    save_png(fig, png)
+    return fig

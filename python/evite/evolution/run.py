@@ -35,9 +35,9 @@ from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import PlusSelectionES
 from evite.evolution import fitnesses
 from evite.evolution.fitness import epsilon_count
-from evite.evolution.plots import plot_fitness
+from evite.evolution.plots import fitness_figure
 from evite.executors import Executor, RolloutSpec, make_executor
-from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_text
+from evite.outputs import clean_stale_temporaries, folder_lock, write_bytes, write_files, write_text
 from evite.testpoints import reach
 from evite.params import Config, check_listed, cpp_values, read_facts, read_folder_config, to_toml
 from evite.progress import bar as progress_bar
@@ -355,7 +355,7 @@ def run_evolution(
             if finished:
                 t0 = time.perf_counter()
                 archive_path = _write_outputs(config, out, executor, spec, best_x, best_f, source, sha, log,
-                                              population, progress=progress)
+                                              population, progress=progress, measure=_measure(fitness))
                 seconds["outputs"] = time.perf_counter() - t0
         finally:
             if own and executor is not None:
@@ -419,7 +419,8 @@ def _run_lineages(config: Config, out: Path, *, executor, workers, resume: bool,
             write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
             _write_log(out / "log.csv", log)
             archive_path = _write_outputs(config, out, executor, rollout_spec(config, source, text), best_x, best_f,
-                                          source, sha, log, population, progress=progress)
+                                          source, sha, log, population, progress=progress,
+                                          measure=_measure(fitnesses.make(config)))
     finally:
         if own:
             executor.close()
@@ -438,13 +439,13 @@ def best_of(config: Config, strategy, population) -> tuple[np.ndarray, np.ndarra
     return np.asarray(genomes, np.float32)[keep], np.asarray(fitness, float)[keep]
 
 
-def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, population, *,
-                   progress: bool) -> Path:
-    buf = io.BytesIO()
-    np.savez(buf, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT), population=population[0],
-             population_fitness=population[1])
-    write_bytes(out / "best.npz", buf.getvalue())
+def _measure(fitness) -> tuple[str, str]:
+    """What a fitness measures and its unit, for fitness.png's axis."""
+    return getattr(fitness, "MEASURE", ("fitness", ""))
 
+
+def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, population, *,
+                   progress: bool, measure: tuple[str, str]) -> Path:
     # the archive K: the best genomes re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
@@ -460,15 +461,20 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     archive = Archive(sensors=r.sensors, motors=r.motors, collisions=r.collisions, genomes=best_x, fitness=best_f,
                       seeds=seeds, eps_sensor=eps_s, eps_motor=eps_a, n_s=n_s, n_a=n_a, arena=config.phase1.arena,
                       sensor_space=config.clusters.sensor_space, ir_table=config.sim.ir_table)
-    write_run_config(config, out / "config.toml", {
-        "arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,
-        "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"],
-    })
-    plot_fitness(log, out / "fitness.png", measure=getattr(fitnesses.make(config), "MEASURE", ("fitness", "")),
-                 title=f"phase 1 on {config.phase1.arena}: {config.phase1.algo}, seed {config.seed}")
+    best = io.BytesIO()
+    np.savez(best, genomes=best_x, fitness=best_f, layout=np.array(GENOME_LAYOUT), population=population[0],
+             population_fitness=population[1])
+    facts = {"arena_file": source, "arena_sha256": sha, "archive_n_s": n_s, "archive_n_a": n_a,
+             "run_n_s": log[-1]["n_s"], "run_n_a": log[-1]["n_a"]}
     # the archive last: a finished phase 1 is one whose archive is there, so a run killed before it has every
     # other output written again when it resumes
-    archive.save(out / "archive.npz")
+    write_files(out, {
+        "best.npz": best.getvalue(),
+        "config.toml": to_toml(config, title="phase-1 evolution run", facts=facts),
+        "fitness.png": fitness_figure(log, measure=measure, title=f"phase 1 on {config.phase1.arena}: "
+                                                                  f"{config.phase1.algo}, seed {config.seed}"),
+        "archive.npz": archive.to_bytes(),
+    })
     return out / "archive.npz"
 
 

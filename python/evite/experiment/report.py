@@ -16,7 +16,7 @@ from evite.experiment.layout import phase1_on_target
 from evite.params import MEASURE_NAMES, METHODS
 from evite.experiment.stats import P_METHOD, mann_whitney
 from evite.methods import resolve
-from evite.outputs import save_png, write_text
+from evite.outputs import save_png, write_files
 
 #: the order Table 1's Markdown gives the experiment's methods, the paper's; any other method follows them
 PAPER_ORDER = ("im", "curiosity", "evite", "evite_local", "braitenberg", "random")
@@ -369,27 +369,30 @@ def fig3_figure(results: list[RunResult], *, early_epoch: int, arenas: dict | No
     return fig
 
 
-def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int, arenas: dict | None = None,
-              steps: int | None = None) -> dict[str, Path]:
-    """Writes table1.md, table1.csv, stats.md, fig2.png and fig3.png into out_dir; returns their paths.
+def report_files(results: list[RunResult], *, early_epoch: int, arenas: dict | None = None,
+                 steps: int | None = None) -> dict[str, object]:
+    """table1.md, table1.csv, stats.md, fig2.png and fig3.png by name: the texts, and the figures as
+    ``matplotlib`` figures (``evite.outputs.write_files`` writes them).
 
     ``arenas``: a result's arena name to its Arena, for fig3's walls (default: looked up by name); ``steps``: the
     steps per epoch, for stats.md's mechanism table (none without it).
     """
-    out_dir = Path(out_dir)
     rows = table1_rows(results)
     measure = results[0].measure
-    paths = {
-        "table1.md": write_text(out_dir / "table1.md", f"# Table 1 ({MEASURE_NAMES[measure]})\n\n" + table1_markdown(rows)
-                                + "\n## Collisions and modes\n\n" + safety_markdown(rows)),
-        "table1.csv": write_text(out_dir / "table1.csv", table1_csv(rows)),
-        "stats.md": write_text(out_dir / "stats.md", stats_markdown(results, steps=steps)),
+    return {
+        "table1.md": f"# Table 1 ({MEASURE_NAMES[measure]})\n\n" + table1_markdown(rows)
+                     + "\n## Collisions and modes\n\n" + safety_markdown(rows),
+        "table1.csv": table1_csv(rows),
+        "stats.md": stats_markdown(results, steps=steps),
+        "fig2.png": fig2_figure(results),
+        "fig3.png": fig3_figure(results, early_epoch=early_epoch, arenas=arenas),
     }
-    fig2(results, out_dir / "fig2.png")
-    fig3(results, out_dir / "fig3.png", early_epoch=early_epoch, arenas=arenas)
-    paths["fig2.png"] = out_dir / "fig2.png"
-    paths["fig3.png"] = out_dir / "fig3.png"
-    return paths
+
+
+def write_all(results: list[RunResult], out_dir: Path, *, early_epoch: int, arenas: dict | None = None,
+              steps: int | None = None) -> dict[str, Path]:
+    """Writes :func:`report_files` into out_dir; returns their paths."""
+    return write_files(out_dir, report_files(results, early_epoch=early_epoch, arenas=arenas, steps=steps))
 
 
 # ---------------------------------------------------------------- a sweep

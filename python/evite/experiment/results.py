@@ -12,7 +12,7 @@ from evite.experiment.layout import (CONFIG_REMEDY, COUNT_ARRAYS, MEASURES, RUN_
 from evite.experiment.mechanism import Motion
 from evite.experiment.over_time import epochs_csv, epochs_markdown
 from evite.experiment.phase1_outcomes import write_phase1
-from evite.outputs import folder_lock, write_text
+from evite.outputs import folder_lock, write_files
 from evite.params import Config, read_folder_config
 from evite.readback import Array
 
@@ -73,10 +73,10 @@ def write_report(config: Config, out: Path, *, measure: str | None = None, dest:
     measure = measure or config.experiment.measure
     by_measure = by_measure or load_measures(config, out)
     results = by_measure[measure]
-    paths = report.write_all(results, dest, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
-                             arenas={arena_name(a): arenas.load(a) for a in config.experiment.arenas})
-    paths["measures.md"] = write_text(dest / "measures.md", report.measures_markdown(by_measure))
-    return paths, results
+    files = report.report_files(results, early_epoch=config.experiment.snapshot(), steps=config.sim.steps,
+                                arenas={arena_name(a): arenas.load(a) for a in config.experiment.arenas})
+    files["measures.md"] = report.measures_markdown(by_measure)
+    return write_files(dest, files), results
 
 
 def report_folder(folder, *, measure: str | None = None, out=None) -> list[Path]:
@@ -118,9 +118,7 @@ def _holds_its_phase1(config: Config, folder: Path) -> bool:
 def write_sweep(name: str, rows: list, over_time: list, out: Path) -> str:
     """A sweep's tables into ``out``, from its values' rows (``report.sweep_rows``, ``over_time.epoch_rows``):
     sweep.csv and sweep.md, and sweep-epochs.csv and .md; returns sweep.md."""
-    write_text(out / "sweep.csv", report.sweep_csv(name, rows))
-    write_text(out / "sweep-epochs.csv", epochs_csv(name, over_time))
-    write_text(out / "sweep-epochs.md", epochs_markdown(name, over_time))
     md = report.sweep_markdown(name, rows)
-    write_text(out / "sweep.md", md)
+    write_files(out, {"sweep.csv": report.sweep_csv(name, rows), "sweep-epochs.csv": epochs_csv(name, over_time),
+                      "sweep-epochs.md": epochs_markdown(name, over_time), "sweep.md": md})
     return md
