@@ -18,11 +18,12 @@ def check_config(config: Config) -> None:
         arenas.load_closed(a)
 
 
-def check_reproduction(config: Config, out: Path, *, resume: bool, phase1_root: Path) -> None:
+def check_reproduction(config: Config, out: Path, *, resume: bool, phase1_root: Path) -> dict:
     """Refuses, before anything is written, what a reproduction of ``config`` into ``out`` cannot run: its arenas
     (:func:`check_config`), a folder ``out`` that holds another reproduction's config (or any, without ``resume``),
     a resumed folder that is no reproduction's, and a phase 1 of another config under ``phase1_root`` (ValueError
-    each, or evite.readback.BadFile for a damaged phase-1 output)."""
+    each, or evite.readback.BadFile for a damaged phase-1 output). Returns the phase-1 runs it checked
+    (``layout.phase1_runs``), the ones the reproduction runs."""
     check_config(config)
     cfg_path = out / "config.toml"
     if cfg_path.exists():
@@ -37,8 +38,10 @@ def check_reproduction(config: Config, out: Path, *, resume: bool, phase1_root: 
         # a reproduction's folders without their config.toml resume: every file in them is checked against the config
         if not ((out / "runs").is_dir() or (out / "phase1").is_dir()):
             raise ValueError(f"{out}: --resume but no config.toml there, nor a reproduction's runs/ or phase1/")
-    for d, c in phase1_runs(config, phase1_root).values():
+    p1 = phase1_runs(config, phase1_root)
+    for d, c in p1.values():
         finished_run(c, d)  # a phase 1 of another config is refused before anything is written
+    return p1
 
 
 def tasks(config: Config, out: Path, p1: dict, disc: dict, references=None) -> list[dict]:

@@ -21,7 +21,7 @@ from concurrent.futures import Future
 from pathlib import Path
 
 from evite.evolution.run import finished_run, run_evolution, started_run
-from evite.experiment.layout import phase1_runs, result_path
+from evite.experiment.layout import result_path
 from evite.experiment.one_run import run_one
 from evite.experiment.phase1_outcomes import write_phase1
 from evite.experiment.plan import tasks
@@ -37,11 +37,11 @@ from evite.testpoints import reach
 STAGES = ("phase1", "kmeans", "phase2", "report", "replay_pages")
 
 
-def run_stages(config: Config, out: Path, *, executor, progress: bool, phase1_root: Path, references_root,
+def run_stages(config: Config, out: Path, p1: dict, *, executor, progress: bool, phase1_root: Path, references_root,
                replay_pages: bool, t0: float) -> dict:
     """Every stage of a reproduction whose folder is checked and locked (``reproduce.reproduce``), started at
-    ``t0``; returns the report's paths, the wall time and the results under the config's measure."""
-    p1 = phase1_runs(config, phase1_root)
+    ``t0``, with the phase-1 runs the check planned (``p1``: ``layout.phase1_runs`` of ``phase1_root``); returns the
+    report's paths, the wall time and the results under the config's measure."""
     # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
     stages = dict.fromkeys(STAGES, 0.0)
     per_method = dict.fromkeys(config.experiment.methods, 0.0)
