@@ -118,13 +118,18 @@ def write_run_config(config: Config, path: Path, facts: dict) -> None:
     write_text(path, to_toml(config, title="phase-1 evolution run", facts=facts))
 
 
-def _write_log(path: Path, log: list[dict]) -> None:
+def _log_bytes(log: list[dict]) -> bytes:
+    """log.csv's bytes: one row per generation."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(LOG_COLUMNS)
     for r in log:
         w.writerow([int(r[c]) if c in INT_COLUMNS else repr(float(r[c])) for c in LOG_COLUMNS])
-    write_bytes(path, buf.getvalue().encode())
+    return buf.getvalue().encode()
+
+
+def _write_log(path: Path, log: list[dict]) -> None:
+    write_bytes(path, _log_bytes(log))
 
 
 def read_log(path) -> list[dict]:
@@ -416,11 +421,10 @@ def _run_lineages(config: Config, out: Path, *, executor, workers, resume: bool,
         lead = taken[order[0]][0]
         log, population = runs[lead][3], runs[lead][4]
         with folder_lock(out, "evite evolve"):
-            write_run_config(config, out / "config.toml", {"arena_file": source, "arena_sha256": sha})
-            _write_log(out / "log.csv", log)
+            # the log of the lineage the best genome comes from is the run's, written with its other outputs
             archive_path = _write_outputs(config, out, executor, rollout_spec(config, source, text), best_x, best_f,
                                           source, sha, log, population, progress=progress,
-                                          measure=_measure(fitnesses.make(config)))
+                                          measure=_measure(fitnesses.make(config)), with_log=True)
     finally:
         if own:
             executor.close()
@@ -445,7 +449,10 @@ def _measure(fitness) -> tuple[str, str]:
 
 
 def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sha, log, population, *,
-                   progress: bool, measure: tuple[str, str]) -> Path:
+                   progress: bool, measure: tuple[str, str], with_log: bool = False) -> Path:
+    """A finished run's outputs: K rolled out, then best.npz, config.toml with the run's facts, fitness.png and K's
+    archive.npz, the archive last; ``with_log``: log.csv first (a run of lineages, whose log is not written as it
+    goes)."""
     # the archive K: the best genomes re-run for archive_epochs epochs each
     seeds = world_seeds(config.seed, STREAM_ARCHIVE, config.phase1.generations, len(best_x))
     # from the arena's start pose, as phase 2 starts
@@ -469,6 +476,7 @@ def _write_outputs(config, out: Path, executor, spec, best_x, best_f, source, sh
     # the archive last: a finished phase 1 is one whose archive is there, so a run killed before it has every
     # other output written again when it resumes
     write_files(out, {
+        **({"log.csv": _log_bytes(log)} if with_log else {}),
         "best.npz": best.getvalue(),
         "config.toml": to_toml(config, title="phase-1 evolution run", facts=facts),
         "fitness.png": fitness_figure(log, measure=measure, title=f"phase 1 on {config.phase1.arena}: "
