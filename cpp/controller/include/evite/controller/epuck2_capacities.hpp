@@ -4,11 +4,12 @@
 // the STM32F407's 128 KB SRAM and 64 KB CCM, these fit its 192 KB.
 //
 // This file is the one place they are written. The firmware (main_pil.cpp),
-// the C++ tools and the Python core include it; make reads its #define lines
-// (mk/embedded.mk) and Python has them from the core (evite._core.EPUCK2,
-// evite.target.EPUCK2). tests/python/test_capacities.py reads this file on
-// its own and fails when any of them holds other values. Keep each value on
-// a line "#define EVITE_EPUCK2_NAME VALUE", a decimal integer, for make.
+// the C++ tools and the Python core include it; make and CMake read its
+// #define lines (mk/embedded.mk, cpp/embedded/CMakeLists.txt) and Python has
+// them from the core (evite._core.EPUCK2, evite.target.EPUCK2).
+// tests/python/test_capacities.py reads this file on its own and fails when
+// any of them holds other values. Keep each value on a line
+// "#define EVITE_EPUCK2_NAME VALUE", a decimal integer, for make and CMake.
 #pragma once
 
 #define EVITE_EPUCK2_MAX_S 24
