@@ -7,6 +7,7 @@ the standalone binary uses; this module adds the checks and pictures.
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
 from dataclasses import dataclass, field
 from importlib import resources
@@ -53,6 +54,25 @@ def arena_path(name_or_path: str | os.PathLike) -> Path:
             return f
     known = ", ".join(sorted({q.stem for d in search_dirs() for q in d.glob("*.arena")}))
     raise FileNotFoundError(f"unknown arena '{name_or_path}': not a file, and not one of {known}")
+
+
+def resolve_arena(arena: str | os.PathLike) -> Path:
+    """The file of an arena given by name or path (:func:`arena_path`), resolved.
+
+    Raises:
+        ValueError: the name is not a file and no ``NAME.arena`` is found.
+    """
+    try:
+        return arena_path(arena).resolve()
+    except FileNotFoundError as e:
+        raise ValueError(str(e)) from None
+
+
+def arena_text(arena: str | os.PathLike) -> tuple[str, str, str]:
+    """(source path, file text, SHA-256 of the text) of an arena name or path (:func:`resolve_arena`)."""
+    path = resolve_arena(arena)
+    text = path.read_text()
+    return str(path), text, hashlib.sha256(text.encode()).hexdigest()
 
 
 def load(name_or_path: str | os.PathLike) -> _core.Arena:

@@ -47,7 +47,7 @@ def test_dask_local_cluster_matches_process_pool(tmp_path):
 def test_process_pool_trajectories_through_shared_memory_equal_in_process_ones():
     # a small call, a larger one (the block grows), a smaller one again (the block is reused)
     from evite import _core
-    from evite.evolution.config import arena_text
+    from evite.arenas import arena_text
     from evite.executors import RolloutSpec
 
     source, text, _ = arena_text("easy")

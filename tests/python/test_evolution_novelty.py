@@ -100,7 +100,7 @@ def test_bad_parameters_are_refused_naming_them(kw, says):
 
 def test_the_poses_reach_the_fitness_from_every_executor_as_in_process():
     from evite import _core
-    from evite.evolution.config import arena_text
+    from evite.arenas import arena_text
     from evite.executors import LocalExecutor, ProcessExecutor, RolloutSpec
 
     source, text, _ = arena_text("easy")
@@ -152,7 +152,7 @@ def test_phase_1_by_novelty_search_runs_resumes_and_records_its_fitness(tmp_path
 @pytest.mark.slow
 def test_dask_brings_the_poses_back_in_genome_order():
     from evite import _core
-    from evite.evolution.config import arena_text
+    from evite.arenas import arena_text
     from evite.executors import DaskExecutor, LocalExecutor, RolloutSpec
 
     source, text, _ = arena_text("maze")

@@ -6,7 +6,7 @@ import pytest
 from evite import _core
 from evite.evolution import load_archive, load_best, read_log, run_evolution
 from evite.cli import main
-from evite.evolution.config import resolve_arena
+from evite.arenas import resolve_arena
 from evite.executors import LocalExecutor
 from evite.evolution.fitness import SensorimotorFitness
 from evite.params import Config, read_toml

@@ -94,7 +94,7 @@ def test_neural_controller_runs_in_the_simulator():
 
 
 def _EASY_TEXT():
-    from evite.evolution.config import resolve_arena
+    from evite.arenas import resolve_arena
 
     return resolve_arena("easy").read_text()
 

@@ -275,7 +275,7 @@ def test_a_field_added_after_runs_were_recorded_leaves_their_identity_as_it_was_
     import hashlib
     import json
 
-    from evite.evolution.config import phase1_key
+    from evite.evolution.run import phase1_key
     from evite.experiment.layout import config_sha256
 
     added = [name for name, spec, _ in params.walk() if spec.added]

@@ -5,12 +5,12 @@ holds the strategies (ask/tell), the resumable run and its outputs, and the
 ``evolve`` command; the rollouts run on an executor (``evite.executors``).
 """
 
+from evite.arenas import resolve_arena
 from evite.evolution.archive import Archive, load_archive
 from evite.evolution.cmaes import CMAES
-from evite.evolution.config import phase1_key, resolve_arena
 from evite.evolution.es import PlusSelectionES
 from evite.evolution.fitness import SensorimotorFitness, entropy, epsilon_count
-from evite.evolution.run import EvolutionResult, load_best, read_log, run_evolution, world_seeds
+from evite.evolution.run import EvolutionResult, load_best, phase1_key, read_log, run_evolution, world_seeds
 
 __all__ = [
     "Archive", "CMAES", "EvolutionResult", "PlusSelectionES", "SensorimotorFitness", "entropy", "epsilon_count",

@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from evite import _core
-from evite.evolution.config import arena_text
+from evite.arenas import arena_text
 from evite.evolution.run import run_evolution
 from evite.executors import LocalExecutor, make_executor
 from evite.params import Config

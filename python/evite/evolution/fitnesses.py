@@ -26,11 +26,6 @@ def make(config):
     return resolve(name).factory(config, **params)
 
 
-def restore(config, state: dict):
-    """A run's fitness as a checkpoint's ``state`` saved it (the class of :func:`make`'s, ``from_state``)."""
-    return type(make(config)).from_state(state)
-
-
 def _entropy(variant: str):
     def factory(config):
         # the scoring's fields as the tree gives them (the sensor model's from sim and clusters), the variant's entropy

@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
+from evite.arenas import arena_text
 from evite.evolution.archive import load_archive
-from evite.evolution.config import arena_text
 from evite.evolution.probe import ROBOTS, reference_fitness
 from evite.evolution.run import (STREAM_ARCHIVE, STREAM_EVALUATION, lineage_config, load_best, load_population,
                                  read_log, rollout_spec, world_seeds)

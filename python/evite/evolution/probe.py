@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from evite import _core
+from evite.arenas import arena_text
 from evite.evolution.archive import REWRITE
-from evite.evolution.config import arena_text
 from evite.evolution.fitness import SensorimotorFitness
 from evite.evolution.run import load_best, rollout_spec, world_seeds
 from evite.params import Config, read_folder_config

@@ -25,13 +25,14 @@ import io
 import json
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from evite import _core
+from evite.arenas import arena_text
 from evite.evolution.archive import Archive, REWRITE, load_archive
 from evite.evolution.cmaes import CMAES
-from evite.evolution.config import arena_text, phase1_key
 from evite.evolution.es import PlusSelectionES
 from evite.evolution import fitnesses
 from evite.evolution.fitness import epsilon_count
@@ -95,6 +96,8 @@ class EvolutionResult:
         n_s, n_a: clusters of the run so far.
         seconds: wall time of this call's parts: rollout, score (ε-clustering
             and entropy), other (strategy, log, checkpoint), outputs.
+        population: the last generation's evaluated genomes (N, 112) float32 and their fitness (N,), as best.npz
+            holds them; None before a generation is done.
     """
 
     out_dir: Path
@@ -107,6 +110,16 @@ class EvolutionResult:
     n_s: int
     n_a: int
     seconds: dict = dataclasses.field(default_factory=dict)
+    population: tuple[np.ndarray, np.ndarray] | None = None
+
+
+def phase1_key(config: Config) -> dict:
+    """The fields that decide a phase-1 run's result, by dotted name, phase 1's fitness among them
+    (``phase1.generations`` aside: a run may be resumed with more generations; ``clusters.restarts``, ``target`` and
+    ``kmeans_input`` aside: phase 2's k-means uses them)."""
+    skip = {"phase1.generations", "clusters.restarts", "clusters.target", "clusters.kmeans_input"}
+    return {k: v for k, v in config.identity().items()
+            if k.split(".")[0] in ("seed", "sim", "phase1", "clusters", "fitness") and k not in skip}
 
 
 def _config_key(config: Config) -> str:
@@ -176,9 +189,10 @@ _STRATEGY_KEYS = {
 }
 
 
-def _load_checkpoint(path: Path, config: Config, arena_sha: str):
-    """A checkpoint's generations done, strategy, fitness and log, every key checked (evite.readback), and that it
-    was made by this config (phase 1's fields, generations aside) on this arena file.
+def _load_checkpoint(path: Path, config: Config, arena_sha: str, kind_of_fitness: type):
+    """A checkpoint's generations done, strategy, fitness (of class ``kind_of_fitness``, the config's) and log, every
+    key checked (evite.readback), and that it was made by this config (phase 1's fields, generations aside) on this
+    arena file.
 
     Raises:
         evite.readback.BadFile: unreadable, another format, a missing key, a bad dtype or shape, or another config.
@@ -202,7 +216,7 @@ def _load_checkpoint(path: Path, config: Config, arena_sha: str):
                          f"phase1.generations={config.phase1.generations}")
     if len(z["log"]) != done:
         raise BadFile(path, f"records {done} generations done but its log has {len(z['log'])} rows", RESTART)
-    fitness_keys = getattr(type(fitnesses.make(config)), "CHECKPOINT_KEYS", _FITNESS_KEYS)
+    fitness_keys = getattr(kind_of_fitness, "CHECKPOINT_KEYS", _FITNESS_KEYS)
     state = read_npz(path, {**fitness_keys, **_STRATEGY_KEYS[config.phase1.algo]}, kind=kind, todo=RESTART,
                      sizes={"G": done, "offspring": config.phase1.offspring},
                      optional=tuple(k for k in ("fitness_sensor_space", "fitness_ir_table", "fitness_entropy",
@@ -210,8 +224,8 @@ def _load_checkpoint(path: Path, config: Config, arena_sha: str):
     strategy = make_strategy(config)
     try:
         strategy.load_state_dict({k[len("strategy_"):]: v for k, v in state.items() if k.startswith("strategy_")})
-        fitness = fitnesses.restore(config, {k[len("fitness_"):]: v for k, v in state.items()
-                                             if k.startswith("fitness_")})
+        fitness = kind_of_fitness.from_state({k[len("fitness_"):]: v for k, v in state.items()
+                                              if k.startswith("fitness_")})
     except ValueError as e:
         raise BadFile(path, f"its state does not load: {e}", RESTART) from None
     log = [{c: (int(v) if c in INT_COLUMNS else float(v)) for c, v in zip(LOG_COLUMNS, row)} for row in z["log"]]
@@ -296,15 +310,15 @@ def run_evolution(
     _core.parse_arena(text, source)  # a bad arena file is refused before any work
     out = Path(out_dir)
     ckpt = out / "checkpoint.npz"
+    fitness = fitnesses.make(config)
     if resume:
         if not ckpt.is_file():
             raise FileNotFoundError(f"{ckpt}: no checkpoint to resume")
-        done, strategy, fitness, log, population = _load_checkpoint(ckpt, config, sha)
+        done, strategy, fitness, log, population = _load_checkpoint(ckpt, config, sha, type(fitness))
     else:
         if ckpt.exists():
             raise ValueError(f"{out} already holds a run (checkpoint.npz): resume it or choose another directory")
         done, strategy, log, population = 0, make_strategy(config), [], None
-        fitness = fitnesses.make(config)
     spec = rollout_spec(config, source, text)
     if getattr(fitness, "needs_poses", False):
         spec = spec.with_options(poses=True)
@@ -365,7 +379,8 @@ def run_evolution(
         finally:
             if own and executor is not None:
                 executor.close()
-    return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds)
+    return EvolutionResult(out, done, finished, log, best_x, best_f, archive_path, fitness.n_s, fitness.n_a, seconds,
+                           population)
 
 
 def lineage_config(config: Config, k: int) -> Config:
@@ -403,23 +418,24 @@ def _run_lineages(config: Config, out: Path, *, executor, workers, resume: bool,
         runs = []
         for k in range(p1.lineages):
             sub, c = out / f"lineage{k}", lineage_config(config, k)
-            if finished_run(c, sub) and len(read_log(sub / "log.csv")) >= p1.generations:
-                x, f = load_best(sub / "best.npz", config=c)
-                runs.append((sub, x, f, read_log(sub / "log.csv"), load_population(sub / "best.npz")))
+            lineage_log = read_log(sub / "log.csv") if finished_run(c, sub) else []
+            if len(lineage_log) >= p1.generations:
+                best = read_best(sub / "best.npz", config=c)
+                runs.append((best.genomes, best.fitness, lineage_log, best.population))
                 continue
             r = run_evolution(c, sub, executor=executor, resume=(sub / "checkpoint.npz").is_file(),
                               stop_after=stop_after, progress=progress)
             if not r.finished:
                 return EvolutionResult(out, r.generations_done, False, r.log, r.best_genomes, r.best_fitness, None,
                                        r.n_s, r.n_a)
-            runs.append((sub, r.best_genomes, r.best_fitness, r.log, load_population(sub / "best.npz")))
+            runs.append((r.best_genomes, r.best_fitness, r.log, r.population))
         taken = [(k, rank) for rank in range(p1.parents) for k in range(p1.lineages)][: p1.parents]
-        x = np.stack([runs[k][1][rank] for k, rank in taken]).astype(np.float32)
-        f = np.array([runs[k][2][rank] for k, rank in taken], float)
+        x = np.stack([runs[k][0][rank] for k, rank in taken]).astype(np.float32)
+        f = np.array([runs[k][1][rank] for k, rank in taken], float)
         order = np.argsort(-f, kind="stable")
         best_x, best_f = x[order], f[order]
         lead = taken[order[0]][0]
-        log, population = runs[lead][3], runs[lead][4]
+        log, population = runs[lead][2], runs[lead][3]
         with folder_lock(out, "evite evolve"):
             # the log of the lineage the best genome comes from is the run's, written with its other outputs
             archive_path = _write_outputs(config, out, executor, rollout_spec(config, source, text), best_x, best_f,
@@ -493,9 +509,19 @@ GENOME_LAYOUT = (
 )
 
 
-def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz, every key checked
-    (evite.readback); with ``config``, also that it holds that config's phase1.parents genomes.
+class BestGenomes(NamedTuple):
+    """What a run's best.npz holds: the best genomes (parents, 112) float32 and their fitness (parents,), and the
+    last generation's evaluated genomes (N, 112) with their fitness (N,) in the order they were asked (None for a
+    file written before it held them)."""
+
+    genomes: np.ndarray
+    fitness: np.ndarray
+    population: tuple[np.ndarray, np.ndarray] | None
+
+
+def read_best(path, *, config: Config | None = None) -> BestGenomes:
+    """A run's best.npz, every key checked (evite.readback); with ``config``, also that it holds that config's
+    phase1.parents genomes.
 
     Raises:
         FileNotFoundError: no such file.
@@ -507,17 +533,21 @@ def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.nda
     sizes = {"M": config.phase1.parents} if config is not None else {}
     z = read_npz(path, BEST_KEYS, kind="a best-genomes file", todo=REWRITE, sizes=sizes,
                  optional=("layout", "population", "population_fitness"))
-    return z["genomes"], z["fitness"]
+    population = (z["population"], z["population_fitness"]) if "population" in z and "population_fitness" in z \
+        else None
+    return BestGenomes(z["genomes"], z["fitness"], population)
+
+
+def load_best(path, *, config: Config | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The best genomes (parents, 112) float32 and fitness (parents,) of a run's best.npz (:func:`read_best`)."""
+    best = read_best(path, config=config)
+    return best.genomes, best.fitness
 
 
 def load_population(path) -> tuple[np.ndarray, np.ndarray] | None:
     """The last generation's evaluated genomes (N, 112) and their fitness (N,) that a run's best.npz holds, in the
-    order they were asked; None for a file written before it held them."""
-    z = read_npz(Path(path), BEST_KEYS, kind="a best-genomes file", todo=REWRITE,
-                 optional=("layout", "population", "population_fitness"))
-    if "population" not in z or "population_fitness" not in z:
-        return None
-    return z["population"], z["population_fitness"]
+    order they were asked; None for a file written before it held them (:func:`read_best`)."""
+    return read_best(path).population
 
 
 #: what each key of best.npz holds

@@ -29,8 +29,8 @@ from pathlib import Path
 import numpy as np
 
 from evite import params
-from evite.evolution.config import phase1_key
 from evite.evolution.outcome import EXPLORES_P1
+from evite.evolution.run import phase1_key
 from evite.experiment import mechanism
 from evite.experiment.layout import CONFIG_REMEDY
 from evite.experiment.phase1_outcomes import phase1_rows
