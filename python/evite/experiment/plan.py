@@ -18,12 +18,13 @@ def check_config(config: Config) -> None:
         arenas.load_closed(a)
 
 
-def check_reproduction(config: Config, out: Path, *, resume: bool, phase1_root: Path) -> dict:
+def check_reproduction(config: Config, out: Path, *, resume: bool, phase1_root: Path) -> tuple[dict, set]:
     """Refuses, before anything is written, what a reproduction of ``config`` into ``out`` cannot run: its arenas
     (:func:`check_config`), a folder ``out`` that holds another reproduction's config (or any, without ``resume``),
     a resumed folder that is no reproduction's, and a phase 1 of another config under ``phase1_root`` (ValueError
     each, or evite.readback.BadFile for a damaged phase-1 output). Returns the phase-1 runs it checked
-    (``layout.phase1_runs``), the ones the reproduction runs."""
+    (``layout.phase1_runs``), the ones the reproduction runs, and the keys of those it found finished
+    (``evolution.run.finished_run``), which the reproduction reuses."""
     check_config(config)
     cfg_path = out / "config.toml"
     if cfg_path.exists():
@@ -39,9 +40,9 @@ def check_reproduction(config: Config, out: Path, *, resume: bool, phase1_root: 
         if not ((out / "runs").is_dir() or (out / "phase1").is_dir()):
             raise ValueError(f"{out}: --resume but no config.toml there, nor a reproduction's runs/ or phase1/")
     p1 = phase1_runs(config, phase1_root)
-    for d, c in p1.values():
-        finished_run(c, d)  # a phase 1 of another config is refused before anything is written
-    return p1
+    # a phase 1 of another config is refused before anything is written
+    finished = {key for key, (d, c) in p1.items() if finished_run(c, d)}
+    return p1, finished
 
 
 def tasks(config: Config, out: Path, p1: dict, disc: dict, references=None) -> list[dict]:

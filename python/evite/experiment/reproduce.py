@@ -39,13 +39,13 @@ def reproduce(config: Config, out, *, executor, resume: bool = False, progress: 
     t0 = time.perf_counter()
     out = Path(out)
     phase1_root = Path(phase1_root) if phase1_root is not None else out
-    p1 = check_reproduction(config, out, resume=resume, phase1_root=phase1_root)
+    p1, finished = check_reproduction(config, out, resume=resume, phase1_root=phase1_root)
     # one writer per output folder; a resumed run first drops a killed writer's temporaries
     with folder_lock(out, "evite reproduce"):
         if resume:
             clean_stale_temporaries(out)
         write_text(out / "config.toml", to_toml(config, title="reproduction"))
-        return run_stages(config, out, p1, executor=executor, progress=progress, phase1_root=phase1_root,
+        return run_stages(config, out, p1, finished, executor=executor, progress=progress, phase1_root=phase1_root,
                           references_root=references_root, replay_pages=replay_pages, t0=t0)
 
 

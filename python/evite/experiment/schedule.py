@@ -20,7 +20,7 @@ import time
 from concurrent.futures import Future
 from pathlib import Path
 
-from evite.evolution.run import finished_run, run_evolution, started_run
+from evite.evolution.run import run_evolution, started_run
 from evite.experiment.layout import result_path
 from evite.experiment.one_run import run_one
 from evite.experiment.phase1_outcomes import write_phase1
@@ -37,15 +37,16 @@ from evite.testpoints import reach
 STAGES = ("phase1", "kmeans", "phase2", "report", "replay_pages")
 
 
-def run_stages(config: Config, out: Path, p1: dict, *, executor, progress: bool, phase1_root: Path, references_root,
+def run_stages(config: Config, out: Path, p1: dict, finished: set, *, executor, progress: bool, phase1_root: Path, references_root,
                replay_pages: bool, t0: float) -> dict:
     """Every stage of a reproduction whose folder is checked and locked (``reproduce.reproduce``), started at
-    ``t0``, with the phase-1 runs the check planned (``p1``: ``layout.phase1_runs`` of ``phase1_root``); returns the
-    report's paths, the wall time and the results under the config's measure."""
+    ``t0``, with the phase-1 runs the check planned (``p1``: ``layout.phase1_runs`` of ``phase1_root``) and the keys
+    of those it found finished (``finished``); returns the report's paths, the wall time and the results under the
+    config's measure."""
     # each stage's wall time in this call (a resumed call: only what it did), and phase 2's per method
     stages = dict.fromkeys(STAGES, 0.0)
     per_method = dict.fromkeys(config.experiment.methods, 0.0)
-    _phase1_and_kmeans(p1, executor, stages, progress)
+    _phase1_and_kmeans(p1, finished, executor, stages, progress)
     runs_made = _phase2(config, out, p1, executor, references_root, per_method, stages, progress)
     paths, results = _report_and_pages(config, out, executor, phase1_root, replay_pages, stages, progress)
     wall = time.perf_counter() - t0
@@ -57,14 +58,15 @@ def run_stages(config: Config, out: Path, p1: dict, *, executor, progress: bool,
     return {"paths": paths, "wall_seconds": wall, "results": results}
 
 
-def _phase1_and_kmeans(p1: dict, executor, stages: dict, progress: bool) -> None:
-    """Every phase 1 in turn, each followed by its k-means."""
-    for d, c in p1.values():
+def _phase1_and_kmeans(p1: dict, finished: set, executor, stages: dict, progress: bool) -> None:
+    """Every phase 1 not found finished run (or resumed) in turn, each phase 1 followed by its k-means."""
+    for key, (d, c) in p1.items():
         t = time.perf_counter()
-        folder = ensure_phase1(c, d, executor=executor, progress=progress)
+        if key not in finished:
+            run_evolution(c, d, executor=executor, resume=started_run(c, d), progress=progress)
         stages["phase1"] += time.perf_counter() - t
         t = time.perf_counter()
-        discretise_here(folder, c, executor, progress)
+        discretise_here(d, c, executor, progress)
         stages["kmeans"] += time.perf_counter() - t
 
 
@@ -107,15 +109,6 @@ def _report_and_pages(config: Config, out: Path, executor, phase1_root: Path, re
                 written, stages["replay_pages"] = pages.result()
             paths.update(written)
     return paths, results
-
-
-def ensure_phase1(config: Config, d: Path, *, executor, progress: bool) -> Path:
-    """Runs (or resumes, or reuses) the phase 1 of a config in directory d; returns d (ValueError: d holds a
-    finished phase 1 of another config, or a damaged output: ``evolution.run.finished_run``)."""
-    if finished_run(config, d):
-        return d
-    run_evolution(config, d, executor=executor, resume=started_run(config, d), progress=progress)
-    return d
 
 
 def discretise_here(folder: Path, config: Config, executor, progress: bool) -> None:
