@@ -132,6 +132,27 @@ def test_resume_with_another_config_is_refused(done, tmp_path):
         reproduce(TINY.with_values({"experiment.runs": 3}), out, executor=LocalExecutor(), resume=True, progress=False)
 
 
+def test_a_resumed_reproduction_runs_only_the_phase_1s_it_did_not_find_finished(done, tmp_path, monkeypatch):
+    out = tmp_path / "d"
+    shutil.copytree(done, out)
+    finished = sorted(p.parent for p in (out / "phase1").rglob("archive.npz"))
+    assert len(finished) >= 2
+    # one phase 1 without its archive: started (its checkpoint is there), not finished
+    (finished[0] / "archive.npz").unlink()
+    calls = []
+    real = schedule.run_evolution
+
+    def recording(config, d, **kw):
+        calls.append((d, kw["resume"]))
+        return real(config, d, **kw)
+
+    monkeypatch.setattr(schedule, "run_evolution", recording)
+    reproduce(TINY, out, executor=LocalExecutor(), resume=True, progress=False)
+    assert calls == [(finished[0], True)]
+    assert (finished[0] / "archive.npz").read_bytes() == (done / finished[0].relative_to(out) / "archive.npz").read_bytes()
+    assert (out / "table1.csv").read_bytes() == (done / "table1.csv").read_bytes()
+
+
 def test_explore_then_the_binary_on_its_initial_tables_gives_its_numbers(done, tmp_path, capsys, controller_binary):
     p1 = done / "phase1" / "easy"
     out = tmp_path / "ex"
