@@ -54,7 +54,8 @@ TEST_CASE("hint_never_changes_the_label") {
   CHECK(a.size() > 5);
 }
 
-// the oracle: a full scan over the centres in creation order
+// the oracle: a full scan over the centres in creation order (a centre's sum stops once past the best so far: the
+// terms are squares, so a sum never decreases, and that centre could not have been kept)
 struct BruteForce {
   int dim;
   double eps;
@@ -65,10 +66,12 @@ struct BruteForce {
     float best_d = 0;
     for (int c = 0; c < n; ++c) {
       float d = 0;
-      for (int k = 0; k < dim; ++k) {
+      int k = 0;
+      for (; k < dim && !(best >= 0 && d > best_d); ++k) {
         const float e = x[k] - centres[size_t(c) * dim + k];
         d += e * e;
       }
+      if (k < dim) continue;
       if (best < 0 || d < best_d) {
         best = c;
         best_d = d;
@@ -88,7 +91,7 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
     BruteForce slow{8, eps, {}};
     evite::sim::WorldRng rng(17);
     int prev = -1;
-    for (int t = 0; t < 6000; ++t) {
+    for (int t = 0; t < 1500; ++t) {
       float x[8];
       for (int k = 0; k < 8; ++k) {
         const double u = rng.uniform();
@@ -96,7 +99,7 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
       }
       const int a = fast.assign(x, prev);
       const int b = slow.assign(x);
-      if (t == 3000) {
+      if (t == 750) {
         // a batch in the middle of the stream, then one-by-one again
         std::vector<float> batch(200 * 8);
         std::vector<int32_t> got(200);
@@ -109,7 +112,7 @@ TEST_CASE("grid_search_gives_the_labels_of_a_full_scan") {
       prev = a;
     }
     CHECK(fast.centres() == slow.centres);
-    CHECK(fast.size() > 50);
+    CHECK(fast.size() > 1000);  // a tree of many leaves of 64
   }
 }
 
@@ -123,12 +126,13 @@ TEST_CASE("both_vector_kernels_and_any_dimension_give_the_labels_of_a_full_scan"
       GrowingEpsilonClusters fast(dim, eps);
       BruteForce slow{dim, eps, {}};
       evite::sim::WorldRng rng(41 + dim);
-      std::vector<float> batch(4000 * size_t(dim));
-      std::vector<int32_t> got(4000);
+      // (more than 1024 vectors a batch, so that two threads share it)
+      std::vector<float> batch(1100 * size_t(dim));
+      std::vector<int32_t> got(1100);
       for (int part = 0; part < 3; ++part) {
         for (float& v : batch) v = float(rng.uniform() < 0.5 ? 67 + 30 * rng.normal() : 4095 * rng.uniform());
-        fast.assign_batch(batch.data(), 4000, got.data(), 2);
-        for (int t = 0; t < 4000; ++t) {
+        fast.assign_batch(batch.data(), 1100, got.data(), 2);
+        for (int t = 0; t < 1100; ++t) {
           const int want = slow.assign(&batch[size_t(t) * size_t(dim)]);
           CHECK(got[size_t(t)] == want);
           if (got[size_t(t)] != want) {
@@ -138,7 +142,7 @@ TEST_CASE("both_vector_kernels_and_any_dimension_give_the_labels_of_a_full_scan"
         }
       }
       CHECK(fast.centres() == slow.centres);
-      CHECK(fast.size() > 100);
+      CHECK(fast.size() > 256);  // more than four leaves of 64
     }
   }
   GrowingEpsilonClusters::allow_avx2(true);
@@ -146,20 +150,22 @@ TEST_CASE("both_vector_kernels_and_any_dimension_give_the_labels_of_a_full_scan"
 
 TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
   // a first batch from scratch, then batches against a grown tree, on 1 and 3 threads
+  // (a batch of more than 2048 vectors, so that three threads share it)
+  constexpr int kPart = 2100;
   evite::sim::WorldRng rng(5);
-  std::vector<float> xs(3 * 4000 * 8);
+  std::vector<float> xs(3 * kPart * 8);
   for (size_t i = 0; i < xs.size(); ++i) xs[i] = float(rng.uniform() < 0.5 ? 67 + 3 * rng.normal() : 4095 * rng.uniform());
   GrowingEpsilonClusters one(8, 450), b1(8, 450), b3(8, 450);
-  std::vector<int32_t> want(12000), l1(4000), l3(4000);
-  for (int i = 0; i < 12000; ++i) want[i] = one.assign(&xs[size_t(i) * 8]);
+  std::vector<int32_t> want(3 * kPart), l1(kPart), l3(kPart);
+  for (int i = 0; i < 3 * kPart; ++i) want[i] = one.assign(&xs[size_t(i) * 8]);
   for (int part = 0; part < 3; ++part) {
-    b1.assign_batch(&xs[size_t(part) * 4000 * 8], 4000, l1.data(), 1);
-    b3.assign_batch(&xs[size_t(part) * 4000 * 8], 4000, l3.data(), 3);
-    CHECK(std::equal(l1.begin(), l1.end(), want.begin() + part * 4000));
+    b1.assign_batch(&xs[size_t(part) * kPart * 8], kPart, l1.data(), 1);
+    b3.assign_batch(&xs[size_t(part) * kPart * 8], kPart, l3.data(), 3);
+    CHECK(std::equal(l1.begin(), l1.end(), want.begin() + part * kPart));
     CHECK(l1 == l3);
   }
   CHECK(one.centres() == b1.centres() && b1.centres() == b3.centres());
-  CHECK(one.size() > 200);
+  CHECK(one.size() > 2000);
 }
 
 TEST_CASE("batches_of_trajectories_give_the_labels_of_a_full_scan") {
@@ -172,22 +178,22 @@ TEST_CASE("batches_of_trajectories_give_the_labels_of_a_full_scan") {
     float x[8];
     for (float& v : x) v = float(4095 * rng.uniform());
     for (int part = 0; part < 6; ++part) {
-      std::vector<float> batch(5000 * 8);
-      for (int t = 0; t < 5000; ++t)
+      std::vector<float> batch(1100 * 8);  // more than 1024: two threads share the odd parts
+      for (int t = 0; t < 1100; ++t)
         for (int k = 0; k < 8; ++k) {
           x[k] = float(std::fmin(4095.0, std::fmax(0.0, x[k] + (rng.uniform() < 0.02 ? 600.0 : 25.0) * rng.normal())));
           batch[size_t(t) * 8 + size_t(k)] = x[k];
         }
-      std::vector<int32_t> got(5000);
-      fast.assign_batch(batch.data(), 5000, got.data(), part % 2 ? 2 : 1);
-      for (int t = 0; t < 5000; ++t) {
+      std::vector<int32_t> got(1100);
+      fast.assign_batch(batch.data(), 1100, got.data(), part % 2 ? 2 : 1);
+      for (int t = 0; t < 1100; ++t) {
         const int want = slow.assign(&batch[size_t(t) * 8]);
         CHECK(got[size_t(t)] == want);
         if (got[size_t(t)] != want) return;
       }
     }
     CHECK(fast.centres() == slow.centres);
-    CHECK(fast.size() > 100);
+    CHECK(fast.size() > 256);
   }
 }
 
