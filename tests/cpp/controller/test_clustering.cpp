@@ -1,4 +1,5 @@
 // Epsilon-clustering and nearest-centre lookup.
+#include <cstdint>
 #include <limits>
 
 #include "check.hpp"
@@ -274,6 +275,31 @@ TEST_CASE("every_pruned_kernel_gives_the_full_scan_answer") {
   }
   CHECK_EQ(mismatches, 0);
   CHECK(kernels_run >= 200);
+}
+
+TEST_CASE("a_hint_out_of_range_is_ignored") {
+  // three centres in memory, two in use: a hint at n names no centre, and the answer is among the first two
+  const float centres[3 * 2] = {4, 0, 0, 3, 1, 1};
+  const float v[2] = {1, 1};
+  for (int hint : {-1, 2, 3}) CHECK_EQ(nearest_centre<2>(centres, 2, v, hint), 1);
+  CHECK_EQ(nearest_centre<2>(centres, 2, v, 0), 1);
+  CHECK_EQ(nearest_centre<2>(centres, 3, v, 1), 2);
+}
+
+TEST_CASE("the_lane_scan_reads_only_the_blocks_in_use") {
+  // two blocks of lanes, one in use: the exact match in the second block is not one of the centres searched
+  constexpr int kDim = 2;
+  float soa[2 * kDim * 8];
+  std::uint16_t lane_centre[16];
+  for (int b = 0; b < 2; ++b)
+    for (int l = 0; l < 8; ++l) {
+      soa[(b * kDim + 0) * 8 + l] = b == 1 && l == 0 ? 0.0f : 10.0f + float(l);
+      soa[(b * kDim + 1) * 8 + l] = 0.0f;
+      lane_centre[b * 8 + l] = std::uint16_t(b == 1 ? (l == 0 ? 0 : 8 + l) : 1 + l);
+    }
+  const float v[kDim] = {0, 0};
+  CHECK_EQ(evite::ctl::detail::scan_lanes_scalar<kDim>(soa, lane_centre, 1, v), 1);
+  CHECK_EQ(evite::ctl::detail::scan_lanes_scalar<kDim>(soa, lane_centre, 2, v), 0);
 }
 
 TEST_MAIN()
