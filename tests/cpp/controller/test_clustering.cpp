@@ -302,4 +302,21 @@ TEST_CASE("the_lane_scan_reads_only_the_blocks_in_use") {
   CHECK_EQ(evite::ctl::detail::scan_lanes_scalar<kDim>(soa, lane_centre, 2, v), 0);
 }
 
+#ifdef EVITE_CTL_X86_KERNELS
+#include <cpuid.h>
+
+TEST_CASE("the_avx2_kernels_run_where_the_processor_has_avx2") {
+  // AVX2 as the processor reports it (CPUID leaf 7) and the system saves its registers (OSXSAVE, XCR0's SSE and AVX
+  // state): the dispatch must agree, or a machine without it runs AVX2 code and one with it never does
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  bool avx2 = false;
+  if (__get_cpuid(1, &a, &b, &c, &d) && (c & bit_OSXSAVE) && (c & bit_AVX)) {
+    unsigned lo = 0, hi = 0;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    if ((lo & 6u) == 6u && __get_cpuid_count(7, 0, &a, &b, &c, &d)) avx2 = (b & bit_AVX2) != 0;
+  }
+  CHECK_EQ(evite::ctl::detail::cpu_has_avx2(), avx2);
+}
+#endif
+
 TEST_MAIN()
