@@ -319,4 +319,40 @@ TEST_CASE("the_avx2_kernels_run_where_the_processor_has_avx2") {
 }
 #endif
 
+// centres for the k-d order: k clumps of eight along dimension 5, 0.01 apart (every spread below 1), the other
+// dimensions 100 plus noise below 0.001, the clumps interleaved by index
+static void fill_clumps(float* centres, int k, int n) {
+  constexpr int kDim = 8;
+  evite::ctl::PortableRng rng(43);
+  for (int c = 0; c < n; ++c)
+    for (int d = 0; d < kDim; ++d)
+      centres[c * kDim + d] = d == 5 ? 0.01f * float((c * 7) % k) : 100.0f + 0.001f * rng.uniform01();
+}
+
+TEST_CASE("the_kd_order_keeps_each_clump_of_eight_in_one_block") {
+  // the k-d order splits at multiples of a block along the widest dimension (here always dimension 5), so each block
+  // holds one clump: its box in dimension 5 is a point; each lane holds its centre's coordinates
+  constexpr int kN = 1280, kDim = 8;
+  static float centres[kN * kDim];
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  int mixed = 0, wrong_lanes = 0;
+  for (int k : {25, 33, 100, 160}) {
+    const int n = 8 * k;
+    fill_clumps(centres, k, n);
+    index.build(centres, n);
+    const auto& t = index.pruned_layout();
+    for (int b = 0; b < n / 8; ++b) {
+      const int at = ((b / 8) * kDim + 5) * 8 + b % 8;
+      mixed += t.block_lo[at] != t.block_hi[at];
+      for (int l = 1; l < 8; ++l)
+        mixed += centres[index.lane_centre(8 * b + l) * kDim + 5] != centres[index.lane_centre(8 * b) * kDim + 5];
+    }
+    for (int lane = 0; lane < n; ++lane)
+      for (int d = 0; d < kDim; ++d)
+        wrong_lanes += index.data()[((lane / 8) * kDim + d) * 8 + lane % 8] != centres[index.lane_centre(lane) * kDim + d];
+  }
+  CHECK_EQ(mixed, 0);
+  CHECK_EQ(wrong_lanes, 0);
+}
+
 TEST_MAIN()
