@@ -355,4 +355,61 @@ TEST_CASE("the_kd_order_keeps_each_clump_of_eight_in_one_block") {
   CHECK_EQ(wrong_lanes, 0);
 }
 
+// the pruned index of capacity kN at sizes on the lanes', blocks' and groups' boundaries, against a full scan: every
+// kernel, queries of every kind and queries so far out that every distance overflows to infinity; each lane holds
+// its centre, and a padding lane +inf and its own number
+template <int kN>
+static int pruned_boundary_mismatches(const int* sizes, int count, float* centres) {
+  constexpr int kDim = 8;
+  using Index = evite::ctl::CentreIndex<kN, kDim>;
+  static_assert(Index::kPruned, "above kPlainUpTo");
+  static Index index;
+  evite::ctl::PortableRng rng(47 + kN);
+  int mismatches = 0;
+  for (int s = 0; s < count; ++s)
+    for (int kind = 0; kind < 6; ++kind) {
+      const int n = sizes[s];
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      for (int lane = 0; lane < 8 * index.blocks(); ++lane)
+        for (int d = 0; d < kDim; ++d) {
+          const float x = index.data()[((lane / 8) * kDim + d) * 8 + lane % 8];
+          if (lane < n) mismatches += x != centres[index.lane_centre(lane) * kDim + d];
+          else mismatches += x != std::numeric_limits<float>::infinity() || index.lane_centre(lane) != lane;
+        }
+      const auto& t = index.pruned_layout();
+      for (int q = 0; q < 24; ++q) {
+        float v[kDim];
+        if (q < 4) {
+          for (int d = 0; d < kDim; ++d) v[d] = (q % 2 ? -1e19f : 1e19f) * float(1 + (d + q) % 3);
+        } else {
+          fill_query(v, centres, n, kind, &rng);
+        }
+        const int want = full_scan<kDim>(centres, n, v);
+        mismatches += index.nearest(v) != want;
+        mismatches += evite::ctl::detail::scan_lanes_scalar<kDim>(index.data(), t.lane_centre, index.blocks(), v) != want;
+#ifdef EVITE_CTL_VECTOR_EXT
+        mismatches += evite::ctl::detail::scan_pruned<kN, kDim>(index.data(), t, index.blocks(), v) != want;
+#endif
+#ifdef EVITE_CTL_X86_KERNELS
+        if (evite::ctl::detail::cpu_has_avx2())
+          mismatches += evite::ctl::detail::scan_pruned_avx2<kN, kDim>(index.data(), t, index.blocks(), v) != want;
+#endif
+      }
+    }
+  return mismatches;
+}
+
+TEST_CASE("pruned_index_at_the_lane_block_and_group_boundaries") {
+  // 300 centres of capacity: 38 blocks, the last group of six; 512: 64 blocks, eight groups, one full row of groups
+  constexpr int kDim = 8;
+  static float centres[512 * kDim];
+  const int lanes = evite::ctl::CentreIndex<300, kDim>::kLanes, plain = evite::ctl::CentreIndex<300, kDim>::kPlainUpTo;
+  const int small[] = {1, lanes, lanes + 1, 8 * lanes, 8 * lanes + 1, plain, plain + 1, 200, 256, 257, 289, 296, 297,
+                       299, 300};
+  const int large[] = {plain + 1, 448, 449, 505, 511, 512};
+  CHECK_EQ(pruned_boundary_mismatches<300>(small, int(sizeof small / sizeof *small), centres), 0);
+  CHECK_EQ(pruned_boundary_mismatches<512>(large, int(sizeof large / sizeof *large), centres), 0);
+}
+
 TEST_MAIN()
