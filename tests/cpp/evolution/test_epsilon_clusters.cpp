@@ -39,6 +39,19 @@ TEST_CASE("nearest_wins_over_oldest_within_epsilon") {
   CHECK(c.assign(&x) == 1);  // 1.2 is within ε of both, nearer to 1.5
 }
 
+TEST_CASE("the_hint_is_taken_only_within_a_hair_less_than_half_epsilon") {
+  // ε = 2: centres at 0 and 2.00001, and x at 1.00004, just past ε/2 from the first (its square 1.00008, above the
+  // shortcut's 0.9999 and below 1.0001) and nearer the second (0.99997): the hint is not taken
+  GrowingEpsilonClusters c(1, 2.0);
+  const float a = 0, b = 2.00001f, x = 1.00004f, y = 0.99996f;
+  CHECK(c.assign(&a) == 0);
+  CHECK(c.assign(&b) == 1);
+  CHECK(c.assign(&x, 0) == 1);
+  CHECK(c.assign(&x) == 1);
+  CHECK(c.assign(&y, 0) == 0);  // within ε/2 of the hint but not a hair less (0.99992): searched, and the nearest
+  CHECK(c.size() == 2);
+}
+
 TEST_CASE("hint_never_changes_the_label") {
   // a stream assigned with and without hints: same labels, same centres
   GrowingEpsilonClusters a(3, 0.8), b(3, 0.8);
