@@ -412,4 +412,78 @@ TEST_CASE("pruned_index_at_the_lane_block_and_group_boundaries") {
   CHECK_EQ(pruned_boundary_mismatches<512>(large, int(sizeof large / sizeof *large), centres), 0);
 }
 
+TEST_CASE("each_box_is_the_bounding_box_of_its_lanes") {
+  // a pruned index of 300 centres of capacity (38 blocks, five groups): block b's box in each dimension is the
+  // smallest and largest coordinate of its lanes in use, group g's those of its blocks; a box past the centres is
+  // [+inf, -inf] and a padding lane holds 0xFFFF
+  constexpr int kN = 300, kDim = 8;
+  using Index = evite::ctl::CentreIndex<kN, kDim>;
+  static float centres[kN * kDim];
+  static Index index;
+  evite::ctl::PortableRng rng(53);
+  const float inf = std::numeric_limits<float>::infinity();
+  int wrong = 0;
+  for (int n : {193, 250, 300})
+    for (int kind = 0; kind < 6; ++kind) {
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      const auto& t = index.pruned_layout();
+      for (int d = 0; d < kDim; ++d) {
+        float group_lo[8], group_hi[8];
+        for (int g = 0; g < 8; ++g) {
+          group_lo[g] = inf;
+          group_hi[g] = -inf;
+        }
+        for (int b = 0; b < 8 * ((Index::kBlocks + 7) / 8); ++b) {
+          float lo = inf, hi = -inf;
+          for (int l = 0; l < 8 && 8 * b + l < n; ++l) {
+            const float x = centres[index.lane_centre(8 * b + l) * kDim + d];
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
+          }
+          const int at = ((b / 8) * kDim + d) * 8 + b % 8;
+          wrong += t.block_lo[at] != lo || t.block_hi[at] != hi;
+          group_lo[b / 8] = lo < group_lo[b / 8] ? lo : group_lo[b / 8];
+          group_hi[b / 8] = hi > group_hi[b / 8] ? hi : group_hi[b / 8];
+        }
+        for (int g = 0; g < 8; ++g) wrong += t.group_lo[d * 8 + g] != group_lo[g] || t.group_hi[d * 8 + g] != group_hi[g];
+      }
+      for (int k = n; k < 8 * Index::kBlocks; ++k) wrong += t.lane_centre[k] != 0xFFFFu;
+    }
+  CHECK_EQ(wrong, 0);
+}
+
+#ifdef EVITE_CTL_VECTOR_EXT
+TEST_CASE("a_box_bound_sums_the_squared_gaps_in_every_dimension") {
+  // eight boxes in three dimensions, and a query inside some intervals, outside others: box k's bound is the sum over
+  // the dimensions of the squared distance from the query to the box's interval (0 inside it), +inf for an empty box
+  constexpr int kDim = 3;
+  const float inf = std::numeric_limits<float>::infinity();
+  float lo[kDim * 8], hi[kDim * 8];
+  for (int d = 0; d < kDim; ++d)
+    for (int k = 0; k < 8; ++k) {
+      lo[d * 8 + k] = float(k) + float(d);
+      hi[d * 8 + k] = float(k) + float(d) + 0.5f;
+    }
+  lo[2 * 8 + 7] = inf;
+  hi[2 * 8 + 7] = -inf;
+  const float v[kDim] = {3.25f, 0.0f, 10.0f};
+  evite::ctl::detail::F8 q[kDim];
+  for (int d = 0; d < kDim; ++d) q[d] = evite::ctl::detail::F8{} + v[d];
+  evite::ctl::detail::F8 out;
+  evite::ctl::detail::box_bounds<kDim>(lo, hi, q, &out);
+  for (int k = 0; k < 8; ++k) {
+    float want = 0.0f;
+    for (int d = 0; d < kDim; ++d) {
+      const float l = lo[d * 8 + k], h = hi[d * 8 + k];
+      const float gap = v[d] < l ? l - v[d] : v[d] > h ? v[d] - h : 0.0f;
+      want = want + gap * gap;
+    }
+    CHECK_EQ(out[k], want);
+  }
+  CHECK_EQ(out[3], 4.0f * 4.0f + 4.5f * 4.5f);  // 0 in dimension 0 (3.25 in [3, 3.5]), gaps of 4 and 4.5 in the next two
+  CHECK_EQ(out[7], inf);
+}
+#endif
+
 TEST_MAIN()
