@@ -300,4 +300,32 @@ TEST_CASE("a ray that starts on a wall, one tangent to a disk and one that start
   }
 }
 
+TEST_CASE("robots outside the arena and on both sides of its origin: the grid gives the readings of every robot") {
+  // the field's walls moved to [-1, 1]^2, its bounds to [-1, 1.5]^2, and 42 robots in rows 0.1 m apart, each facing
+  // along its row so that its front and back rays meet its neighbours: across x = 0 and y = 0 inside, and from the
+  // right and the top walls out past the bounds, where the grid's squares end and a robot sits in the edge square
+  Arena a = moved(load_arena(std::string(EVITE_ARENAS_DIR) + "/field.arena"), -1.0, -1.0);
+  a.xmax += 0.5, a.ymax += 0.5;
+  std::vector<Pose> poses;
+  for (int k = 0; k < 6; ++k) poses.push_back(Pose{-0.25 + 0.1 * k, 0.3, 0.0});          // across x = 0
+  for (int k = 0; k < 6; ++k) poses.push_back(Pose{0.3, -0.25 + 0.1 * k, M_PI / 2});     // across y = 0
+  for (int k = 0; k < 15; ++k) poses.push_back(Pose{1.05 + 0.1 * k, 0.2, 0.0});          // from the right wall out
+  for (int k = 0; k < 15; ++k) poses.push_back(Pose{0.2, 1.05 + 0.1 * k, M_PI / 2});     // from the top wall out
+  World grid(a, WorldDef{}), every(a, WorldDef{});
+  every.use_robot_grid(false);
+  for (const Pose& p : poses) {
+    grid.add_robot(p);
+    every.add_robot(p);
+  }
+  int wrong = 0, met = 0;
+  for (int r = 0; r < grid.num_robots(); ++r) {
+    const std::array<double, epuck::kNumIR> d1 = grid.ray_distances(r), d2 = every.ray_distances(r);
+    wrong += std::memcmp(d1.data(), d2.data(), sizeof(double) * epuck::kNumIR) != 0;
+    met += d2[0] < epuck::kIRRange;  // the front-right ray, at 17 degrees, meets the robot ahead
+  }
+  std::printf("  %d of %d robots see the robot ahead\n", met, grid.num_robots());
+  CHECK_EQ(wrong, 0);
+  CHECK(met >= 36);
+}
+
 TEST_MAIN()
