@@ -1,5 +1,6 @@
 // Epsilon-clustering and nearest-centre lookup.
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 
 #include "check.hpp"
@@ -451,6 +452,59 @@ TEST_CASE("each_box_is_the_bounding_box_of_its_lanes") {
       for (int k = n; k < 8 * Index::kBlocks; ++k) wrong += t.lane_centre[k] != 0xFFFFu;
     }
   CHECK_EQ(wrong, 0);
+}
+
+// the splits of lanes [lo, hi) of a pruned index that break the k-d order's rule: above a block, split at the
+// multiple of the unit (a group above 64 lanes, a block below) nearest the middle, the lower on a tie, along the
+// dimension of widest spread, the lowest on a tie, so that no centre before the split has a larger coordinate in that
+// dimension than one after it
+template <class Index>
+static int kd_rule_breaks(const Index& index, const float* centres, int dim, int lo, int hi) {
+  const int n = hi - lo;
+  if (n <= 8) return 0;
+  const int unit = n > 64 ? 64 : 8;
+  int mid = lo + unit;
+  for (int m = lo + unit; m < hi; m += unit)
+    if (std::abs(2 * (m - lo) - n) < std::abs(2 * (mid - lo) - n)) mid = m;
+  const float inf = std::numeric_limits<float>::infinity();
+  int axis = 0;
+  float widest = -inf;
+  for (int d = 0; d < dim; ++d) {
+    float mn = inf, mx = -inf;
+    for (int k = lo; k < hi; ++k) {
+      const float x = centres[index.lane_centre(k) * dim + d];
+      mn = x < mn ? x : mn;
+      mx = x > mx ? x : mx;
+    }
+    if (mx - mn > widest) {
+      widest = mx - mn;
+      axis = d;
+    }
+  }
+  float left = -inf, right = inf;
+  for (int k = lo; k < hi; ++k) {
+    const float x = centres[index.lane_centre(k) * dim + axis];
+    if (k < mid) left = x > left ? x : left;
+    else right = x < right ? x : right;
+  }
+  return (left > right) + kd_rule_breaks(index, centres, dim, lo, mid) + kd_rule_breaks(index, centres, dim, mid, hi);
+}
+
+TEST_CASE("the_kd_order_is_the_tree_its_rule_gives") {
+  // centres of every kind (the lattice's duplicates and equal spreads test both ties) at sizes whose splits fall on
+  // and between the groups' and blocks' boundaries
+  constexpr int kN = 512, kDim = 8;
+  static float centres[kN * kDim];
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  evite::ctl::PortableRng rng(59);
+  int breaks = 0;
+  for (int n : {193, 255, 319, 320, 383, 449, 512})
+    for (int kind = 0; kind < 6; ++kind) {
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      breaks += kd_rule_breaks(index, centres, kDim, 0, n);
+    }
+  CHECK_EQ(breaks, 0);
 }
 
 #ifdef EVITE_CTL_VECTOR_EXT
