@@ -26,6 +26,8 @@ TEST_CASE("epsilon_clustering_opens_clusters_beyond_epsilon") {
   const float nan2[2] = {0, __builtin_nanf("")};
   CHECK(e.add(nan2, &idx) == Status::NonFinite);
   CHECK(e.reset(-1.0f) == Status::BadParameter);
+  CHECK(e.reset(0.0f) == Status::BadParameter && e.size() == 3);  // epsilon > 0; a refused reset forgets nothing
+  CHECK(e.reset(-0.0f) == Status::BadParameter && e.size() == 3);
   CHECK(e.reset(5.0f) == Status::Ok && e.size() == 0 && e.nearest(a) == -1);
 }
 
