@@ -46,7 +46,11 @@ cpp_equivalent.toml, matched by its file, line, column and operator (and the
 line's text, so that an entry left behind by an edit matches nothing and is
 reported) with the reason; it is left out of the score. build/mutate/cpp.md
 gives each module's score and every other survivor; the script exits 1 when a
-module scores below 90 % or a survivor is not explained.
+module scores below 90 % or a survivor is not explained. A module the run
+leaves out (not among --modules) or holds no verdict of (none of its mutants
+run yet, or none on the lines --changed names) keeps its row and survivors
+from the recorded report, docs/results/mutate-cpp.md, its name marked
+"(DAY, earlier run)" with the day that report was committed.
 """
 
 from __future__ import annotations
@@ -72,6 +76,8 @@ SRC = OUT / "cpp-src"
 BUILD = OUT / "cpp-build"
 RESULTS = OUT / "cpp-results.json"
 EQUIVALENT = Path(__file__).with_name("cpp_equivalent.toml")
+#: the report as recorded (make record-mutate): a module this run holds no verdict of keeps its rows from it
+RECORDED = ROOT / "docs" / "results" / "mutate-cpp.md"
 THRESHOLD = 0.90
 JOBS = "2"
 #: CPU seconds a test process may use before its mutant counts as killed (the longest fast test takes under 3 s
@@ -599,6 +605,31 @@ def changed_lines(rev: str, file: str) -> set[int]:
     return lines
 
 
+def recorded_rows() -> dict[str, tuple[str, list[str], list[str]]]:
+    """The recorded report's rows (docs/results/mutate-cpp.md), by module: its row, its survivors and its mutants
+    without a verdict, the module's name in the row marked with the day the report was recorded (a row marked
+    already keeps its mark)."""
+    if not RECORDED.is_file():
+        return {}
+    day = subprocess.run(["git", "log", "-1", "--format=%cs", "--", str(RECORDED.relative_to(ROOT))], cwd=ROOT,
+                         capture_output=True, text=True).stdout.strip() or time.strftime(
+        "%Y-%m-%d", time.gmtime(RECORDED.stat().st_mtime))
+    text = RECORDED.read_text().splitlines()
+    section, rows = "", {}
+    for line in text:
+        if line.startswith("## "):
+            section = line
+        for name in MODULES:
+            if line.startswith(f"| {name} |") or re.match(rf"\| {re.escape(name)} \(\d{{4}}-\d\d-\d\d, earlier run\) \|",
+                                                          line):
+                cells = line.split(" | ", 1)
+                mark = cells[0] if cells[0] != f"| {name}" else f"| {name} ({day}, earlier run)"
+                rows[name] = (f"{mark} | {cells[1]}", [], [])
+            elif re.match(rf"- {re.escape(name)}:\d", line) and name in rows:
+                rows[name][1 if section.startswith("## Survivors") else 2].append(line)
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--modules", nargs="+", choices=list(MODULES), default=list(MODULES), metavar="MODULE",
@@ -651,7 +682,8 @@ def main(argv=None) -> int:
     lines = ["# Mutation testing: the C++ modules", "",
              "| module | mutants | not yet run | no verdict | tested | killed | equivalent | survived | score |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    survivors_md, no_verdict_md = [], []
+    earlier = recorded_rows()
+    reported: dict[str, tuple[str, list[str], list[str]]] = {}  # a module's row, survivors and mutants without verdict
     for name, ms in mutants.items():
         module, t_module = MODULES[name], time.time()
         path = SRC / module.file
@@ -719,17 +751,23 @@ def main(argv=None) -> int:
         failed |= score < THRESHOLD or bool(survived) or any(verdicts[m] in ("timed out", "not yet run")
                                                              for m in unsettled)
         waiting = [m for m in unsettled if verdicts[m] == "not yet run"]
-        lines.append(f"| {name} | {len(ms)} | {len(waiting)} | {len(unsettled) - len(waiting)} | {len(tested)} | "
-                     f"{len(killed)} | {len(same)} | {len(survived)} | "
-                     + (f"{100 * score:.1f} % |" if counted else "— |"))
-        survivors_md += [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}: {show(m)}" for m in survived]
-        no_verdict_md += [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}, {verdicts[m]}: {show(m)}"
-                          for m in unsettled if verdicts[m] != "not yet run"]
+        row = (f"| {name} | {len(ms)} | {len(waiting)} | {len(unsettled) - len(waiting)} | {len(tested)} | "
+               f"{len(killed)} | {len(same)} | {len(survived)} | " + (f"{100 * score:.1f} % |" if counted else "— |"))
+        if len(waiting) < len(ms) or name not in earlier:
+            reported[name] = (
+                row, [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}: {show(m)}" for m in survived],
+                [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}, {verdicts[m]}: {show(m)}"
+                 for m in unsettled if verdicts[m] != "not yet run"])
         print(f"{name}: {len(ms)} mutants, {(time.time() - t_module) / 60:.1f} min", flush=True)
+    # a module of which this run holds no verdict keeps the row of the recorded report, marked as an earlier run's
+    reported = {name: reported.get(name) or earlier[name] for name in MODULES if name in reported or name in earlier}
+    lines += [row for row, _, _ in reported.values()]
+    survivors_md = [line for _, survivors, _ in reported.values() for line in survivors]
+    no_verdict_md = [line for _, _, unsettled in reported.values() for line in unsettled]
     stale = [e for e in entries if id(e) not in used and any(e["file"] == MODULES[n].file for n in args.modules)]
     text = "\n".join(
-        lines + ["", f"This run took {(time.time() - t0) / 60:.0f} minutes.", "",
-                 "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])
+        lines + ([] if args.no_run else ["", f"This run took {(time.time() - t0) / 60:.0f} minutes."])
+        + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])
         + ["", "## Without a verdict (a mutant that does not build; a test past ctest's timeout)", ""]
         + (no_verdict_md or ["None."])
         + ["", "## Entries of cpp_equivalent.toml that match no surviving mutant", ""]
