@@ -123,4 +123,34 @@ TEST_CASE("the fixed scenario gives the golden hash, identically on reruns") {
   CHECK(a == kGolden);
 }
 
+// FNV-1a over every robot's pose after each of 500 steps of eight robots in `easy` under the grip model, each
+// driving on a slow curve of its own into the walls and the others: most steps hold a robot that Box2D's step pushed
+// into a wall or a robot, whose pose grip's bisection then settles to the last bit
+static uint64_t grip_crowd_hash() {
+  const Arena a = load_arena(std::string(EVITE_ARENAS_DIR) + "/easy.arena");
+  WorldDef def;
+  def.seed = 7;
+  def.world.contact = Contact::Grip;
+  def.world.motor_noise = 0.0;
+  World w(a, def);
+  for (const Pose& p : scatter_poses(a, 8, 13)) w.add_robot(p);
+  uint64_t h = kFnvBasis;
+  for (int t = 0; t < 500; ++t) {
+    for (int r = 0; r < w.num_robots(); ++r) w.set_wheels(r, epuck::kMaxSpeed, epuck::kMaxSpeed * (0.8 + 0.02 * r));
+    w.step();
+    for (int r = 0; r < w.num_robots(); ++r) {
+      const Pose q = w.pose(r);
+      h = fnv1a(h, &q, sizeof q);
+    }
+  }
+  return h;
+}
+
+TEST_CASE("eight robots pushing into the walls and each other under grip give their golden hash") {
+  const uint64_t a = grip_crowd_hash(), b = grip_crowd_hash();
+  std::printf("  grip crowd hash 0x%016llxull\n", (unsigned long long)a);
+  CHECK(a == b);
+  CHECK(a == 0x4bbe83603711bfa0ull);
+}
+
 TEST_MAIN()
