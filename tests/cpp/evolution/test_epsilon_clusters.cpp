@@ -161,6 +161,44 @@ TEST_CASE("both_vector_kernels_and_any_dimension_give_the_labels_of_a_full_scan"
   GrowingEpsilonClusters::allow_avx2(true);
 }
 
+TEST_CASE("a_one_dimensional_stream_grows_a_tree_with_the_labels_of_a_full_scan") {
+  // one dimension, the split axis chosen among one: hundreds of centres, so that the tree splits, one by one and
+  // in batches, against the full scan
+  GrowingEpsilonClusters fast(1, 4.0);
+  BruteForce slow{1, 4.0, {}};
+  evite::sim::WorldRng rng(43);
+  std::vector<float> batch(1100);
+  std::vector<int32_t> got(1100);
+  int wrong = 0;
+  for (int part = 0; part < 3; ++part) {
+    for (float& v : batch) v = float(4095 * rng.uniform());
+    if (part == 1) {
+      for (int t = 0; t < 1100; ++t) wrong += fast.assign(&batch[size_t(t)]) != slow.assign(&batch[size_t(t)]);
+      continue;
+    }
+    fast.assign_batch(batch.data(), 1100, got.data(), 1);
+    for (int t = 0; t < 1100; ++t) wrong += got[size_t(t)] != slow.assign(&batch[size_t(t)]);
+  }
+  CHECK_EQ(wrong, 0);
+  CHECK(fast.centres() == slow.centres);
+  CHECK(fast.size() > 256);  // more than four leaves of 64
+}
+
+TEST_CASE("nearest_ties_go_to_the_oldest_centre") {
+  // x halfway between two centres, in one and in two dimensions: the full scan keeps the older
+  GrowingEpsilonClusters line(1, 1.0);
+  const float a = 0, b = 3, x = 1.5f;
+  line.assign(&a);
+  line.assign(&b);
+  float d = -1;
+  CHECK_EQ(line.nearest(&x, &d), 0);
+  CHECK(d == 2.25f);
+  GrowingEpsilonClusters plane(2, 1.0);
+  const float p[3][2] = {{4, 0}, {0, 4}, {0, 0}}, y[2] = {2, 2};
+  for (const auto& q : p) plane.assign(q);
+  CHECK_EQ(plane.nearest(y), 0);  // 8 from each of the three
+}
+
 TEST_CASE("batch_assignment_equals_one_by_one_whatever_the_threads") {
   // a first batch from scratch, then batches against a grown tree, on 1 and 3 threads
   // (a batch of more than 2048 vectors, so that three threads share it)
