@@ -67,6 +67,34 @@ TEST_CASE("hint_never_changes_the_label") {
   CHECK(a.size() > 5);
 }
 
+TEST_CASE("a_hint_that_names_no_centre_is_ignored") {
+  // with no centre yet, hint 0 names none: x founds centre 0; then hints past the last centre found nothing new
+  GrowingEpsilonClusters c(2, 1.0);
+  const float x[2] = {0, 0}, y[2] = {5, 0}, near_x[2] = {0.1f, 0};
+  CHECK_EQ(c.assign(x, 0), 0);
+  CHECK_EQ(c.assign(y, 1), 1);
+  CHECK_EQ(c.assign(near_x, 2), 0);
+  CHECK_EQ(c.assign(near_x, 7), 0);
+  CHECK_EQ(c.size(), 2);
+}
+
+TEST_CASE("a_tie_within_epsilon_goes_to_the_oldest_centre") {
+  // x within epsilon of two centres, at the same distance from both (1.5 apart, epsilon 1: x = 0.75 halfway; in
+  // two dimensions (2, 0) and (0, 2), x = (1, 1)): the older wins, whatever the hint
+  GrowingEpsilonClusters line(1, 1.0);
+  const float a = 0, b = 1.5f, x = 0.75f;
+  line.assign(&a);
+  line.assign(&b);
+  CHECK_EQ(line.assign(&x), 0);
+  CHECK_EQ(line.assign(&x, 1), 0);
+  GrowingEpsilonClusters plane(2, 1.5);
+  const float p[2] = {2, 0}, q[2] = {0, 2}, y[2] = {1, 1};
+  plane.assign(p);
+  plane.assign(q);
+  CHECK_EQ(plane.assign(y), 0);
+  CHECK_EQ(plane.size(), 2);
+}
+
 // the oracle: a full scan over the centres in creation order (a centre's sum stops once past the best so far: the
 // terms are squares, so a sum never decreases, and that centre could not have been kept)
 struct BruteForce {
