@@ -95,6 +95,20 @@ TEST_CASE("a_tie_within_epsilon_goes_to_the_oldest_centre") {
   CHECK_EQ(plane.size(), 2);
 }
 
+TEST_CASE("a_point_just_within_epsilon_of_a_tree_centre_joins_it") {
+  // epsilon 100, centres at 0, -300, ..., -29700 (the tree holds the first 64), and x = 99.998 past the largest: its
+  // squared distance 9999.6, a hair below epsilon squared, is the root box's gap too, and the search must not
+  // prune that box
+  GrowingEpsilonClusters c(1, 100.0);
+  for (int k = 0; k < 100; ++k) {
+    const float at = -300.0f * float(k);
+    CHECK_EQ(c.assign(&at), k);
+  }
+  const float x = 99.998f;
+  CHECK_EQ(c.assign(&x), 0);
+  CHECK_EQ(c.size(), 100);
+}
+
 // the oracle: a full scan over the centres in creation order (a centre's sum stops once past the best so far: the
 // terms are squares, so a sum never decreases, and that centre could not have been kept)
 struct BruteForce {
