@@ -109,6 +109,21 @@ TEST_CASE("a_point_just_within_epsilon_of_a_tree_centre_joins_it") {
   CHECK_EQ(c.size(), 100);
 }
 
+TEST_CASE("a_tie_across_two_leaves_of_the_tree_goes_to_the_oldest_centre") {
+  // epsilon 200, centres at 0, -300, ..., -59700 (the tree holds the first 192, four leaves of 48 along the line),
+  // and x = -28650 halfway between centre 96, the lower half's largest, and centre 95, the upper half's smallest: the
+  // lower half is searched first (its gap ties the other's) and finds 96 at 150, then the upper half's box lies
+  // exactly that far, and must be searched for the older centre at the same distance
+  GrowingEpsilonClusters c(1, 200.0);
+  for (int k = 0; k < 200; ++k) {
+    const float at = -300.0f * float(k);
+    CHECK_EQ(c.assign(&at), k);
+  }
+  const float x = -28650.0f;
+  CHECK_EQ(c.assign(&x), 95);
+  CHECK_EQ(c.size(), 200);
+}
+
 // the oracle: a full scan over the centres in creation order (a centre's sum stops once past the best so far: the
 // terms are squares, so a sum never decreases, and that centre could not have been kept)
 struct BruteForce {
