@@ -124,6 +124,21 @@ TEST_CASE("a_tie_across_two_leaves_of_the_tree_goes_to_the_oldest_centre") {
   CHECK_EQ(c.size(), 200);
 }
 
+TEST_CASE("in_a_leaf_a_centre_exactly_epsilon_away_joins_and_a_nearer_earlier_one_wins") {
+  // epsilon 200 and 64 centres at 0, -300, ..., -18900: the tree is one leaf, scanned in creation order. x = -100 is
+  // 100 from centre 0 and exactly epsilon from centre 1, scanned after it: centre 0 stays; x = 200 is exactly epsilon
+  // from centre 0 and joins it
+  GrowingEpsilonClusters c(1, 200.0);
+  for (int k = 0; k < 64; ++k) {
+    const float at = -300.0f * float(k);
+    CHECK_EQ(c.assign(&at), k);
+  }
+  const float x = -100.0f, y = 200.0f;
+  CHECK_EQ(c.assign(&x), 0);
+  CHECK_EQ(c.assign(&y), 0);
+  CHECK_EQ(c.size(), 64);
+}
+
 // the oracle: a full scan over the centres in creation order (a centre's sum stops once past the best so far: the
 // terms are squares, so a sum never decreases, and that centre could not have been kept)
 struct BruteForce {
