@@ -2,6 +2,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "check.hpp"
@@ -137,6 +138,18 @@ TEST_CASE("in_a_leaf_a_centre_exactly_epsilon_away_joins_and_a_nearer_earlier_on
   CHECK_EQ(c.assign(&x), 0);
   CHECK_EQ(c.assign(&y), 0);
   CHECK_EQ(c.size(), 64);
+}
+
+TEST_CASE("in_a_batch_a_centre_founded_earlier_in_it_is_joined_as_assign_would") {
+  // epsilon 2, one batch on no centres: 0 and 3 found centres 0 and 1; 1 is nearer 0 than 1 (exactly epsilon
+  // from it); 1.5 is as near both and joins the older; 5 is exactly epsilon from centre 1 and joins it
+  GrowingEpsilonClusters c(1, 2.0);
+  const float xs[] = {0, 3, 1, 1.5f, 5};
+  int32_t labels[5];
+  c.assign_batch(xs, 5, labels, 1);
+  const int32_t want[] = {0, 1, 0, 0, 1};
+  for (int k = 0; k < 5; ++k) CHECK_EQ(labels[k], want[k]);
+  CHECK_EQ(c.size(), 2);
 }
 
 // the oracle: a full scan over the centres in creation order (a centre's sum stops once past the best so far: the
@@ -336,6 +349,11 @@ TEST_CASE("restoring_a_centre_within_epsilon_is_refused") {
   const float a = 0, b = 0.5f;
   c.add_centre(&a);
   CHECK_THROWS_WITH(c.add_centre(&b), "within epsilon");
+  const float at_epsilon = 1.0f, inf = std::numeric_limits<float>::infinity(), nan = std::nanf("");
+  CHECK_THROWS_WITH(c.add_centre(&at_epsilon), "within epsilon");  // exactly epsilon away: assign() would join it
+  CHECK_THROWS_WITH(c.add_centre(&inf), "not finite");
+  CHECK_THROWS_WITH(c.add_centre(&nan), "not finite");
+  CHECK_EQ(c.size(), 1);
   CHECK_THROWS_WITH(GrowingEpsilonClusters(0, 1.0), "dim must be >= 1");
   CHECK_THROWS_WITH(GrowingEpsilonClusters(2, 0.0), "epsilon must be > 0");
 }
