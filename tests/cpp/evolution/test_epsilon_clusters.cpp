@@ -125,18 +125,19 @@ TEST_CASE("a_tie_across_two_leaves_of_the_tree_goes_to_the_oldest_centre") {
   CHECK_EQ(c.size(), 200);
 }
 
-TEST_CASE("in_a_leaf_a_centre_exactly_epsilon_away_joins_and_a_nearer_earlier_one_wins") {
+TEST_CASE("in_a_leaf_a_centre_exactly_epsilon_away_joins_and_a_nearer_or_older_one_wins") {
   // epsilon 200 and 64 centres at 0, -300, ..., -18900: the tree is one leaf, scanned in creation order. x = -100 is
   // 100 from centre 0 and exactly epsilon from centre 1, scanned after it: centre 0 stays; x = 200 is exactly epsilon
-  // from centre 0 and joins it
+  // from centre 0 and joins it; z = -150, as far from both, joins the older
   GrowingEpsilonClusters c(1, 200.0);
   for (int k = 0; k < 64; ++k) {
     const float at = -300.0f * float(k);
     CHECK_EQ(c.assign(&at), k);
   }
-  const float x = -100.0f, y = 200.0f;
+  const float x = -100.0f, y = 200.0f, z = -150.0f;
   CHECK_EQ(c.assign(&x), 0);
   CHECK_EQ(c.assign(&y), 0);
+  CHECK_EQ(c.assign(&z), 0);
   CHECK_EQ(c.size(), 64);
 }
 
