@@ -684,6 +684,7 @@ def main(argv=None) -> int:
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     earlier = recorded_rows()
     reported: dict[str, tuple[str, list[str], list[str]]] = {}  # a module's row, survivors and mutants without verdict
+    fresh: set[str] = set()  # the modules whose rows are this run's (an earlier run's row keeps its entries' matches)
     for name, ms in mutants.items():
         module, t_module = MODULES[name], time.time()
         path = SRC / module.file
@@ -754,6 +755,7 @@ def main(argv=None) -> int:
         row = (f"| {name} | {len(ms)} | {len(waiting)} | {len(unsettled) - len(waiting)} | {len(tested)} | "
                f"{len(killed)} | {len(same)} | {len(survived)} | " + (f"{100 * score:.1f} % |" if counted else "— |"))
         if len(waiting) < len(ms) or name not in earlier:
+            fresh.add(name)
             reported[name] = (
                 row, [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}: {show(m)}" for m in survived],
                 [f"- {name}:{m.line}:{m.column} ({m.function}), {m.operator}, {verdicts[m]}: {show(m)}"
@@ -764,7 +766,7 @@ def main(argv=None) -> int:
     lines += [row for row, _, _ in reported.values()]
     survivors_md = [line for _, survivors, _ in reported.values() for line in survivors]
     no_verdict_md = [line for _, _, unsettled in reported.values() for line in unsettled]
-    stale = [e for e in entries if id(e) not in used and any(e["file"] == MODULES[n].file for n in args.modules)]
+    stale = [e for e in entries if id(e) not in used and any(e["file"] == MODULES[n].file for n in fresh)]
     text = "\n".join(
         lines + ([] if args.no_run else ["", f"This run took {(time.time() - t0) / 60:.0f} minutes."])
         + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])
