@@ -1,4 +1,6 @@
 // Epsilon-clustering and nearest-centre lookup.
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
 
 #include "check.hpp"
@@ -24,6 +26,8 @@ TEST_CASE("epsilon_clustering_opens_clusters_beyond_epsilon") {
   const float nan2[2] = {0, __builtin_nanf("")};
   CHECK(e.add(nan2, &idx) == Status::NonFinite);
   CHECK(e.reset(-1.0f) == Status::BadParameter);
+  CHECK(e.reset(0.0f) == Status::BadParameter && e.size() == 3);  // epsilon > 0; a refused reset forgets nothing
+  CHECK(e.reset(-0.0f) == Status::BadParameter && e.size() == 3);
   CHECK(e.reset(5.0f) == Status::Ok && e.size() == 0 && e.nearest(a) == -1);
 }
 
@@ -275,5 +279,267 @@ TEST_CASE("every_pruned_kernel_gives_the_full_scan_answer") {
   CHECK_EQ(mismatches, 0);
   CHECK(kernels_run >= 200);
 }
+
+TEST_CASE("a_hint_out_of_range_is_ignored") {
+  // three centres in memory, two in use: a hint at n names no centre, and the answer is among the first two
+  const float centres[3 * 2] = {4, 0, 0, 3, 1, 1};
+  const float v[2] = {1, 1};
+  for (int hint : {-1, 2, 3}) CHECK_EQ(nearest_centre<2>(centres, 2, v, hint), 1);
+  CHECK_EQ(nearest_centre<2>(centres, 2, v, 0), 1);
+  CHECK_EQ(nearest_centre<2>(centres, 3, v, 1), 2);
+}
+
+TEST_CASE("the_lane_scan_reads_only_the_blocks_in_use") {
+  // two blocks of lanes, one in use: the exact match in the second block is not one of the centres searched
+  constexpr int kDim = 2;
+  float soa[2 * kDim * 8];
+  std::uint16_t lane_centre[16];
+  for (int b = 0; b < 2; ++b)
+    for (int l = 0; l < 8; ++l) {
+      soa[(b * kDim + 0) * 8 + l] = b == 1 && l == 0 ? 0.0f : 10.0f + float(l);
+      soa[(b * kDim + 1) * 8 + l] = 0.0f;
+      lane_centre[b * 8 + l] = std::uint16_t(b == 1 ? (l == 0 ? 0 : 8 + l) : 1 + l);
+    }
+  const float v[kDim] = {0, 0};
+  CHECK_EQ(evite::ctl::detail::scan_lanes_scalar<kDim>(soa, lane_centre, 1, v), 1);
+  CHECK_EQ(evite::ctl::detail::scan_lanes_scalar<kDim>(soa, lane_centre, 2, v), 0);
+}
+
+#ifdef EVITE_CTL_X86_KERNELS
+#include <cpuid.h>
+
+TEST_CASE("the_avx2_kernels_run_where_the_processor_has_avx2") {
+  // AVX2 as the processor reports it (CPUID leaf 7) and the system saves its registers (OSXSAVE, XCR0's SSE and AVX
+  // state): the dispatch must agree, or a machine without it runs AVX2 code and one with it never does
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  bool avx2 = false;
+  if (__get_cpuid(1, &a, &b, &c, &d) && (c & bit_OSXSAVE) && (c & bit_AVX)) {
+    unsigned lo = 0, hi = 0;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    if ((lo & 6u) == 6u && __get_cpuid_count(7, 0, &a, &b, &c, &d)) avx2 = (b & bit_AVX2) != 0;
+  }
+  CHECK_EQ(evite::ctl::detail::cpu_has_avx2(), avx2);
+}
+#endif
+
+// centres for the k-d order: k clumps of eight along dimension 5, 0.01 apart (every spread below 1), the other
+// dimensions 100 plus noise below 0.001, the clumps interleaved by index
+static void fill_clumps(float* centres, int k, int n) {
+  constexpr int kDim = 8;
+  evite::ctl::PortableRng rng(43);
+  for (int c = 0; c < n; ++c)
+    for (int d = 0; d < kDim; ++d)
+      centres[c * kDim + d] = d == 5 ? 0.01f * float((c * 7) % k) : 100.0f + 0.001f * rng.uniform01();
+}
+
+TEST_CASE("the_kd_order_keeps_each_clump_of_eight_in_one_block") {
+  // the k-d order splits at multiples of a block along the widest dimension (here always dimension 5), so each block
+  // holds one clump: its box in dimension 5 is a point; each lane holds its centre's coordinates
+  constexpr int kN = 1280, kDim = 8;
+  static float centres[kN * kDim];
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  int mixed = 0, wrong_lanes = 0;
+  for (int k : {25, 33, 100, 160}) {
+    const int n = 8 * k;
+    fill_clumps(centres, k, n);
+    index.build(centres, n);
+    const auto& t = index.pruned_layout();
+    for (int b = 0; b < n / 8; ++b) {
+      const int at = ((b / 8) * kDim + 5) * 8 + b % 8;
+      mixed += t.block_lo[at] != t.block_hi[at];
+      for (int l = 1; l < 8; ++l)
+        mixed += centres[index.lane_centre(8 * b + l) * kDim + 5] != centres[index.lane_centre(8 * b) * kDim + 5];
+    }
+    for (int lane = 0; lane < n; ++lane)
+      for (int d = 0; d < kDim; ++d)
+        wrong_lanes += index.data()[((lane / 8) * kDim + d) * 8 + lane % 8] != centres[index.lane_centre(lane) * kDim + d];
+  }
+  CHECK_EQ(mixed, 0);
+  CHECK_EQ(wrong_lanes, 0);
+}
+
+// the pruned index of capacity kN at sizes on the lanes', blocks' and groups' boundaries, against a full scan: every
+// kernel, queries of every kind and queries so far out that every distance overflows to infinity; each lane holds
+// its centre, and a padding lane +inf and its own number
+template <int kN>
+static int pruned_boundary_mismatches(const int* sizes, int count, float* centres) {
+  constexpr int kDim = 8;
+  using Index = evite::ctl::CentreIndex<kN, kDim>;
+  static_assert(Index::kPruned, "above kPlainUpTo");
+  static Index index;
+  evite::ctl::PortableRng rng(47 + kN);
+  int mismatches = 0;
+  for (int s = 0; s < count; ++s)
+    for (int kind = 0; kind < 6; ++kind) {
+      const int n = sizes[s];
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      for (int lane = 0; lane < 8 * index.blocks(); ++lane)
+        for (int d = 0; d < kDim; ++d) {
+          const float x = index.data()[((lane / 8) * kDim + d) * 8 + lane % 8];
+          if (lane < n) mismatches += x != centres[index.lane_centre(lane) * kDim + d];
+          else mismatches += x != std::numeric_limits<float>::infinity() || index.lane_centre(lane) != lane;
+        }
+      const auto& t = index.pruned_layout();
+      for (int q = 0; q < 24; ++q) {
+        float v[kDim];
+        if (q < 4) {
+          for (int d = 0; d < kDim; ++d) v[d] = (q % 2 ? -1e19f : 1e19f) * float(1 + (d + q) % 3);
+        } else {
+          fill_query(v, centres, n, kind, &rng);
+        }
+        const int want = full_scan<kDim>(centres, n, v);
+        mismatches += index.nearest(v) != want;
+        mismatches += evite::ctl::detail::scan_lanes_scalar<kDim>(index.data(), t.lane_centre, index.blocks(), v) != want;
+#ifdef EVITE_CTL_VECTOR_EXT
+        mismatches += evite::ctl::detail::scan_pruned<kN, kDim>(index.data(), t, index.blocks(), v) != want;
+#endif
+#ifdef EVITE_CTL_X86_KERNELS
+        if (evite::ctl::detail::cpu_has_avx2())
+          mismatches += evite::ctl::detail::scan_pruned_avx2<kN, kDim>(index.data(), t, index.blocks(), v) != want;
+#endif
+      }
+    }
+  return mismatches;
+}
+
+TEST_CASE("pruned_index_at_the_lane_block_and_group_boundaries") {
+  // 300 centres of capacity: 38 blocks, the last group of six; 512: 64 blocks, eight groups, one full row of groups
+  constexpr int kDim = 8;
+  static float centres[512 * kDim];
+  const int lanes = evite::ctl::CentreIndex<300, kDim>::kLanes, plain = evite::ctl::CentreIndex<300, kDim>::kPlainUpTo;
+  const int small[] = {1, lanes, lanes + 1, 8 * lanes, 8 * lanes + 1, plain, plain + 1, 200, 256, 257, 289, 296, 297,
+                       299, 300};
+  const int large[] = {plain + 1, 448, 449, 505, 511, 512};
+  CHECK_EQ(pruned_boundary_mismatches<300>(small, int(sizeof small / sizeof *small), centres), 0);
+  CHECK_EQ(pruned_boundary_mismatches<512>(large, int(sizeof large / sizeof *large), centres), 0);
+}
+
+TEST_CASE("each_box_is_the_bounding_box_of_its_lanes") {
+  // a pruned index of 300 centres of capacity (38 blocks, five groups): block b's box in each dimension is the
+  // smallest and largest coordinate of its lanes in use, group g's those of its blocks; a box past the centres is
+  // [+inf, -inf] and a padding lane holds 0xFFFF
+  constexpr int kN = 300, kDim = 8;
+  using Index = evite::ctl::CentreIndex<kN, kDim>;
+  static float centres[kN * kDim];
+  static Index index;
+  evite::ctl::PortableRng rng(53);
+  const float inf = std::numeric_limits<float>::infinity();
+  int wrong = 0;
+  for (int n : {193, 250, 300})
+    for (int kind = 0; kind < 6; ++kind) {
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      const auto& t = index.pruned_layout();
+      for (int d = 0; d < kDim; ++d) {
+        float group_lo[8], group_hi[8];
+        for (int g = 0; g < 8; ++g) {
+          group_lo[g] = inf;
+          group_hi[g] = -inf;
+        }
+        for (int b = 0; b < 8 * ((Index::kBlocks + 7) / 8); ++b) {
+          float lo = inf, hi = -inf;
+          for (int l = 0; l < 8 && 8 * b + l < n; ++l) {
+            const float x = centres[index.lane_centre(8 * b + l) * kDim + d];
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
+          }
+          const int at = ((b / 8) * kDim + d) * 8 + b % 8;
+          wrong += t.block_lo[at] != lo || t.block_hi[at] != hi;
+          group_lo[b / 8] = lo < group_lo[b / 8] ? lo : group_lo[b / 8];
+          group_hi[b / 8] = hi > group_hi[b / 8] ? hi : group_hi[b / 8];
+        }
+        for (int g = 0; g < 8; ++g) wrong += t.group_lo[d * 8 + g] != group_lo[g] || t.group_hi[d * 8 + g] != group_hi[g];
+      }
+      for (int k = n; k < 8 * Index::kBlocks; ++k) wrong += t.lane_centre[k] != 0xFFFFu;
+    }
+  CHECK_EQ(wrong, 0);
+}
+
+// the splits of lanes [lo, hi) of a pruned index that break the k-d order's rule: above a block, split at the
+// multiple of the unit (a group above 64 lanes, a block below) nearest the middle, the lower on a tie, along the
+// dimension of widest spread, the lowest on a tie, so that no centre before the split has a larger coordinate in that
+// dimension than one after it
+template <class Index>
+static int kd_rule_breaks(const Index& index, const float* centres, int dim, int lo, int hi) {
+  const int n = hi - lo;
+  if (n <= 8) return 0;
+  const int unit = n > 64 ? 64 : 8;
+  int mid = lo + unit;
+  for (int m = lo + unit; m < hi; m += unit)
+    if (std::abs(2 * (m - lo) - n) < std::abs(2 * (mid - lo) - n)) mid = m;
+  const float inf = std::numeric_limits<float>::infinity();
+  int axis = 0;
+  float widest = -inf;
+  for (int d = 0; d < dim; ++d) {
+    float mn = inf, mx = -inf;
+    for (int k = lo; k < hi; ++k) {
+      const float x = centres[index.lane_centre(k) * dim + d];
+      mn = x < mn ? x : mn;
+      mx = x > mx ? x : mx;
+    }
+    if (mx - mn > widest) {
+      widest = mx - mn;
+      axis = d;
+    }
+  }
+  float left = -inf, right = inf;
+  for (int k = lo; k < hi; ++k) {
+    const float x = centres[index.lane_centre(k) * dim + axis];
+    if (k < mid) left = x > left ? x : left;
+    else right = x < right ? x : right;
+  }
+  return (left > right) + kd_rule_breaks(index, centres, dim, lo, mid) + kd_rule_breaks(index, centres, dim, mid, hi);
+}
+
+TEST_CASE("the_kd_order_is_the_tree_its_rule_gives") {
+  // centres of every kind (the lattice's duplicates and equal spreads test both ties) at sizes whose splits fall on
+  // and between the groups' and blocks' boundaries
+  constexpr int kN = 512, kDim = 8;
+  static float centres[kN * kDim];
+  static evite::ctl::CentreIndex<kN, kDim> index;
+  evite::ctl::PortableRng rng(59);
+  int breaks = 0;
+  for (int n : {193, 255, 319, 320, 383, 449, 512})
+    for (int kind = 0; kind < 6; ++kind) {
+      fill_centres(centres, n, kind, &rng);
+      index.build(centres, n);
+      breaks += kd_rule_breaks(index, centres, kDim, 0, n);
+    }
+  CHECK_EQ(breaks, 0);
+}
+
+#ifdef EVITE_CTL_VECTOR_EXT
+TEST_CASE("a_box_bound_sums_the_squared_gaps_in_every_dimension") {
+  // eight boxes in three dimensions, and a query inside some intervals, outside others: box k's bound is the sum over
+  // the dimensions of the squared distance from the query to the box's interval (0 inside it), +inf for an empty box
+  constexpr int kDim = 3;
+  const float inf = std::numeric_limits<float>::infinity();
+  float lo[kDim * 8], hi[kDim * 8];
+  for (int d = 0; d < kDim; ++d)
+    for (int k = 0; k < 8; ++k) {
+      lo[d * 8 + k] = float(k) + float(d);
+      hi[d * 8 + k] = float(k) + float(d) + 0.5f;
+    }
+  lo[2 * 8 + 7] = inf;
+  hi[2 * 8 + 7] = -inf;
+  const float v[kDim] = {3.25f, 0.0f, 10.0f};
+  evite::ctl::detail::F8 q[kDim];
+  for (int d = 0; d < kDim; ++d) q[d] = evite::ctl::detail::F8{} + v[d];
+  evite::ctl::detail::F8 out;
+  evite::ctl::detail::box_bounds<kDim>(lo, hi, q, &out);
+  for (int k = 0; k < 8; ++k) {
+    float want = 0.0f;
+    for (int d = 0; d < kDim; ++d) {
+      const float l = lo[d * 8 + k], h = hi[d * 8 + k];
+      const float gap = v[d] < l ? l - v[d] : v[d] > h ? v[d] - h : 0.0f;
+      want = want + gap * gap;
+    }
+    CHECK_EQ(out[k], want);
+  }
+  CHECK_EQ(out[3], 4.0f * 4.0f + 4.5f * 4.5f);  // 0 in dimension 0 (3.25 in [3, 3.5]), gaps of 4 and 4.5 in the next two
+  CHECK_EQ(out[7], inf);
+}
+#endif
 
 TEST_MAIN()
