@@ -29,7 +29,7 @@ $(MUTATE_VENV)/.stamp: mk/mutate.mk
 mutate-python: venv $(MUTATE_VENV)/.stamp
 	$(MUTATE_VENV)/bin/python tests/mutation/python_mutants.py $(MUTATE_ARGS)
 
-mutate-cpp: .stamp-deps
+mutate-cpp: .stamp-deps fuzz-deps
 	$(VPY) tests/mutation/cpp_mutants.py $(MUTATE_ARGS)
 
 record-mutate:
