@@ -70,6 +70,8 @@ import time
 import tomllib
 from pathlib import Path
 
+from recorded import recorded_rows
+
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "build" / "mutate"
 SRC = OUT / "cpp-src"
@@ -605,31 +607,6 @@ def changed_lines(rev: str, file: str) -> set[int]:
     return lines
 
 
-def recorded_rows() -> dict[str, tuple[str, list[str], list[str]]]:
-    """The recorded report's rows (docs/results/mutate-cpp.md), by module: its row, its survivors and its mutants
-    without a verdict, the module's name in the row marked with the day the report was recorded (a row marked
-    already keeps its mark)."""
-    if not RECORDED.is_file():
-        return {}
-    day = subprocess.run(["git", "log", "-1", "--format=%cs", "--", str(RECORDED.relative_to(ROOT))], cwd=ROOT,
-                         capture_output=True, text=True).stdout.strip() or time.strftime(
-        "%Y-%m-%d", time.gmtime(RECORDED.stat().st_mtime))
-    text = RECORDED.read_text().splitlines()
-    section, rows = "", {}
-    for line in text:
-        if line.startswith("## "):
-            section = line
-        for name in MODULES:
-            if line.startswith(f"| {name} |") or re.match(rf"\| {re.escape(name)} \(\d{{4}}-\d\d-\d\d, earlier run\) \|",
-                                                          line):
-                cells = line.split(" | ", 1)
-                mark = cells[0] if cells[0] != f"| {name}" else f"| {name} ({day}, earlier run)"
-                rows[name] = (f"{mark} | {cells[1]}", [], [])
-            elif re.match(rf"- {re.escape(name)}:\d", line) and name in rows:
-                rows[name][1 if section.startswith("## Survivors") else 2].append(line)
-    return rows
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--modules", nargs="+", choices=list(MODULES), default=list(MODULES), metavar="MODULE",
@@ -682,7 +659,7 @@ def main(argv=None) -> int:
     lines = ["# Mutation testing: the C++ modules", "",
              "| module | mutants | not yet run | no verdict | tested | killed | equivalent | survived | score |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    earlier = recorded_rows()
+    earlier = recorded_rows(RECORDED, ROOT, MODULES)
     reported: dict[str, tuple[str, list[str], list[str]]] = {}  # a module's row, survivors and mutants without verdict
     fresh: set[str] = set()  # the modules whose rows are this run's (an earlier run's row keeps its entries' matches)
     for name, ms in mutants.items():

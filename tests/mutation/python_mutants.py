@@ -16,7 +16,10 @@ the tests run with the project's .venv. What it does:
 4. writes build/mutate/python.md: each module's score (killed of the mutants
    tested, those equivalent.toml lists as equivalent left out), how many of
    its mutants have not run yet, and every other survivor with its diff; exits
-   1 when a module scores below 90 % or has mutants not yet run.
+   1 when a module scores below 90 % or has mutants not yet run. A module
+   the run leaves out (not among ``--modules``) keeps its row and survivors
+   from the recorded report, docs/results/mutate-python.md, its name marked
+   "(DAY, earlier run)" with the day that report was committed.
    ``--no-run`` writes it from the sessions as they are, running no mutant.
 
 A mutant whose tests run past the timeout has no verdict (on a loaded machine
@@ -51,6 +54,8 @@ from cosmic_ray.mutating import _make_diff, mutate_code
 from cosmic_ray.work_db import WorkDB, use_db
 from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
 
+from recorded import recorded_rows
+
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "build" / "mutate"
 SITE = OUT / "site"
@@ -84,6 +89,8 @@ NOT_MUTATED = {"experiment/report.py": {"fig2", "fig2_figure", "fig3", "fig3_fig
 OPERATORS = re.compile(r"core/(?!ReplaceBinaryOperator)|core/ReplaceBinaryOperator_\w+_(Add|Sub|Mul|Div)$")
 #: the survivors shown to be equivalent to the original (each with its reason)
 EQUIVALENT = Path(__file__).with_name("equivalent.toml")
+#: the report as recorded (make record-mutate): a module this run leaves out keeps its rows from it
+RECORDED = ROOT / "docs" / "results" / "mutate-python.md"
 #: the lowest score a module may have, killed of the mutants tested that are not equivalent
 THRESHOLD = 0.90
 #: seconds one test run may take before its mutant counts as killed (a mutant that loops)
@@ -304,7 +311,7 @@ def main(argv=None) -> int:
     entries, left_out = equivalents()
     used = set()
     suite = Runner([])
-    survivors_md, no_verdict_md, failed = [], [], False
+    reported, failed = {}, False
     for module in args.modules:
         done = results(session_of(module))
         waiting = pending(session_of(module))
@@ -329,21 +336,28 @@ def main(argv=None) -> int:
         counted = len(tested) - len(same)
         score = 1 - len(unexplained) / counted if counted else 1.0
         failed |= score < THRESHOLD or timed_out[module] > 0 or waiting > 0
-        lines.append(f"| {module} | {len(done) + waiting} | {waiting} | {len(idle)} | {len(tested)} | "
-                     f"{len(tested) - len(survived)} | {len(same)} | {len(unexplained)} | {100 * score:.1f} % |")
-        for m, r in unexplained:
-            survivors_md += [f"### {module}:{m.start_pos[0]}:{m.start_pos[1]} ({m.definition_name}), {m.operator_name}",
-                             "", "```diff", (r.diff or "").strip(), "```", ""]
-        no_verdict_md += [f"- {module}:{m.start_pos[0]}:{m.start_pos[1]} ({m.definition_name}), {m.operator_name}"
-                          for m, r in idle]
-        print(lines[-1], flush=True)
+        row = (f"| {module} | {len(done) + waiting} | {waiting} | {len(idle)} | {len(tested)} | "
+               f"{len(tested) - len(survived)} | {len(same)} | {len(unexplained)} | {100 * score:.1f} % |")
+        reported[module] = (row, ["\n".join([f"### {module}:{m.start_pos[0]}:{m.start_pos[1]} ({m.definition_name}), "
+                                             f"{m.operator_name}", "", "```diff", (r.diff or "").strip(), "```", ""])
+                                  for m, r in unexplained],
+                            [f"- {module}:{m.start_pos[0]}:{m.start_pos[1]} ({m.definition_name}), {m.operator_name}"
+                             for m, r in idle])
+        print(row, flush=True)
     suite.close()
+    # a module this run left out keeps the row of the recorded report, marked as an earlier run's
+    earlier = recorded_rows(RECORDED, ROOT, MODULES)
+    reported = {m: reported.get(m) or earlier[m] for m in MODULES if m in reported or m in earlier}
+    lines += [row for row, _, _ in reported.values()]
+    survivors_md = [s for _, kept, _ in reported.values() for s in kept]
+    no_verdict_md = [s for _, _, kept in reported.values() for s in kept]
     if any(timed_out.values()):
         lines += ["", "Without a verdict, their tests having run past the timeout (``--resume`` runs them again): "
                   + ", ".join(f"{module} {n}" for module, n in timed_out.items() if n) + "."]
     if args.no_suite:
-        lines += ["", "The survivors of each module's own tests were not tried against the whole fast suite "
-                  "(--no-suite): they count as survivors, and each score is a lower bound."]
+        lines += ["", f"The survivors of {', '.join(args.modules)} against the module's own tests were not tried "
+                  "against the whole fast suite (--no-suite): they count as survivors, and each of these scores is a "
+                  "lower bound."]
     stale = [e for e in entries if id(e) not in used and e["module"] in args.modules]
     text = "\n".join(
         lines + ["", "## Survivors not listed as equivalent", ""] + (survivors_md or ["None."])
