@@ -96,3 +96,11 @@ def no_default(context, *, speed):
 
 def bad_default(context, *, speeds=(1, 2)):
     return None
+
+
+def wide_space(context):
+    class Wide(Spinner):
+        def decision_space(self):
+            return (self.space[0] + 1, self.space[1])
+
+    return Wide(context)
