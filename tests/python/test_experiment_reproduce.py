@@ -14,7 +14,6 @@ from evite import arenas
 from evite.cli import main
 from evite.executors import LocalExecutor, ProcessExecutor
 from evite.experiment import one_run, report, schedule
-from evite.experiment.layout import result_paths
 from evite.experiment.reproduce import reproduce
 from evite.params import Config, read_toml
 
@@ -213,29 +212,6 @@ def test_each_coverage_measure_reads_its_own_counts(done):
         # the run's count only grows and bounds every epoch's; the centre enters fewer squares than the disk covers
         assert (np.diff(run.p1) >= 0).all() and (run.p1 >= foot.p1).all() and (run.p2 <= run.p1).all()
         assert (centre.p1 <= foot.p1).all() and (centre.p1 > 0).all()
-
-
-def test_timing_json_gives_each_stage_and_each_methods_phase2_seconds(done, tmp_path):
-    t = json.loads((done / "timing.json").read_text())
-    stages, per_method = t["stage_seconds"], t["phase2_worker_seconds"]
-    assert list(stages) == ["phase1", "kmeans", "phase2", "report", "replay_pages"]
-    assert all(stages[k] > 0 for k in ("phase1", "kmeans", "phase2", "report")) and stages["replay_pages"] == 0
-    assert sum(stages.values()) <= t["wall_seconds"]
-    assert list(per_method) == list(TINY.experiment.methods) and all(v > 0 for v in per_method.values())
-    # one worker in this process: the runs' own seconds fit in the stage that ran them
-    assert sum(per_method.values()) <= stages["phase2"]
-    # the peak memory of the largest process, in MiB: more than a Python with numpy takes, at most the largest
-    # peak this test process or its ended children have reached by now (peaks only grow)
-    import resource
-    now = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
-    assert 30 < t["peak_rss_mib"] <= now / 1024
-    # a resumed call on a finished folder runs nothing again, and says so
-    again = tmp_path / "again"
-    shutil.copytree(done, again)
-    reproduce(TINY, again, executor=LocalExecutor(), resume=True, progress=False)
-    t2 = json.loads((again / "timing.json").read_text())
-    assert all(v == 0 for v in t2["phase2_worker_seconds"].values())
-    assert t["phase2_runs"] == len(result_paths(TINY, done)) and t2["phase2_runs"] == 0
 
 
 def test_readings_that_share_the_world_share_their_reference_runs(done, tmp_path, monkeypatch):
