@@ -182,13 +182,13 @@ def test_an_interrupted_call_exits_without_waiting_for_its_background_work(tmp_p
     script = ("from evite.experiment.schedule import _Background\n"
               "import threading\n"
               "class Apart:\n    apart = True\n"
+              "began = threading.Event()\n"
               "with _Background(Apart()) as b:\n"
-              "    b.run(threading.Event().wait)\n"
+              "    b.run(lambda: (began.set(), threading.Event().wait()))\n"
+              "    began.wait()\n"
               "    raise SystemExit(3)\n")
-    r = subprocess.run([sys.executable, "-c", script], timeout=60)
+    r = subprocess.run([sys.executable, "-c", script], timeout=30)  # a thread that is no daemon: a timeout
     assert r.returncode == 3
-    with _Background(Apart()) as b:  # the same here, where a mutation run changes the module
-        assert b._thread.daemon
 
 
 def test_the_peak_memory_skips_a_thread_or_a_child_that_ended_while_it_read(monkeypatch):
