@@ -165,3 +165,27 @@ def test_each_genomes_own_clusters_score_it_as_fresh_clusters_would_and_keep_not
     assert restored.clusters == "genome" and (restored.n_s, restored.n_a) == (own.n_s, own.n_a)
     with pytest.raises(ValueError, match="clusters must be one of run, genome"):
         SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, clusters="lineage")
+
+
+def test_a_genomes_own_clusters_count_none_before_a_batch_nor_after_an_empty_one():
+    own = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, clusters="genome", sensor_space="raw")
+    assert (own.n_s, own.n_a) == (0, 0)
+    rng = np.random.default_rng(2)
+    own.score(rng.choice([0.0, 2000.0], size=(2, 1, 20, 8)).astype(np.float32),
+              rng.choice([-800.0, 800.0], size=(2, 1, 20, 2)).astype(np.float32))
+    assert own.n_s > 1 and own.n_a > 1
+    assert own.score(np.zeros((0, 1, 20, 8), np.float32), np.zeros((0, 1, 20, 2), np.float32)).shape == (0,)
+    assert (own.n_s, own.n_a) == (0, 0)  # the last generation had no genome
+
+
+@pytest.mark.parametrize("sensors, motors, says", [
+    ((2, 1, 5, 8, 1), (2, 1, 5, 2), r"sensors must have shape \(N, E, T, 8\), got \(2, 1, 5, 8, 1\)"),
+    ((2, 1, 5, 9), (2, 1, 5, 2), r"sensors must have shape \(N, E, T, 8\), got \(2, 1, 5, 9\)"),
+    ((2, 1, 5, 7), (2, 1, 5, 2), r"sensors must have shape \(N, E, T, 8\), got \(2, 1, 5, 7\)"),
+    ((2, 1, 5, 8), (2, 1, 5, 3), r"motors must have shape \(2, 1, 5, 2\), got \(2, 1, 5, 3\)"),
+    ((2, 1, 5, 8), (2, 1, 5, 1), r"motors must have shape \(2, 1, 5, 2\), got \(2, 1, 5, 1\)"),
+])
+def test_a_batch_scored_genome_by_genome_is_refused_whole_in_the_cores_words(sensors, motors, says):
+    own = SensorimotorFitness(eps_sensor=450.0, eps_motor=150.0, clusters="genome", sensor_space="raw")
+    with pytest.raises(ValueError, match=says):
+        own.score(np.zeros(sensors, np.float32), np.zeros(motors, np.float32))
