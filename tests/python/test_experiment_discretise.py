@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from evite import _core
+from evite.phase2 import discretise as discretise_module
 from evite.phase2.discretise import best_kmeans, discretisation_key, discretise, ensure_discretisation, epsilon_count
 from evite.target import parse_target
 
@@ -398,3 +399,14 @@ def test_each_restart_is_one_k_means_plus_plus_run_on_one_thread_whatever_the_ca
     best = one[int(np.argmin(distortions))]
     np.testing.assert_array_equal(centres, best.cluster_centers_.astype(np.float32))
     np.testing.assert_array_equal(labels, best.labels_)
+
+
+def test_a_named_test_point_is_reached_after_each_restart_and_none_without_a_name(monkeypatch):
+    reached = []
+    monkeypatch.setattr(discretise_module, "reach", reached.append)
+    s, m = _vectors()
+    discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=0)
+    best_kmeans(s, 4, restarts=2, seed=5)
+    assert reached == []
+    discretise(s, m, eps_sensor=450.0, eps_motor=150.0, restarts=2, seed=0, point="kmeans")
+    assert reached == ["kmeans:sensors:1", "kmeans:sensors:2", "kmeans:motors:1", "kmeans:motors:2"]

@@ -424,3 +424,11 @@ def test_a_report_of_one_run_under_one_measure(tmp_path, monkeypatch):
     monkeypatch.setattr(report, "fig3", lambda results, path, **kw: None)
     report.write_all(one, tmp_path, early_epoch=1)
     assert (tmp_path / "table1.md").read_text().startswith("# Table 1 (centre per epoch)\n")
+
+
+def test_a_method_not_installed_here_is_named_as_it_is_and_the_reports_options_are_named():
+    # a report of an old folder may name a plug-in method this machine lacks
+    assert report.method_label("nowhere_module:gone") == "nowhere_module:gone"
+    assert report.method_label("evite") != "evite"  # a method of its own has its label
+    with pytest.raises(TypeError):
+        report.report_files([], 0)
